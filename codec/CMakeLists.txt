@@ -1,0 +1,1 @@
+# (filled in as the folder's library is written)

@@ -1,0 +1,5 @@
+add_library(ptet_common STATIC
+  atomic_file.cpp
+  text_scanner.cpp
+)
+target_link_libraries(ptet_common PUBLIC ptet_build_flags)

@@ -1,0 +1,9 @@
+add_library(ptet_mesh STATIC
+  tet_mesh.cpp
+  topology.cpp
+  geometry.cpp
+  predicates.cpp
+  surface_intersections.cpp
+  validity.cpp
+)
+target_link_libraries(ptet_mesh PUBLIC ptet_common PRIVATE CGAL::CGAL)

@@ -1,0 +1,101 @@
+#include "mesh/predicates.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+
+namespace ptet {
+
+namespace {
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+
+Point to_point(const Vec3& p) { return Point(p[0], p[1], p[2]); }
+}  // namespace
+
+int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    // CGAL's orientation(p, q, r, s) is the sign of det[q-p, r-p, s-p].
+    return static_cast<int>(CGAL::orientation(to_point(a), to_point(b), to_point(c), to_point(d)));
+}
+
+bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Point pa = to_point(a), pb = to_point(b), pc = to_point(c);
+    if (CGAL::collinear(pa, pb, pc)) {
+        // A degenerate triangle is the union of its edges.
+        const Kernel::Segment_3 s(to_point(p), to_point(q));
+        return CGAL::do_intersect(s, Kernel::Segment_3(pa, pb)) ||
+               CGAL::do_intersect(s, Kernel::Segment_3(pb, pc)) ||
+               CGAL::do_intersect(s, Kernel::Segment_3(pa, pc));
+    }
+    if (p == q) {
+        return CGAL::coplanar(pa, pb, pc, to_point(p)) &&
+               Kernel::Triangle_3(pa, pb, pc).has_on(to_point(p));
+    }
+    return CGAL::do_intersect(Kernel::Segment_3(to_point(p), to_point(q)), Kernel::Triangle_3(pa, pb, pc));
+}
+
+bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
+                         const Vec3& b2) {
+    const Point p0 = to_point(a0), p1 = to_point(a1), p2 = to_point(a2);
+    const Point q0 = to_point(b0), q1 = to_point(b1), q2 = to_point(b2);
+    if (CGAL::collinear(p0, p1, p2)) {
+        return segment_intersects_triangle(a0, a1, b0, b1, b2) || segment_intersects_triangle(a1, a2, b0, b1, b2) ||
+               segment_intersects_triangle(a0, a2, b0, b1, b2);
+    }
+    if (CGAL::collinear(q0, q1, q2)) {
+        return segment_intersects_triangle(b0, b1, a0, a1, a2) || segment_intersects_triangle(b1, b2, a0, a1, a2) ||
+               segment_intersects_triangle(b0, b2, a0, a1, a2);
+    }
+    return CGAL::do_intersect(Kernel::Triangle_3(p0, p1, p2), Kernel::Triangle_3(q0, q1, q2));
+}
+
+bool surface_triangles_cross(const std::vector<Vec3>& points, const Triangle& a, const Triangle& b) {
+    // Shared corners by id.
+    int shared = 0;
+    int a_shared[3] = {0, 0, 0}, b_shared[3] = {0, 0, 0};
+    for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+            if (a[i] == b[j]) {
+                ++shared;
+                a_shared[i] = 1;
+                b_shared[j] = 1;
+            }
+        }
+    }
+    const auto P = [&](VertexId v) -> const Vec3& { return points[v]; };
+    if (shared == 0) {
+        return triangles_intersect(P(a[0]), P(a[1]), P(a[2]), P(b[0]), P(b[1]), P(b[2]));
+    }
+    if (shared >= 3) return true;  // the same triangle twice
+    if (shared == 2) {
+        // Sharing edge (p, q): they overlap only if coplanar with the free corners on the
+        // same side of the edge (folded onto each other).
+        int ia = 0, ib = 0;
+        while (a_shared[ia]) ++ia;
+        while (b_shared[ib]) ++ib;
+        VertexId p = -1, q = -1;
+        for (int i = 0; i < 3; ++i) {
+            if (a_shared[i]) (p < 0 ? p : q) = a[i];
+        }
+        const Point pp = to_point(P(p)), pq = to_point(P(q)), ra = to_point(P(a[ia])), rb = to_point(P(b[ib]));
+        if (CGAL::collinear(pp, pq, ra) || CGAL::collinear(pp, pq, rb)) {
+            // A degenerate triangle on the shared edge line: it overlaps the other iff its
+            // free corner lies on the other triangle.
+            return segment_intersects_triangle(P(a[ia]), P(a[ia]), P(b[0]), P(b[1]), P(b[2])) ||
+                   segment_intersects_triangle(P(b[ib]), P(b[ib]), P(a[0]), P(a[1]), P(a[2]));
+        }
+        if (CGAL::orientation(pp, pq, ra, rb) != CGAL::COPLANAR) return false;
+        return CGAL::coplanar_orientation(pp, pq, ra, rb) == CGAL::POSITIVE;
+    }
+    // One shared corner: the triangles meet beyond it exactly when the edge opposite the shared
+    // corner in one triangle touches the other triangle (the intersection is convex and
+    // contains the shared corner, so it leaves through an opposite edge).
+    int ia = 0, ib = 0;
+    while (!a_shared[ia]) ++ia;
+    while (!b_shared[ib]) ++ib;
+    const VertexId a1 = a[(ia + 1) % 3], a2 = a[(ia + 2) % 3];
+    const VertexId b1 = b[(ib + 1) % 3], b2 = b[(ib + 2) % 3];
+    return segment_intersects_triangle(P(a1), P(a2), P(b[0]), P(b[1]), P(b[2])) ||
+           segment_intersects_triangle(P(b1), P(b2), P(a[0]), P(a[1]), P(a[2]));
+}
+
+}  // namespace ptet

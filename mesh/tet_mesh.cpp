@@ -1,0 +1,126 @@
+#include "mesh/tet_mesh.h"
+
+#include "common/error.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+
+namespace ptet {
+
+const Field* TetMesh::find_point_field(const std::string& name) const {
+    for (const auto& f : point_fields) {
+        if (f.name == name) return &f;
+    }
+    return nullptr;
+}
+
+const Field* TetMesh::find_cell_field(const std::string& name) const {
+    for (const auto& f : cell_fields) {
+        if (f.name == name) return &f;
+    }
+    return nullptr;
+}
+
+namespace {
+void check_fields(const std::vector<Field>& fields, std::size_t tuples, const char* kind,
+                  const std::string& source) {
+    std::set<std::string> names;
+    for (const auto& f : fields) {
+        const std::string place = std::string(kind) + " field '" + f.name + "'";
+        if (f.components < 1 || f.components > kMaxFieldComponents) {
+            fail(source, place,
+                 "expected 1 to 9 components, found " + std::to_string(f.components));
+        }
+        if (f.values.size() != tuples * static_cast<std::size_t>(f.components)) {
+            fail(source, place,
+                 "expected " + std::to_string(tuples) + " tuples, found " +
+                     std::to_string(f.values.size() / f.components));
+        }
+        if (!names.insert(f.name).second) fail(source, place, "expected unique field names");
+    }
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+std::string compare_fields(const std::vector<Field>& a, const std::vector<Field>& b,
+                           const char* kind) {
+    if (a.size() != b.size()) {
+        return std::string(kind) + " field count " + std::to_string(a.size()) + " vs " +
+               std::to_string(b.size());
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        if (a[i].name != b[i].name) {
+            return std::string(kind) + " field " + std::to_string(i) + " name '" + a[i].name +
+                   "' vs '" + b[i].name + "'";
+        }
+        if (a[i].components != b[i].components) {
+            return std::string(kind) + " field '" + a[i].name + "' components differ";
+        }
+        if (!same_bits(a[i].values, b[i].values)) {
+            for (std::size_t j = 0; j < std::min(a[i].values.size(), b[i].values.size()); ++j) {
+                if (std::memcmp(&a[i].values[j], &b[i].values[j], sizeof(double)) != 0) {
+                    return std::string(kind) + " field '" + a[i].name + "' value " +
+                           std::to_string(j) + " differs";
+                }
+            }
+            return std::string(kind) + " field '" + a[i].name + "' length differs";
+        }
+    }
+    return "";
+}
+}  // namespace
+
+void check_field_shapes(const TetMesh& mesh, const std::string& source) {
+    check_fields(mesh.point_fields, mesh.points.size(), "point", source);
+    check_fields(mesh.cell_fields, mesh.tets.size(), "cell", source);
+}
+
+std::string first_difference(const TetMesh& a, const TetMesh& b) {
+    if (a.points.size() != b.points.size()) {
+        return "vertex count " + std::to_string(a.points.size()) + " vs " +
+               std::to_string(b.points.size());
+    }
+    if (a.tets.size() != b.tets.size()) {
+        return "tet count " + std::to_string(a.tets.size()) + " vs " +
+               std::to_string(b.tets.size());
+    }
+    for (std::size_t i = 0; i < a.points.size(); ++i) {
+        if (std::memcmp(a.points[i].data(), b.points[i].data(), sizeof(Vec3)) != 0) {
+            return "point " + std::to_string(i) + " differs";
+        }
+    }
+    for (std::size_t i = 0; i < a.tets.size(); ++i) {
+        if (a.tets[i] != b.tets[i]) return "tet " + std::to_string(i) + " differs";
+    }
+    std::string d = compare_fields(a.point_fields, b.point_fields, "point");
+    if (!d.empty()) return d;
+    return compare_fields(a.cell_fields, b.cell_fields, "cell");
+}
+
+bool identical(const TetMesh& a, const TetMesh& b) { return first_difference(a, b).empty(); }
+
+Range field_range(const Field& field, int component) {
+    Range r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    const std::size_t n = field.tuples();
+    for (std::size_t i = 0; i < n; ++i) {
+        double v;
+        if (component >= 0) {
+            v = field.at(i, component);
+        } else {
+            double s = 0;
+            for (int c = 0; c < field.components; ++c) s += field.at(i, c) * field.at(i, c);
+            v = std::sqrt(s);
+        }
+        if (v < r.min) r.min = v;
+        if (v > r.max) r.max = v;
+    }
+    if (n == 0) r = Range{};
+    return r;
+}
+
+}  // namespace ptet

@@ -1,0 +1,62 @@
+#pragma once
+// The in-memory mesh every part of ptet works on: float64 points, linear tetrahedra given by
+// four vertex ids, and any number of named float64 point and cell fields.
+//
+// Orientation convention (VTK's): a tet (a, b, c, d) is positive when d lies on the side of
+// triangle (a, b, c) that its right-hand normal points to, i.e. det[b-a, c-a, d-a] > 0.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ptet {
+
+using VertexId = std::int32_t;
+using TetId = std::int32_t;
+using Vec3 = std::array<double, 3>;
+using Tet = std::array<VertexId, 4>;
+
+// The most ids a mesh may hold: ids are stored as int32.
+constexpr std::int64_t kMaxElements = 2'000'000'000;
+
+struct Field {
+    std::string name;
+    int components = 1;          // 1 to 9
+    std::vector<double> values;  // tuple-major: values[i * components + c]
+
+    std::size_t tuples() const { return components > 0 ? values.size() / components : 0; }
+    double at(std::size_t tuple, int component) const { return values[tuple * components + component]; }
+};
+
+constexpr int kMaxFieldComponents = 9;
+
+struct TetMesh {
+    std::vector<Vec3> points;
+    std::vector<Tet> tets;
+    std::vector<Field> point_fields;  // each with points.size() tuples
+    std::vector<Field> cell_fields;   // each with tets.size() tuples
+
+    std::size_t vertex_count() const { return points.size(); }
+    std::size_t tet_count() const { return tets.size(); }
+
+    const Field* find_point_field(const std::string& name) const;
+    const Field* find_cell_field(const std::string& name) const;
+};
+
+// Throws ptet::Error (naming `source`) if field sizes or component counts disagree with the
+// point and tet counts, or if names repeat. Readers call it before returning a mesh.
+void check_field_shapes(const TetMesh& mesh, const std::string& source);
+
+// Exact equality: same vertex order, same tets in the same order and corner order, and
+// coordinates and field values equal bit for bit (NaN payloads included).
+bool identical(const TetMesh& a, const TetMesh& b);
+// A human-readable description of the first difference, or "" when identical.
+std::string first_difference(const TetMesh& a, const TetMesh& b);
+
+// Min and max of component `component` (or of the tuple norm when component < 0).
+struct Range {
+    double min = 0, max = 0;
+};
+Range field_range(const Field& field, int component);
+
+}  // namespace ptet

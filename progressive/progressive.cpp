@@ -1,0 +1,231 @@
+#include "progressive/progressive.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace ptet {
+
+std::size_t vertex_value_size(const TetMesh& mesh) {
+    std::size_t size = 3;
+    for (const auto& f : mesh.point_fields) size += static_cast<std::size_t>(f.components);
+    return size;
+}
+
+namespace {
+
+template <class T>
+std::vector<T> permute_tuples(const std::vector<T>& values, std::size_t width, const std::vector<std::int32_t>& order) {
+    std::vector<T> out(order.size() * width);
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(order[i] * width), width,
+                    out.begin() + static_cast<std::ptrdiff_t>(i * width));
+    }
+    return out;
+}
+
+std::vector<Field> permute_fields(const std::vector<Field>& fields, const std::vector<std::int32_t>& order) {
+    std::vector<Field> out;
+    out.reserve(fields.size());
+    for (const auto& f : fields) {
+        out.push_back({f.name, f.components, permute_tuples(f.values, static_cast<std::size_t>(f.components), order)});
+    }
+    return out;
+}
+
+}  // namespace
+
+Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequence) {
+    const auto n = static_cast<VertexId>(input.points.size());
+    const std::size_t k_total = sequence.collapses.size();
+    const std::size_t value_size = vertex_value_size(input);
+    if (sequence.placement == Placement::midpoint && sequence.kept_values.size() != k_total * value_size) {
+        throw std::logic_error("build_progressive: midpoint placement needs one kept value per collapse");
+    }
+
+    // Replay the collapses on a vertex -> tets incidence to learn when each tet vanishes.
+    std::vector<std::vector<TetId>> incident(static_cast<std::size_t>(n));
+    for (std::size_t t = 0; t < input.tets.size(); ++t) {
+        for (VertexId v : input.tets[t]) incident[v].push_back(static_cast<TetId>(t));
+    }
+    std::vector<Tet> current = input.tets;
+    std::vector<std::int64_t> vanished_at(input.tets.size(), -1);  // collapse index, or -1
+    std::vector<char> alive(static_cast<std::size_t>(n), 1);
+    for (std::size_t c = 0; c < k_total; ++c) {
+        const auto [v, u] = sequence.collapses[c];
+        if (v < 0 || u < 0 || v >= n || u >= n || v == u || !alive[v] || !alive[u]) {
+            throw std::logic_error("build_progressive: collapse " + std::to_string(c) + " names a vertex that does not exist");
+        }
+        bool shares_edge = false;
+        for (TetId t : incident[v]) {
+            auto& corners = current[t];
+            if (std::find(corners.begin(), corners.end(), u) != corners.end()) {
+                vanished_at[t] = static_cast<std::int64_t>(c);
+                shares_edge = true;
+            } else {
+                std::replace(corners.begin(), corners.end(), v, u);
+                incident[u].push_back(t);
+            }
+        }
+        if (!shares_edge) {
+            throw std::logic_error("build_progressive: collapse " + std::to_string(c) + " is not along an edge");
+        }
+        // Drop vanished tets from the lists of their other corners.
+        for (TetId t : incident[v]) {
+            if (vanished_at[t] != static_cast<std::int64_t>(c)) continue;
+            for (VertexId w : current[t]) {
+                if (w == v) continue;
+                auto& list = incident[w];
+                list.erase(std::remove(list.begin(), list.end(), t), list.end());
+            }
+        }
+        incident[v].clear();
+        incident[v].shrink_to_fit();
+        alive[v] = 0;
+    }
+
+    Progressive p;
+    p.placement = sequence.placement;
+    p.base_vertices = n - static_cast<VertexId>(k_total);
+
+    // Vertex order: base vertices in input order, then removed vertices in reverse collapse order.
+    std::vector<VertexId> new_id(static_cast<std::size_t>(n), -1);
+    p.input_vertex.reserve(static_cast<std::size_t>(n));
+    for (VertexId v = 0; v < n; ++v) {
+        if (alive[v]) {
+            new_id[v] = static_cast<VertexId>(p.input_vertex.size());
+            p.input_vertex.push_back(v);
+        }
+    }
+    for (std::size_t j = 0; j < k_total; ++j) {
+        const VertexId v = sequence.collapses[k_total - 1 - j].removed;
+        new_id[v] = static_cast<VertexId>(p.input_vertex.size());
+        p.input_vertex.push_back(v);
+    }
+    p.split_parent.resize(k_total);
+    for (std::size_t j = 0; j < k_total; ++j) {
+        p.split_parent[j] = new_id[sequence.collapses[k_total - 1 - j].kept];
+    }
+
+    // Tet order: base tets in input order, then per split the tets it re-creates, in input order.
+    std::vector<std::vector<TetId>> created(k_total);
+    p.input_tet.reserve(input.tets.size());
+    for (std::size_t t = 0; t < input.tets.size(); ++t) {
+        if (vanished_at[t] < 0) {
+            p.input_tet.push_back(static_cast<TetId>(t));
+        } else {
+            created[k_total - 1 - static_cast<std::size_t>(vanished_at[t])].push_back(static_cast<TetId>(t));
+        }
+    }
+    p.level_tets.reserve(k_total + 1);
+    p.level_tets.push_back(static_cast<TetId>(p.input_tet.size()));
+    for (std::size_t j = 0; j < k_total; ++j) {
+        p.input_tet.insert(p.input_tet.end(), created[j].begin(), created[j].end());
+        p.level_tets.push_back(static_cast<TetId>(p.input_tet.size()));
+    }
+
+    p.mesh.points.resize(static_cast<std::size_t>(n));
+    for (VertexId i = 0; i < n; ++i) p.mesh.points[i] = input.points[p.input_vertex[i]];
+    p.mesh.tets.resize(input.tets.size());
+    for (std::size_t i = 0; i < p.input_tet.size(); ++i) {
+        const Tet& t = input.tets[p.input_tet[i]];
+        p.mesh.tets[i] = {new_id[t[0]], new_id[t[1]], new_id[t[2]], new_id[t[3]]};
+    }
+    p.mesh.point_fields = permute_fields(input.point_fields, p.input_vertex);
+    p.mesh.cell_fields = permute_fields(input.cell_fields, p.input_tet);
+
+    if (p.placement == Placement::midpoint) {
+        p.split_coarse_values.resize(k_total * value_size);
+        for (std::size_t j = 0; j < k_total; ++j) {
+            const std::size_t c = k_total - 1 - j;
+            std::copy_n(sequence.kept_values.begin() + static_cast<std::ptrdiff_t>(c * value_size), value_size,
+                        p.split_coarse_values.begin() + static_cast<std::ptrdiff_t>(j * value_size));
+        }
+    }
+    return p;
+}
+
+TetMesh extract_level(const Progressive& p, std::size_t level) {
+    if (level > p.finest_level()) throw std::logic_error("extract_level: no such level");
+    const VertexId nv = p.vertices_at(level);
+    const TetId nt = p.tets_at(level);
+    TetMesh out;
+    out.points.assign(p.mesh.points.begin(), p.mesh.points.begin() + nv);
+    for (const auto& f : p.mesh.point_fields) {
+        out.point_fields.push_back(
+            {f.name, f.components,
+             std::vector<double>(f.values.begin(), f.values.begin() + static_cast<std::ptrdiff_t>(nv) * f.components)});
+    }
+    for (const auto& f : p.mesh.cell_fields) {
+        out.cell_fields.push_back(
+            {f.name, f.components,
+             std::vector<double>(f.values.begin(), f.values.begin() + static_cast<std::ptrdiff_t>(nt) * f.components)});
+    }
+    if (p.placement == Placement::midpoint) {
+        // A vertex shows the value it had before its earliest split at or after this level:
+        // assign from the finest split down so that the earliest one is written last.
+        const std::size_t width = vertex_value_size(p.mesh);
+        for (std::size_t j = p.splits(); j-- > level;) {
+            const VertexId u = p.split_parent[j];
+            const double* value = p.split_coarse_values.data() + j * width;
+            out.points[u] = {value[0], value[1], value[2]};
+            std::size_t offset = 3;
+            for (auto& f : out.point_fields) {
+                std::copy_n(value + offset, f.components, f.values.begin() + static_cast<std::ptrdiff_t>(u) * f.components);
+                offset += static_cast<std::size_t>(f.components);
+            }
+        }
+    }
+    // Representatives: follow split parents down to a vertex of this level, memoised.
+    std::vector<VertexId> representative(p.mesh.points.size(), -1);
+    const auto resolve = [&](VertexId w) {
+        VertexId r = w;
+        while (r >= nv) {
+            if (representative[r] >= 0) {
+                r = representative[r];
+                break;
+            }
+            r = p.split_parent[r - p.base_vertices];
+        }
+        for (VertexId x = w; x >= nv && representative[x] < 0; x = p.split_parent[x - p.base_vertices]) {
+            representative[x] = r;
+        }
+        return r;
+    };
+    out.tets.resize(static_cast<std::size_t>(nt));
+    for (TetId t = 0; t < nt; ++t) {
+        const Tet& fine = p.mesh.tets[t];
+        out.tets[t] = {resolve(fine[0]), resolve(fine[1]), resolve(fine[2]), resolve(fine[3])};
+    }
+    return out;
+}
+
+TetMesh restore_input(const Progressive& p) {
+    const std::size_t n = p.mesh.points.size();
+    std::vector<VertexId> new_id(n);
+    for (std::size_t i = 0; i < n; ++i) new_id[p.input_vertex[i]] = static_cast<VertexId>(i);
+    std::vector<VertexId> vertex_order(n);  // input id -> renumbered id
+    for (std::size_t i = 0; i < n; ++i) vertex_order[i] = new_id[i];
+    std::vector<TetId> tet_order(p.input_tet.size());
+    for (std::size_t i = 0; i < p.input_tet.size(); ++i) tet_order[p.input_tet[i]] = static_cast<TetId>(i);
+
+    TetMesh out;
+    out.points.resize(n);
+    for (std::size_t i = 0; i < n; ++i) out.points[i] = p.mesh.points[vertex_order[i]];
+    out.tets.resize(p.mesh.tets.size());
+    for (std::size_t i = 0; i < tet_order.size(); ++i) {
+        const Tet& t = p.mesh.tets[tet_order[i]];
+        out.tets[i] = {p.input_vertex[t[0]], p.input_vertex[t[1]], p.input_vertex[t[2]], p.input_vertex[t[3]]};
+    }
+    out.point_fields = permute_fields(p.mesh.point_fields, vertex_order);
+    out.cell_fields = permute_fields(p.mesh.cell_fields, tet_order);
+    return out;
+}
+
+std::size_t level_with_tets(const Progressive& p, std::int64_t tets) {
+    const auto it = std::lower_bound(p.level_tets.begin(), p.level_tets.end(), tets);
+    if (it == p.level_tets.end()) return p.finest_level();
+    return static_cast<std::size_t>(it - p.level_tets.begin());
+}
+
+}  // namespace ptet

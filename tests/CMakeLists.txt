@@ -1,0 +1,32 @@
+# The test suite: one executable per area, Catch2 v2, each test case registered with ctest.
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+add_library(ptet_test_support STATIC
+  support/test_main.cpp
+  support/test_support.cpp
+)
+target_link_libraries(ptet_test_support PUBLIC Catch2::Catch2 ptet_mesh)
+target_compile_definitions(ptet_test_support PUBLIC
+  PTET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PTET_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  PTET_EXECUTABLE="$<TARGET_FILE:ptet>")
+
+function(ptet_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ptet_test_support ${ARG_LIBS})
+  add_dependencies(${name} ptet)
+  catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endfunction()
+
+# --- mesh model ---------------------------------------------------------------
+ptet_add_test(test_mesh
+  SOURCES mesh/test_topology.cpp mesh/test_predicates.cpp mesh/test_validity.cpp
+  LIBS ptet_mesh)
+
+# --- progressive ----------------------------------------------------------------
+ptet_add_test(test_progressive
+  SOURCES progressive/test_progressive.cpp
+  LIBS ptet_progressive)

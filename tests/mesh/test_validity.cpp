@@ -1,0 +1,66 @@
+#include "mesh/validity.h"
+#include "tests/support/test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+using namespace ptet;
+
+TEST_CASE("a clean mesh is valid", "[mesh][validity]") {
+    const auto report = check_validity(test::cube_of_tets(3));
+    CHECK(report.valid());
+    CHECK(report.boundary_faces == 6 * 9 * 2);
+}
+
+TEST_CASE("each validity problem is counted", "[mesh][validity]") {
+    SECTION("inverted tet") {
+        TetMesh m = test::single_tet();
+        std::swap(m.tets[0][0], m.tets[0][1]);
+        CHECK(check_validity(m).nonpositive_tets == 1);
+    }
+    SECTION("flat tet") {
+        TetMesh m = test::single_tet();
+        m.points[3] = {0.2, 0.2, 0};
+        CHECK(check_validity(m).nonpositive_tets == 1);
+    }
+    SECTION("non-finite point") {
+        TetMesh m = test::single_tet();
+        m.points[1][2] = std::numeric_limits<double>::quiet_NaN();
+        const auto r = check_validity(m);
+        CHECK(r.non_finite_points == 1);
+        CHECK_FALSE(r.valid());
+    }
+    SECTION("duplicate tet") {
+        TetMesh m = test::single_tet();
+        m.tets.push_back({1, 2, 0, 3});
+        CHECK(check_validity(m).duplicate_tets == 1);
+    }
+    SECTION("unused vertex") {
+        TetMesh m = test::single_tet();
+        m.points.push_back({5, 5, 5});
+        const auto r = check_validity(m);
+        CHECK(r.unused_vertices == 1);
+        REQUIRE(r.problems.size() == 1);
+        CHECK(r.problems[0].examples == std::vector<std::int64_t>{4});
+    }
+    SECTION("id out of range") {
+        TetMesh m = test::single_tet();
+        m.tets[0][2] = 9;
+        CHECK(check_validity(m).ids_out_of_range == 1);
+    }
+    SECTION("face in three tets") {
+        TetMesh m;
+        m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {0.2, 0.2, 2}};
+        m.tets = {{0, 1, 2, 3}, {0, 2, 1, 4}, {0, 1, 2, 5}};
+        CHECK(check_validity(m).nonmanifold_faces == 1);
+    }
+    SECTION("boundary self-intersection") {
+        // Two separate tets, one poking through the other's face.
+        TetMesh m = test::single_tet();
+        m.points.insert(m.points.end(), {{0.2, 0.2, -0.5}, {0.3, 0.2, 0.5}, {0.2, 0.3, 0.5}, {0.2, 0.2, 0.6}});
+        m.tets.push_back({4, 5, 6, 7});
+        CHECK(check_validity(m).boundary_self_intersections > 0);
+    }
+}

@@ -1,0 +1,131 @@
+#include "tests/support/test_support.h"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace ptet::test {
+
+namespace fs = std::filesystem;
+
+std::string data_path(const std::string& name) { return std::string(PTET_TEST_DATA) + "/" + name; }
+
+ScratchDir::ScratchDir(const std::string& label) {
+    static std::atomic<int> counter{0};
+    path_ = (fs::current_path() / ("scratch-" + label + "-" + std::to_string(::getpid()) + "-" +
+                                   std::to_string(counter++)))
+                .string();
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+}
+
+std::vector<std::string> ScratchDir::files() const {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(path_)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+
+RunResult run_program(const std::string& program, const std::vector<std::string>& args) {
+    // stdout and stderr go to temporary files, so that neither pipe can fill up and block.
+    ScratchDir capture("capture");
+    const std::string out_path = capture.file("out"), err_path = capture.file("err");
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+        FILE* out = std::fopen(out_path.c_str(), "w");
+        FILE* err = std::fopen(err_path.c_str(), "w");
+        if (!out || !err) ::_exit(127);
+        ::dup2(fileno(out), 1);
+        ::dup2(fileno(err), 2);
+        std::vector<char*> argv;
+        argv.push_back(const_cast<char*>(program.c_str()));
+        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        ::execvp(program.c_str(), argv.data());
+        ::_exit(127);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    RunResult result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    result.out = read_text(out_path);
+    result.err = read_text(err_path);
+    return result;
+}
+
+RunResult run_ptet(const std::vector<std::string>& args) { return run_program(PTET_EXECUTABLE, args); }
+
+bool program_available(const std::string& program) {
+    const char* path = std::getenv("PATH");
+    if (!path) return false;
+    std::stringstream dirs(path);
+    std::string dir;
+    while (std::getline(dirs, dir, ':')) {
+        if (!dir.empty() && ::access((dir + "/" + program).c_str(), X_OK) == 0) return true;
+    }
+    return false;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+}
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+TetMesh single_tet() {
+    TetMesh m;
+    m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    m.tets = {{0, 1, 2, 3}};
+    return m;
+}
+
+TetMesh cube_of_tets(int n) {
+    TetMesh m;
+    const auto id = [n](int i, int j, int k) { return static_cast<VertexId>((k * (n + 1) + j) * (n + 1) + i); };
+    for (int k = 0; k <= n; ++k)
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) m.points.push_back({double(i) / n, double(j) / n, double(k) / n});
+    // Kuhn split of each cube along the main diagonal (0,0,0)-(1,1,1): six positive tets.
+    const int paths[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i)
+                for (const auto& path : paths) {
+                    int c[3] = {i, j, k};
+                    Tet t;
+                    t[0] = id(c[0], c[1], c[2]);
+                    for (int s = 0; s < 3; ++s) {
+                        ++c[path[s]];
+                        t[s + 1] = id(c[0], c[1], c[2]);
+                    }
+                    // Orientation of a Kuhn simplex alternates with the parity of the path.
+                    const bool odd = (path[0] == 0 && path[1] == 2) || (path[0] == 1 && path[1] == 0) ||
+                                     (path[0] == 2 && path[1] == 1);
+                    if (odd) std::swap(t[2], t[3]);
+                    m.tets.push_back(t);
+                }
+    Field f{"f", 1, {}};
+    for (const auto& p : m.points) f.values.push_back(p[0] + 2 * p[1] * p[1] + 3 * p[2]);
+    m.point_fields.push_back(f);
+    return m;
+}
+
+}  // namespace ptet::test

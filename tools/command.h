@@ -1,0 +1,24 @@
+#pragma once
+// How subcommands plug into the `ptet` program: each tools/cmd_*.cpp adds its CLI11
+// subcommand and the function that runs it. main.cpp lists them in one table.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <vector>
+
+namespace ptet::tools {
+
+// Exit codes of the command line (DESIGN.md): 0 success, 1 bad or invalid input, 2 usage.
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 1;
+constexpr int kExitUsage = 2;
+
+struct Subcommand {
+    CLI::App* app;
+    std::function<int()> run;  // returns an exit code; throws ptet::Error for bad input
+};
+using Subcommands = std::vector<Subcommand>;
+
+// One per subcommand file (tools/cmd_NAME.cpp):
+
+}  // namespace ptet::tools

@@ -1,0 +1,34 @@
+// The `ptet` command line: one subcommand per file in this folder, listed here.
+#include "common/error.h"
+#include "tools/command.h"
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+    using namespace ptet::tools;
+    CLI::App app{"ptet: progressive tetrahedral meshes (Staadt & Gross, IEEE Vis 1998)", "ptet"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "ptet 0.1.0");
+
+    Subcommands commands;
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int code = app.exit(e);  // prints help, version or the usage error
+        return code == 0 ? kExitOk : kExitUsage;
+    }
+    for (const auto& command : commands) {
+        if (!command.app->parsed()) continue;
+        try {
+            return command.run();
+        } catch (const ptet::Error& e) {
+            std::cerr << "ptet " << command.app->get_name() << ": " << e.what() << "\n";
+            return kExitBadInput;
+        } catch (const std::bad_alloc&) {
+            std::cerr << "ptet " << command.app->get_name() << ": out of memory\n";
+            return kExitBadInput;
+        }
+    }
+    return kExitUsage;
+}
