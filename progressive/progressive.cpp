@@ -167,6 +167,7 @@ TetMesh extract_level(const Progressive& p, std::size_t level) {
         const std::size_t width = vertex_value_size(p.mesh);
         for (std::size_t j = p.splits(); j-- > level;) {
             const VertexId u = p.split_parent[j];
+            if (u >= nv) continue;  // that vertex does not exist yet at this level
             const double* value = p.split_coarse_values.data() + j * width;
             out.points[u] = {value[0], value[1], value[2]};
             std::size_t offset = 3;

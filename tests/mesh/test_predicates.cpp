@@ -19,7 +19,7 @@ TEST_CASE("orient3d follows the VTK convention and is exact", "[mesh][predicates
 
 TEST_CASE("surface_triangles_cross ignores shared vertices and edges", "[mesh][predicates]") {
     std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.2, 0.2, -1}, {0.2, 0.2, 1},
-                           {0.3, 0.3, 0}, {0, 0, 1}};
+                           {0.3, 0.3, 0}, {0, 0, 1}, {-0.5, 0.3, 0.5}};
     // Two triangles of a flat square share edge (1, 2): no crossing.
     CHECK_FALSE(surface_triangles_cross(p, {0, 1, 2}, {1, 3, 2}));
     // Folded onto each other across the shared edge: crossing.
@@ -27,7 +27,8 @@ TEST_CASE("surface_triangles_cross ignores shared vertices and edges", "[mesh][p
     // A triangle piercing another with no shared vertex.
     CHECK(surface_triangles_cross(p, {0, 1, 2}, {4, 5, 3}));
     // Sharing one vertex, meeting only there.
-    CHECK_FALSE(surface_triangles_cross(p, {0, 1, 2}, {0, 7, 4}));
+    CHECK_FALSE(surface_triangles_cross(p, {0, 1, 2}, {0, 7, 8}));
+    CHECK(surface_triangles_cross(p, {0, 1, 2}, {0, 7, 4}));
     // Sharing one vertex and passing through the other triangle.
     CHECK(surface_triangles_cross(p, {0, 1, 2}, {1, 4, 5}));
     // The same triangle twice.

@@ -13,6 +13,19 @@ using namespace ptet;
 
 namespace {
 
+// Renames `removed` to `kept` and drops the tets that held both.
+std::vector<Tet> collapse_naively(const std::vector<Tet>& tets, VertexId removed, VertexId kept) {
+    std::vector<Tet> next;
+    for (Tet t : tets) {
+        const bool has_removed = std::count(t.begin(), t.end(), removed) > 0;
+        const bool has_kept = std::count(t.begin(), t.end(), kept) > 0;
+        if (has_removed && has_kept) continue;
+        std::replace(t.begin(), t.end(), removed, kept);
+        next.push_back(t);
+    }
+    return next;
+}
+
 // Collapses along random edges of the current mesh (geometry is not this test's concern).
 CollapseSequence random_collapses(const TetMesh& mesh, std::size_t count, unsigned seed) {
     std::mt19937 rng(seed);
@@ -24,12 +37,7 @@ CollapseSequence random_collapses(const TetMesh& mesh, std::size_t count, unsign
         const bool flip = rng() % 2;
         const VertexId removed = flip ? e[0] : e[1], kept = flip ? e[1] : e[0];
         seq.collapses.push_back({removed, kept});
-        std::vector<Tet> next;
-        for (Tet t : tets) {
-            std::replace(t.begin(), t.end(), removed, kept);
-            if (std::count(t.begin(), t.end(), kept) == 1) next.push_back(t);
-        }
-        tets = next;
+        tets = collapse_naively(tets, removed, kept);
     }
     return seq;
 }
@@ -38,12 +46,7 @@ CollapseSequence random_collapses(const TetMesh& mesh, std::size_t count, unsign
 std::vector<Tet> naive_level(const TetMesh& mesh, const CollapseSequence& seq, std::size_t c) {
     std::vector<Tet> tets = mesh.tets;
     for (std::size_t i = 0; i < c; ++i) {
-        std::vector<Tet> next;
-        for (Tet t : tets) {
-            std::replace(t.begin(), t.end(), seq.collapses[i].removed, seq.collapses[i].kept);
-            if (std::count(t.begin(), t.end(), seq.collapses[i].kept) == 1) next.push_back(t);
-        }
-        tets = next;
+        tets = collapse_naively(tets, seq.collapses[i].removed, seq.collapses[i].kept);
     }
     std::sort(tets.begin(), tets.end());
     return tets;
