@@ -30,3 +30,13 @@ ptet_add_test(test_mesh
 ptet_add_test(test_progressive
   SOURCES progressive/test_progressive.cpp
   LIBS ptet_progressive)
+
+# --- quality figures (ptet stats) ---------------------------------------------------
+ptet_add_test(test_quality
+  SOURCES quality/test_quality.cpp
+  LIBS ptet_quality)
+
+# --- simplifier -------------------------------------------------------------------
+ptet_add_test(test_simplify
+  SOURCES simplify/test_simplify.cpp
+  LIBS ptet_simplify)
