@@ -1,1 +1,13 @@
-# (filled in as the folder's library is written)
+# Mesh formats: one folder per format (reader + writer), one table keyed by extension.
+add_library(ptet_converters STATIC
+  converters.cpp
+  text_io.cpp
+  vtu/vtk_messages.cpp
+  vtu/vtu_reader.cpp
+  vtu/vtu_writer.cpp
+  tetgen/tetgen_reader.cpp
+  tetgen/tetgen_writer.cpp
+  off/off_reader.cpp
+  off/off_writer.cpp
+)
+target_link_libraries(ptet_converters PUBLIC ptet_mesh ${VTK_LIBRARIES})

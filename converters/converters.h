@@ -1,6 +1,14 @@
 #pragma once
 // Mesh file formats behind one table keyed by extension (one reader and one writer per
 // format, each in its own folder). An unknown extension is an error that lists the known ones.
+//
+// What each format carries (round trips between them are exact where both carry a thing):
+//   .vtu           points, tets, every point and cell field (float64, 1..9 components)
+//   .node/.ele     points, tets, point fields as node attributes, cell fields as tet attributes;
+//                  field names and component counts in a "# ptet ... fields:" comment line
+//   .off           points, tets, point fields as scalar columns (all of them with all_fields,
+//                  otherwise the one chosen field); names in a trailing "# ptet point fields:"
+//                  comment, else scalar0, scalar1, ...; no cell fields (the writer warns)
 #include "mesh/tet_mesh.h"
 
 #include <string>
@@ -10,12 +18,21 @@ namespace ptet {
 
 struct ReadOptions {
     bool linearize = false;  // keep the four corners of quadratic tets instead of refusing them
+    // If set, receives notes about what was read but not kept (e.g. the boundary triangles and
+    // edge lines a VTU may carry beside its tets: lower-dimensional cells are skipped).
+    std::vector<std::string>* notes = nullptr;
 };
 
 struct WriteOptions {
     std::string field;        // OFF: the point field written as the scalar column ("" = first)
     bool all_fields = false;  // OFF: every point field as extra columns
     bool surface = false;     // write the boundary surface (Geomview OFF) instead of the volume
+};
+
+// What a writer did: the files it created and what the target format could not hold.
+struct WriteResult {
+    std::vector<std::string> files;
+    std::vector<std::string> warnings;  // e.g. "cell fields are not written: OFF has none"
 };
 
 struct FormatInfo {
@@ -36,6 +53,6 @@ bool is_mesh_path(const std::string& path);
 TetMesh read_mesh(const std::string& path, const ReadOptions& options = {});
 
 // Writes through temporary names renamed at the end: a failure leaves no file behind.
-void write_mesh(const std::string& path, const TetMesh& mesh, const WriteOptions& options = {});
+WriteResult write_mesh(const std::string& path, const TetMesh& mesh, const WriteOptions& options = {});
 
 }  // namespace ptet

@@ -1,4 +1,11 @@
 add_executable(ptet
   main.cpp
+  cmd_info.cpp
+  cmd_convert.cpp
+  cmd_check.cpp
+  cmd_formats.cpp
+  cmd_stats.cpp
 )
-target_link_libraries(ptet PRIVATE ptet_mesh CLI11::CLI11)
+target_link_libraries(ptet PRIVATE ptet_mesh ptet_converters CLI11::CLI11)
+target_link_libraries(ptet PRIVATE ptet_quality)  # ptet stats
+vtk_module_autoinit(TARGETS ptet MODULES ${VTK_LIBRARIES})

@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <iosfwd>
+#include <string>
 #include <vector>
 
 namespace ptet::tools {
@@ -20,5 +22,13 @@ struct Subcommand {
 using Subcommands = std::vector<Subcommand>;
 
 // One per subcommand file (tools/cmd_NAME.cpp):
+Subcommand add_info_command(CLI::App& app);      // cmd_info.cpp
+Subcommand add_convert_command(CLI::App& app);   // cmd_convert.cpp
+Subcommand add_check_command(CLI::App& app);     // cmd_check.cpp
+Subcommand add_formats_command(CLI::App& app);   // cmd_formats.cpp
+Subcommand add_stats_command(CLI::App& app);     // cmd_stats.cpp
+
+// The text or JSON summary of a mesh file (cmd_info.cpp); the archive summary sits beside it.
+int print_mesh_info(const std::string& path, bool json, std::ostream& out);
 
 }  // namespace ptet::tools

@@ -11,6 +11,11 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "ptet 0.1.0");
 
     Subcommands commands;
+    commands.push_back(add_info_command(app));
+    commands.push_back(add_convert_command(app));
+    commands.push_back(add_check_command(app));
+    commands.push_back(add_formats_command(app));
+    commands.push_back(add_stats_command(app));
 
     try {
         app.parse(argc, argv);

@@ -1,0 +1,92 @@
+// The one table of mesh formats, keyed by extension (meshio keeps the same kind of table).
+#include "converters/converters.h"
+
+#include "common/error.h"
+#include "converters/off/off.h"
+#include "converters/tetgen/tetgen.h"
+#include "converters/vtu/vtu.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+namespace ptet {
+
+namespace {
+
+struct Format {
+    FormatInfo info;
+    TetMesh (*read)(const std::string&, const ReadOptions&);
+    WriteResult (*write)(const std::string&, const TetMesh&, const WriteOptions&);
+};
+
+const std::vector<Format>& formats() {
+    static const std::vector<Format> table = {
+        {{"vtu", {".vtu"}, "VTK XML unstructured grid (VTK's reader and writer; zlib, appended raw binary)", false},
+         vtu::read, vtu::write},
+        {{"tetgen", {".node", ".ele"}, "TetGen .node/.ele pair (+ .face written for the boundary)", false},
+         tetgen::read, tetgen::write},
+        {{"off", {".off"}, "tetrahedral OFF of volume renderers; --surface writes Geomview OFF", true},
+         off::read, off::write},
+    };
+    return table;
+}
+
+std::string extension_of(const std::string& path) {
+    std::string extension = std::filesystem::path(path).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return extension;
+}
+
+const Format* find_format(const std::string& path) {
+    const std::string extension = extension_of(path);
+    for (const auto& format : formats()) {
+        const auto& e = format.info.extensions;
+        if (std::find(e.begin(), e.end(), extension) != e.end()) return &format;
+    }
+    return nullptr;
+}
+
+const Format& format_or_fail(const std::string& path) {
+    const Format* format = find_format(path);
+    if (!format) {
+        std::string known;
+        for (const auto& f : formats())
+            for (const auto& e : f.info.extensions) known += (known.empty() ? "" : ", ") + e;
+        const std::string extension = extension_of(path);
+        fail(path, "", "expected a mesh file extension (" + known + "), found " +
+                           (extension.empty() ? "none" : "'" + extension + "'"));
+    }
+    return *format;
+}
+
+}  // namespace
+
+const std::vector<FormatInfo>& mesh_formats() {
+    static const std::vector<FormatInfo> infos = [] {
+        std::vector<FormatInfo> v;
+        for (const auto& f : formats()) v.push_back(f.info);
+        return v;
+    }();
+    return infos;
+}
+
+const FormatInfo& format_for_path(const std::string& path) { return format_or_fail(path).info; }
+
+bool is_mesh_path(const std::string& path) { return find_format(path) != nullptr; }
+
+TetMesh read_mesh(const std::string& path, const ReadOptions& options) {
+    return format_or_fail(path).read(path, options);
+}
+
+WriteResult write_mesh(const std::string& path, const TetMesh& mesh, const WriteOptions& options) {
+    const Format& format = format_or_fail(path);
+    if (options.surface && !format.info.surface_output) {
+        fail(path, "", "expected an output format that holds a surface for --surface (.off), found " +
+                           format.info.name);
+    }
+    return format.write(path, mesh, options);
+}
+
+}  // namespace ptet

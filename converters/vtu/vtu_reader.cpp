@@ -1,0 +1,317 @@
+// VTU reader: VTK's vtkXMLUnstructuredGridReader does the decoding, so every encoding VTK
+// reads is accepted (ascii, binary, appended raw or base64, zlib / lz4 / lzma, UInt32 and
+// UInt64 headers). Format: "VTK File Formats", XML section (VTK User's Guide, chapter 19;
+// https://docs.vtk.org/en/latest/design_documents/VTKFileFormats.html).
+// Before VTK sees the file, ptet checks that it is an XML UnstructuredGrid and that the
+// NumberOfPoints / NumberOfCells it declares could fit in its size (VTK allocates from them).
+// After VTK, every value is checked: cell types, offsets, ids in range, finite coordinates.
+// Cell types: linear tets (VTK_TETRA = 10); with ReadOptions::linearize, quadratic tets
+// (VTK_QUADRATIC_TETRA = 24) keep their four corners. Other volume cells are refused.
+// Cells of dimension 0 to 2 (vertices, lines, triangles, quads: the boundary and feature
+// annotations Medit and Gmsh meshes carry) are skipped with their cell data, and noted.
+// All numeric arrays become float64 fields.
+#include "converters/vtu/vtu.h"
+
+#include "common/error.h"
+#include "converters/vtu/vtk_messages.h"
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkCellTypes.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+namespace ptet::vtu {
+
+namespace {
+
+// zlib compresses at most about 1032:1; a float32 coordinate triple takes 12 bytes and a tet
+// (4 ids, an offset and a type) at least 6, so a real file is never smaller than these bounds.
+constexpr std::uintmax_t kMaxPointsPerByte = 100;
+constexpr std::uintmax_t kMaxCellsPerByte = 200;
+
+struct DeclaredCounts {
+    std::uintmax_t points = 0, cells = 0;
+};
+
+// Sums the NumberOfPoints / NumberOfCells attributes of every <Piece> before the appended
+// (binary) section, reading the file in blocks.
+DeclaredCounts declared_counts(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    DeclaredCounts counts;
+    std::string text;
+    std::vector<char> block(1 << 20);
+    bool first_block = true;
+    while (in) {
+        in.read(block.data(), static_cast<std::streamsize>(block.size()));
+        text.append(block.data(), static_cast<std::size_t>(in.gcount()));
+        if (first_block) {
+            first_block = false;
+            std::size_t start = 0;
+            if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;  // UTF-8 byte order mark
+            start = text.find_first_not_of(" \t\r\n", start);
+            const bool xml = start != std::string::npos &&
+                             (text.compare(start, 5, "<?xml") == 0 || text.compare(start, 8, "<VTKFile") == 0 ||
+                              text.compare(start, 4, "<!--") == 0);
+            if (!xml) {
+                std::string found = start == std::string::npos ? "" : text.substr(start, 16);
+                for (auto& c : found)
+                    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+                fail(path, "line 1", "expected an XML VTK file ('<?xml' or '<VTKFile'), found '" + found + "'");
+            }
+            const auto file_tag = text.find("<VTKFile");
+            const auto tag_end = file_tag == std::string::npos ? file_tag : text.find('>', file_tag);
+            if (tag_end == std::string::npos) fail(path, "", "expected a <VTKFile> element, found none");
+            const std::string tag = text.substr(file_tag, tag_end - file_tag);
+            if (tag.find("type=\"UnstructuredGrid\"") == std::string::npos) {
+                const auto t = tag.find("type=\"");
+                const std::string type = t == std::string::npos ? "none" : tag.substr(t + 6, tag.find('"', t + 6) - t - 6);
+                fail(path, "VTKFile", "expected type=\"UnstructuredGrid\", found type \"" + type + "\"");
+            }
+        }
+        const auto appended = text.find("<AppendedData");
+        const bool last_block = appended != std::string::npos || !in;
+        const std::size_t end = appended == std::string::npos ? text.size() : appended;
+        std::size_t at = 0, resume = 0;
+        while ((at = text.find("NumberOf", at)) != std::string::npos && at < end) {
+            // An attribute cut by the block boundary is parsed whole with the next block.
+            if (!last_block && at + 64 > text.size()) break;
+            std::uintmax_t* total = nullptr;
+            std::size_t value_start = 0;
+            for (const auto& [key, sum] : {std::pair<const char*, std::uintmax_t*>{"NumberOfPoints=\"", &counts.points},
+                                           std::pair<const char*, std::uintmax_t*>{"NumberOfCells=\"", &counts.cells}}) {
+                if (text.compare(at, std::strlen(key), key) == 0) {
+                    total = sum;
+                    value_start = at + std::strlen(key);
+                }
+            }
+            const auto quote = total ? text.find('"', value_start) : std::string::npos;
+            if (!total || quote == std::string::npos || quote > end) {
+                at += 8;
+                resume = at;
+                continue;
+            }
+            std::uintmax_t value = 0;
+            for (std::size_t i = value_start; i < quote; ++i) {
+                const char c = text[i];
+                if (c == ' ') continue;
+                if (c < '0' || c > '9' || value > (UINTMAX_MAX - 9) / 10) {
+                    fail(path, "Piece", "expected a whole number in " + text.substr(at, value_start - at) +
+                                            "\", found '" + text.substr(value_start, std::min<std::size_t>(quote - value_start, 24)) + "'");
+                }
+                value = value * 10 + (c - '0');
+            }
+            *total += value;
+            at = quote + 1;
+            resume = at;
+        }
+        if (last_block) break;
+        if (at == std::string::npos || at >= end) resume = std::max(resume, text.size() > 16 ? text.size() - 16 : 0);
+        else resume = at;
+        text.erase(0, resume);
+    }
+    return counts;
+}
+
+void check_counts_fit(const std::string& path) {
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    const DeclaredCounts counts = declared_counts(path);
+    const auto check = [&](std::uintmax_t count, std::uintmax_t per_byte, const char* what) {
+        if (count > static_cast<std::uintmax_t>(kMaxElements) || count > size * per_byte) {
+            fail(path, "Piece",
+                 std::string("expected a ") + what + " the file can hold (at most " +
+                     std::to_string(std::min<std::uintmax_t>(size * per_byte, kMaxElements)) + " in " +
+                     std::to_string(size) + " bytes), found " + std::to_string(count));
+        }
+    };
+    check(counts.points, kMaxPointsPerByte, "NumberOfPoints");
+    check(counts.cells, kMaxCellsPerByte, "NumberOfCells");
+}
+
+std::string type_name(int type) {
+    const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+    return name && *name ? name : "unknown";
+}
+
+bool lower_dimensional(int type) {
+    switch (type) {
+        case VTK_EMPTY_CELL: case VTK_VERTEX: case VTK_POLY_VERTEX: case VTK_LINE: case VTK_POLY_LINE:
+        case VTK_TRIANGLE: case VTK_TRIANGLE_STRIP: case VTK_POLYGON: case VTK_PIXEL: case VTK_QUAD:
+        case VTK_QUADRATIC_EDGE: case VTK_QUADRATIC_TRIANGLE: case VTK_QUADRATIC_QUAD:
+        case VTK_QUADRATIC_POLYGON: case VTK_BIQUADRATIC_QUAD: case VTK_BIQUADRATIC_TRIANGLE:
+        case VTK_QUADRATIC_LINEAR_QUAD: case VTK_CUBIC_LINE: case VTK_LAGRANGE_CURVE:
+        case VTK_LAGRANGE_TRIANGLE: case VTK_LAGRANGE_QUADRILATERAL: case VTK_BEZIER_CURVE:
+        case VTK_BEZIER_TRIANGLE: case VTK_BEZIER_QUADRILATERAL:
+            return true;
+        default:
+            return false;
+    }
+}
+
+// `rows`: the tuples to keep, in order (all of them when null).
+std::vector<Field> read_arrays(const std::string& path, vtkDataSetAttributes* data, vtkIdType tuples,
+                               const char* kind, const std::vector<vtkIdType>* rows = nullptr) {
+    std::vector<Field> fields;
+    for (int i = 0; i < data->GetNumberOfArrays(); ++i) {
+        vtkAbstractArray* abstract = data->GetAbstractArray(i);
+        const char* raw_name = abstract ? abstract->GetName() : nullptr;
+        const std::string name = raw_name ? raw_name : std::string(kind) + "_array" + std::to_string(i);
+        vtkDataArray* array = vtkDataArray::SafeDownCast(abstract);
+        if (!array) {
+            fail(path, "array " + name,
+                 std::string("expected a numeric ") + kind + " array, found a " +
+                     (abstract ? abstract->GetClassName() : "missing array"));
+        }
+        const int components = array->GetNumberOfComponents();
+        if (components < 1 || components > kMaxFieldComponents) {
+            fail(path, "array " + name, "expected 1 to 9 components, found " + std::to_string(components));
+        }
+        if (array->GetNumberOfTuples() != tuples) {
+            fail(path, "array " + name,
+                 "expected " + std::to_string(tuples) + " tuples, found " + std::to_string(array->GetNumberOfTuples()));
+        }
+        Field field{name, components, {}};
+        const vtkIdType kept = rows ? static_cast<vtkIdType>(rows->size()) : tuples;
+        field.values.resize(static_cast<std::size_t>(kept) * components);
+        for (vtkIdType t = 0; t < kept; ++t) {
+            const vtkIdType row = rows ? (*rows)[t] : t;
+            for (int c = 0; c < components; ++c) field.values[t * components + c] = array->GetComponent(row, c);
+        }
+        fields.push_back(std::move(field));
+    }
+    return fields;
+}
+
+// Returns the ids of the cells kept, in order.
+std::vector<vtkIdType> read_cells(const std::string& path, vtkUnstructuredGrid* grid, const ReadOptions& options,
+                                  TetMesh& mesh) {
+    const vtkIdType cells = grid->GetNumberOfCells();
+    std::vector<vtkIdType> kept;
+    if (cells == 0) return kept;
+    vtkUnsignedCharArray* types = grid->GetCellTypesArray();
+    vtkCellArray* cell_array = grid->GetCells();
+    if (!types || !cell_array || types->GetNumberOfTuples() != cells) {
+        fail(path, "array types", "expected one cell type per cell, found none");
+    }
+    std::map<int, std::size_t> refused, skipped;
+    for (vtkIdType c = 0; c < cells; ++c) {
+        const int type = types->GetValue(c);
+        if (type == VTK_TETRA || (type == VTK_QUADRATIC_TETRA && options.linearize)) {
+            kept.push_back(c);
+        } else if (lower_dimensional(type)) {
+            ++skipped[type];
+        } else {
+            ++refused[type];
+        }
+    }
+    if (!refused.empty()) {
+        std::string found;
+        for (const auto& [type, count] : refused) {
+            found += (found.empty() ? "" : ", ") + std::to_string(count) + " cells of VTK type " + std::to_string(type) +
+                     " (" + type_name(type) + ")";
+        }
+        const bool quadratic = refused.count(VTK_QUADRATIC_TETRA) > 0;
+        fail(path, "array types",
+             "expected only linear tetrahedra (VTK type 10), found " + found +
+                 (quadratic ? "; --linearize keeps the corners of quadratic tetrahedra" : ""));
+    }
+
+    vtkDataArray* offsets = cell_array->GetOffsetsArray();
+    vtkDataArray* connectivity = cell_array->GetConnectivityArray();
+    const vtkIdType ids = connectivity ? connectivity->GetNumberOfTuples() : 0;
+    if (!offsets || offsets->GetNumberOfTuples() != cells + 1) {
+        fail(path, "array offsets", "expected " + std::to_string(cells) + " offsets, found fewer");
+    }
+    if (!skipped.empty() && options.notes) {
+        std::string what;
+        for (const auto& [type, count] : skipped) {
+            what += (what.empty() ? "" : ", ") + std::to_string(count) + " " + type_name(type);
+        }
+        options.notes->push_back(path + ": skipped the lower-dimensional cells (" + what + ")");
+    }
+    const auto vertex_count = static_cast<std::int64_t>(mesh.points.size());
+    mesh.tets.resize(kept.size());
+    for (std::size_t t = 0; t < kept.size(); ++t) {
+        const vtkIdType c = kept[t];
+        const auto begin = static_cast<std::int64_t>(offsets->GetComponent(c, 0));
+        const auto end = static_cast<std::int64_t>(offsets->GetComponent(c + 1, 0));
+        const std::int64_t expected = types->GetValue(c) == VTK_TETRA ? 4 : 10;
+        if (begin < 0 || end > ids || end - begin != expected) {
+            fail(path, "array offsets",
+                 "expected " + std::to_string(expected) + " point ids for cell " + std::to_string(c) + " (" +
+                     type_name(types->GetValue(c)) + "), found offsets " + std::to_string(begin) + ".." +
+                     std::to_string(end) + " in " + std::to_string(ids) + " ids");
+        }
+        for (int k = 0; k < 4; ++k) {
+            const double raw = connectivity->GetComponent(begin + k, 0);
+            if (!(raw >= 0 && raw < static_cast<double>(vertex_count))) {
+                fail(path, "array connectivity",
+                     "expected point ids in [0, " + std::to_string(vertex_count) + "), found " +
+                         std::to_string(static_cast<long long>(raw)) + " in cell " + std::to_string(c));
+            }
+            mesh.tets[t][k] = static_cast<VertexId>(raw);
+        }
+    }
+    return kept;
+}
+
+}  // namespace
+
+TetMesh read(const std::string& path, const ReadOptions& options) {
+    if (!std::filesystem::is_regular_file(path)) fail(path, "", "cannot open the file: no such file");
+    check_counts_fit(path);
+
+    VtkMessageCapture messages;
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    messages.observe(reader);
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    vtkUnstructuredGrid* grid = reader->GetOutput();
+    if (messages.has_errors() || !grid) {
+        fail(path, "", "VTK cannot read it: " + (messages.has_errors() ? messages.first_error() : "no output"));
+    }
+
+    TetMesh mesh;
+    const vtkIdType points = grid->GetNumberOfPoints();
+    if (points > kMaxElements || grid->GetNumberOfCells() > kMaxElements) {
+        fail(path, "Piece", "expected at most " + std::to_string(kMaxElements) + " points and cells");
+    }
+    if (points > 0) {
+        vtkDataArray* coordinates = grid->GetPoints() ? grid->GetPoints()->GetData() : nullptr;
+        if (!coordinates || coordinates->GetNumberOfComponents() != 3 || coordinates->GetNumberOfTuples() != points) {
+            fail(path, "array Points", "expected " + std::to_string(points) + " points of 3 coordinates");
+        }
+        mesh.points.resize(points);
+        for (vtkIdType i = 0; i < points; ++i) {
+            for (int k = 0; k < 3; ++k) {
+                const double x = coordinates->GetComponent(i, k);
+                if (!std::isfinite(x)) {
+                    fail(path, "array Points",
+                         "expected finite coordinates, found " + std::string(std::isnan(x) ? "NaN" : "Inf") +
+                             " at point " + std::to_string(i));
+                }
+                mesh.points[i][k] = x;
+            }
+        }
+    }
+    const std::vector<vtkIdType> kept_cells = read_cells(path, grid, options, mesh);
+    mesh.point_fields = read_arrays(path, grid->GetPointData(), points, "point");
+    mesh.cell_fields = read_arrays(path, grid->GetCellData(), grid->GetNumberOfCells(), "cell", &kept_cells);
+    check_field_shapes(mesh, path);
+    return mesh;
+}
+
+}  // namespace ptet::vtu

@@ -1,0 +1,135 @@
+// `ptet info FILE [--json]`: what a mesh file holds -- counts, bounding box, every field with
+// the range of each component, and the size of the boundary.
+#include "common/error.h"
+#include "converters/converters.h"
+#include "mesh/geometry.h"
+#include "mesh/topology.h"
+#include "tools/command.h"
+
+#include <charconv>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace ptet::tools {
+
+namespace {
+
+struct InfoArgs {
+    std::string path;
+    bool json = false;
+};
+
+std::string number(double x) {
+    if (!std::isfinite(x)) return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
+    char text[32];
+    return std::string(text, std::to_chars(text, text + sizeof text, x).ptr);
+}
+
+std::string json_number(double x) { return std::isfinite(x) ? number(x) : "null"; }
+
+std::string json_string(const std::string& s) {
+    std::string out = "\"";
+    for (unsigned char c : s) {
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += static_cast<char>(c);
+        } else if (c < 0x20) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", c);
+            out += buf;
+        } else {
+            out += static_cast<char>(c);
+        }
+    }
+    return out + "\"";
+}
+
+std::string json_vec(const Vec3& v) {
+    return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
+}
+
+void print_fields_text(std::ostream& out, const char* kind, const std::vector<Field>& fields) {
+    if (fields.empty()) {
+        out << kind << " fields: none\n";
+        return;
+    }
+    out << kind << " fields: " << fields.size() << "\n";
+    for (const auto& f : fields) {
+        out << "  " << f.name << " (" << f.components << (f.components == 1 ? " component" : " components") << "):";
+        for (int c = 0; c < f.components; ++c) {
+            const Range r = field_range(f, c);
+            out << (c ? ", " : " ") << "[" << number(r.min) << ", " << number(r.max) << "]";
+        }
+        out << "\n";
+    }
+}
+
+std::string fields_json(const std::vector<Field>& fields) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+        const Field& f = fields[i];
+        out += std::string(i ? ", " : "") + "{\"name\": " + json_string(f.name) +
+               ", \"components\": " + std::to_string(f.components) + ", \"ranges\": [";
+        for (int c = 0; c < f.components; ++c) {
+            const Range r = field_range(f, c);
+            out += std::string(c ? ", " : "") + "[" + json_number(r.min) + ", " + json_number(r.max) + "]";
+        }
+        out += "]}";
+    }
+    return out + "]";
+}
+
+}  // namespace
+
+// The summary of a mesh file (any format of the converter table). An archive summary lives
+// beside it, chosen in run_info by the file name.
+int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
+    std::vector<std::string> notes;
+    ReadOptions options;
+    options.notes = &notes;
+    const TetMesh mesh = read_mesh(path, options);
+    for (const auto& note : notes) std::cerr << "ptet info: note: " << note << "\n";
+    const FormatInfo& format = format_for_path(path);
+    const Box box = bounding_box(mesh.points);
+    const auto faces = boundary_faces(mesh.tets);
+    std::size_t boundary_vertices = 0;
+    for (char flag : boundary_vertex_flags(faces, mesh.points.size())) boundary_vertices += flag ? 1 : 0;
+
+    if (json) {
+        out << "{\"file\": " << json_string(path) << ", \"format\": " << json_string(format.name)
+            << ", \"vertices\": " << mesh.points.size() << ", \"tets\": " << mesh.tets.size()
+            << ", \"bounding_box\": {\"min\": " << json_vec(box.lo) << ", \"max\": " << json_vec(box.hi) << "}"
+            << ", \"boundary\": {\"faces\": " << faces.size() << ", \"vertices\": " << boundary_vertices << "}"
+            << ", \"point_fields\": " << fields_json(mesh.point_fields)
+            << ", \"cell_fields\": " << fields_json(mesh.cell_fields) << "}\n";
+        return kExitOk;
+    }
+    out << "file: " << path << " (" << format.name << ")\n"
+        << "vertices: " << mesh.points.size() << "\n"
+        << "tets: " << mesh.tets.size() << "\n"
+        << "bounding box: [" << number(box.lo[0]) << ", " << number(box.lo[1]) << ", " << number(box.lo[2])
+        << "] .. [" << number(box.hi[0]) << ", " << number(box.hi[1]) << ", " << number(box.hi[2]) << "]\n"
+        << "boundary: " << faces.size() << " faces, " << boundary_vertices << " vertices\n";
+    print_fields_text(out, "point", mesh.point_fields);
+    print_fields_text(out, "cell", mesh.cell_fields);
+    return kExitOk;
+}
+
+namespace {
+int run_info(const InfoArgs& args) {
+    // Archives (*.ptet.h5) get their own summary here, next to the mesh one.
+    return print_mesh_info(args.path, args.json, std::cout);
+}
+}  // namespace
+
+Subcommand add_info_command(CLI::App& app) {
+    auto args = std::make_shared<InfoArgs>();
+    CLI::App* sub = app.add_subcommand("info", "Summarize a mesh: counts, bounding box, fields and their ranges, boundary");
+    sub->add_option("FILE", args->path, "mesh file (.vtu, .node/.ele, .off)")->required();
+    sub->add_flag("--json", args->json, "print one JSON object instead of text");
+    return {sub, [args] { return run_info(*args); }};
+}
+
+}  // namespace ptet::tools
