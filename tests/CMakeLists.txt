@@ -33,7 +33,7 @@ ptet_add_test(test_progressive
 
 # --- quality figures (ptet stats) ---------------------------------------------------
 ptet_add_test(test_quality
-  SOURCES quality/test_quality.cpp
+  SOURCES quality/test_quality.cpp quality/test_stats_cli.cpp
   LIBS ptet_quality)
 
 # --- simplifier -------------------------------------------------------------------

@@ -54,7 +54,8 @@ Subcommand add_stats_command(CLI::App& app) {
     sub->add_option("ORIGINAL", args->original, "the original mesh")->required();
     sub->add_option("SIMPLIFIED", args->simplified, "the simplified mesh")->required();
     sub->add_option("--field", args->fields,
-                    "point field to compare (repeatable; default: every point field both meshes have)");
+                    "point field to compare (repeatable; default: every point field both meshes have)")
+        ->allow_extra_args(false);
     sub->add_flag("--json", args->json, "print one JSON object");
     sub->add_flag("--no-intersections", args->no_intersections,
                   "skip the boundary self-intersection test (reported as 0)");
