@@ -1,1 +1,18 @@
-# (filled in as the folder's library is written)
+# ptet_bench: ptet against VTK's vtkUnstructuredGridQuadricDecimation and zlib VTU files, in one
+# run (bench/RESULTS.md). The simplifier and archive sides are compiled in when their libraries
+# exist in this build.
+add_executable(ptet_bench
+  bench_main.cpp   # the harness: runs, figures, table, JSON, CSV, SVG
+  measure.cpp      # wall time; peak memory of each method in a forked child
+  vtk_side.cpp     # the baseline: VTK's decimator, writer and reader
+)
+target_link_libraries(ptet_bench PRIVATE ptet_quality ptet_converters CLI11::CLI11 ${VTK_LIBRARIES})
+if(TARGET ptet_simplify)
+  target_link_libraries(ptet_bench PRIVATE ptet_simplify ptet_progressive)
+  target_compile_definitions(ptet_bench PRIVATE PTET_BENCH_HAVE_SIMPLIFY)
+endif()
+if(TARGET ptet_format)
+  target_link_libraries(ptet_bench PRIVATE ptet_format)
+  target_compile_definitions(ptet_bench PRIVATE PTET_BENCH_HAVE_ARCHIVE)
+endif()
+vtk_module_autoinit(TARGETS ptet_bench MODULES ${VTK_LIBRARIES})

@@ -1,0 +1,621 @@
+// ptet_bench: ptet against VTK on one mesh, side by side in one run.
+//
+//   ptet_bench MESH [--field NAME] [--reductions 0.5,0.9,0.97] [--levels 0.03,0.1,0.3,1]
+//              [--out PREFIX] [--work DIR] [--repeat N]
+//
+// For each reduction, in forked children (each method's memory peak is its own):
+//   VTK   vtkUnstructuredGridQuadricDecimation (VTK 9.1) towards (1 - reduction) * tets,
+//         driven by the one point field (VTK's quadric takes one scalar);
+//   ptet  simplify() to the same tet count with the same single field, then build_progressive()
+//         (the whole vsplit sequence recorded).
+// Reported per run: wall time (ms) of the method alone (the input already in the method's own
+// structure: a vtkUnstructuredGrid for VTK, a TetMesh for ptet), the resident set when it
+// started and its high-water mark during the run (VmRSS / VmHWM after resetting the mark
+// through /proc/self/clear_refs), and every `ptet stats` figure (quality/compare.h) of the
+// result against the input, computed afterwards and not timed.
+// Then the archive: ptet's whole archive (every level, from the deepest reduction's run)
+// against VTK's zlib VTU of the input, in bytes and write time; and extraction of several
+// levels (fractions of the input's tets, --levels): ptet opening the archive and extracting
+// the level, against VTK's reader reading that same level from a zlib VTU file written by
+// VTK (median of --repeat runs each).
+//
+// Output: a table on stdout; PREFIX.json (everything), PREFIX.csv (one row per method and
+// reduction), PREFIX_levels.csv (extraction), PREFIX.svg (field error against tet count).
+#include "bench/measure.h"
+#include "bench/vtk_side.h"
+#include "common/error.h"
+#include "converters/converters.h"
+#include "mesh/geometry.h"
+#include "quality/compare.h"
+#include "quality/svg_plot.h"
+
+#ifdef PTET_BENCH_HAVE_SIMPLIFY
+#include "progressive/progressive.h"
+#include "simplify/simplify.h"
+#endif
+#ifdef PTET_BENCH_HAVE_ARCHIVE
+#include "format/archive.h"
+#endif
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace ptet::bench {
+
+namespace {
+
+enum class Method : int { vtk = 0, ptet = 1 };
+const char* method_name(Method m) { return m == Method::vtk ? "VTK" : "ptet"; }
+
+// The `ptet stats` figures, as plain numbers (they cross a pipe).
+struct Figures {
+    double field_rms = NAN, field_max = NAN, outside = NAN, vol_ratio = NAN, hausdorff = NAN;
+    double nonpos = NAN, nonmanifold = NAN, self_intersections = NAN, min_dihedral_deg = NAN,
+           p01_dihedral_deg = NAN;
+};
+
+Figures figures_of(const QualityReport& r) {
+    Figures f;
+    f.field_rms = r.field_rms;
+    f.field_max = r.field_max;
+    f.outside = r.outside_fraction;
+    f.vol_ratio = r.vol_ratio;
+    f.hausdorff = r.hausdorff;
+    f.nonpos = static_cast<double>(r.nonpositive_tets);
+    f.nonmanifold = static_cast<double>(r.nonmanifold_faces);
+    f.self_intersections = static_cast<double>(r.self_intersections);
+    f.min_dihedral_deg = r.min_dihedral_deg;
+    f.p01_dihedral_deg = r.p01_dihedral_deg;
+    return f;
+}
+
+struct MethodRun {
+    bool ok = false;
+    FixedText<240> error;
+    int method = 0;
+    double reduction = 0, target_tets = 0;
+    double tets = 0, verts = 0;
+    double ms = 0;        // the method: decimation, or simplify + build_progressive
+    double build_ms = 0;  // ptet: of which build_progressive
+    MemoryFigures memory;
+    double child_maxrss = 0;  // whole child process (ru_maxrss), input included
+    FixedText<64> stop;       // why it stopped
+    double stats_ms = 0;
+    Figures q;
+    // ptet, deepest reduction only: the archive of every level.
+    double archive_bytes = 0, archive_ms = 0;
+};
+
+struct InputVtu {
+    bool ok = false;
+    FixedText<240> error;
+    double bytes = 0, write_ms = 0, read_ms = 0;
+};
+
+constexpr int kMaxLevels = 12;
+struct LevelExtraction {
+    double fraction = 0, level = 0, tets = 0, verts = 0;
+    double ptet_ms = 0, vtk_ms = 0, vtu_bytes = 0;
+};
+struct Extractions {
+    bool ok = false;
+    FixedText<240> error;
+    int count = 0;
+    double levels_total = 0;
+    LevelExtraction level[kMaxLevels];
+};
+
+double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::vector<double> parse_list(const std::string& text) {
+    std::vector<double> out;
+    std::stringstream s(text);
+    std::string item;
+    while (std::getline(s, item, ',')) {
+        if (item.empty()) continue;
+        std::size_t used = 0;
+        const double v = std::stod(item, &used);
+        if (used != item.size()) throw Error("expected a comma-separated list of numbers, found '" + text + "'");
+        out.push_back(v);
+    }
+    return out;
+}
+
+std::string num(double x, int precision = 6) {
+    if (!std::isfinite(x)) return "null";
+    char b[40];
+    std::snprintf(b, sizeof b, "%.*g", precision, x);
+    return b;
+}
+
+// A table cell: fixed decimals or significant digits, "-" for missing values.
+std::string cell(double x, const char* format) {
+    if (!std::isfinite(x)) return "-";
+    char b[40];
+    std::snprintf(b, sizeof b, format, x);
+    return b;
+}
+
+std::string pad(const std::string& s, std::size_t width) {
+    return s.size() >= width ? s + " " : std::string(width - s.size(), ' ') + s + " ";
+}
+
+struct Config {
+    std::string mesh_path, field, out_prefix, work_dir, label;
+    std::vector<double> reductions{0.5, 0.9, 0.97};
+    std::vector<double> levels{0.03, 0.1, 0.3, 1.0};
+    int repeat = 3;
+    bool skip_vtk = false, skip_ptet = false;
+};
+
+MethodRun run_vtk(const TetMesh& input, const Config& config, double reduction, long long target) {
+    MethodRun run;
+    run.method = static_cast<int>(Method::vtk);
+    run.reduction = reduction;
+    run.target_tets = static_cast<double>(target);
+    std::string error;
+    const bool ok = run_in_child<MethodRun>(
+        [&](MethodRun& r) {
+            auto grid = to_vtk(input, config.field);
+            r.memory.rss_start = static_cast<double>(current_rss_bytes());
+            reset_peak_rss();
+            VtkDecimation d = vtk_decimate(grid, config.field, target);
+            r.memory.rss_peak = static_cast<double>(peak_rss_bytes());
+            r.ms = d.ms;
+            r.tets = static_cast<double>(d.output->GetNumberOfCells());
+            r.verts = static_cast<double>(d.output->GetNumberOfPoints());
+            r.stop.set(r.tets <= static_cast<double>(target) ? "target reached" : "stalled above the target");
+            const TetMesh simplified = simplified_from_vtk(d.output, config.field);
+            CompareOptions options;
+            options.fields = {config.field};
+            const Stopwatch clock;
+            r.q = figures_of(compare_meshes(input, simplified, options));
+            r.stats_ms = clock.ms();
+            r.ok = true;
+        },
+        run, error, run.child_maxrss);
+    if (!ok) run.error.set(error);
+    run.ok = ok;
+    return run;
+}
+
+#ifdef PTET_BENCH_HAVE_SIMPLIFY
+MethodRun run_ptet(const TetMesh& input, const Config& config, double reduction, long long target,
+                   const std::string& archive_path) {
+    MethodRun run;
+    run.method = static_cast<int>(Method::ptet);
+    run.reduction = reduction;
+    run.target_tets = static_cast<double>(target);
+    std::string error;
+    const bool ok = run_in_child<MethodRun>(
+        [&](MethodRun& r) {
+            SimplifyOptions options;
+            options.target_tets = target;
+            options.fields = {config.field};
+            r.memory.rss_start = static_cast<double>(current_rss_bytes());
+            reset_peak_rss();
+            const Stopwatch clock;
+            SimplifyResult result = simplify(input, options);
+            const Stopwatch build_clock;
+            const Progressive progressive = build_progressive(input, result.sequence);
+            r.build_ms = build_clock.ms();
+            r.ms = clock.ms();
+            r.memory.rss_peak = static_cast<double>(peak_rss_bytes());
+            r.stop.set(stop_reason_name(result.stats.stop));
+            const TetMesh simplified = extract_level(progressive, 0);
+            r.tets = static_cast<double>(simplified.tet_count());
+            r.verts = static_cast<double>(simplified.vertex_count());
+            CompareOptions compare;
+            compare.fields = {config.field};
+            const Stopwatch stats_clock;
+            r.q = figures_of(compare_meshes(input, simplified, compare));
+            r.stats_ms = stats_clock.ms();
+#ifdef PTET_BENCH_HAVE_ARCHIVE
+            if (!archive_path.empty()) {
+                ArchiveOptions archive;
+                archive.input_name = std::filesystem::path(config.mesh_path).filename().string();
+                archive.parameters = {{"target_tets", std::to_string(target)}, {"field", config.field}};
+                const Stopwatch write_clock;
+                write_archive(archive_path, progressive, archive);
+                r.archive_ms = write_clock.ms();
+                r.archive_bytes = static_cast<double>(std::filesystem::file_size(archive_path));
+            }
+#else
+            (void)archive_path;
+#endif
+            r.ok = true;
+        },
+        run, error, run.child_maxrss);
+    if (!ok) run.error.set(error);
+    run.ok = ok;
+    return run;
+}
+#endif
+
+InputVtu run_input_vtu(const TetMesh& input, const Config& config, const std::string& path) {
+    InputVtu out;
+    std::string error;
+    double maxrss = 0;
+    const bool ok = run_in_child<InputVtu>(
+        [&](InputVtu& r) {
+            auto grid = to_vtk(input, config.field);
+            const Stopwatch clock;
+            r.bytes = static_cast<double>(write_zlib_vtu(grid, path));
+            r.write_ms = clock.ms();
+            std::vector<double> reads;
+            for (int i = 0; i < config.repeat; ++i) {
+                const Stopwatch read_clock;
+                auto back = read_vtu(path);
+                reads.push_back(read_clock.ms());
+            }
+            r.read_ms = median(reads);
+            r.ok = true;
+        },
+        out, error, maxrss);
+    if (!ok) out.error.set(error);
+    out.ok = ok;
+    return out;
+}
+
+#ifdef PTET_BENCH_HAVE_ARCHIVE
+Extractions run_extractions(const TetMesh& input, const Config& config, const std::string& archive_path) {
+    Extractions out;
+    std::string error;
+    double maxrss = 0;
+    const bool ok = run_in_child<Extractions>(
+        [&](Extractions& r) {
+            {
+                const Archive archive = open_archive(archive_path);
+                r.levels_total = static_cast<double>(archive.levels());
+            }
+            for (const double fraction : config.levels) {
+                if (r.count >= kMaxLevels) break;
+                LevelExtraction& e = r.level[r.count++];
+                e.fraction = fraction;
+                std::vector<double> times;
+                TetMesh level;
+                for (int i = 0; i < config.repeat; ++i) {
+                    const Stopwatch clock;
+                    const Archive archive = open_archive(archive_path);
+                    const auto tets = static_cast<std::int64_t>(std::llround(fraction * input.tet_count()));
+                    const std::size_t index = archive.level_with_tets(tets);
+                    level = archive.extract(index);
+                    times.push_back(clock.ms());
+                    e.level = static_cast<double>(index);
+                }
+                e.ptet_ms = median(times);
+                e.tets = static_cast<double>(level.tet_count());
+                e.verts = static_cast<double>(level.vertex_count());
+                const std::string vtu = config.work_dir + "/level_" + num(fraction, 4) + ".vtu";
+                e.vtu_bytes = static_cast<double>(write_zlib_vtu(to_vtk(level), vtu));
+                times.clear();
+                for (int i = 0; i < config.repeat; ++i) {
+                    const Stopwatch clock;
+                    auto grid = read_vtu(vtu);
+                    times.push_back(clock.ms());
+                }
+                e.vtk_ms = median(times);
+                std::filesystem::remove(vtu);
+            }
+            r.ok = true;
+        },
+        out, error, maxrss);
+    if (!ok) out.error.set(error);
+    out.ok = ok;
+    return out;
+}
+#endif
+
+// --- output --------------------------------------------------------------------------
+
+const MethodRun* find_run(const std::vector<MethodRun>& runs, Method m, double reduction) {
+    for (const auto& r : runs)
+        if (r.method == static_cast<int>(m) && r.reduction == reduction) return &r;
+    return nullptr;
+}
+
+std::string figures_json(const Figures& q) {
+    std::ostringstream o;
+    o << "\"field_rms\": " << num(q.field_rms) << ", \"field_max\": " << num(q.field_max)
+      << ", \"outside\": " << num(q.outside) << ", \"vol_ratio\": " << num(q.vol_ratio, 9)
+      << ", \"hausdorff\": " << num(q.hausdorff) << ", \"nonpos\": " << num(q.nonpos, 12)
+      << ", \"nonmanifold\": " << num(q.nonmanifold, 12) << ", \"self_intersections\": " << num(q.self_intersections, 12)
+      << ", \"min_dihedral_deg\": " << num(q.min_dihedral_deg) << ", \"p01_dihedral_deg\": " << num(q.p01_dihedral_deg);
+    return o.str();
+}
+
+std::string json_text(const std::string& s) {
+    std::string out = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') out += '\\';
+        out += c;
+    }
+    return out + "\"";
+}
+
+void write_outputs(const Config& config, const TetMesh& input, double read_ms, const std::vector<MethodRun>& runs,
+                   const InputVtu& vtu, const Extractions* extractions, const std::string& archive_note) {
+    const double n = static_cast<double>(input.tet_count());
+    std::ostringstream table;
+    table << config.label << ": " << input.tet_count() << " tets, " << input.vertex_count() << " vertices, field '"
+          << config.field << "' (read in " << cell(read_ms, "%.0f") << " ms)\n\n";
+    table << pad("reduction", 9) << pad("method", 6) << pad("tets", 9) << pad("time ms", 9) << pad("peak MB", 8)
+          << pad("+MB", 7) << pad("B/tet", 6) << pad("field_rms", 10) << pad("field_max", 10) << pad("outside", 8)
+          << pad("vol_ratio", 9) << pad("hausdorff", 10) << pad("nonpos", 6) << pad("nonman", 6) << pad("selfint", 7)
+          << pad("min_dih", 7) << pad("p01_dih", 7) << " stop\n";
+    for (const auto& r : runs) {
+        table << pad(cell(100 * r.reduction, "%.0f %%"), 9) << pad(method_name(static_cast<Method>(r.method)), 6);
+        if (!r.ok) {
+            table << "  failed: " << r.error.str() << "\n";
+            continue;
+        }
+        table << pad(cell(r.tets, "%.0f"), 9) << pad(cell(r.ms, "%.0f"), 9)
+              << pad(cell(r.memory.rss_peak / 1e6, "%.1f"), 8) << pad(cell(r.memory.growth() / 1e6, "%.1f"), 7)
+              << pad(cell(r.memory.rss_peak / n, "%.0f"), 6) << pad(cell(r.q.field_rms, "%.3e"), 10)
+              << pad(cell(r.q.field_max, "%.3e"), 10) << pad(cell(r.q.outside, "%.4f"), 8)
+              << pad(cell(r.q.vol_ratio, "%.5f"), 9) << pad(cell(r.q.hausdorff, "%.3e"), 10)
+              << pad(cell(r.q.nonpos, "%.0f"), 6) << pad(cell(r.q.nonmanifold, "%.0f"), 6)
+              << pad(cell(r.q.self_intersections, "%.0f"), 7) << pad(cell(r.q.min_dihedral_deg, "%.2f"), 7)
+              << pad(cell(r.q.p01_dihedral_deg, "%.2f"), 7) << " " << r.stop.str() << "\n";
+    }
+    table << "\nratios ptet / VTK (same run; time and peak memory: lower is better for ptet below 1)\n";
+    table << pad("reduction", 9) << pad("time", 7) << pad("peak mem", 9) << pad("field_rms", 10) << pad("outside", 8)
+          << "\n";
+    for (const double red : config.reductions) {
+        const MethodRun* v = find_run(runs, Method::vtk, red);
+        const MethodRun* p = find_run(runs, Method::ptet, red);
+        if (!v || !p || !v->ok || !p->ok) continue;
+        const auto ratio = [](double a, double b) { return b > 0 ? a / b : NAN; };
+        table << pad(cell(100 * red, "%.0f %%"), 9) << pad(cell(ratio(p->ms, v->ms), "%.2f"), 7)
+              << pad(cell(ratio(p->memory.rss_peak, v->memory.rss_peak), "%.2f"), 9)
+              << pad(cell(ratio(p->q.field_rms, v->q.field_rms), "%.2f"), 10)
+              << pad(cell(ratio(p->q.outside, v->q.outside), "%.2f"), 8) << "\n";
+    }
+    table << "\nVTK zlib VTU of the input: ";
+    if (vtu.ok)
+        table << cell(vtu.bytes, "%.0f") << " bytes, written in " << cell(vtu.write_ms, "%.0f") << " ms, read in "
+              << cell(vtu.read_ms, "%.0f") << " ms\n";
+    else
+        table << "failed: " << vtu.error.str() << "\n";
+    const MethodRun* deepest = nullptr;
+    for (const auto& r : runs)
+        if (r.method == static_cast<int>(Method::ptet) && r.ok && r.archive_bytes > 0) deepest = &r;
+    if (deepest) {
+        table << "ptet archive (all " << (extractions && extractions->ok ? cell(extractions->levels_total, "%.0f") : "?")
+              << " levels, base of " << cell(deepest->tets, "%.0f") << " tets): " << cell(deepest->archive_bytes, "%.0f")
+              << " bytes, written in " << cell(deepest->archive_ms, "%.0f") << " ms; size ratio archive / VTU "
+              << cell(vtu.ok ? deepest->archive_bytes / vtu.bytes : NAN, "%.3f") << "\n";
+    } else {
+        table << "ptet archive: " << archive_note << "\n";
+    }
+    if (extractions && extractions->ok) {
+        table << "\nextraction (median of " << config.repeat << "): ptet open + extract from the archive vs VTK reading "
+              << "the same level from its zlib VTU\n";
+        table << pad("level", 8) << pad("tets", 9) << pad("ptet ms", 9) << pad("VTK ms", 9) << pad("ratio", 6)
+              << pad("VTU bytes", 11) << "\n";
+        for (int i = 0; i < extractions->count; ++i) {
+            const auto& e = extractions->level[i];
+            table << pad(cell(e.level, "%.0f"), 8) << pad(cell(e.tets, "%.0f"), 9) << pad(cell(e.ptet_ms, "%.1f"), 9)
+                  << pad(cell(e.vtk_ms, "%.1f"), 9) << pad(cell(e.vtk_ms > 0 ? e.ptet_ms / e.vtk_ms : NAN, "%.2f"), 6)
+                  << pad(cell(e.vtu_bytes, "%.0f"), 11) << "\n";
+        }
+    } else if (extractions) {
+        table << "extraction failed: " << extractions->error.str() << "\n";
+    }
+    std::cout << table.str() << std::flush;
+    if (config.out_prefix.empty()) return;
+
+    // JSON: everything.
+    std::ostringstream j;
+    j << "{\"mesh\": " << json_text(config.mesh_path) << ", \"label\": " << json_text(config.label)
+      << ", \"field\": " << json_text(config.field) << ", \"tets\": " << input.tet_count()
+      << ", \"verts\": " << input.vertex_count() << ", \"read_ms\": " << num(read_ms) << ",\n \"runs\": [";
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const auto& r = runs[i];
+        j << (i ? ",\n  " : "\n  ") << "{\"method\": " << json_text(method_name(static_cast<Method>(r.method)))
+          << ", \"reduction\": " << num(r.reduction) << ", \"ok\": " << (r.ok ? "true" : "false");
+        if (!r.ok) {
+            j << ", \"error\": " << json_text(r.error.str()) << "}";
+            continue;
+        }
+        j << ", \"target_tets\": " << num(r.target_tets, 12) << ", \"tets\": " << num(r.tets, 12)
+          << ", \"verts\": " << num(r.verts, 12) << ", \"ms\": " << num(r.ms) << ", \"build_ms\": " << num(r.build_ms)
+          << ", \"rss_start_bytes\": " << num(r.memory.rss_start, 12)
+          << ", \"rss_peak_bytes\": " << num(r.memory.rss_peak, 12)
+          << ", \"rss_growth_bytes\": " << num(r.memory.growth(), 12)
+          << ", \"child_maxrss_bytes\": " << num(r.child_maxrss, 12) << ", \"stop\": " << json_text(r.stop.str())
+          << ", \"stats_ms\": " << num(r.stats_ms) << ", " << figures_json(r.q);
+        if (r.archive_bytes > 0)
+            j << ", \"archive_bytes\": " << num(r.archive_bytes, 12) << ", \"archive_ms\": " << num(r.archive_ms);
+        j << "}";
+    }
+    j << "],\n \"input_vtu\": {\"ok\": " << (vtu.ok ? "true" : "false") << ", \"bytes\": " << num(vtu.bytes, 12)
+      << ", \"write_ms\": " << num(vtu.write_ms) << ", \"read_ms\": " << num(vtu.read_ms) << "}";
+    if (extractions && extractions->ok) {
+        j << ",\n \"levels_total\": " << num(extractions->levels_total, 12) << ", \"extraction\": [";
+        for (int i = 0; i < extractions->count; ++i) {
+            const auto& e = extractions->level[i];
+            j << (i ? ", " : "") << "{\"fraction\": " << num(e.fraction) << ", \"level\": " << num(e.level, 12)
+              << ", \"tets\": " << num(e.tets, 12) << ", \"verts\": " << num(e.verts, 12)
+              << ", \"ptet_ms\": " << num(e.ptet_ms) << ", \"vtk_ms\": " << num(e.vtk_ms)
+              << ", \"vtu_bytes\": " << num(e.vtu_bytes, 12) << "}";
+        }
+        j << "]";
+    } else {
+        j << ",\n \"archive_note\": " << json_text(archive_note);
+    }
+    j << "}\n";
+    std::ofstream(config.out_prefix + ".json") << j.str();
+
+    // CSV: one row per method and reduction.
+    std::ofstream csv(config.out_prefix + ".csv");
+    csv << "mesh,method,reduction,target_tets,tets,verts,ms,build_ms,rss_start_bytes,rss_peak_bytes,rss_growth_bytes,"
+           "field_rms,field_max,outside,vol_ratio,hausdorff,nonpos,nonmanifold,self_intersections,min_dihedral_deg,"
+           "p01_dihedral_deg,stop\n";
+    for (const auto& r : runs) {
+        if (!r.ok) continue;
+        csv << config.label << "," << method_name(static_cast<Method>(r.method)) << "," << num(r.reduction) << ","
+            << num(r.target_tets, 12) << "," << num(r.tets, 12) << "," << num(r.verts, 12) << "," << num(r.ms) << ","
+            << num(r.build_ms) << "," << num(r.memory.rss_start, 12) << "," << num(r.memory.rss_peak, 12) << ","
+            << num(r.memory.growth(), 12) << "," << num(r.q.field_rms) << "," << num(r.q.field_max) << ","
+            << num(r.q.outside) << "," << num(r.q.vol_ratio, 9) << "," << num(r.q.hausdorff) << "," << num(r.q.nonpos)
+            << "," << num(r.q.nonmanifold) << "," << num(r.q.self_intersections) << "," << num(r.q.min_dihedral_deg)
+            << "," << num(r.q.p01_dihedral_deg) << "," << r.stop.str() << "\n";
+    }
+    if (extractions && extractions->ok) {
+        std::ofstream lcsv(config.out_prefix + "_levels.csv");
+        lcsv << "mesh,fraction,level,tets,verts,ptet_ms,vtk_ms,vtu_bytes\n";
+        for (int i = 0; i < extractions->count; ++i) {
+            const auto& e = extractions->level[i];
+            lcsv << config.label << "," << num(e.fraction) << "," << num(e.level, 12) << "," << num(e.tets, 12) << ","
+                 << num(e.verts, 12) << "," << num(e.ptet_ms) << "," << num(e.vtk_ms) << "," << num(e.vtu_bytes, 12)
+                 << "\n";
+        }
+    }
+
+    // SVG: field error against tet count, both methods.
+    Plot rms{config.label + ": RMS field error against tet count", "tets", "RMS error / field range", true, true, {}};
+    Plot mx{config.label + ": max field error against tet count", "tets", "max error / field range", true, true, {}};
+    for (const Method m : {Method::ptet, Method::vtk}) {
+        PlotSeries s_rms{method_name(m), m == Method::ptet ? "#1f77b4" : "#d62728", {}, {}, true};
+        PlotSeries s_max = s_rms;
+        for (const auto& r : runs) {
+            if (!r.ok || r.method != static_cast<int>(m)) continue;
+            s_rms.x.push_back(r.tets);
+            s_rms.y.push_back(r.q.field_rms);
+            s_max.x.push_back(r.tets);
+            s_max.y.push_back(r.q.field_max);
+        }
+        rms.series.push_back(s_rms);
+        mx.series.push_back(s_max);
+    }
+    std::ofstream(config.out_prefix + ".svg") << svg_plots({rms, mx});
+}
+
+int run(int argc, char** argv) {
+    Config config;
+    CLI::App app{"ptet_bench: ptet against VTK's decimator and VTU files on one mesh, in one run", "ptet_bench"};
+    std::string reductions = "0.5,0.9,0.97", levels = "0.03,0.1,0.3,1";
+    app.add_option("MESH", config.mesh_path, "input mesh (.vtu, .node/.ele, .off)")->required();
+    app.add_option("--field", config.field, "the point field both methods use (default: the first non-constant one)");
+    app.add_option("--reductions", reductions, "fractions of tets removed, comma-separated")->capture_default_str();
+    app.add_option("--levels", levels, "archive levels to extract, as fractions of the input's tets")
+        ->capture_default_str();
+    app.add_option("--out", config.out_prefix, "write PREFIX.json, PREFIX.csv, PREFIX_levels.csv, PREFIX.svg");
+    app.add_option("--work", config.work_dir, "folder for the VTU and archive files (default: beside --out)");
+    app.add_option("--label", config.label, "name of the mesh in the outputs (default: the file name)");
+    app.add_option("--repeat", config.repeat, "repetitions of each read or extraction (median)")->capture_default_str();
+    app.add_flag("--skip-vtk", config.skip_vtk, "do not run VTK's decimator");
+    app.add_flag("--skip-ptet", config.skip_ptet, "do not run ptet's simplifier");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+    config.reductions = parse_list(reductions);
+    config.levels = parse_list(levels);
+    config.repeat = std::max(1, config.repeat);
+    if (config.label.empty()) config.label = std::filesystem::path(config.mesh_path).filename().string();
+    if (config.work_dir.empty()) {
+        config.work_dir = config.out_prefix.empty()
+                              ? std::filesystem::temp_directory_path().string()
+                              : std::filesystem::path(config.out_prefix).parent_path().string();
+        if (config.work_dir.empty()) config.work_dir = ".";
+    }
+    std::filesystem::create_directories(config.work_dir);
+
+    const Stopwatch read_clock;
+    const TetMesh input = read_mesh(config.mesh_path);
+    const double read_ms = read_clock.ms();
+    if (config.field.empty()) {
+        for (const auto& f : input.point_fields) {
+            const Range r = field_range(f, 0);
+            if (f.components == 1 && r.max > r.min) {
+                config.field = f.name;
+                break;
+            }
+        }
+        if (config.field.empty()) throw Error(config.mesh_path + ": expected a non-constant scalar point field, found none");
+    } else {
+        const Field* f = input.find_point_field(config.field);
+        if (!f || f->components != 1)
+            throw Error(config.mesh_path + ": expected a scalar point field '" + config.field + "', found none");
+    }
+    std::cerr << "ptet_bench: " << config.label << ": " << input.tet_count() << " tets, field " << config.field << "\n";
+
+    std::vector<MethodRun> runs;
+    const std::string stem = std::filesystem::path(config.mesh_path).stem().string();
+    const std::string archive_path = config.work_dir + "/" + stem + ".ptet.h5";
+    std::string archive_note;
+#if !defined(PTET_BENCH_HAVE_SIMPLIFY)
+    archive_note = "not measured: this build has no simplifier (simplify/)";
+#elif !defined(PTET_BENCH_HAVE_ARCHIVE)
+    archive_note = "not measured: this build has no archive writer (format/)";
+#endif
+    const double deepest = config.reductions.empty()
+                               ? 0.0
+                               : *std::max_element(config.reductions.begin(), config.reductions.end());
+    bool archive_written = false;
+    for (const double reduction : config.reductions) {
+        const auto target = static_cast<long long>(std::llround((1.0 - reduction) * input.tet_count()));
+        if (!config.skip_vtk) {
+            std::cerr << "ptet_bench: VTK at " << 100 * reduction << " % (" << target << " tets)\n";
+            runs.push_back(run_vtk(input, config, reduction, target));
+        }
+#ifdef PTET_BENCH_HAVE_SIMPLIFY
+        if (!config.skip_ptet) {
+            std::cerr << "ptet_bench: ptet at " << 100 * reduction << " % (" << target << " tets)\n";
+            std::string path;
+#ifdef PTET_BENCH_HAVE_ARCHIVE
+            if (reduction == deepest) path = archive_path;
+#endif
+            runs.push_back(run_ptet(input, config, reduction, target, path));
+            archive_written = archive_written || (runs.back().ok && runs.back().archive_bytes > 0);
+        }
+#endif
+    }
+    (void)deepest;
+    std::cerr << "ptet_bench: VTK zlib VTU of the input\n";
+    const InputVtu vtu = run_input_vtu(input, config, config.work_dir + "/" + stem + ".zlib.vtu");
+    Extractions extractions;
+    const Extractions* extracted = nullptr;
+#ifdef PTET_BENCH_HAVE_ARCHIVE
+    if (archive_written) {
+        std::cerr << "ptet_bench: extraction of " << config.levels.size() << " levels\n";
+        extractions = run_extractions(input, config, archive_path);
+        extracted = &extractions;
+    } else if (archive_note.empty()) {
+        archive_note = "not measured: the archive was not written";
+    }
+#endif
+    (void)archive_written;
+    write_outputs(config, input, read_ms, runs, vtu, extracted, archive_note);
+    return 0;
+}
+
+}  // namespace
+
+}  // namespace ptet::bench
+
+int main(int argc, char** argv) {
+    try {
+        return ptet::bench::run(argc, argv);
+    } catch (const ptet::Error& e) {
+        std::cerr << "ptet_bench: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "ptet_bench: " << e.what() << "\n";
+        return 1;
+    }
+}
