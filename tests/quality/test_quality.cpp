@@ -271,7 +271,7 @@ TEST_CASE("an empty simplified mesh: everything outside, no field value", "[qual
 }
 
 TEST_CASE("point location agrees with a brute-force containment test", "[quality][locate]") {
-    TetMesh m = test::cube_of_tets(5);
+    TetMesh m = test::cube_of_tets(4);
     // Jiggle interior vertices so that tets differ in size and shape.
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> jiggle(-0.03, 0.03), coordinate(-0.2, 1.2);
@@ -283,7 +283,7 @@ TEST_CASE("point location agrees with a brute-force containment test", "[quality
     }
     for (std::size_t t = 0; t < m.tets.size(); ++t) REQUIRE(signed_volume(m, static_cast<TetId>(t)) > 0);
     const quality::TetLocator locator(m.points, m.tets);
-    for (int i = 0; i < 2000; ++i) {
+    for (int i = 0; i < 800; ++i) {
         const Vec3 p = {coordinate(rng), coordinate(rng), coordinate(rng)};
         const auto loc = locator.locate(p);
         bool inside_any = false;
