@@ -1,0 +1,24 @@
+#pragma once
+// Helpers of the converter tests: meshes with every kind of field, and the check that a bad
+// input is refused cleanly by `ptet convert`.
+#include "mesh/tet_mesh.h"
+#include "tests/support/test_support.h"
+
+#include <string>
+#include <vector>
+
+namespace ptet::test {
+
+// cube_of_tets(n) plus a 3-component point field, a point field with awkward values
+// (negative zero, denormals, huge, NaN), and a 1- and a 2-component cell field.
+TetMesh mesh_with_all_kinds_of_fields(int n);
+
+// Writes `contents` to dir/input (and the optional partner files), runs
+// `ptet convert dir/input dir/out.vtu`, and checks: exit code 1, stderr holding the file name
+// and every one of `expected`, and no file left but the inputs.
+void check_refused(const std::string& input, const std::string& contents,
+                   const std::vector<std::string>& expected,
+                   const std::vector<std::pair<std::string, std::string>>& partners = {},
+                   const std::string& output = "out.vtu");
+
+}  // namespace ptet::test

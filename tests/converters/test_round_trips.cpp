@@ -1,0 +1,148 @@
+// Round trips VTU <-> TetGen <-> OFF: every chain must give back the very same mesh (vertex
+// order, tet order, corner order, bit-identical values), and writers leave their input alone.
+#include "converters/converters.h"
+#include "tests/converters/converter_test_helpers.h"
+
+#include <catch2/catch.hpp>
+
+using namespace ptet;
+using ptet::test::ScratchDir;
+
+namespace {
+
+// Everything a format cannot carry removed, so that comparisons are exact.
+TetMesh as_off_holds(TetMesh m) {
+    m.cell_fields.clear();
+    return m;
+}
+
+WriteOptions lossless_off() {
+    WriteOptions o;
+    o.all_fields = true;
+    return o;
+}
+
+TetMesh write_and_read(const ScratchDir& dir, const TetMesh& mesh, const std::string& name,
+                       const WriteOptions& options = {}) {
+    const TetMesh before = mesh;
+    write_mesh(dir.file(name), mesh, options);
+    CHECK(first_difference(before, mesh).empty());  // the writer left its input untouched
+    return read_mesh(dir.file(name));
+}
+
+}  // namespace
+
+TEST_CASE("each format gives back what it wrote, bit for bit", "[converters][roundtrip]") {
+    const TetMesh mesh = test::mesh_with_all_kinds_of_fields(3);
+    ScratchDir dir("roundtrip");
+    CHECK(first_difference(mesh, write_and_read(dir, mesh, "m.vtu")) == "");
+    CHECK(first_difference(mesh, write_and_read(dir, mesh, "m.ele")) == "");
+    CHECK(first_difference(mesh, write_and_read(dir, mesh, "n.node")) == "");
+    CHECK(first_difference(as_off_holds(mesh), write_and_read(dir, mesh, "m.off", lossless_off())) == "");
+    CHECK(dir.files() == std::vector<std::string>{"m.ele", "m.face", "m.node", "m.off", "m.vtu", "n.ele",
+                                                  "n.face", "n.node"});
+}
+
+TEST_CASE("chains through all three formats reproduce the fixtures exactly", "[converters][roundtrip]") {
+    for (const char* name : {"cube.vtu", "cylinder.vtu", "post.vtu", "torus.vtu"}) {
+        INFO(name);
+        const TetMesh original = read_mesh(test::data_path(name));
+        ScratchDir dir("chain");
+        // VTU -> TetGen -> OFF -> VTU -> OFF -> TetGen -> VTU
+        TetMesh m = write_and_read(dir, original, "a.ele");
+        CHECK(first_difference(original, m) == "");
+        m = write_and_read(dir, m, "b.off", lossless_off());
+        CHECK(first_difference(as_off_holds(original), m) == "");
+        m = write_and_read(dir, m, "c.vtu");
+        m = write_and_read(dir, m, "d.off", lossless_off());
+        m = write_and_read(dir, m, "e.node");
+        m = write_and_read(dir, m, "f.vtu");
+        CHECK(first_difference(as_off_holds(original), m) == "");
+    }
+}
+
+TEST_CASE("a larger mesh survives VTU -> TetGen -> VTU", "[converters][roundtrip]") {
+    const TetMesh original = read_mesh(test::data_path("dinosaur.vtu"));
+    CHECK(original.tets.size() == 49973);
+    ScratchDir dir("dinosaur");
+    CHECK(first_difference(original, write_and_read(dir, original, "d.ele")) == "");
+}
+
+TEST_CASE("cell fields survive VTU and TetGen; OFF drops them with a warning", "[converters][roundtrip]") {
+    const TetMesh mesh = test::mesh_with_all_kinds_of_fields(2);
+    ScratchDir dir("cells");
+    const WriteResult result = write_mesh(dir.file("m.off"), mesh, lossless_off());
+    REQUIRE(result.warnings.size() == 1);
+    CHECK(result.warnings[0].find("cell field") != std::string::npos);
+    CHECK(read_mesh(dir.file("m.off")).cell_fields.empty());
+}
+
+TEST_CASE("OFF writes one field by default and names it", "[converters][off]") {
+    const TetMesh mesh = test::mesh_with_all_kinds_of_fields(2);
+    ScratchDir dir("off-one");
+    SECTION("the first point field by default") {
+        const WriteResult result = write_mesh(dir.file("m.off"), mesh);
+        CHECK(!result.warnings.empty());
+        const TetMesh back = read_mesh(dir.file("m.off"));
+        REQUIRE(back.point_fields.size() == 1);
+        CHECK(back.point_fields[0].name == "f");
+        CHECK(first_difference(TetMesh{mesh.points, mesh.tets, {mesh.point_fields[0]}, {}}, back) == "");
+    }
+    SECTION("--field NAME, all its components") {
+        WriteOptions o;
+        o.field = "velocity";
+        write_mesh(dir.file("m.off"), mesh, o);
+        const TetMesh back = read_mesh(dir.file("m.off"));
+        REQUIRE(back.point_fields.size() == 1);
+        CHECK(back.point_fields[0].name == "velocity");
+        CHECK(back.point_fields[0].components == 3);
+    }
+    SECTION("an unknown field is an error naming the known ones") {
+        WriteOptions o;
+        o.field = "nope";
+        CHECK_THROWS_WITH(write_mesh(dir.file("m.off"), mesh, o), Catch::Contains("velocity") && Catch::Contains("nope"));
+        CHECK(dir.files().empty());
+    }
+    SECTION("no point field: no column") {
+        const TetMesh bare{mesh.points, mesh.tets, {}, {}};
+        write_mesh(dir.file("m.off"), bare);
+        const std::string text = test::read_text(dir.file("m.off"));
+        CHECK(text.substr(0, text.find('\n')) == std::to_string(mesh.points.size()) + " " + std::to_string(mesh.tets.size()));
+        CHECK(text.find('#') == std::string::npos);
+        CHECK(first_difference(bare, read_mesh(dir.file("m.off"))) == "");
+    }
+}
+
+TEST_CASE("writing is deterministic", "[converters]") {
+    const TetMesh mesh = test::mesh_with_all_kinds_of_fields(2);
+    ScratchDir dir("determinism");
+    for (const char* ext : {".vtu", ".node", ".off"}) {
+        write_mesh(dir.file(std::string("a") + ext), mesh);
+        write_mesh(dir.file(std::string("b") + ext), mesh);
+        CHECK(test::read_text(dir.file(std::string("a") + ext)) == test::read_text(dir.file(std::string("b") + ext)));
+    }
+}
+
+TEST_CASE("the surface OFF holds the outward boundary over the boundary vertices", "[converters][off]") {
+    const TetMesh mesh = test::cube_of_tets(2);
+    ScratchDir dir("surface");
+    WriteOptions o;
+    o.surface = true;
+    write_mesh(dir.file("s.off"), mesh, o);
+    const std::string text = test::read_text(dir.file("s.off"));
+    // 26 of the 27 grid vertices lie on the boundary; 6 sides of 4 squares of 2 triangles.
+    CHECK(text.rfind("OFF\n26 48 0\n", 0) == 0);
+    CHECK_THROWS_WITH(read_mesh(dir.file("s.off")), Catch::Contains("surface") && Catch::Contains("tetgen"));
+    CHECK_THROWS_WITH(write_mesh(dir.file("s.vtu"), mesh, o), Catch::Contains(".off"));
+}
+
+TEST_CASE("the extension table", "[converters]") {
+    CHECK(format_for_path("a/b.VTU").name == "vtu");
+    CHECK(format_for_path("b.ele").name == "tetgen");
+    CHECK(format_for_path("b.node").name == "tetgen");
+    CHECK(format_for_path("b.off").name == "off");
+    CHECK_FALSE(is_mesh_path("b.stl"));
+    CHECK_THROWS_WITH(format_for_path("b.stl"), Catch::Contains(".vtu") && Catch::Contains(".node") &&
+                                                   Catch::Contains(".ele") && Catch::Contains(".off") &&
+                                                   Catch::Contains("'.stl'"));
+}

@@ -1,0 +1,115 @@
+// The `ptet` command line: info, convert, check, formats; exit codes 0 / 1 / 2; --help.
+#include "converters/converters.h"
+#include "tests/support/test_support.h"
+
+#include <catch2/catch.hpp>
+
+using namespace ptet;
+using ptet::test::run_ptet;
+using ptet::test::ScratchDir;
+
+TEST_CASE("ptet info summarizes a mesh", "[cli][info]") {
+    const auto r = run_ptet({"info", test::data_path("cylinder.vtu")});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("vertices: 465\n") != std::string::npos);
+    CHECK(r.out.find("tets: 1522\n") != std::string::npos);
+    CHECK(r.out.find("bounding box: [") != std::string::npos);
+    CHECK(r.out.find("boundary: ") != std::string::npos);
+    CHECK(r.out.find("velocity (3 components): [") != std::string::npos);
+    CHECK(r.out.find("vel_norm (1 component): [0, ") != std::string::npos);
+    CHECK(r.out.find("cell fields: none") != std::string::npos);
+}
+
+TEST_CASE("ptet info --json", "[cli][info]") {
+    const auto r = run_ptet({"info", test::data_path("post.vtu"), "--json"});
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.front() == '{');
+    CHECK(r.out.find("\"vertices\": 2288") != std::string::npos);
+    CHECK(r.out.find("\"tets\": 8750") != std::string::npos);
+    CHECK(r.out.find("\"point_fields\": [{\"name\": \"Pressure\", \"components\": 1, \"ranges\": [[") != std::string::npos);
+    CHECK(r.out.find("\"boundary\": {\"faces\": ") != std::string::npos);
+    CHECK(r.out.find("\"cell_fields\": []") != std::string::npos);
+}
+
+TEST_CASE("ptet info on a bad file exits 1 with the message", "[cli][info]") {
+    ScratchDir dir("info-bad");
+    test::write_text(dir.file("m.off"), "4 1\n0 0 0\n# " + std::string(100, '-') + "\n");
+    const auto r = run_ptet({"info", dir.file("m.off")});
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("m.off: line 4: expected vertex 1 of 4") != std::string::npos);
+}
+
+TEST_CASE("ptet convert writes all three TetGen files for .ele and .node", "[cli][convert]") {
+    ScratchDir dir("convert");
+    REQUIRE(run_ptet({"convert", test::data_path("cube.vtu"), dir.file("a.ele")}).exit_code == 0);
+    REQUIRE(run_ptet({"convert", dir.file("a.node"), dir.file("b.node")}).exit_code == 0);
+    CHECK(dir.files() == std::vector<std::string>{"a.ele", "a.face", "a.node", "b.ele", "b.face", "b.node"});
+    CHECK(test::read_text(dir.file("a.ele")) == test::read_text(dir.file("b.ele")));
+}
+
+TEST_CASE("ptet convert notes skipped cells and warns about dropped fields", "[cli][convert]") {
+    ScratchDir dir("convert-warn");
+    const auto r = run_ptet({"convert", test::data_path("cube.vtu"), dir.file("c.off")});
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.find("note: ") != std::string::npos);
+    CHECK(r.err.find("300 vtkTriangle") != std::string::npos);
+    const auto w = run_ptet({"convert", test::data_path("cylinder.vtu"), dir.file("d.off")});
+    REQUIRE(w.exit_code == 0);
+    CHECK(w.err.find("warning: 1 point field(s) not written") != std::string::npos);
+    const auto all = run_ptet({"convert", test::data_path("cylinder.vtu"), dir.file("e.off"), "--all-fields"});
+    REQUIRE(all.exit_code == 0);
+    CHECK(all.err.empty());
+    CHECK(first_difference(read_mesh(test::data_path("cylinder.vtu")), read_mesh(dir.file("e.off"))) == "");
+    const auto one = run_ptet({"convert", test::data_path("cylinder.vtu"), dir.file("f.off"), "--field", "vel_norm"});
+    REQUIRE(one.exit_code == 0);
+    CHECK(read_mesh(dir.file("f.off")).point_fields.at(0).name == "vel_norm");
+}
+
+TEST_CASE("ptet convert --surface needs an OFF output", "[cli][convert]") {
+    ScratchDir dir("convert-surface");
+    const auto r = run_ptet({"convert", test::data_path("cube.vtu"), dir.file("s.vtu"), "--surface"});
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("s.vtu: expected an .off output for --surface, found vtu") != std::string::npos);
+    CHECK(dir.files().empty());
+    CHECK(run_ptet({"convert", test::data_path("cube.vtu"), dir.file("s.off"), "--surface"}).exit_code == 0);
+}
+
+TEST_CASE("ptet check reports a valid mesh", "[cli][check]") {
+    const auto r = run_ptet({"check", test::data_path("torus.vtu")});
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find("valid\n") != std::string::npos);
+}
+
+TEST_CASE("ptet check exits 1 on an invalid mesh and lists the problems", "[cli][check]") {
+    ScratchDir dir("check");
+    // Tet 1 is inverted, vertex 5 is unused.
+    test::write_text(dir.file("m.off"), "6 2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n0 0 -1\n9 9 9\n0 1 2 3\n0 1 2 4\n");
+    const auto r = run_ptet({"check", dir.file("m.off")});
+    CHECK(r.exit_code == 1);
+    CHECK(r.out.find("tets with volume <= 0: 1 (e.g. 1)") != std::string::npos);
+    CHECK(r.out.find("vertices no tet uses: 1 (e.g. 5)") != std::string::npos);
+    CHECK(r.out.find("invalid") != std::string::npos);
+    CHECK(r.err.find("m.off: invalid mesh") != std::string::npos);
+}
+
+TEST_CASE("ptet formats lists the table", "[cli][formats]") {
+    const auto r = run_ptet({"formats"});
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find("vtu\t.vtu") != std::string::npos);
+    CHECK(r.out.find("tetgen\t.node .ele") != std::string::npos);
+    CHECK(r.out.find("off\t.off") != std::string::npos);
+}
+
+TEST_CASE("--help for each command, exit 2 for wrong usage", "[cli]") {
+    for (const char* command : {"info", "convert", "check", "formats"}) {
+        INFO(command);
+        const auto r = run_ptet({command, "--help"});
+        CHECK(r.exit_code == 0);
+        CHECK(r.out.find(command) != std::string::npos);
+    }
+    CHECK(run_ptet({"convert", "only-one.vtu"}).exit_code == 2);
+    CHECK(run_ptet({"info"}).exit_code == 2);
+    CHECK(run_ptet({"convert", "a.vtu", "b.vtu", "--no-such-flag"}).exit_code == 2);
+    CHECK(run_ptet({}).exit_code == 2);
+}
