@@ -1,1 +1,8 @@
-# (filled in as the folder's library is written)
+# The vsplit stream <-> bytes: prediction, quantization, range coding; no HDF5 here.
+add_library(ptet_codec STATIC
+  bytes.cpp
+  replay.cpp
+  encoder.cpp
+  decoder.cpp
+)
+target_link_libraries(ptet_codec PUBLIC ptet_progressive ptet_mesh PRIVATE ZLIB::ZLIB)

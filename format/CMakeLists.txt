@@ -1,1 +1,7 @@
-# (filled in as the folder's library is written)
+# The HDF5 archive: layout, level index, checkpoints, checksums, VTKHDF preview (spec/FORMAT.md).
+add_library(ptet_format STATIC
+  h5.cpp
+  archive.cpp
+  archive_read.cpp
+)
+target_link_libraries(ptet_format PUBLIC ptet_codec ptet_progressive HDF5::HDF5 PRIVATE ZLIB::ZLIB)

@@ -51,3 +51,9 @@ ptet_add_test(test_cli
   SOURCES tools/test_cli.cpp
   LIBS ptet_converters)
 vtk_module_autoinit(TARGETS test_cli MODULES ${VTK_LIBRARIES})
+
+# --- the archive: codec and HDF5 format ------------------------------------------------
+ptet_add_test(test_archive
+  SOURCES archive/test_archive.cpp archive/test_damage.cpp archive/test_golden.cpp archive/archive_fixtures.cpp
+  LIBS ptet_format ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS test_archive MODULES ${VTK_LIBRARIES})

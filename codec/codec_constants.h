@@ -1,0 +1,39 @@
+#pragma once
+// Numbers the vsplit encoder and decoder share. They are on the wire: never change one;
+// add new ones instead (spec/FORMAT.md, "Vsplit chunk").
+#include <cstdint>
+
+namespace ptet::codec {
+
+// A chunk starts with these four bytes, then the stream version.
+constexpr std::uint8_t kChunkMagic[4] = {'P', 'T', 'V', 'S'};
+constexpr std::uint8_t kStreamMajor = 1;  // a reader refuses any other major version
+constexpr std::uint8_t kStreamMinor = 0;  // a reader of minor m reads every minor <= m the same way
+
+// Sections of a chunk, in stream order. Each is a varint byte length and that many bytes.
+enum class Section : int {
+    heads = 0,          // range coded: per split the parent u and the number of tets it re-creates
+    vertex_values = 1,  // deflated byte planes: the new vertex's value (and u's, midpoint)
+    topology = 2,       // range coded: moved tets, re-created tets and their corner order
+    cell_values = 3,    // deflated byte planes: cell-field values of the re-created tets
+    input_order = 4,    // range coded: input ids of the new vertex and the re-created tets
+};
+constexpr int kSectionCount = 5;
+
+// Value columns are coded either as float64 bit patterns or as integers on a uniform grid.
+enum class ValueCoding : std::uint8_t {
+    lossless = 0,   // key = the IEEE-754 bit pattern read as int64
+    quantized = 1,  // key = round((x - origin) / step); the value read back is origin + key * step
+};
+
+// Contexts of the topology models.
+constexpr int kMovedContexts = 10;      // 9 neighbour-count classes + one for a star's first tet
+constexpr int kCandidateClasses = 3;    // cut edge, moved-only boundary edge, kept-only boundary edge
+constexpr int kOrientContexts = 3;      // orientation sign of the unswapped corner order: -, 0, +
+constexpr int kPermutationContexts = 8; // Lehmer digits, by min(remaining - 1, 7)
+
+// Limits checked before allocating, so a hostile stream cannot ask for unbounded memory.
+constexpr std::uint64_t kMaxTetsPerSplit = 1u << 20;
+constexpr std::uint64_t kMaxSectionBytes = std::uint64_t(1) << 31;
+
+}  // namespace ptet::codec

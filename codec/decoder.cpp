@@ -1,0 +1,250 @@
+#include "codec/decoder.h"
+
+#include "codec/bytes.h"
+#include "codec/models.h"
+#include "common/error.h"
+
+#include <algorithm>
+#include <string>
+
+namespace ptet::codec {
+
+namespace {
+
+std::int64_t add_residual(std::int64_t predicted, std::uint64_t residual) {
+    return static_cast<std::int64_t>(static_cast<std::uint64_t>(predicted) + static_cast<std::uint64_t>(unzigzag(residual)));
+}
+
+}  // namespace
+
+void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
+                  ReplayState& state, std::size_t stop_split, const std::string& what) {
+    const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
+    ByteReader in(data, size, what);
+    for (std::uint8_t m : kChunkMagic) {
+        if (in.byte() != m) bad("expected a vsplit chunk (magic PTVS), found other bytes");
+    }
+    const std::uint8_t major = in.byte(), minor = in.byte();
+    if (major != kStreamMajor) {
+        bad("vsplit stream version " + std::to_string(major) + "." + std::to_string(minor) + ", this reader knows " +
+            std::to_string(kStreamMajor) + ".x only");
+    }
+    const std::uint64_t first_split = in.varint(), splits = in.varint(), first_tet = in.varint(), tets = in.varint();
+    if (first_split != expect.first_split || splits != expect.splits || first_tet != expect.first_tet ||
+        tets != expect.tets) {
+        bad("chunk header (splits " + std::to_string(first_split) + " + " + std::to_string(splits) + ", tets " +
+            std::to_string(first_tet) + " + " + std::to_string(tets) + ") disagrees with the chunk table (splits " +
+            std::to_string(expect.first_split) + " + " + std::to_string(expect.splits) + ", tets " +
+            std::to_string(expect.first_tet) + " + " + std::to_string(expect.tets) + ")");
+    }
+    if (first_split != state.level || first_tet != static_cast<std::uint64_t>(state.tet_count())) {
+        bad("chunk starts at split " + std::to_string(first_split) + ", tet " + std::to_string(first_tet) +
+            "; expected split " + std::to_string(state.level) + ", tet " + std::to_string(state.tet_count()));
+    }
+    if (splits > static_cast<std::uint64_t>(kMaxElements) || tets > static_cast<std::uint64_t>(kMaxElements) ||
+        static_cast<std::uint64_t>(state.vertex_count()) + splits > static_cast<std::uint64_t>(kMaxElements) ||
+        first_tet + tets > static_cast<std::uint64_t>(kMaxElements)) {
+        bad("chunk counts exceed the 2e9 element limit");
+    }
+    const std::uint8_t* section[kSectionCount];
+    std::size_t section_size[kSectionCount];
+    for (int s = 0; s < kSectionCount; ++s) {
+        const std::uint64_t n = in.varint();
+        section[s] = in.take(n);
+        section_size[s] = static_cast<std::size_t>(n);
+    }
+    if (minor <= kStreamMinor) {
+        if (in.remaining() != 0) bad(std::to_string(in.remaining()) + " trailing bytes after the last section");
+    } else {
+        // A newer minor version may append sections; they must still be well formed.
+        while (in.remaining() != 0) in.take(in.varint());
+    }
+
+    const std::size_t W = state.vertex_width, Wc = state.cell_width;
+    if (W != layout.vertex_columns.size() || Wc != layout.cell_columns.size() || W < 3) {
+        bad("state and layout disagree on the value columns");
+    }
+    const bool midpoint = layout.placement == Placement::midpoint;
+    const std::size_t stop = std::min<std::uint64_t>(stop_split, first_split + splits);
+    const bool whole = stop == first_split + splits;
+
+    // Heads: parents and re-created tet counts of every split in the chunk.
+    std::vector<VertexId> parent(splits);
+    std::vector<std::uint32_t> created_count(splits);
+    {
+        RangeDecoder rc(section[0], section_size[0]);
+        HeadModels models;
+        std::uint64_t total = 0;
+        for (std::uint64_t j = 0; j < splits; ++j) {
+            const std::uint64_t nv = static_cast<std::uint64_t>(state.vertex_count()) + j;
+            std::uint64_t back = 0, m = 0;
+            if (!models.parent.decode(rc, back) || back >= nv) bad("heads: split " + std::to_string(first_split + j) + ": parent outside the mesh");
+            if (!models.created.decode(rc, m) || m > kMaxTetsPerSplit || total + m > tets) {
+                bad("heads: split " + std::to_string(first_split + j) + ": impossible count of re-created tets");
+            }
+            parent[j] = static_cast<VertexId>(nv - 1 - back);
+            created_count[j] = static_cast<std::uint32_t>(m);
+            total += m;
+        }
+        if (total != tets) bad("heads: the splits re-create " + std::to_string(total) + " tets, the header says " + std::to_string(tets));
+        if (!rc.consumed_exactly()) bad("heads: section length does not match its content");
+    }
+    const std::size_t rows_per_split = midpoint ? 2 : 1;
+    const std::vector<std::uint64_t> vertex_res =
+        unpack_planes(section[1], section_size[1], splits * rows_per_split, W, what + ": vertex values");
+    const std::vector<std::uint64_t> cell_res =
+        unpack_planes(section[3], section_size[3], Wc ? tets : 0, Wc, what + ": cell values");
+
+    RangeDecoder topo_rc(section[2], section_size[2]);
+    RangeDecoder order_rc(section[4], section_size[4]);
+    TopologyModels topo;
+    OrderModels order;
+    Star star;
+    std::vector<char> moved, coded;
+    std::vector<Tet> new_tets;
+    std::vector<std::array<VertexId, 2>> pairs;
+    std::size_t cell_row = 0;
+    const bool want_order = state.input_order && state.topology;
+
+    for (std::uint64_t j = 0; first_split + j < stop; ++j) {
+        const std::size_t k = static_cast<std::size_t>(first_split + j);
+        const VertexId nv = state.vertex_count();
+        const VertexId v = nv;
+        const VertexId u = parent[j];
+        const int m = static_cast<int>(created_count[j]);
+        const auto tet_begin = static_cast<TetId>(state.tet_count());
+        const std::string where = "split " + std::to_string(k);
+
+        // Values.
+        const std::size_t u_at = static_cast<std::size_t>(u) * W;
+        const std::uint64_t* r = vertex_res.data() + j * rows_per_split * W;
+        std::size_t grow = state.vertex_values.size();
+        state.vertex_values.resize(grow + W);
+        for (std::size_t c = 0; c < W; ++c) {
+            const auto& col = layout.vertex_columns[c];
+            state.vertex_values[grow + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), r[c]));
+        }
+        if (midpoint) {
+            state.split_coarse_values.insert(state.split_coarse_values.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at),
+                                             state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at + W));
+            for (std::size_t c = 0; c < W; ++c) {
+                const auto& col = layout.vertex_columns[c];
+                state.vertex_values[u_at + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), r[W + c]));
+            }
+        }
+
+        if (state.topology) {
+            analyse_star(state, u, star);
+            const int d = static_cast<int>(star.tets.size());
+            moved.assign(d, 0);
+            coded.assign(d, 0);
+            for (int n = 0; n < d; ++n) {
+                const int i = star.order[n];
+                int mm = 0, s = 0;
+                coded_neighbours(star, i, coded, moved, mm, s);
+                const int ctx = n == 0 ? kFirstMovedContext : moved_context(mm, s);
+                moved[i] = static_cast<char>(topo_rc.bit(topo.moved[ctx]));
+                coded[i] = 1;
+            }
+            pairs.clear();
+            for (int e = 0; e < static_cast<int>(star.edges.size()); ++e) {
+                const int cls = candidate_class(star, e, moved);
+                if (cls < 0) continue;
+                if (topo_rc.bit(topo.candidate[cls])) {
+                    if (static_cast<int>(pairs.size()) == m) bad(where + ": more re-created tets than the heads announce");
+                    pairs.push_back(star.edges[e]);
+                }
+            }
+            const int link_bits = bits_for(star.link_vertices.size());
+            const int global_bits = bits_for(static_cast<std::uint64_t>(nv));
+            const auto get_ref = [&]() -> VertexId {
+                if (topo_rc.bit(topo.extra_in_link)) {
+                    const std::uint32_t i = topo_rc.direct(link_bits);
+                    if (i >= star.link_vertices.size()) bad(where + ": link vertex index out of range");
+                    return star.link_vertices[i];
+                }
+                const std::uint32_t x = topo_rc.direct(global_bits);
+                if (x >= static_cast<std::uint32_t>(nv)) bad(where + ": vertex id out of range");
+                return static_cast<VertexId>(x);
+            };
+            while (static_cast<int>(pairs.size()) < m) {
+                const VertexId a = get_ref(), b = get_ref();
+                if (a >= b || a == u || b == u) bad(where + ": malformed re-created tet");
+                pairs.push_back({a, b});
+            }
+            std::vector<std::array<VertexId, 2>> remaining = pairs;
+            std::vector<std::array<VertexId, 2>> ordered;
+            ordered.reserve(static_cast<std::size_t>(m));
+            for (int i = 0; i < m; ++i) {
+                const int left = static_cast<int>(remaining.size());
+                std::uint64_t digit;
+                if (left <= 16) {
+                    digit = topo.digit[std::min(left - 1, kPermutationContexts - 1)].decode(topo_rc);
+                } else if (!topo.long_digit.decode(topo_rc, digit)) {
+                    digit = static_cast<std::uint64_t>(left);
+                }
+                if (digit >= static_cast<std::uint64_t>(left)) bad(where + ": tet order digit out of range");
+                ordered.push_back(remaining[static_cast<std::size_t>(digit)]);
+                remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(digit));
+            }
+            new_tets.clear();
+            for (int i = 0; i < m; ++i) {
+                const int slot_u = static_cast<int>(topo.u_slot.decode(topo_rc));
+                const int slot_v = static_cast<int>(topo.v_slot[slot_u].decode(topo_rc));
+                if (slot_v > 2) bad(where + ": corner slot out of range");
+                const Tet plain = place_corners(u, v, ordered[i][0], ordered[i][1], slot_u, slot_v, false);
+                const bool swap = topo_rc.bit(topo.swap[orientation_context(state, plain) * 4 + slot_u]) != 0;
+                new_tets.push_back(swap ? place_corners(u, v, ordered[i][0], ordered[i][1], slot_u, slot_v, true) : plain);
+            }
+
+            if (want_order) {
+                std::uint64_t z;
+                if (!order.vertex.decode(order_rc, z)) bad(where + ": bad input vertex id");
+                const std::int64_t iv = state.input_vertex[u] + unzigzag(z);
+                if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) bad(where + ": input vertex id out of range");
+                state.input_vertex.push_back(static_cast<VertexId>(iv));
+                for (int i = 0; i < m; ++i) {
+                    std::int64_t predicted;
+                    if (i == 0) {
+                        const int e = find_edge(star, ordered[0][0], ordered[0][1]);
+                        predicted = 0;
+                        if (e >= 0) {
+                            predicted = state.input_tet[star.tets[star.edge_tets[star.edge_begin[e]]]];
+                        } else if (tet_begin > 0) {
+                            predicted = state.input_tet[tet_begin - 1];
+                        }
+                        if (!order.first_tet.decode(order_rc, z)) bad(where + ": bad input tet id");
+                    } else {
+                        predicted = state.input_tet.back();
+                        if (!order.next_tet.decode(order_rc, z)) bad(where + ": bad input tet id");
+                    }
+                    const std::int64_t it = predicted + unzigzag(z);
+                    if (it < 0 || static_cast<std::uint64_t>(it) >= expect.input_tets) bad(where + ": input tet id out of range");
+                    state.input_tet.push_back(static_cast<TetId>(it));
+                }
+            }
+            apply_topology(state, star, v, moved, new_tets);
+        }
+
+        // Cell values, each predicted from the tet before.
+        for (int i = 0; i < m; ++i, ++cell_row) {
+            const std::size_t t = static_cast<std::size_t>(tet_begin) + static_cast<std::size_t>(i);
+            for (std::size_t c = 0; c < Wc; ++c) {
+                const auto& col = layout.cell_columns[c];
+                const std::int64_t predicted = t > 0 ? value_key(col, state.cell_values[(t - 1) * Wc + c]) : 0;
+                state.cell_values.push_back(key_value(col, add_residual(predicted, cell_res[cell_row * Wc + c])));
+            }
+        }
+        state.split_parent.push_back(u);
+        state.level_tets.push_back(tet_begin + m);
+        state.level = k + 1;
+    }
+    if (state.topology && (topo_rc.overran() || (whole && !topo_rc.consumed_exactly()))) {
+        bad("topology: section length does not match its content");
+    }
+    if (want_order && (order_rc.overran() || (whole && !order_rc.consumed_exactly()))) {
+        bad("input order: section length does not match its content");
+    }
+}
+
+}  // namespace ptet::codec

@@ -1,0 +1,29 @@
+#pragma once
+// Vsplit decoder: applies one chunk to a ReplayState (spec/FORMAT.md, "Vsplit chunk").
+// Safe on hostile input: every count is checked before it is used or allocated, every read
+// is bounds-checked, unknown major versions and trailing bytes are refused; anything wrong
+// throws ptet::Error naming `what` (the archive and the chunk).
+#include "codec/replay.h"
+
+#include <cstdint>
+#include <string>
+
+namespace ptet::codec {
+
+// What the archive's chunk table says this chunk holds; the chunk header must agree.
+struct ChunkExpect {
+    std::uint64_t first_split = 0;
+    std::uint64_t splits = 0;
+    std::uint64_t first_tet = 0;
+    std::uint64_t tets = 0;
+    std::uint64_t input_vertices = 0;  // bounds for input ids
+    std::uint64_t input_tets = 0;
+};
+
+// Decodes splits up to `stop_split` (at most the chunk's end) into `state`. With
+// state.topology false only heads and values are decoded; with state.input_order the input
+// ids too. When the whole chunk is decoded every section must be consumed exactly.
+void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
+                  ReplayState& state, std::size_t stop_split, const std::string& what);
+
+}  // namespace ptet::codec

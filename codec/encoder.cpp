@@ -1,0 +1,383 @@
+#include "codec/encoder.h"
+
+#include "codec/bytes.h"
+#include "codec/models.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace ptet::codec {
+
+namespace {
+
+std::size_t cell_width_of(const TetMesh& mesh) {
+    std::size_t w = 0;
+    for (const auto& f : mesh.cell_fields) w += static_cast<std::size_t>(f.components);
+    return w;
+}
+
+[[noreturn]] void contract(const std::string& what) { throw std::logic_error("vsplit encoder: " + what); }
+
+std::uint64_t residual(std::int64_t key, std::int64_t predicted) {
+    return zigzag(static_cast<std::int64_t>(static_cast<std::uint64_t>(key) - static_cast<std::uint64_t>(predicted)));
+}
+
+void put_section(std::vector<std::uint8_t>& out, const std::vector<std::uint8_t>& section) {
+    put_varint(out, section.size());
+    out.insert(out.end(), section.begin(), section.end());
+}
+
+// Signed volume from the values the vertices show at this level (a figure, not decoded data).
+double tet_volume(const ReplayState& state, const Tet& t) {
+    const std::size_t w = state.vertex_width;
+    const double* p[4];
+    for (int i = 0; i < 4; ++i) p[i] = state.vertex_values.data() + static_cast<std::size_t>(t[i]) * w;
+    const double a[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+    const double b[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+    const double c[3] = {p[3][0] - p[0][0], p[3][1] - p[0][1], p[3][2] - p[0][2]};
+    return (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+}
+
+}  // namespace
+
+ChunkEncoder::ChunkEncoder(const Progressive& progressive, StreamLayout layout)
+    : p_(progressive), layout_(std::move(layout)) {
+    vertex_width_ = vertex_value_size(p_.mesh);
+    cell_width_ = cell_width_of(p_.mesh);
+    if (layout_.vertex_columns.size() != vertex_width_ || layout_.cell_columns.size() != cell_width_) {
+        contract("layout columns do not match the mesh's fields");
+    }
+    const std::size_t n = p_.mesh.points.size();
+    const std::size_t splits = p_.splits();
+    // Children lists of the split forest (CSR), then preorder intervals by an explicit stack.
+    std::vector<std::int64_t> child_begin(n + 1, 0);
+    for (std::size_t k = 0; k < splits; ++k) ++child_begin[static_cast<std::size_t>(p_.split_parent[k]) + 1];
+    for (std::size_t i = 0; i < n; ++i) child_begin[i + 1] += child_begin[i];
+    parent_begin_ = child_begin;
+    std::vector<std::int64_t> fill(child_begin.begin(), child_begin.end() - 1);
+    std::vector<VertexId> children(splits);
+    parent_splits_.resize(splits);
+    for (std::size_t k = 0; k < splits; ++k) {
+        const auto u = static_cast<std::size_t>(p_.split_parent[k]);
+        parent_splits_[static_cast<std::size_t>(fill[u])] = static_cast<std::int64_t>(k);
+        children[static_cast<std::size_t>(fill[u]++)] = p_.base_vertices + static_cast<VertexId>(k);
+    }
+    tin_.assign(n, 0);
+    tout_.assign(n, 0);
+    int clock = 0;
+    std::vector<std::pair<VertexId, std::int64_t>> stack;
+    for (VertexId root = 0; root < p_.base_vertices; ++root) {
+        stack.push_back({root, child_begin[root]});
+        tin_[root] = clock++;
+        while (!stack.empty()) {
+            auto& [x, next] = stack.back();
+            if (next < child_begin[x + 1]) {
+                const VertexId c = children[static_cast<std::size_t>(next++)];
+                tin_[c] = clock++;
+                stack.push_back({c, child_begin[c]});
+            } else {
+                tout_[x] = clock;
+                stack.pop_back();
+            }
+        }
+    }
+}
+
+VertexId ChunkEncoder::resolve(VertexId w, VertexId vertices) const {
+    while (w >= vertices) w = p_.split_parent[static_cast<std::size_t>(w - p_.base_vertices)];
+    return w;
+}
+
+void ChunkEncoder::value_at(VertexId x, std::size_t level, double* out) const {
+    if (p_.placement == Placement::midpoint) {
+        const auto begin = parent_splits_.begin() + parent_begin_[x];
+        const auto end = parent_splits_.begin() + parent_begin_[x + 1];
+        const auto it = std::lower_bound(begin, end, static_cast<std::int64_t>(level));
+        if (it != end) {
+            std::copy_n(p_.split_coarse_values.begin() + *it * static_cast<std::int64_t>(vertex_width_), vertex_width_, out);
+            return;
+        }
+    }
+    const Vec3& q = p_.mesh.points[x];
+    out[0] = q[0];
+    out[1] = q[1];
+    out[2] = q[2];
+    std::size_t o = 3;
+    for (const auto& f : p_.mesh.point_fields) {
+        for (int c = 0; c < f.components; ++c) out[o++] = f.values[static_cast<std::size_t>(x) * f.components + c];
+    }
+}
+
+ReplayState ChunkEncoder::initial_state() const {
+    ReplayState s;
+    s.vertex_width = vertex_width_;
+    s.cell_width = cell_width_;
+    s.input_order = true;
+    const VertexId nb = p_.base_vertices;
+    s.vertex_values.resize(static_cast<std::size_t>(nb) * vertex_width_);
+    for (VertexId x = 0; x < nb; ++x) value_at(x, 0, s.vertex_values.data() + static_cast<std::size_t>(x) * vertex_width_);
+    const TetId nt = p_.level_tets.at(0);
+    std::vector<Tet> tets(static_cast<std::size_t>(nt));
+    for (TetId t = 0; t < nt; ++t) {
+        for (int c = 0; c < 4; ++c) tets[t][c] = resolve(p_.mesh.tets[t][c], nb);
+    }
+    set_level_tets(s, std::move(tets));
+    s.cell_values.resize(static_cast<std::size_t>(nt) * cell_width_);
+    for (TetId t = 0; t < nt; ++t) {
+        std::size_t o = 0;
+        for (const auto& f : p_.mesh.cell_fields) {
+            for (int c = 0; c < f.components; ++c) {
+                s.cell_values[static_cast<std::size_t>(t) * cell_width_ + o++] = f.values[static_cast<std::size_t>(t) * f.components + c];
+            }
+        }
+    }
+    s.level_tets = {nt};
+    s.input_vertex.assign(p_.input_vertex.begin(), p_.input_vertex.begin() + nb);
+    s.input_tet.assign(p_.input_tet.begin(), p_.input_tet.begin() + nt);
+    return s;
+}
+
+std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t end_split, SectionBytes* bytes,
+                                               std::vector<double>* volume_delta) const {
+    const std::size_t k0 = state.level;
+    if (end_split < k0 || end_split > p_.splits()) contract("chunk range outside the splits");
+    if (!state.topology || !state.input_order) contract("the encoder needs the full state");
+    const std::size_t W = vertex_width_, Wc = cell_width_;
+    const bool midpoint = p_.placement == Placement::midpoint;
+
+    RangeEncoder heads_rc, topo_rc, order_rc;
+    HeadModels heads;
+    TopologyModels topo;
+    OrderModels order;
+    std::vector<std::uint64_t> vertex_res, cell_res;
+    Star star;
+    std::vector<char> moved, coded;
+    std::vector<double> row(W), u_row(W);
+
+    for (std::size_t k = k0; k < end_split; ++k) {
+        const VertexId nv = p_.base_vertices + static_cast<VertexId>(k);
+        const VertexId v = nv;
+        const VertexId u = p_.split_parent[k];
+        const TetId t_begin = p_.level_tets[k], t_end = p_.level_tets[k + 1];
+        if (u < 0 || u >= nv || t_end < t_begin) contract("split " + std::to_string(k) + " is malformed");
+        heads.parent.encode(heads_rc, static_cast<std::uint64_t>(nv - 1 - u));
+        heads.created.encode(heads_rc, static_cast<std::uint64_t>(t_end - t_begin));
+
+        analyse_star(state, u, star);
+        double volume_change = 0;
+        if (volume_delta) {
+            for (TetId t : star.tets) volume_change -= tet_volume(state, state.tets[t]);
+        }
+
+        // Values: v's row, predicted from u's value at level k; midpoint: u's new row too.
+        value_at(v, k + 1, row.data());
+        const double* u_old = state.vertex_values.data() + static_cast<std::size_t>(u) * W;
+        if (midpoint) {
+            for (std::size_t c = 0; c < W; ++c) {
+                if (value_key(layout_.vertex_columns[c], u_old[c]) !=
+                    value_key(layout_.vertex_columns[c], p_.split_coarse_values[k * W + c])) {
+                    contract("split " + std::to_string(k) + ": coarse value differs from the replayed one");
+                }
+            }
+        }
+        for (std::size_t c = 0; c < W; ++c) {
+            const auto& col = layout_.vertex_columns[c];
+            vertex_res.push_back(residual(value_key(col, row[c]), value_key(col, u_old[c])));
+        }
+        if (midpoint) {
+            value_at(u, k + 1, u_row.data());
+            for (std::size_t c = 0; c < W; ++c) {
+                const auto& col = layout_.vertex_columns[c];
+                vertex_res.push_back(residual(value_key(col, u_row[c]), value_key(col, u_old[c])));
+            }
+            state.split_coarse_values.insert(state.split_coarse_values.end(), u_old, u_old + W);
+        }
+        state.vertex_values.insert(state.vertex_values.end(), row.begin(), row.end());
+        if (midpoint) std::copy(u_row.begin(), u_row.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u) * W);
+
+        // Topology: which star tets move to v, in breadth-first order.
+        const int d = static_cast<int>(star.tets.size());
+        moved.assign(d, 0);
+        coded.assign(d, 0);
+        for (int i = 0; i < d; ++i) {
+            const VertexId fine = p_.mesh.tets[star.tets[i]][star.corner[i]];
+            moved[i] = in_subtree(v, fine) ? 1 : 0;
+        }
+        for (int n = 0; n < d; ++n) {
+            const int i = star.order[n];
+            int m = 0, s = 0;
+            coded_neighbours(star, i, coded, moved, m, s);
+            const int ctx = n == 0 ? kFirstMovedContext : moved_context(m, s);
+            topo_rc.bit(topo.moved[ctx], static_cast<unsigned>(moved[i]));
+            coded[i] = 1;
+        }
+
+        // The re-created tets at level k + 1, as (a, b) pairs beside u and v.
+        struct Created {
+            Tet corners;
+            VertexId a, b;
+        };
+        std::vector<Created> created;
+        for (TetId t = t_begin; t < t_end; ++t) {
+            Created c;
+            int nu = 0, nvv = 0;
+            VertexId other[4];
+            int no = 0;
+            for (int i = 0; i < 4; ++i) {
+                c.corners[i] = resolve(p_.mesh.tets[t][i], nv + 1);
+                if (c.corners[i] == u) {
+                    ++nu;
+                } else if (c.corners[i] == v) {
+                    ++nvv;
+                } else {
+                    other[no++] = c.corners[i];
+                }
+            }
+            if (nu != 1 || nvv != 1 || other[0] == other[1]) {
+                contract("tet " + std::to_string(t) + " re-created by split " + std::to_string(k) +
+                         " does not hold the split edge once");
+            }
+            c.a = std::min(other[0], other[1]);
+            c.b = std::max(other[0], other[1]);
+            created.push_back(c);
+        }
+        const int m = static_cast<int>(created.size());
+        std::vector<int> canonical;  // indices into `created`
+        std::vector<char> matched(m, 0);
+        for (int e = 0; e < static_cast<int>(star.edges.size()); ++e) {
+            const int cls = candidate_class(star, e, moved);
+            if (cls < 0) continue;
+            int hit = -1;
+            for (int j = 0; j < m; ++j) {
+                if (!matched[j] && created[j].a == star.edges[e][0] && created[j].b == star.edges[e][1]) {
+                    hit = j;
+                    break;
+                }
+            }
+            topo_rc.bit(topo.candidate[cls], hit >= 0 ? 1u : 0u);
+            if (hit >= 0) {
+                matched[hit] = 1;
+                canonical.push_back(hit);
+            }
+        }
+        const int link_bits = bits_for(star.link_vertices.size());
+        const int global_bits = bits_for(static_cast<std::uint64_t>(nv));
+        const auto put_ref = [&](VertexId x) {
+            const auto it = std::lower_bound(star.link_vertices.begin(), star.link_vertices.end(), x);
+            if (it != star.link_vertices.end() && *it == x) {
+                topo_rc.bit(topo.extra_in_link, 1);
+                topo_rc.direct(static_cast<std::uint32_t>(it - star.link_vertices.begin()), link_bits);
+            } else {
+                topo_rc.bit(topo.extra_in_link, 0);
+                topo_rc.direct(static_cast<std::uint32_t>(x), global_bits);
+            }
+        };
+        for (int j = 0; j < m; ++j) {
+            if (matched[j]) continue;
+            put_ref(created[j].a);
+            put_ref(created[j].b);
+            canonical.push_back(j);
+        }
+        // Their order: Lehmer digits of the true order over the canonical one.
+        std::vector<int> remaining = canonical;
+        for (int j = 0; j < m; ++j) {
+            const int digit = static_cast<int>(std::find(remaining.begin(), remaining.end(), j) - remaining.begin());
+            const int left = static_cast<int>(remaining.size());
+            if (left <= 16) {
+                topo.digit[std::min(left - 1, kPermutationContexts - 1)].encode(topo_rc, static_cast<std::uint32_t>(digit));
+            } else {
+                topo.long_digit.encode(topo_rc, static_cast<std::uint64_t>(digit));
+            }
+            remaining.erase(remaining.begin() + digit);
+        }
+        // Their corner order: slot of u, slot of v among the rest, whether a and b swap.
+        std::vector<Tet> new_tets;
+        for (int j = 0; j < m; ++j) {
+            const Tet& t = created[j].corners;
+            const int slot_u = static_cast<int>(std::find(t.begin(), t.end(), u) - t.begin());
+            int slot_v = 0;
+            for (int s = 0; s < 4; ++s) {
+                if (s == slot_u) continue;
+                if (t[s] == v) break;
+                ++slot_v;
+            }
+            const Tet plain = place_corners(u, v, created[j].a, created[j].b, slot_u, slot_v, false);
+            const bool swap = plain != t;
+            topo.u_slot.encode(topo_rc, static_cast<std::uint32_t>(slot_u));
+            topo.v_slot[slot_u].encode(topo_rc, static_cast<std::uint32_t>(slot_v));
+            topo_rc.bit(topo.swap[orientation_context(state, plain) * 4 + slot_u], swap ? 1u : 0u);
+            new_tets.push_back(t);
+        }
+
+        // Input order, before the mesh changes (reference tets are star tets of level k).
+        order.vertex.encode(order_rc, zigzag(static_cast<std::int64_t>(p_.input_vertex[v]) - state.input_vertex[u]));
+        for (int j = 0; j < m; ++j) {
+            const TetId id = p_.input_tet[t_begin + j];
+            if (j == 0) {
+                const int e = find_edge(star, created[0].a, created[0].b);
+                std::int64_t predicted = 0;
+                if (e >= 0) {
+                    predicted = state.input_tet[star.tets[star.edge_tets[star.edge_begin[e]]]];
+                } else if (t_begin > 0) {
+                    predicted = state.input_tet[t_begin - 1];
+                }
+                order.first_tet.encode(order_rc, zigzag(id - predicted));
+            } else {
+                order.next_tet.encode(order_rc, zigzag(static_cast<std::int64_t>(id) - p_.input_tet[t_begin + j - 1]));
+            }
+        }
+        state.input_vertex.push_back(p_.input_vertex[v]);
+        state.input_tet.insert(state.input_tet.end(), p_.input_tet.begin() + t_begin, p_.input_tet.begin() + t_end);
+
+        apply_topology(state, star, v, moved, new_tets);
+        if (volume_delta) {
+            for (TetId t : star.tets) volume_change += tet_volume(state, state.tets[t]);
+            for (const Tet& t : new_tets) volume_change += tet_volume(state, t);
+            volume_delta->push_back(volume_change);
+        }
+
+        // Cell values of the re-created tets, each predicted from the tet before it.
+        for (TetId t = t_begin; t < t_end; ++t) {
+            std::size_t o = 0;
+            for (const auto& f : p_.mesh.cell_fields) {
+                for (int c = 0; c < f.components; ++c, ++o) {
+                    const auto& col = layout_.cell_columns[o];
+                    const double x = f.values[static_cast<std::size_t>(t) * f.components + c];
+                    const std::int64_t predicted =
+                        t > 0 ? value_key(col, state.cell_values[static_cast<std::size_t>(t - 1) * Wc + o]) : 0;
+                    cell_res.push_back(residual(value_key(col, x), predicted));
+                    state.cell_values.push_back(x);
+                }
+            }
+        }
+        state.split_parent.push_back(u);
+        state.level_tets.push_back(t_end);
+        state.level = k + 1;
+    }
+
+    const std::size_t splits = end_split - k0;
+    std::vector<std::uint8_t> sections[kSectionCount];
+    sections[static_cast<int>(Section::heads)] = heads_rc.finish();
+    sections[static_cast<int>(Section::vertex_values)] = pack_planes(vertex_res, vertex_res.size() / (W ? W : 1), W);
+    sections[static_cast<int>(Section::topology)] = topo_rc.finish();
+    sections[static_cast<int>(Section::cell_values)] = pack_planes(cell_res, Wc ? cell_res.size() / Wc : 0, Wc);
+    sections[static_cast<int>(Section::input_order)] = order_rc.finish();
+
+    std::vector<std::uint8_t> out(std::begin(kChunkMagic), std::end(kChunkMagic));
+    out.push_back(kStreamMajor);
+    out.push_back(kStreamMinor);
+    put_varint(out, k0);
+    put_varint(out, splits);
+    put_varint(out, static_cast<std::uint64_t>(p_.level_tets[k0]));
+    put_varint(out, static_cast<std::uint64_t>(p_.level_tets[end_split] - p_.level_tets[k0]));
+    const std::size_t header = out.size();
+    for (const auto& s : sections) put_section(out, s);
+    if (bytes) {
+        bytes->header += header;
+        for (int i = 0; i < kSectionCount; ++i) bytes->section[i] += sections[i].size();
+    }
+    return out;
+}
+
+}  // namespace ptet::codec

@@ -1,0 +1,48 @@
+#pragma once
+// Vsplit encoder: turns the splits of a Progressive into independently decodable chunks
+// (spec/FORMAT.md, "Vsplit chunk"). Each chunk starts from the mesh the previous chunks
+// built; the encoder keeps that mesh in a ReplayState exactly as the decoder does.
+#include "codec/replay.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace ptet::codec {
+
+// Bytes of each section of the chunks written so far.
+struct SectionBytes {
+    std::uint64_t header = 0;
+    std::uint64_t section[kSectionCount] = {};
+};
+
+class ChunkEncoder {
+public:
+    // `progressive` must outlive the encoder; its values must already lie on the grid of any
+    // quantized column of `layout`.
+    ChunkEncoder(const Progressive& progressive, StreamLayout layout);
+
+    // Level 0 as the decoder starts from it (input order tracked).
+    ReplayState initial_state() const;
+
+    // Encodes splits [state.level, end_split) and advances `state` past them.
+    // With `volume_delta`, appends per split the change of the total signed volume it makes.
+    std::vector<std::uint8_t> encode(ReplayState& state, std::size_t end_split, SectionBytes* bytes = nullptr,
+                                     std::vector<double>* volume_delta = nullptr) const;
+
+    // The value vertex x shows at `level` (vertex_width doubles).
+    void value_at(VertexId x, std::size_t level, double* out) const;
+    const StreamLayout& layout() const { return layout_; }
+
+private:
+    VertexId resolve(VertexId w, VertexId vertices) const;
+    bool in_subtree(VertexId root, VertexId w) const { return tin_[root] <= tin_[w] && tin_[w] < tout_[root]; }
+
+    const Progressive& p_;
+    StreamLayout layout_;
+    std::size_t vertex_width_ = 0, cell_width_ = 0;
+    std::vector<int> tin_, tout_;                 // preorder interval of each vertex in the split forest
+    std::vector<std::int64_t> parent_begin_;      // CSR: the splits each vertex is the parent of
+    std::vector<std::int64_t> parent_splits_;
+};
+
+}  // namespace ptet::codec

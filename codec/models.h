@@ -1,0 +1,44 @@
+#pragma once
+// The adaptive models of the range-coded sections, created fresh for every chunk, so that a
+// chunk decodes without any state of the chunks before it.
+#include "codec/codec_constants.h"
+#include "codec/range_coder.h"
+
+#include <array>
+
+namespace ptet::codec {
+
+struct HeadModels {
+    UIntModel parent;   // vertices - 1 - u
+    UIntModel created;  // tets the split re-creates
+};
+
+struct TopologyModels {
+    std::array<std::uint16_t, kMovedContexts> moved;
+    std::array<std::uint16_t, kCandidateClasses> candidate;
+    std::uint16_t extra_in_link = kProbInit;
+    std::array<BitTreeModel<4>, kPermutationContexts> digit;
+    UIntModel long_digit;
+    BitTreeModel<2> u_slot;
+    std::array<BitTreeModel<2>, 4> v_slot;
+    std::array<std::uint16_t, kOrientContexts * 4> swap;
+    TopologyModels() {
+        moved.fill(kProbInit);
+        candidate.fill(kProbInit);
+        swap.fill(kProbInit);
+    }
+};
+
+struct OrderModels {
+    UIntModel vertex;     // zigzag(input id of v - input id of u)
+    UIntModel first_tet;  // zigzag(input id of the first re-created tet - that of its reference tet)
+    UIntModel next_tet;   // zigzag(input id - previous input id) for the others
+};
+
+// Context of a moved bit from the already coded face neighbours in the star.
+inline int moved_context(int moved_neighbours, int kept_neighbours) {
+    return (moved_neighbours < 2 ? moved_neighbours : 2) * 3 + (kept_neighbours < 2 ? kept_neighbours : 2);
+}
+constexpr int kFirstMovedContext = 9;
+
+}  // namespace ptet::codec

@@ -1,0 +1,204 @@
+#include "codec/replay.h"
+
+#include "mesh/predicates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <tuple>
+
+namespace ptet::codec {
+
+std::int64_t value_key(const ColumnCoding& column, double value) {
+    if (column.coding == ValueCoding::quantized) {
+        return static_cast<std::int64_t>(std::llround((value - column.origin) / column.step));
+    }
+    std::int64_t key;
+    std::memcpy(&key, &value, sizeof key);
+    return key;
+}
+
+double key_value(const ColumnCoding& column, std::int64_t key) {
+    if (column.coding == ValueCoding::quantized) return column.origin + static_cast<double>(key) * column.step;
+    double value;
+    std::memcpy(&value, &key, sizeof value);
+    return value;
+}
+
+void set_level_tets(ReplayState& state, std::vector<Tet> tets) {
+    state.tets = std::move(tets);
+    state.incident.assign(static_cast<std::size_t>(state.vertex_count()), {});
+    for (std::size_t t = 0; t < state.tets.size(); ++t) {
+        for (VertexId w : state.tets[t]) state.incident[w].push_back(static_cast<TetId>(t));
+    }
+}
+
+void analyse_star(const ReplayState& state, VertexId u, Star& star) {
+    star.u = u;
+    star.tets = state.incident[u];
+    const std::size_t d = star.tets.size();
+    star.corner.resize(d);
+    star.link.resize(3 * d);
+    struct Entry {
+        VertexId a, b;
+        int tet;
+    };
+    std::vector<Entry> entries;
+    entries.reserve(3 * d);
+    for (std::size_t i = 0; i < d; ++i) {
+        const Tet& t = state.tets[star.tets[i]];
+        VertexId other[3];
+        int n = 0;
+        for (int c = 0; c < 4; ++c) {
+            if (t[c] == u) {
+                star.corner[i] = c;
+            } else if (n < 3) {
+                other[n++] = t[c];
+            }
+        }
+        std::sort(other, other + 3);
+        for (int j = 0; j < 3; ++j) star.link[3 * i + j] = other[j];
+        entries.push_back({other[0], other[1], static_cast<int>(i)});
+        entries.push_back({other[0], other[2], static_cast<int>(i)});
+        entries.push_back({other[1], other[2], static_cast<int>(i)});
+    }
+    std::sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
+        return std::tie(x.a, x.b, x.tet) < std::tie(y.a, y.b, y.tet);
+    });
+    star.edges.clear();
+    star.edge_begin.clear();
+    star.edge_tets.clear();
+    star.tet_edges.assign(d, {-1, -1, -1});
+    std::vector<int> filled(d, 0);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        if (i == 0 || entries[i].a != entries[i - 1].a || entries[i].b != entries[i - 1].b) {
+            star.edges.push_back({entries[i].a, entries[i].b});
+            star.edge_begin.push_back(static_cast<int>(star.edge_tets.size()));
+        }
+        const int e = static_cast<int>(star.edges.size()) - 1;
+        const int t = entries[i].tet;
+        star.edge_tets.push_back(t);
+        if (filled[t] < 3) star.tet_edges[t][filled[t]++] = e;
+    }
+    star.edge_begin.push_back(static_cast<int>(star.edge_tets.size()));
+
+    // Breadth-first order over faces through u; unreached tets start new searches in order.
+    star.order.clear();
+    std::vector<char> seen(d, 0);
+    for (std::size_t root = 0; root < d; ++root) {
+        if (seen[root]) continue;
+        seen[root] = 1;
+        std::size_t head = star.order.size();
+        star.order.push_back(static_cast<int>(root));
+        while (head < star.order.size()) {
+            const int i = star.order[head++];
+            for (int e : star.tet_edges[i]) {
+                if (e < 0) continue;
+                for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
+                    const int j = star.edge_tets[k];
+                    if (!seen[j]) {
+                        seen[j] = 1;
+                        star.order.push_back(j);
+                    }
+                }
+            }
+        }
+    }
+    star.link_vertices = star.link;
+    std::sort(star.link_vertices.begin(), star.link_vertices.end());
+    star.link_vertices.erase(std::unique(star.link_vertices.begin(), star.link_vertices.end()), star.link_vertices.end());
+}
+
+int candidate_class(const Star& star, int edge, const std::vector<char>& moved) {
+    int m = 0, s = 0;
+    for (int k = star.edge_begin[edge]; k < star.edge_begin[edge + 1]; ++k) {
+        if (moved[star.edge_tets[k]]) {
+            ++m;
+        } else {
+            ++s;
+        }
+    }
+    if (m > 0 && s > 0) return 0;
+    if (m + s == 1) return m == 1 ? 1 : 2;
+    return -1;
+}
+
+void apply_topology(ReplayState& state, const Star& star, VertexId v, const std::vector<char>& moved,
+                    const std::vector<Tet>& created) {
+    const VertexId u = star.u;
+    if (state.incident.size() < static_cast<std::size_t>(v) + 1) state.incident.resize(static_cast<std::size_t>(v) + 1);
+    auto& keep = state.incident[u];
+    auto& to = state.incident[v];
+    keep.clear();
+    for (std::size_t i = 0; i < star.tets.size(); ++i) {
+        const TetId t = star.tets[i];
+        if (moved[i]) {
+            state.tets[t][star.corner[i]] = v;
+            to.push_back(t);
+        } else {
+            keep.push_back(t);
+        }
+    }
+    for (const Tet& t : created) {
+        const auto id = static_cast<TetId>(state.tets.size());
+        state.tets.push_back(t);
+        for (VertexId w : t) state.incident[w].push_back(id);
+    }
+}
+
+void coded_neighbours(const Star& star, int i, const std::vector<char>& coded, const std::vector<char>& moved,
+                      int& moved_count, int& kept_count) {
+    moved_count = kept_count = 0;
+    for (int e : star.tet_edges[i]) {
+        if (e < 0) continue;
+        for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
+            const int j = star.edge_tets[k];
+            if (j == i || !coded[j]) continue;
+            if (moved[j]) {
+                ++moved_count;
+            } else {
+                ++kept_count;
+            }
+        }
+    }
+}
+
+int find_edge(const Star& star, VertexId a, VertexId b) {
+    const std::array<VertexId, 2> key{a, b};
+    const auto it = std::lower_bound(star.edges.begin(), star.edges.end(), key);
+    if (it == star.edges.end() || *it != key) return -1;
+    return static_cast<int>(it - star.edges.begin());
+}
+
+Tet place_corners(VertexId u, VertexId v, VertexId a, VertexId b, int slot_u, int slot_v, bool swap) {
+    Tet t{-1, -1, -1, -1};
+    t[slot_u] = u;
+    int free_index = 0;
+    VertexId rest[2] = {swap ? b : a, swap ? a : b};
+    int r = 0;
+    for (int s = 0; s < 4; ++s) {
+        if (s == slot_u) continue;
+        if (free_index++ == slot_v) {
+            t[s] = v;
+        } else {
+            t[s] = rest[r++];
+        }
+    }
+    return t;
+}
+
+int orientation_context(const ReplayState& state, const Tet& t) {
+    const std::size_t w = state.vertex_width;
+    const auto point = [&](VertexId x) {
+        const double* p = state.vertex_values.data() + static_cast<std::size_t>(x) * w;
+        return Vec3{p[0], p[1], p[2]};
+    };
+    const Vec3 p[4] = {point(t[0]), point(t[1]), point(t[2]), point(t[3])};
+    for (const Vec3& q : p) {
+        // Non-finite coordinates have no orientation; the exact predicate must not see them.
+        if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) return 1;
+    }
+    return orient3d(p[0], p[1], p[2], p[3]) + 1;
+}
+
+}  // namespace ptet::codec

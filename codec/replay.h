@@ -1,0 +1,95 @@
+#pragma once
+// What the vsplit encoder and decoder both keep while they walk the levels: the mesh at the
+// current level (tets with their current corners, vertex -> tets incidence), the values
+// every vertex shows at that level, and the local analysis of a split vertex's star. Both
+// sides update it through the same functions, so they cannot drift apart.
+#include "codec/codec_constants.h"
+#include "mesh/tet_mesh.h"
+#include "progressive/progressive.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace ptet::codec {
+
+struct ColumnCoding {
+    ValueCoding coding = ValueCoding::lossless;
+    double origin = 0;  // quantized only
+    double step = 1;    // quantized only
+};
+
+// How every chunk of one archive is to be read; the archive stores it once.
+struct StreamLayout {
+    Placement placement = Placement::endpoint;
+    VertexId base_vertices = 0;
+    std::vector<ColumnCoding> vertex_columns;  // x, y, z, then every point-field component
+    std::vector<ColumnCoding> cell_columns;    // every cell-field component
+};
+
+std::int64_t value_key(const ColumnCoding& column, double value);
+double key_value(const ColumnCoding& column, std::int64_t key);
+
+struct ReplayState {
+    std::size_t level = 0;     // splits applied
+    bool topology = true;      // tets and incidence are kept (false: values only)
+    bool input_order = false;  // input ids are kept (needs a replay from the base)
+    std::size_t vertex_width = 0, cell_width = 0;
+    std::vector<double> vertex_values;  // per vertex, the value it shows at this level
+    std::vector<double> cell_values;    // per tet
+    std::vector<Tet> tets;              // corners at this level
+    std::vector<std::vector<TetId>> incident;  // per vertex, its tets in increasing order
+    std::vector<VertexId> split_parent;        // of every split applied
+    std::vector<TetId> level_tets;             // level_tets[k] for k = 0 .. level
+    std::vector<double> split_coarse_values;   // midpoint: u's value before each split
+    std::vector<VertexId> input_vertex;        // input_order only
+    std::vector<TetId> input_tet;              // input_order only
+
+    VertexId vertex_count() const { return static_cast<VertexId>(vertex_values.size() / (vertex_width ? vertex_width : 1)); }
+    TetId tet_count() const { return level_tets.back(); }
+};
+
+// Sets `tets` (the mesh of state.level) and rebuilds the incidence from it.
+void set_level_tets(ReplayState& state, std::vector<Tet> tets);
+
+// The tets around a vertex u at the current level, and how they touch each other.
+struct Star {
+    VertexId u = -1;
+    std::vector<TetId> tets;        // increasing
+    std::vector<int> corner;        // position of u in each tet
+    std::vector<VertexId> link;     // every other corner, 3 per tet
+    // Link edges (a < b) with the star tets holding them: edges sorted by (a, b); the tets of
+    // edge e are edge_tets[edge_begin[e] .. edge_begin[e + 1]).
+    std::vector<std::array<VertexId, 2>> edges;
+    std::vector<int> edge_begin;
+    std::vector<int> edge_tets;
+    std::vector<std::array<int, 3>> tet_edges;  // the three edges of each tet
+    std::vector<int> order;                      // breadth-first over shared faces
+    std::vector<VertexId> link_vertices;         // sorted, unique
+};
+void analyse_star(const ReplayState& state, VertexId u, Star& star);
+
+// Kinds of link edge a re-created tet (u, v, a, b) is likely to sit on, given the moved set.
+// Returns -1 if the edge is no candidate.
+int candidate_class(const Star& star, int edge, const std::vector<char>& moved);
+
+// Moves corner u -> v in the star tets flagged `moved` (indexed like star.tets) and appends
+// the re-created tets. The caller has already appended v's value.
+void apply_topology(ReplayState& state, const Star& star, VertexId v, const std::vector<char>& moved,
+                    const std::vector<Tet>& created);
+
+// Already coded face neighbours of star tet i that moved / stayed.
+void coded_neighbours(const Star& star, int i, const std::vector<char>& coded, const std::vector<char>& moved,
+                      int& moved_count, int& kept_count);
+
+// The edge (a, b) of the star's link, or -1.
+int find_edge(const Star& star, VertexId a, VertexId b);
+
+// A re-created tet from u's and v's corner slots (slot_v counts the slots u left free) and
+// whether a and b (a < b) take the two remaining slots swapped.
+Tet place_corners(VertexId u, VertexId v, VertexId a, VertexId b, int slot_u, int slot_v, bool swap);
+
+// Context of the swap bit: the exact orientation sign of the unswapped tet at this level
+// (0 negative, 1 flat, 2 positive).
+int orientation_context(const ReplayState& state, const Tet& unswapped);
+
+}  // namespace ptet::codec

@@ -1,0 +1,503 @@
+// The ptet archive, format version 1: spec/FORMAT.md.
+#include "format/archive.h"
+
+#include "codec/bytes.h"
+#include "codec/decoder.h"
+#include "codec/encoder.h"
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "format/h5.h"
+#include "format/layout.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <sys/stat.h>
+
+namespace ptet {
+
+namespace {
+
+using codec::ColumnCoding;
+using codec::ReplayState;
+using codec::StreamLayout;
+using namespace archive_layout;
+
+const char* placement_name(Placement p) { return p == Placement::midpoint ? "midpoint" : "endpoint"; }
+
+double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+    return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])) / 6;
+}
+
+std::size_t cell_width(const TetMesh& m) {
+    std::size_t w = 0;
+    for (const auto& f : m.cell_fields) w += static_cast<std::size_t>(f.components);
+    return w;
+}
+
+template <class T>
+std::vector<T> first_differences(const std::vector<T>& values) {
+    std::vector<T> out(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i) out[i] = i == 0 ? values[0] : values[i] - values[i - 1];
+    return out;
+}
+
+void check_progressive(const Progressive& p) {
+    const auto bad = [](const std::string& what) { throw std::logic_error("write_archive: " + what); };
+    const std::size_t n = p.mesh.points.size(), t = p.mesh.tets.size();
+    if (p.input_vertex.size() != n || p.input_tet.size() != t) bad("permutations do not match the mesh");
+    if (p.base_vertices < 0 || static_cast<std::size_t>(p.base_vertices) + p.splits() != n) bad("vertex counts disagree");
+    if (p.level_tets.size() != p.splits() + 1 || static_cast<std::size_t>(p.level_tets.back()) != t) bad("level_tets");
+    if (p.placement == Placement::midpoint && p.split_coarse_values.size() != p.splits() * vertex_value_size(p.mesh)) {
+        bad("midpoint values");
+    }
+    for (const auto& f : p.mesh.point_fields) {
+        if (f.values.size() != n * static_cast<std::size_t>(f.components)) bad("point field size");
+    }
+    for (const auto& f : p.mesh.cell_fields) {
+        if (f.values.size() != t * static_cast<std::size_t>(f.components)) bad("cell field size");
+    }
+}
+
+// Per column of vertex values: every value the column takes (fine and coarse).
+template <class F>
+void for_each_vertex_column_value(const Progressive& p, std::size_t column, F f) {
+    const std::size_t W = vertex_value_size(p.mesh);
+    if (column < 3) {
+        for (const auto& q : p.mesh.points) f(q[column]);
+    } else {
+        std::size_t o = 3;
+        for (const auto& fd : p.mesh.point_fields) {
+            if (column < o + fd.components) {
+                for (std::size_t i = 0; i < fd.tuples(); ++i) f(fd.values[i * fd.components + (column - o)]);
+                break;
+            }
+            o += fd.components;
+        }
+    }
+    for (std::size_t k = 0; k < p.split_coarse_values.size() / (W ? W : 1); ++k) f(p.split_coarse_values[k * W + column]);
+}
+
+ColumnCoding grid_for(double lo, double hi, int bits) {
+    ColumnCoding c;
+    if (bits <= 0 || !std::isfinite(lo) || !std::isfinite(hi)) return c;
+    c.coding = codec::ValueCoding::quantized;
+    c.origin = lo;
+    const double cells = std::ldexp(1.0, bits) - 1;
+    c.step = hi > lo ? (hi - lo) / cells : 1.0;
+    return c;
+}
+
+double snap(const ColumnCoding& c, double x) { return codec::key_value(c, codec::value_key(c, x)); }
+
+struct Quantization {
+    std::vector<ColumnCoding> vertex, cell;
+};
+
+Quantization plan_quantization(const Progressive& p, int bits) {
+    Quantization q;
+    const std::size_t W = vertex_value_size(p.mesh);
+    for (std::size_t c = 0; c < W; ++c) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        bool finite = true;
+        for_each_vertex_column_value(p, c, [&](double x) {
+            if (!std::isfinite(x)) finite = false;
+            lo = std::min(lo, x);
+            hi = std::max(hi, x);
+        });
+        q.vertex.push_back(finite && lo <= hi ? grid_for(lo, hi, bits) : ColumnCoding{});
+    }
+    for (const auto& f : p.mesh.cell_fields) {
+        for (int c = 0; c < f.components; ++c) {
+            double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+            bool finite = true;
+            for (std::size_t i = 0; i < f.tuples(); ++i) {
+                const double x = f.values[i * f.components + c];
+                if (!std::isfinite(x)) finite = false;
+                lo = std::min(lo, x);
+                hi = std::max(hi, x);
+            }
+            q.cell.push_back(finite && lo <= hi ? grid_for(lo, hi, bits) : ColumnCoding{});
+        }
+    }
+    return q;
+}
+
+Progressive apply_quantization(const Progressive& p, const Quantization& q) {
+    Progressive out = p;
+    const std::size_t W = vertex_value_size(p.mesh);
+    for (auto& pt : out.mesh.points) {
+        for (int c = 0; c < 3; ++c) pt[c] = snap(q.vertex[c], pt[c]);
+    }
+    std::size_t o = 3;
+    for (auto& f : out.mesh.point_fields) {
+        for (std::size_t i = 0; i < f.tuples(); ++i) {
+            for (int c = 0; c < f.components; ++c) f.values[i * f.components + c] = snap(q.vertex[o + c], f.values[i * f.components + c]);
+        }
+        o += f.components;
+    }
+    for (std::size_t i = 0; i < out.split_coarse_values.size(); ++i) {
+        out.split_coarse_values[i] = snap(q.vertex[i % W], out.split_coarse_values[i]);
+    }
+    o = 0;
+    for (auto& f : out.mesh.cell_fields) {
+        for (std::size_t i = 0; i < f.tuples(); ++i) {
+            for (int c = 0; c < f.components; ++c) f.values[i * f.components + c] = snap(q.cell[o + c], f.values[i * f.components + c]);
+        }
+        o += f.components;
+    }
+    return out;
+}
+
+// Field ranges (over all components) of the point fields, for normalising errors.
+std::vector<double> point_field_ranges(const TetMesh& m) {
+    std::vector<double> r;
+    for (const auto& f : m.point_fields) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (double x : f.values) {
+            if (!std::isfinite(x)) continue;
+            lo = std::min(lo, x);
+            hi = std::max(hi, x);
+        }
+        r.push_back(hi > lo ? hi - lo : 0.0);
+    }
+    return r;
+}
+
+void write_field_datasets(const h5::Group& g, const std::string& prefix, const std::vector<Field>& fields) {
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+        const auto& f = fields[i];
+        g.write(prefix + std::to_string(i), f.values, f.components > 1 ? static_cast<std::uint64_t>(f.components) : 0);
+    }
+}
+
+void write_vtkhdf(const h5::Group& root, const TetMesh& m) {
+    const h5::Group g = root.create_group("VTKHDF");
+    g.set_attribute<std::int64_t>("Version", std::vector<std::int64_t>{1, 0});
+    g.set_string_attribute("Type", "UnstructuredGrid");
+    const auto n = static_cast<std::int64_t>(m.points.size()), t = static_cast<std::int64_t>(m.tets.size());
+    g.write("NumberOfPoints", std::vector<std::int64_t>{n});
+    g.write("NumberOfCells", std::vector<std::int64_t>{t});
+    g.write("NumberOfConnectivityIds", std::vector<std::int64_t>{4 * t});
+    std::vector<double> points;
+    points.reserve(m.points.size() * 3);
+    for (const auto& p : m.points) points.insert(points.end(), p.begin(), p.end());
+    g.write("Points", points, 3);
+    std::vector<std::int64_t> connectivity, offsets{0};
+    for (const auto& tet : m.tets) {
+        connectivity.insert(connectivity.end(), tet.begin(), tet.end());
+        offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
+    }
+    g.write("Connectivity", connectivity);
+    g.write("Offsets", offsets);
+    g.write("Types", std::vector<std::uint8_t>(m.tets.size(), 10));  // VTK_TETRA
+    const h5::Group pd = g.create_group("PointData");
+    for (const auto& f : m.point_fields) pd.write(f.name, f.values, f.components > 1 ? static_cast<std::uint64_t>(f.components) : 0);
+    const h5::Group cd = g.create_group("CellData");
+    for (const auto& f : m.cell_fields) cd.write(f.name, f.values, f.components > 1 ? static_cast<std::uint64_t>(f.components) : 0);
+}
+
+std::vector<std::size_t> checkpoint_levels(const Progressive& p, const ArchiveOptions& o) {
+    std::vector<std::size_t> levels;
+    const std::size_t S = o.splits_per_chunk;
+    for (double f : o.checkpoint_fractions) {
+        if (!(f > 0) || !(f < 1)) continue;
+        const auto target = static_cast<std::int64_t>(std::llround(f * static_cast<double>(p.mesh.tets.size())));
+        const std::size_t level = level_with_tets(p, target);
+        std::size_t aligned = (level + S / 2) / S * S;  // nearest chunk boundary
+        if (aligned == 0 || aligned >= p.finest_level()) continue;
+        levels.push_back(aligned);
+    }
+    std::sort(levels.begin(), levels.end());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+    return levels;
+}
+
+}  // namespace
+
+Progressive quantized_progressive(const Progressive& progressive, int bits) {
+    if (bits == 0) return progressive;
+    return apply_quantization(progressive, plan_quantization(progressive, bits));
+}
+
+void write_archive(const std::string& path, const Progressive& input, const ArchiveOptions& options) {
+    check_progressive(input);
+    if (options.quantize_bits < 0 || options.quantize_bits > 52) {
+        throw Error(path + ": --quantize: expected 1 to 52 bits, found " + std::to_string(options.quantize_bits));
+    }
+    if (options.splits_per_chunk == 0) throw std::logic_error("write_archive: splits_per_chunk must be positive");
+    Quantization q = plan_quantization(input, options.quantize_bits);
+    const Progressive quantized = options.quantize_bits > 0 ? apply_quantization(input, q) : Progressive{};
+    const Progressive& p = options.quantize_bits > 0 ? quantized : input;
+    const std::size_t W = vertex_value_size(p.mesh), Wc = cell_width(p.mesh);
+
+    StreamLayout layout;
+    layout.placement = p.placement;
+    layout.base_vertices = p.base_vertices;
+    layout.vertex_columns = q.vertex;
+    layout.cell_columns = q.cell;
+    const codec::ChunkEncoder encoder(p, layout);
+    ReplayState state = encoder.initial_state();
+
+    AtomicFile out(path);
+    h5::File file = h5::File::create(out.temp_path());
+    const h5::Group root = file.root();
+    const h5::Group top = root.create_group("ptet");
+    top.set_attribute<std::int32_t>("format_version", std::vector<std::int32_t>{kArchiveFormatMajor, kArchiveFormatMinor});
+    top.set_string_attribute("creator", options.creator);
+    top.set_string_attribute("input_name", options.input_name);
+    top.set_attribute<std::int64_t>("input_vertices", static_cast<std::int64_t>(p.mesh.points.size()));
+    top.set_attribute<std::int64_t>("input_tets", static_cast<std::int64_t>(p.mesh.tets.size()));
+    top.set_attribute<std::int64_t>("base_vertices", p.base_vertices);
+    top.set_attribute<std::int64_t>("base_tets", p.level_tets[0]);
+    top.set_attribute<std::int64_t>("splits", static_cast<std::int64_t>(p.splits()));
+    top.set_string_attribute("placement", placement_name(p.placement));
+    top.set_attribute<std::int32_t>("quantize_bits", options.quantize_bits);
+    top.set_attribute<std::int64_t>("splits_per_chunk", static_cast<std::int64_t>(options.splits_per_chunk));
+
+    const h5::Group params = top.create_group("parameters");
+    for (const auto& [name, value] : options.parameters) params.set_string_attribute(name, value);
+
+    // Fields and their value columns.
+    const std::vector<double> ranges = point_field_ranges(p.mesh);
+    const auto write_fields = [&](const std::string& name, const std::vector<Field>& fields) {
+        const h5::Group g = top.create_group(name);
+        for (std::size_t i = 0; i < fields.size(); ++i) {
+            const h5::Group f = g.create_group(std::to_string(i));
+            f.set_string_attribute("name", fields[i].name);
+            f.set_attribute<std::int32_t>("components", fields[i].components);
+        }
+    };
+    write_fields("point_fields", p.mesh.point_fields);
+    write_fields("cell_fields", p.mesh.cell_fields);
+    const auto write_columns = [&](const std::string& prefix, const std::vector<ColumnCoding>& cols, const std::vector<double>& bounds) {
+        std::vector<std::uint8_t> coding;
+        std::vector<double> origin, step;
+        for (const auto& c : cols) {
+            coding.push_back(static_cast<std::uint8_t>(c.coding));
+            origin.push_back(c.origin);
+            step.push_back(c.step);
+        }
+        const h5::Group g = top.open_group("columns");
+        g.write(prefix + "_coding", coding);
+        g.write(prefix + "_origin", origin);
+        g.write(prefix + "_step", step);
+        g.write(prefix + "_error_bound", bounds);
+    };
+    top.create_group("columns");
+    {
+        // The recorded bound: the largest difference quantization made in each column.
+        std::vector<double> vb(W, 0.0), cb(Wc, 0.0);
+        if (options.quantize_bits > 0) {
+            for (std::size_t c = 0; c < W; ++c) {
+                if (q.vertex[c].coding == codec::ValueCoding::quantized) vb[c] = q.vertex[c].step / 2;
+            }
+            for (std::size_t c = 0; c < Wc; ++c) {
+                if (q.cell[c].coding == codec::ValueCoding::quantized) cb[c] = q.cell[c].step / 2;
+            }
+        }
+        write_columns("vertex", q.vertex, vb);
+        write_columns("cell", q.cell, cb);
+    }
+
+    // Base mesh: level 0 as the replay starts from it.
+    {
+        const h5::Group base = top.create_group("base");
+        const std::size_t nb = static_cast<std::size_t>(p.base_vertices);
+        std::vector<double> points(nb * 3);
+        for (std::size_t i = 0; i < nb; ++i) {
+            for (int c = 0; c < 3; ++c) points[i * 3 + c] = state.vertex_values[i * W + c];
+        }
+        base.write("points", points, 3);
+        std::size_t o = 3;
+        for (std::size_t f = 0; f < p.mesh.point_fields.size(); ++f) {
+            const int comps = p.mesh.point_fields[f].components;
+            std::vector<double> values(nb * static_cast<std::size_t>(comps));
+            for (std::size_t i = 0; i < nb; ++i) {
+                for (int c = 0; c < comps; ++c) values[i * comps + c] = state.vertex_values[i * W + o + c];
+            }
+            base.write("point_field_" + std::to_string(f), values, comps > 1 ? static_cast<std::uint64_t>(comps) : 0);
+            o += static_cast<std::size_t>(comps);
+        }
+        std::vector<std::int32_t> tets;
+        for (const Tet& t : state.tets) tets.insert(tets.end(), t.begin(), t.end());
+        base.write("tets", tets, 4);
+        std::vector<Field> base_cells;
+        o = 0;
+        for (const auto& f : p.mesh.cell_fields) {
+            Field b{f.name, f.components, {}};
+            for (std::size_t t = 0; t < state.tets.size(); ++t) {
+                for (int c = 0; c < f.components; ++c) b.values.push_back(state.cell_values[t * Wc + o + c]);
+            }
+            o += static_cast<std::size_t>(f.components);
+            base_cells.push_back(std::move(b));
+        }
+        write_field_datasets(base, "cell_field_", base_cells);
+        base.write("input_vertex_delta", first_differences(state.input_vertex));
+        base.write("input_tet_delta", first_differences(state.input_tet));
+    }
+
+    // Level 0 figures.
+    double volume = 0;
+    for (const Tet& t : state.tets) {
+        const auto pt = [&](VertexId x) {
+            const double* v = state.vertex_values.data() + static_cast<std::size_t>(x) * W;
+            return Vec3{v[0], v[1], v[2]};
+        };
+        volume += signed_volume(pt(t[0]), pt(t[1]), pt(t[2]), pt(t[3]));
+    }
+
+    // Vsplit chunks, checkpoints on their boundaries.
+    const std::size_t S = options.splits_per_chunk;
+    const std::vector<std::size_t> cp_levels = checkpoint_levels(p, options);
+    std::vector<std::vector<std::int32_t>> checkpoints;
+    std::vector<std::uint8_t> stream;
+    std::vector<std::int64_t> table;
+    codec::SectionBytes section_bytes;
+    std::vector<double> volume_delta;
+    for (std::size_t k0 = 0; k0 < p.splits(); k0 += S) {
+        const std::size_t k1 = std::min(p.splits(), k0 + S);
+        const std::vector<std::uint8_t> chunk = encoder.encode(state, k1, &section_bytes, &volume_delta);
+        table.insert(table.end(), {static_cast<std::int64_t>(stream.size()), static_cast<std::int64_t>(chunk.size()),
+                                   static_cast<std::int64_t>(crc32_of(chunk.data(), chunk.size())), static_cast<std::int64_t>(k0),
+                                   static_cast<std::int64_t>(k1 - k0), p.level_tets[k0],
+                                   p.level_tets[k1] - p.level_tets[k0]});
+        stream.insert(stream.end(), chunk.begin(), chunk.end());
+        if (std::binary_search(cp_levels.begin(), cp_levels.end(), k1)) {
+            std::vector<std::int32_t> tets;
+            tets.reserve(state.tets.size() * 4);
+            for (const Tet& t : state.tets) tets.insert(tets.end(), t.begin(), t.end());
+            checkpoints.push_back(std::move(tets));
+        }
+    }
+    // The replay must have rebuilt the hierarchy exactly.
+    if (state.tets != p.mesh.tets || state.input_vertex != p.input_vertex || state.input_tet != p.input_tet) {
+        throw std::logic_error("write_archive: the encoder's replay does not reproduce the hierarchy");
+    }
+    {
+        const h5::Group vs = top.create_group("vsplits");
+        vs.write("bytes", stream, 0, h5::DatasetOptions{std::uint64_t(1) << 20, false, 0, false});
+        vs.write("chunks", table, kChunkColumns);
+        std::vector<std::int64_t> sb{static_cast<std::int64_t>(section_bytes.header)};
+        for (auto b : section_bytes.section) sb.push_back(static_cast<std::int64_t>(b));
+        vs.set_attribute<std::int64_t>("section_bytes", sb);
+    }
+    {
+        const h5::Group cp = top.create_group("checkpoints");
+        std::vector<std::int64_t> lv(cp_levels.begin(), cp_levels.end());
+        cp.write("levels", lv);
+        for (std::size_t i = 0; i < checkpoints.size(); ++i) cp.write("tets_" + std::to_string(i), checkpoints[i], 4);
+    }
+
+    // Level index.
+    {
+        const std::size_t L = p.splits() + 1;
+        std::vector<std::int64_t> vertices(L), tets(L), chunk(L), split_in_chunk(L), offset(L);
+        std::vector<double> volumes(L);
+        volumes[0] = volume;
+        for (std::size_t k = 0; k < p.splits(); ++k) volumes[k + 1] = volumes[k] + volume_delta[k];
+        const double finest = volumes.back();
+        std::vector<float> volume_change(L);
+        for (std::size_t k = 0; k < L; ++k) {
+            vertices[k] = p.base_vertices + static_cast<std::int64_t>(k);
+            tets[k] = p.level_tets[k];
+            chunk[k] = static_cast<std::int64_t>(std::min(k, p.splits() ? p.splits() - 1 : 0) / S);
+            if (p.splits() == 0) chunk[k] = -1;
+            split_in_chunk[k] = chunk[k] < 0 ? 0 : static_cast<std::int64_t>(k) - chunk[k] * static_cast<std::int64_t>(S);
+            offset[k] = chunk[k] < 0 ? 0 : table[static_cast<std::size_t>(chunk[k]) * kChunkColumns + kByteOffset];
+            volume_change[k] = finest != 0 ? static_cast<float>((volumes[k] - finest) / std::fabs(finest)) : 0.0f;
+        }
+        // Field errors: per split the normalised largest difference between the removed
+        // vertex's value and the value of the vertex it was collapsed onto; per level the
+        // largest over the splits still to come (so it never grows toward finer levels).
+        const std::size_t F = p.mesh.point_fields.size();
+        std::vector<float> field_error(F * L, 0.0f);
+        std::vector<double> vrow(W), urow(W);
+        std::vector<double> running(F, 0.0);
+        for (std::size_t k = p.splits(); k-- > 0;) {
+            const VertexId v = p.base_vertices + static_cast<VertexId>(k);
+            encoder.value_at(v, k + 1, vrow.data());
+            encoder.value_at(p.split_parent[k], k, urow.data());
+            std::size_t o = 3;
+            for (std::size_t f = 0; f < F; ++f) {
+                const int comps = p.mesh.point_fields[f].components;
+                double e = 0;
+                for (int c = 0; c < comps; ++c) {
+                    const double d = std::fabs(vrow[o + c] - urow[o + c]);
+                    if (std::isfinite(d)) e = std::max(e, d);
+                }
+                if (ranges[f] > 0) e /= ranges[f];
+                running[f] = std::max(running[f], e);
+                field_error[f * L + k] = static_cast<float>(running[f]);
+                o += static_cast<std::size_t>(comps);
+            }
+        }
+        const h5::Group lv = top.create_group("levels");
+        lv.write("vertices", vertices);
+        lv.write("tets", tets);
+        lv.write("chunk", chunk);
+        lv.write("split_in_chunk", split_in_chunk);
+        lv.write("byte_offset", offset);
+        lv.write("volume_change", volume_change);
+        lv.write("field_error", field_error, F > 0 ? L : 0);
+    }
+
+    // Preview for VTK.
+    std::int64_t preview_tets = options.preview_tets;
+    if (preview_tets < 0) preview_tets = static_cast<std::int64_t>(p.mesh.tets.size() / 100);
+    const std::size_t preview_level = level_with_tets(p, preview_tets);
+    top.set_attribute<std::int64_t>("preview_level", static_cast<std::int64_t>(preview_level));
+    write_vtkhdf(root, extract_level(p, preview_level));
+
+    file.close();
+    out.commit();
+}
+
+namespace archive_layout {
+
+std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
+    return static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), data, static_cast<uInt>(size)));
+}
+
+TetMesh mesh_from_state(const codec::ReplayState& s, const std::vector<FieldShape>& point_fields,
+                        const std::vector<FieldShape>& cell_fields) {
+    TetMesh m;
+    const std::size_t W = s.vertex_width, Wc = s.cell_width;
+    const std::size_t n = static_cast<std::size_t>(s.vertex_count());
+    const std::size_t t = static_cast<std::size_t>(s.tet_count());
+    m.points.resize(n);
+    for (std::size_t i = 0; i < n; ++i) m.points[i] = {s.vertex_values[i * W], s.vertex_values[i * W + 1], s.vertex_values[i * W + 2]};
+    std::size_t o = 3;
+    for (const auto& shape : point_fields) {
+        Field fd{shape.name, shape.components, {}};
+        fd.values.resize(n * static_cast<std::size_t>(fd.components));
+        for (std::size_t i = 0; i < n; ++i) {
+            for (int c = 0; c < fd.components; ++c) fd.values[i * fd.components + c] = s.vertex_values[i * W + o + c];
+        }
+        o += static_cast<std::size_t>(fd.components);
+        m.point_fields.push_back(std::move(fd));
+    }
+    m.tets.assign(s.tets.begin(), s.tets.begin() + static_cast<std::ptrdiff_t>(t));
+    o = 0;
+    for (const auto& shape : cell_fields) {
+        Field fd{shape.name, shape.components, {}};
+        fd.values.resize(t * static_cast<std::size_t>(fd.components));
+        for (std::size_t i = 0; i < t; ++i) {
+            for (int c = 0; c < fd.components; ++c) fd.values[i * fd.components + c] = s.cell_values[i * Wc + o + c];
+        }
+        o += static_cast<std::size_t>(fd.components);
+        m.cell_fields.push_back(std::move(fd));
+    }
+    return m;
+}
+
+}  // namespace archive_layout
+
+}  // namespace ptet

@@ -1,0 +1,124 @@
+#pragma once
+// The ptet archive: one HDF5 file holding a whole progressive tetrahedralization, from which
+// any level is extracted by a bounded replay. spec/FORMAT.md is the contract; this is the
+// reader and writer of format version 1.
+#include "common/error.h"
+#include "mesh/tet_mesh.h"
+#include "progressive/progressive.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ptet {
+
+constexpr int kArchiveFormatMajor = 1;  // a reader refuses any other major version
+constexpr int kArchiveFormatMinor = 0;  // newer minors are read for what this reader knows
+
+struct ArchiveOptions {
+    std::string creator = "ptet 0.1.0";
+    std::string input_name;  // the input file, as given
+    // Every simplification parameter, as name and text value (stored as attributes).
+    std::vector<std::pair<std::string, std::string>> parameters;
+    std::int64_t preview_tets = -1;  // the /VTKHDF level: the smallest with this many tets; -1: 1 % of the input
+    int quantize_bits = 0;           // 0: lossless; 1..52: coordinates and fields on a uniform grid
+    std::size_t splits_per_chunk = 8192;
+    // Checkpoints at the chunk boundaries nearest to these fractions of the input's tets.
+    std::vector<double> checkpoint_fractions = {1.0 / 64, 1.0 / 16, 1.0 / 4};
+};
+
+// Writes `progressive` to `path` through a temporary file renamed at the end. Throws
+// ptet::Error on I/O failure, std::logic_error if `progressive` is inconsistent.
+void write_archive(const std::string& path, const Progressive& progressive, const ArchiveOptions& options = {});
+
+// The grid a quantized archive puts `progressive` on (what reading it back gives): values
+// snapped per column. Lossless (bits 0) returns the input unchanged.
+Progressive quantized_progressive(const Progressive& progressive, int bits);
+
+struct LevelInfo {
+    std::int64_t vertices = 0;
+    std::int64_t tets = 0;
+    double volume_change = 0;          // (volume of this level - volume of the finest) / volume of the finest
+    std::vector<double> field_error;   // per point field: the collapse error bound (spec/FORMAT.md)
+};
+
+struct ArchiveSummary {
+    int version_major = 0, version_minor = 0;
+    std::string creator, input_name, placement;
+    std::vector<std::pair<std::string, std::string>> parameters;
+    std::int64_t input_vertices = 0, input_tets = 0;
+    std::int64_t base_vertices = 0, base_tets = 0;
+    std::int64_t levels = 0, chunks = 0, preview_level = 0, preview_tets = 0;
+    std::vector<std::int64_t> checkpoint_levels;
+    int quantize_bits = 0;
+    std::vector<double> error_bounds;  // per vertex column (x, y, z, point components), 0 if lossless
+    struct FieldInfo {
+        std::string name;
+        int components = 1;
+        bool cell = false;
+    };
+    std::vector<FieldInfo> fields;
+    // Bytes in the file, by region (dataset storage after filters).
+    std::uint64_t file_bytes = 0, base_bytes = 0, vsplit_bytes = 0, checkpoint_bytes = 0, index_bytes = 0,
+                  preview_bytes = 0, metadata_bytes = 0;
+    // Vsplit bytes by section: header, heads, vertex values, topology, cell values, input order.
+    std::vector<std::uint64_t> vsplit_section_bytes;
+};
+
+struct VerifyReport {
+    std::vector<std::string> problems;  // empty when everything holds
+    std::vector<std::string> checked;   // what was checked, one line each
+    bool ok() const { return problems.empty(); }
+};
+
+class Archive {
+public:
+    // Reads the metadata, the chunk table and the checkpoint list; throws ptet::Error if the
+    // file is not a ptet archive, has a newer major version, or is inconsistent.
+    static Archive open(const std::string& path);
+
+    const std::string& path() const { return path_; }
+    std::size_t levels() const { return static_cast<std::size_t>(splits_) + 1; }
+    std::size_t finest_level() const { return static_cast<std::size_t>(splits_); }
+    LevelInfo level_info(std::size_t level) const;
+
+    // The smallest level with at least `tets` tets (the finest if none has that many).
+    std::size_t level_with_tets(std::int64_t tets) const;
+    // The level whose tet count is nearest to ratio * input tets (ratio in (0, 1]).
+    std::size_t level_for_ratio(double ratio) const;
+    // The coarsest level whose every point-field error is at most `error`.
+    std::size_t level_for_field_error(double error) const;
+
+    // Level `level`; the finest level comes in the input's own order (equal to the input),
+    // coarser levels in the archive's order (vertex i of level k is vertex i of every finer one).
+    TetMesh extract(std::size_t level) const;
+    // Level `level` in the archive's order, the finest included.
+    TetMesh extract_renumbered(std::size_t level) const;
+    // Everything: the Progressive the archive was written from (after quantization).
+    Progressive read_progressive() const;
+
+    // Every checksum, every chunk decoded, every checkpoint and the preview against the
+    // replay, the level index against the replay; with `original` the finest level against it.
+    VerifyReport verify(const TetMesh* original = nullptr) const;
+    ArchiveSummary summary() const;
+
+    struct Impl;
+    Archive(const Archive&) = delete;
+    Archive(Archive&&) noexcept;
+    ~Archive();
+
+private:
+    Archive();
+    std::string path_;
+    std::int64_t splits_ = 0;
+    std::unique_ptr<Impl> impl_;
+};
+
+Archive open_archive(const std::string& path);
+
+// Whether `path` names an archive by its extension (.ptet.h5, or .h5 / .hdf5 in general).
+bool is_archive_path(const std::string& path);
+
+}  // namespace ptet

@@ -1,0 +1,625 @@
+// Reading a ptet archive (format version 1, spec/FORMAT.md): open, level queries, extraction
+// by replay from the nearest checkpoint, verification and the summary.
+#include "codec/decoder.h"
+#include "common/error.h"
+#include "format/archive.h"
+#include "format/h5.h"
+#include "format/layout.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sys/stat.h>
+
+namespace ptet {
+
+using namespace archive_layout;
+using codec::ReplayState;
+
+struct Archive::Impl {
+    h5::File file;
+    std::string path;
+    int major = 0, minor = 0;
+    std::int64_t input_vertices = 0, input_tets = 0, base_vertices = 0, base_tets = 0, splits = 0;
+    std::int64_t splits_per_chunk = 1, preview_level = 0;
+    int quantize_bits = 0;
+    codec::StreamLayout layout;
+    std::vector<FieldShape> point_fields, cell_fields;
+    std::vector<double> vertex_bounds;
+    std::vector<std::int64_t> chunks;  // the chunk table, kChunkColumns per row
+    std::vector<std::int64_t> checkpoint_levels;
+    // The level index, read on first use.
+    mutable bool levels_loaded = false;
+    mutable std::vector<std::int64_t> level_tets;
+    mutable std::vector<float> volume_change, field_error;
+
+    explicit Impl(h5::File f) : file(std::move(f)) {}
+
+    h5::Group top() const { return file.root().open_group("ptet"); }
+    [[noreturn]] void bad(const std::string& place, const std::string& what) const { fail(path, place, what); }
+    std::size_t chunk_count() const { return chunks.size() / kChunkColumns; }
+    std::int64_t chunk(std::size_t c, ChunkColumn col) const { return chunks[c * kChunkColumns + col]; }
+
+    void load_levels() const;
+    ReplayState base_state(bool input_order) const;
+    std::vector<std::uint8_t> chunk_bytes(std::size_t c) const;
+    void run_chunk(ReplayState& state, std::size_t c, std::size_t stop) const;
+    void run_to(ReplayState& state, std::size_t level) const;
+    ReplayState state_at(std::size_t level) const;
+    std::vector<Tet> checkpoint_tets(std::size_t i) const;
+};
+
+namespace {
+
+template <class T>
+std::vector<T> read_checked(const h5::Group& g, const std::string& name, std::uint64_t rows, std::uint64_t width,
+                            const std::string& file) {
+    const h5::Dataset d = g.open_dataset(name);
+    const auto s = d.shape();
+    const bool ok = width == 0 ? (s.size() == 1 && s[0] == rows) : (s.size() == 2 && s[0] == rows && s[1] == width);
+    if (!ok) {
+        std::string found;
+        for (auto x : s) found += (found.empty() ? "" : " x ") + std::to_string(x);
+        fail(file, d.path(), "expected " + std::to_string(rows) + (width ? " x " + std::to_string(width) : "") +
+                                 " elements, found " + (found.empty() ? "a scalar" : found));
+    }
+    return d.read<T>();
+}
+
+std::int64_t scalar_int(const h5::Group& g, const std::string& name) {
+    const auto v = g.attribute<std::int64_t>(name);
+    if (v.size() != 1) fail(g.file(), g.path() + "@" + name, "expected one value, found " + std::to_string(v.size()));
+    return v[0];
+}
+
+}  // namespace
+
+Archive::Archive() = default;
+Archive::Archive(Archive&&) noexcept = default;
+Archive::~Archive() = default;
+
+Archive open_archive(const std::string& path) { return Archive::open(path); }
+
+bool is_archive_path(const std::string& path) {
+    const auto ends = [&](const std::string& s) { return path.size() >= s.size() && path.compare(path.size() - s.size(), s.size(), s) == 0; };
+    return ends(".ptet.h5") || ends(".h5") || ends(".hdf5");
+}
+
+Archive Archive::open(const std::string& path) {
+    Archive a;
+    a.path_ = path;
+    a.impl_ = std::make_unique<Impl>(h5::File::open_read(path));
+    Impl& m = *a.impl_;
+    m.path = path;
+    const h5::Group root = m.file.root();
+    if (!root.exists("ptet")) m.bad("/ptet", "expected a ptet archive (group /ptet), found none");
+    const h5::Group top = root.open_group("ptet");
+    const auto version = top.attribute<std::int32_t>("format_version");
+    if (version.size() != 2) m.bad("/ptet@format_version", "expected two integers (major, minor)");
+    m.major = version[0];
+    m.minor = version[1];
+    if (m.major != kArchiveFormatMajor) {
+        m.bad("/ptet@format_version", "archive format version " + std::to_string(m.major) + "." + std::to_string(m.minor) +
+                                          "; this reader reads version " + std::to_string(kArchiveFormatMajor) + ".x only");
+    }
+    m.input_vertices = scalar_int(top, "input_vertices");
+    m.input_tets = scalar_int(top, "input_tets");
+    m.base_vertices = scalar_int(top, "base_vertices");
+    m.base_tets = scalar_int(top, "base_tets");
+    m.splits = scalar_int(top, "splits");
+    m.splits_per_chunk = scalar_int(top, "splits_per_chunk");
+    m.preview_level = scalar_int(top, "preview_level");
+    const auto qb = top.attribute<std::int32_t>("quantize_bits");
+    m.quantize_bits = qb.empty() ? 0 : qb[0];
+    if (m.input_vertices < 0 || m.input_vertices > kMaxElements || m.input_tets < 0 || m.input_tets > kMaxElements ||
+        m.base_vertices < 0 || m.base_vertices > m.input_vertices || m.base_tets < 0 || m.base_tets > m.input_tets ||
+        m.splits != m.input_vertices - m.base_vertices || m.splits_per_chunk < 1 || m.preview_level < 0 ||
+        m.preview_level > m.splits) {
+        m.bad("/ptet", "inconsistent counts in the attributes");
+    }
+    const std::string placement = top.string_attribute("placement");
+    if (placement == "endpoint") {
+        m.layout.placement = Placement::endpoint;
+    } else if (placement == "midpoint") {
+        m.layout.placement = Placement::midpoint;
+    } else {
+        m.bad("/ptet@placement", "expected endpoint or midpoint, found '" + placement + "'");
+    }
+    m.layout.base_vertices = static_cast<VertexId>(m.base_vertices);
+    const auto read_fields = [&](const std::string& name, std::vector<FieldShape>& out) {
+        const h5::Group g = top.open_group(name);
+        const std::size_t n = g.member_names().size();
+        for (std::size_t i = 0; i < n; ++i) {
+            const h5::Group f = g.open_group(std::to_string(i));
+            FieldShape s{f.string_attribute("name"), 0};
+            const auto comps = f.attribute<std::int32_t>("components");
+            if (comps.size() != 1 || comps[0] < 1 || comps[0] > kMaxFieldComponents) {
+                m.bad(f.path(), "expected 1 to 9 components");
+            }
+            s.components = comps[0];
+            out.push_back(s);
+        }
+    };
+    read_fields("point_fields", m.point_fields);
+    read_fields("cell_fields", m.cell_fields);
+    std::size_t W = 3, Wc = 0;
+    for (const auto& f : m.point_fields) W += static_cast<std::size_t>(f.components);
+    for (const auto& f : m.cell_fields) Wc += static_cast<std::size_t>(f.components);
+    const h5::Group cols = top.open_group("columns");
+    const auto read_columns = [&](const std::string& prefix, std::size_t width, std::vector<codec::ColumnCoding>& out,
+                                  std::vector<double>* bounds) {
+        const auto coding = read_checked<std::uint8_t>(cols, prefix + "_coding", width, 0, path);
+        const auto origin = read_checked<double>(cols, prefix + "_origin", width, 0, path);
+        const auto step = read_checked<double>(cols, prefix + "_step", width, 0, path);
+        const auto bound = read_checked<double>(cols, prefix + "_error_bound", width, 0, path);
+        for (std::size_t c = 0; c < width; ++c) {
+            codec::ColumnCoding col;
+            if (coding[c] == static_cast<std::uint8_t>(codec::ValueCoding::quantized)) {
+                if (!std::isfinite(origin[c]) || !(step[c] > 0) || !std::isfinite(step[c])) {
+                    m.bad(cols.path() + "/" + prefix + "_step", "expected a positive finite step");
+                }
+                col.coding = codec::ValueCoding::quantized;
+                col.origin = origin[c];
+                col.step = step[c];
+            } else if (coding[c] != 0) {
+                m.bad(cols.path() + "/" + prefix + "_coding", "unknown value coding " + std::to_string(coding[c]));
+            }
+            out.push_back(col);
+        }
+        if (bounds) *bounds = bound;
+    };
+    read_columns("vertex", W, m.layout.vertex_columns, &m.vertex_bounds);
+    read_columns("cell", Wc, m.layout.cell_columns, nullptr);
+
+    // The chunk table must tile the splits, the re-created tets and the byte stream.
+    const h5::Group vs = top.open_group("vsplits");
+    const auto S = static_cast<std::uint64_t>(m.splits_per_chunk);
+    const std::uint64_t nchunks = (static_cast<std::uint64_t>(m.splits) + S - 1) / S;
+    m.chunks = read_checked<std::int64_t>(vs, "chunks", nchunks, kChunkColumns, path);
+    const auto stream_shape = vs.open_dataset("bytes").shape();
+    if (stream_shape.size() != 1) m.bad("/ptet/vsplits/bytes", "expected a byte array");
+    std::int64_t offset = 0, split = 0, tet = m.base_tets;
+    for (std::size_t c = 0; c < nchunks; ++c) {
+        const std::string place = "/ptet/vsplits/chunks row " + std::to_string(c);
+        if (m.chunk(c, kByteOffset) != offset || m.chunk(c, kByteSize) < 0 || m.chunk(c, kFirstSplit) != split ||
+            m.chunk(c, kSplits) != std::min<std::int64_t>(m.splits_per_chunk, m.splits - split) ||
+            m.chunk(c, kFirstTet) != tet || m.chunk(c, kTets) < 0 || m.chunk(c, kCrc32) < 0 ||
+            m.chunk(c, kCrc32) > 0xFFFFFFFFll) {
+            m.bad(place, "chunk does not continue where the previous one ended");
+        }
+        offset += m.chunk(c, kByteSize);
+        split += m.chunk(c, kSplits);
+        tet += m.chunk(c, kTets);
+        if (offset > static_cast<std::int64_t>(stream_shape[0]) || tet > m.input_tets) m.bad(place, "chunk outside the stream");
+    }
+    if (split != m.splits || tet != m.input_tets || offset != static_cast<std::int64_t>(stream_shape[0])) {
+        m.bad("/ptet/vsplits/chunks", "chunks do not cover the splits, tets and bytes exactly");
+    }
+    const h5::Group cp = top.open_group("checkpoints");
+    m.checkpoint_levels = cp.open_dataset("levels").read<std::int64_t>();
+    for (std::size_t i = 0; i < m.checkpoint_levels.size(); ++i) {
+        const std::int64_t L = m.checkpoint_levels[i];
+        if (L <= 0 || L >= m.splits || L % m.splits_per_chunk != 0 || (i > 0 && L <= m.checkpoint_levels[i - 1])) {
+            m.bad("/ptet/checkpoints/levels", "checkpoint level " + std::to_string(L) + " is not a chunk boundary in order");
+        }
+    }
+    a.splits_ = m.splits;
+    return a;
+}
+
+void Archive::Impl::load_levels() const {
+    if (levels_loaded) return;
+    const h5::Group lv = top().open_group("levels");
+    const auto L = static_cast<std::uint64_t>(splits + 1);
+    level_tets = read_checked<std::int64_t>(lv, "tets", L, 0, path);
+    volume_change = read_checked<float>(lv, "volume_change", L, 0, path);
+    const std::uint64_t F = point_fields.size();
+    field_error = F > 0 ? read_checked<float>(lv, "field_error", F, L, path) : std::vector<float>{};
+    for (std::size_t k = 0; k < L; ++k) {
+        if ((k == 0 && level_tets[0] != base_tets) || (k > 0 && level_tets[k] < level_tets[k - 1]) ||
+            level_tets[k] > input_tets) {
+            fail(path, "/ptet/levels/tets", "tet counts must grow from the base to the input");
+        }
+    }
+    levels_loaded = true;
+}
+
+ReplayState Archive::Impl::base_state(bool input_order) const {
+    const h5::Group base = top().open_group("base");
+    ReplayState s;
+    s.input_order = input_order;
+    s.vertex_width = layout.vertex_columns.size();
+    s.cell_width = layout.cell_columns.size();
+    const auto nb = static_cast<std::uint64_t>(base_vertices), nt = static_cast<std::uint64_t>(base_tets);
+    const auto points = read_checked<double>(base, "points", nb, 3, path);
+    s.vertex_values.resize(nb * s.vertex_width);
+    for (std::size_t i = 0; i < nb; ++i) {
+        for (int c = 0; c < 3; ++c) s.vertex_values[i * s.vertex_width + c] = points[i * 3 + c];
+    }
+    std::size_t o = 3;
+    for (std::size_t f = 0; f < point_fields.size(); ++f) {
+        const auto comps = static_cast<std::size_t>(point_fields[f].components);
+        const auto values = read_checked<double>(base, "point_field_" + std::to_string(f), nb, comps > 1 ? comps : 0, path);
+        for (std::size_t i = 0; i < nb; ++i) {
+            for (std::size_t c = 0; c < comps; ++c) s.vertex_values[i * s.vertex_width + o + c] = values[i * comps + c];
+        }
+        o += comps;
+    }
+    const auto tets = read_checked<std::int32_t>(base, "tets", nt, 4, path);
+    std::vector<Tet> level0(nt);
+    for (std::size_t t = 0; t < nt; ++t) {
+        for (int c = 0; c < 4; ++c) {
+            const std::int32_t x = tets[t * 4 + c];
+            if (x < 0 || x >= base_vertices) fail(path, "/ptet/base/tets", "tet " + std::to_string(t) + " names vertex " + std::to_string(x) + ", outside the base");
+            level0[t][c] = x;
+        }
+    }
+    set_level_tets(s, std::move(level0));
+    s.cell_values.resize(nt * s.cell_width);
+    o = 0;
+    for (std::size_t f = 0; f < cell_fields.size(); ++f) {
+        const auto comps = static_cast<std::size_t>(cell_fields[f].components);
+        const auto values = read_checked<double>(base, "cell_field_" + std::to_string(f), nt, comps > 1 ? comps : 0, path);
+        for (std::size_t i = 0; i < nt; ++i) {
+            for (std::size_t c = 0; c < comps; ++c) s.cell_values[i * s.cell_width + o + c] = values[i * comps + c];
+        }
+        o += comps;
+    }
+    s.level_tets = {static_cast<TetId>(base_tets)};
+    if (input_order) {
+        const auto dv = read_checked<std::int32_t>(base, "input_vertex_delta", nb, 0, path);
+        const auto dt = read_checked<std::int32_t>(base, "input_tet_delta", nt, 0, path);
+        std::int64_t x = 0;
+        for (std::size_t i = 0; i < nb; ++i) {
+            x = (i == 0 ? 0 : x) + dv[i];
+            if (x < 0 || x >= input_vertices) fail(path, "/ptet/base/input_vertex_delta", "input id out of range");
+            s.input_vertex.push_back(static_cast<VertexId>(x));
+        }
+        for (std::size_t i = 0; i < nt; ++i) {
+            x = (i == 0 ? 0 : x) + dt[i];
+            if (x < 0 || x >= input_tets) fail(path, "/ptet/base/input_tet_delta", "input id out of range");
+            s.input_tet.push_back(static_cast<TetId>(x));
+        }
+    }
+    return s;
+}
+
+std::vector<std::uint8_t> Archive::Impl::chunk_bytes(std::size_t c) const {
+    const h5::Dataset d = top().open_group("vsplits").open_dataset("bytes");
+    const auto bytes = d.read_rows<std::uint8_t>(static_cast<std::uint64_t>(chunk(c, kByteOffset)),
+                                                 static_cast<std::uint64_t>(chunk(c, kByteSize)));
+    if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(chunk(c, kCrc32))) {
+        fail(path, "/ptet/vsplits chunk " + std::to_string(c), "CRC32 mismatch: the chunk is damaged");
+    }
+    return bytes;
+}
+
+void Archive::Impl::run_chunk(ReplayState& state, std::size_t c, std::size_t stop) const {
+    const std::vector<std::uint8_t> bytes = chunk_bytes(c);
+    codec::ChunkExpect e;
+    e.first_split = static_cast<std::uint64_t>(chunk(c, kFirstSplit));
+    e.splits = static_cast<std::uint64_t>(chunk(c, kSplits));
+    e.first_tet = static_cast<std::uint64_t>(chunk(c, kFirstTet));
+    e.tets = static_cast<std::uint64_t>(chunk(c, kTets));
+    e.input_vertices = static_cast<std::uint64_t>(input_vertices);
+    e.input_tets = static_cast<std::uint64_t>(input_tets);
+    codec::decode_chunk(bytes.data(), bytes.size(), layout, e, state, stop,
+                        path + ": /ptet/vsplits chunk " + std::to_string(c));
+}
+
+void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
+    while (state.level < level) {
+        const std::size_t c = state.level / static_cast<std::size_t>(splits_per_chunk);
+        run_chunk(state, c, level);
+    }
+}
+
+std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i) const {
+    const std::int64_t L = checkpoint_levels[i];
+    const std::size_t c = static_cast<std::size_t>(L / splits_per_chunk);
+    const std::int64_t tets_at = chunk(c, kFirstTet);
+    const std::string name = "tets_" + std::to_string(i);
+    const auto raw = read_checked<std::int32_t>(top().open_group("checkpoints"), name, static_cast<std::uint64_t>(tets_at), 4, path);
+    std::vector<Tet> tets(static_cast<std::size_t>(tets_at));
+    const std::int64_t nv = base_vertices + L;
+    for (std::size_t t = 0; t < tets.size(); ++t) {
+        for (int k = 0; k < 4; ++k) {
+            const std::int32_t x = raw[t * 4 + k];
+            if (x < 0 || x >= nv) fail(path, "/ptet/checkpoints/" + name, "tet " + std::to_string(t) + " names a vertex outside the level");
+            tets[t][k] = x;
+        }
+    }
+    return tets;
+}
+
+ReplayState Archive::Impl::state_at(std::size_t level) const {
+    std::size_t cp = checkpoint_levels.size();
+    for (std::size_t i = 0; i < checkpoint_levels.size(); ++i) {
+        if (static_cast<std::size_t>(checkpoint_levels[i]) <= level) cp = i;
+    }
+    ReplayState s = base_state(false);
+    if (cp < checkpoint_levels.size()) {
+        // Values (cheap) up to the checkpoint, then its tets, then the full replay.
+        s.topology = false;
+        s.tets.clear();
+        s.incident.clear();
+        run_to(s, static_cast<std::size_t>(checkpoint_levels[cp]));
+        set_level_tets(s, checkpoint_tets(cp));
+        s.topology = true;
+    }
+    run_to(s, level);
+    return s;
+}
+
+LevelInfo Archive::level_info(std::size_t level) const {
+    if (level > finest_level()) throw Error(path_ + ": no level " + std::to_string(level) + " (the finest is " + std::to_string(finest_level()) + ")");
+    impl_->load_levels();
+    LevelInfo info;
+    info.vertices = impl_->base_vertices + static_cast<std::int64_t>(level);
+    info.tets = impl_->level_tets[level];
+    info.volume_change = impl_->volume_change[level];
+    const std::size_t L = levels();
+    for (std::size_t f = 0; f < impl_->point_fields.size(); ++f) info.field_error.push_back(impl_->field_error[f * L + level]);
+    return info;
+}
+
+std::size_t Archive::level_with_tets(std::int64_t tets) const {
+    impl_->load_levels();
+    const auto& lt = impl_->level_tets;
+    const auto it = std::lower_bound(lt.begin(), lt.end(), tets);
+    if (it == lt.end()) return finest_level();
+    return static_cast<std::size_t>(it - lt.begin());
+}
+
+std::size_t Archive::level_for_ratio(double ratio) const {
+    if (!(ratio > 0) || ratio > 1) throw Error(path_ + ": --ratio: expected a value in (0, 1], found " + std::to_string(ratio));
+    if (ratio == 1) return finest_level();
+    impl_->load_levels();
+    const auto target = static_cast<std::int64_t>(std::llround(ratio * static_cast<double>(impl_->input_tets)));
+    std::size_t k = level_with_tets(target);
+    if (k > 0 && target - impl_->level_tets[k - 1] < impl_->level_tets[k] - target) --k;
+    return k;
+}
+
+std::size_t Archive::level_for_field_error(double error) const {
+    if (!(error >= 0)) throw Error(path_ + ": --max-field-error: expected a value >= 0");
+    impl_->load_levels();
+    const std::size_t L = levels(), F = impl_->point_fields.size();
+    for (std::size_t k = 0; k < L; ++k) {
+        bool ok = true;
+        for (std::size_t f = 0; f < F; ++f) ok = ok && impl_->field_error[f * L + k] <= error;
+        if (ok) return k;
+    }
+    return finest_level();
+}
+
+TetMesh Archive::extract_renumbered(std::size_t level) const {
+    if (level > finest_level()) throw Error(path_ + ": no level " + std::to_string(level) + " (the finest is " + std::to_string(finest_level()) + ")");
+    const ReplayState s = impl_->state_at(level);
+    return mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
+}
+
+Progressive Archive::read_progressive() const {
+    ReplayState s = impl_->base_state(true);
+    impl_->run_to(s, finest_level());
+    Progressive p;
+    p.mesh = mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
+    p.base_vertices = static_cast<VertexId>(impl_->base_vertices);
+    p.split_parent = std::move(s.split_parent);
+    p.level_tets = std::move(s.level_tets);
+    p.placement = impl_->layout.placement;
+    p.split_coarse_values = std::move(s.split_coarse_values);
+    // The input ids must be permutations, or restoring the input order would be wrong.
+    const auto check_permutation = [&](const auto& ids, const char* what) {
+        std::vector<char> seen(ids.size(), 0);
+        for (auto x : ids) {
+            if (x < 0 || static_cast<std::size_t>(x) >= ids.size() || seen[x]) {
+                fail(path_, what, "input ids are not a permutation (id " + std::to_string(x) + " repeats or is out of range)");
+            }
+            seen[x] = 1;
+        }
+    };
+    check_permutation(s.input_vertex, "input vertex order");
+    check_permutation(s.input_tet, "input tet order");
+    p.input_vertex = std::move(s.input_vertex);
+    p.input_tet = std::move(s.input_tet);
+    return p;
+}
+
+TetMesh Archive::extract(std::size_t level) const {
+    if (level == finest_level()) return restore_input(read_progressive());
+    return extract_renumbered(level);
+}
+
+namespace {
+
+bool same_values(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](double x, double y) {
+               return std::memcmp(&x, &y, sizeof x) == 0;
+           });
+}
+
+// Quantized archives: same structure, every value within the recorded bound of its column.
+std::string within_bounds(const TetMesh& got, const TetMesh& original, const std::vector<double>& bounds) {
+    if (got.points.size() != original.points.size() || got.tets != original.tets) return "connectivity differs";
+    for (std::size_t i = 0; i < got.points.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            if (!(std::fabs(got.points[i][c] - original.points[i][c]) <= bounds[c] * (1 + 1e-9))) {
+                return "vertex " + std::to_string(i) + " coordinate " + std::to_string(c) + " outside the recorded bound";
+            }
+        }
+    }
+    std::size_t o = 3;
+    for (std::size_t f = 0; f < got.point_fields.size() && f < original.point_fields.size(); ++f) {
+        const auto& a = got.point_fields[f];
+        const auto& b = original.point_fields[f];
+        if (a.values.size() != b.values.size()) return "point field '" + a.name + "' size differs";
+        for (std::size_t i = 0; i < a.values.size(); ++i) {
+            const double bound = bounds[o + i % a.components];
+            if (!(std::fabs(a.values[i] - b.values[i]) <= bound * (1 + 1e-9))) return "point field '" + a.name + "' outside the recorded bound";
+        }
+        o += a.components;
+    }
+    return "";
+}
+
+}  // namespace
+
+VerifyReport Archive::verify(const TetMesh* original) const {
+    VerifyReport r;
+    const Impl& m = *impl_;
+    const auto attempt = [&](const std::string& what, const auto& f) {
+        try {
+            f();
+            r.checked.push_back(what);
+            return true;
+        } catch (const Error& e) {
+            r.problems.push_back(what + ": " + e.what());
+        } catch (const std::bad_alloc&) {
+            r.problems.push_back(what + ": out of memory (damaged sizes?)");
+        }
+        return false;
+    };
+    // 1. Every chunk's checksum.
+    std::size_t bad_chunks = 0;
+    for (std::size_t c = 0; c < m.chunk_count(); ++c) {
+        try {
+            (void)m.chunk_bytes(c);
+        } catch (const Error& e) {
+            ++bad_chunks;
+            r.problems.push_back(e.what());
+        }
+    }
+    if (bad_chunks == 0) r.checked.push_back("CRC32 of all " + std::to_string(m.chunk_count()) + " vsplit chunks");
+    // 2. The full replay: every chunk decoded, checkpoints and the level index against it.
+    Progressive p;
+    bool replayed = false;
+    if (bad_chunks == 0) {
+        replayed = attempt("decoding every chunk from the base", [&] {
+            ReplayState s = m.base_state(true);
+            for (std::size_t i = 0; i < m.checkpoint_levels.size(); ++i) {
+                m.run_to(s, static_cast<std::size_t>(m.checkpoint_levels[i]));
+                const std::vector<Tet> cp = m.checkpoint_tets(i);
+                if (cp != s.tets) {
+                    fail(m.path, "/ptet/checkpoints/tets_" + std::to_string(i),
+                         "checkpoint of level " + std::to_string(m.checkpoint_levels[i]) + " differs from the replay");
+                }
+            }
+            m.run_to(s, finest_level());
+        });
+        if (replayed) {
+            replayed = attempt("input order permutations", [&] { p = read_progressive(); });
+        }
+        if (replayed && !m.checkpoint_levels.empty()) {
+            r.checked.push_back(std::to_string(m.checkpoint_levels.size()) + " checkpoints equal the replay");
+        }
+    }
+    attempt("level index", [&] {
+        m.load_levels();
+        if (replayed) {
+            for (std::size_t k = 0; k < levels(); ++k) {
+                if (m.level_tets[k] != p.level_tets[k]) {
+                    fail(m.path, "/ptet/levels/tets", "level " + std::to_string(k) + " says " + std::to_string(m.level_tets[k]) +
+                                                          " tets, the replay gives " + std::to_string(p.level_tets[k]));
+                }
+            }
+        }
+        const std::size_t L = levels();
+        for (std::size_t f = 0; f < m.point_fields.size(); ++f) {
+            for (std::size_t k = 1; k < L; ++k) {
+                if (!(m.field_error[f * L + k] <= m.field_error[f * L + k - 1])) {
+                    fail(m.path, "/ptet/levels/field_error", "field error grows toward finer levels at level " + std::to_string(k));
+                }
+            }
+        }
+    });
+    // 3. The preview against its level.
+    if (replayed) {
+        attempt("preview /VTKHDF equals level " + std::to_string(m.preview_level), [&] {
+            const TetMesh level = extract_level(p, static_cast<std::size_t>(m.preview_level));
+            const h5::Group g = m.file.root().open_group("VTKHDF");
+            const auto n = static_cast<std::uint64_t>(level.points.size()), t = static_cast<std::uint64_t>(level.tets.size());
+            const auto points = read_checked<double>(g, "Points", n, 3, m.path);
+            const auto conn = read_checked<std::int64_t>(g, "Connectivity", 4 * t, 0, m.path);
+            for (std::size_t i = 0; i < n; ++i) {
+                for (int c = 0; c < 3; ++c) {
+                    if (std::memcmp(&points[i * 3 + c], &level.points[i][c], sizeof(double)) != 0) {
+                        fail(m.path, "/VTKHDF/Points", "point " + std::to_string(i) + " differs from the level");
+                    }
+                }
+            }
+            for (std::size_t i = 0; i < t; ++i) {
+                for (int c = 0; c < 4; ++c) {
+                    if (conn[i * 4 + c] != level.tets[i][c]) fail(m.path, "/VTKHDF/Connectivity", "tet " + std::to_string(i) + " differs from the level");
+                }
+            }
+            const h5::Group pd = g.open_group("PointData");
+            for (const auto& f : level.point_fields) {
+                const auto v = read_checked<double>(pd, f.name, n, f.components > 1 ? f.components : 0, m.path);
+                if (!same_values(v, f.values)) fail(m.path, "/VTKHDF/PointData/" + f.name, "differs from the level");
+            }
+        });
+    }
+    // 4. The original.
+    if (original && replayed) {
+        attempt("finest level equals " + std::string(m.quantize_bits ? "the original within the quantization bound" : "the original exactly"), [&] {
+            const TetMesh finest = restore_input(p);
+            const std::string diff = m.quantize_bits ? within_bounds(finest, *original, m.vertex_bounds) : first_difference(finest, *original);
+            if (!diff.empty()) fail(m.path, "finest level", "differs from the original: " + diff);
+        });
+    }
+    return r;
+}
+
+ArchiveSummary Archive::summary() const {
+    const Impl& m = *impl_;
+    ArchiveSummary s;
+    s.version_major = m.major;
+    s.version_minor = m.minor;
+    const h5::Group top = m.top();
+    s.creator = top.string_attribute("creator");
+    s.input_name = top.string_attribute("input_name");
+    s.placement = top.string_attribute("placement");
+    const h5::Group params = top.open_group("parameters");
+    for (const auto& name : params.attribute_names()) s.parameters.push_back({name, params.string_attribute(name)});
+    s.input_vertices = m.input_vertices;
+    s.input_tets = m.input_tets;
+    s.base_vertices = m.base_vertices;
+    s.base_tets = m.base_tets;
+    s.levels = m.splits + 1;
+    s.chunks = static_cast<std::int64_t>(m.chunk_count());
+    s.preview_level = m.preview_level;
+    m.load_levels();
+    s.preview_tets = m.level_tets[static_cast<std::size_t>(m.preview_level)];
+    s.checkpoint_levels = m.checkpoint_levels;
+    s.quantize_bits = m.quantize_bits;
+    s.error_bounds = m.vertex_bounds;
+    for (const auto& f : m.point_fields) s.fields.push_back({f.name, f.components, false});
+    for (const auto& f : m.cell_fields) s.fields.push_back({f.name, f.components, true});
+    const auto group_bytes = [&](const h5::Group& g) {
+        std::uint64_t total = 0;
+        for (const auto& name : g.member_names()) {
+            const htri_t is_group = H5Lexists(g.id(), name.c_str(), H5P_DEFAULT) > 0 ? 1 : 0;
+            (void)is_group;
+            H5O_info_t info;
+            if (H5Oget_info_by_name2(g.id(), name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) continue;
+            if (info.type == H5O_TYPE_DATASET) total += g.open_dataset(name).storage_size();
+        }
+        return total;
+    };
+    s.base_bytes = group_bytes(top.open_group("base"));
+    s.vsplit_bytes = top.open_group("vsplits").open_dataset("bytes").storage_size();
+    s.checkpoint_bytes = group_bytes(top.open_group("checkpoints"));
+    s.index_bytes = group_bytes(top.open_group("levels")) + top.open_group("vsplits").open_dataset("chunks").storage_size();
+    const h5::Group vtk = m.file.root().open_group("VTKHDF");
+    s.preview_bytes = group_bytes(vtk) + group_bytes(vtk.open_group("PointData")) + group_bytes(vtk.open_group("CellData"));
+    const auto sb = top.open_group("vsplits").attribute<std::int64_t>("section_bytes");
+    for (auto b : sb) s.vsplit_section_bytes.push_back(static_cast<std::uint64_t>(b));
+    struct stat st;
+    if (::stat(m.path.c_str(), &st) == 0) s.file_bytes = static_cast<std::uint64_t>(st.st_size);
+    const std::uint64_t known = s.base_bytes + s.vsplit_bytes + s.checkpoint_bytes + s.index_bytes + s.preview_bytes;
+    s.metadata_bytes = s.file_bytes > known ? s.file_bytes - known : 0;
+    return s;
+}
+
+}  // namespace ptet

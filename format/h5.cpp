@@ -1,0 +1,320 @@
+#include "format/h5.h"
+
+#include "common/error.h"
+
+#include <algorithm>
+#include <mutex>
+
+namespace ptet::h5 {
+
+namespace {
+
+// HDF5 prints its error stack to stderr unless told not to; we collect it instead.
+void silence_library() {
+    static std::once_flag once;
+    std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+herr_t collect(unsigned n, const H5E_error2_t* e, void* data) {
+    auto* text = static_cast<std::string*>(data);
+    if (n >= 4) return 0;  // the innermost few entries say what went wrong
+    if (!text->empty()) text->append("; ");
+    text->append(e->func_name ? e->func_name : "?");
+    text->append(": ");
+    text->append(e->desc ? e->desc : "");
+    return 0;
+}
+
+std::string error_stack() {
+    std::string text;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect, &text);
+    H5Eclear2(H5E_DEFAULT);
+    return text;
+}
+
+template <class T>
+T check(T result, const std::string& file, const std::string& place, const char* what) {
+    if (result < 0) fail(file, place, what);
+    return result;
+}
+
+Handle property_list(hid_t cls, const std::string& file) {
+    return Handle(check(H5Pcreate(cls), file, "", "cannot create a property list"), H5Pclose);
+}
+
+}  // namespace
+
+void fail(const std::string& file, const std::string& place, const std::string& what) {
+    const std::string stack = error_stack();
+    std::string message = describe_location(file, place, what);
+    if (!stack.empty()) message += " (HDF5: " + stack + ")";
+    throw Error(message);
+}
+
+Handle& Handle::operator=(Handle&& other) noexcept {
+    if (this != &other) {
+        reset();
+        id_ = other.id_;
+        closer_ = other.closer_;
+        other.id_ = -1;
+    }
+    return *this;
+}
+
+void Handle::reset() {
+    if (id_ >= 0 && closer_) closer_(id_);
+    id_ = -1;
+}
+
+// --- File ------------------------------------------------------------------------
+
+File File::create(const std::string& path) {
+    silence_library();
+    Handle fcpl = property_list(H5P_FILE_CREATE, path);
+    check(H5Pset_obj_track_times(fcpl.id(), false), path, "", "cannot switch off time tracking");
+    Handle fapl = property_list(H5P_FILE_ACCESS, path);
+    check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V18), path, "", "cannot set the format bounds");
+    const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
+    if (id < 0) fail(path, "", "cannot create the HDF5 file");
+    return File(Handle(id, H5Fclose), path);
+}
+
+File File::open_read(const std::string& path) {
+    silence_library();
+    const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
+    if (is_hdf5 <= 0) fail(path, "", "expected an HDF5 file, found none (missing, unreadable or damaged superblock)");
+    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id < 0) fail(path, "", "cannot open the HDF5 file");
+    return File(Handle(id, H5Fclose), path);
+}
+
+Group File::root() const {
+    const hid_t id = H5Gopen2(handle_.id(), "/", H5P_DEFAULT);
+    if (id < 0) fail(path_, "/", "cannot open the root group");
+    return Group(Handle(id, H5Gclose), path_, "/");
+}
+
+void File::flush() const { check(H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL), path_, "", "cannot flush the file"); }
+
+void File::close() {
+    if (!handle_.valid()) return;
+    // Ownership goes first, so that a failed close is not retried by the destructor.
+    const hid_t id = handle_.release();
+    if (H5Fclose(id) < 0) fail(path_, "", "cannot close the file");
+}
+
+// --- Group -----------------------------------------------------------------------
+
+Group Group::create_group(const std::string& name) const {
+    Handle gcpl = property_list(H5P_GROUP_CREATE, file_);
+    check(H5Pset_obj_track_times(gcpl.id(), false), file_, child(name), "cannot switch off time tracking");
+    const hid_t id = H5Gcreate2(handle_.id(), name.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT);
+    if (id < 0) fail(file_, child(name), "cannot create the group");
+    return Group(Handle(id, H5Gclose), file_, child(name));
+}
+
+Group Group::open_group(const std::string& name) const {
+    if (!exists(name)) fail(file_, child(name), "expected a group, found nothing");
+    const hid_t id = H5Gopen2(handle_.id(), name.c_str(), H5P_DEFAULT);
+    if (id < 0) fail(file_, child(name), "cannot open the group");
+    return Group(Handle(id, H5Gclose), file_, child(name));
+}
+
+bool Group::exists(const std::string& name) const {
+    const htri_t rc = H5Lexists(handle_.id(), name.c_str(), H5P_DEFAULT);
+    if (rc < 0) fail(file_, child(name), "cannot look up the link");
+    return rc > 0;
+}
+
+std::vector<std::string> Group::member_names() const {
+    H5G_info_t info;
+    check(H5Gget_info(handle_.id(), &info), file_, path_, "cannot read the group");
+    std::vector<std::string> names;
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+        const ssize_t n = H5Lget_name_by_idx(handle_.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+        if (n < 0 || n > 4096) fail(file_, path_, "cannot read a member name");
+        std::string name(static_cast<std::size_t>(n) + 1, '\0');
+        check(H5Lget_name_by_idx(handle_.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT),
+              file_, path_, "cannot read a member name");
+        name.resize(static_cast<std::size_t>(n));
+        names.push_back(name);
+    }
+    return names;
+}
+
+void Group::write_raw(const std::string& name, hid_t file_type, hid_t memory_type, const void* data, std::size_t count,
+                      std::uint64_t width, const DatasetOptions& options) const {
+    const std::string place = child(name);
+    const int rank = width == 0 ? 1 : 2;
+    const hsize_t rows = width == 0 ? count : count / width;
+    const hsize_t dims[2] = {rows, width};
+    Handle space(check(H5Screate_simple(rank, dims, nullptr), file_, place, "cannot create a dataspace"), H5Sclose);
+    Handle dcpl = property_list(H5P_DATASET_CREATE, file_);
+    check(H5Pset_obj_track_times(dcpl.id(), false), file_, place, "cannot switch off time tracking");
+    const bool filtered = options.shuffle || options.deflate > 0 || options.fletcher32;
+    if (rows > 0 && (filtered || options.chunk_rows > 0)) {
+        const std::size_t element = H5Tget_size(file_type);
+        const std::uint64_t row_bytes = element * (width == 0 ? 1 : width);
+        std::uint64_t chunk = options.chunk_rows;
+        if (chunk == 0) chunk = std::max<std::uint64_t>(1, (std::uint64_t(512) << 10) / row_bytes);  // ~512 KiB
+        chunk = std::min<std::uint64_t>(chunk, rows);
+        const hsize_t chunk_dims[2] = {chunk, width};
+        check(H5Pset_chunk(dcpl.id(), rank, chunk_dims), file_, place, "cannot set the chunk shape");
+        if (options.shuffle) check(H5Pset_shuffle(dcpl.id()), file_, place, "cannot add the shuffle filter");
+        if (options.deflate > 0) {
+            check(H5Pset_deflate(dcpl.id(), static_cast<unsigned>(options.deflate)), file_, place, "cannot add deflate");
+        }
+        if (options.fletcher32) check(H5Pset_fletcher32(dcpl.id()), file_, place, "cannot add Fletcher32");
+    }
+    Handle set(H5Dcreate2(handle_.id(), name.c_str(), file_type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
+               H5Dclose);
+    if (!set.valid()) fail(file_, place, "cannot create the dataset");
+    if (rows > 0) {
+        check(H5Dwrite(set.id(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file_, place, "cannot write the dataset");
+    }
+}
+
+Dataset Group::open_dataset(const std::string& name) const {
+    if (!exists(name)) fail(file_, child(name), "expected a dataset, found nothing");
+    const hid_t id = H5Dopen2(handle_.id(), name.c_str(), H5P_DEFAULT);
+    if (id < 0) fail(file_, child(name), "cannot open the dataset");
+    return Dataset(Handle(id, H5Dclose), file_, child(name));
+}
+
+void Group::set_attribute_raw(const std::string& name, hid_t file_type, hid_t memory_type, const void* data,
+                              std::size_t count) const {
+    const std::string place = path_ + "@" + name;
+    const hsize_t dims[1] = {count};
+    Handle space(check(H5Screate_simple(1, dims, nullptr), file_, place, "cannot create a dataspace"), H5Sclose);
+    Handle attr(H5Acreate2(handle_.id(), name.c_str(), file_type, space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!attr.valid()) fail(file_, place, "cannot create the attribute");
+    check(H5Awrite(attr.id(), memory_type, data), file_, place, "cannot write the attribute");
+}
+
+void Group::set_string_attribute(const std::string& name, const std::string& value) const {
+    const std::string place = path_ + "@" + name;
+    Handle type(check(H5Tcopy(H5T_C_S1), file_, place, "cannot copy a type"), H5Tclose);
+    check(H5Tset_size(type.id(), std::max<std::size_t>(1, value.size())), file_, place, "cannot size the string");
+    check(H5Tset_strpad(type.id(), H5T_STR_NULLPAD), file_, place, "cannot set string padding");
+    check(H5Tset_cset(type.id(), H5T_CSET_ASCII), file_, place, "cannot set the character set");
+    Handle space(check(H5Screate(H5S_SCALAR), file_, place, "cannot create a dataspace"), H5Sclose);
+    Handle attr(H5Acreate2(handle_.id(), name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!attr.valid()) fail(file_, place, "cannot create the attribute");
+    std::string padded = value;
+    if (padded.empty()) padded.push_back('\0');
+    check(H5Awrite(attr.id(), type.id(), padded.data()), file_, place, "cannot write the attribute");
+}
+
+bool Group::has_attribute(const std::string& name) const {
+    const htri_t rc = H5Aexists(handle_.id(), name.c_str());
+    if (rc < 0) fail(file_, path_ + "@" + name, "cannot look up the attribute");
+    return rc > 0;
+}
+
+std::size_t Group::attribute_size(const std::string& name) const {
+    const std::string place = path_ + "@" + name;
+    if (!has_attribute(name)) fail(file_, place, "expected an attribute, found none");
+    Handle attr(H5Aopen(handle_.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
+    if (!attr.valid()) fail(file_, place, "cannot open the attribute");
+    Handle space(check(H5Aget_space(attr.id()), file_, place, "cannot read the dataspace"), H5Sclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    if (n < 0 || n > (1 << 20)) fail(file_, place, "attribute size out of range");
+    return static_cast<std::size_t>(n);
+}
+
+void Group::read_attribute_raw(const std::string& name, hid_t memory_type, void* out) const {
+    const std::string place = path_ + "@" + name;
+    Handle attr(H5Aopen(handle_.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
+    if (!attr.valid()) fail(file_, place, "cannot open the attribute");
+    Handle type(check(H5Aget_type(attr.id()), file_, place, "cannot read the type"), H5Tclose);
+    const H5T_class_t cls = H5Tget_class(type.id());
+    if (cls != H5Tget_class(memory_type)) fail(file_, place, "attribute has an unexpected type class");
+    check(H5Aread(attr.id(), memory_type, out), file_, place, "cannot read the attribute");
+}
+
+std::string Group::string_attribute(const std::string& name) const {
+    const std::string place = path_ + "@" + name;
+    if (!has_attribute(name)) fail(file_, place, "expected an attribute, found none");
+    Handle attr(H5Aopen(handle_.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
+    if (!attr.valid()) fail(file_, place, "cannot open the attribute");
+    Handle type(check(H5Aget_type(attr.id()), file_, place, "cannot read the type"), H5Tclose);
+    if (H5Tget_class(type.id()) != H5T_STRING || H5Tis_variable_str(type.id()) != 0) {
+        fail(file_, place, "expected a fixed-length string attribute");
+    }
+    Handle space(check(H5Aget_space(attr.id()), file_, place, "cannot read the dataspace"), H5Sclose);
+    if (H5Sget_simple_extent_npoints(space.id()) != 1) fail(file_, place, "expected one string");
+    const std::size_t size = H5Tget_size(type.id());
+    if (size == 0 || size > (1 << 20)) fail(file_, place, "string size out of range");
+    std::string value(size, '\0');
+    check(H5Aread(attr.id(), type.id(), value.data()), file_, place, "cannot read the attribute");
+    value.resize(std::find(value.begin(), value.end(), '\0') - value.begin());
+    return value;
+}
+
+std::vector<std::string> Group::attribute_names() const {
+    H5O_info_t info;
+    check(H5Oget_info2(handle_.id(), &info, H5O_INFO_NUM_ATTRS), file_, path_, "cannot read the object info");
+    std::vector<std::string> names;
+    for (hsize_t i = 0; i < info.num_attrs; ++i) {
+        const ssize_t n = H5Aget_name_by_idx(handle_.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+        if (n < 0 || n > 4096) fail(file_, path_, "cannot read an attribute name");
+        std::string name(static_cast<std::size_t>(n) + 1, '\0');
+        check(H5Aget_name_by_idx(handle_.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT),
+              file_, path_, "cannot read an attribute name");
+        name.resize(static_cast<std::size_t>(n));
+        names.push_back(name);
+    }
+    return names;
+}
+
+// --- Dataset ---------------------------------------------------------------------
+
+std::vector<std::uint64_t> Dataset::shape() const {
+    Handle space(check(H5Dget_space(handle_.id()), file_, path_, "cannot read the dataspace"), H5Sclose);
+    const int rank = H5Sget_simple_extent_ndims(space.id());
+    if (rank < 0 || rank > 2) fail(file_, path_, "expected a dataset of rank 1 or 2, found rank " + std::to_string(rank));
+    hsize_t dims[2] = {0, 0};
+    check(H5Sget_simple_extent_dims(space.id(), dims, nullptr), file_, path_, "cannot read the dimensions");
+    return std::vector<std::uint64_t>(dims, dims + rank);
+}
+
+std::uint64_t Dataset::element_count() const {
+    std::uint64_t n = 1;
+    for (auto d : shape()) n *= d;
+    if (n > (std::uint64_t(1) << 34)) fail(file_, path_, "dataset too large");
+    return n;
+}
+
+std::uint64_t Dataset::storage_size() const { return H5Dget_storage_size(handle_.id()); }
+
+bool Dataset::element_is(H5T_class_t cls, std::size_t bytes, bool is_signed) const {
+    Handle type(check(H5Dget_type(handle_.id()), file_, path_, "cannot read the type"), H5Tclose);
+    if (H5Tget_class(type.id()) != cls || H5Tget_size(type.id()) != bytes) return false;
+    if (cls == H5T_INTEGER) return (H5Tget_sign(type.id()) == H5T_SGN_2) == is_signed;
+    return true;
+}
+
+void Dataset::read_raw(hid_t memory_type, void* out) const {
+    if (element_count() == 0) return;
+    check(H5Dread(handle_.id(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out), file_, path_,
+          "cannot read the dataset (damaged data or checksum mismatch)");
+}
+
+void Dataset::read_rows_raw(hid_t memory_type, std::uint64_t first, std::uint64_t count, void* out) const {
+    const auto s = shape();
+    if (s.empty() || first > s[0] || count > s[0] - first) {
+        fail(file_, path_, "rows " + std::to_string(first) + " + " + std::to_string(count) + " outside the dataset");
+    }
+    if (count == 0) return;
+    Handle space(check(H5Dget_space(handle_.id()), file_, path_, "cannot read the dataspace"), H5Sclose);
+    const hsize_t start[2] = {first, 0};
+    const hsize_t extent[2] = {count, s.size() == 2 ? s[1] : 1};
+    const int rank = static_cast<int>(s.size());
+    check(H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start, nullptr, extent, nullptr), file_, path_,
+          "cannot select rows");
+    Handle memory(check(H5Screate_simple(rank, extent, nullptr), file_, path_, "cannot create a dataspace"), H5Sclose);
+    check(H5Dread(handle_.id(), memory_type, memory.id(), space.id(), H5P_DEFAULT, out), file_, path_,
+          "cannot read the dataset (damaged data or checksum mismatch)");
+}
+
+}  // namespace ptet::h5

@@ -1,0 +1,175 @@
+#pragma once
+// A thin RAII layer over the HDF5 C API (1.10). Every library call is wrapped once here:
+// its return is checked and a failure becomes one ptet::Error that names the file, the
+// object and the HDF5 error stack. Handles close themselves. Creation properties are small
+// typed objects. Nothing else in ptet calls HDF5 directly.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ptet::h5 {
+
+// Owns one hid_t and closes it with the matching H5*close.
+class Handle {
+public:
+    using Closer = herr_t (*)(hid_t);
+    Handle() = default;
+    Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+    ~Handle() { reset(); }
+    Handle(Handle&& other) noexcept : id_(other.id_), closer_(other.closer_) { other.id_ = -1; }
+    Handle& operator=(Handle&& other) noexcept;
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    hid_t id() const { return id_; }
+    bool valid() const { return id_ >= 0; }
+    void reset();
+    // Gives up ownership without closing.
+    hid_t release() {
+        const hid_t id = id_;
+        id_ = -1;
+        return id;
+    }
+
+private:
+    hid_t id_ = -1;
+    Closer closer_ = nullptr;
+};
+
+// Element types we store, mapped to HDF5's native and little-endian file types.
+template <class T>
+struct Type;
+template <> struct Type<std::int8_t> { static hid_t memory() { return H5T_NATIVE_INT8; } static hid_t file() { return H5T_STD_I8LE; } };
+template <> struct Type<std::uint8_t> { static hid_t memory() { return H5T_NATIVE_UINT8; } static hid_t file() { return H5T_STD_U8LE; } };
+template <> struct Type<std::int32_t> { static hid_t memory() { return H5T_NATIVE_INT32; } static hid_t file() { return H5T_STD_I32LE; } };
+template <> struct Type<std::uint32_t> { static hid_t memory() { return H5T_NATIVE_UINT32; } static hid_t file() { return H5T_STD_U32LE; } };
+template <> struct Type<std::int64_t> { static hid_t memory() { return H5T_NATIVE_INT64; } static hid_t file() { return H5T_STD_I64LE; } };
+template <> struct Type<float> { static hid_t memory() { return H5T_NATIVE_FLOAT; } static hid_t file() { return H5T_IEEE_F32LE; } };
+template <> struct Type<double> { static hid_t memory() { return H5T_NATIVE_DOUBLE; } static hid_t file() { return H5T_IEEE_F64LE; } };
+
+// Dataset creation: chunk rows (0 = contiguous layout), shuffle, deflate level (0 = off),
+// Fletcher32 checksum. Times are never tracked.
+struct DatasetOptions {
+    std::uint64_t chunk_rows = 0;
+    bool shuffle = true;
+    int deflate = 6;
+    bool fletcher32 = true;
+};
+
+class Group;
+
+class Dataset {
+public:
+    Dataset(Handle handle, std::string file, std::string path)
+        : handle_(std::move(handle)), file_(std::move(file)), path_(std::move(path)) {}
+    const std::string& path() const { return path_; }
+    std::vector<std::uint64_t> shape() const;
+    // Bytes the dataset takes in the file (after filters).
+    std::uint64_t storage_size() const;
+    // Whether the stored element type is a float / signed / unsigned integer of `bytes` bytes.
+    bool element_is(H5T_class_t cls, std::size_t bytes, bool is_signed = true) const;
+
+    template <class T>
+    std::vector<T> read() const {
+        std::vector<T> out(static_cast<std::size_t>(element_count()));
+        read_raw(Type<T>::memory(), out.data());
+        return out;
+    }
+    // Rows [first, first + count) of a dataset of rank 1 or 2.
+    template <class T>
+    std::vector<T> read_rows(std::uint64_t first, std::uint64_t count) const {
+        const auto s = shape();
+        std::uint64_t width = s.size() == 2 ? s[1] : 1;
+        std::vector<T> out(static_cast<std::size_t>(count * width));
+        read_rows_raw(Type<T>::memory(), first, count, out.data());
+        return out;
+    }
+    hid_t id() const { return handle_.id(); }
+
+private:
+    std::uint64_t element_count() const;
+    void read_raw(hid_t memory_type, void* out) const;
+    void read_rows_raw(hid_t memory_type, std::uint64_t first, std::uint64_t count, void* out) const;
+
+    Handle handle_;
+    std::string file_, path_;
+};
+
+class Group {
+public:
+    Group(Handle handle, std::string file, std::string path)
+        : handle_(std::move(handle)), file_(std::move(file)), path_(std::move(path)) {}
+
+    Group create_group(const std::string& name) const;
+    Group open_group(const std::string& name) const;
+    bool exists(const std::string& name) const;
+    std::vector<std::string> member_names() const;  // in name order
+
+    // Writes a dataset of `rows` x `width` (width 0: rank 1) elements.
+    template <class T>
+    void write(const std::string& name, const std::vector<T>& data, std::uint64_t width = 0,
+               const DatasetOptions& options = {}) const {
+        write_raw(name, Type<T>::file(), Type<T>::memory(), data.data(), data.size(), width, options);
+    }
+    Dataset open_dataset(const std::string& name) const;
+
+    // Attributes: scalars, small arrays and fixed-length ASCII strings.
+    template <class T>
+    void set_attribute(const std::string& name, const std::vector<T>& values) const {
+        set_attribute_raw(name, Type<T>::file(), Type<T>::memory(), values.data(), values.size());
+    }
+    template <class T>
+    void set_attribute(const std::string& name, T value) const {
+        set_attribute(name, std::vector<T>{value});
+    }
+    void set_string_attribute(const std::string& name, const std::string& value) const;
+    bool has_attribute(const std::string& name) const;
+    template <class T>
+    std::vector<T> attribute(const std::string& name) const {
+        std::vector<T> out(attribute_size(name));
+        read_attribute_raw(name, Type<T>::memory(), out.data());
+        return out;
+    }
+    std::string string_attribute(const std::string& name) const;
+    std::vector<std::string> attribute_names() const;
+
+    hid_t id() const { return handle_.id(); }
+    const std::string& path() const { return path_; }
+    const std::string& file() const { return file_; }
+
+private:
+    std::string child(const std::string& name) const { return path_ == "/" ? "/" + name : path_ + "/" + name; }
+    void write_raw(const std::string& name, hid_t file_type, hid_t memory_type, const void* data, std::size_t count,
+                   std::uint64_t width, const DatasetOptions& options) const;
+    void set_attribute_raw(const std::string& name, hid_t file_type, hid_t memory_type, const void* data,
+                           std::size_t count) const;
+    std::size_t attribute_size(const std::string& name) const;
+    void read_attribute_raw(const std::string& name, hid_t memory_type, void* out) const;
+
+    Handle handle_;
+    std::string file_, path_;
+};
+
+class File {
+public:
+    // A new file (truncating), written with the 1.8 object format or later: object headers
+    // and B-trees then carry checksums. No times are tracked anywhere.
+    static File create(const std::string& path);
+    static File open_read(const std::string& path);
+    Group root() const;
+    void flush() const;
+    void close();
+    const std::string& path() const { return path_; }
+
+private:
+    File(Handle handle, std::string path) : handle_(std::move(handle)), path_(std::move(path)) {}
+    Handle handle_;
+    std::string path_;
+};
+
+// Throws ptet::Error "FILE: PLACE: WHAT (HDF5: <stack>)". Exposed for the few checks made
+// outside the wrappers.
+[[noreturn]] void fail(const std::string& file, const std::string& place, const std::string& what);
+
+}  // namespace ptet::h5

@@ -1,0 +1,25 @@
+#pragma once
+// Pieces of the archive layout (spec/FORMAT.md) that the writer and the reader share.
+#include "codec/replay.h"
+#include "mesh/tet_mesh.h"
+
+#include <string>
+#include <vector>
+
+namespace ptet::archive_layout {
+
+// Columns of /ptet/vsplits/chunks (int64, one row per chunk).
+enum ChunkColumn { kByteOffset, kByteSize, kCrc32, kFirstSplit, kSplits, kFirstTet, kTets, kChunkColumns };
+
+struct FieldShape {
+    std::string name;
+    int components = 1;
+};
+
+// The mesh a replay state holds at its level, fields named and shaped as given.
+TetMesh mesh_from_state(const codec::ReplayState& state, const std::vector<FieldShape>& point_fields,
+                        const std::vector<FieldShape>& cell_fields);
+
+std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size);
+
+}  // namespace ptet::archive_layout

@@ -1,0 +1,163 @@
+// Round trips through the archive: every level, the input order, determinism, quantization,
+// the VTK preview.
+#include "format/archive.h"
+#include "tests/archive/archive_fixtures.h"
+#include "tests/support/test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <vtkHDFReader.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cmath>
+
+using namespace ptet;
+
+namespace {
+
+ArchiveOptions small_chunks(std::size_t splits_per_chunk) {
+    ArchiveOptions o;
+    o.input_name = "cube";
+    o.splits_per_chunk = splits_per_chunk;
+    o.checkpoint_fractions = {0.2, 0.5, 0.8};
+    return o;
+}
+
+void check_every_level(const Archive& archive, const Progressive& p) {
+    REQUIRE(archive.levels() == p.finest_level() + 1);
+    for (std::size_t level = 0; level <= p.finest_level(); ++level) {
+        INFO("level " << level);
+        const TetMesh expected = extract_level(p, level);
+        CHECK(first_difference(archive.extract_renumbered(level), expected) == "");
+        CHECK(archive.level_info(level).tets == static_cast<std::int64_t>(expected.tets.size()));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("every level of an archive equals the progressive mesh's level", "[archive]") {
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const std::size_t chunk = GENERATE(5, 16, 8192);
+    const Progressive p = test::random_progressive(3, 45, 5 + static_cast<unsigned>(chunk), placement);
+    const TetMesh input = restore_input(p);
+    test::ScratchDir dir("archive");
+    const std::string path = dir.file("cube.ptet.h5");
+    write_archive(path, p, small_chunks(chunk));
+    const Archive archive = open_archive(path);
+    check_every_level(archive, p);
+    CHECK(first_difference(archive.extract(archive.finest_level()), input) == "");
+    const Progressive back = archive.read_progressive();
+    CHECK(identical(back.mesh, p.mesh));
+    CHECK(back.input_vertex == p.input_vertex);
+    CHECK(back.input_tet == p.input_tet);
+    CHECK(back.split_parent == p.split_parent);
+    CHECK(back.level_tets == p.level_tets);
+    CHECK(back.split_coarse_values == p.split_coarse_values);
+    const VerifyReport report = archive.verify(&input);
+    INFO(report.problems.size() << " problems, first: " << (report.ok() ? "" : report.problems[0]));
+    CHECK(report.ok());
+}
+
+TEST_CASE("an archive of a bigger hierarchy, with checkpoints, decodes every level", "[archive]") {
+    const Progressive p = test::random_progressive(5, 190, 17);
+    test::ScratchDir dir("archive");
+    const std::string path = dir.file("cube.ptet.h5");
+    ArchiveOptions o = small_chunks(32);
+    write_archive(path, p, o);
+    const Archive archive = open_archive(path);
+    CHECK(archive.summary().checkpoint_levels.size() >= 2);
+    check_every_level(archive, p);
+    CHECK(identical(archive.extract(archive.finest_level()), restore_input(p)));
+}
+
+TEST_CASE("a progressive mesh without splits or fields is an archive too", "[archive]") {
+    const TetMesh input = test::single_tet();
+    const Progressive p = build_progressive(input, {});
+    test::ScratchDir dir("archive");
+    write_archive(dir.file("one.ptet.h5"), p);
+    const Archive archive = open_archive(dir.file("one.ptet.h5"));
+    CHECK(archive.levels() == 1);
+    CHECK(identical(archive.extract(0), input));
+    CHECK(archive.verify(&input).ok());
+}
+
+TEST_CASE("the same input and options give a byte-identical archive", "[archive]") {
+    const Progressive p = test::random_progressive(3, 40, 9, Placement::midpoint);
+    test::ScratchDir dir("archive");
+    write_archive(dir.file("a.ptet.h5"), p, small_chunks(8));
+    write_archive(dir.file("b.ptet.h5"), p, small_chunks(8));
+    const std::string a = test::read_text(dir.file("a.ptet.h5")), b = test::read_text(dir.file("b.ptet.h5"));
+    REQUIRE(!a.empty());
+    CHECK(a == b);
+    // Only the archive is left: the temporary files were renamed.
+    CHECK(dir.files() == std::vector<std::string>{"a.ptet.h5", "b.ptet.h5"});
+}
+
+TEST_CASE("quantized archives decode to the values on their grid, within the recorded bound", "[archive]") {
+    const Progressive p = test::random_progressive(3, 40, 21);
+    const TetMesh input = restore_input(p);
+    test::ScratchDir dir("archive");
+    ArchiveOptions o = small_chunks(8);
+    o.quantize_bits = 16;
+    write_archive(dir.file("q.ptet.h5"), p, o);
+    const Archive archive = open_archive(dir.file("q.ptet.h5"));
+    const Progressive q = quantized_progressive(p, 16);
+    check_every_level(archive, q);
+    const ArchiveSummary s = archive.summary();
+    REQUIRE(s.error_bounds.size() == 7);  // x, y, z, f, velocity
+    CHECK(s.error_bounds[0] > 0);
+    CHECK(s.error_bounds[0] <= 0.5 / 65535 + 1e-12);
+    const TetMesh finest = archive.extract(archive.finest_level());
+    for (std::size_t i = 0; i < input.points.size(); ++i) {
+        CHECK(std::fabs(finest.points[i][0] - input.points[i][0]) <= s.error_bounds[0]);
+    }
+    CHECK(archive.verify(&input).ok());
+}
+
+TEST_CASE("level queries pick levels by tets, ratio and field error", "[archive]") {
+    const Progressive p = test::random_progressive(3, 40, 4);
+    test::ScratchDir dir("archive");
+    write_archive(dir.file("a.ptet.h5"), p, small_chunks(8));
+    const Archive archive = open_archive(dir.file("a.ptet.h5"));
+    CHECK(archive.level_for_ratio(1.0) == archive.finest_level());
+    CHECK(archive.level_with_tets(0) == 0);
+    CHECK(archive.level_with_tets(1 << 30) == archive.finest_level());
+    CHECK(archive.level_for_field_error(0.0) <= archive.finest_level());
+    CHECK(archive.level_for_field_error(1e9) == 0);
+    for (std::size_t k = 1; k < archive.levels(); ++k) {
+        const auto a = archive.level_info(k - 1), b = archive.level_info(k);
+        CHECK(a.tets <= b.tets);
+        for (std::size_t f = 0; f < a.field_error.size(); ++f) CHECK(a.field_error[f] >= b.field_error[f]);
+    }
+    CHECK(archive.level_info(archive.finest_level()).volume_change == 0);
+    CHECK_THROWS_AS(archive.extract(archive.finest_level() + 1), Error);
+}
+
+TEST_CASE("VTK's vtkHDFReader opens the preview level", "[archive]") {
+    const Progressive p = test::random_progressive(4, 120, 13);
+    test::ScratchDir dir("archive");
+    ArchiveOptions o = small_chunks(16);
+    o.preview_tets = 100;
+    write_archive(dir.file("a.ptet.h5"), p, o);
+    const Archive archive = open_archive(dir.file("a.ptet.h5"));
+    const ArchiveSummary s = archive.summary();
+    const TetMesh level = extract_level(p, static_cast<std::size_t>(s.preview_level));
+    CHECK(level.tets.size() >= 100);
+
+    vtkNew<vtkHDFReader> reader;
+    REQUIRE(reader->CanReadFile(dir.file("a.ptet.h5").c_str()));
+    reader->SetFileName(dir.file("a.ptet.h5").c_str());
+    reader->Update();
+    auto* grid = vtkUnstructuredGrid::SafeDownCast(reader->GetOutputDataObject(0));
+    REQUIRE(grid != nullptr);
+    CHECK(grid->GetNumberOfPoints() == static_cast<vtkIdType>(level.points.size()));
+    CHECK(grid->GetNumberOfCells() == static_cast<vtkIdType>(level.tets.size()));
+    REQUIRE(grid->GetPointData()->GetArray("velocity") != nullptr);
+    CHECK(grid->GetPointData()->GetArray("velocity")->GetNumberOfComponents() == 3);
+    double q[3];
+    grid->GetPoint(1, q);
+    CHECK(q[0] == level.points[1][0]);
+    CHECK(q[2] == level.points[1][2]);
+}

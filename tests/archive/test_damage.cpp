@@ -1,0 +1,247 @@
+// Damaged archives: truncated chunks, flipped bytes, missing pieces, unknown versions. Each
+// must give a ptet::Error with a message, never a crash and never a silently wrong mesh.
+#include "codec/decoder.h"
+#include "codec/encoder.h"
+#include "common/error.h"
+#include "format/archive.h"
+#include "tests/archive/archive_fixtures.h"
+#include "tests/support/test_support.h"
+
+#include <catch2/catch.hpp>
+#include <hdf5.h>
+
+#include <random>
+
+using namespace ptet;
+
+namespace {
+
+codec::StreamLayout lossless_layout(const Progressive& p) {
+    codec::StreamLayout layout;
+    layout.placement = p.placement;
+    layout.base_vertices = p.base_vertices;
+    layout.vertex_columns.resize(vertex_value_size(p.mesh));
+    std::size_t wc = 0;
+    for (const auto& f : p.mesh.cell_fields) wc += static_cast<std::size_t>(f.components);
+    layout.cell_columns.resize(wc);
+    return layout;
+}
+
+codec::ChunkExpect expect_of(const Progressive& p) {
+    codec::ChunkExpect e;
+    e.first_split = 0;
+    e.splits = p.splits();
+    e.first_tet = static_cast<std::uint64_t>(p.level_tets[0]);
+    e.tets = static_cast<std::uint64_t>(p.level_tets.back() - p.level_tets[0]);
+    e.input_vertices = p.mesh.points.size();
+    e.input_tets = p.mesh.tets.size();
+    return e;
+}
+
+// Open, extract the finest level and a middle one: either an error, or exactly the truth.
+enum class Outcome { error, intact };
+Outcome read_back(const std::string& path, const Progressive& p, std::string& message) {
+    try {
+        const Archive a = open_archive(path);
+        const TetMesh finest = a.extract(a.finest_level());
+        const std::size_t mid = a.finest_level() / 2;
+        const TetMesh middle = a.extract_renumbered(mid);
+        const std::string d1 = first_difference(finest, restore_input(p));
+        const std::string d2 = first_difference(middle, extract_level(p, mid));
+        if (!d1.empty() || !d2.empty()) {
+            message = "silently wrong mesh: " + d1 + " / " + d2;
+            return Outcome::intact;  // reported through `message`
+        }
+        const VerifyReport r = a.verify();
+        if (!r.ok()) {
+            message = "";
+            return Outcome::error;
+        }
+        return Outcome::intact;
+    } catch (const Error& e) {
+        message = e.what();
+        return Outcome::error;
+    }
+}
+
+std::size_t find_bytes(const std::string& haystack, const std::string& needle) { return haystack.find(needle); }
+
+}  // namespace
+
+TEST_CASE("every truncation of a vsplit chunk is refused by the decoder", "[archive][damage]") {
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const Progressive p = test::random_progressive(2, 14, 3, placement);
+    const codec::StreamLayout layout = lossless_layout(p);
+    const codec::ChunkEncoder encoder(p, layout);
+    const codec::ReplayState start = encoder.initial_state();
+    codec::ReplayState s = start;
+    const std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
+    {
+        codec::ReplayState ok = start;
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), ok, p.splits(), "chunk");
+        CHECK(ok.tets == p.mesh.tets);
+    }
+    for (std::size_t n = 0; n < chunk.size(); ++n) {
+        codec::ReplayState t = start;
+        INFO("truncated to " << n << " of " << chunk.size() << " bytes");
+        CHECK_THROWS_AS(codec::decode_chunk(chunk.data(), n, layout, expect_of(p), t, p.splits(), "chunk"), Error);
+    }
+    // A byte more is refused too.
+    std::vector<std::uint8_t> longer = chunk;
+    longer.push_back(0);
+    codec::ReplayState t = start;
+    CHECK_THROWS_AS(codec::decode_chunk(longer.data(), longer.size(), layout, expect_of(p), t, p.splits(), "chunk"), Error);
+}
+
+TEST_CASE("random byte flips in a vsplit chunk never crash the decoder", "[archive][damage]") {
+    const Progressive p = test::random_progressive(2, 14, 8, Placement::midpoint);
+    const codec::StreamLayout layout = lossless_layout(p);
+    const codec::ChunkEncoder encoder(p, layout);
+    const codec::ReplayState start = encoder.initial_state();
+    codec::ReplayState s = start;
+    const std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
+    std::mt19937 rng(1234);
+    int refused = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        std::vector<std::uint8_t> bad = chunk;
+        bad[rng() % bad.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+        codec::ReplayState t = start;
+        try {
+            codec::decode_chunk(bad.data(), bad.size(), layout, expect_of(p), t, p.splits(), "chunk");
+        } catch (const Error&) {
+            ++refused;
+        }
+    }
+    // Without the archive's CRC some flips decode to other meshes; the point is no crash.
+    CHECK(refused > 0);
+}
+
+TEST_CASE("a chunk of another stream major version is refused", "[archive][damage]") {
+    const Progressive p = test::random_progressive(2, 6, 3);
+    const codec::StreamLayout layout = lossless_layout(p);
+    const codec::ChunkEncoder encoder(p, layout);
+    codec::ReplayState s = encoder.initial_state();
+    const codec::ReplayState start = s;
+    std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
+    chunk[4] = 2;
+    codec::ReplayState t = start;
+    CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), t, p.splits(), "chunk"),
+                      Catch::Contains("version 2.0"));
+}
+
+TEST_CASE("flipped bytes anywhere in an archive give an error or the right mesh", "[archive][damage]") {
+    const Progressive p = test::random_progressive(3, 40, 77, Placement::midpoint);
+    test::ScratchDir dir("damage");
+    const std::string good = dir.file("good.ptet.h5");
+    ArchiveOptions o;
+    o.splits_per_chunk = 8;
+    o.checkpoint_fractions = {0.3, 0.6};
+    write_archive(good, p, o);
+    const std::string bytes = test::read_text(good);
+    const std::size_t stream = find_bytes(bytes, "PTVS");
+    REQUIRE(stream != std::string::npos);
+
+    struct Region {
+        const char* name;
+        std::size_t begin, end;
+    };
+    const Region regions[] = {{"superblock", 0, 96},
+                              {"vsplit stream", stream, std::min(bytes.size(), stream + 400)},
+                              {"whole file", 0, bytes.size()}};
+    std::mt19937 rng(99);
+    const std::string bad = dir.file("bad.ptet.h5");
+    for (const Region& r : regions) {
+        int errors = 0, intact = 0;
+        for (int trial = 0; trial < 60; ++trial) {
+            std::string copy = bytes;
+            const std::size_t at = r.begin + rng() % (r.end - r.begin);
+            copy[at] = static_cast<char>(copy[at] ^ (1 << (rng() % 8)));
+            test::write_text(bad, copy);
+            std::string message;
+            INFO(r.name << ": flip at byte " << at);
+            const Outcome outcome = read_back(bad, p, message);
+            CHECK(message.find("silently wrong") == std::string::npos);
+            if (outcome == Outcome::error) {
+                ++errors;
+            } else {
+                ++intact;
+            }
+        }
+        INFO(r.name << ": " << errors << " errors, " << intact << " intact");
+        CHECK(errors > 0);
+    }
+}
+
+TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]") {
+    const Progressive p = test::random_progressive(3, 40, 31);
+    test::ScratchDir dir("damage");
+    const std::string path = dir.file("a.ptet.h5");
+    ArchiveOptions o;
+    o.splits_per_chunk = 8;
+    o.checkpoint_fractions = {0.5};
+    write_archive(path, p, o);
+    const Archive intact = open_archive(path);
+    REQUIRE(intact.summary().checkpoint_levels.size() == 1);
+    const auto modify = [&](const std::string& name, const auto& f) {
+        const std::string copy = dir.file(name);
+        test::write_text(copy, test::read_text(path));
+        const hid_t file = H5Fopen(copy.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        REQUIRE(file >= 0);
+        f(file);
+        H5Fclose(file);
+        return copy;
+    };
+    SECTION("the last chunk's bytes are gone") {
+        const std::string copy = modify("short.ptet.h5", [](hid_t file) {
+            const hid_t d = H5Dopen2(file, "/ptet/vsplits/bytes", H5P_DEFAULT);
+            hsize_t n = 0;
+            const hid_t space = H5Dget_space(d);
+            H5Sget_simple_extent_dims(space, &n, nullptr);
+            std::vector<unsigned char> data(n);
+            H5Dread(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+            H5Sclose(space);
+            H5Dclose(d);
+            H5Ldelete(file, "/ptet/vsplits/bytes", H5P_DEFAULT);
+            const hsize_t m = n - 20;
+            const hid_t s2 = H5Screate_simple(1, &m, nullptr);
+            const hid_t d2 = H5Dcreate2(file, "/ptet/vsplits/bytes", H5T_STD_U8LE, s2, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            H5Dwrite(d2, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+            H5Dclose(d2);
+            H5Sclose(s2);
+        });
+        CHECK_THROWS_WITH(open_archive(copy), Catch::Contains("chunk"));
+    }
+    SECTION("the checkpoint is gone") {
+        const std::string copy = modify("nocp.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/checkpoints/tets_0", H5P_DEFAULT); });
+        const Archive a = open_archive(copy);
+        CHECK_THROWS_WITH(a.extract(a.finest_level() - 1), Catch::Contains("tets_0"));
+        CHECK(identical(a.extract(1), extract_level(p, 1)));  // levels below it are still there
+        CHECK(!a.verify().ok());
+    }
+    SECTION("the vsplit group is gone") {
+        const std::string copy = modify("novs.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/vsplits", H5P_DEFAULT); });
+        CHECK_THROWS_WITH(open_archive(copy), Catch::Contains("/ptet/vsplits"));
+    }
+    SECTION("a newer major version is refused, a newer minor version read") {
+        const auto set_version = [](int major, int minor) {
+            return [major, minor](hid_t file) {
+                const hid_t g = H5Gopen2(file, "/ptet", H5P_DEFAULT);
+                const hid_t attr = H5Aopen(g, "format_version", H5P_DEFAULT);
+                const std::int32_t v[2] = {major, minor};
+                H5Awrite(attr, H5T_NATIVE_INT32, v);
+                H5Aclose(attr);
+                H5Gclose(g);
+            };
+        };
+        const std::string major = modify("v2.ptet.h5", set_version(2, 0));
+        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 2.0"));
+        const std::string minor = modify("v1_9.ptet.h5", set_version(1, 9));
+        const Archive a = open_archive(minor);
+        CHECK(identical(a.extract(a.finest_level()), restore_input(p)));
+    }
+    SECTION("a file that is no archive") {
+        test::write_text(dir.file("text.ptet.h5"), "not hdf5 at all");
+        CHECK_THROWS_AS(open_archive(dir.file("text.ptet.h5")), Error);
+        CHECK_THROWS_AS(open_archive(dir.file("missing.ptet.h5")), Error);
+    }
+}
