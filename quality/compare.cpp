@@ -3,12 +3,14 @@
 #include "common/error.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
-#include "mesh/validity.h"
+#include "mesh/predicates.h"
+#include "mesh/surface_intersections.h"
 #include "quality/locate.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -40,6 +42,8 @@ void parallel_blocks(std::size_t n, unsigned threads, Body&& body) {
     }
     for (auto& th : pool) th.join();
 }
+
+bool finite(const Vec3& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
 
 std::vector<Triangle> triangles_of(const std::vector<BoundaryFace>& faces) {
     std::vector<Triangle> triangles;
@@ -119,9 +123,26 @@ QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified,
     r.tets = simplified.tet_count();
     const auto fields = select_fields(original, simplified, options);
 
-    // Boundaries of both meshes, and a nearest-point index over each.
-    const auto original_faces = boundary_faces(original.tets);
-    const auto simplified_faces = boundary_faces(simplified.tets);
+    // Boundaries of both meshes (the two face adjacencies side by side: they dominate the
+    // cost on large meshes), and a nearest-point index over each.
+    std::vector<BoundaryFace> original_faces, simplified_faces;
+    std::size_t nonmanifold = 0;
+    {
+        const auto simplified_side = [&] {
+            const FaceAdjacency adjacency = face_adjacency(simplified.tets);
+            nonmanifold = adjacency.nonmanifold_faces;
+            simplified_faces = boundary_faces(simplified.tets, adjacency);
+        };
+        const unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
+        if (threads > 1 && original.tets.size() + simplified.tets.size() > 20000) {
+            std::thread other(simplified_side);
+            original_faces = boundary_faces(original.tets);
+            other.join();
+        } else {
+            simplified_side();
+            original_faces = boundary_faces(original.tets);
+        }
+    }
     const auto original_triangles = triangles_of(original_faces);
     const auto simplified_triangles = triangles_of(simplified_faces);
     const SurfaceLocator original_surface(original.points, original_triangles);
@@ -225,14 +246,35 @@ QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified,
     const double h = std::max(r.hausdorff_to_simplified, r.hausdorff_to_original);
     r.hausdorff = r.bbox_diagonal > 0 ? h / r.bbox_diagonal : h;
 
-    // Validity of the simplified mesh.
-    ValidityOptions vo;
-    vo.check_self_intersections = options.check_self_intersections;
-    vo.examples = 0;
-    const ValidityReport validity = check_validity(simplified, vo);
-    r.nonpositive_tets = validity.nonpositive_tets;
-    r.nonmanifold_faces = validity.nonmanifold_faces;
-    r.self_intersections = validity.boundary_self_intersections;
+    // Validity of the simplified mesh: the counts of mesh/validity.h, from the adjacency above.
+    {
+        std::vector<std::size_t> counts;
+        std::mutex lock;
+        parallel_blocks(simplified.tets.size(), options.threads, [&](std::size_t b, std::size_t e) {
+            std::size_t count = 0;
+            for (std::size_t t = b; t < e; ++t) {
+                const Tet& v = simplified.tets[t];
+                // A corner with NaN or infinite coordinates: no orientation, counted as not positive.
+                if (!finite(simplified.points[v[0]]) || !finite(simplified.points[v[1]]) ||
+                    !finite(simplified.points[v[2]]) || !finite(simplified.points[v[3]])) {
+                    ++count;
+                    continue;
+                }
+                if (orient3d(simplified.points[v[0]], simplified.points[v[1]], simplified.points[v[2]],
+                             simplified.points[v[3]]) <= 0) {
+                    ++count;
+                }
+            }
+            const std::lock_guard<std::mutex> guard(lock);
+            counts.push_back(count);
+        });
+        for (const std::size_t c : counts) r.nonpositive_tets += c;
+    }
+    r.nonmanifold_faces = nonmanifold;
+    const bool all_finite = std::all_of(simplified.points.begin(), simplified.points.end(), finite);
+    if (options.check_self_intersections && all_finite) {
+        r.self_intersections = surface_self_intersections(simplified.points, simplified_triangles).size();
+    }
 
     // Shape: all dihedral angles of the simplified mesh.
     if (!simplified.tets.empty()) {

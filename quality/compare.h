@@ -23,9 +23,11 @@
 //                 point-to-triangle distance to the other surface, divided by the original's
 //                 bounding-box diagonal. It is vertex-to-surface: a point inside a triangle far
 //                 from every vertex of that triangle's surface is not a sample.
-//   nonpos        Simplified tets with exact orientation <= 0 (mesh/validity.h).
+//   nonpos        Simplified tets with exact orientation <= 0, counted as mesh/validity.h does
+//                 (a corner with NaN or infinite coordinates counts too).
 //   nonmanifold   Faces of the simplified mesh shared by more than two tets.
-//   self_intersections  Crossing pairs of simplified boundary triangles (exact predicates).
+//   self_intersections  Crossing pairs of simplified boundary triangles (exact predicates, the
+//                 grid search of mesh/surface_intersections.h); 0 when a coordinate is not finite.
 //   dihedral      Minimum and 1st percentile (nearest rank) of all 6 * tets interior dihedral
 //                 angles of the simplified mesh, in degrees.
 #include "mesh/tet_mesh.h"
