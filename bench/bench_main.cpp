@@ -89,8 +89,11 @@ struct MethodRun {
     FixedText<64> stop;       // why it stopped
     double stats_ms = 0;
     Figures q;
-    // ptet, deepest reduction only: the archive of every level.
+    // ptet, deepest reduction only: the archive of every level, and the figures of a few
+    // intermediate levels of the same hierarchy (extract_level; not separate runs).
     double archive_bytes = 0, archive_ms = 0;
+    int curve_count = 0;
+    double curve_tets[16] = {}, curve_rms[16] = {}, curve_max[16] = {}, curve_outside[16] = {};
 };
 
 struct InputVtu {
@@ -156,6 +159,7 @@ struct Config {
     std::vector<double> reductions{0.5, 0.9, 0.97};
     std::vector<double> levels{0.03, 0.1, 0.3, 1.0};
     int repeat = 3;
+    int curve_points = 6;
     bool skip_vtk = false, skip_ptet = false;
 };
 
@@ -231,9 +235,23 @@ MethodRun run_ptet(const TetMesh& input, const Config& config, double reduction,
                 r.archive_ms = write_clock.ms();
                 r.archive_bytes = static_cast<double>(std::filesystem::file_size(archive_path));
             }
-#else
-            (void)archive_path;
 #endif
+            // Intermediate levels, log-spaced in tets between this run's result and the input.
+            if (!archive_path.empty() && config.curve_points > 0) {
+                const double lo = std::max(1.0, r.tets), hi = static_cast<double>(input.tet_count());
+                const int count = std::min(config.curve_points, 16);
+                for (int k = 1; k <= count; ++k) {
+                    const double want = lo * std::pow(hi / lo, static_cast<double>(k) / (count + 1));
+                    const std::size_t level = level_with_tets(progressive, static_cast<std::int64_t>(std::llround(want)));
+                    const TetMesh m = extract_level(progressive, level);
+                    const QualityReport q = compare_meshes(input, m, compare);
+                    const int i = r.curve_count++;
+                    r.curve_tets[i] = static_cast<double>(m.tet_count());
+                    r.curve_rms[i] = q.field_rms;
+                    r.curve_max[i] = q.field_max;
+                    r.curve_outside[i] = q.outside_fraction;
+                }
+            }
             r.ok = true;
         },
         run, error, run.child_maxrss);
@@ -382,6 +400,15 @@ void write_outputs(const Config& config, const TetMesh& input, double read_ms, c
               << pad(cell(ratio(p->q.field_rms, v->q.field_rms), "%.2f"), 10)
               << pad(cell(ratio(p->q.outside, v->q.outside), "%.2f"), 8) << "\n";
     }
+    for (const auto& r : runs) {
+        if (!r.ok || r.curve_count == 0) continue;
+        table << "\nptet, intermediate levels of the " << cell(100 * r.reduction, "%.0f %%")
+              << " hierarchy (extract_level, same figures)\n"
+              << pad("tets", 9) << pad("field_rms", 10) << pad("field_max", 10) << pad("outside", 8) << "\n";
+        for (int i = 0; i < r.curve_count; ++i)
+            table << pad(cell(r.curve_tets[i], "%.0f"), 9) << pad(cell(r.curve_rms[i], "%.3e"), 10)
+                  << pad(cell(r.curve_max[i], "%.3e"), 10) << pad(cell(r.curve_outside[i], "%.4f"), 8) << "\n";
+    }
     table << "\nVTK zlib VTU of the input: ";
     if (vtu.ok)
         table << cell(vtu.bytes, "%.0f") << " bytes, written in " << cell(vtu.write_ms, "%.0f") << " ms, read in "
@@ -438,6 +465,14 @@ void write_outputs(const Config& config, const TetMesh& input, double read_ms, c
           << ", \"stats_ms\": " << num(r.stats_ms) << ", " << figures_json(r.q);
         if (r.archive_bytes > 0)
             j << ", \"archive_bytes\": " << num(r.archive_bytes, 12) << ", \"archive_ms\": " << num(r.archive_ms);
+        if (r.curve_count > 0) {
+            j << ", \"levels\": [";
+            for (int i = 0; i < r.curve_count; ++i)
+                j << (i ? ", " : "") << "{\"tets\": " << num(r.curve_tets[i], 12) << ", \"field_rms\": "
+                  << num(r.curve_rms[i]) << ", \"field_max\": " << num(r.curve_max[i])
+                  << ", \"outside\": " << num(r.curve_outside[i]) << "}";
+            j << "]";
+        }
         j << "}";
     }
     j << "],\n \"input_vtu\": {\"ok\": " << (vtu.ok ? "true" : "false") << ", \"bytes\": " << num(vtu.bytes, 12)
@@ -500,6 +535,20 @@ void write_outputs(const Config& config, const TetMesh& input, double read_ms, c
         rms.series.push_back(s_rms);
         mx.series.push_back(s_max);
     }
+    for (const auto& r : runs) {
+        if (!r.ok || r.curve_count == 0) continue;
+        PlotSeries s_rms{"ptet, levels of the " + cell(100 * r.reduction, "%.0f %%") + " hierarchy", "#7fb2d9", {}, {},
+                         true};
+        PlotSeries s_max = s_rms;
+        for (int i = 0; i < r.curve_count; ++i) {
+            s_rms.x.push_back(r.curve_tets[i]);
+            s_rms.y.push_back(r.curve_rms[i]);
+            s_max.x.push_back(r.curve_tets[i]);
+            s_max.y.push_back(r.curve_max[i]);
+        }
+        rms.series.push_back(s_rms);
+        mx.series.push_back(s_max);
+    }
     std::ofstream(config.out_prefix + ".svg") << svg_plots({rms, mx});
 }
 
@@ -516,6 +565,9 @@ int run(int argc, char** argv) {
     app.add_option("--work", config.work_dir, "folder for the VTU and archive files (default: beside --out)");
     app.add_option("--label", config.label, "name of the mesh in the outputs (default: the file name)");
     app.add_option("--repeat", config.repeat, "repetitions of each read or extraction (median)")->capture_default_str();
+    app.add_option("--curve", config.curve_points,
+                   "intermediate levels of ptet's deepest hierarchy measured for the plot (at most 16)")
+        ->capture_default_str();
     app.add_flag("--skip-vtk", config.skip_vtk, "do not run VTK's decimator");
     app.add_flag("--skip-ptet", config.skip_ptet, "do not run ptet's simplifier");
     try {
@@ -576,10 +628,9 @@ int run(int argc, char** argv) {
 #ifdef PTET_BENCH_HAVE_SIMPLIFY
         if (!config.skip_ptet) {
             std::cerr << "ptet_bench: ptet at " << 100 * reduction << " % (" << target << " tets)\n";
-            std::string path;
-#ifdef PTET_BENCH_HAVE_ARCHIVE
-            if (reduction == deepest) path = archive_path;
-#endif
+            // The deepest run also writes the archive (when this build has one) and measures
+            // intermediate levels of its hierarchy.
+            const std::string path = reduction == deepest ? archive_path : std::string();
             runs.push_back(run_ptet(input, config, reduction, target, path));
             archive_written = archive_written || (runs.back().ok && runs.back().archive_bytes > 0);
         }
