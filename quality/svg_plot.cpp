@@ -184,4 +184,44 @@ std::string svg_plots(const std::vector<Plot>& plots, int width, int height) {
     return o.str();
 }
 
+std::string svg_level_curves(const LevelCurves& curves, const std::string& title) {
+    Plot error{title + ": field error bound against tet count", "tets", "field error / field range", true, true, {}};
+    for (std::size_t f = 0; f < curves.field_error.size(); ++f) {
+        PlotSeries s;
+        s.label = f < curves.field_names.size() ? curves.field_names[f] : "field " + std::to_string(f);
+        s.x = curves.tets;
+        s.y = curves.field_error[f];
+        s.markers = false;
+        error.series.push_back(std::move(s));
+    }
+    Plot volume{title + ": volume change against tet count", "tets", "volume change (%)", true, false, {}};
+    PlotSeries v;
+    v.label = "volume change";
+    v.color = "#2ca02c";
+    v.x = curves.tets;
+    for (const double c : curves.volume_change) v.y.push_back(100.0 * c);
+    v.markers = false;
+    volume.series.push_back(std::move(v));
+    return svg_plots({error, volume});
+}
+
+std::vector<std::size_t> sample_levels(std::size_t levels, std::size_t count) {
+    std::vector<std::size_t> out;
+    if (levels == 0) return out;
+    count = std::max<std::size_t>(count, 2);
+    if (levels <= count) {
+        for (std::size_t i = 0; i < levels; ++i) out.push_back(i);
+        return out;
+    }
+    const double top = std::log(static_cast<double>(levels));  // log(last + 1)
+    for (std::size_t k = 0; k < count; ++k) {
+        const double t = top * static_cast<double>(k) / static_cast<double>(count - 1);
+        auto level = static_cast<std::size_t>(std::llround(std::exp(t) - 1.0));
+        level = std::min(level, levels - 1);
+        if (out.empty() || level > out.back()) out.push_back(level);
+    }
+    if (out.back() != levels - 1) out.push_back(levels - 1);
+    return out;
+}
+
 }  // namespace ptet

@@ -361,3 +361,30 @@ TEST_CASE("an SVG plot has one polyline per series and escapes its text", "[qual
     CHECK(svg.find("error &lt;vs&gt; tets &amp; more") != std::string::npos);
     CHECK(svg.find("<vs>") == std::string::npos);
 }
+
+TEST_CASE("level sampling keeps the ends, increases, and stays within the count", "[quality][svg]") {
+    CHECK(sample_levels(0).empty());
+    CHECK(sample_levels(5, 10) == std::vector<std::size_t>{0, 1, 2, 3, 4});
+    for (const std::size_t levels : {std::size_t{11}, std::size_t{1000}, std::size_t{1234567}}) {
+        const auto s = sample_levels(levels, 50);
+        REQUIRE(!s.empty());
+        CHECK(s.front() == 0);
+        CHECK(s.back() == levels - 1);
+        CHECK(s.size() <= 51);
+        for (std::size_t i = 1; i < s.size(); ++i) CHECK(s[i] > s[i - 1]);
+    }
+}
+
+TEST_CASE("the level curves: one error series per field and the volume change", "[quality][svg]") {
+    LevelCurves c;
+    c.tets = {100, 1000, 10000};
+    c.field_names = {"p", "T"};
+    c.field_error = {{0.1, 0.01, 0.0}, {0.2, 0.02, 0.0}};
+    c.volume_change = {-0.02, -0.005, 0.0};
+    const std::string svg = svg_level_curves(c, "blade.ptet.h5");
+    std::size_t polylines = 0;
+    for (std::size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1)) ++polylines;
+    CHECK(polylines == 3);
+    CHECK(svg.find("volume change (%)") != std::string::npos);
+    CHECK(svg.find(">T<") != std::string::npos);
+}
