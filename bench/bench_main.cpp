@@ -46,6 +46,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 namespace ptet::bench {
 
@@ -362,12 +363,24 @@ std::string json_text(const std::string& s) {
     return out + "\"";
 }
 
+// The first three fields of /proc/loadavg: how busy the machine was.
+std::string load_average() {
+    std::ifstream in("/proc/loadavg");
+    std::string a, b, c;
+    in >> a >> b >> c;
+    return a + " " + b + " " + c;
+}
+
 void write_outputs(const Config& config, const TetMesh& input, double read_ms, const std::vector<MethodRun>& runs,
-                   const InputVtu& vtu, const Extractions* extractions, const std::string& archive_note) {
+                   const InputVtu& vtu, const Extractions* extractions, const std::string& archive_note,
+                   const std::string& load_start) {
     const double n = static_cast<double>(input.tet_count());
+    const std::string load_end = load_average();
     std::ostringstream table;
     table << config.label << ": " << input.tet_count() << " tets, " << input.vertex_count() << " vertices, field '"
-          << config.field << "' (read in " << cell(read_ms, "%.0f") << " ms)\n\n";
+          << config.field << "' (read in " << cell(read_ms, "%.0f") << " ms)\n";
+    table << "load average (1, 5, 15 min) at start " << load_start << ", at end " << load_end << "; "
+          << std::thread::hardware_concurrency() << " hardware threads\n\n";
     table << pad("reduction", 9) << pad("method", 6) << pad("tets", 9) << pad("time ms", 9) << pad("peak MB", 8)
           << pad("+MB", 7) << pad("B/tet", 6) << pad("field_rms", 10) << pad("field_max", 10) << pad("outside", 8)
           << pad("vol_ratio", 9) << pad("hausdorff", 10) << pad("nonpos", 6) << pad("nonman", 6) << pad("selfint", 7)
@@ -447,7 +460,9 @@ void write_outputs(const Config& config, const TetMesh& input, double read_ms, c
     std::ostringstream j;
     j << "{\"mesh\": " << json_text(config.mesh_path) << ", \"label\": " << json_text(config.label)
       << ", \"field\": " << json_text(config.field) << ", \"tets\": " << input.tet_count()
-      << ", \"verts\": " << input.vertex_count() << ", \"read_ms\": " << num(read_ms) << ",\n \"runs\": [";
+      << ", \"verts\": " << input.vertex_count() << ", \"read_ms\": " << num(read_ms)
+      << ", \"loadavg_start\": " << json_text(load_start) << ", \"loadavg_end\": " << json_text(load_end)
+      << ",\n \"runs\": [";
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const auto& r = runs[i];
         j << (i ? ",\n  " : "\n  ") << "{\"method\": " << json_text(method_name(static_cast<Method>(r.method)))
@@ -587,6 +602,7 @@ int run(int argc, char** argv) {
     }
     std::filesystem::create_directories(config.work_dir);
 
+    const std::string load_start = load_average();
     const Stopwatch read_clock;
     const TetMesh input = read_mesh(config.mesh_path);
     const double read_ms = read_clock.ms();
@@ -651,7 +667,7 @@ int run(int argc, char** argv) {
     }
 #endif
     (void)archive_written;
-    write_outputs(config, input, read_ms, runs, vtu, extracted, archive_note);
+    write_outputs(config, input, read_ms, runs, vtu, extracted, archive_note, load_start);
     return 0;
 }
 

@@ -1,0 +1,30 @@
+#!/bin/sh
+# Runs ptet_bench on every input that bench/make_inputs.sh generated, one after the other.
+# Outputs: bench/results/NAME.{txt,json,csv,svg} and NAME_levels.csv (gitignored); the plots are
+# copied to bench/plots/ for RESULTS.md.
+#
+# usage: bench/run_all.sh [BUILD_DIR] [NAME...]     (default: build, every input present)
+set -eu
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-$here/../build}
+[ $# -gt 0 ] && shift
+names=${*:-combustor blade_100k blade_1m blade_3m}
+mkdir -p "$here/results" "$here/plots"
+{
+    echo "date: $(date -u '+%Y-%m-%d %H:%M UTC')"
+    echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(nproc) cores"
+    echo "memory: $(free -g | awk '/Mem:/ {print $2}') GB"
+    echo "commit: $(git -C "$here" rev-parse --short HEAD)"
+} > "$here/results/machine.txt"
+for name in $names; do
+    input=$here/inputs/$name.vtu
+    if [ ! -s "$input" ]; then
+        echo "skipped $name: $input missing (bench/make_inputs.sh)"
+        continue
+    fi
+    echo "== $name"
+    "$build/bench/ptet_bench" "$input" --out "$here/results/$name" > "$here/results/$name.txt" 2> "$here/results/$name.log" ||
+        echo "ptet_bench failed on $name (see results/$name.log)"
+    cat "$here/results/$name.txt"
+    [ -s "$here/results/$name.svg" ] && cp "$here/results/$name.svg" "$here/plots/$name.svg"
+done
