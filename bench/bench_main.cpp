@@ -38,6 +38,10 @@
 #endif
 
 #include <CLI/CLI.hpp>
+#include <vtkCellType.h>
+#include <vtkPointData.h>
+
+#include <malloc.h>
 
 #include <algorithm>
 #include <cmath>
@@ -161,10 +165,34 @@ struct Config {
     std::vector<double> levels{0.03, 0.1, 0.3, 1.0};
     int repeat = 3;
     int curve_points = 6;
+    std::size_t input_tets = 0, input_verts = 0;
     bool skip_vtk = false, skip_ptet = false;
 };
 
-MethodRun run_vtk(const TetMesh& input, const Config& config, double reduction, long long target) {
+// The input as each child loads it, untimed: with the allocator's free memory returned to the
+// system afterwards, so that the resident set at the start of a method is its input alone.
+TetMesh load_input(const Config& config) {
+    TetMesh mesh = read_mesh(config.mesh_path);
+    ::malloc_trim(0);
+    return mesh;
+}
+
+// VTK's own reader for VTU inputs (what a VTK program does); other formats through ptet's.
+vtkSmartPointer<vtkUnstructuredGrid> load_input_vtk(const Config& config) {
+    vtkSmartPointer<vtkUnstructuredGrid> grid;
+    if (std::filesystem::path(config.mesh_path).extension() == ".vtu") {
+        grid = read_vtu(config.mesh_path);
+        bool tets_only = true;
+        for (vtkIdType c = 0; c < grid->GetNumberOfCells() && tets_only; ++c) tets_only = grid->GetCellType(c) == VTK_TETRA;
+        if (!tets_only) grid = nullptr;
+    }
+    if (!grid) grid = to_vtk(read_mesh(config.mesh_path));
+    grid->GetPointData()->SetActiveScalars(config.field.c_str());
+    ::malloc_trim(0);
+    return grid;
+}
+
+MethodRun run_vtk(const Config& config, double reduction, long long target) {
     MethodRun run;
     run.method = static_cast<int>(Method::vtk);
     run.reduction = reduction;
@@ -172,7 +200,7 @@ MethodRun run_vtk(const TetMesh& input, const Config& config, double reduction, 
     std::string error;
     const bool ok = run_in_child<MethodRun>(
         [&](MethodRun& r) {
-            auto grid = to_vtk(input, config.field);
+            auto grid = load_input_vtk(config);
             r.memory.rss_start = static_cast<double>(current_rss_bytes());
             reset_peak_rss();
             VtkDecimation d = vtk_decimate(grid, config.field, target);
@@ -181,6 +209,8 @@ MethodRun run_vtk(const TetMesh& input, const Config& config, double reduction, 
             r.tets = static_cast<double>(d.output->GetNumberOfCells());
             r.verts = static_cast<double>(d.output->GetNumberOfPoints());
             r.stop.set(r.tets <= static_cast<double>(target) ? "target reached" : "stalled above the target");
+            grid = nullptr;
+            const TetMesh input = load_input(config);
             const TetMesh simplified = simplified_from_vtk(d.output, config.field);
             CompareOptions options;
             options.fields = {config.field};
@@ -196,8 +226,7 @@ MethodRun run_vtk(const TetMesh& input, const Config& config, double reduction, 
 }
 
 #ifdef PTET_BENCH_HAVE_SIMPLIFY
-MethodRun run_ptet(const TetMesh& input, const Config& config, double reduction, long long target,
-                   const std::string& archive_path) {
+MethodRun run_ptet(const Config& config, double reduction, long long target, const std::string& archive_path) {
     MethodRun run;
     run.method = static_cast<int>(Method::ptet);
     run.reduction = reduction;
@@ -205,6 +234,7 @@ MethodRun run_ptet(const TetMesh& input, const Config& config, double reduction,
     std::string error;
     const bool ok = run_in_child<MethodRun>(
         [&](MethodRun& r) {
+            const TetMesh input = load_input(config);
             SimplifyOptions options;
             options.target_tets = target;
             options.fields = {config.field};
@@ -262,13 +292,13 @@ MethodRun run_ptet(const TetMesh& input, const Config& config, double reduction,
 }
 #endif
 
-InputVtu run_input_vtu(const TetMesh& input, const Config& config, const std::string& path) {
+InputVtu run_input_vtu(const Config& config, const std::string& path) {
     InputVtu out;
     std::string error;
     double maxrss = 0;
     const bool ok = run_in_child<InputVtu>(
         [&](InputVtu& r) {
-            auto grid = to_vtk(input, config.field);
+            auto grid = load_input_vtk(config);
             const Stopwatch clock;
             r.bytes = static_cast<double>(write_zlib_vtu(grid, path));
             r.write_ms = clock.ms();
@@ -288,7 +318,7 @@ InputVtu run_input_vtu(const TetMesh& input, const Config& config, const std::st
 }
 
 #ifdef PTET_BENCH_HAVE_ARCHIVE
-Extractions run_extractions(const TetMesh& input, const Config& config, const std::string& archive_path) {
+Extractions run_extractions(const Config& config, const std::string& archive_path) {
     Extractions out;
     std::string error;
     double maxrss = 0;
@@ -307,7 +337,7 @@ Extractions run_extractions(const TetMesh& input, const Config& config, const st
                 for (int i = 0; i < config.repeat; ++i) {
                     const Stopwatch clock;
                     const Archive archive = open_archive(archive_path);
-                    const auto tets = static_cast<std::int64_t>(std::llround(fraction * input.tet_count()));
+                    const auto tets = static_cast<std::int64_t>(std::llround(fraction * static_cast<double>(config.input_tets)));
                     const std::size_t index = archive.level_with_tets(tets);
                     level = archive.extract(index);
                     times.push_back(clock.ms());
@@ -371,13 +401,13 @@ std::string load_average() {
     return a + " " + b + " " + c;
 }
 
-void write_outputs(const Config& config, const TetMesh& input, double read_ms, const std::vector<MethodRun>& runs,
+void write_outputs(const Config& config, double read_ms, const std::vector<MethodRun>& runs,
                    const InputVtu& vtu, const Extractions* extractions, const std::string& archive_note,
                    const std::string& load_start) {
-    const double n = static_cast<double>(input.tet_count());
+    const double n = static_cast<double>(config.input_tets);
     const std::string load_end = load_average();
     std::ostringstream table;
-    table << config.label << ": " << input.tet_count() << " tets, " << input.vertex_count() << " vertices, field '"
+    table << config.label << ": " << config.input_tets << " tets, " << config.input_verts << " vertices, field '"
           << config.field << "' (read in " << cell(read_ms, "%.0f") << " ms)\n";
     table << "load average (1, 5, 15 min) at start " << load_start << ", at end " << load_end << "; "
           << std::thread::hardware_concurrency() << " hardware threads\n\n";
@@ -459,8 +489,8 @@ void write_outputs(const Config& config, const TetMesh& input, double read_ms, c
     // JSON: everything.
     std::ostringstream j;
     j << "{\"mesh\": " << json_text(config.mesh_path) << ", \"label\": " << json_text(config.label)
-      << ", \"field\": " << json_text(config.field) << ", \"tets\": " << input.tet_count()
-      << ", \"verts\": " << input.vertex_count() << ", \"read_ms\": " << num(read_ms)
+      << ", \"field\": " << json_text(config.field) << ", \"tets\": " << config.input_tets
+      << ", \"verts\": " << config.input_verts << ", \"read_ms\": " << num(read_ms)
       << ", \"loadavg_start\": " << json_text(load_start) << ", \"loadavg_end\": " << json_text(load_end)
       << ",\n \"runs\": [";
     for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -604,7 +634,7 @@ int run(int argc, char** argv) {
 
     const std::string load_start = load_average();
     const Stopwatch read_clock;
-    const TetMesh input = read_mesh(config.mesh_path);
+    TetMesh input = read_mesh(config.mesh_path);
     const double read_ms = read_clock.ms();
     if (config.field.empty()) {
         for (const auto& f : input.point_fields) {
@@ -621,6 +651,11 @@ int run(int argc, char** argv) {
             throw Error(config.mesh_path + ": expected a scalar point field '" + config.field + "', found none");
     }
     std::cerr << "ptet_bench: " << config.label << ": " << input.tet_count() << " tets, field " << config.field << "\n";
+    config.input_tets = input.tet_count();
+    config.input_verts = input.vertex_count();
+    // Children load the input themselves: release this copy so that none of them inherits it.
+    input = TetMesh{};
+    ::malloc_trim(0);
 
     std::vector<MethodRun> runs;
     const std::string stem = std::filesystem::path(config.mesh_path).stem().string();
@@ -636,10 +671,10 @@ int run(int argc, char** argv) {
                                : *std::max_element(config.reductions.begin(), config.reductions.end());
     bool archive_written = false;
     for (const double reduction : config.reductions) {
-        const auto target = static_cast<long long>(std::llround((1.0 - reduction) * input.tet_count()));
+        const auto target = static_cast<long long>(std::llround((1.0 - reduction) * static_cast<double>(config.input_tets)));
         if (!config.skip_vtk) {
             std::cerr << "ptet_bench: VTK at " << 100 * reduction << " % (" << target << " tets)\n";
-            runs.push_back(run_vtk(input, config, reduction, target));
+            runs.push_back(run_vtk(config, reduction, target));
         }
 #ifdef PTET_BENCH_HAVE_SIMPLIFY
         if (!config.skip_ptet) {
@@ -647,27 +682,27 @@ int run(int argc, char** argv) {
             // The deepest run also writes the archive (when this build has one) and measures
             // intermediate levels of its hierarchy.
             const std::string path = reduction == deepest ? archive_path : std::string();
-            runs.push_back(run_ptet(input, config, reduction, target, path));
+            runs.push_back(run_ptet(config, reduction, target, path));
             archive_written = archive_written || (runs.back().ok && runs.back().archive_bytes > 0);
         }
 #endif
     }
     (void)deepest;
     std::cerr << "ptet_bench: VTK zlib VTU of the input\n";
-    const InputVtu vtu = run_input_vtu(input, config, config.work_dir + "/" + stem + ".zlib.vtu");
+    const InputVtu vtu = run_input_vtu(config, config.work_dir + "/" + stem + ".zlib.vtu");
     Extractions extractions;
     const Extractions* extracted = nullptr;
 #ifdef PTET_BENCH_HAVE_ARCHIVE
     if (archive_written) {
         std::cerr << "ptet_bench: extraction of " << config.levels.size() << " levels\n";
-        extractions = run_extractions(input, config, archive_path);
+        extractions = run_extractions(config, archive_path);
         extracted = &extractions;
     } else if (archive_note.empty()) {
         archive_note = "not measured: the archive was not written";
     }
 #endif
     (void)archive_written;
-    write_outputs(config, input, read_ms, runs, vtu, extracted, archive_note, load_start);
+    write_outputs(config, read_ms, runs, vtu, extracted, archive_note, load_start);
     return 0;
 }
 
