@@ -38,8 +38,9 @@ ptet_add_test(test_quality
 
 # --- simplifier -------------------------------------------------------------------
 ptet_add_test(test_simplify
-  SOURCES simplify/test_simplify.cpp
-  LIBS ptet_simplify)
+  SOURCES simplify/level_checks.cpp simplify/test_levels.cpp simplify/test_replay.cpp simplify/test_table1.cpp
+          simplify/test_refusals.cpp simplify/test_options.cpp
+  LIBS ptet_simplify ptet_converters)
 
 # --- converters and the mesh commands of the CLI -----------------------------------------
 ptet_add_test(test_converters

@@ -5,7 +5,9 @@ add_executable(ptet
   cmd_check.cpp
   cmd_formats.cpp
   cmd_stats.cpp
+  cmd_simplify.cpp
 )
 target_link_libraries(ptet PRIVATE ptet_mesh ptet_converters CLI11::CLI11)
 target_link_libraries(ptet PRIVATE ptet_quality)  # ptet stats
+target_link_libraries(ptet PRIVATE ptet_simplify)  # ptet simplify
 vtk_module_autoinit(TARGETS ptet MODULES ${VTK_LIBRARIES})

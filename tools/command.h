@@ -27,6 +27,7 @@ Subcommand add_convert_command(CLI::App& app);   // cmd_convert.cpp
 Subcommand add_check_command(CLI::App& app);     // cmd_check.cpp
 Subcommand add_formats_command(CLI::App& app);   // cmd_formats.cpp
 Subcommand add_stats_command(CLI::App& app);     // cmd_stats.cpp
+Subcommand add_simplify_command(CLI::App& app);  // cmd_simplify.cpp
 
 // The text or JSON summary of a mesh file (cmd_info.cpp); the archive summary sits beside it.
 int print_mesh_info(const std::string& path, bool json, std::ostream& out);

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     commands.push_back(add_check_command(app));
     commands.push_back(add_formats_command(app));
     commands.push_back(add_stats_command(app));
+    commands.push_back(add_simplify_command(app));
 
     try {
         app.parse(argc, argv);

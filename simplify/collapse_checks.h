@@ -1,0 +1,38 @@
+#pragma once
+// The dynamic tests of a candidate collapse (Staadt & Gross 1998, section 4.2), decided on the
+// mesh as it would be after the collapse, with exact predicates wherever a sign matters.
+#include "simplify/boundary_grid.h"
+#include "simplify/edge_neighbourhood.h"
+#include "simplify/refusal.h"
+
+#include <optional>
+#include <vector>
+
+namespace ptet {
+
+struct MovedVertices {
+    VertexId removed, kept;
+    Vec3 position;    // where `kept` ends up
+    bool kept_moves;  // position differs from kept's current one (midpoint placement)
+};
+
+// Every tet that survives deformed must stay positively oriented (exact orient3d) and keep a
+// relative volume of at least min(min_relative_volume, the smallest of the deformed tets
+// before): a collapse may not make the worst tet around it worse than the threshold allows.
+std::optional<Refusal> check_tets(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, const MovedVertices& move,
+                                  double min_relative_volume);
+
+// The boundary after the collapse: no changed triangle turns over (its normal reverses), and
+// none crosses any other boundary triangle, changed or not. Every indexed triangle near a
+// changed one is tested, so none is missed. `mesh.points` is changed and restored inside.
+class BoundaryCheck {
+public:
+    std::optional<Refusal> check(WorkingMesh& mesh, BoundaryGrid& grid, const EdgeNeighbourhood& edge,
+                                 const MovedVertices& move);
+
+private:
+    std::vector<Triangle> changed_;
+    std::vector<TriangleId> changed_ids_;
+};
+
+}  // namespace ptet

@@ -1,0 +1,154 @@
+#include "simplify/costs.h"
+
+#include "common/error.h"
+#include "mesh/geometry.h"
+
+#include <cmath>
+
+namespace ptet {
+
+namespace {
+
+// Edge-length spread of one tet, Σ (l_i - mean l)^2 over its six edges: zero for the regular
+// tet, growing as it departs from equilateral (the paper's eq. 7 measures its change).
+double length_spread(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3) {
+    const double l[6] = {std::sqrt(squared_distance(p0, p1)), std::sqrt(squared_distance(p0, p2)),
+                         std::sqrt(squared_distance(p0, p3)), std::sqrt(squared_distance(p1, p2)),
+                         std::sqrt(squared_distance(p1, p3)), std::sqrt(squared_distance(p2, p3))};
+    double sum = 0, sum_sq = 0;
+    for (double x : l) {
+        sum += x;
+        sum_sq += x * x;
+    }
+    return std::max(0.0, sum_sq - sum * sum / 6.0);
+}
+
+}  // namespace
+
+CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
+    : w_grad_(options.w_grad), w_vol_(options.w_vol), w_equi_(options.w_equi), w_len_(options.w_len) {
+    std::vector<const Field*> chosen;
+    if (options.fields.empty()) {
+        for (const auto& f : input.point_fields) chosen.push_back(&f);
+    } else {
+        for (const auto& name : options.fields) {
+            const Field* f = input.find_point_field(name);
+            if (!f) {
+                std::string known;
+                for (const auto& g : input.point_fields) known += (known.empty() ? "" : ", ") + g.name;
+                throw Error("--field " + name + ": expected a point field of the input (" +
+                            (known.empty() ? std::string("it has none") : known) + ")");
+            }
+            chosen.push_back(f);
+        }
+    }
+    for (const Field* f : chosen) {
+        fields_.push_back({width_, f->components});
+        for (int c = 0; c < f->components; ++c) {
+            const Range r = field_range(*f, c);
+            const double span = r.max - r.min;
+            inverse_range_.push_back(std::isfinite(span) && span > 0 ? 1.0 / span : 0.0);
+        }
+        width_ += f->components;
+    }
+    const std::size_t n = input.points.size();
+    values_.resize(n * static_cast<std::size_t>(width_));
+    for (std::size_t k = 0; k < chosen.size(); ++k) {
+        const Field& f = *chosen[k];
+        for (std::size_t v = 0; v < n; ++v)
+            for (int c = 0; c < f.components; ++c) values_[v * width_ + fields_[k].first + c] = f.at(v, c);
+    }
+
+    // Scales of the input: mean tet volume, mean squared and mean edge length (over tet edges,
+    // each edge counted once per tet: a cheap and stable stand-in for the unique edges).
+    double volume = 0, sq = 0, len = 0;
+    for (const Tet& t : input.tets) {
+        const Vec3 &p0 = input.points[t[0]], &p1 = input.points[t[1]], &p2 = input.points[t[2]], &p3 = input.points[t[3]];
+        volume += std::abs(signed_volume(p0, p1, p2, p3));
+        for (const auto& e : kTetEdgeCorners) {
+            const double d = squared_distance(input.points[t[e[0]]], input.points[t[e[1]]]);
+            sq += d;
+            len += std::sqrt(d);
+        }
+    }
+    if (w_equi_ != 0) {
+        spread_.resize(input.tets.size());
+        for (std::size_t t = 0; t < input.tets.size(); ++t) {
+            const Tet& c = input.tets[t];
+            spread_[t] = length_spread(input.points[c[0]], input.points[c[1]], input.points[c[2]], input.points[c[3]]);
+        }
+    }
+    const double tets = static_cast<double>(std::max<std::size_t>(1, input.tets.size()));
+    if (volume > 0) inverse_mean_volume_ = tets / volume;
+    if (sq > 0) inverse_mean_squared_edge_ = 6 * tets / sq;
+    if (len > 0) inverse_mean_edge_ = 6 * tets / len;
+}
+
+void CollapseCost::update_spread(const WorkingMesh& mesh, const std::vector<TetId>& tets) {
+    if (spread_.empty()) return;
+    for (TetId t : tets) {
+        const Tet& c = mesh.tets[t];
+        spread_[t] = length_spread(mesh.points[c[0]], mesh.points[c[1]], mesh.points[c[2]], mesh.points[c[3]]);
+    }
+}
+
+double CollapseCost::gradient_term(VertexId a, VertexId b) const {
+    double total = 0;
+    const double* sa = values_.data() + static_cast<std::size_t>(a) * width_;
+    const double* sb = values_.data() + static_cast<std::size_t>(b) * width_;
+    for (const auto& f : fields_) {
+        double sum = 0;
+        for (int c = 0; c < f.components; ++c) {
+            const double d = (sa[f.first + c] - sb[f.first + c]) * inverse_range_[f.first + c];
+            sum += d * d;
+        }
+        const double term = std::sqrt(sum / f.components);
+        if (std::isfinite(term)) total += term;
+    }
+    return total;
+}
+
+void CollapseCost::average_values(VertexId removed, VertexId kept) {
+    double* sa = values_.data() + static_cast<std::size_t>(removed) * width_;
+    double* sb = values_.data() + static_cast<std::size_t>(kept) * width_;
+    for (int c = 0; c < width_; ++c) sb[c] = 0.5 * (sa[c] + sb[c]);
+}
+
+double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
+                          const Vec3& position, bool kept_moves) const {
+    const auto& P = mesh.points;
+    // Moving interior vertices cannot change the volume of a valid mesh (the deformed tets tile
+    // the same star): only boundary moves are measured.
+    const bool volume_may_change = mesh.on_boundary(removed) || (kept_moves && mesh.on_boundary(kept));
+    double volume_change = 0, spread_change = 0;
+    // Tets that deform: the moving vertex is replaced by `position`.
+    const auto deform = [&](const std::vector<TetId>& tets, VertexId moving) {
+        for (TetId t : tets) {
+            const Tet& c = mesh.tets[t];
+            Vec3 q[4];
+            for (int i = 0; i < 4; ++i) q[i] = c[i] == moving ? position : P[c[i]];
+            if (volume_may_change) {
+                volume_change += signed_volume(q[0], q[1], q[2], q[3]) - signed_volume(P[c[0]], P[c[1]], P[c[2]], P[c[3]]);
+            }
+            if (w_equi_ != 0) spread_change += length_spread(q[0], q[1], q[2], q[3]) - spread_[t];
+        }
+    };
+    deform(edge.only(removed), removed);
+    if (kept_moves) deform(edge.only(kept), kept);
+    // Tets that vanish lose all their volume; the deformed ones gain some of it back.
+    if (volume_may_change) {
+        for (TetId t : edge.shared) {
+            const Tet& c = mesh.tets[t];
+            volume_change -= signed_volume(P[c[0]], P[c[1]], P[c[2]], P[c[3]]);
+        }
+    }
+
+    double cost = 0;
+    if (w_grad_ != 0 && width_ > 0) cost += w_grad_ * gradient_term(removed, kept);
+    cost += w_vol_ * std::abs(volume_change) * inverse_mean_volume_;
+    cost += w_equi_ * spread_change * inverse_mean_squared_edge_;
+    cost += w_len_ * std::sqrt(squared_distance(P[removed], P[kept])) * inverse_mean_edge_;
+    return cost;
+}
+
+}  // namespace ptet

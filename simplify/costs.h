@@ -1,0 +1,53 @@
+#pragma once
+// The cost of a collapse, after Staadt & Gross 1998, eq. 4-7, each term normalised so that one
+// set of default weights works on any mesh (README.md has the mapping to the paper's weights):
+//
+//   cost = w_grad * Σ_fields gradient / range      (eq. 5: |s_a - s_b| along the edge)
+//        + w_vol  * |ΔV| / mean input tet volume    (eq. 6: volume change of the tets around the edge)
+//        + w_equi * Δσ / mean squared input edge    (eq. 7: change of edge-length spread, equilateral shape)
+//        + w_len  * |a - b| / mean input edge length
+//
+// Vector fields: each component is scaled by its own range, and the field contributes the root
+// mean square of its scaled component differences, so a 3-vector weighs as much as a scalar.
+#include "mesh/tet_mesh.h"
+#include "simplify/edge_neighbourhood.h"
+#include "simplify/simplify.h"
+
+#include <vector>
+
+namespace ptet {
+
+class CollapseCost {
+public:
+    // Throws ptet::Error if a field named in options.fields is not a point field of `input`.
+    CollapseCost(const TetMesh& input, const SimplifyOptions& options);
+
+    // Cost of moving `removed` onto `kept` (both ends of `edge`), the surviving vertex placed at
+    // `position`; `kept_moves` when that is not where `kept` already is (midpoint placement).
+    double cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
+                const Vec3& position, bool kept_moves) const;
+
+    // Midpoint placement: the surviving vertex gets the mean of both ends' cost values.
+    void average_values(VertexId removed, VertexId kept);
+
+    // The edge-length spread of every tet is cached; call after tets deformed.
+    void update_spread(const WorkingMesh& mesh, const std::vector<TetId>& tets);
+
+private:
+    double gradient_term(VertexId a, VertexId b) const;
+
+    struct FieldColumns {
+        int first = 0;       // first column in values_
+        int components = 1;
+    };
+    std::vector<FieldColumns> fields_;
+    std::vector<double> inverse_range_;  // per column; 0 for a constant component
+    int width_ = 0;
+    std::vector<double> values_;         // the cost fields' values, width_ per vertex
+    std::vector<double> spread_;         // per tet, its current edge-length spread
+
+    double w_grad_, w_vol_, w_equi_, w_len_;
+    double inverse_mean_volume_ = 1, inverse_mean_squared_edge_ = 1, inverse_mean_edge_ = 1;
+};
+
+}  // namespace ptet

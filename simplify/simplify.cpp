@@ -1,0 +1,454 @@
+// Progressive tetrahedralization by edge collapse, after
+//   O. G. Staadt and M. H. Gross, "Progressive Tetrahedralizations", IEEE Visualization 1998,
+// with the link condition of
+//   T. K. Dey, H. Edelsbrunner, S. Guha and D. V. Nekhayev, "Topology preserving edge
+//   contraction", Publ. Inst. Math. (Beograd) 66 (80), 1999.
+//
+// Edges wait in a min-heap ordered by the cost of their cheapest legal direction (costs.h,
+// the paper's eq. 4-7). The cheapest is popped, its neighbourhood gathered once, and the tests
+// run cheap first: static (Table 1, vertex_kinds.h), tet orientation and volume, the link
+// condition, boundary flips and self-intersections (collapse_checks.h). The first that fails
+// refuses the collapse and is counted. A passing collapse is applied and recorded as a
+// half-edge collapse {removed, kept}; build_progressive() turns the sequence into the vsplits.
+//
+// Heap bookkeeping: lazy, with version stamps and no per-edge storage. Each live edge has one
+// entry. Every vertex has a stamp, bumped whenever a collapse changes a tet around it; an entry
+// whose ends' stamps moved since it was pushed is stale: when it comes up its cost is
+// recomputed and, if it rose past the next candidate, it goes back in with the new cost (costs
+// mostly rise as the mesh coarsens, so this keeps the order while updating only what is
+// popped). Edges a collapse creates enter with the cost just spent as an estimate, so they come
+// up soon and get their real cost. Edges refused by a dynamic test leave the heap and come back
+// (as estimates) when a collapse changes their neighbourhood.
+#include "simplify/simplify.h"
+
+#include "common/error.h"
+#include "mesh/geometry.h"
+#include "simplify/boundary_grid.h"
+#include "simplify/collapse_checks.h"
+#include "simplify/costs.h"
+#include "simplify/edge_neighbourhood.h"
+#include "simplify/link_condition.h"
+#include "simplify/working_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+namespace ptet {
+
+const char* stop_reason_name(StopReason reason) {
+    switch (reason) {
+        case StopReason::target_reached: return "target reached";
+        case StopReason::no_legal_collapse: return "no legal collapse left";
+    }
+    return "unknown";
+}
+
+namespace {
+
+struct Candidate {
+    float cost;
+    VertexId u, v;         // u < v
+    std::uint32_t su, sv;  // the ends' stamps when pushed
+    bool estimate;         // the cost is a guess (new or re-admitted edge): recompute before use
+};
+
+struct CheaperOnTop {
+    bool operator()(const Candidate& x, const Candidate& y) const {
+        if (x.cost != y.cost) return x.cost > y.cost;
+        if (x.u != y.u) return x.u > y.u;
+        return x.v > y.v;
+    }
+};
+
+// One direction of an edge that passed the static tests.
+struct Choice {
+    MovedVertices move;
+    double cost;
+};
+
+class Simplifier {
+public:
+    Simplifier(const TetMesh& input, const SimplifyOptions& options)
+        : input_(input), options_(options), mesh_(make_working_mesh(input, options.feature_angle_deg)),
+          cost_(input, options) {
+        const std::size_t n = input.points.size();
+        stamp_.assign(n, 0);
+        mark_.assign(n, 0);
+        refused_partners_.resize(n);
+        grid_.build(mesh_.points, mesh_.triangles, mesh_.triangle_alive);
+        if (options.placement == Placement::midpoint) {
+            value_width_ = vertex_value_size(input) - 3;
+            all_values_.resize(n * value_width_);
+            std::size_t offset = 0;
+            for (const auto& f : input.point_fields) {
+                for (std::size_t v = 0; v < n; ++v)
+                    for (int c = 0; c < f.components; ++c) all_values_[v * value_width_ + offset + c] = f.at(v, c);
+                offset += static_cast<std::size_t>(f.components);
+            }
+        }
+    }
+
+    SimplifyResult run();
+    std::optional<Refusal> verdict(VertexId removed, VertexId kept);
+
+private:
+    int evaluate(VertexId u, VertexId v, Choice choices[2], bool count_refusals);
+    std::optional<Refusal> direction(VertexId removed, VertexId kept, Choice& choice);
+    void push_edge(VertexId u, VertexId v, double cost, bool estimate);
+    std::optional<Refusal> test(const Choice& choice);
+    void apply(const Choice& choice);
+    void neighbors_of(VertexId x, std::vector<VertexId>& out) const;
+    void report_progress();
+    void forget_refusals(VertexId x);
+    void forget_one(VertexId x, VertexId other);
+
+    const TetMesh& input_;
+    const SimplifyOptions& options_;
+    WorkingMesh mesh_;
+    CollapseCost cost_;
+    BoundaryGrid grid_;
+    LinkCondition link_;
+    BoundaryCheck boundary_check_;
+    EdgeNeighbourhood edge_;
+    std::vector<Candidate> heap_;
+    std::vector<std::uint32_t> stamp_;
+    std::vector<std::uint32_t> mark_;  // scratch: vertex marks for set differences
+    std::uint32_t mark_value_ = 0;
+    // Per vertex, the other ends of its edges a dynamic test refused (both ends list them),
+    // with the cost they had.
+    struct Refused {
+        VertexId other;
+        float cost;
+    };
+    std::vector<std::vector<Refused>> refused_partners_;
+    std::vector<VertexId> scratch_neighbors_, ring_;
+    std::size_t value_width_ = 0;
+    std::vector<double> all_values_;  // midpoint placement: every point-field component per vertex
+    SimplifyResult result_;
+};
+
+void Simplifier::neighbors_of(VertexId x, std::vector<VertexId>& out) const {
+    out.clear();
+    for (TetId t : mesh_.vertex_tets[x])
+        for (VertexId y : mesh_.tets[t])
+            if (y != x) out.push_back(y);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+// One direction of the edge in edge_: the static tests, then the placement and the cost.
+std::optional<Refusal> Simplifier::direction(VertexId removed, VertexId kept, Choice& c) {
+    const EdgeKind edge_kind{edge_.boundary_edge(), mesh_.is_crease_edge(removed, kept)};
+    const VertexKind rk = mesh_.kind[removed], kk = mesh_.kind[kept];
+    if (const auto refusal = static_refusal(rk, kk, edge_kind, options_.allow_dents)) return refusal;
+    c.move.removed = removed;
+    c.move.kept = kept;
+    const bool dent = options_.allow_dents && ((rk == VertexKind::interior && kk == VertexKind::surface) ||
+                                               (rk == VertexKind::surface && kk == VertexKind::interior));
+    if (options_.placement == Placement::midpoint && (rk == kk || dent)) {
+        c.move.position = 0.5 * (mesh_.points[removed] + mesh_.points[kept]);
+        c.move.kept_moves = true;
+    } else {
+        // Onto the vertex of higher kind (Table 1: no dent), or an endpoint by choice.
+        c.move.position = mesh_.points[kept];
+        c.move.kept_moves = false;
+    }
+    c.cost = cost_.cost(mesh_, edge_, removed, kept, c.move.position, c.move.kept_moves);
+    return std::nullopt;
+}
+
+// The legal directions of edge (u, v) by the static tests, cheapest first. Expects edge_ to hold
+// the edge's neighbourhood.
+int Simplifier::evaluate(VertexId u, VertexId v, Choice choices[2], bool count_refusals) {
+    ++result_.stats.edges_evaluated;
+    const bool midpoint = options_.placement == Placement::midpoint;
+    int count = 0;
+    std::optional<Refusal> counted;
+    for (int d = 0; d < 2; ++d) {
+        const VertexId removed = d == 0 ? u : v, kept = d == 0 ? v : u;
+        const VertexKind rk = mesh_.kind[removed], kk = mesh_.kind[kept];
+        // Midpoint: the geometry is the same either way, so only the more permissive direction
+        // (the higher kind survives) is considered.
+        if (midpoint && (rk > kk || (rk == kk && d == 1))) continue;
+        if (const auto refusal = direction(removed, kept, choices[count])) {
+            // Counted for the direction that keeps the higher kind, the one that had a chance.
+            if (!counted || kk >= rk) counted = refusal;
+        } else {
+            ++count;
+        }
+    }
+    if (count == 0 && count_refusals && counted) ++result_.stats.refusals[static_cast<int>(*counted)];
+    if (count == 2 && choices[1].cost < choices[0].cost) std::swap(choices[0], choices[1]);
+    return count;
+}
+
+std::optional<Refusal> Simplifier::verdict(VertexId removed, VertexId kept) {
+    edge_.gather(mesh_, removed, kept);
+    if (!edge_.edge_exists()) throw std::logic_error("check_collapse: the vertices share no edge");
+    Choice c;
+    if (const auto refusal = direction(removed, kept, c)) return refusal;
+    return test(c);
+}
+
+void Simplifier::push_edge(VertexId u, VertexId v, double cost, bool estimate) {
+    if (u > v) std::swap(u, v);
+    heap_.push_back({static_cast<float>(cost), u, v, stamp_[u], stamp_[v], estimate});
+    std::push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+}
+
+// Cheapest and most often failing first: the tets (a few filtered orientation tests), then the
+// link condition (a few small sorts), then the boundary (only for boundary moves).
+std::optional<Refusal> Simplifier::test(const Choice& choice) {
+    if (auto r = check_tets(mesh_, edge_, choice.move, options_.min_relative_volume)) return r;
+    if (!link_.holds(mesh_, edge_)) return Refusal::link_condition;
+    const bool boundary_changes = !edge_.triangles_only(choice.move.removed).empty() ||
+                                  (choice.move.kept_moves && mesh_.on_boundary(choice.move.kept));
+    if (boundary_changes) {
+        if (auto r = boundary_check_.check(mesh_, grid_, edge_, choice.move)) return r;
+    }
+    return std::nullopt;
+}
+
+void Simplifier::apply(const Choice& choice) {
+    const VertexId a = choice.move.removed, b = choice.move.kept;
+    auto& m = mesh_;
+    // The neighbours of `a` that are not yet neighbours of `b`: their edges to `b` are new.
+    std::vector<VertexId>& new_neighbors = scratch_neighbors_;
+    new_neighbors.clear();
+    if (++mark_value_ == 0) {
+        std::fill(mark_.begin(), mark_.end(), 0);
+        mark_value_ = 1;
+    }
+    mark_[a] = mark_[b] = mark_value_;
+    for (TetId t : m.vertex_tets[b])
+        for (VertexId x : m.tets[t]) mark_[x] = mark_value_;
+    for (TetId t : edge_.only(a))
+        for (VertexId x : m.tets[t])
+            if (mark_[x] != mark_value_) {
+                mark_[x] = mark_value_;
+                new_neighbors.push_back(x);
+            }
+    const auto erase_from = [](auto& list, auto value) {
+        const auto it = std::find(list.begin(), list.end(), value);
+        *it = list.back();
+        list.pop_back();
+    };
+
+    // Tets around the edge vanish; the other tets around `a` are renamed onto `b`.
+    for (TetId t : edge_.shared) {
+        m.tet_alive[t] = 0;
+        --m.alive_tets;
+        for (VertexId x : m.tets[t])
+            if (x != a) erase_from(m.vertex_tets[x], t);
+    }
+    for (TetId t : edge_.only(a)) {
+        for (auto& x : m.tets[t])
+            if (x == a) x = b;
+        m.vertex_tets[b].push_back(t);
+    }
+
+
+    // The boundary: the same for triangles, and the grid follows.
+    for (TriangleId t : edge_.triangles_shared) {
+        grid_.remove(t);
+        m.triangle_alive[t] = 0;
+        for (VertexId x : m.triangles[t])
+            if (x != a) erase_from(m.vertex_triangles[x], t);
+    }
+    for (TriangleId t : edge_.triangles_only(a)) {
+        grid_.remove(t);
+        for (auto& x : m.triangles[t])
+            if (x == a) x = b;
+        m.vertex_triangles[b].push_back(t);
+    }
+    if (choice.move.kept_moves) {
+        for (TriangleId t : edge_.triangles_only(b)) grid_.remove(t);
+        m.points[b] = choice.move.position;
+        cost_.average_values(a, b);
+        for (std::size_t c = 0; c < value_width_; ++c) {
+            all_values_[b * value_width_ + c] = 0.5 * (all_values_[a * value_width_ + c] + all_values_[b * value_width_ + c]);
+        }
+        for (TriangleId t : edge_.triangles_only(b)) grid_.insert(t, m.triangles[t], m.points);
+    }
+    for (TriangleId t : edge_.triangles_only(a)) grid_.insert(t, m.triangles[t], m.points);
+    cost_.update_spread(m, edge_.only(a));
+    if (choice.move.kept_moves) cost_.update_spread(m, edge_.only(b));
+    if (grid_.wants_rebuild()) grid_.build(m.points, m.triangles, m.triangle_alive);
+
+    // Creases shorten: a crease vertex only ever collapses along its crease.
+    for (VertexId c : m.crease_neighbors[a]) {
+        if (c == b) continue;
+        auto& list = m.crease_neighbors[c];
+        std::replace(list.begin(), list.end(), a, b);
+        if (!m.is_crease_edge(b, c)) m.crease_neighbors[b].push_back(c);
+    }
+    if (m.is_crease_edge(b, a)) erase_from(m.crease_neighbors[b], a);
+    // A dent makes an interior vertex a boundary one.
+    if (m.kind[b] == VertexKind::interior && !m.vertex_triangles[b].empty()) m.kind[b] = VertexKind::surface;
+
+    std::vector<TetId>().swap(m.vertex_tets[a]);
+    std::vector<TriangleId>().swap(m.vertex_triangles[a]);
+    std::vector<VertexId>().swap(m.crease_neighbors[a]);
+    m.vertex_alive[a] = 0;
+    --m.alive_vertices;
+
+    result_.sequence.collapses.push_back({a, b});
+    if (options_.placement == Placement::midpoint) {
+        auto& kv = result_.sequence.kept_values;
+        kv.insert(kv.end(), m.points[b].begin(), m.points[b].end());
+        kv.insert(kv.end(), all_values_.begin() + static_cast<std::ptrdiff_t>(b * value_width_),
+                  all_values_.begin() + static_cast<std::ptrdiff_t>((b + 1) * value_width_));
+    }
+    ++result_.stats.collapses;
+
+    // Local updates: the ring's stamps move (their edges' entries become stale and get their
+    // cost recomputed when they come up), the edges the collapse created enter with the cost
+    // just spent as their estimate, and refused edges around come back as candidates.
+    neighbors_of(b, ring_);
+    for (VertexId x : ring_) ++stamp_[x];
+    ++stamp_[b];
+    forget_refusals(a);
+    for (VertexId x : new_neighbors) push_edge(b, x, choice.cost, true);
+    const auto readmit = [&](VertexId x) {
+        auto& partners = refused_partners_[x];
+        if (partners.empty()) return;
+        for (const Refused& r : partners) {
+            if (!mesh_.vertex_alive[r.other]) continue;
+            forget_one(r.other, x);
+            push_edge(x, r.other, r.cost, true);
+        }
+        std::vector<Refused>().swap(partners);
+    };
+    readmit(b);
+    for (VertexId x : ring_) readmit(x);
+}
+
+// x's edges are all re-evaluated (or x is gone): its refusals need no remembering.
+void Simplifier::forget_refusals(VertexId x) {
+    for (const Refused& r : refused_partners_[x]) forget_one(r.other, x);
+    std::vector<Refused>().swap(refused_partners_[x]);
+}
+
+void Simplifier::forget_one(VertexId x, VertexId other) {
+    auto& list = refused_partners_[x];
+    list.erase(std::remove_if(list.begin(), list.end(), [other](const Refused& r) { return r.other == other; }),
+               list.end());
+}
+
+void Simplifier::report_progress() {
+    if (!options_.progress) return;
+    SimplifyProgress p;
+    p.tets_now = mesh_.alive_tets;
+    p.tets_start = result_.stats.tets_start;
+    p.tets_target = result_.stats.tets_target;
+    options_.progress(p);
+}
+
+SimplifyResult Simplifier::run() {
+    auto& stats = result_.stats;
+    result_.sequence.placement = options_.placement;
+    stats.tets_start = mesh_.alive_tets;
+    stats.vertices_start = mesh_.alive_vertices;
+    stats.tets_target = options_.target_tets >= 0
+                            ? options_.target_tets
+                            : static_cast<std::int64_t>(std::llround(options_.keep_ratio * static_cast<double>(stats.tets_start)));
+
+    // Every edge once, from its smaller end.
+    {
+        std::vector<VertexId> neighbors;
+        Choice choices[2];
+        for (VertexId u = 0; u < static_cast<VertexId>(mesh_.points.size()); ++u) {
+            if (!mesh_.vertex_alive[u]) continue;
+            neighbors_of(u, neighbors);
+            for (VertexId v : neighbors) {
+                if (v < u) continue;
+                edge_.gather(mesh_, u, v);
+                const int n = evaluate(u, v, choices, true);
+                if (n > 0) heap_.push_back({static_cast<float>(choices[0].cost), u, v, 0, 0, false});
+            }
+        }
+        std::make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+    }
+    report_progress();
+
+    stats.stop = StopReason::target_reached;
+    Choice choices[2];
+    while (mesh_.alive_tets > stats.tets_target) {
+        if (heap_.empty()) {
+            stats.stop = StopReason::no_legal_collapse;
+            break;
+        }
+        std::pop_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+        const Candidate c = heap_.back();
+        heap_.pop_back();
+        if (!mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]) continue;
+        edge_.gather(mesh_, c.u, c.v);
+        if (!edge_.edge_exists()) continue;
+        const int n = evaluate(c.u, c.v, choices, false);
+        if (n == 0) continue;
+        const bool fresh = !c.estimate && stamp_[c.u] == c.su && stamp_[c.v] == c.sv;
+        if (!fresh && !heap_.empty() && static_cast<float>(choices[0].cost) > heap_.front().cost) {
+            push_edge(c.u, c.v, choices[0].cost, false);  // dearer than it was: wait for its turn
+            continue;
+        }
+        ++stats.candidates_popped;
+        bool collapsed = false;
+        for (int i = 0; i < n && !collapsed; ++i) {
+            if (const auto refusal = test(choices[i])) {
+                ++stats.refusals[static_cast<int>(*refusal)];
+            } else {
+                apply(choices[i]);
+                collapsed = true;
+            }
+        }
+        if (!collapsed) {
+            refused_partners_[c.u].push_back({c.v, c.cost});
+            refused_partners_[c.v].push_back({c.u, c.cost});
+        } else if ((stats.collapses & 1023) == 0) {
+            report_progress();
+        }
+    }
+    report_progress();
+
+    stats.tets_end = mesh_.alive_tets;
+    stats.vertices_end = mesh_.alive_vertices;
+    for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
+        if (!mesh_.tet_alive[t]) continue;
+        result_.final_tet_ids.push_back(static_cast<TetId>(t));
+        result_.final_tets.push_back(mesh_.tets[t]);
+    }
+    return std::move(result_);
+}
+
+}  // namespace
+
+namespace {
+void check_options(const SimplifyOptions& options) {
+    if (options.target_tets < 0 && !(options.keep_ratio >= 0 && options.keep_ratio <= 1)) {
+        throw Error("ratio: expected a fraction of tets to keep in [0, 1], found " + std::to_string(options.keep_ratio));
+    }
+    if (!(options.feature_angle_deg >= 0 && options.feature_angle_deg <= 180)) {
+        throw Error("feature angle: expected 0 to 180 degrees, found " + std::to_string(options.feature_angle_deg));
+    }
+    for (double w : {options.w_grad, options.w_vol, options.w_equi, options.w_len}) {
+        if (!(w >= 0) || !std::isfinite(w)) throw Error("weights: expected finite values >= 0, found " + std::to_string(w));
+    }
+}
+}  // namespace
+
+SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options) {
+    check_options(options);
+    Simplifier simplifier(input, options);
+    return simplifier.run();
+}
+
+std::optional<Refusal> check_collapse(const TetMesh& mesh, VertexId removed, VertexId kept,
+                                      const SimplifyOptions& options) {
+    check_options(options);
+    Simplifier simplifier(mesh, options);
+    return simplifier.verdict(removed, kept);
+}
+
+}  // namespace ptet

@@ -1,0 +1,89 @@
+#pragma once
+// The simplifier: progressive tetrahedralization by edge collapse (Staadt & Gross, IEEE Vis
+// 1998), with the robustness the paper left open: the link condition, exact orientation tests
+// and a complete boundary self-intersection test. See simplify/README.md for the cost terms,
+// their normalisation and the static permission table.
+#include "progressive/progressive.h"
+#include "simplify/refusal.h"
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ptet {
+
+struct SimplifyProgress {
+    std::int64_t tets_now = 0;     // tets alive
+    std::int64_t tets_start = 0;
+    std::int64_t tets_target = 0;
+};
+
+struct SimplifyOptions {
+    // Stop once at most this many tets remain. When negative, `keep_ratio` decides.
+    std::int64_t target_tets = -1;
+    // Fraction of the input's tets to keep: 0.1 keeps 10 % (a 90 % reduction).
+    double keep_ratio = 0.1;
+
+    // Point fields that drive the gradient term; empty: every point field of the input.
+    std::vector<std::string> fields;
+
+    // Weights of the normalised cost terms (README.md: how they relate to the paper's 1, 500, 200).
+    double w_grad = 1.0;   // eq. 5: field difference along the edge / field range
+    double w_vol = 1.0;    // eq. 6: volume change / mean input tet volume
+    double w_equi = 0.5;   // eq. 7: change of edge-length spread / mean squared input edge length
+    double w_len = 0.25;   // edge length / mean input edge length
+
+    Placement placement = Placement::endpoint;
+    bool allow_dents = false;       // let a boundary vertex collapse onto an interior one (the paper's dent)
+    double feature_angle_deg = 30;  // boundary edges whose faces' normals differ by more are creases
+    // A surviving tet must keep a relative volume (geometry.h) at least this large, or at least
+    // as large as the smallest one around the edge before the collapse, whichever is lower.
+    double min_relative_volume = 0.02;
+
+    // Called now and then while collapsing (cheap to ignore).
+    std::function<void(const SimplifyProgress&)> progress;
+};
+
+enum class StopReason : std::uint8_t {
+    target_reached = 0,
+    no_legal_collapse = 1,  // every remaining edge is refused by some test
+};
+const char* stop_reason_name(StopReason reason);
+
+struct SimplifyStats {
+    std::uint64_t collapses = 0;
+    std::int64_t tets_start = 0, tets_end = 0;
+    std::int64_t vertices_start = 0, vertices_end = 0;
+    std::int64_t tets_target = 0;
+    StopReason stop = StopReason::target_reached;
+    // How often each test said no. Static refusals (Table 1) count the input edges they keep
+    // out of the heap; the others count every time a candidate popped from the heap failed them.
+    RefusalCounts refusals{};
+    std::uint64_t candidates_popped = 0;  // candidates that went through the dynamic tests
+    std::uint64_t edges_evaluated = 0;    // cost evaluations (initial, local updates, re-admissions)
+};
+
+struct SimplifyResult {
+    CollapseSequence sequence;  // feed to build_progressive()
+    SimplifyStats stats;
+    // The simplifier's own final mesh: surviving input tet ids (increasing) and their corners
+    // in input vertex ids, as the collapses left them. extract_level() of the matching level
+    // must give the same tets.
+    std::vector<TetId> final_tet_ids;
+    std::vector<Tet> final_tets;
+};
+
+// Throws ptet::Error if a requested field does not exist or the options are out of range.
+// Precondition: `input` is valid (check_validity): positive tets, manifold faces.
+SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options = {});
+
+// What the simplifier would say about collapsing `removed` onto `kept` in `mesh` as it is, with
+// the placement of `options`: empty if every test passes, else the first refusal (tests run in
+// the simplifier's order: static, link condition, tets, boundary). Throws std::logic_error if
+// the two vertices share no edge.
+std::optional<Refusal> check_collapse(const TetMesh& mesh, VertexId removed, VertexId kept,
+                                      const SimplifyOptions& options = {});
+
+}  // namespace ptet

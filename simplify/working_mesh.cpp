@@ -1,0 +1,172 @@
+#include "simplify/working_mesh.h"
+
+#include "mesh/geometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ptet {
+
+bool WorkingMesh::is_boundary_edge(VertexId a, VertexId b) const {
+    for (TriangleId t : vertex_triangles[a]) {
+        const Triangle& c = triangles[t];
+        if (c[0] == b || c[1] == b || c[2] == b) return true;
+    }
+    return false;
+}
+
+bool WorkingMesh::is_crease_edge(VertexId a, VertexId b) const {
+    const auto& n = crease_neighbors[a];
+    return std::find(n.begin(), n.end(), b) != n.end();
+}
+
+namespace {
+
+bool tet_has(const Tet& t, VertexId v) { return t[0] == v || t[1] == v || t[2] == v || t[3] == v; }
+
+// Boundary faces found through the vertex -> tets lists: a face is on the boundary when no other
+// tet around its first corner holds its other two corners. Cheaper in memory than sorting all
+// faces, which matters at a million tets.
+void find_boundary(WorkingMesh& w) {
+    for (std::size_t t = 0; t < w.tets.size(); ++t) {
+        const Tet& tet = w.tets[t];
+        for (const auto& f : kTetFaceCorners) {
+            const VertexId x = tet[f[0]], y = tet[f[1]], z = tet[f[2]];
+            bool shared = false;
+            for (TetId s : w.vertex_tets[x]) {
+                if (s != static_cast<TetId>(t) && tet_has(w.tets[s], y) && tet_has(w.tets[s], z)) {
+                    shared = true;
+                    break;
+                }
+            }
+            if (shared) continue;
+            const auto id = static_cast<TriangleId>(w.triangles.size());
+            w.triangles.push_back({x, y, z});
+            for (VertexId v : {x, y, z}) w.vertex_triangles[v].push_back(id);
+        }
+    }
+    w.triangle_alive.assign(w.triangles.size(), 1);
+}
+
+Vec3 unit_normal(const WorkingMesh& w, TriangleId t) {
+    const Triangle& c = w.triangles[t];
+    const Vec3 n = triangle_normal(w.points[c[0]], w.points[c[1]], w.points[c[2]]);
+    const double len = norm(n);
+    return len > 0 ? (1.0 / len) * n : n;
+}
+
+// Crease edges: boundary edges whose two triangles' normals differ by more than the feature
+// angle. Where the boundary is not a 2-manifold (an edge in more than two triangles) both ends
+// become corners.
+void find_creases(WorkingMesh& w, double feature_angle_deg, std::vector<char>& nonmanifold) {
+    const double cos_limit = std::cos(feature_angle_deg * M_PI / 180.0);
+    std::vector<TriangleId> others;
+    for (std::size_t i = 0; i < w.triangles.size(); ++i) {
+        const Triangle& c = w.triangles[i];
+        for (int k = 0; k < 3; ++k) {
+            const VertexId u = c[k], v = c[(k + 1) % 3];
+            others.clear();
+            for (TriangleId j : w.vertex_triangles[u]) {
+                const Triangle& d = w.triangles[j];
+                if (j != static_cast<TriangleId>(i) && (d[0] == v || d[1] == v || d[2] == v)) others.push_back(j);
+            }
+            if (others.size() != 1) {
+                nonmanifold[u] = nonmanifold[v] = 1;
+                continue;
+            }
+            if (others[0] < static_cast<TriangleId>(i)) continue;  // each edge once
+            if (dot(unit_normal(w, static_cast<TriangleId>(i)), unit_normal(w, others[0])) < cos_limit) {
+                w.crease_neighbors[u].push_back(v);
+                w.crease_neighbors[v].push_back(u);
+            }
+        }
+    }
+}
+
+// A boundary vertex is only "surface" or "crease" if its boundary triangles form one disk:
+// as many triangles as boundary edges around it, all edges used twice (closed fan).
+bool boundary_is_disk_at(const WorkingMesh& w, VertexId v) {
+    std::vector<VertexId> ends;
+    for (TriangleId t : w.vertex_triangles[v]) {
+        for (VertexId x : w.triangles[t]) {
+            if (x != v) ends.push_back(x);
+        }
+    }
+    std::sort(ends.begin(), ends.end());
+    for (std::size_t i = 0; i < ends.size(); i += 2) {
+        if (i + 1 >= ends.size() || ends[i] != ends[i + 1]) return false;
+        if (i + 2 < ends.size() && ends[i + 2] == ends[i]) return false;
+    }
+    // One fan, not several touching at v: walk it.
+    const std::size_t n = w.vertex_triangles[v].size();
+    std::vector<char> seen(n, 0);
+    std::size_t reached = 1;
+    seen[0] = 1;
+    for (bool grew = true; grew;) {
+        grew = false;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (seen[i]) continue;
+            const Triangle& a = w.triangles[w.vertex_triangles[v][i]];
+            for (std::size_t j = 0; j < n && !seen[i]; ++j) {
+                if (!seen[j]) continue;
+                const Triangle& b = w.triangles[w.vertex_triangles[v][j]];
+                int common = 0;
+                for (VertexId x : a) common += (x == b[0] || x == b[1] || x == b[2]);
+                if (common >= 2) {
+                    seen[i] = 1;
+                    ++reached;
+                    grew = true;
+                }
+            }
+        }
+    }
+    return reached == n;
+}
+
+}  // namespace
+
+WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg) {
+    WorkingMesh w;
+    const std::size_t n = mesh.points.size();
+    w.points = mesh.points;
+    w.tets = mesh.tets;
+    w.tet_alive.assign(mesh.tets.size(), 1);
+    w.alive_tets = static_cast<std::int64_t>(mesh.tets.size());
+    w.vertex_tets.resize(n);
+    {
+        std::vector<std::uint32_t> counts(n, 0);
+        for (const Tet& t : mesh.tets)
+            for (VertexId v : t) ++counts[v];
+        for (std::size_t v = 0; v < n; ++v) w.vertex_tets[v].reserve(counts[v]);
+    }
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+        for (VertexId v : mesh.tets[t]) w.vertex_tets[v].push_back(static_cast<TetId>(t));
+    w.vertex_alive.assign(n, 0);
+    for (std::size_t v = 0; v < n; ++v) {
+        w.vertex_alive[v] = !w.vertex_tets[v].empty();
+        w.alive_vertices += w.vertex_alive[v];
+    }
+
+    w.vertex_triangles.resize(n);
+    find_boundary(w);
+    w.crease_neighbors.resize(n);
+    std::vector<char> nonmanifold(n, 0);
+    find_creases(w, feature_angle_deg, nonmanifold);
+
+    w.kind.assign(n, VertexKind::interior);
+    for (std::size_t v = 0; v < n; ++v) {
+        if (w.vertex_triangles[v].empty()) continue;
+        const std::size_t creases = w.crease_neighbors[v].size();
+        if (creases == 0) {
+            w.kind[v] = VertexKind::surface;
+        } else if (creases == 2) {
+            w.kind[v] = VertexKind::crease;
+        } else {
+            w.kind[v] = VertexKind::corner;
+        }
+        if (nonmanifold[v] || !boundary_is_disk_at(w, static_cast<VertexId>(v))) w.kind[v] = VertexKind::corner;
+    }
+    return w;
+}
+
+}  // namespace ptet

@@ -1,0 +1,43 @@
+#pragma once
+// The mesh as the simplifier changes it: tets with alive flags, vertex -> tets lists, the
+// boundary triangles with vertex -> triangle lists, the boundary creases, and the kind of every
+// vertex (vertex_kinds.h). Ids are input ids throughout; nothing is ever renumbered, so a
+// collapse only renames one vertex in the tets and triangles around it.
+#include "mesh/tet_mesh.h"
+#include "mesh/topology.h"
+#include "simplify/vertex_kinds.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace ptet {
+
+using TriangleId = std::int32_t;
+
+struct WorkingMesh {
+    std::vector<Vec3> points;  // current positions (midpoint placement moves kept vertices)
+    std::vector<Tet> tets;     // current corners; orientation is kept by renaming in place
+    std::vector<char> tet_alive;
+    std::vector<std::vector<TetId>> vertex_tets;
+    std::vector<char> vertex_alive;
+    std::int64_t alive_tets = 0;
+    std::int64_t alive_vertices = 0;
+
+    // Boundary triangles, outward oriented (corner order of the tet face, topology.h).
+    std::vector<Triangle> triangles;
+    std::vector<char> triangle_alive;
+    std::vector<std::vector<TriangleId>> vertex_triangles;  // empty for interior vertices
+
+    // Neighbours along boundary crease (feature) edges; empty for most vertices.
+    std::vector<std::vector<VertexId>> crease_neighbors;
+    std::vector<VertexKind> kind;
+
+    bool on_boundary(VertexId v) const { return !vertex_triangles[v].empty(); }
+    bool is_boundary_edge(VertexId a, VertexId b) const;
+    bool is_crease_edge(VertexId a, VertexId b) const;
+};
+
+// Builds the working state. Precondition: the mesh is valid (no face in more than two tets).
+WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg);
+
+}  // namespace ptet

@@ -1,0 +1,84 @@
+// The records: replaying every vsplit gives back the input exactly, and replaying a prefix
+// gives the mesh the simplifier held when it had done that many collapses.
+#include "converters/converters.h"
+#include "tests/simplify/level_checks.h"
+#include "tests/support/test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+using namespace ptet;
+
+namespace {
+
+std::vector<Tet> sorted(std::vector<Tet> tets) {
+    std::sort(tets.begin(), tets.end());
+    return tets;
+}
+
+void check_prefix(const TetMesh& input, SimplifyOptions o) {
+    const auto full = test::simplify_and_build(input, o);
+    const std::size_t k = full.result.sequence.collapses.size();
+    REQUIRE(k > 4);
+    for (std::size_t done : {k / 4, k / 2, k - 1}) {
+        const std::size_t level = k - done;
+        o.target_tets = full.progressive.tets_at(level);
+        const SimplifyResult partial = simplify(input, o);
+        INFO("stopped after " << done << " of " << k << " collapses");
+        REQUIRE(partial.sequence.collapses.size() == done);
+        CHECK(std::equal(partial.sequence.collapses.begin(), partial.sequence.collapses.end(),
+                         full.result.sequence.collapses.begin(),
+                         [](const Collapse& x, const Collapse& y) { return x.removed == y.removed && x.kept == y.kept; }));
+        CHECK(sorted(partial.final_tets) == test::level_tets_in_input_ids(full.progressive, level));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("replaying all vsplits restores the input bit for bit", "[simplify][replay]") {
+    const TetMesh post = read_mesh(test::data_path("post.vtu"));
+    const TetMesh grid = test::cube_of_tets(4);
+    for (const Placement placement : {Placement::endpoint, Placement::midpoint}) {
+        for (const TetMesh* input : {&post, &grid}) {
+            SimplifyOptions o;
+            o.keep_ratio = 0.1;
+            o.placement = placement;
+            const auto s = test::simplify_and_build(*input, o);
+            INFO("placement " << int(placement));
+            CHECK(test::level_tets_in_input_ids(s.progressive, s.progressive.finest_level()) == sorted(input->tets));
+            CHECK(first_difference(restore_input(s.progressive), *input) == "");
+        }
+    }
+}
+
+TEST_CASE("a replayed prefix equals the simplifier's own mesh at that point", "[simplify][replay]") {
+    SimplifyOptions o;
+    o.keep_ratio = 0.1;
+    SECTION("endpoint, field-driven") { check_prefix(read_mesh(test::data_path("post.vtu")), o); }
+    SECTION("midpoint") {
+        o.placement = Placement::midpoint;
+        check_prefix(test::cube_of_tets(4), o);
+    }
+}
+
+TEST_CASE("the coarse level's geometry is the simplifier's", "[simplify][replay]") {
+    // Midpoint placement moves vertices: the level's coordinates must be the ones the
+    // simplifier tested, which the valid levels of test_levels.cpp rely on.
+    SimplifyOptions o;
+    o.keep_ratio = 0.2;
+    o.placement = Placement::midpoint;
+    const TetMesh input = test::cube_of_tets(3);
+    const auto s = test::simplify_and_build(input, o);
+    const TetMesh base = extract_level(s.progressive, 0);
+    CHECK(static_cast<std::int64_t>(base.tets.size()) == s.result.stats.tets_end);
+    CHECK(s.result.sequence.kept_values.size() == s.result.sequence.collapses.size() * vertex_value_size(input));
+    // Endpoint placement keeps every level's vertices at their input coordinates and values.
+    o.placement = Placement::endpoint;
+    const auto e = test::simplify_and_build(input, o);
+    const TetMesh coarse = extract_level(e.progressive, 0);
+    for (std::size_t i = 0; i < coarse.points.size(); ++i) {
+        CHECK(coarse.points[i] == input.points[e.progressive.input_vertex[i]]);
+        CHECK(coarse.point_fields[0].values[i] == input.point_fields[0].values[e.progressive.input_vertex[i]]);
+    }
+}

@@ -1,0 +1,166 @@
+// `ptet simplify IN -o OUT (--tets N | --ratio R) [--field NAME]... [--placement endpoint|midpoint]
+//  [--w-grad X --w-vol X --w-equi X --w-len X] [--allow-dents] [--feature-angle DEG]
+//  [--min-relative-volume Q] [--stats] [--quiet]`
+// Simplifies a mesh by edge collapse (simplify/simplify.h) and writes the coarsest level asked
+// for, with every point and cell field.
+#include "common/error.h"
+#include "converters/converters.h"
+#include "mesh/validity.h"
+#include "progressive/progressive.h"
+#include "simplify/simplify.h"
+#include "tools/command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace ptet::tools {
+
+namespace {
+
+struct SimplifyArgs {
+    std::string input, output;
+    std::int64_t tets = -1;
+    double ratio = -1;
+    std::string placement = "endpoint";
+    bool stats = false;
+    bool quiet = false;
+    SimplifyOptions options;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// A one-line bar on stderr, redrawn at most every percent.
+class ProgressBar {
+public:
+    void operator()(const SimplifyProgress& p) {
+        const double span = static_cast<double>(p.tets_start - p.tets_target);
+        const double done = span > 0 ? static_cast<double>(p.tets_start - p.tets_now) / span : 1.0;
+        const int percent = static_cast<int>(std::min(1.0, std::max(0.0, done)) * 100.0);
+        if (percent == last_) return;
+        last_ = percent;
+        const int width = 40, filled = percent * width / 100;
+        std::fprintf(stderr, "\rsimplify [%s%s] %3d%%  %lld tets", std::string(filled, '#').c_str(),
+                     std::string(width - filled, ' ').c_str(), percent, static_cast<long long>(p.tets_now));
+        std::fflush(stderr);
+    }
+    // Ends the line once drawing is over.
+    void finish() {
+        if (last_ >= 0) std::fprintf(stderr, "\n");
+        last_ = -1;
+    }
+
+private:
+    int last_ = -1;
+};
+
+// The mesh-format output: the one level the simplification stopped at.
+void write_level(const std::string& path, const TetMesh& input, const SimplifyResult& result) {
+    const Progressive progressive = build_progressive(input, result.sequence);
+    const TetMesh level = extract_level(progressive, 0);
+    const WriteResult written = write_mesh(path, level);
+    for (const auto& warning : written.warnings) std::cerr << "ptet simplify: warning: " << warning << "\n";
+}
+
+void print_stats(const SimplifyStats& s, double seconds) {
+    std::cout << "collapses: " << s.collapses << "\n"
+              << "tets: " << s.tets_start << " -> " << s.tets_end << " (target " << s.tets_target << ")\n"
+              << "vertices: " << s.vertices_start << " -> " << s.vertices_end << "\n"
+              << "stopped: " << stop_reason_name(s.stop) << "\n"
+              << "candidates tested: " << s.candidates_popped << "\n"
+              << "cost evaluations: " << s.edges_evaluated << "\n"
+              << "refused (hits):\n";
+    for (std::size_t r = 0; r < kRefusalCount; ++r) {
+        std::cout << "  " << refusal_name(static_cast<Refusal>(r)) << ": " << s.refusals[r] << "\n";
+    }
+    std::cout << "simplify seconds: " << seconds << "\n";
+}
+
+int run_simplify(SimplifyArgs& args) {
+    if ((args.tets >= 0) == (args.ratio >= 0)) {
+        std::cerr << "ptet simplify: expected exactly one of --tets N and --ratio R\n";
+        return kExitUsage;
+    }
+    // Decide the output kind before the (possibly long) read and simplification.
+    // Branch point: an archive output (`-o NAME.ptet.h5`, the whole progressive mesh) is chosen
+    // here, next to the mesh-format case below.
+    format_for_path(args.output);  // throws, listing the known extensions, if unknown
+
+    SimplifyOptions options = args.options;
+    options.target_tets = args.tets;
+    if (args.ratio >= 0) options.keep_ratio = args.ratio;
+    if (args.placement == "midpoint") options.placement = Placement::midpoint;
+
+    const TetMesh input = read_mesh(args.input);
+    ValidityOptions check;
+    check.check_self_intersections = false;
+    const ValidityReport report = check_validity(input, check);
+    if (report.ids_out_of_range || report.non_finite_points || report.nonpositive_tets || report.duplicate_tets ||
+        report.nonmanifold_faces) {
+        fail(args.input, "", "expected a valid mesh to simplify (see `ptet check`), found " +
+                                 (report.problems.empty() ? std::string("problems") : report.problems[0].what));
+    }
+
+    ProgressBar bar;
+    if (!args.quiet && isatty(STDERR_FILENO)) options.progress = [&bar](const SimplifyProgress& p) { bar(p); };
+    const auto start = std::chrono::steady_clock::now();
+    SimplifyResult result = simplify(input, options);
+    const double simplify_seconds = seconds_since(start);
+    bar.finish();
+
+    write_level(args.output, input, result);
+
+    const auto& s = result.stats;
+    if (!args.quiet) {
+        const double reduction = s.tets_start > 0 ? 100.0 * (1.0 - double(s.tets_end) / double(s.tets_start)) : 0.0;
+        std::cerr << "ptet simplify: " << args.input << ": " << s.tets_start << " -> " << s.tets_end << " tets ("
+                  << reduction << " % reduction, " << s.collapses << " collapses, " << stop_reason_name(s.stop)
+                  << ") in " << simplify_seconds << " s\n";
+    }
+    if (args.stats) print_stats(s, simplify_seconds);
+    return kExitOk;
+}
+
+}  // namespace
+
+Subcommand add_simplify_command(CLI::App& app) {
+    auto args = std::make_shared<SimplifyArgs>();
+    auto& o = args->options;
+    CLI::App* sub = app.add_subcommand(
+        "simplify", "Simplify a tet mesh by edge collapse (Staadt & Gross 1998) and write the coarse level");
+    sub->add_option("IN", args->input, "input mesh (.vtu, .node or .ele, .off)")->required();
+    sub->add_option("-o,--output", args->output, "output mesh (.vtu, .node/.ele, .off)")->required();
+    auto* tets = sub->add_option("--tets", args->tets, "stop at this many tets (or fewer)")->check(CLI::NonNegativeNumber);
+    sub->add_option("--ratio", args->ratio,
+                    "fraction of the tets to KEEP: 0.1 keeps 10 % of them (a 90 % reduction)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->excludes(tets);
+    sub->add_option("--field", o.fields, "point field driving the gradient cost; repeatable (default: all)")
+        ->take_all();
+    sub->add_option("--placement", args->placement,
+                    "endpoint: half-edge collapse, every level keeps original vertices and values (default); "
+                    "midpoint: the paper's choice, coordinates and fields averaged")
+        ->check(CLI::IsMember({"endpoint", "midpoint"}));
+    sub->add_option("--w-grad", o.w_grad, "weight of the field gradient term (default 1)")->check(CLI::NonNegativeNumber);
+    sub->add_option("--w-vol", o.w_vol, "weight of the volume change term (default 1)")->check(CLI::NonNegativeNumber);
+    sub->add_option("--w-equi", o.w_equi, "weight of the edge-length spread term (default 0.5)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--w-len", o.w_len, "weight of the edge length term (default 0.25)")->check(CLI::NonNegativeNumber);
+    sub->add_flag("--allow-dents", o.allow_dents, "let boundary vertices collapse onto interior ones (the paper's dent)");
+    sub->add_option("--feature-angle", o.feature_angle_deg,
+                    "boundary edges with a crease angle above this are kept as features (default 30 degrees)")
+        ->check(CLI::Range(0.0, 180.0));
+    sub->add_option("--min-relative-volume", o.min_relative_volume,
+                    "smallest relative volume a collapse may leave (1: regular tet; default 0.02)")
+        ->check(CLI::Range(0.0, 1.0));
+    sub->add_flag("--stats", args->stats, "print collapses, the stop reason and how often each test refused");
+    sub->add_flag("-q,--quiet", args->quiet, "no progress bar and no summary line");
+    return {sub, [args] { return run_simplify(*args); }};
+}
+
+}  // namespace ptet::tools
