@@ -34,6 +34,7 @@ constexpr int kPermutationContexts = 8; // Lehmer digits, by min(remaining - 1, 
 
 // Limits checked before allocating, so a hostile stream cannot ask for unbounded memory.
 constexpr std::uint64_t kMaxTetsPerSplit = 1u << 20;
+constexpr std::size_t kMaxStarTets = std::size_t(1) << 21;  // tets around one vertex
 constexpr std::uint64_t kMaxSectionBytes = std::uint64_t(1) << 31;
 
 }  // namespace ptet::codec

@@ -1,5 +1,6 @@
 #include "codec/replay.h"
 
+#include "common/error.h"
 #include "mesh/predicates.h"
 
 #include <algorithm>
@@ -37,17 +38,12 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
     star.u = u;
     star.tets = state.incident[u];
     const std::size_t d = star.tets.size();
+    if (d >= kMaxStarTets) throw Error("vertex " + std::to_string(u) + " has " + std::to_string(d) + " tets, more than a star may hold");
     star.corner.resize(d);
     star.link.resize(3 * d);
-    struct Entry {
-        VertexId a, b;
-        int tet;
-    };
-    std::vector<Entry> entries;
-    entries.reserve(3 * d);
     for (std::size_t i = 0; i < d; ++i) {
         const Tet& t = state.tets[star.tets[i]];
-        VertexId other[3];
+        VertexId other[3] = {0, 0, 0};
         int n = 0;
         for (int c = 0; c < 4; ++c) {
             if (t[c] == u) {
@@ -56,27 +52,45 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
                 other[n++] = t[c];
             }
         }
-        std::sort(other, other + 3);
+        if (other[0] > other[1]) std::swap(other[0], other[1]);
+        if (other[1] > other[2]) std::swap(other[1], other[2]);
+        if (other[0] > other[1]) std::swap(other[0], other[1]);
         for (int j = 0; j < 3; ++j) star.link[3 * i + j] = other[j];
-        entries.push_back({other[0], other[1], static_cast<int>(i)});
-        entries.push_back({other[0], other[2], static_cast<int>(i)});
-        entries.push_back({other[1], other[2], static_cast<int>(i)});
     }
-    std::sort(entries.begin(), entries.end(), [](const Entry& x, const Entry& y) {
-        return std::tie(x.a, x.b, x.tet) < std::tie(y.a, y.b, y.tet);
-    });
+    star.link_vertices = star.link;
+    std::sort(star.link_vertices.begin(), star.link_vertices.end());
+    star.link_vertices.erase(std::unique(star.link_vertices.begin(), star.link_vertices.end()), star.link_vertices.end());
+
+    // Link edges as packed keys (local index of a, local index of b, tet), sorted: the local
+    // indices keep the order of the vertex ids, so edges come out sorted by (a, b).
+    const auto local = [&](VertexId x) {
+        return static_cast<std::uint64_t>(std::lower_bound(star.link_vertices.begin(), star.link_vertices.end(), x) -
+                                          star.link_vertices.begin());
+    };
+    auto& keys = star.scratch_keys;
+    keys.clear();
+    for (std::size_t i = 0; i < d; ++i) {
+        const std::uint64_t l0 = local(star.link[3 * i]), l1 = local(star.link[3 * i + 1]), l2 = local(star.link[3 * i + 2]);
+        keys.push_back((l0 << 42) | (l1 << 21) | i);
+        keys.push_back((l0 << 42) | (l2 << 21) | i);
+        keys.push_back((l1 << 42) | (l2 << 21) | i);
+    }
+    std::sort(keys.begin(), keys.end());
     star.edges.clear();
     star.edge_begin.clear();
     star.edge_tets.clear();
     star.tet_edges.assign(d, {-1, -1, -1});
-    std::vector<int> filled(d, 0);
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-        if (i == 0 || entries[i].a != entries[i - 1].a || entries[i].b != entries[i - 1].b) {
-            star.edges.push_back({entries[i].a, entries[i].b});
+    auto& filled = star.scratch_count;
+    filled.assign(d, 0);
+    constexpr std::uint64_t kTetMask = (std::uint64_t(1) << 21) - 1;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        const std::uint64_t pair = keys[i] >> 21;
+        if (i == 0 || pair != (keys[i - 1] >> 21)) {
+            star.edges.push_back({star.link_vertices[pair >> 21], star.link_vertices[pair & kTetMask]});
             star.edge_begin.push_back(static_cast<int>(star.edge_tets.size()));
         }
         const int e = static_cast<int>(star.edges.size()) - 1;
-        const int t = entries[i].tet;
+        const int t = static_cast<int>(keys[i] & kTetMask);
         star.edge_tets.push_back(t);
         if (filled[t] < 3) star.tet_edges[t][filled[t]++] = e;
     }
@@ -84,7 +98,8 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
 
     // Breadth-first order over faces through u; unreached tets start new searches in order.
     star.order.clear();
-    std::vector<char> seen(d, 0);
+    auto& seen = star.scratch_seen;
+    seen.assign(d, 0);
     for (std::size_t root = 0; root < d; ++root) {
         if (seen[root]) continue;
         seen[root] = 1;
@@ -104,9 +119,6 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
             }
         }
     }
-    star.link_vertices = star.link;
-    std::sort(star.link_vertices.begin(), star.link_vertices.end());
-    star.link_vertices.erase(std::unique(star.link_vertices.begin(), star.link_vertices.end()), star.link_vertices.end());
 }
 
 int candidate_class(const Star& star, int edge, const std::vector<char>& moved) {

@@ -65,6 +65,10 @@ struct Star {
     std::vector<std::array<int, 3>> tet_edges;  // the three edges of each tet
     std::vector<int> order;                      // breadth-first over shared faces
     std::vector<VertexId> link_vertices;         // sorted, unique
+    // Buffers reused from split to split.
+    std::vector<std::uint64_t> scratch_keys;
+    std::vector<int> scratch_count;
+    std::vector<char> scratch_seen;
 };
 void analyse_star(const ReplayState& state, VertexId u, Star& star);
 

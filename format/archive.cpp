@@ -383,7 +383,9 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     }
     {
         const h5::Group vs = top.create_group("vsplits");
-        vs.write("bytes", stream, 0, h5::DatasetOptions{std::uint64_t(1) << 20, false, 0, false});
+        // Contiguous and unfiltered: the chunks are compressed already and carry their own CRC32,
+        // and any byte range reads directly.
+        vs.write("bytes", stream, 0, h5::DatasetOptions{0, false, 0, false});
         vs.write("chunks", table, kChunkColumns);
         std::vector<std::int64_t> sb{static_cast<std::int64_t>(section_bytes.header)};
         for (auto b : section_bytes.section) sb.push_back(static_cast<std::int64_t>(b));

@@ -73,7 +73,7 @@ File File::create(const std::string& path) {
     Handle fcpl = property_list(H5P_FILE_CREATE, path);
     check(H5Pset_obj_track_times(fcpl.id(), false), path, "", "cannot switch off time tracking");
     Handle fapl = property_list(H5P_FILE_ACCESS, path);
-    check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V18), path, "", "cannot set the format bounds");
+    check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_V110), path, "", "cannot set the format bounds");
     const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
     if (id < 0) fail(path, "", "cannot create the HDF5 file");
     return File(Handle(id, H5Fclose), path);

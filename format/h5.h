@@ -48,8 +48,9 @@ template <> struct Type<std::int64_t> { static hid_t memory() { return H5T_NATIV
 template <> struct Type<float> { static hid_t memory() { return H5T_NATIVE_FLOAT; } static hid_t file() { return H5T_IEEE_F32LE; } };
 template <> struct Type<double> { static hid_t memory() { return H5T_NATIVE_DOUBLE; } static hid_t file() { return H5T_IEEE_F64LE; } };
 
-// Dataset creation: chunk rows (0 = contiguous layout), shuffle, deflate level (0 = off),
-// Fletcher32 checksum. Times are never tracked.
+// Dataset creation: chunk rows (0 = about 512 KiB per chunk), shuffle, deflate level (0 = off),
+// Fletcher32 checksum. Without any filter and chunk_rows 0 the layout is contiguous. Times are
+// never tracked.
 struct DatasetOptions {
     std::uint64_t chunk_rows = 0;
     bool shuffle = true;
@@ -153,8 +154,8 @@ private:
 
 class File {
 public:
-    // A new file (truncating), written with the 1.8 object format or later: object headers
-    // and B-trees then carry checksums. No times are tracked anywhere.
+    // A new file (truncating), in the HDF5 1.10 file format (superblock 3, object header 2,
+    // fixed-array chunk indexes): metadata then carries checksums. No times are tracked.
     static File create(const std::string& path);
     static File open_read(const std::string& path);
     Group root() const;

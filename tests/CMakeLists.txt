@@ -55,6 +55,7 @@ vtk_module_autoinit(TARGETS test_cli MODULES ${VTK_LIBRARIES})
 
 # --- the archive: codec and HDF5 format ------------------------------------------------
 ptet_add_test(test_archive
-  SOURCES archive/test_archive.cpp archive/test_damage.cpp archive/test_golden.cpp archive/archive_fixtures.cpp
-  LIBS ptet_format ${VTK_LIBRARIES})
+  SOURCES archive/test_archive.cpp archive/test_damage.cpp archive/test_golden.cpp archive/test_archive_cli.cpp
+          archive/archive_fixtures.cpp
+  LIBS ptet_format ptet_converters ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS test_archive MODULES ${VTK_LIBRARIES})

@@ -120,6 +120,7 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
 namespace {
 int run_info(const InfoArgs& args) {
     // Archives (*.ptet.h5) get their own summary here, next to the mesh one.
+    if (is_archive_file(args.path)) return print_archive_info(args.path, args.json, std::cout);
     return print_mesh_info(args.path, args.json, std::cout);
 }
 }  // namespace

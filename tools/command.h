@@ -29,6 +29,14 @@ Subcommand add_formats_command(CLI::App& app);   // cmd_formats.cpp
 Subcommand add_stats_command(CLI::App& app);     // cmd_stats.cpp
 Subcommand add_simplify_command(CLI::App& app);  // cmd_simplify.cpp
 
+Subcommand add_extract_command(CLI::App& app);   // cmd_extract.cpp
+Subcommand add_verify_command(CLI::App& app);    // cmd_verify.cpp
+
+// The text or JSON summary of a progressive archive (archive_info.cpp), for `ptet info`, and
+// whether a path names an archive (.ptet.h5, .h5, .hdf5).
+int print_archive_info(const std::string& path, bool json, std::ostream& out);
+bool is_archive_file(const std::string& path);
+
 // The text or JSON summary of a mesh file (cmd_info.cpp); the archive summary sits beside it.
 int print_mesh_info(const std::string& path, bool json, std::ostream& out);
 

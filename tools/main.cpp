@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
     commands.push_back(add_check_command(app));
     commands.push_back(add_formats_command(app));
     commands.push_back(add_stats_command(app));
+    commands.push_back(add_extract_command(app));
+    commands.push_back(add_verify_command(app));
     commands.push_back(add_simplify_command(app));
 
     try {

@@ -1,9 +1,102 @@
-// Golden archives, kept forever: each format version's file must still decode to its mesh.
+// Golden archives, kept forever (STYLE.md 9): each format version's file must still decode
+// to its mesh. tests/data/golden/cube2-endpoint-v1.ptet.h5 and cube2-midpoint-v1.ptet.h5 are
+// format 1.0 archives of fielded_cube(2) after the collapses below; the hidden test case
+// "[.golden-writer]" made them once. Never regenerate a frozen file: add new ones instead.
 #include "format/archive.h"
+#include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
 
 #include <catch2/catch.hpp>
 
+#include <cstring>
+
 using namespace ptet;
 
-TEST_CASE("golden placeholder", "[archive][golden]") { SUCCEED(); }
+namespace {
+
+const Collapse kCollapses[] = {{24, 21}, {13, 10}, {15, 12}, {23, 26}, {6, 7},  {16, 4}, {26, 25},
+                               {20, 11}, {19, 9},  {8, 4},   {11, 14}, {12, 7}, {4, 10}, {25, 9}};
+
+CollapseSequence golden_sequence(const TetMesh& mesh, Placement placement) {
+    CollapseSequence seq;
+    seq.placement = placement;
+    seq.collapses.assign(std::begin(kCollapses), std::end(kCollapses));
+    if (placement == Placement::midpoint) {
+        // The kept vertex moves to the midpoint, its values averaged.
+        const std::size_t width = vertex_value_size(mesh);
+        std::vector<std::vector<double>> value(mesh.points.size(), std::vector<double>(width));
+        for (std::size_t v = 0; v < mesh.points.size(); ++v) {
+            for (int c = 0; c < 3; ++c) value[v][c] = mesh.points[v][c];
+            std::size_t o = 3;
+            for (const auto& f : mesh.point_fields) {
+                for (int c = 0; c < f.components; ++c) value[v][o++] = f.values[v * f.components + c];
+            }
+        }
+        for (const auto& c : seq.collapses) {
+            for (std::size_t i = 0; i < width; ++i) value[c.kept][i] = 0.5 * (value[c.kept][i] + value[c.removed][i]);
+            seq.kept_values.insert(seq.kept_values.end(), value[c.kept].begin(), value[c.kept].end());
+        }
+    }
+    return seq;
+}
+
+// FNV-1a over everything a mesh holds, in order.
+std::uint64_t fingerprint(const TetMesh& m) {
+    std::uint64_t h = 1469598103934665603ull;
+    const auto eat = [&](const void* data, std::size_t size) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    };
+    eat(m.points.data(), m.points.size() * sizeof(Vec3));
+    eat(m.tets.data(), m.tets.size() * sizeof(Tet));
+    for (const auto* fields : {&m.point_fields, &m.cell_fields}) {
+        for (const auto& f : *fields) {
+            eat(f.name.data(), f.name.size());
+            eat(f.values.data(), f.values.size() * sizeof(double));
+        }
+    }
+    return h;
+}
+
+std::string golden_path(Placement placement) {
+    return test::data_path(std::string("golden/cube2-") + (placement == Placement::midpoint ? "midpoint" : "endpoint") +
+                           "-v1.ptet.h5");
+}
+
+}  // namespace
+
+TEST_CASE("golden archives of format 1.0 still decode to their meshes", "[archive][golden]") {
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const TetMesh input = test::fielded_cube(2);
+    const Progressive p = build_progressive(input, golden_sequence(input, placement));
+    const Archive archive = open_archive(golden_path(placement));
+    const ArchiveSummary s = archive.summary();
+    CHECK(s.version_major == 1);
+    CHECK(s.version_minor == 0);
+    REQUIRE(archive.levels() == p.finest_level() + 1);
+    for (std::size_t level = 0; level <= p.finest_level(); ++level) {
+        INFO("level " << level);
+        CHECK(first_difference(archive.extract_renumbered(level), extract_level(p, level)) == "");
+    }
+    const TetMesh finest = archive.extract(archive.finest_level());
+    CHECK(first_difference(finest, input) == "");
+    // Frozen fingerprints of the base and the finest level, independent of today's code.
+    const std::uint64_t base = fingerprint(archive.extract(0));
+    CHECK(base == (placement == Placement::endpoint ? 0x23b2d06b5c85ff34ull : 0x8bed4f467b8e1d21ull));
+    CHECK(fingerprint(finest) == 0x19a77a77193d8314ull);
+    CHECK(archive.verify(&input).ok());
+}
+
+TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]") {
+    for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
+        const TetMesh input = test::fielded_cube(2);
+        const Progressive p = build_progressive(input, golden_sequence(input, placement));
+        ArchiveOptions o;
+        o.input_name = "fielded_cube(2)";
+        o.parameters = {{"collapses", "hand-written, tests/archive/test_golden.cpp"}};
+        o.splits_per_chunk = 5;
+        o.checkpoint_fractions = {0.5};
+        o.preview_tets = 10;
+        write_archive(golden_path(placement), p, o);
+    }
+}

@@ -1,0 +1,99 @@
+// The archive commands of the CLI: ptet extract, ptet verify, ptet info on an archive.
+#include "converters/converters.h"
+#include "format/archive.h"
+#include "tests/archive/archive_fixtures.h"
+#include "tests/support/test_support.h"
+
+#include <catch2/catch.hpp>
+
+using namespace ptet;
+
+namespace {
+
+struct Fixture {
+    test::ScratchDir dir{"archive-cli"};
+    Progressive p = test::random_progressive(3, 40, 12);
+    TetMesh input = restore_input(p);
+    std::string archive = dir.file("cube.ptet.h5");
+    std::string original = dir.file("cube.vtu");
+    Fixture() {
+        ArchiveOptions o;
+        o.splits_per_chunk = 8;
+        o.checkpoint_fractions = {0.5};
+        write_archive(archive, p, o);
+        write_mesh(original, input);
+    }
+};
+
+}  // namespace
+
+TEST_CASE("ptet extract --ratio 1 gives back the input exactly", "[archive][cli]") {
+    Fixture f;
+    const auto r = test::run_ptet({"extract", f.archive, "-o", f.dir.file("out.vtu"), "--ratio", "1"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(first_difference(read_mesh(f.dir.file("out.vtu")), f.input) == "");
+}
+
+TEST_CASE("ptet extract picks a level by number, tets and field error", "[archive][cli]") {
+    Fixture f;
+    auto r = test::run_ptet({"extract", f.archive, "-o", f.dir.file("base.vtu"), "--level", "0"});
+    REQUIRE(r.exit_code == 0);
+    CHECK(first_difference(read_mesh(f.dir.file("base.vtu")), extract_level(f.p, 0)) == "");
+    r = test::run_ptet({"extract", f.archive, "-o", f.dir.file("t.off"), "--tets", "100"});
+    REQUIRE(r.exit_code == 0);
+    CHECK(read_mesh(f.dir.file("t.off")).tets.size() >= 100);
+    r = test::run_ptet({"extract", f.archive, "-o", f.dir.file("e.vtu"), "--max-field-error", "0"});
+    CHECK(r.exit_code == 0);
+}
+
+TEST_CASE("ptet extract: usage errors exit 2, bad input exits 1", "[archive][cli]") {
+    Fixture f;
+    CHECK(test::run_ptet({"extract", f.archive, "-o", f.dir.file("x.vtu")}).exit_code == 2);
+    CHECK(test::run_ptet({"extract", f.archive, "-o", f.dir.file("x.vtu"), "--level", "1", "--tets", "5"}).exit_code == 2);
+    const auto r = test::run_ptet({"extract", f.archive, "-o", f.dir.file("x.vtu"), "--level", "100000"});
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("level") != std::string::npos);
+    CHECK(test::run_ptet({"extract", f.dir.file("none.ptet.h5"), "-o", f.dir.file("x.vtu"), "--level", "0"}).exit_code == 1);
+    CHECK(test::run_ptet({"extract", f.archive, "-o", f.dir.file("x.xyz"), "--level", "0"}).exit_code == 1);
+}
+
+TEST_CASE("ptet verify passes a sound archive and names what is damaged", "[archive][cli]") {
+    Fixture f;
+    auto r = test::run_ptet({"verify", f.archive, "--against", f.original});
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find("all checks passed") != std::string::npos);
+
+    std::string bytes = test::read_text(f.archive);
+    const std::size_t at = bytes.find("PTVS");
+    REQUIRE(at != std::string::npos);
+    bytes[at + 40] = static_cast<char>(bytes[at + 40] ^ 0x10);
+    test::write_text(f.dir.file("bad.ptet.h5"), bytes);
+    r = test::run_ptet({"verify", f.dir.file("bad.ptet.h5")});
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("CRC32") != std::string::npos);
+    r = test::run_ptet({"extract", f.dir.file("bad.ptet.h5"), "-o", f.dir.file("x.vtu"), "--ratio", "1"});
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("chunk") != std::string::npos);
+
+    // Against another mesh: the finest level differs.
+    TetMesh other = f.input;
+    other.points[3][1] += 1e-9;
+    write_mesh(f.dir.file("other.vtu"), other);
+    r = test::run_ptet({"verify", f.archive, "--against", f.dir.file("other.vtu")});
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("differs from the original") != std::string::npos);
+}
+
+TEST_CASE("ptet info summarises an archive in text and JSON", "[archive][cli]") {
+    Fixture f;
+    auto r = test::run_ptet({"info", f.archive});
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("ptet archive, format 1.0") != std::string::npos);
+    CHECK(r.out.find("vsplits") != std::string::npos);
+    r = test::run_ptet({"info", f.archive, "--json"});
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("\"format\": \"ptet-archive\"") != std::string::npos);
+    CHECK(r.out.find("\"levels\": 41") != std::string::npos);
+}
