@@ -1,6 +1,8 @@
 #include "converters/vtu/vtk_messages.h"
 
 #include <vtkCallbackCommand.h>
+#include <vtkLogger.h>
+#include <vtkNew.h>
 #include <vtkCommand.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
@@ -34,6 +36,7 @@ void on_vtk_event(vtkObject*, unsigned long event, void*, void* call_data) {
 }
 
 vtkOutputWindow* g_previous = nullptr;
+vtkLogger::Verbosity g_previous_verbosity = vtkLogger::VERBOSITY_INFO;
 
 std::string trimmed(std::string text) {
     // "ERROR: In /path/vtkXMLReader.cxx, line 123\nvtkXMLUnstructuredGridReader (0x5555): message"
@@ -54,12 +57,16 @@ VtkMessageCapture::VtkMessageCapture() {
     g_previous = vtkOutputWindow::GetInstance();
     if (g_previous) g_previous->Register(nullptr);
     vtkOutputWindow::SetInstance(vtkSmartPointer<CollectingOutputWindow>::New());
+    // Unobserved VTK errors are also sent to VTK's logger, which prints to stderr on its own.
+    g_previous_verbosity = vtkLogger::GetCurrentVerbosityCutoff();
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
 }
 
 VtkMessageCapture::~VtkMessageCapture() {
     vtkOutputWindow::SetInstance(g_previous);
     if (g_previous) g_previous->UnRegister(nullptr);
     g_previous = nullptr;
+    vtkLogger::SetStderrVerbosity(g_previous_verbosity);
 }
 
 void VtkMessageCapture::observe(vtkObject* object) {
