@@ -5,8 +5,9 @@
 #   blade_1m.vtu        p = sin(3x) cos(2y) + tanh(10 (x - 2))
 #   blade_3m.vtu      and every tet positively oriented (bench/msh_to_vtu.py, meshio).
 # Sizes come from the geometry's characteristic length lc (tets grow as lc^-3), measured here
-# with Gmsh 4.8.4: lc 0.07 -> 97k tets, lc 0.03 -> 1.2M tets (the mesh of the issues'
-# reference figures), lc 0.022 -> about 3M tets.
+# with Gmsh 4.8.4: lc 0.07 -> 97,327 tets; lc 0.03 -> 1,177,778 tets (the 1.18M-tet mesh of the
+# issues' reference figures); lc 0.022 -> 2,956,107 tets. Gmsh is slow on the large ones: 13 and
+# 20 minutes of wall time here (1.6 GB peak for the largest) on a loaded machine.
 #
 # usage: bench/make_inputs.sh [100k] [1m] [3m]      (no argument: all of them)
 set -eu
