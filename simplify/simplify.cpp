@@ -31,6 +31,7 @@
 #include "simplify/working_mesh.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -52,7 +53,10 @@ struct Candidate {
     VertexId u, v;         // u < v
     std::uint32_t su, sv;  // the ends' stamps when pushed
     bool estimate;         // the cost is a guess (new or re-admitted edge): recompute before use
+    std::uint8_t removes;  // which end the cost is for: 0 removes u, 1 removes v, 2 unknown
+    std::uint8_t refusals; // how often the edge was refused so far (saturating)
 };
+constexpr std::uint8_t kUnknownDirection = 2;
 
 struct CheaperOnTop {
     bool operator()(const Candidate& x, const Candidate& y) const {
@@ -96,7 +100,10 @@ public:
 private:
     int evaluate(VertexId u, VertexId v, Choice choices[2], bool count_refusals);
     std::optional<Refusal> direction(VertexId removed, VertexId kept, Choice& choice);
-    void push_edge(VertexId u, VertexId v, double cost, bool estimate);
+    void push_edge(VertexId u, VertexId v, double cost, bool estimate, VertexId removed, std::uint8_t refusals);
+    void refuse(const Candidate& c);
+    void readmit_refused(VertexId x, bool all_that_changed);
+    bool readmit_all_changed();
     std::optional<Refusal> test(const Choice& choice);
     void apply(const Choice& choice);
     void neighbors_of(VertexId x, std::vector<VertexId>& out) const;
@@ -121,7 +128,14 @@ private:
     struct Refused {
         VertexId other;
         float cost;
+        std::uint8_t refusals;  // of this edge so far
+        std::uint8_t waiting;   // neighbourhood changes at this end still to wait for
     };
+    // Exponential back-off: an edge refused r times waits for 2^(r-1) changes (at most 64)
+    // before it is tried again, so hopeless edges do not come up after every collapse nearby.
+    static std::uint8_t wait_after(std::uint8_t refusals) {
+        return static_cast<std::uint8_t>(1u << std::min<unsigned>(refusals > 0 ? refusals - 1u : 0u, 6u));
+    }
     std::vector<std::vector<Refused>> refused_partners_;
     std::vector<VertexId> scratch_neighbors_, ring_;
     std::size_t value_width_ = 0;
@@ -192,9 +206,11 @@ std::optional<Refusal> Simplifier::verdict(VertexId removed, VertexId kept) {
     return test(c);
 }
 
-void Simplifier::push_edge(VertexId u, VertexId v, double cost, bool estimate) {
+void Simplifier::push_edge(VertexId u, VertexId v, double cost, bool estimate, VertexId removed,
+                           std::uint8_t refusals) {
     if (u > v) std::swap(u, v);
-    heap_.push_back({static_cast<float>(cost), u, v, stamp_[u], stamp_[v], estimate});
+    const std::uint8_t removes = removed == u ? 0 : removed == v ? 1 : kUnknownDirection;
+    heap_.push_back({static_cast<float>(cost), u, v, stamp_[u], stamp_[v], estimate, removes, refusals});
     std::push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
 }
 
@@ -310,19 +326,44 @@ void Simplifier::apply(const Choice& choice) {
     for (VertexId x : ring_) ++stamp_[x];
     ++stamp_[b];
     forget_refusals(a);
-    for (VertexId x : new_neighbors) push_edge(b, x, choice.cost, true);
-    const auto readmit = [&](VertexId x) {
-        auto& partners = refused_partners_[x];
-        if (partners.empty()) return;
-        for (const Refused& r : partners) {
-            if (!mesh_.vertex_alive[r.other]) continue;
-            forget_one(r.other, x);
-            push_edge(x, r.other, r.cost, true);
+    for (VertexId x : new_neighbors) push_edge(b, x, choice.cost, true, -1, 0);
+    readmit_refused(b, false);
+    for (VertexId x : ring_) readmit_refused(x, false);
+}
+
+void Simplifier::refuse(const Candidate& c) {
+    const std::uint8_t refusals = static_cast<std::uint8_t>(std::min(255, c.refusals + 1));
+    refused_partners_[c.u].push_back({c.v, c.cost, refusals, wait_after(refusals)});
+    refused_partners_[c.v].push_back({c.u, c.cost, refusals, wait_after(refusals)});
+}
+
+// x's neighbourhood changed: refused edges at x that waited long enough go back into the heap
+// with their old cost as an estimate. With `all_that_changed`, every one that saw any change.
+void Simplifier::readmit_refused(VertexId x, bool all_that_changed) {
+    auto& partners = refused_partners_[x];
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < partners.size(); ++i) {
+        Refused r = partners[i];
+        if (!mesh_.vertex_alive[r.other]) continue;
+        const bool due = all_that_changed ? r.waiting < wait_after(r.refusals) : --r.waiting == 0;
+        if (!due) {
+            partners[kept++] = r;
+            continue;
         }
-        std::vector<Refused>().swap(partners);
-    };
-    readmit(b);
-    for (VertexId x : ring_) readmit(x);
+        forget_one(r.other, x);
+        push_edge(x, r.other, r.cost, true, -1, r.refusals);
+    }
+    partners.resize(kept);
+    if (partners.empty()) std::vector<Refused>().swap(partners);
+}
+
+// Before giving up: every refused edge whose neighbourhood changed at all since its refusal.
+bool Simplifier::readmit_all_changed() {
+    const std::size_t before = heap_.size();
+    for (VertexId x = 0; x < static_cast<VertexId>(refused_partners_.size()); ++x) {
+        if (mesh_.vertex_alive[x] && !refused_partners_[x].empty()) readmit_refused(x, true);
+    }
+    return heap_.size() > before;
 }
 
 // x's edges are all re-evaluated (or x is gone): its refusals need no remembering.
@@ -346,8 +387,13 @@ void Simplifier::report_progress() {
     options_.progress(p);
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 SimplifyResult Simplifier::run() {
     auto& stats = result_.stats;
+    auto phase_start = std::chrono::steady_clock::now();
     result_.sequence.placement = options_.placement;
     stats.tets_start = mesh_.alive_tets;
     stats.vertices_start = mesh_.alive_vertices;
@@ -366,17 +412,22 @@ SimplifyResult Simplifier::run() {
                 if (v < u) continue;
                 edge_.gather(mesh_, u, v);
                 const int n = evaluate(u, v, choices, true);
-                if (n > 0) heap_.push_back({static_cast<float>(choices[0].cost), u, v, 0, 0, false});
+                if (n > 0) {
+                    const std::uint8_t removes = choices[0].move.removed == u ? 0 : 1;
+                    heap_.push_back({static_cast<float>(choices[0].cost), u, v, 0, 0, false, removes, 0});
+                }
             }
         }
         std::make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
     }
+    stats.seconds_initial_costs = seconds_since(phase_start);
+    phase_start = std::chrono::steady_clock::now();
     report_progress();
 
     stats.stop = StopReason::target_reached;
     Choice choices[2];
     while (mesh_.alive_tets > stats.tets_target) {
-        if (heap_.empty()) {
+        if (heap_.empty() && !readmit_all_changed()) {
             stats.stop = StopReason::no_legal_collapse;
             break;
         }
@@ -386,11 +437,22 @@ SimplifyResult Simplifier::run() {
         if (!mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]) continue;
         edge_.gather(mesh_, c.u, c.v);
         if (!edge_.edge_exists()) continue;
-        const int n = evaluate(c.u, c.v, choices, false);
+        // The direction the entry was costed for first; the other one only if that is refused.
+        int n = 0;
+        bool other_direction_pending = false;
+        if (c.removes != kUnknownDirection) {
+            const VertexId removed = c.removes == 0 ? c.u : c.v, kept = c.removes == 0 ? c.v : c.u;
+            if (!direction(removed, kept, choices[0])) {
+                n = 1;
+                other_direction_pending = options_.placement == Placement::endpoint;
+            }
+        }
+        if (n == 0) n = evaluate(c.u, c.v, choices, false);
         if (n == 0) continue;
         const bool fresh = !c.estimate && stamp_[c.u] == c.su && stamp_[c.v] == c.sv;
         if (!fresh && !heap_.empty() && static_cast<float>(choices[0].cost) > heap_.front().cost) {
-            push_edge(c.u, c.v, choices[0].cost, false);  // dearer than it was: wait for its turn
+            // Dearer than it was: wait for its turn.
+            push_edge(c.u, c.v, choices[0].cost, false, choices[0].move.removed, c.refusals);
             continue;
         }
         ++stats.candidates_popped;
@@ -398,19 +460,22 @@ SimplifyResult Simplifier::run() {
         for (int i = 0; i < n && !collapsed; ++i) {
             if (const auto refusal = test(choices[i])) {
                 ++stats.refusals[static_cast<int>(*refusal)];
+                if (i == 0 && other_direction_pending && !direction(choices[0].move.kept, choices[0].move.removed, choices[1])) {
+                    n = 2;
+                }
             } else {
                 apply(choices[i]);
                 collapsed = true;
             }
         }
         if (!collapsed) {
-            refused_partners_[c.u].push_back({c.v, c.cost});
-            refused_partners_[c.v].push_back({c.u, c.cost});
+            refuse(c);
         } else if ((stats.collapses & 1023) == 0) {
             report_progress();
         }
     }
     report_progress();
+    stats.seconds_collapsing = seconds_since(phase_start);
 
     stats.tets_end = mesh_.alive_tets;
     stats.vertices_end = mesh_.alive_vertices;
@@ -440,8 +505,12 @@ void check_options(const SimplifyOptions& options) {
 
 SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options) {
     check_options(options);
+    const auto start = std::chrono::steady_clock::now();
     Simplifier simplifier(input, options);
-    return simplifier.run();
+    const double setup = seconds_since(start);
+    SimplifyResult result = simplifier.run();
+    result.stats.seconds_setup = setup;
+    return result;
 }
 
 std::optional<Refusal> check_collapse(const TetMesh& mesh, VertexId removed, VertexId kept,

@@ -63,6 +63,8 @@ struct SimplifyStats {
     RefusalCounts refusals{};
     std::uint64_t candidates_popped = 0;  // candidates that went through the dynamic tests
     std::uint64_t edges_evaluated = 0;    // cost evaluations (initial, local updates, re-admissions)
+    // Wall time of the phases: building the working state, costing every edge once, collapsing.
+    double seconds_setup = 0, seconds_initial_costs = 0, seconds_collapsing = 0;
 };
 
 struct SimplifyResult {

@@ -3,6 +3,7 @@
 #include "mesh/geometry.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace ptet {
@@ -22,27 +23,39 @@ bool WorkingMesh::is_crease_edge(VertexId a, VertexId b) const {
 
 namespace {
 
-bool tet_has(const Tet& t, VertexId v) { return t[0] == v || t[1] == v || t[2] == v || t[3] == v; }
-
-// Boundary faces found through the vertex -> tets lists: a face is on the boundary when no other
-// tet around its first corner holds its other two corners. Cheaper in memory than sorting all
-// faces, which matters at a million tets.
+// Boundary faces: each face is looked at from its smallest vertex, among the faces of that
+// vertex's tets that it is the smallest vertex of; a face seen once there is on the boundary.
+// Small sorts per vertex: cheaper in time and memory than sorting all faces of a big mesh.
 void find_boundary(WorkingMesh& w) {
-    for (std::size_t t = 0; t < w.tets.size(); ++t) {
-        const Tet& tet = w.tets[t];
-        for (const auto& f : kTetFaceCorners) {
-            const VertexId x = tet[f[0]], y = tet[f[1]], z = tet[f[2]];
-            bool shared = false;
-            for (TetId s : w.vertex_tets[x]) {
-                if (s != static_cast<TetId>(t) && tet_has(w.tets[s], y) && tet_has(w.tets[s], z)) {
-                    shared = true;
-                    break;
-                }
+    struct LocalFace {
+        std::array<VertexId, 3> sorted;
+        TetId tet;
+        int face;
+        bool operator<(const LocalFace& o) const { return sorted < o.sorted; }
+    };
+    std::vector<LocalFace> faces;
+    for (VertexId x = 0; x < static_cast<VertexId>(w.vertex_tets.size()); ++x) {
+        faces.clear();
+        for (TetId t : w.vertex_tets[x]) {
+            const Tet& tet = w.tets[t];
+            for (int f = 0; f < 4; ++f) {
+                std::array<VertexId, 3> s{tet[kTetFaceCorners[f][0]], tet[kTetFaceCorners[f][1]], tet[kTetFaceCorners[f][2]]};
+                std::sort(s.begin(), s.end());
+                if (s[0] == x) faces.push_back({s, t, f});
             }
-            if (shared) continue;
-            const auto id = static_cast<TriangleId>(w.triangles.size());
-            w.triangles.push_back({x, y, z});
-            for (VertexId v : {x, y, z}) w.vertex_triangles[v].push_back(id);
+        }
+        std::sort(faces.begin(), faces.end());
+        for (std::size_t i = 0; i < faces.size();) {
+            std::size_t j = i + 1;
+            while (j < faces.size() && faces[j].sorted == faces[i].sorted) ++j;
+            if (j - i == 1) {
+                const Tet& tet = w.tets[faces[i].tet];
+                const int f = faces[i].face;
+                const auto id = static_cast<TriangleId>(w.triangles.size());
+                w.triangles.push_back({tet[kTetFaceCorners[f][0]], tet[kTetFaceCorners[f][1]], tet[kTetFaceCorners[f][2]]});
+                for (VertexId v : w.triangles.back()) w.vertex_triangles[v].push_back(id);
+            }
+            i = j;
         }
     }
     w.triangle_alive.assign(w.triangles.size(), 1);

@@ -5,6 +5,7 @@
 // for, with every point and cell field.
 #include "common/error.h"
 #include "converters/converters.h"
+#include "format/archive.h"
 #include "mesh/validity.h"
 #include "progressive/progressive.h"
 #include "simplify/simplify.h"
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 namespace ptet::tools {
 
@@ -28,6 +30,8 @@ struct SimplifyArgs {
     std::string placement = "endpoint";
     bool stats = false;
     bool quiet = false;
+    std::int64_t preview_tets = -1;  // archive output only
+    int quantize_bits = 0;           // archive output only
     SimplifyOptions options;
 };
 
@@ -78,23 +82,61 @@ void print_stats(const SimplifyStats& s, double seconds) {
     for (std::size_t r = 0; r < kRefusalCount; ++r) {
         std::cout << "  " << refusal_name(static_cast<Refusal>(r)) << ": " << s.refusals[r] << "\n";
     }
-    std::cout << "simplify seconds: " << seconds << "\n";
+    std::cout << "simplify seconds: " << seconds << " (setup " << s.seconds_setup << ", initial costs "
+              << s.seconds_initial_costs << ", collapsing " << s.seconds_collapsing << ")\n";
+}
+
+std::string text(double x) {
+    std::ostringstream s;
+    s.precision(17);
+    s << x;
+    return s.str();
+}
+
+// The archive output (`-o NAME.ptet.h5`): every level of the progressive mesh, with every
+// simplification parameter recorded (format/archive.h, spec/FORMAT.md).
+void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, const SimplifyOptions& options,
+                               const SimplifyResult& result) {
+    const Progressive progressive = build_progressive(input, result.sequence);
+    ArchiveOptions archive;
+    archive.input_name = args.input;
+    archive.preview_tets = args.preview_tets;
+    archive.quantize_bits = args.quantize_bits;
+    std::string fields;
+    for (const auto& f : options.fields) fields += (fields.empty() ? "" : ",") + f;
+    archive.parameters = {{"target_tets", std::to_string(options.target_tets)},
+                          {"keep_ratio", text(options.keep_ratio)},
+                          {"fields", fields.empty() ? "(all point fields)" : fields},
+                          {"w_grad", text(options.w_grad)},
+                          {"w_vol", text(options.w_vol)},
+                          {"w_equi", text(options.w_equi)},
+                          {"w_len", text(options.w_len)},
+                          {"placement", args.placement},
+                          {"allow_dents", options.allow_dents ? "true" : "false"},
+                          {"feature_angle_deg", text(options.feature_angle_deg)},
+                          {"min_relative_volume", text(options.min_relative_volume)},
+                          {"stop", stop_reason_name(result.stats.stop)}};
+    write_archive(args.output, progressive, archive);
 }
 
 int run_simplify(SimplifyArgs& args) {
-    if ((args.tets >= 0) == (args.ratio >= 0)) {
-        std::cerr << "ptet simplify: expected exactly one of --tets N and --ratio R\n";
+    // An archive holds every level: it may simplify as far as the tests allow (no --tets/--ratio).
+    const bool archive = is_archive_path(args.output);
+    if ((args.tets >= 0 && args.ratio >= 0) || (!archive && args.tets < 0 && args.ratio < 0)) {
+        std::cerr << "ptet simplify: expected exactly one of --tets N and --ratio R"
+                  << (archive ? "" : " (or neither, for an archive output .ptet.h5)") << "\n";
         return kExitUsage;
     }
     // Decide the output kind before the (possibly long) read and simplification.
     // Branch point: an archive output (`-o NAME.ptet.h5`, the whole progressive mesh) is chosen
     // here, next to the mesh-format case below.
-    format_for_path(args.output);  // throws, listing the known extensions, if unknown
+    if (!archive) format_for_path(args.output);  // throws, listing the known extensions, if unknown
 
     SimplifyOptions options = args.options;
     options.target_tets = args.tets;
     if (args.ratio >= 0) options.keep_ratio = args.ratio;
     if (args.placement == "midpoint") options.placement = Placement::midpoint;
+    if (archive && args.tets < 0 && args.ratio < 0) options.target_tets = 0;  // as far as the tests allow
 
     const TetMesh input = read_mesh(args.input);
     ValidityOptions check;
@@ -113,7 +155,11 @@ int run_simplify(SimplifyArgs& args) {
     const double simplify_seconds = seconds_since(start);
     bar.finish();
 
-    write_level(args.output, input, result);
+    if (archive) {
+        write_progressive_archive(args, input, options, result);
+    } else {
+        write_level(args.output, input, result);
+    }
 
     const auto& s = result.stats;
     if (!args.quiet) {
@@ -158,6 +204,13 @@ Subcommand add_simplify_command(CLI::App& app) {
     sub->add_option("--min-relative-volume", o.min_relative_volume,
                     "smallest relative volume a collapse may leave (1: regular tet; default 0.02)")
         ->check(CLI::Range(0.0, 1.0));
+    sub->add_option("--preview-tets", args->preview_tets,
+                    "archive output: tets of the preview level VTK opens (default: 1 % of the input)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--quantize", args->quantize_bits,
+                    "archive output: store coordinates and fields on a grid of BITS bits per column (lossy, "
+                    "the bound is recorded); default lossless")
+        ->check(CLI::Range(1, 52));
     sub->add_flag("--stats", args->stats, "print collapses, the stop reason and how often each test refused");
     sub->add_flag("-q,--quiet", args->quiet, "no progress bar and no summary line");
     return {sub, [args] { return run_simplify(*args); }};
