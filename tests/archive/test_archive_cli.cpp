@@ -97,3 +97,23 @@ TEST_CASE("ptet info summarises an archive in text and JSON", "[archive][cli]") 
     CHECK(r.out.find("\"format\": \"ptet-archive\"") != std::string::npos);
     CHECK(r.out.find("\"levels\": 41") != std::string::npos);
 }
+
+TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against its input", "[archive][cli]") {
+    test::ScratchDir dir("archive-cli");
+    const std::string input = test::data_path("post.vtu");
+    auto r = test::run_ptet({"simplify", input, "-o", dir.file("post.ptet.h5"), "--ratio", "0.4", "--quiet",
+                             "--preview-tets", "500"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    r = test::run_ptet({"verify", dir.file("post.ptet.h5"), "--against", input});
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    const Archive archive = open_archive(dir.file("post.ptet.h5"));
+    CHECK(archive.summary().preview_tets >= 500);
+    CHECK(archive.level_info(0).tets <= 3500 + 10);
+    const std::string small = test::data_path("cylinder.vtu");
+    r = test::run_ptet({"simplify", small, "-o", dir.file("q.ptet.h5"), "--ratio", "0.5", "--quiet", "--quantize", "20"});
+    REQUIRE(r.exit_code == 0);
+    CHECK(open_archive(dir.file("q.ptet.h5")).summary().quantize_bits == 20);
+    CHECK(test::run_ptet({"verify", dir.file("q.ptet.h5"), "--against", small}).exit_code == 0);
+}
