@@ -19,9 +19,20 @@ namespace {
 // Debian's meshio is installed for the system interpreter, not for any other python on PATH.
 const char* const kPython = "/usr/bin/python3";
 
-bool have_meshio() {
-    static const bool ok = test::run_program(kPython, {"-c", "import meshio"}).exit_code == 0;
-    return ok;
+// Runs a Python script; false (after a warning) when meshio is not installed there. Starting
+// the interpreter is the slow part, so there is no separate check beforehand.
+bool run_with_meshio(const std::vector<std::string>& args, test::RunResult& result) {
+    if (!std::ifstream(kPython)) {
+        WARN("no Python: skipped");
+        return false;
+    }
+    result = test::run_program(kPython, args);
+    if (result.exit_code != 0 && (result.exit_code == 127 ||
+                                  result.err.find("No module named 'meshio'") != std::string::npos)) {
+        WARN("meshio is not installed for " << kPython << ": skipped");
+        return false;
+    }
+    return true;
 }
 
 std::int64_t count_in(const std::string& text, const std::string& label) {
@@ -49,16 +60,20 @@ std::vector<double> flat_tets(const TetMesh& m) {
     return v;
 }
 
-// meshio reads FILE and dumps its points, tets and point arrays (sorted by name) as raw float64.
+// For each pair FILE OUT of its arguments, meshio reads FILE and dumps its points, tets and
+// point arrays (in the order meshio keeps them) as raw float64 to OUT.*; prints the array counts.
+// One interpreter for all files: starting Python and importing meshio is the slow part.
 const char* const kDumpScript = R"(
 import sys, meshio, numpy as np
-mesh = meshio.read(sys.argv[1])
-out = sys.argv[2]
-np.asarray(mesh.points, dtype='<f8').tofile(out + '.points')
-np.concatenate([c.data for c in mesh.cells if c.type == 'tetra']).astype('<f8').tofile(out + '.tets')
-for i, name in enumerate(mesh.point_data):
-    np.asarray(mesh.point_data[name], dtype='<f8').tofile(out + '.field%d' % i)
-print(len(mesh.point_data))
+counts = []
+for source, out in zip(sys.argv[1::2], sys.argv[2::2]):
+    mesh = meshio.read(source)
+    np.asarray(mesh.points, dtype='<f8').tofile(out + '.points')
+    np.concatenate([c.data for c in mesh.cells if c.type == 'tetra']).astype('<f8').tofile(out + '.tets')
+    for i, name in enumerate(mesh.point_data):
+        np.asarray(mesh.point_data[name], dtype='<f8').tofile(out + '.field%d' % i)
+    counts.append(str(len(mesh.point_data)))
+print(' '.join(counts))
 )";
 
 }  // namespace
@@ -105,42 +120,37 @@ TEST_CASE("tetgen -pQ meshes ptet's surface OFF, and ptet reads tetgen's output"
 }
 
 TEST_CASE("meshio reads ptet's VTU and TetGen files with the same values", "[interop][meshio]") {
-    if (!have_meshio()) {
-        WARN("meshio is not installed for " << kPython << ": skipped");
-        return;
-    }
     const TetMesh mesh = read_mesh(test::data_path("cylinder.vtu"));
     ScratchDir dir("meshio-read");
-    for (const char* name : {"m.vtu", "m.node"}) {
-        INFO(name);
-        write_mesh(dir.file(name), mesh);
-        const auto r = test::run_program(kPython, {"-c", kDumpScript, dir.file(name), dir.file("dump")});
-        INFO(r.err);
-        REQUIRE(r.exit_code == 0);
-        CHECK(read_doubles(dir.file("dump.points")) == flat_points(mesh));
-        CHECK(read_doubles(dir.file("dump.tets")) == flat_tets(mesh));
-        if (std::string(name) == "m.vtu") {
-            // meshio keeps the arrays by name, in the file's order: velocity (3), vel_norm.
-            REQUIRE(std::stoi(r.out) == 2);
-            CHECK(read_doubles(dir.file("dump.field0")) == mesh.point_fields[0].values);
-            CHECK(read_doubles(dir.file("dump.field1")) == mesh.point_fields[1].values);
-        } else {
-            // TetGen attributes are single columns in meshio: tetgen:attr1..4.
-            REQUIRE(std::stoi(r.out) == 4);
-            const auto& velocity = mesh.point_fields[0].values;
-            const auto column = read_doubles(dir.file("dump.field1"));
-            REQUIRE(column.size() == mesh.points.size());
-            for (std::size_t i = 0; i < column.size(); ++i) REQUIRE(column[i] == velocity[3 * i + 1]);
-            CHECK(read_doubles(dir.file("dump.field3")) == mesh.point_fields[1].values);
-        }
+    write_mesh(dir.file("m.vtu"), mesh);
+    write_mesh(dir.file("m.node"), mesh);
+    test::RunResult r;
+    if (!run_with_meshio({"-c", kDumpScript, dir.file("m.vtu"), dir.file("vtu"), dir.file("m.node"), dir.file("tetgen")},
+                         r)) {
+        return;
     }
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    for (const char* dump : {"vtu", "tetgen"}) {
+        INFO(dump);
+        CHECK(read_doubles(dir.file(std::string(dump) + ".points")) == flat_points(mesh));
+        CHECK(read_doubles(dir.file(std::string(dump) + ".tets")) == flat_tets(mesh));
+    }
+    // meshio keeps the VTU arrays by name, in the file's order: velocity (3), vel_norm.
+    CHECK(r.out == "2 4\n");
+    CHECK(read_doubles(dir.file("vtu.field0")) == mesh.point_fields[0].values);
+    CHECK(read_doubles(dir.file("vtu.field1")) == mesh.point_fields[1].values);
+    // TetGen attributes are single columns in meshio: tetgen:attr1..4 = velocity x, y, z, vel_norm.
+    const auto& velocity = mesh.point_fields[0].values;
+    for (int c = 0; c < 3; ++c) {
+        const auto column = read_doubles(dir.file("tetgen.field" + std::to_string(c)));
+        REQUIRE(column.size() == mesh.points.size());
+        for (std::size_t i = 0; i < column.size(); ++i) REQUIRE(column[i] == velocity[3 * i + c]);
+    }
+    CHECK(read_doubles(dir.file("tetgen.field3")) == mesh.point_fields[1].values);
 }
 
 TEST_CASE("ptet reads VTU and TetGen files written by meshio", "[interop][meshio]") {
-    if (!have_meshio()) {
-        WARN("meshio is not installed for " << kPython << ": skipped");
-        return;
-    }
     const TetMesh mesh = read_mesh(test::data_path("post.vtu"));
     ScratchDir dir("meshio-write");
     const char* const script = R"(
@@ -152,7 +162,8 @@ meshio.write(out + '/ascii.vtu', mesh, binary=False)
 meshio.write(out + '/plain.vtu', mesh, compression=None)
 meshio.write(out + '/m.node', mesh)
 )";
-    const auto r = test::run_program(kPython, {"-c", script, test::data_path("post.vtu"), dir.path()});
+    test::RunResult r;
+    if (!run_with_meshio({"-c", script, test::data_path("post.vtu"), dir.path()}, r)) return;
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
     for (const char* name : {"binary.vtu", "plain.vtu"}) {

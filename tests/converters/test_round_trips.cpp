@@ -43,23 +43,29 @@ TEST_CASE("each format gives back what it wrote, bit for bit", "[converters][rou
                                                   "n.face", "n.node"});
 }
 
-TEST_CASE("chains through all three formats reproduce the fixtures exactly", "[converters][roundtrip]") {
-    for (const char* name : {"cube.vtu", "cylinder.vtu", "post.vtu", "torus.vtu"}) {
-        INFO(name);
-        const TetMesh original = read_mesh(test::data_path(name));
-        ScratchDir dir("chain");
-        // VTU -> TetGen -> OFF -> VTU -> OFF -> TetGen -> VTU
-        TetMesh m = write_and_read(dir, original, "a.ele");
-        CHECK(first_difference(original, m) == "");
-        m = write_and_read(dir, m, "b.off", lossless_off());
-        CHECK(first_difference(as_off_holds(original), m) == "");
-        m = write_and_read(dir, m, "c.vtu");
-        m = write_and_read(dir, m, "d.off", lossless_off());
-        m = write_and_read(dir, m, "e.node");
-        m = write_and_read(dir, m, "f.vtu");
-        CHECK(first_difference(as_off_holds(original), m) == "");
-    }
+namespace {
+// VTU -> TetGen -> OFF -> VTU -> OFF -> TetGen -> VTU, compared with the original at each step.
+void check_chain(const char* name) {
+    const TetMesh original = read_mesh(test::data_path(name));
+    ScratchDir dir("chain");
+    TetMesh m = write_and_read(dir, original, "a.ele");
+    CHECK(first_difference(original, m) == "");
+    m = write_and_read(dir, m, "b.off", lossless_off());
+    CHECK(first_difference(as_off_holds(original), m) == "");
+    m = write_and_read(dir, m, "c.vtu");
+    CHECK(first_difference(as_off_holds(original), m) == "");
+    m = write_and_read(dir, m, "d.off", lossless_off());
+    m = write_and_read(dir, m, "e.node");
+    CHECK(first_difference(as_off_holds(original), m) == "");
+    m = write_and_read(dir, m, "f.vtu");
+    CHECK(first_difference(as_off_holds(original), m) == "");
 }
+}  // namespace
+
+TEST_CASE("a chain of all three formats reproduces cube.vtu", "[converters][roundtrip]") { check_chain("cube.vtu"); }
+TEST_CASE("a chain of all three formats reproduces cylinder.vtu", "[converters][roundtrip]") { check_chain("cylinder.vtu"); }
+TEST_CASE("a chain of all three formats reproduces post.vtu", "[converters][roundtrip]") { check_chain("post.vtu"); }
+TEST_CASE("a chain of all three formats reproduces torus.vtu", "[converters][roundtrip]") { check_chain("torus.vtu"); }
 
 TEST_CASE("a larger mesh survives VTU -> TetGen -> VTU", "[converters][roundtrip]") {
     const TetMesh original = read_mesh(test::data_path("dinosaur.vtu"));

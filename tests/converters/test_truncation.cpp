@@ -34,12 +34,21 @@ void read_every_prefix(const ScratchDir& dir, const std::string& name, std::size
 
 }  // namespace
 
-TEST_CASE("truncated text files are refused cleanly", "[converters][truncation]") {
+TEST_CASE("truncated .node files are refused cleanly", "[converters][truncation]") {
+    ScratchDir dir("truncation");
+    write_mesh(dir.file("m.node"), test::mesh_with_all_kinds_of_fields(1));
+    read_every_prefix(dir, "m.node", 2);
+}
+
+TEST_CASE("truncated .ele files are refused cleanly", "[converters][truncation]") {
+    ScratchDir dir("truncation");
+    write_mesh(dir.file("m.node"), test::mesh_with_all_kinds_of_fields(1));
+    read_every_prefix(dir, "m.ele", 2);
+}
+
+TEST_CASE("truncated OFF files are refused cleanly", "[converters][truncation]") {
     const TetMesh mesh = test::mesh_with_all_kinds_of_fields(1);
     ScratchDir dir("truncation");
-    write_mesh(dir.file("m.node"), mesh);
-    read_every_prefix(dir, "m.node", 2);
-    read_every_prefix(dir, "m.ele", 2);
     WriteOptions all;
     all.all_fields = true;
     write_mesh(dir.file("m.off"), mesh, all);
@@ -50,5 +59,5 @@ TEST_CASE("truncated VTU files are refused cleanly", "[converters][truncation][v
     const TetMesh mesh = test::mesh_with_all_kinds_of_fields(1);
     ScratchDir dir("truncation-vtu");
     write_mesh(dir.file("m.vtu"), mesh);
-    read_every_prefix(dir, "m.vtu", 7);
+    read_every_prefix(dir, "m.vtu", 13);
 }

@@ -101,13 +101,16 @@ TEST_CASE("ptet formats lists the table", "[cli][formats]") {
     CHECK(r.out.find("off\t.off") != std::string::npos);
 }
 
-TEST_CASE("--help for each command, exit 2 for wrong usage", "[cli]") {
+TEST_CASE("--help for each command", "[cli]") {
     for (const char* command : {"info", "convert", "check", "formats"}) {
         INFO(command);
         const auto r = run_ptet({command, "--help"});
         CHECK(r.exit_code == 0);
         CHECK(r.out.find(command) != std::string::npos);
     }
+}
+
+TEST_CASE("wrong usage exits 2", "[cli]") {
     CHECK(run_ptet({"convert", "only-one.vtu"}).exit_code == 2);
     CHECK(run_ptet({"info"}).exit_code == 2);
     CHECK(run_ptet({"convert", "a.vtu", "b.vtu", "--no-such-flag"}).exit_code == 2);
