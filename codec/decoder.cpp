@@ -95,6 +95,23 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     const std::vector<std::uint64_t> cell_res =
         unpack_planes(section[3], section_size[3], Wc ? tets : 0, Wc, what + ": cell values");
 
+    // Room for everything this chunk adds, growing geometrically across chunks.
+    const auto room = [](auto& v, std::size_t extra) {
+        if (v.capacity() < v.size() + extra) v.reserve(std::max(v.size() + extra, 2 * v.capacity()));
+    };
+    room(state.vertex_values, splits * W);
+    room(state.cell_values, tets * Wc);
+    room(state.split_parent, splits);
+    room(state.level_tets, splits);
+    if (state.topology) {
+        room(state.tets, tets);
+        room(state.incident, splits);
+    }
+    if (state.input_order) {
+        room(state.input_vertex, splits);
+        room(state.input_tet, tets);
+    }
+
     RangeDecoder topo_rc(section[2], section_size[2]);
     RangeDecoder order_rc(section[4], section_size[4]);
     TopologyModels topo;
@@ -102,7 +119,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     Star star;
     std::vector<char> moved, coded;
     std::vector<Tet> new_tets;
-    std::vector<std::array<VertexId, 2>> pairs;
+    std::vector<std::array<VertexId, 2>> pairs, remaining, ordered;
     std::size_t cell_row = 0;
     const bool want_order = state.input_order && state.topology;
 
@@ -113,7 +130,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         const VertexId u = parent[j];
         const int m = static_cast<int>(created_count[j]);
         const auto tet_begin = static_cast<TetId>(state.tet_count());
-        const std::string where = "split " + std::to_string(k);
+        const auto bad_split = [&](const char* message) -> void { bad("split " + std::to_string(k) + ": " + message); };
 
         // Values.
         const std::size_t u_at = static_cast<std::size_t>(u) * W;
@@ -151,7 +168,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                 const int cls = candidate_class(star, e, moved);
                 if (cls < 0) continue;
                 if (topo_rc.bit(topo.candidate[cls])) {
-                    if (static_cast<int>(pairs.size()) == m) bad(where + ": more re-created tets than the heads announce");
+                    if (static_cast<int>(pairs.size()) == m) bad_split("more re-created tets than the heads announce");
                     pairs.push_back(star.edges[e]);
                 }
             }
@@ -160,21 +177,20 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             const auto get_ref = [&]() -> VertexId {
                 if (topo_rc.bit(topo.extra_in_link)) {
                     const std::uint32_t i = topo_rc.direct(link_bits);
-                    if (i >= star.link_vertices.size()) bad(where + ": link vertex index out of range");
+                    if (i >= star.link_vertices.size()) bad_split("link vertex index out of range");
                     return star.link_vertices[i];
                 }
                 const std::uint32_t x = topo_rc.direct(global_bits);
-                if (x >= static_cast<std::uint32_t>(nv)) bad(where + ": vertex id out of range");
+                if (x >= static_cast<std::uint32_t>(nv)) bad_split("vertex id out of range");
                 return static_cast<VertexId>(x);
             };
             while (static_cast<int>(pairs.size()) < m) {
                 const VertexId a = get_ref(), b = get_ref();
-                if (a >= b || a == u || b == u) bad(where + ": malformed re-created tet");
+                if (a >= b || a == u || b == u) bad_split("malformed re-created tet");
                 pairs.push_back({a, b});
             }
-            std::vector<std::array<VertexId, 2>> remaining = pairs;
-            std::vector<std::array<VertexId, 2>> ordered;
-            ordered.reserve(static_cast<std::size_t>(m));
+            remaining = pairs;
+            ordered.clear();
             for (int i = 0; i < m; ++i) {
                 const int left = static_cast<int>(remaining.size());
                 std::uint64_t digit;
@@ -183,7 +199,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                 } else if (!topo.long_digit.decode(topo_rc, digit)) {
                     digit = static_cast<std::uint64_t>(left);
                 }
-                if (digit >= static_cast<std::uint64_t>(left)) bad(where + ": tet order digit out of range");
+                if (digit >= static_cast<std::uint64_t>(left)) bad_split("tet order digit out of range");
                 ordered.push_back(remaining[static_cast<std::size_t>(digit)]);
                 remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(digit));
             }
@@ -191,7 +207,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             for (int i = 0; i < m; ++i) {
                 const int slot_u = static_cast<int>(topo.u_slot.decode(topo_rc));
                 const int slot_v = static_cast<int>(topo.v_slot[slot_u].decode(topo_rc));
-                if (slot_v > 2) bad(where + ": corner slot out of range");
+                if (slot_v > 2) bad_split("corner slot out of range");
                 const Tet plain = place_corners(u, v, ordered[i][0], ordered[i][1], slot_u, slot_v, false);
                 const bool swap = topo_rc.bit(topo.swap[orientation_context(state, plain) * 4 + slot_u]) != 0;
                 new_tets.push_back(swap ? place_corners(u, v, ordered[i][0], ordered[i][1], slot_u, slot_v, true) : plain);
@@ -199,9 +215,9 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
 
             if (want_order) {
                 std::uint64_t z;
-                if (!order.vertex.decode(order_rc, z)) bad(where + ": bad input vertex id");
+                if (!order.vertex.decode(order_rc, z)) bad_split("bad input vertex id");
                 const std::int64_t iv = state.input_vertex[u] + unzigzag(z);
-                if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) bad(where + ": input vertex id out of range");
+                if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) bad_split("input vertex id out of range");
                 state.input_vertex.push_back(static_cast<VertexId>(iv));
                 for (int i = 0; i < m; ++i) {
                     std::int64_t predicted;
@@ -213,13 +229,13 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                         } else if (tet_begin > 0) {
                             predicted = state.input_tet[tet_begin - 1];
                         }
-                        if (!order.first_tet.decode(order_rc, z)) bad(where + ": bad input tet id");
+                        if (!order.first_tet.decode(order_rc, z)) bad_split("bad input tet id");
                     } else {
                         predicted = state.input_tet.back();
-                        if (!order.next_tet.decode(order_rc, z)) bad(where + ": bad input tet id");
+                        if (!order.next_tet.decode(order_rc, z)) bad_split("bad input tet id");
                     }
                     const std::int64_t it = predicted + unzigzag(z);
-                    if (it < 0 || static_cast<std::uint64_t>(it) >= expect.input_tets) bad(where + ": input tet id out of range");
+                    if (it < 0 || static_cast<std::uint64_t>(it) >= expect.input_tets) bad_split("input tet id out of range");
                     state.input_tet.push_back(static_cast<TetId>(it));
                 }
             }
