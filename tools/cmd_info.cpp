@@ -19,6 +19,7 @@ namespace {
 struct InfoArgs {
     std::string path;
     bool json = false;
+    std::string plot;  // --plot FILE.svg (archives only)
 };
 
 std::string number(double x) {
@@ -120,6 +121,13 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
 namespace {
 int run_info(const InfoArgs& args) {
     // Archives (*.ptet.h5) get their own summary here, next to the mesh one.
+    if (!args.plot.empty()) {
+        if (!is_archive_file(args.path)) {
+            std::cerr << "ptet info: --plot: expected an archive (.ptet.h5), found " << args.path << "\n";
+            return kExitUsage;
+        }
+        write_archive_plot(args.path, args.plot);
+    }
     if (is_archive_file(args.path)) return print_archive_info(args.path, args.json, std::cout);
     return print_mesh_info(args.path, args.json, std::cout);
 }
@@ -130,6 +138,7 @@ Subcommand add_info_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand("info", "Summarize a mesh: counts, bounding box, fields and their ranges, boundary");
     sub->add_option("FILE", args->path, "mesh file (.vtu, .node/.ele, .off)")->required();
     sub->add_flag("--json", args->json, "print one JSON object instead of text");
+    sub->add_option("--plot", args->plot, "archives: also draw field error and volume change per level (SVG)");
     return {sub, [args] { return run_info(*args); }};
 }
 

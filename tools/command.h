@@ -36,6 +36,8 @@ Subcommand add_verify_command(CLI::App& app);    // cmd_verify.cpp
 // whether a path names an archive (.ptet.h5, .h5, .hdf5).
 int print_archive_info(const std::string& path, bool json, std::ostream& out);
 bool is_archive_file(const std::string& path);
+// `ptet info ARCHIVE --plot FILE.svg` (info_plot.cpp): field error and volume change per level.
+void write_archive_plot(const std::string& archive_path, const std::string& svg_path);
 
 // The text or JSON summary of a mesh file (cmd_info.cpp); the archive summary sits beside it.
 int print_mesh_info(const std::string& path, bool json, std::ostream& out);

@@ -114,3 +114,24 @@ TEST_CASE("ptet stats: bad input exits 1 naming the problem, wrong usage exits 2
 
     CHECK(test::run_ptet({"stats", dir.file("a.vtu")}).exit_code == 2);
 }
+
+TEST_CASE("ptet info ARCHIVE --plot draws the level curves", "[quality][cli][svg]") {
+    test::ScratchDir dir("plot");
+    write_ascii_vtu(dir.file("cube.vtu"), test::cube_of_tets(4));
+    const auto simplified = test::run_ptet({"simplify", dir.file("cube.vtu"), "-o", dir.file("cube.ptet.h5"),
+                                            "--ratio", "0.2", "--quiet"});
+    INFO(simplified.err);
+    REQUIRE(simplified.exit_code == 0);
+    const auto r = test::run_ptet({"info", dir.file("cube.ptet.h5"), "--plot", dir.file("levels.svg")});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const std::string svg = test::read_text(dir.file("levels.svg"));
+    CHECK(svg.rfind("<?xml", 0) == 0);
+    CHECK(svg.find("<polyline") != std::string::npos);  // the volume change at least
+    CHECK(svg.find("volume change") != std::string::npos);
+    CHECK(svg.find(">f<") != std::string::npos);         // the legend names the point field
+
+    const auto mesh = test::run_ptet({"info", dir.file("cube.vtu"), "--plot", dir.file("no.svg")});
+    CHECK(mesh.exit_code == 2);
+    CHECK(!std::ifstream(dir.file("no.svg")).good());
+}
