@@ -8,13 +8,13 @@ set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../build}
 [ $# -gt 0 ] && shift
-names=${*:-combustor blade_100k blade_1m blade_3m}
+names=${*:-blade_100k blade_1m combustor blade_3m}
 mkdir -p "$here/results" "$here/plots"
 {
     echo "date: $(date -u '+%Y-%m-%d %H:%M UTC')"
     echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(nproc) cores"
     echo "memory: $(free -g | awk '/Mem:/ {print $2}') GB"
-    echo "commit: $(git -C "$here" rev-parse --short HEAD)"
+    echo "commit: $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo "${PTET_COMMIT:-unknown}")"
 } > "$here/results/machine.txt"
 for name in $names; do
     input=$here/inputs/$name.vtu
@@ -22,8 +22,15 @@ for name in $names; do
         echo "skipped $name: $input missing (bench/make_inputs.sh)"
         continue
     fi
-    echo "== $name"
-    "$build/bench/ptet_bench" "$input" --out "$here/results/$name" > "$here/results/$name.txt" 2> "$here/results/$name.log" ||
+    # The 3M-tet mesh: one reduction and single repetitions, to keep the run within minutes.
+    case $name in
+        blade_3m) extra=${BENCH_ARGS_3M:---reductions 0.9 --repeat 1 --curve 0} ;;
+        *) extra=${BENCH_ARGS:-} ;;
+    esac
+    echo "== $name $extra"
+    # shellcheck disable=SC2086
+    "$build/bench/ptet_bench" "$input" --out "$here/results/$name" $extra > "$here/results/$name.txt" \
+        2> "$here/results/$name.log" ||
         echo "ptet_bench failed on $name (see results/$name.log)"
     cat "$here/results/$name.txt"
     [ -s "$here/results/$name.svg" ] && cp "$here/results/$name.svg" "$here/plots/$name.svg"
