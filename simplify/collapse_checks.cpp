@@ -26,10 +26,7 @@ std::optional<Refusal> check_tets(const WorkingMesh& mesh, const EdgeNeighbourho
     // The threshold never asks for more than the worst deformed tet already has.
     double threshold = min_relative_volume;
     const auto lower_threshold = [&](const std::vector<TetId>& tets) {
-        for (TetId t : tets) {
-            const Tet& c = mesh.tets[t];
-            threshold = std::min(threshold, relative_volume(P[c[0]], P[c[1]], P[c[2]], P[c[3]]));
-        }
+        for (TetId t : tets) threshold = std::min(threshold, static_cast<double>(mesh.tet_relative_volume[t]));
     };
     lower_threshold(edge.only(move.removed));
     if (move.kept_moves) lower_threshold(edge.only(move.kept));

@@ -9,18 +9,19 @@ namespace ptet {
 
 namespace {
 
-// Edge-length spread of one tet, Σ (l_i - mean l)^2 over its six edges: zero for the regular
-// tet, growing as it departs from equilateral (the paper's eq. 7 measures its change).
+// Edge-length spread of one tet, the quantity whose change eq. 7 measures: zero for the regular
+// tet, growing as it departs from equilateral. Measured on squared lengths,
+// Σ (l_i^2 - m)^2 / (6 m) with m the mean squared length, which needs no square roots and for
+// small deviations is proportional to Σ (l_i - mean l)^2 (by 2/3); it is a squared length, like
+// the scale it is divided by.
 double length_spread(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3) {
-    const double l[6] = {std::sqrt(squared_distance(p0, p1)), std::sqrt(squared_distance(p0, p2)),
-                         std::sqrt(squared_distance(p0, p3)), std::sqrt(squared_distance(p1, p2)),
-                         std::sqrt(squared_distance(p1, p3)), std::sqrt(squared_distance(p2, p3))};
-    double sum = 0, sum_sq = 0;
-    for (double x : l) {
-        sum += x;
-        sum_sq += x * x;
-    }
-    return std::max(0.0, sum_sq - sum * sum / 6.0);
+    const double l[6] = {squared_distance(p0, p1), squared_distance(p0, p2), squared_distance(p0, p3),
+                         squared_distance(p1, p2), squared_distance(p1, p3), squared_distance(p2, p3)};
+    const double m = (l[0] + l[1] + l[2] + l[3] + l[4] + l[5]) / 6.0;
+    if (!(m > 0)) return 0.0;
+    double sum = 0;
+    for (double x : l) sum += (x - m) * (x - m);
+    return sum / (6.0 * m);
 }
 
 }  // namespace

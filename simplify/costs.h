@@ -4,7 +4,8 @@
 //
 //   cost = w_grad * Σ_fields gradient / range      (eq. 5: |s_a - s_b| along the edge)
 //        + w_vol  * |ΔV| / mean input tet volume    (eq. 6: volume change of the tets around the edge)
-//        + w_equi * Δσ / mean squared input edge    (eq. 7: change of edge-length spread, equilateral shape)
+//        + w_equi * Δσ / mean squared input edge    (eq. 7: change of edge-length spread, equilateral shape;
+//                                                    σ on squared lengths, see costs.cpp)
 //        + w_len  * |a - b| / mean input edge length
 //
 // Vector fields: each component is scaled by its own range, and the field contributes the root

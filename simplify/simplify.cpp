@@ -23,6 +23,7 @@
 
 #include "common/error.h"
 #include "mesh/geometry.h"
+#include "mesh/predicates.h"
 #include "simplify/boundary_grid.h"
 #include "simplify/collapse_checks.h"
 #include "simplify/costs.h"
@@ -95,11 +96,13 @@ public:
     }
 
     SimplifyResult run();
+    void check_faces() const;
     std::optional<Refusal> verdict(VertexId removed, VertexId kept);
 
 private:
     int evaluate(VertexId u, VertexId v, Choice choices[2], bool count_refusals);
-    std::optional<Refusal> direction(VertexId removed, VertexId kept, Choice& choice);
+    // `known_cost`: the cost is already known (a fresh heap entry), skip computing it.
+    std::optional<Refusal> direction(VertexId removed, VertexId kept, Choice& choice, const float* known_cost = nullptr);
     void push_edge(VertexId u, VertexId v, double cost, bool estimate, VertexId removed, std::uint8_t refusals);
     void refuse(const Candidate& c);
     void readmit_refused(VertexId x, bool all_that_changed);
@@ -153,7 +156,7 @@ void Simplifier::neighbors_of(VertexId x, std::vector<VertexId>& out) const {
 }
 
 // One direction of the edge in edge_: the static tests, then the placement and the cost.
-std::optional<Refusal> Simplifier::direction(VertexId removed, VertexId kept, Choice& c) {
+std::optional<Refusal> Simplifier::direction(VertexId removed, VertexId kept, Choice& c, const float* known_cost) {
     const EdgeKind edge_kind{edge_.boundary_edge(), mesh_.is_crease_edge(removed, kept)};
     const VertexKind rk = mesh_.kind[removed], kk = mesh_.kind[kept];
     if (const auto refusal = static_refusal(rk, kk, edge_kind, options_.allow_dents)) return refusal;
@@ -169,7 +172,7 @@ std::optional<Refusal> Simplifier::direction(VertexId removed, VertexId kept, Ch
         c.move.position = mesh_.points[kept];
         c.move.kept_moves = false;
     }
-    c.cost = cost_.cost(mesh_, edge_, removed, kept, c.move.position, c.move.kept_moves);
+    c.cost = known_cost ? *known_cost : cost_.cost(mesh_, edge_, removed, kept, c.move.position, c.move.kept_moves);
     return std::nullopt;
 }
 
@@ -290,7 +293,11 @@ void Simplifier::apply(const Choice& choice) {
     }
     for (TriangleId t : edge_.triangles_only(a)) grid_.insert(t, m.triangles[t], m.points);
     cost_.update_spread(m, edge_.only(a));
-    if (choice.move.kept_moves) cost_.update_spread(m, edge_.only(b));
+    for (TetId t : edge_.only(a)) m.update_relative_volume(t);
+    if (choice.move.kept_moves) {
+        cost_.update_spread(m, edge_.only(b));
+        for (TetId t : edge_.only(b)) m.update_relative_volume(t);
+    }
     if (grid_.wants_rebuild()) grid_.build(m.points, m.triangles, m.triangle_alive);
 
     // Creases shorten: a crease vertex only ever collapses along its crease.
@@ -387,6 +394,10 @@ void Simplifier::report_progress() {
     options_.progress(p);
 }
 
+void check_faces(const WorkingMesh& mesh);
+
+void Simplifier::check_faces() const { ptet::check_faces(mesh_); }
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -438,18 +449,19 @@ SimplifyResult Simplifier::run() {
         edge_.gather(mesh_, c.u, c.v);
         if (!edge_.edge_exists()) continue;
         // The direction the entry was costed for first; the other one only if that is refused.
+        // A fresh entry (nothing changed around the edge since it was costed) keeps its cost.
+        const bool fresh = !c.estimate && stamp_[c.u] == c.su && stamp_[c.v] == c.sv;
         int n = 0;
         bool other_direction_pending = false;
         if (c.removes != kUnknownDirection) {
             const VertexId removed = c.removes == 0 ? c.u : c.v, kept = c.removes == 0 ? c.v : c.u;
-            if (!direction(removed, kept, choices[0])) {
+            if (!direction(removed, kept, choices[0], fresh ? &c.cost : nullptr)) {
                 n = 1;
                 other_direction_pending = options_.placement == Placement::endpoint;
             }
         }
         if (n == 0) n = evaluate(c.u, c.v, choices, false);
         if (n == 0) continue;
-        const bool fresh = !c.estimate && stamp_[c.u] == c.su && stamp_[c.v] == c.sv;
         if (!fresh && !heap_.empty() && static_cast<float>(choices[0].cost) > heap_.front().cost) {
             // Dearer than it was: wait for its turn.
             push_edge(c.u, c.v, choices[0].cost, false, choices[0].move.removed, c.refusals);
@@ -490,6 +502,37 @@ SimplifyResult Simplifier::run() {
 }  // namespace
 
 namespace {
+
+// The simplifier's precondition, checked: ids in range, finite coordinates, positive tets (the
+// faces are checked while the working mesh is built).
+void check_input(const TetMesh& mesh) {
+    const auto n = static_cast<VertexId>(mesh.points.size());
+    for (const Vec3& p : mesh.points) {
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+            throw Error("expected finite coordinates, found NaN or infinity (see `ptet check`)");
+        }
+    }
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+        const Tet& c = mesh.tets[t];
+        for (VertexId v : c) {
+            if (v < 0 || v >= n) throw Error("tet " + std::to_string(t) + ": expected vertex ids below " + std::to_string(n));
+        }
+        if (orient3d(mesh.points[c[0]], mesh.points[c[1]], mesh.points[c[2]], mesh.points[c[3]]) <= 0) {
+            throw Error("tet " + std::to_string(t) + ": expected a positive tet, found a flat or inverted one (see `ptet check`)");
+        }
+    }
+}
+
+void check_faces(const WorkingMesh& mesh) {
+    if (mesh.nonmanifold_faces) {
+        throw Error("expected every face in at most two tets, found " + std::to_string(mesh.nonmanifold_faces) +
+                    " in more (see `ptet check`)");
+    }
+    if (mesh.duplicate_tets) {
+        throw Error("expected distinct tets, found " + std::to_string(mesh.duplicate_tets) + " duplicated (see `ptet check`)");
+    }
+}
+
 void check_options(const SimplifyOptions& options) {
     if (options.target_tets < 0 && !(options.keep_ratio >= 0 && options.keep_ratio <= 1)) {
         throw Error("ratio: expected a fraction of tets to keep in [0, 1], found " + std::to_string(options.keep_ratio));
@@ -505,8 +548,10 @@ void check_options(const SimplifyOptions& options) {
 
 SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options) {
     check_options(options);
+    check_input(input);
     const auto start = std::chrono::steady_clock::now();
     Simplifier simplifier(input, options);
+    simplifier.check_faces();
     const double setup = seconds_since(start);
     SimplifyResult result = simplifier.run();
     result.stats.seconds_setup = setup;
@@ -516,7 +561,9 @@ SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options) {
 std::optional<Refusal> check_collapse(const TetMesh& mesh, VertexId removed, VertexId kept,
                                       const SimplifyOptions& options) {
     check_options(options);
+    check_input(mesh);
     Simplifier simplifier(mesh, options);
+    simplifier.check_faces();
     return simplifier.verdict(removed, kept);
 }
 

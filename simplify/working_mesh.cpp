@@ -16,6 +16,11 @@ bool WorkingMesh::is_boundary_edge(VertexId a, VertexId b) const {
     return false;
 }
 
+void WorkingMesh::update_relative_volume(TetId t) {
+    const Tet& c = tets[t];
+    tet_relative_volume[t] = static_cast<float>(relative_volume(points[c[0]], points[c[1]], points[c[2]], points[c[3]]));
+}
+
 bool WorkingMesh::is_crease_edge(VertexId a, VertexId b) const {
     const auto& n = crease_neighbors[a];
     return std::find(n.begin(), n.end(), b) != n.end();
@@ -48,6 +53,12 @@ void find_boundary(WorkingMesh& w) {
         for (std::size_t i = 0; i < faces.size();) {
             std::size_t j = i + 1;
             while (j < faces.size() && faces[j].sorted == faces[i].sorted) ++j;
+            if (j - i > 2) ++w.nonmanifold_faces;
+            if (j - i == 2) {
+                // Two tets on one face are the same tet if their fourth corners agree.
+                const auto fourth = [&](const LocalFace& f) { return w.tets[f.tet][f.face]; };
+                if (fourth(faces[i]) == fourth(faces[i + 1])) ++w.duplicate_tets;
+            }
             if (j - i == 1) {
                 const Tet& tet = w.tets[faces[i].tet];
                 const int f = faces[i].face;
@@ -144,6 +155,8 @@ WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg) {
     w.points = mesh.points;
     w.tets = mesh.tets;
     w.tet_alive.assign(mesh.tets.size(), 1);
+    w.tet_relative_volume.resize(mesh.tets.size());
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) w.update_relative_volume(static_cast<TetId>(t));
     w.alive_tets = static_cast<std::int64_t>(mesh.tets.size());
     w.vertex_tets.resize(n);
     {

@@ -18,6 +18,7 @@ struct WorkingMesh {
     std::vector<Vec3> points;  // current positions (midpoint placement moves kept vertices)
     std::vector<Tet> tets;     // current corners; orientation is kept by renaming in place
     std::vector<char> tet_alive;
+    std::vector<float> tet_relative_volume;  // kept current for the deformed-tet threshold
     std::vector<std::vector<TetId>> vertex_tets;
     std::vector<char> vertex_alive;
     std::int64_t alive_tets = 0;
@@ -32,7 +33,12 @@ struct WorkingMesh {
     std::vector<std::vector<VertexId>> crease_neighbors;
     std::vector<VertexKind> kind;
 
+    // Found while building; the simplifier refuses such an input.
+    std::size_t nonmanifold_faces = 0;  // faces in more than two tets
+    std::size_t duplicate_tets = 0;     // pairs of tets on the same four vertices
+
     bool on_boundary(VertexId v) const { return !vertex_triangles[v].empty(); }
+    void update_relative_volume(TetId t);
     bool is_boundary_edge(VertexId a, VertexId b) const;
     bool is_crease_edge(VertexId a, VertexId b) const;
 };

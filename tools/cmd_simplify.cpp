@@ -6,7 +6,6 @@
 #include "common/error.h"
 #include "converters/converters.h"
 #include "format/archive.h"
-#include "mesh/validity.h"
 #include "progressive/progressive.h"
 #include "simplify/simplify.h"
 #include "tools/command.h"
@@ -139,19 +138,15 @@ int run_simplify(SimplifyArgs& args) {
     if (archive && args.tets < 0 && args.ratio < 0) options.target_tets = 0;  // as far as the tests allow
 
     const TetMesh input = read_mesh(args.input);
-    ValidityOptions check;
-    check.check_self_intersections = false;
-    const ValidityReport report = check_validity(input, check);
-    if (report.ids_out_of_range || report.non_finite_points || report.nonpositive_tets || report.duplicate_tets ||
-        report.nonmanifold_faces) {
-        fail(args.input, "", "expected a valid mesh to simplify (see `ptet check`), found " +
-                                 (report.problems.empty() ? std::string("problems") : report.problems[0].what));
-    }
-
     ProgressBar bar;
     if (!args.quiet && isatty(STDERR_FILENO)) options.progress = [&bar](const SimplifyProgress& p) { bar(p); };
     const auto start = std::chrono::steady_clock::now();
-    SimplifyResult result = simplify(input, options);
+    SimplifyResult result;
+    try {
+        result = simplify(input, options);
+    } catch (const Error& e) {
+        fail(args.input, "", e.what());  // name the file: the input's tets or the options
+    }
     const double simplify_seconds = seconds_since(start);
     bar.finish();
 
