@@ -12,12 +12,59 @@ namespace {
 struct CellRange {
     std::array<std::int64_t, 3> lo, hi;
 };
+
+// For each vertex, the smallest id with exactly the same coordinates.
+std::vector<VertexId> coordinate_ids(const std::vector<Vec3>& points) {
+    std::vector<VertexId> order(points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<VertexId>(i);
+    std::sort(order.begin(), order.end(), [&](VertexId a, VertexId b) {
+        return points[a] < points[b] || (points[a] == points[b] && a < b);
+    });
+    std::vector<VertexId> canonical(points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        canonical[order[i]] = (i > 0 && points[order[i]] == points[order[i - 1]]) ? canonical[order[i - 1]] : order[i];
+    }
+    return canonical;
+}
+
+int shared_corners(const Triangle& a, const Triangle& b) {
+    int shared = 0;
+    for (VertexId x : a)
+        for (VertexId y : b) shared += x == y;
+    return shared;
+}
+
+enum class Contact { none, crossing, seam };
+
+Contact classify(const std::vector<Vec3>& points, const std::vector<VertexId>& canonical, const Triangle& a,
+                 const Triangle& b) {
+    const Triangle ca{canonical[a[0]], canonical[a[1]], canonical[a[2]]};
+    const Triangle cb{canonical[b[0]], canonical[b[1]], canonical[b[2]]};
+    const bool degenerate = ca[0] == ca[1] || ca[1] == ca[2] || ca[0] == ca[2] || cb[0] == cb[1] ||
+                            cb[1] == cb[2] || cb[0] == cb[2];
+    if (degenerate) return surface_triangles_cross(points, a, b) ? Contact::crossing : Contact::none;
+    if (!surface_triangles_cross(points, ca, cb)) return Contact::none;
+    if (shared_corners(ca, cb) > shared_corners(a, b)) {
+        const auto& p = points;
+        bool coplanar = true;
+        for (VertexId v : b) coplanar = coplanar && orient3d(p[a[0]], p[a[1]], p[a[2]], p[v]) == 0;
+        if (coplanar) return Contact::seam;
+    }
+    return Contact::crossing;
+}
 }  // namespace
 
 std::vector<std::pair<std::size_t, std::size_t>> surface_self_intersections(
     const std::vector<Vec3>& points, const std::vector<Triangle>& triangles, std::size_t max_pairs) {
-    std::vector<std::pair<std::size_t, std::size_t>> hits;
-    if (triangles.size() < 2) return hits;
+    return find_surface_intersections(points, triangles, max_pairs).crossings;
+}
+
+SurfaceIntersections find_surface_intersections(const std::vector<Vec3>& points,
+                                                const std::vector<Triangle>& triangles, std::size_t max_pairs) {
+    SurfaceIntersections result;
+    auto& hits = result.crossings;
+    if (triangles.size() < 2) return result;
+    const std::vector<VertexId> canonical = coordinate_ids(points);
 
     // Cell size: twice the mean triangle extent, so a triangle covers a handful of cells.
     Box all{points[triangles[0][0]], points[triangles[0][0]]};
@@ -82,24 +129,38 @@ std::vector<std::pair<std::size_t, std::size_t>> surface_self_intersections(
                             cz > std::min(r.hi[2], s.hi[2])) {
                             continue;
                         }
-                        if (surface_triangles_cross(points, triangles[i], triangles[j])) {
+                        const Contact contact = classify(points, canonical, triangles[i], triangles[j]);
+                        if (contact == Contact::seam) ++result.seam_contacts;
+                        if (contact == Contact::crossing) {
                             hits.emplace_back(i, j);
-                            if (max_pairs && hits.size() >= max_pairs) return hits;
+                            if (max_pairs && hits.size() >= max_pairs) {
+                                std::sort(hits.begin(), hits.end());
+                                return result;
+                            }
                         }
                     }
                 }
     }
     std::sort(hits.begin(), hits.end());
-    return hits;
+    return result;
+}
+
+SurfaceIntersections find_surface_intersections_brute_force(const std::vector<Vec3>& points,
+                                                            const std::vector<Triangle>& triangles) {
+    SurfaceIntersections result;
+    const std::vector<VertexId> canonical = coordinate_ids(points);
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+        for (std::size_t j = i + 1; j < triangles.size(); ++j) {
+            const Contact contact = classify(points, canonical, triangles[i], triangles[j]);
+            if (contact == Contact::seam) ++result.seam_contacts;
+            if (contact == Contact::crossing) result.crossings.emplace_back(i, j);
+        }
+    return result;
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> surface_self_intersections_brute_force(
     const std::vector<Vec3>& points, const std::vector<Triangle>& triangles) {
-    std::vector<std::pair<std::size_t, std::size_t>> hits;
-    for (std::size_t i = 0; i < triangles.size(); ++i)
-        for (std::size_t j = i + 1; j < triangles.size(); ++j)
-            if (surface_triangles_cross(points, triangles[i], triangles[j])) hits.emplace_back(i, j);
-    return hits;
+    return find_surface_intersections_brute_force(points, triangles).crossings;
 }
 
 }  // namespace ptet

@@ -119,7 +119,9 @@ ValidityReport check_validity(const TetMesh& mesh, const ValidityOptions& option
         std::vector<Triangle> triangles;
         triangles.reserve(faces.size());
         for (const auto& f : faces) triangles.push_back(f.corners);
-        const auto hits = surface_self_intersections(mesh.points, triangles);
+        const auto found = find_surface_intersections(mesh.points, triangles);
+        const auto& hits = found.crossings;
+        report.boundary_seam_contacts = found.seam_contacts;
         ex.clear();
         for (const auto& h : hits) keep(ex, static_cast<std::int64_t>(h.first));
         note(report, report.boundary_self_intersections,

@@ -27,6 +27,9 @@ struct ValidityReport {
     std::size_t unused_vertices = 0;       // vertices no tet uses
     std::size_t boundary_self_intersections = 0;  // crossing pairs of boundary triangles
     std::size_t boundary_faces = 0;
+    // Not a problem: pairs of boundary triangles lying on each other across a seam of
+    // coincident vertices (see surface_intersections.h). Reported so that a user sees the seam.
+    std::size_t boundary_seam_contacts = 0;
     std::vector<ValidityProblem> problems; // the non-zero counts above, with examples
 
     bool valid() const { return problems.empty(); }

@@ -20,6 +20,11 @@ int run_check(const std::string& path) {
     const ValidityReport report = check_validity(mesh);
     std::cout << path << ": " << mesh.points.size() << " vertices, " << mesh.tets.size() << " tets, "
               << report.boundary_faces << " boundary faces\n";
+    if (report.boundary_seam_contacts > 0) {
+        std::cout << "  note: " << report.boundary_seam_contacts
+                  << " pairs of boundary triangles lie on each other across a seam of coincident vertices "
+                     "(a zero-thickness interface, not a self-intersection)\n";
+    }
     if (report.valid()) {
         std::cout << "valid\n";
         return kExitOk;

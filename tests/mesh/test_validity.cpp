@@ -1,3 +1,4 @@
+#include "mesh/surface_intersections.h"
 #include "mesh/validity.h"
 #include "tests/support/test_support.h"
 
@@ -63,4 +64,31 @@ TEST_CASE("each validity problem is counted", "[mesh][validity]") {
         m.tets.push_back({4, 5, 6, 7});
         CHECK(check_validity(m).boundary_self_intersections > 0);
     }
+}
+
+TEST_CASE("a seam of coincident vertices is a contact, not a self-intersection", "[mesh][validity]") {
+    // Two unit cubes side by side, numbered separately: the common side is a seam whose two
+    // copies, one per cube, lie exactly on each other.
+    TetMesh left = test::cube_of_tets(1);
+    TetMesh right = test::cube_of_tets(1);
+    TetMesh m = left;
+    const auto offset = static_cast<VertexId>(m.points.size());
+    for (auto p : right.points) {
+        // Mirror in x (x -> 2 - x): the copy's side x = 1 lands on the first cube's.
+        m.points.push_back({2.0 - p[0], p[1], p[2]});
+    }
+    for (Tet t : right.tets) {
+        std::swap(t[2], t[3]);  // mirroring flips the orientation back to positive
+        m.tets.push_back({t[0] + offset, t[1] + offset, t[2] + offset, t[3] + offset});
+    }
+    m.point_fields.clear();
+    const auto report = check_validity(m);
+    CHECK(report.nonpositive_tets == 0);
+    CHECK(report.boundary_self_intersections == 0);
+    CHECK(report.boundary_seam_contacts > 0);
+    CHECK(report.valid());
+
+    // The same overlap made by one surface numbering its own vertices is a real fold.
+    std::vector<Vec3> points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.6, 0.6, 0}};
+    CHECK(surface_self_intersections(points, {{0, 1, 2}, {1, 3, 0}}).size() == 1);
 }
