@@ -12,11 +12,11 @@ constexpr std::uint8_t kStreamMinor = 0;  // a reader of minor m reads every min
 
 // Sections of a chunk, in stream order. Each is a varint byte length and that many bytes.
 enum class Section : int {
-    heads = 0,          // range coded: per split the parent u and the number of tets it re-creates
+    heads = 0,          // range coded: per split the parent u, the tets it re-creates, v's input id
     vertex_values = 1,  // deflated byte planes: the new vertex's value (and u's, midpoint)
     topology = 2,       // range coded: moved tets, re-created tets and their corner order
     cell_values = 3,    // deflated byte planes: cell-field values of the re-created tets
-    input_order = 4,    // range coded: input ids of the new vertex and the re-created tets
+    input_order = 4,    // range coded: input ids of the re-created tets
 };
 constexpr int kSectionCount = 5;
 
@@ -29,7 +29,7 @@ enum class ValueCoding : std::uint8_t {
 // Contexts of the topology models.
 constexpr int kMovedContexts = 10;      // 9 neighbour-count classes + one for a star's first tet
 constexpr int kCandidateClasses = 3;    // cut edge, moved-only boundary edge, kept-only boundary edge
-constexpr int kOrientContexts = 3;      // orientation sign of the unswapped corner order: -, 0, +
+constexpr int kOrientContexts = 3;      // orientation sign of the canonical corner order: -, 0, +
 constexpr int kPermutationContexts = 8; // Lehmer digits, by min(remaining - 1, 7)
 
 // Limits checked before allocating, so a hostile stream cannot ask for unbounded memory.

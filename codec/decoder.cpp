@@ -68,9 +68,15 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     const std::size_t stop = std::min<std::uint64_t>(stop_split, first_split + splits);
     const bool whole = stop == first_split + splits;
 
-    // Heads: parents and re-created tet counts of every split in the chunk.
+    const auto room = [](auto& v, std::size_t extra) {
+        if (v.capacity() < v.size() + extra) v.reserve(std::max(v.size() + extra, 2 * v.capacity()));
+    };
+    // Heads: parents, re-created tet counts and input vertex ids of every split in the chunk.
+    // The ids are appended to the state at once (a stop inside the chunk trims them below).
     std::vector<VertexId> parent(splits);
     std::vector<std::uint32_t> created_count(splits);
+    if (state.input_vertex.size() != static_cast<std::size_t>(state.vertex_count())) bad("state lacks the input vertex ids");
+    room(state.input_vertex, splits);
     {
         RangeDecoder rc(section[0], section_size[0]);
         HeadModels models;
@@ -85,6 +91,13 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             parent[j] = static_cast<VertexId>(nv - 1 - back);
             created_count[j] = static_cast<std::uint32_t>(m);
             total += m;
+            std::uint64_t z = 0;
+            if (!models.input_vertex.decode(rc, z)) bad("heads: split " + std::to_string(first_split + j) + ": bad input vertex id");
+            const std::int64_t iv = state.input_vertex[parent[j]] + unzigzag(z);
+            if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) {
+                bad("heads: split " + std::to_string(first_split + j) + ": input vertex id out of range");
+            }
+            state.input_vertex.push_back(static_cast<VertexId>(iv));
         }
         if (total != tets) bad("heads: the splits re-create " + std::to_string(total) + " tets, the header says " + std::to_string(tets));
         if (!rc.consumed_exactly()) bad("heads: section length does not match its content");
@@ -96,9 +109,6 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         unpack_planes(section[3], section_size[3], Wc ? tets : 0, Wc, what + ": cell values");
 
     // Room for everything this chunk adds, growing geometrically across chunks.
-    const auto room = [](auto& v, std::size_t extra) {
-        if (v.capacity() < v.size() + extra) v.reserve(std::max(v.size() + extra, 2 * v.capacity()));
-    };
     room(state.vertex_values, splits * W);
     room(state.cell_values, tets * Wc);
     room(state.split_parent, splits);
@@ -107,10 +117,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         room(state.tets, tets);
         room(state.incident, splits);
     }
-    if (state.input_order) {
-        room(state.input_vertex, splits);
-        room(state.input_tet, tets);
-    }
+    if (state.input_order) room(state.input_tet, tets);
 
     RangeDecoder topo_rc(section[2], section_size[2]);
     RangeDecoder order_rc(section[4], section_size[4]);
@@ -205,20 +212,16 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             }
             new_tets.clear();
             for (int i = 0; i < m; ++i) {
-                const int slot_u = static_cast<int>(topo.u_slot.decode(topo_rc));
-                const int slot_v = static_cast<int>(topo.v_slot[slot_u].decode(topo_rc));
-                if (slot_v > 2) bad_split("corner slot out of range");
-                const Tet plain = place_corners(u, v, ordered[i][0], ordered[i][1], slot_u, slot_v, false);
-                const bool swap = topo_rc.bit(topo.swap[orientation_context(state, plain) * 4 + slot_u]) != 0;
-                new_tets.push_back(swap ? place_corners(u, v, ordered[i][0], ordered[i][1], slot_u, slot_v, true) : plain);
+                const Tet canonical = canonical_corners(state, u, v, ordered[i][0], ordered[i][1]);
+                const std::uint32_t symbol = topo.corner_order[orientation_context(state, canonical)].decode(topo_rc);
+                if (symbol >= 24) bad_split("corner order out of range");
+                Tet t;
+                for (int c = 0; c < 4; ++c) t[c] = canonical[kCornerOrders[symbol][c]];
+                new_tets.push_back(t);
             }
 
             if (want_order) {
                 std::uint64_t z;
-                if (!order.vertex.decode(order_rc, z)) bad_split("bad input vertex id");
-                const std::int64_t iv = state.input_vertex[u] + unzigzag(z);
-                if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) bad_split("input vertex id out of range");
-                state.input_vertex.push_back(static_cast<VertexId>(iv));
                 for (int i = 0; i < m; ++i) {
                     std::int64_t predicted;
                     if (i == 0) {
@@ -255,6 +258,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         state.level_tets.push_back(tet_begin + m);
         state.level = k + 1;
     }
+    state.input_vertex.resize(static_cast<std::size_t>(state.vertex_count()));
     if (state.topology && (topo_rc.overran() || (whole && !topo_rc.consumed_exactly()))) {
         bad("topology: section length does not match its content");
     }

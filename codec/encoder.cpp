@@ -163,6 +163,8 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         if (u < 0 || u >= nv || t_end < t_begin) contract("split " + std::to_string(k) + " is malformed");
         heads.parent.encode(heads_rc, static_cast<std::uint64_t>(nv - 1 - u));
         heads.created.encode(heads_rc, static_cast<std::uint64_t>(t_end - t_begin));
+        heads.input_vertex.encode(heads_rc, zigzag(static_cast<std::int64_t>(p_.input_vertex[v]) - state.input_vertex[u]));
+        state.input_vertex.push_back(p_.input_vertex[v]);
 
         analyse_star(state, u, star);
         double volume_change = 0;
@@ -291,27 +293,18 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
             }
             remaining.erase(remaining.begin() + digit);
         }
-        // Their corner order: slot of u, slot of v among the rest, whether a and b swap.
+        // Their corner order, relative to the order of the corners' input ids.
         std::vector<Tet> new_tets;
         for (int j = 0; j < m; ++j) {
             const Tet& t = created[j].corners;
-            const int slot_u = static_cast<int>(std::find(t.begin(), t.end(), u) - t.begin());
-            int slot_v = 0;
-            for (int s = 0; s < 4; ++s) {
-                if (s == slot_u) continue;
-                if (t[s] == v) break;
-                ++slot_v;
-            }
-            const Tet plain = place_corners(u, v, created[j].a, created[j].b, slot_u, slot_v, false);
-            const bool swap = plain != t;
-            topo.u_slot.encode(topo_rc, static_cast<std::uint32_t>(slot_u));
-            topo.v_slot[slot_u].encode(topo_rc, static_cast<std::uint32_t>(slot_v));
-            topo_rc.bit(topo.swap[orientation_context(state, plain) * 4 + slot_u], swap ? 1u : 0u);
+            const Tet canonical = canonical_corners(state, u, v, created[j].a, created[j].b);
+            const int symbol = corner_order_symbol(canonical, t);
+            if (symbol < 0) contract("re-created tet of split " + std::to_string(k) + " has repeated corners");
+            topo.corner_order[orientation_context(state, canonical)].encode(topo_rc, static_cast<std::uint32_t>(symbol));
             new_tets.push_back(t);
         }
 
         // Input order, before the mesh changes (reference tets are star tets of level k).
-        order.vertex.encode(order_rc, zigzag(static_cast<std::int64_t>(p_.input_vertex[v]) - state.input_vertex[u]));
         for (int j = 0; j < m; ++j) {
             const TetId id = p_.input_tet[t_begin + j];
             if (j == 0) {
@@ -327,7 +320,6 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
                 order.next_tet.encode(order_rc, zigzag(static_cast<std::int64_t>(id) - p_.input_tet[t_begin + j - 1]));
             }
         }
-        state.input_vertex.push_back(p_.input_vertex[v]);
         state.input_tet.insert(state.input_tet.end(), p_.input_tet.begin() + t_begin, p_.input_tet.begin() + t_end);
 
         apply_topology(state, star, v, moved, new_tets);

@@ -9,8 +9,9 @@
 namespace ptet::codec {
 
 struct HeadModels {
-    UIntModel parent;   // vertices - 1 - u
-    UIntModel created;  // tets the split re-creates
+    UIntModel parent;        // vertices - 1 - u
+    UIntModel created;       // tets the split re-creates
+    UIntModel input_vertex;  // zigzag(input id of v - input id of u)
 };
 
 struct TopologyModels {
@@ -19,18 +20,14 @@ struct TopologyModels {
     std::uint16_t extra_in_link = kProbInit;
     std::array<BitTreeModel<4>, kPermutationContexts> digit;
     UIntModel long_digit;
-    BitTreeModel<2> u_slot;
-    std::array<BitTreeModel<2>, 4> v_slot;
-    std::array<std::uint16_t, kOrientContexts * 4> swap;
+    std::array<BitTreeModel<5>, kOrientContexts> corner_order;  // symbol < 24, by orientation sign
     TopologyModels() {
         moved.fill(kProbInit);
         candidate.fill(kProbInit);
-        swap.fill(kProbInit);
     }
 };
 
 struct OrderModels {
-    UIntModel vertex;     // zigzag(input id of v - input id of u)
     UIntModel first_tet;  // zigzag(input id of the first re-created tet - that of its reference tet)
     UIntModel next_tet;   // zigzag(input id - previous input id) for the others
 };

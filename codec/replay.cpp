@@ -182,21 +182,26 @@ int find_edge(const Star& star, VertexId a, VertexId b) {
     return static_cast<int>(it - star.edges.begin());
 }
 
-Tet place_corners(VertexId u, VertexId v, VertexId a, VertexId b, int slot_u, int slot_v, bool swap) {
-    Tet t{-1, -1, -1, -1};
-    t[slot_u] = u;
-    int free_index = 0;
-    VertexId rest[2] = {swap ? b : a, swap ? a : b};
-    int r = 0;
-    for (int s = 0; s < 4; ++s) {
-        if (s == slot_u) continue;
-        if (free_index++ == slot_v) {
-            t[s] = v;
-        } else {
-            t[s] = rest[r++];
-        }
-    }
+Tet canonical_corners(const ReplayState& state, VertexId u, VertexId v, VertexId a, VertexId b) {
+    Tet t{u, v, a, b};
+    const auto key = [&](VertexId x) { return std::make_pair(state.input_vertex[x], x); };
+    std::sort(t.begin(), t.end(), [&](VertexId x, VertexId y) { return key(x) < key(y); });
     return t;
+}
+
+const int kCornerOrders[24][4] = {
+    {0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 1, 3}, {0, 2, 3, 1}, {0, 3, 1, 2}, {0, 3, 2, 1},
+    {1, 0, 2, 3}, {1, 0, 3, 2}, {1, 2, 0, 3}, {1, 2, 3, 0}, {1, 3, 0, 2}, {1, 3, 2, 0},
+    {2, 0, 1, 3}, {2, 0, 3, 1}, {2, 1, 0, 3}, {2, 1, 3, 0}, {2, 3, 0, 1}, {2, 3, 1, 0},
+    {3, 0, 1, 2}, {3, 0, 2, 1}, {3, 1, 0, 2}, {3, 1, 2, 0}, {3, 2, 0, 1}, {3, 2, 1, 0}};
+
+int corner_order_symbol(const Tet& canonical, const Tet& t) {
+    for (int s = 0; s < 24; ++s) {
+        bool same = true;
+        for (int i = 0; i < 4 && same; ++i) same = t[i] == canonical[kCornerOrders[s][i]];
+        if (same) return s;
+    }
+    return -1;
 }
 
 int orientation_context(const ReplayState& state, const Tet& t) {

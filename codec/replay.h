@@ -41,7 +41,7 @@ struct ReplayState {
     std::vector<VertexId> split_parent;        // of every split applied
     std::vector<TetId> level_tets;             // level_tets[k] for k = 0 .. level
     std::vector<double> split_coarse_values;   // midpoint: u's value before each split
-    std::vector<VertexId> input_vertex;        // input_order only
+    std::vector<VertexId> input_vertex;        // always (coded in the heads)
     std::vector<TetId> input_tet;              // input_order only
 
     VertexId vertex_count() const { return static_cast<VertexId>(vertex_values.size() / (vertex_width ? vertex_width : 1)); }
@@ -88,12 +88,16 @@ void coded_neighbours(const Star& star, int i, const std::vector<char>& coded, c
 // The edge (a, b) of the star's link, or -1.
 int find_edge(const Star& star, VertexId a, VertexId b);
 
-// A re-created tet from u's and v's corner slots (slot_v counts the slots u left free) and
-// whether a and b (a < b) take the two remaining slots swapped.
-Tet place_corners(VertexId u, VertexId v, VertexId a, VertexId b, int slot_u, int slot_v, bool swap);
+// The four corners of a re-created tet in canonical order: by input vertex id (ties, possible
+// only in a damaged stream, by vertex id).
+Tet canonical_corners(const ReplayState& state, VertexId u, VertexId v, VertexId a, VertexId b);
 
-// Context of the swap bit: the exact orientation sign of the unswapped tet at this level
-// (0 negative, 1 flat, 2 positive).
-int orientation_context(const ReplayState& state, const Tet& unswapped);
+// The 24 corner orders, lexicographic: a tet is t[i] = canonical[kCornerOrders[symbol][i]].
+extern const int kCornerOrders[24][4];
+int corner_order_symbol(const Tet& canonical, const Tet& t);  // -1 if t is no reordering
+
+// Context of the corner order: the exact orientation sign of the canonical tet at this level
+// (0 negative, 1 flat or not finite, 2 positive).
+int orientation_context(const ReplayState& state, const Tet& canonical);
 
 }  // namespace ptet::codec

@@ -266,17 +266,19 @@ ReplayState Archive::Impl::base_state(bool input_order) const {
         o += comps;
     }
     s.level_tets = {static_cast<TetId>(base_tets)};
+    // Input vertex ids are always needed (the corner order is coded relative to them).
+    const auto dv = read_checked<std::int32_t>(base, "input_vertex_delta", nb, 0, path);
+    std::int64_t x = 0;
+    for (std::size_t i = 0; i < nb; ++i) {
+        x += dv[i];
+        if (x < 0 || x >= input_vertices) fail(path, "/ptet/base/input_vertex_delta", "input id out of range");
+        s.input_vertex.push_back(static_cast<VertexId>(x));
+    }
     if (input_order) {
-        const auto dv = read_checked<std::int32_t>(base, "input_vertex_delta", nb, 0, path);
         const auto dt = read_checked<std::int32_t>(base, "input_tet_delta", nt, 0, path);
-        std::int64_t x = 0;
-        for (std::size_t i = 0; i < nb; ++i) {
-            x = (i == 0 ? 0 : x) + dv[i];
-            if (x < 0 || x >= input_vertices) fail(path, "/ptet/base/input_vertex_delta", "input id out of range");
-            s.input_vertex.push_back(static_cast<VertexId>(x));
-        }
+        x = 0;
         for (std::size_t i = 0; i < nt; ++i) {
-            x = (i == 0 ? 0 : x) + dt[i];
+            x += dt[i];
             if (x < 0 || x >= input_tets) fail(path, "/ptet/base/input_tet_delta", "input id out of range");
             s.input_tet.push_back(static_cast<TetId>(x));
         }
