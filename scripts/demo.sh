@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds, and runs ptet's main job on the bundled example mesh (examples/post.vtu,
-# a VTK CFD data set with a Pressure field). Output goes to demo-output/.
+# VTK's CFD "post" data set: 8,750 tets with a Pressure field): simplify it into a progressive
+# archive, look inside, pull a level out, measure it, verify the archive, convert the level.
+# Everything it writes goes to demo-output/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -12,5 +14,10 @@ rm -rf "$out" && mkdir -p "$out"
 set -x
 $ptet info examples/post.vtu
 $ptet check examples/post.vtu
-$ptet convert examples/post.vtu "$out/post.ele"
-$ptet convert examples/post.vtu "$out/post.off" --field Pressure
+$ptet simplify examples/post.vtu -o "$out/post.ptet.h5" --stats
+$ptet info "$out/post.ptet.h5" --plot "$out/post-errors.svg"
+$ptet extract "$out/post.ptet.h5" -o "$out/post-quarter.vtu" --ratio 0.25
+$ptet stats examples/post.vtu "$out/post-quarter.vtu"
+$ptet verify "$out/post.ptet.h5" --against examples/post.vtu
+$ptet convert "$out/post-quarter.vtu" "$out/post-quarter.ele"
+$ptet convert "$out/post-quarter.vtu" "$out/post-quarter.off" --field Pressure
