@@ -8,5 +8,6 @@ add_library(ptet_simplify STATIC
   link_condition.cpp      # Dey et al. 1999, boundary coned to a virtual vertex
   collapse_checks.cpp     # orientation, volume, boundary flips and self-intersections
   boundary_grid.cpp       # dynamic hashed grid over boundary triangles
+  spatial_order.cpp       # Morton renumbering for memory locality
 )
 target_link_libraries(ptet_simplify PUBLIC ptet_progressive PRIVATE ptet_build_flags)

@@ -29,6 +29,7 @@
 #include "simplify/costs.h"
 #include "simplify/edge_neighbourhood.h"
 #include "simplify/link_condition.h"
+#include "simplify/spatial_order.h"
 #include "simplify/working_mesh.h"
 
 #include <algorithm>
@@ -76,7 +77,7 @@ struct Choice {
 class Simplifier {
 public:
     Simplifier(const TetMesh& input, const SimplifyOptions& options)
-        : input_(input), options_(options), mesh_(make_working_mesh(input, options.feature_angle_deg)),
+        : options_(options), mesh_(make_working_mesh(input, options.feature_angle_deg)),
           cost_(input, options) {
         const std::size_t n = input.points.size();
         stamp_.assign(n, 0);
@@ -114,7 +115,6 @@ private:
     void forget_refusals(VertexId x);
     void forget_one(VertexId x, VertexId other);
 
-    const TetMesh& input_;
     const SimplifyOptions& options_;
     WorkingMesh mesh_;
     CollapseCost cost_;
@@ -550,11 +550,34 @@ SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options) {
     check_options(options);
     check_input(input);
     const auto start = std::chrono::steady_clock::now();
-    Simplifier simplifier(input, options);
-    simplifier.check_faces();
-    const double setup = seconds_since(start);
-    SimplifyResult result = simplifier.run();
-    result.stats.seconds_setup = setup;
+    // Work on a spatially ordered copy (spatial_order.h), freed once the working state is built.
+    const SpatialOrder order = spatial_order(input);
+    SimplifyResult result;
+    {
+        TetMesh work = reorder(input, order);
+        Simplifier simplifier(work, options);
+        simplifier.check_faces();
+        work = TetMesh{};
+        const double setup = seconds_since(start);
+        result = simplifier.run();
+        result.stats.seconds_setup = setup;
+    }
+    // Back to input ids.
+    for (Collapse& c : result.sequence.collapses) {
+        c.removed = order.input_vertex[c.removed];
+        c.kept = order.input_vertex[c.kept];
+    }
+    std::vector<std::pair<TetId, Tet>> survivors(result.final_tets.size());
+    for (std::size_t i = 0; i < survivors.size(); ++i) {
+        Tet t = result.final_tets[i];
+        for (auto& v : t) v = order.input_vertex[v];
+        survivors[i] = {order.input_tet[result.final_tet_ids[i]], t};
+    }
+    std::sort(survivors.begin(), survivors.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::size_t i = 0; i < survivors.size(); ++i) {
+        result.final_tet_ids[i] = survivors[i].first;
+        result.final_tets[i] = survivors[i].second;
+    }
     return result;
 }
 
