@@ -10,6 +10,13 @@ constexpr std::uint8_t kChunkMagic[4] = {'P', 'T', 'V', 'S'};
 constexpr std::uint8_t kStreamMajor = 1;  // a reader refuses any other major version
 constexpr std::uint8_t kStreamMinor = 0;  // a reader of minor m reads every minor <= m the same way
 
+// A checkpoint (the tets of one level) starts with these four bytes, then its version.
+constexpr std::uint8_t kCheckpointMagic[4] = {'P', 'T', 'C', 'P'};
+constexpr std::uint8_t kCheckpointMajor = 1;
+constexpr std::uint8_t kCheckpointMinor = 0;
+// A checkpoint corner names one of the corners of the two tets before it, or a new vertex.
+constexpr int kCheckpointRepeats = 8;
+
 // Sections of a chunk, in stream order. Each is a varint byte length and that many bytes.
 enum class Section : int {
     heads = 0,          // range coded: per split the parent u, the tets it re-creates, v's input id

@@ -267,4 +267,47 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     }
 }
 
+std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
+                                   const std::string& what) {
+    ByteReader in(data, size, what);
+    for (std::uint8_t m : kCheckpointMagic) {
+        if (in.byte() != m) in.fail("expected a checkpoint (magic PTCP), found other bytes");
+    }
+    const std::uint8_t major = in.byte(), minor = in.byte();
+    if (major != kCheckpointMajor) {
+        in.fail("checkpoint version " + std::to_string(major) + "." + std::to_string(minor) + ", this reader knows " +
+                std::to_string(kCheckpointMajor) + ".x only");
+    }
+    const std::uint64_t count = in.varint(), nv = in.varint();
+    if (count != tets || nv != static_cast<std::uint64_t>(vertices)) {
+        in.fail("checkpoint of " + std::to_string(count) + " tets over " + std::to_string(nv) + " vertices; expected " +
+                std::to_string(tets) + " tets over " + std::to_string(vertices));
+    }
+    if (tets > static_cast<std::uint64_t>(kMaxElements)) in.fail("too many tets");
+    const std::size_t body = in.remaining();
+    RangeDecoder rc(in.take(body), body);
+    CheckpointModels models;
+    const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
+    std::vector<Tet> out(static_cast<std::size_t>(tets));
+    for (std::size_t t = 0; t < out.size(); ++t) {
+        for (int c = 0; c < 4; ++c) {
+            const std::uint32_t symbol = models.corner[c].decode(rc);
+            if (symbol < kCheckpointRepeats) {
+                const std::size_t back = symbol / 4 + 1;
+                if (t < back) in.fail("tet " + std::to_string(t) + " repeats a corner of a tet before the first");
+                out[t][c] = out[t - back][symbol % 4];
+            } else if (symbol == kCheckpointRepeats) {
+                const std::uint32_t x = rc.direct(id_bits);
+                if (x >= static_cast<std::uint32_t>(vertices)) in.fail("tet " + std::to_string(t) + ": vertex id out of range");
+                out[t][c] = static_cast<VertexId>(x);
+            } else {
+                in.fail("tet " + std::to_string(t) + ": unknown corner code " + std::to_string(symbol));
+            }
+        }
+        if (rc.overran()) in.fail("checkpoint stream ends early");
+    }
+    if (minor <= kCheckpointMinor && !rc.consumed_exactly()) in.fail("checkpoint stream length does not match its content");
+    return out;
+}
+
 }  // namespace ptet::codec

@@ -26,4 +26,9 @@ struct ChunkExpect {
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
                   ReplayState& state, std::size_t stop_split, const std::string& what);
 
+// The inverse of encode_checkpoint; the stream must hold exactly `tets` tets with corners below
+// `vertices`, and nothing after them.
+std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
+                                   const std::string& what);
+
 }  // namespace ptet::codec

@@ -372,4 +372,31 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     return out;
 }
 
+std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices) {
+    std::vector<std::uint8_t> out(std::begin(kCheckpointMagic), std::end(kCheckpointMagic));
+    out.push_back(kCheckpointMajor);
+    out.push_back(kCheckpointMinor);
+    put_varint(out, tets.size());
+    put_varint(out, static_cast<std::uint64_t>(vertices));
+    RangeEncoder rc;
+    CheckpointModels models;
+    const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
+    for (std::size_t t = 0; t < tets.size(); ++t) {
+        for (int c = 0; c < 4; ++c) {
+            const VertexId x = tets[t][c];
+            if (x < 0 || x >= vertices) contract("checkpoint corner outside the level");
+            int symbol = kCheckpointRepeats;
+            for (int r = 0; r < kCheckpointRepeats && symbol == kCheckpointRepeats; ++r) {
+                const std::size_t back = static_cast<std::size_t>(r / 4 + 1);
+                if (t >= back && tets[t - back][r % 4] == x) symbol = r;
+            }
+            models.corner[c].encode(rc, static_cast<std::uint32_t>(symbol));
+            if (symbol == kCheckpointRepeats) rc.direct(static_cast<std::uint32_t>(x), id_bits);
+        }
+    }
+    const std::vector<std::uint8_t> body = rc.finish();
+    out.insert(out.end(), body.begin(), body.end());
+    return out;
+}
+
 }  // namespace ptet::codec

@@ -45,4 +45,7 @@ private:
     std::vector<std::int64_t> parent_splits_;
 };
 
+// A checkpoint: the tets of one level (corners < vertices) as a compact byte stream.
+std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices);
+
 }  // namespace ptet::codec

@@ -32,6 +32,10 @@ struct OrderModels {
     UIntModel next_tet;   // zigzag(input id - previous input id) for the others
 };
 
+struct CheckpointModels {
+    std::array<BitTreeModel<4>, 4> corner;  // per corner position: 0..7 repeats, 8 a new vertex id
+};
+
 // Context of a moved bit from the already coded face neighbours in the star.
 inline int moved_context(int moved_neighbours, int kept_neighbours) {
     return (moved_neighbours < 2 ? moved_neighbours : 2) * 3 + (kept_neighbours < 2 ? kept_neighbours : 2);

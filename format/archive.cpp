@@ -357,7 +357,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     // Vsplit chunks, checkpoints on their boundaries.
     const std::size_t S = options.splits_per_chunk;
     const std::vector<std::size_t> cp_levels = checkpoint_levels(p, options);
-    std::vector<std::vector<std::int32_t>> checkpoints;
+    std::vector<std::vector<std::uint8_t>> checkpoints;
     std::vector<std::uint8_t> stream;
     std::vector<std::int64_t> table;
     codec::SectionBytes section_bytes;
@@ -371,10 +371,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
                                    p.level_tets[k1] - p.level_tets[k0]});
         stream.insert(stream.end(), chunk.begin(), chunk.end());
         if (std::binary_search(cp_levels.begin(), cp_levels.end(), k1)) {
-            std::vector<std::int32_t> tets;
-            tets.reserve(state.tets.size() * 4);
-            for (const Tet& t : state.tets) tets.insert(tets.end(), t.begin(), t.end());
-            checkpoints.push_back(std::move(tets));
+            checkpoints.push_back(codec::encode_checkpoint(state.tets, state.vertex_count()));
         }
     }
     // The replay must have rebuilt the hierarchy exactly.
@@ -395,7 +392,12 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         const h5::Group cp = top.create_group("checkpoints");
         std::vector<std::int64_t> lv(cp_levels.begin(), cp_levels.end());
         cp.write("levels", lv);
-        for (std::size_t i = 0; i < checkpoints.size(); ++i) cp.write("tets_" + std::to_string(i), checkpoints[i], 4);
+        std::vector<std::int64_t> crc;
+        for (std::size_t i = 0; i < checkpoints.size(); ++i) {
+            cp.write("tets_" + std::to_string(i), checkpoints[i], 0, h5::DatasetOptions{0, false, 0, false});
+            crc.push_back(static_cast<std::int64_t>(crc32_of(checkpoints[i].data(), checkpoints[i].size())));
+        }
+        cp.write("crc32", crc);
     }
 
     // Level index.

@@ -24,7 +24,7 @@ struct ArchiveOptions {
     std::vector<std::pair<std::string, std::string>> parameters;
     std::int64_t preview_tets = -1;  // the /VTKHDF level: the smallest with this many tets; -1: 1 % of the input
     int quantize_bits = 0;           // 0: lossless; 1..52: coordinates and fields on a uniform grid
-    std::size_t splits_per_chunk = 8192;
+    std::size_t splits_per_chunk = 4096;
     // Checkpoints at the chunk boundaries nearest to these fractions of the input's tets.
     std::vector<double> checkpoint_fractions = {1.0 / 64, 1.0 / 16, 1.0 / 4};
 };

@@ -321,17 +321,14 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i) const {
     const std::size_t c = static_cast<std::size_t>(L / splits_per_chunk);
     const std::int64_t tets_at = chunk(c, kFirstTet);
     const std::string name = "tets_" + std::to_string(i);
-    const auto raw = read_checked<std::int32_t>(top().open_group("checkpoints"), name, static_cast<std::uint64_t>(tets_at), 4, path);
-    std::vector<Tet> tets(static_cast<std::size_t>(tets_at));
-    const std::int64_t nv = base_vertices + L;
-    for (std::size_t t = 0; t < tets.size(); ++t) {
-        for (int k = 0; k < 4; ++k) {
-            const std::int32_t x = raw[t * 4 + k];
-            if (x < 0 || x >= nv) fail(path, "/ptet/checkpoints/" + name, "tet " + std::to_string(t) + " names a vertex outside the level");
-            tets[t][k] = x;
-        }
+    const h5::Group cp = top().open_group("checkpoints");
+    const auto crc = read_checked<std::int64_t>(cp, "crc32", checkpoint_levels.size(), 0, path);
+    const auto bytes = cp.open_dataset(name).read<std::uint8_t>();
+    if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(crc[i]) || crc[i] < 0 || crc[i] > 0xFFFFFFFFll) {
+        fail(path, "/ptet/checkpoints/" + name, "CRC32 mismatch: the checkpoint is damaged");
     }
-    return tets;
+    return codec::decode_checkpoint(bytes.data(), bytes.size(), static_cast<std::uint64_t>(tets_at),
+                                    static_cast<VertexId>(base_vertices + L), path + ": /ptet/checkpoints/" + name);
 }
 
 ReplayState Archive::Impl::state_at(std::size_t level) const {
