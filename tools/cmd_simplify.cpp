@@ -153,7 +153,8 @@ int run_simplify(SimplifyArgs& args) {
     if (archive) {
         write_progressive_archive(args, input, options, result);
     } else {
-        write_level(args.output, input, result);
+        // Branch point: `-o NAME.ptet.h5` will write the whole progressive archive here instead.
+    write_level(args.output, input, result);
     }
 
     const auto& s = result.stats;

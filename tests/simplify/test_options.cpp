@@ -91,3 +91,41 @@ TEST_CASE("ptet simplify writes a valid coarse mesh with its fields", "[simplify
         CHECK(check_validity(read_mesh(out)).valid());
     }
 }
+
+#include "simplify/spatial_order.h"
+
+#include <algorithm>
+#include <numeric>
+
+TEST_CASE("the spatial order is a permutation and the results stay in input ids", "[simplify][options]") {
+    TetMesh input = test::cube_of_tets(3);
+    // Scramble the vertex numbering, as mesh generators do.
+    std::vector<VertexId> scramble(input.points.size());
+    std::iota(scramble.begin(), scramble.end(), 0);
+    std::reverse(scramble.begin(), scramble.end());
+    TetMesh scrambled = input;
+    for (std::size_t i = 0; i < scramble.size(); ++i) {
+        scrambled.points[scramble[i]] = input.points[i];
+        scrambled.point_fields[0].values[scramble[i]] = input.point_fields[0].values[i];
+    }
+    for (auto& t : scrambled.tets)
+        for (auto& v : t) v = scramble[v];
+    const SpatialOrder order = spatial_order(scrambled);
+    std::vector<VertexId> sorted_vertices = order.input_vertex;
+    std::sort(sorted_vertices.begin(), sorted_vertices.end());
+    std::vector<VertexId> identity(scrambled.points.size());
+    std::iota(identity.begin(), identity.end(), 0);
+    CHECK(sorted_vertices == identity);
+    CHECK(order.input_tet.size() == scrambled.tets.size());
+    // Same geometry, different numbering: the same collapses up to the renumbering.
+    SimplifyOptions o;
+    o.keep_ratio = 0.3;
+    const auto a = simplify(input, o), b = simplify(scrambled, o);
+    REQUIRE(a.sequence.collapses.size() == b.sequence.collapses.size());
+    for (std::size_t i = 0; i < a.sequence.collapses.size(); ++i) {
+        CHECK(scramble[a.sequence.collapses[i].removed] == b.sequence.collapses[i].removed);
+        CHECK(scramble[a.sequence.collapses[i].kept] == b.sequence.collapses[i].kept);
+    }
+    CHECK(std::is_sorted(b.final_tet_ids.begin(), b.final_tet_ids.end()));
+    CHECK(identical(restore_input(build_progressive(scrambled, b.sequence)), scrambled));
+}
