@@ -245,3 +245,28 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         CHECK_THROWS_AS(open_archive(dir.file("missing.ptet.h5")), Error);
     }
 }
+
+TEST_CASE("every truncation of a checkpoint stream is refused, flips never crash", "[archive][damage]") {
+    const Progressive p = test::random_progressive(3, 30, 5);
+    const TetMesh level = extract_level(p, 10);
+    const auto vertices = static_cast<VertexId>(level.points.size());
+    const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(level.tets, vertices);
+    CHECK(codec::decode_checkpoint(bytes.data(), bytes.size(), level.tets.size(), vertices, "cp") == level.tets);
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+        INFO("truncated to " << n << " of " << bytes.size() << " bytes");
+        CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), n, level.tets.size(), vertices, "cp"), Error);
+    }
+    CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), bytes.size(), level.tets.size() + 1, vertices, "cp"), Error);
+    std::mt19937 rng(5);
+    for (int trial = 0; trial < 300; ++trial) {
+        std::vector<std::uint8_t> bad = bytes;
+        bad[rng() % bad.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+        try {
+            const auto tets = codec::decode_checkpoint(bad.data(), bad.size(), level.tets.size(), vertices, "cp");
+            for (const Tet& t : tets) {
+                for (VertexId x : t) REQUIRE((x >= 0 && x < vertices));
+            }
+        } catch (const Error&) {
+        }
+    }
+}
