@@ -57,16 +57,28 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
         if (other[0] > other[1]) std::swap(other[0], other[1]);
         for (int j = 0; j < 3; ++j) star.link[3 * i + j] = other[j];
     }
-    star.link_vertices = star.link;
+    // Distinct link vertices through a per-vertex stamp (no sort of all 3d corners), then sorted.
+    if (star.stamp.size() < state.incident.size()) {
+        star.stamp.resize(state.incident.size() + 1024, 0);
+        star.local.resize(state.incident.size() + 1024, 0);
+    }
+    if (++star.generation == 0) {
+        std::fill(star.stamp.begin(), star.stamp.end(), 0);
+        star.generation = 1;
+    }
+    star.link_vertices.clear();
+    for (VertexId x : star.link) {
+        if (star.stamp[x] != star.generation) {
+            star.stamp[x] = star.generation;
+            star.link_vertices.push_back(x);
+        }
+    }
     std::sort(star.link_vertices.begin(), star.link_vertices.end());
-    star.link_vertices.erase(std::unique(star.link_vertices.begin(), star.link_vertices.end()), star.link_vertices.end());
+    for (std::size_t i = 0; i < star.link_vertices.size(); ++i) star.local[star.link_vertices[i]] = static_cast<int>(i);
 
     // Link edges as packed keys (local index of a, local index of b, tet), sorted: the local
     // indices keep the order of the vertex ids, so edges come out sorted by (a, b).
-    const auto local = [&](VertexId x) {
-        return static_cast<std::uint64_t>(std::lower_bound(star.link_vertices.begin(), star.link_vertices.end(), x) -
-                                          star.link_vertices.begin());
-    };
+    const auto local = [&](VertexId x) { return static_cast<std::uint64_t>(star.local[x]); };
     auto& keys = star.scratch_keys;
     keys.clear();
     for (std::size_t i = 0; i < d; ++i) {

@@ -69,6 +69,9 @@ struct Star {
     std::vector<std::uint64_t> scratch_keys;
     std::vector<int> scratch_count;
     std::vector<char> scratch_seen;
+    std::vector<unsigned> stamp;  // per vertex: the generation that last saw it in a link
+    std::vector<int> local;       // per vertex: its index in link_vertices, valid when stamped
+    unsigned generation = 0;
 };
 void analyse_star(const ReplayState& state, VertexId u, Star& star);
 
