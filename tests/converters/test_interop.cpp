@@ -9,7 +9,6 @@
 
 #include <cstring>
 #include <fstream>
-#include <regex>
 
 using namespace ptet;
 using ptet::test::ScratchDir;
@@ -35,10 +34,12 @@ bool run_with_meshio(const std::vector<std::string>& args, test::RunResult& resu
     return true;
 }
 
+// The number after "LABEL:" in tetgen's statistics, or -1.
 std::int64_t count_in(const std::string& text, const std::string& label) {
-    std::smatch m;
-    if (!std::regex_search(text, m, std::regex(label + ":\\s+([0-9]+)"))) return -1;
-    return std::stoll(m[1]);
+    const auto at = text.find(label + ":");
+    if (at == std::string::npos) return -1;
+    const auto digits = text.find_first_of("0123456789", at + label.size());
+    return digits == std::string::npos ? -1 : std::stoll(text.substr(digits));
 }
 
 std::vector<double> read_doubles(const std::string& path) {

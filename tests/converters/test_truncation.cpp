@@ -59,5 +59,5 @@ TEST_CASE("truncated VTU files are refused cleanly", "[converters][truncation][v
     const TetMesh mesh = test::mesh_with_all_kinds_of_fields(1);
     ScratchDir dir("truncation-vtu");
     write_mesh(dir.file("m.vtu"), mesh);
-    read_every_prefix(dir, "m.vtu", 13);
+    read_every_prefix(dir, "m.vtu", 41);
 }

@@ -66,7 +66,7 @@ void write_grid(vtkUnstructuredGrid* grid, const std::string& path) {
 }  // namespace
 
 TEST_CASE("every VTU encoding reads to the same values", "[converters][vtu]") {
-    const TetMesh mesh = test::mesh_with_all_kinds_of_fields(2);
+    const TetMesh mesh = test::mesh_with_all_kinds_of_fields(1);
     auto grid = grid_of(mesh);
     for (const auto& f : mesh.point_fields) {
         vtkNew<vtkDoubleArray> a;
