@@ -13,8 +13,6 @@ using namespace ptet;
 namespace {
 
 // Checks the given levels; brute-force intersection search where the boundary is small.
-// kNoIntersectionCheck as brute_force_faces: skip the intersection search (see the post case).
-constexpr std::size_t kNoIntersectionCheck = static_cast<std::size_t>(-1);
 
 void check_levels(const TetMesh& input, const SimplifyOptions& options, std::size_t samples,
                   std::size_t brute_force_faces) {
@@ -29,9 +27,8 @@ void check_levels(const TetMesh& input, const SimplifyOptions& options, std::siz
                                      : test::sampled_levels(s.progressive, samples);
     for (std::size_t level : levels) {
         const TetMesh m = extract_level(s.progressive, level);
-        const auto search = brute_force_faces == kNoIntersectionCheck ? test::Intersections::skip
-                            : boundary_faces(m.tets).size() <= brute_force_faces ? test::Intersections::brute_force
-                                                                                 : test::Intersections::grid;
+        const auto search = boundary_faces(m.tets).size() <= brute_force_faces ? test::Intersections::brute_force
+                                                                               : test::Intersections::grid;
         INFO("level " << level << " of " << s.progressive.finest_level() << ", " << m.tets.size() << " tets");
         CHECK(test::level_problem(m, expected, search) == "");
     }
@@ -73,9 +70,9 @@ TEST_CASE("every level of the cylinder fixture is valid", "[simplify][levels]") 
 TEST_CASE("sampled levels of the post and torus fixtures are valid", "[simplify][levels]") {
     SimplifyOptions o;
     o.keep_ratio = 0.1;
-    // post.vtu has 88 duplicated vertices along a seam: its boundary touches itself there (2132
-    // crossing pairs in the input), so only the other properties can be asked of its levels.
-    check_levels(fixture("post.vtu"), o, 10, kNoIntersectionCheck);
+    // post.vtu has 88 duplicated vertices along a seam, where its boundary lies on itself (280
+    // seam contacts, no crossing): its levels must not cross either.
+    check_levels(fixture("post.vtu"), o, 10, 0);
     o.placement = Placement::midpoint;
     check_levels(fixture("torus.vtu"), o, 6, 1200);
 }
