@@ -1,6 +1,7 @@
 #include "quality/compare.h"
 
 #include "common/error.h"
+#include "common/json_text.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
 #include "mesh/predicates.h"
@@ -306,24 +307,6 @@ std::string number(double x) {
     return buffer;
 }
 
-std::string quoted(const std::string& s) {
-    std::string out = "\"";
-    for (const char ch : s) {
-        const auto c = static_cast<unsigned char>(ch);
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += ch;
-        } else if (c < 0x20) {
-            char buffer[8];
-            std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-            out += buffer;
-        } else {
-            out += ch;
-        }
-    }
-    return out + "\"";
-}
-
 }  // namespace
 
 std::string quality_report_json(const QualityReport& r) {
@@ -342,7 +325,7 @@ std::string quality_report_json(const QualityReport& r) {
       << ", \"hausdorff_to_original\": " << number(r.hausdorff_to_original) << ", \"fields\": [";
     for (std::size_t i = 0; i < r.fields.size(); ++i) {
         const auto& f = r.fields[i];
-        o << (i ? ", " : "") << "{\"name\": " << quoted(f.name) << ", \"components\": " << f.components
+        o << (i ? ", " : "") << "{\"name\": " << json_quoted(f.name) << ", \"components\": " << f.components
           << ", \"range\": " << number(f.range) << ", \"rms\": " << number(f.rms) << ", \"max\": " << number(f.max)
           << ", \"max_vertex\": " << f.max_vertex << "}";
     }

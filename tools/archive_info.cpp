@@ -1,6 +1,7 @@
 // The summary of a progressive archive for `ptet info ARCHIVE [--json]`: format version,
 // levels, counts, fields, and where the bytes go (base, vsplits by section, checkpoints,
 // index, preview).
+#include "common/json_text.h"
 #include "format/archive.h"
 #include "tools/command.h"
 
@@ -11,23 +12,6 @@
 namespace ptet::tools {
 
 namespace {
-
-std::string quoted(const std::string& s) {
-    std::string out = "\"";
-    for (unsigned char c : s) {
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += static_cast<char>(c);
-        } else if (c < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", c);
-            out += buf;
-        } else {
-            out += static_cast<char>(c);
-        }
-    }
-    return out + "\"";
-}
 
 std::string percent(std::uint64_t part, std::uint64_t whole) {
     char buf[32];
@@ -59,21 +43,21 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     const double order_bits = splits > 0 ? 8.0 * static_cast<double>(section(5)) / splits : 0;
     const LevelInfo base = archive.level_info(0);
     if (json) {
-        out << "{\"file\": " << quoted(path) << ", \"format\": \"ptet-archive\", \"format_version\": [" << s.version_major
-            << ", " << s.version_minor << "], \"creator\": " << quoted(s.creator) << ", \"input_name\": " << quoted(s.input_name)
-            << ", \"placement\": " << quoted(s.placement) << ", \"input\": {\"vertices\": " << s.input_vertices
+        out << "{\"file\": " << json_quoted(path) << ", \"format\": \"ptet-archive\", \"format_version\": [" << s.version_major
+            << ", " << s.version_minor << "], \"creator\": " << json_quoted(s.creator) << ", \"input_name\": " << json_quoted(s.input_name)
+            << ", \"placement\": " << json_quoted(s.placement) << ", \"input\": {\"vertices\": " << s.input_vertices
             << ", \"tets\": " << s.input_tets << "}, \"base\": {\"vertices\": " << s.base_vertices << ", \"tets\": " << s.base_tets
             << "}, \"levels\": " << s.levels << ", \"chunks\": " << s.chunks << ", \"checkpoint_levels\": [";
         for (std::size_t i = 0; i < s.checkpoint_levels.size(); ++i) out << (i ? ", " : "") << s.checkpoint_levels[i];
         out << "], \"preview\": {\"level\": " << s.preview_level << ", \"tets\": " << s.preview_tets
             << "}, \"quantize_bits\": " << s.quantize_bits << ", \"fields\": [";
         for (std::size_t i = 0; i < s.fields.size(); ++i) {
-            out << (i ? ", " : "") << "{\"name\": " << quoted(s.fields[i].name) << ", \"kind\": \""
+            out << (i ? ", " : "") << "{\"name\": " << json_quoted(s.fields[i].name) << ", \"kind\": \""
                 << (s.fields[i].cell ? "cell" : "point") << "\", \"components\": " << s.fields[i].components << "}";
         }
         out << "], \"parameters\": {";
         for (std::size_t i = 0; i < s.parameters.size(); ++i) {
-            out << (i ? ", " : "") << quoted(s.parameters[i].first) << ": " << quoted(s.parameters[i].second);
+            out << (i ? ", " : "") << json_quoted(s.parameters[i].first) << ": " << json_quoted(s.parameters[i].second);
         }
         out << "}, \"bytes\": {\"file\": " << s.file_bytes << ", \"base\": " << s.base_bytes << ", \"vsplits\": " << s.vsplit_bytes
             << ", \"checkpoints\": " << s.checkpoint_bytes << ", \"index\": " << s.index_bytes << ", \"preview\": " << s.preview_bytes

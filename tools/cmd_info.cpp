@@ -4,6 +4,7 @@
 #include "converters/converters.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
+#include "common/json_text.h"
 #include "tools/command.h"
 
 #include <charconv>
@@ -30,23 +31,6 @@ std::string number(double x) {
 
 std::string json_number(double x) { return std::isfinite(x) ? number(x) : "null"; }
 
-std::string json_string(const std::string& s) {
-    std::string out = "\"";
-    for (unsigned char c : s) {
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += static_cast<char>(c);
-        } else if (c < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", c);
-            out += buf;
-        } else {
-            out += static_cast<char>(c);
-        }
-    }
-    return out + "\"";
-}
-
 std::string json_vec(const Vec3& v) {
     return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
 }
@@ -71,7 +55,7 @@ std::string fields_json(const std::vector<Field>& fields) {
     std::string out = "[";
     for (std::size_t i = 0; i < fields.size(); ++i) {
         const Field& f = fields[i];
-        out += std::string(i ? ", " : "") + "{\"name\": " + json_string(f.name) +
+        out += std::string(i ? ", " : "") + "{\"name\": " + json_quoted(f.name) +
                ", \"components\": " + std::to_string(f.components) + ", \"ranges\": [";
         for (int c = 0; c < f.components; ++c) {
             const Range r = field_range(f, c);
@@ -99,7 +83,7 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
     for (char flag : boundary_vertex_flags(faces, mesh.points.size())) boundary_vertices += flag ? 1 : 0;
 
     if (json) {
-        out << "{\"file\": " << json_string(path) << ", \"format\": " << json_string(format.name)
+        out << "{\"file\": " << json_quoted(path) << ", \"format\": " << json_quoted(format.name)
             << ", \"vertices\": " << mesh.points.size() << ", \"tets\": " << mesh.tets.size()
             << ", \"bounding_box\": {\"min\": " << json_vec(box.lo) << ", \"max\": " << json_vec(box.hi) << "}"
             << ", \"boundary\": {\"faces\": " << faces.size() << ", \"vertices\": " << boundary_vertices << "}"
