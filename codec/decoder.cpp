@@ -64,7 +64,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     if (W != layout.vertex_columns.size() || Wc != layout.cell_columns.size() || W < 3) {
         bad("state and layout disagree on the value columns");
     }
-    const bool midpoint = layout.placement == Placement::midpoint;
+    const bool midpoint = kept_vertex_changes(layout.placement);
     const std::size_t stop = std::min<std::uint64_t>(stop_split, first_split + splits);
     const bool whole = stop == first_split + splits;
 

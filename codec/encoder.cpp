@@ -90,7 +90,7 @@ VertexId ChunkEncoder::resolve(VertexId w, VertexId vertices) const {
 }
 
 void ChunkEncoder::value_at(VertexId x, std::size_t level, double* out) const {
-    if (p_.placement == Placement::midpoint) {
+    if (kept_vertex_changes(p_.placement)) {
         const auto begin = parent_splits_.begin() + parent_begin_[x];
         const auto end = parent_splits_.begin() + parent_begin_[x + 1];
         const auto it = std::lower_bound(begin, end, static_cast<std::int64_t>(level));
@@ -144,7 +144,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     if (end_split < k0 || end_split > p_.splits()) contract("chunk range outside the splits");
     if (!state.topology || !state.input_order) contract("the encoder needs the full state");
     const std::size_t W = vertex_width_, Wc = cell_width_;
-    const bool midpoint = p_.placement == Placement::midpoint;
+    const bool midpoint = kept_vertex_changes(p_.placement);
 
     RangeEncoder heads_rc, topo_rc, order_rc;
     HeadModels heads;

@@ -27,7 +27,14 @@ using codec::ReplayState;
 using codec::StreamLayout;
 using namespace archive_layout;
 
-const char* placement_name(Placement p) { return p == Placement::midpoint ? "midpoint" : "endpoint"; }
+const char* placement_name(Placement p) {
+    switch (p) {
+        case Placement::endpoint: return "endpoint";
+        case Placement::midpoint: return "midpoint";
+        case Placement::fitted: return "fitted";
+    }
+    return "endpoint";
+}
 
 double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
@@ -55,7 +62,7 @@ void check_progressive(const Progressive& p) {
     if (p.input_vertex.size() != n || p.input_tet.size() != t) bad("permutations do not match the mesh");
     if (p.base_vertices < 0 || static_cast<std::size_t>(p.base_vertices) + p.splits() != n) bad("vertex counts disagree");
     if (p.level_tets.size() != p.splits() + 1 || static_cast<std::size_t>(p.level_tets.back()) != t) bad("level_tets");
-    if (p.placement == Placement::midpoint && p.split_coarse_values.size() != p.splits() * vertex_value_size(p.mesh)) {
+    if (kept_vertex_changes(p.placement) && p.split_coarse_values.size() != p.splits() * vertex_value_size(p.mesh)) {
         bad("midpoint values");
     }
     for (const auto& f : p.mesh.point_fields) {

@@ -122,8 +122,10 @@ Archive Archive::open(const std::string& path) {
         m.layout.placement = Placement::endpoint;
     } else if (placement == "midpoint") {
         m.layout.placement = Placement::midpoint;
+    } else if (placement == "fitted") {
+        m.layout.placement = Placement::fitted;
     } else {
-        m.bad("/ptet@placement", "expected endpoint or midpoint, found '" + placement + "'");
+        m.bad("/ptet@placement", "expected endpoint, midpoint or fitted, found '" + placement + "'");
     }
     m.layout.base_vertices = static_cast<VertexId>(m.base_vertices);
     const auto read_fields = [&](const std::string& name, std::vector<FieldShape>& out) {

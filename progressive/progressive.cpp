@@ -39,7 +39,7 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     const auto n = static_cast<VertexId>(input.points.size());
     const std::size_t k_total = sequence.collapses.size();
     const std::size_t value_size = vertex_value_size(input);
-    if (sequence.placement == Placement::midpoint && sequence.kept_values.size() != k_total * value_size) {
+    if (kept_vertex_changes(sequence.placement) && sequence.kept_values.size() != k_total * value_size) {
         throw std::logic_error("build_progressive: midpoint placement needs one kept value per collapse");
     }
 
@@ -134,7 +134,7 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     p.mesh.point_fields = permute_fields(input.point_fields, p.input_vertex);
     p.mesh.cell_fields = permute_fields(input.cell_fields, p.input_tet);
 
-    if (p.placement == Placement::midpoint) {
+    if (kept_vertex_changes(p.placement)) {
         p.split_coarse_values.resize(k_total * value_size);
         for (std::size_t j = 0; j < k_total; ++j) {
             const std::size_t c = k_total - 1 - j;
@@ -161,7 +161,7 @@ TetMesh extract_level(const Progressive& p, std::size_t level) {
             {f.name, f.components,
              std::vector<double>(f.values.begin(), f.values.begin() + static_cast<std::ptrdiff_t>(nt) * f.components)});
     }
-    if (p.placement == Placement::midpoint) {
+    if (kept_vertex_changes(p.placement)) {
         // A vertex shows the value it had before its earliest split at or after this level:
         // assign from the finest split down so that the earliest one is written last.
         const std::size_t width = vertex_value_size(p.mesh);

@@ -25,7 +25,12 @@ namespace ptet {
 enum class Placement : std::uint8_t {
     endpoint = 0,  // half-edge collapse: the kept vertex stays where it is
     midpoint = 1,  // the paper's choice: the kept vertex moves to the edge midpoint, fields averaged
+    fitted = 2,    // the kept vertex stays; its cost fields take the values that fit the field
+                   // best over the tets merged into it (simplify/field_quadrics.h)
 };
+
+// Midpoint and fitted placement change the kept vertex's value: a split records it.
+inline bool kept_vertex_changes(Placement p) { return p != Placement::endpoint; }
 
 // One edge collapse, in input vertex ids: `removed` disappears and its tets go to `kept`.
 struct Collapse {
@@ -37,7 +42,7 @@ struct Collapse {
 struct CollapseSequence {
     Placement placement = Placement::endpoint;
     std::vector<Collapse> collapses;
-    // Midpoint placement only: after each collapse, the kept vertex's xyz followed by its
+    // kept_vertex_changes(placement) only: after each collapse, the kept vertex's xyz followed by its
     // point-field components (all fields, in mesh order): vertex_value_size() doubles each.
     std::vector<double> kept_values;
 };
@@ -55,7 +60,7 @@ struct Progressive {
     // level_tets[k]: tets at level k, for k = 0 .. splits(); the last is mesh.tet_count().
     std::vector<TetId> level_tets;
     Placement placement = Placement::endpoint;
-    // Midpoint placement only: for split k, the splitting vertex's value at level k (before the
+    // kept_vertex_changes(placement) only: for split k, the splitting vertex's value at level k (before the
     // split), vertex_value_size(mesh) doubles each.
     std::vector<double> split_coarse_values;
 

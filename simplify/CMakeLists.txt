@@ -5,6 +5,7 @@ add_library(ptet_simplify STATIC
   working_mesh.cpp        # the mutable mesh: incidence, boundary, creases
   edge_neighbourhood.cpp  # what a candidate collapse touches, gathered once
   costs.cpp               # eq. 4-7, normalised
+  field_quadrics.cpp      # field error quadrics (Garland & Heckbert 1997, over the volume)
   link_condition.cpp      # Dey et al. 1999, boundary coned to a virtual vertex
   collapse_checks.cpp     # orientation, volume, boundary flips and self-intersections
   boundary_grid.cpp       # dynamic hashed grid over boundary triangles

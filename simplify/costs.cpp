@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "mesh/geometry.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ptet {
@@ -27,7 +28,7 @@ double length_spread(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3&
 }  // namespace
 
 CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
-    : w_grad_(options.w_grad), w_vol_(options.w_vol), w_equi_(options.w_equi), w_len_(options.w_len) {
+    : w_field_(options.w_field), w_grad_(options.w_grad), w_vol_(options.w_vol), w_equi_(options.w_equi), w_len_(options.w_len) {
     std::vector<const Field*> chosen;
     if (options.fields.empty()) {
         for (const auto& f : input.point_fields) chosen.push_back(&f);
@@ -44,11 +45,19 @@ CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
         }
     }
     for (const Field* f : chosen) {
+        int offset = 0;
+        for (const auto& g : input.point_fields) {
+            if (&g == f) break;
+            offset += g.components;
+        }
         fields_.push_back({width_, f->components});
         for (int c = 0; c < f->components; ++c) {
             const Range r = field_range(*f, c);
             const double span = r.max - r.min;
             inverse_range_.push_back(std::isfinite(span) && span > 0 ? 1.0 / span : 0.0);
+            min_.push_back(r.min);
+            max_.push_back(r.max);
+            column_in_all_.push_back(offset + c);
         }
         width_ += f->components;
     }
@@ -71,6 +80,14 @@ CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
             sq += d;
             len += std::sqrt(d);
         }
+    }
+    fit_ = options.placement == Placement::fitted && width_ > 0;
+    if ((w_field_ != 0 || fit_) && width_ > 0) {
+        std::vector<double> weight(static_cast<std::size_t>(width_));
+        for (const auto& f : fields_)
+            for (int c = 0; c < f.components; ++c) weight[f.first + c] = 1.0 / f.components;
+        quadrics_ = FieldQuadrics(input, values_, width_, inverse_range_, weight);
+        inverse_field_error_scale_ = inverse_mean_edge_error(input);
     }
     if (w_equi_ != 0) {
         spread_.resize(input.tets.size());
@@ -109,7 +126,51 @@ double CollapseCost::gradient_term(VertexId a, VertexId b) const {
     return total;
 }
 
-void CollapseCost::average_values(VertexId removed, VertexId kept) {
+// The scale of the field term: the mean quadric error of collapsing one end of an input edge
+// onto the other, over a sample of edges (the first edge of every k-th tet, about 20,000).
+double CollapseCost::inverse_mean_edge_error(const TetMesh& input) const {
+    if (quadrics_.empty()) return 1;
+    const std::size_t step = input.tets.size() / 20000 + 1;
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t t = 0; t < input.tets.size(); t += step) {
+        const VertexId a = input.tets[t][0], b = input.tets[t][1];
+        sum += quadrics_.merged_error(a, b, input.points[b], values_.data() + static_cast<std::size_t>(b) * width_);
+        ++count;
+    }
+    return sum > 0 ? static_cast<double>(count) / sum : 1.0;
+}
+
+void CollapseCost::fitted_values(VertexId removed, VertexId kept, const Vec3& position, double* out) const {
+    std::copy_n(values_of(kept), width_, out);
+    quadrics_.fit(removed, kept, position, out);
+    for (int c = 0; c < width_; ++c) out[c] = std::min(max_[c], std::max(min_[c], out[c]));
+}
+
+double CollapseCost::field_error_term(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) const {
+    const double* sa = values_.data() + static_cast<std::size_t>(removed) * width_;
+    const double* sb = values_.data() + static_cast<std::size_t>(kept) * width_;
+    if (fit_) {
+        scratch_values_.resize(static_cast<std::size_t>(width_));
+        fitted_values(removed, kept, position, scratch_values_.data());
+        return quadrics_.merged_error(removed, kept, position, scratch_values_.data()) * inverse_field_error_scale_;
+    }
+    if (!kept_moves) return quadrics_.merged_error(removed, kept, position, sb) * inverse_field_error_scale_;
+    std::vector<double>& mean = scratch_values_;
+    mean.resize(static_cast<std::size_t>(width_));
+    for (int c = 0; c < width_; ++c) mean[c] = 0.5 * (sa[c] + sb[c]);
+    return quadrics_.merged_error(removed, kept, position, mean.data()) * inverse_field_error_scale_;
+}
+
+void CollapseCost::collapsed(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) {
+    if (fit_) {
+        // The fit of both quadrics, computed before they merge.
+        scratch_values_.resize(static_cast<std::size_t>(width_));
+        fitted_values(removed, kept, position, scratch_values_.data());
+        std::copy_n(scratch_values_.data(), width_, values_.data() + static_cast<std::size_t>(kept) * width_);
+    }
+    quadrics_.merge(removed, kept);
+    if (!kept_moves) return;
     double* sa = values_.data() + static_cast<std::size_t>(removed) * width_;
     double* sb = values_.data() + static_cast<std::size_t>(kept) * width_;
     for (int c = 0; c < width_; ++c) sb[c] = 0.5 * (sa[c] + sb[c]);
@@ -145,6 +206,7 @@ double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge
     }
 
     double cost = 0;
+    if (w_field_ != 0 && !quadrics_.empty()) cost += w_field_ * field_error_term(removed, kept, position, kept_moves);
     if (w_grad_ != 0 && width_ > 0) cost += w_grad_ * gradient_term(removed, kept);
     cost += w_vol_ * std::abs(volume_change) * inverse_mean_volume_;
     cost += w_equi_ * spread_change * inverse_mean_squared_edge_;

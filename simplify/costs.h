@@ -2,7 +2,8 @@
 // The cost of a collapse, after Staadt & Gross 1998, eq. 4-7, each term normalised so that one
 // set of default weights works on any mesh (README.md has the mapping to the paper's weights):
 //
-//   cost = w_grad * Σ_fields gradient / range      (eq. 5: |s_a - s_b| along the edge)
+//   cost = w_field * field quadric error / its mean over input edges   (field_quadrics.h)
+//        + w_grad * Σ_fields gradient / range      (eq. 5: |s_a - s_b| along the edge)
 //        + w_vol  * |ΔV| / mean input tet volume    (eq. 6: volume change of the tets around the edge)
 //        + w_equi * Δσ / mean squared input edge    (eq. 7: change of edge-length spread, equilateral shape;
 //                                                    σ on squared lengths, see costs.cpp)
@@ -12,6 +13,7 @@
 // mean square of its scaled component differences, so a 3-vector weighs as much as a scalar.
 #include "mesh/tet_mesh.h"
 #include "simplify/edge_neighbourhood.h"
+#include "simplify/field_quadrics.h"
 #include "simplify/simplify.h"
 
 #include <vector>
@@ -28,14 +30,23 @@ public:
     double cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
                 const Vec3& position, bool kept_moves) const;
 
-    // Midpoint placement: the surviving vertex gets the mean of both ends' cost values.
-    void average_values(VertexId removed, VertexId kept);
+    // A collapse happened: the kept vertex inherits the removed one's field quadric; with
+    // midpoint placement (`kept_moves`) it gets the mean of both ends' cost values, with fitted
+    // placement the values that fit the merged quadric best.
+    void collapsed(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves);
+
+    // The cost fields' current values at `v`, and where each column sits among all the input's
+    // point-field components (in field order).
+    const double* values_of(VertexId v) const { return values_.data() + static_cast<std::size_t>(v) * width_; }
+    const std::vector<int>& columns_in_all_fields() const { return column_in_all_; }
 
     // The edge-length spread of every tet is cached; call after tets deformed.
     void update_spread(const WorkingMesh& mesh, const std::vector<TetId>& tets);
 
 private:
     double gradient_term(VertexId a, VertexId b) const;
+    double inverse_mean_edge_error(const TetMesh& input) const;
+    double field_error_term(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) const;
 
     struct FieldColumns {
         int first = 0;       // first column in values_
@@ -43,11 +54,18 @@ private:
     };
     std::vector<FieldColumns> fields_;
     std::vector<double> inverse_range_;  // per column; 0 for a constant component
+    std::vector<double> min_, max_;      // per column, the input's range (fitted values stay in it)
+    std::vector<int> column_in_all_;
     int width_ = 0;
     std::vector<double> values_;         // the cost fields' values, width_ per vertex
     std::vector<double> spread_;         // per tet, its current edge-length spread
+    FieldQuadrics quadrics_;
+    bool fit_ = false;                            // fitted placement
+    void fitted_values(VertexId removed, VertexId kept, const Vec3& position, double* out) const;
+    mutable std::vector<double> scratch_values_;  // midpoint: the mean of both ends' values; fitted: the fit
+    double inverse_field_error_scale_ = 1;
 
-    double w_grad_, w_vol_, w_equi_, w_len_;
+    double w_field_, w_grad_, w_vol_, w_equi_, w_len_;
     double inverse_mean_volume_ = 1, inverse_mean_squared_edge_ = 1, inverse_mean_edge_ = 1;
 };
 

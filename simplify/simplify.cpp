@@ -84,7 +84,7 @@ public:
         mark_.assign(n, 0);
         refused_partners_.resize(n);
         grid_.build(mesh_.points, mesh_.triangles, mesh_.triangle_alive);
-        if (options.placement == Placement::midpoint) {
+        if (kept_vertex_changes(options.placement)) {
             value_width_ = vertex_value_size(input) - 3;
             all_values_.resize(n * value_width_);
             std::size_t offset = 0;
@@ -142,7 +142,7 @@ private:
     std::vector<std::vector<Refused>> refused_partners_;
     std::vector<VertexId> scratch_neighbors_, ring_;
     std::size_t value_width_ = 0;
-    std::vector<double> all_values_;  // midpoint placement: every point-field component per vertex
+    std::vector<double> all_values_;  // midpoint, fitted: every point-field component per vertex
     SimplifyResult result_;
 };
 
@@ -282,10 +282,15 @@ void Simplifier::apply(const Choice& choice) {
             if (x == a) x = b;
         m.vertex_triangles[b].push_back(t);
     }
+    cost_.collapsed(a, b, choice.move.position, choice.move.kept_moves);
+    if (options_.placement == Placement::fitted) {
+        const double* fitted = cost_.values_of(b);
+        const auto& columns = cost_.columns_in_all_fields();
+        for (std::size_t c = 0; c < columns.size(); ++c) all_values_[b * value_width_ + columns[c]] = fitted[c];
+    }
     if (choice.move.kept_moves) {
         for (TriangleId t : edge_.triangles_only(b)) grid_.remove(t);
         m.points[b] = choice.move.position;
-        cost_.average_values(a, b);
         for (std::size_t c = 0; c < value_width_; ++c) {
             all_values_[b * value_width_ + c] = 0.5 * (all_values_[a * value_width_ + c] + all_values_[b * value_width_ + c]);
         }
@@ -318,7 +323,7 @@ void Simplifier::apply(const Choice& choice) {
     --m.alive_vertices;
 
     result_.sequence.collapses.push_back({a, b});
-    if (options_.placement == Placement::midpoint) {
+    if (kept_vertex_changes(options_.placement)) {
         auto& kv = result_.sequence.kept_values;
         kv.insert(kv.end(), m.points[b].begin(), m.points[b].end());
         kv.insert(kv.end(), all_values_.begin() + static_cast<std::ptrdiff_t>(b * value_width_),
@@ -457,7 +462,7 @@ SimplifyResult Simplifier::run() {
             const VertexId removed = c.removes == 0 ? c.u : c.v, kept = c.removes == 0 ? c.v : c.u;
             if (!direction(removed, kept, choices[0], fresh ? &c.cost : nullptr)) {
                 n = 1;
-                other_direction_pending = options_.placement == Placement::endpoint;
+                other_direction_pending = options_.placement != Placement::midpoint;
             }
         }
         if (n == 0) n = evaluate(c.u, c.v, choices, false);
@@ -540,7 +545,7 @@ void check_options(const SimplifyOptions& options) {
     if (!(options.feature_angle_deg >= 0 && options.feature_angle_deg <= 180)) {
         throw Error("feature angle: expected 0 to 180 degrees, found " + std::to_string(options.feature_angle_deg));
     }
-    for (double w : {options.w_grad, options.w_vol, options.w_equi, options.w_len}) {
+    for (double w : {options.w_field, options.w_grad, options.w_vol, options.w_equi, options.w_len}) {
         if (!(w >= 0) || !std::isfinite(w)) throw Error("weights: expected finite values >= 0, found " + std::to_string(w));
     }
 }

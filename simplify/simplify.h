@@ -30,6 +30,7 @@ struct SimplifyOptions {
     std::vector<std::string> fields;
 
     // Weights of the normalised cost terms (README.md: how they relate to the paper's 1, 500, 200).
+    double w_field = 100;  // field quadric error (field_quadrics.h) / its mean over input edges
     double w_grad = 1.0;   // eq. 5: field difference along the edge / field range
     double w_vol = 1.0;    // eq. 6: volume change / mean input tet volume
     double w_equi = 0.5;   // eq. 7: change of edge-length spread / mean squared input edge length

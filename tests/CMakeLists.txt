@@ -39,8 +39,8 @@ ptet_add_test(test_quality
 # --- simplifier -------------------------------------------------------------------
 ptet_add_test(test_simplify
   SOURCES simplify/level_checks.cpp simplify/test_levels.cpp simplify/test_replay.cpp simplify/test_table1.cpp
-          simplify/test_refusals.cpp simplify/test_options.cpp
-  LIBS ptet_simplify ptet_converters)
+          simplify/test_refusals.cpp simplify/test_options.cpp simplify/test_field_quadrics.cpp
+  LIBS ptet_simplify ptet_converters ptet_quality)
 
 # --- converters and the mesh commands of the CLI -----------------------------------------
 ptet_add_test(test_converters

@@ -1,5 +1,5 @@
-// `ptet simplify IN -o OUT (--tets N | --ratio R) [--field NAME]... [--placement endpoint|midpoint]
-//  [--w-grad X --w-vol X --w-equi X --w-len X] [--allow-dents] [--feature-angle DEG]
+// `ptet simplify IN -o OUT (--tets N | --ratio R) [--field NAME]... [--placement endpoint|midpoint|fitted]
+//  [--w-field X --w-grad X --w-vol X --w-equi X --w-len X] [--allow-dents] [--feature-angle DEG]
 //  [--min-relative-volume Q] [--stats] [--quiet]`
 // Simplifies a mesh by edge collapse (simplify/simplify.h) and writes the coarsest level asked
 // for, with every point and cell field.
@@ -106,6 +106,7 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
     archive.parameters = {{"target_tets", std::to_string(options.target_tets)},
                           {"keep_ratio", text(options.keep_ratio)},
                           {"fields", fields.empty() ? "(all point fields)" : fields},
+                          {"w_field", text(options.w_field)},
                           {"w_grad", text(options.w_grad)},
                           {"w_vol", text(options.w_vol)},
                           {"w_equi", text(options.w_equi)},
@@ -135,6 +136,7 @@ int run_simplify(SimplifyArgs& args) {
     options.target_tets = args.tets;
     if (args.ratio >= 0) options.keep_ratio = args.ratio;
     if (args.placement == "midpoint") options.placement = Placement::midpoint;
+    if (args.placement == "fitted") options.placement = Placement::fitted;
     if (archive && args.tets < 0 && args.ratio < 0) options.target_tets = 0;  // as far as the tests allow
 
     const TetMesh input = read_mesh(args.input);
@@ -182,12 +184,15 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "fraction of the tets to KEEP: 0.1 keeps 10 % of them (a 90 % reduction)")
         ->check(CLI::Range(0.0, 1.0))
         ->excludes(tets);
-    sub->add_option("--field", o.fields, "point field driving the gradient cost; repeatable (default: all)")
+    sub->add_option("--field", o.fields, "point field driving the field costs; repeatable (default: all)")
         ->take_all();
     sub->add_option("--placement", args->placement,
                     "endpoint: half-edge collapse, every level keeps original vertices and values (default); "
-                    "midpoint: the paper's choice, coordinates and fields averaged")
-        ->check(CLI::IsMember({"endpoint", "midpoint"}));
+                    "midpoint: the paper's choice, coordinates and fields averaged; "
+                    "fitted: vertices kept, the cost fields' values fitted to the tets merged into them")
+        ->check(CLI::IsMember({"endpoint", "midpoint", "fitted"}));
+    sub->add_option("--w-field", o.w_field, "weight of the field error quadric term (default 100)")
+        ->check(CLI::NonNegativeNumber);
     sub->add_option("--w-grad", o.w_grad, "weight of the field gradient term (default 1)")->check(CLI::NonNegativeNumber);
     sub->add_option("--w-vol", o.w_vol, "weight of the volume change term (default 1)")->check(CLI::NonNegativeNumber);
     sub->add_option("--w-equi", o.w_equi, "weight of the edge-length spread term (default 0.5)")

@@ -53,6 +53,10 @@ TEST_CASE("every level of a simplified tet grid is valid, both placements", "[si
         o.placement = Placement::midpoint;
         check_levels(input, o, 0, 100000);
     }
+    SECTION("fitted") {
+        o.placement = Placement::fitted;
+        check_levels(input, o, 0, 100000);
+    }
     SECTION("midpoint with dents") {
         o.placement = Placement::midpoint;
         o.allow_dents = true;
@@ -73,6 +77,8 @@ TEST_CASE("sampled levels of the post and torus fixtures are valid", "[simplify]
     // post.vtu has 88 duplicated vertices along a seam, where its boundary lies on itself (280
     // seam contacts, no crossing): its levels must not cross either.
     check_levels(fixture("post.vtu"), o, 10, 0);
+    o.placement = Placement::fitted;
+    check_levels(fixture("post.vtu"), o, 4, 0);
     o.placement = Placement::midpoint;
     check_levels(fixture("torus.vtu"), o, 6, 1200);
 }

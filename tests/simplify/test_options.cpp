@@ -89,6 +89,10 @@ TEST_CASE("ptet simplify writes a valid coarse mesh with its fields", "[simplify
         CHECK(mid.exit_code == 0);
         CHECK(mid.err.empty());
         CHECK(check_validity(read_mesh(out)).valid());
+        const auto fitted = test::run_ptet({"simplify", test::data_path("post.vtu"), "-o", out, "--ratio", "0.3",
+                                            "--placement", "fitted", "--w-field", "10", "--quiet"});
+        CHECK(fitted.exit_code == 0);
+        CHECK(check_validity(read_mesh(out)).valid());
     }
 }
 

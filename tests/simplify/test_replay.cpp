@@ -39,7 +39,7 @@ void check_prefix(const TetMesh& input, SimplifyOptions o) {
 TEST_CASE("replaying all vsplits restores the input bit for bit", "[simplify][replay]") {
     const TetMesh post = read_mesh(test::data_path("post.vtu"));
     const TetMesh grid = test::cube_of_tets(4);
-    for (const Placement placement : {Placement::endpoint, Placement::midpoint}) {
+    for (const Placement placement : {Placement::endpoint, Placement::midpoint, Placement::fitted}) {
         for (const TetMesh* input : {&post, &grid}) {
             SimplifyOptions o;
             o.keep_ratio = 0.1;
@@ -59,6 +59,10 @@ TEST_CASE("a replayed prefix equals the simplifier's own mesh at that point", "[
     SECTION("midpoint") {
         o.placement = Placement::midpoint;
         check_prefix(test::cube_of_tets(4), o);
+    }
+    SECTION("fitted") {
+        o.placement = Placement::fitted;
+        check_prefix(read_mesh(test::data_path("post.vtu")), o);
     }
 }
 
@@ -81,4 +85,25 @@ TEST_CASE("the coarse level's geometry is the simplifier's", "[simplify][replay]
         CHECK(coarse.points[i] == input.points[e.progressive.input_vertex[i]]);
         CHECK(coarse.point_fields[0].values[i] == input.point_fields[0].values[e.progressive.input_vertex[i]]);
     }
+}
+
+TEST_CASE("fitted placement keeps coordinates and fits values within the input's range", "[simplify][replay]") {
+    SimplifyOptions o;
+    o.keep_ratio = 0.2;
+    o.placement = Placement::fitted;
+    const TetMesh input = test::cube_of_tets(4);
+    const auto s = test::simplify_and_build(input, o);
+    const TetMesh coarse = extract_level(s.progressive, 0);
+    const auto& f = input.point_fields[0].values;
+    const double lo = *std::min_element(f.begin(), f.end()), hi = *std::max_element(f.begin(), f.end());
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < coarse.points.size(); ++i) {
+        const VertexId v = s.progressive.input_vertex[i];
+        CHECK(coarse.points[i] == input.points[v]);
+        const double value = coarse.point_fields[0].values[i];
+        CHECK(value >= lo);
+        CHECK(value <= hi);
+        if (value != f[v]) ++changed;
+    }
+    CHECK(changed > 0);  // the field (x + 2y^2 + 3z) is curved in y: some values are refitted
 }

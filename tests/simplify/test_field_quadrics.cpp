@@ -1,0 +1,88 @@
+// The field error quadrics (simplify/field_quadrics.h): exact for linear fields, the hand-worked
+// value on one tet, and the simplifier's order they give: a lower field error than without them.
+#include "converters/converters.h"
+#include "quality/compare.h"
+#include "simplify/field_quadrics.h"
+#include "simplify/simplify.h"
+#include "tests/support/test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace ptet;
+
+namespace {
+
+
+// Collapses the mesh to `keep_ratio` and measures the RMS field error of the result.
+double rms_error(const TetMesh& input, SimplifyOptions o) {
+    const SimplifyResult r = simplify(input, o);
+    const Progressive p = build_progressive(input, r.sequence);
+    const TetMesh level = extract_level(p, 0);
+    CompareOptions c;
+    c.check_self_intersections = false;
+    c.threads = 1;
+    return compare_meshes(input, level, c).fields.at(0).rms;
+}
+
+}  // namespace
+
+TEST_CASE("field quadrics are exact for a linear field", "[simplify][costs]") {
+    TetMesh m = test::cube_of_tets(3);
+    auto& f = m.point_fields[0].values;
+    const auto linear = [](const Vec3& p) { return 2 * p[0] - 3 * p[1] + p[2] + 5; };
+    for (std::size_t v = 0; v < m.points.size(); ++v) f[v] = linear(m.points[v]);
+    const FieldQuadrics q(m, f, 1, {1.0 / 6.0}, {1.0});
+    for (const Tet& t : m.tets) {
+        for (int i = 0; i < 4; ++i) {
+            const VertexId a = t[i], b = t[(i + 1) % 4];
+            CHECK(q.merged_error(a, b, m.points[b], &f[b]) == Approx(0).margin(1e-12));
+            // The fit at any point is the field there: the interpolants all agree.
+            const Vec3 x{0.3, 0.8, 0.1};
+            double fitted = 0;
+            q.fit(a, b, x, &fitted);
+            CHECK(fitted == Approx(linear(x)).epsilon(1e-12));
+        }
+    }
+}
+
+TEST_CASE("field quadrics on one tet give the hand-worked error and fit", "[simplify][costs]") {
+    TetMesh m;
+    m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    m.tets = {{0, 1, 2, 3}};
+    const std::vector<double> z = {0, 0, 0, 1};  // the field is s = z
+    // Scale 1/2 (range 2, say) and weight 1: the scaled field is z/2.
+    const FieldQuadrics q(m, z, 1, {0.5}, {1.0});
+    // Vertices 0 and 1 each hold the tet once: merged, it counts twice. At the origin with
+    // value 1 (scaled 1/2) the interpolant says 0: error 2 * (0 - 1/2)^2.
+    const double one = 1;
+    CHECK(q.merged_error(0, 1, m.points[0], &one) == Approx(0.5));
+    double fitted = 7;
+    q.fit(0, 1, {0.2, 0.3, 0.4}, &fitted);
+    CHECK(fitted == Approx(0.4));
+    // A constant component (scale 0) contributes nothing and keeps its value.
+    const FieldQuadrics none(m, z, 1, {0.0}, {1.0});
+    CHECK(none.empty());
+    CHECK(none.merged_error(0, 1, m.points[0], &one) == 0);
+}
+
+TEST_CASE("the field quadric term lowers the field error of a level", "[simplify][costs]") {
+    TetMesh m = test::cube_of_tets(8);
+    auto& f = m.point_fields[0].values;
+    // A steep layer across an otherwise flat field: the collapses should go where it is flat.
+    for (std::size_t v = 0; v < m.points.size(); ++v) f[v] = std::tanh(12 * (m.points[v][0] + 0.5 * m.points[v][1] - 0.6));
+    SimplifyOptions o;
+    o.keep_ratio = 0.25;
+    o.w_field = 0;
+    const double without = rms_error(m, o);
+    o.w_field = SimplifyOptions{}.w_field;
+    const double with = rms_error(m, o);
+    INFO("RMS error without the quadric term " << without << ", with it " << with);
+    CHECK(with < 0.7 * without);
+    // Fitted placement orders by the same term (evaluated at the fitted values).
+    o.placement = Placement::fitted;
+    const double fitted = rms_error(m, o);
+    INFO("fitted " << fitted);
+    CHECK(fitted < 0.7 * without);
+}
