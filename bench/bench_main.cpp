@@ -1,13 +1,13 @@
 // ptet_bench: ptet against VTK on one mesh, side by side in one run.
 //
 //   ptet_bench MESH [--field NAME] [--reductions 0.5,0.9,0.97] [--levels 0.03,0.1,0.3,1]
-//              [--out PREFIX] [--work DIR] [--repeat N]
+//              [--out PREFIX] [--work DIR] [--repeat N] [--fitted]
 //
 // For each reduction, in forked children (each method's memory peak is its own):
 //   VTK   vtkUnstructuredGridQuadricDecimation (VTK 9.1) towards (1 - reduction) * tets,
 //         driven by the one point field (VTK's quadric takes one scalar);
 //   ptet  simplify() to the same tet count with the same single field, then build_progressive()
-//         (the whole vsplit sequence recorded).
+//         (the whole vsplit sequence recorded); with --fitted also with fitted placement.
 // Reported per run: wall time (ms) of the method alone (the input already in the method's own
 // structure: a vtkUnstructuredGrid for VTK, a TetMesh for ptet), the resident set when it
 // started and its high-water mark during the run (VmRSS / VmHWM after resetting the mark
@@ -56,8 +56,16 @@ namespace ptet::bench {
 
 namespace {
 
-enum class Method : int { vtk = 0, ptet = 1 };
-const char* method_name(Method m) { return m == Method::vtk ? "VTK" : "ptet"; }
+// ptet_fitted: ptet with fitted placement (--fitted), quality figures only.
+enum class Method : int { vtk = 0, ptet = 1, ptet_fitted = 2 };
+const char* method_name(Method m) {
+    switch (m) {
+        case Method::vtk: return "VTK";
+        case Method::ptet: return "ptet";
+        case Method::ptet_fitted: return "ptet fitted";
+    }
+    return "?";
+}
 
 // The `ptet stats` figures, as plain numbers (they cross a pipe).
 struct Figures {
@@ -167,6 +175,7 @@ struct Config {
     int curve_points = 6;
     std::size_t input_tets = 0, input_verts = 0;
     bool skip_vtk = false, skip_ptet = false;
+    bool fitted = false;  // also run ptet with fitted placement
 };
 
 // The input as each child loads it, untimed: with the allocator's free memory returned to the
@@ -226,9 +235,10 @@ MethodRun run_vtk(const Config& config, double reduction, long long target) {
 }
 
 #ifdef PTET_BENCH_HAVE_SIMPLIFY
-MethodRun run_ptet(const Config& config, double reduction, long long target, const std::string& archive_path) {
+MethodRun run_ptet(const Config& config, double reduction, long long target, const std::string& archive_path,
+                   Placement placement = Placement::endpoint) {
     MethodRun run;
-    run.method = static_cast<int>(Method::ptet);
+    run.method = static_cast<int>(placement == Placement::fitted ? Method::ptet_fitted : Method::ptet);
     run.reduction = reduction;
     run.target_tets = static_cast<double>(target);
     std::string error;
@@ -238,6 +248,7 @@ MethodRun run_ptet(const Config& config, double reduction, long long target, con
             SimplifyOptions options;
             options.target_tets = target;
             options.fields = {config.field};
+            options.placement = placement;
             r.memory.rss_start = static_cast<double>(current_rss_bytes());
             reset_peak_rss();
             const Stopwatch clock;
@@ -431,17 +442,20 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
               << pad(cell(r.q.p01_dihedral_deg, "%.2f"), 7) << " " << r.stop.str() << "\n";
     }
     table << "\nratios ptet / VTK (same run; time and peak memory: lower is better for ptet below 1)\n";
-    table << pad("reduction", 9) << pad("time", 7) << pad("peak mem", 9) << pad("field_rms", 10) << pad("outside", 8)
-          << "\n";
+    table << pad("reduction", 9) << pad("method", 12) << pad("time", 7) << pad("peak mem", 9) << pad("field_rms", 10)
+          << pad("outside", 8) << "\n";
     for (const double red : config.reductions) {
-        const MethodRun* v = find_run(runs, Method::vtk, red);
-        const MethodRun* p = find_run(runs, Method::ptet, red);
-        if (!v || !p || !v->ok || !p->ok) continue;
-        const auto ratio = [](double a, double b) { return b > 0 ? a / b : NAN; };
-        table << pad(cell(100 * red, "%.0f %%"), 9) << pad(cell(ratio(p->ms, v->ms), "%.2f"), 7)
-              << pad(cell(ratio(p->memory.rss_peak, v->memory.rss_peak), "%.2f"), 9)
-              << pad(cell(ratio(p->q.field_rms, v->q.field_rms), "%.2f"), 10)
-              << pad(cell(ratio(p->q.outside, v->q.outside), "%.2f"), 8) << "\n";
+        for (const Method m : {Method::ptet, Method::ptet_fitted}) {
+            const MethodRun* v = find_run(runs, Method::vtk, red);
+            const MethodRun* p = find_run(runs, m, red);
+            if (!v || !p || !v->ok || !p->ok) continue;
+            const auto ratio = [](double a, double b) { return b > 0 ? a / b : NAN; };
+            table << pad(cell(100 * red, "%.0f %%"), 9) << pad(method_name(m), 12)
+                  << pad(cell(ratio(p->ms, v->ms), "%.2f"), 7)
+                  << pad(cell(ratio(p->memory.rss_peak, v->memory.rss_peak), "%.2f"), 9)
+                  << pad(cell(ratio(p->q.field_rms, v->q.field_rms), "%.2f"), 10)
+                  << pad(cell(ratio(p->q.outside, v->q.outside), "%.2f"), 8) << "\n";
+        }
     }
     for (const auto& r : runs) {
         if (!r.ok || r.curve_count == 0) continue;
@@ -567,8 +581,9 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
     // SVG: field error against tet count, both methods.
     Plot rms{config.label + ": RMS field error against tet count", "tets", "RMS error / field range", true, true, {}};
     Plot mx{config.label + ": max field error against tet count", "tets", "max error / field range", true, true, {}};
-    for (const Method m : {Method::ptet, Method::vtk}) {
-        PlotSeries s_rms{method_name(m), m == Method::ptet ? "#1f77b4" : "#d62728", {}, {}, true};
+    for (const Method m : {Method::ptet, Method::ptet_fitted, Method::vtk}) {
+        const char* colour = m == Method::ptet ? "#1f77b4" : m == Method::ptet_fitted ? "#2ca02c" : "#d62728";
+        PlotSeries s_rms{method_name(m), colour, {}, {}, true};
         PlotSeries s_max = s_rms;
         for (const auto& r : runs) {
             if (!r.ok || r.method != static_cast<int>(m)) continue;
@@ -577,6 +592,7 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
             s_max.x.push_back(r.tets);
             s_max.y.push_back(r.q.field_max);
         }
+        if (m == Method::ptet_fitted && s_rms.x.empty()) continue;  // not run
         rms.series.push_back(s_rms);
         mx.series.push_back(s_max);
     }
@@ -615,6 +631,7 @@ int run(int argc, char** argv) {
         ->capture_default_str();
     app.add_flag("--skip-vtk", config.skip_vtk, "do not run VTK's decimator");
     app.add_flag("--skip-ptet", config.skip_ptet, "do not run ptet's simplifier");
+    app.add_flag("--fitted", config.fitted, "also run ptet with fitted placement (quality figures, no archive)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -684,6 +701,10 @@ int run(int argc, char** argv) {
             const std::string path = reduction == deepest ? archive_path : std::string();
             runs.push_back(run_ptet(config, reduction, target, path));
             archive_written = archive_written || (runs.back().ok && runs.back().archive_bytes > 0);
+            if (config.fitted) {
+                std::cerr << "ptet_bench: ptet fitted at " << 100 * reduction << " % (" << target << " tets)\n";
+                runs.push_back(run_ptet(config, reduction, target, std::string(), Placement::fitted));
+            }
         }
 #endif
     }

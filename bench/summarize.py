@@ -42,12 +42,12 @@ def runs_table(d):
     out.append("")
     rows = []
     reductions = sorted({r["reduction"] for r in d["runs"]})
-    for red in reductions:
+    for red, method in ((red, m) for red in reductions for m in ("ptet", "ptet fitted")):
         v = next((r for r in d["runs"] if r["method"] == "VTK" and r["reduction"] == red and r["ok"]), None)
-        p = next((r for r in d["runs"] if r["method"] == "ptet" and r["reduction"] == red and r["ok"]), None)
+        p = next((r for r in d["runs"] if r["method"] == method and r["reduction"] == red and r["ok"]), None)
         if not v or not p:
             continue
-        rows.append(f"| {100 * red:.0f} % | {fmt(ratio(p['ms'], v['ms']), '.2f')} "
+        rows.append(f"| {100 * red:.0f} % | {method} | {fmt(ratio(p['ms'], v['ms']), '.2f')} "
                     f"| {fmt(ratio(p['rss_peak_bytes'], v['rss_peak_bytes']), '.2f')} "
                     f"| {fmt(ratio(p['field_rms'], v['field_rms']), '.2f')} "
                     f"| {fmt(ratio(p['field_max'], v['field_max']), '.2f')} "
@@ -56,8 +56,8 @@ def runs_table(d):
     if rows:
         out.append("Ratios ptet / VTK, same run (below 1: ptet lower):")
         out.append("")
-        out.append("| reduction | time | peak memory | field_rms | field_max | outside | hausdorff |")
-        out.append("|---|---|---|---|---|---|---|")
+        out.append("| reduction | method | time | peak memory | field_rms | field_max | outside | hausdorff |")
+        out.append("|---|---|---|---|---|---|---|---|")
         out.extend(rows)
         out.append("")
     for r in d["runs"]:

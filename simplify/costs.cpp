@@ -211,7 +211,9 @@ double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge
     cost += w_vol_ * std::abs(volume_change) * inverse_mean_volume_;
     cost += w_equi_ * spread_change * inverse_mean_squared_edge_;
     cost += w_len_ * std::sqrt(squared_distance(P[removed], P[kept])) * inverse_mean_edge_;
-    return cost;
+    // Per tet the collapse removes: targets count tets, so of two collapses with the same cost
+    // the one that gets further towards the target goes first.
+    return cost / static_cast<double>(std::max<std::size_t>(1, edge.shared.size()));
 }
 
 }  // namespace ptet
