@@ -417,8 +417,12 @@ SimplifyResult Simplifier::run() {
                             ? options_.target_tets
                             : static_cast<std::int64_t>(std::llround(options_.keep_ratio * static_cast<double>(stats.tets_start)));
 
-    // Every edge once, from its smaller end.
+    // Every edge once, from its smaller end. The heap is the largest structure here: reserved
+    // for every edge at once (Euler: E = V + T + boundary triangles / 2 - χ, with a margin for
+    // χ < 0) rather than grown by doubling, which would peak at three times its size.
     {
+        heap_.reserve(static_cast<std::size_t>(mesh_.alive_vertices) + static_cast<std::size_t>(mesh_.alive_tets) +
+                      mesh_.triangles.size() / 2 + 1024);
         std::vector<VertexId> neighbors;
         Choice choices[2];
         for (VertexId u = 0; u < static_cast<VertexId>(mesh_.points.size()); ++u) {
