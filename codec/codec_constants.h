@@ -7,22 +7,30 @@ namespace ptet::codec {
 
 // A chunk starts with these four bytes, then the stream version.
 constexpr std::uint8_t kChunkMagic[4] = {'P', 'T', 'V', 'S'};
-constexpr std::uint8_t kStreamMajor = 1;  // a reader refuses any other major version
-constexpr std::uint8_t kStreamMinor = 0;  // a reader of minor m reads every minor <= m the same way
+// The writer writes stream 2 (values range coded, input ids as ranks among the free ones); the
+// reader reads 1 (values as deflated byte planes, input ids as differences) and 2, and refuses
+// any other major version. A reader of minor m reads every minor <= m of its majors the same way.
+constexpr std::uint8_t kStreamMajor = 2;
+constexpr std::uint8_t kStreamMinor = 0;
+constexpr std::uint8_t kFirstStreamMajor = 1;
 
 // A checkpoint (the tets of one level) starts with these four bytes, then its version.
 constexpr std::uint8_t kCheckpointMagic[4] = {'P', 'T', 'C', 'P'};
-constexpr std::uint8_t kCheckpointMajor = 1;
+// The writer writes checkpoint 2 (corners may name the tet's origin); the reader reads 1 and 2.
+constexpr std::uint8_t kCheckpointMajor = 2;
 constexpr std::uint8_t kCheckpointMinor = 0;
-// A checkpoint corner names one of the corners of the two tets before it, or a new vertex.
+constexpr std::uint8_t kFirstCheckpointMajor = 1;
+// A checkpoint corner names one of the corners of the two tets before it (0..7), a new vertex
+// (8), or, checkpoint 2 only, one of the tet's two origin vertices (9, 10).
 constexpr int kCheckpointRepeats = 8;
+constexpr int kCheckpointOrigin = 9;
 
 // Sections of a chunk, in stream order. Each is a varint byte length and that many bytes.
 enum class Section : int {
     heads = 0,          // range coded: per split the parent u, the tets it re-creates, v's input id
-    vertex_values = 1,  // deflated byte planes: the new vertex's value (and u's, midpoint)
+    vertex_values = 1,  // the new vertex's value (and u's, midpoint): stream 1 deflated byte planes, 2 range coded
     topology = 2,       // range coded: moved tets, re-created tets and their corner order
-    cell_values = 3,    // deflated byte planes: cell-field values of the re-created tets
+    cell_values = 3,    // cell-field values of the re-created tets, coded as section 1
     input_order = 4,    // range coded: input ids of the re-created tets
 };
 constexpr int kSectionCount = 5;

@@ -15,6 +15,42 @@ std::int64_t add_residual(std::int64_t predicted, std::uint64_t residual) {
     return static_cast<std::int64_t>(static_cast<std::uint64_t>(predicted) + static_cast<std::uint64_t>(unzigzag(residual)));
 }
 
+// The value residuals of one section in coding order: stream 1 inflates its byte planes at
+// once, stream 2 decodes each residual when it is asked for, through the model of its column.
+class Residuals {
+public:
+    Residuals(int major, const std::uint8_t* data, std::size_t size, std::size_t rows, std::size_t width,
+              std::size_t models, const std::string& what)
+        : v2_(major >= 2), rc_(data, size), models_(v2_ ? models : 0), what_(what) {
+        if (!v2_) {
+            planes_ = unpack_planes(data, size, rows, width, what);
+        } else if (rows * width == 0 && size != 0) {
+            throw Error(what + ": expected an empty section, found " + std::to_string(size) + " bytes");
+        }
+        empty_ = rows * width == 0;
+    }
+    std::uint64_t next(std::size_t model) {
+        if (!v2_) return planes_[at_++];
+        std::uint64_t r = 0;
+        if (!models_.column[model].decode(rc_, r)) throw Error(what_ + ": residual longer than 64 bits");
+        return r;
+    }
+    // Stream 2: the section holds exactly what was decoded (stream 1 is checked on inflating).
+    bool consistent(bool whole) const {
+        if (!v2_ || empty_) return true;
+        return !rc_.overran() && (!whole || rc_.consumed_exactly());
+    }
+
+private:
+    bool v2_;
+    bool empty_ = false;
+    RangeDecoder rc_;
+    ValueModels models_;
+    std::vector<std::uint64_t> planes_;
+    std::size_t at_ = 0;
+    std::string what_;
+};
+
 }  // namespace
 
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
@@ -25,10 +61,15 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         if (in.byte() != m) bad("expected a vsplit chunk (magic PTVS), found other bytes");
     }
     const std::uint8_t major = in.byte(), minor = in.byte();
-    if (major != kStreamMajor) {
+    if (major < kFirstStreamMajor || major > kStreamMajor) {
         bad("vsplit stream version " + std::to_string(major) + "." + std::to_string(minor) + ", this reader knows " +
-            std::to_string(kStreamMajor) + ".x only");
+            std::to_string(kFirstStreamMajor) + ".x to " + std::to_string(kStreamMajor) + ".x only");
     }
+    if (expect.stream_major != 0 && major != expect.stream_major) {
+        bad("vsplit stream version " + std::to_string(major) + "." + std::to_string(minor) + " in an archive of stream " +
+            std::to_string(expect.stream_major) + ".x chunks");
+    }
+    const bool v2 = major >= 2;
     const std::uint64_t first_split = in.varint(), splits = in.varint(), first_tet = in.varint(), tets = in.varint();
     if (first_split != expect.first_split || splits != expect.splits || first_tet != expect.first_tet ||
         tets != expect.tets) {
@@ -77,6 +118,9 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     std::vector<std::uint32_t> created_count(splits);
     if (state.input_vertex.size() != static_cast<std::size_t>(state.vertex_count())) bad("state lacks the input vertex ids");
     room(state.input_vertex, splits);
+    if (v2 && !prepare_free_ids(state.free_vertex_ids, static_cast<std::size_t>(expect.input_vertices), state.input_vertex)) {
+        bad("the input vertex ids before the chunk are no part of a permutation");
+    }
     {
         RangeDecoder rc(section[0], section_size[0]);
         HeadModels models;
@@ -93,9 +137,21 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             total += m;
             std::uint64_t z = 0;
             if (!models.input_vertex.decode(rc, z)) bad("heads: split " + std::to_string(first_split + j) + ": bad input vertex id");
-            const std::int64_t iv = state.input_vertex[parent[j]] + unzigzag(z);
-            if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) {
-                bad("heads: split " + std::to_string(first_split + j) + ": input vertex id out of range");
+            std::int64_t iv;
+            if (v2) {
+                // A rank among the free ids, relative to the rank of u's id.
+                auto& free = state.free_vertex_ids;
+                const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(state.input_vertex[parent[j]]))) + unzigzag(z);
+                if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) {
+                    bad("heads: split " + std::to_string(first_split + j) + ": input vertex rank out of range");
+                }
+                iv = static_cast<std::int64_t>(free.select(static_cast<std::size_t>(rank)));
+                free.take(static_cast<std::size_t>(iv));
+            } else {
+                iv = state.input_vertex[parent[j]] + unzigzag(z);
+                if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) {
+                    bad("heads: split " + std::to_string(first_split + j) + ": input vertex id out of range");
+                }
             }
             state.input_vertex.push_back(static_cast<VertexId>(iv));
         }
@@ -103,10 +159,9 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         if (!rc.consumed_exactly()) bad("heads: section length does not match its content");
     }
     const std::size_t rows_per_split = midpoint ? 2 : 1;
-    const std::vector<std::uint64_t> vertex_res =
-        unpack_planes(section[1], section_size[1], splits * rows_per_split, W, what + ": vertex values");
-    const std::vector<std::uint64_t> cell_res =
-        unpack_planes(section[3], section_size[3], Wc ? tets : 0, Wc, what + ": cell values");
+    Residuals vertex_res(major, section[1], section_size[1], splits * rows_per_split, W, W * rows_per_split,
+                         what + ": vertex values");
+    Residuals cell_res(major, section[3], section_size[3], Wc ? tets : 0, Wc, Wc, what + ": cell values");
 
     // Room for everything this chunk adds, growing geometrically across chunks.
     room(state.vertex_values, splits * W);
@@ -118,6 +173,10 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         room(state.incident, splits);
     }
     if (state.input_order) room(state.input_tet, tets);
+    const bool want_order = state.input_order && state.topology;
+    if (v2 && want_order && !prepare_free_ids(state.free_tet_ids, static_cast<std::size_t>(expect.input_tets), state.input_tet)) {
+        bad("the input tet ids before the chunk are no part of a permutation");
+    }
 
     RangeDecoder topo_rc(section[2], section_size[2]);
     RangeDecoder order_rc(section[4], section_size[4]);
@@ -127,8 +186,6 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     std::vector<char> moved, coded;
     std::vector<Tet> new_tets;
     std::vector<std::array<VertexId, 2>> pairs, remaining, ordered;
-    std::size_t cell_row = 0;
-    const bool want_order = state.input_order && state.topology;
 
     for (std::uint64_t j = 0; first_split + j < stop; ++j) {
         const std::size_t k = static_cast<std::size_t>(first_split + j);
@@ -141,19 +198,18 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
 
         // Values.
         const std::size_t u_at = static_cast<std::size_t>(u) * W;
-        const std::uint64_t* r = vertex_res.data() + j * rows_per_split * W;
         std::size_t grow = state.vertex_values.size();
         state.vertex_values.resize(grow + W);
         for (std::size_t c = 0; c < W; ++c) {
             const auto& col = layout.vertex_columns[c];
-            state.vertex_values[grow + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), r[c]));
+            state.vertex_values[grow + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res.next(c)));
         }
         if (midpoint) {
             state.split_coarse_values.insert(state.split_coarse_values.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at),
                                              state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at + W));
             for (std::size_t c = 0; c < W; ++c) {
                 const auto& col = layout.vertex_columns[c];
-                state.vertex_values[u_at + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), r[W + c]));
+                state.vertex_values[u_at + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res.next(W + c)));
             }
         }
 
@@ -237,8 +293,17 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                         predicted = state.input_tet.back();
                         if (!order.next_tet.decode(order_rc, z)) bad_split("bad input tet id");
                     }
-                    const std::int64_t it = predicted + unzigzag(z);
-                    if (it < 0 || static_cast<std::uint64_t>(it) >= expect.input_tets) bad_split("input tet id out of range");
+                    std::int64_t it;
+                    if (v2) {
+                        auto& free = state.free_tet_ids;
+                        const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(predicted))) + unzigzag(z);
+                        if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) bad_split("input tet rank out of range");
+                        it = static_cast<std::int64_t>(free.select(static_cast<std::size_t>(rank)));
+                        free.take(static_cast<std::size_t>(it));
+                    } else {
+                        it = predicted + unzigzag(z);
+                        if (it < 0 || static_cast<std::uint64_t>(it) >= expect.input_tets) bad_split("input tet id out of range");
+                    }
                     state.input_tet.push_back(static_cast<TetId>(it));
                 }
             }
@@ -246,19 +311,25 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         }
 
         // Cell values, each predicted from the tet before.
-        for (int i = 0; i < m; ++i, ++cell_row) {
+        for (int i = 0; i < m; ++i) {
             const std::size_t t = static_cast<std::size_t>(tet_begin) + static_cast<std::size_t>(i);
             for (std::size_t c = 0; c < Wc; ++c) {
                 const auto& col = layout.cell_columns[c];
                 const std::int64_t predicted = t > 0 ? value_key(col, state.cell_values[(t - 1) * Wc + c]) : 0;
-                state.cell_values.push_back(key_value(col, add_residual(predicted, cell_res[cell_row * Wc + c])));
+                state.cell_values.push_back(key_value(col, add_residual(predicted, cell_res.next(c))));
             }
         }
         state.split_parent.push_back(u);
         state.level_tets.push_back(tet_begin + m);
         state.level = k + 1;
     }
+    // Ids the heads gave to splits past the stop are free again.
+    for (std::size_t i = static_cast<std::size_t>(state.vertex_count()); v2 && i < state.input_vertex.size(); ++i) {
+        state.free_vertex_ids.give_back(static_cast<std::size_t>(state.input_vertex[i]));
+    }
     state.input_vertex.resize(static_cast<std::size_t>(state.vertex_count()));
+    if (!vertex_res.consistent(whole)) bad("vertex values: section length does not match its content");
+    if (!cell_res.consistent(whole)) bad("cell values: section length does not match its content");
     if (state.topology && (topo_rc.overran() || (whole && !topo_rc.consumed_exactly()))) {
         bad("topology: section length does not match its content");
     }
@@ -268,16 +339,17 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
 }
 
 std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
-                                   const std::string& what) {
+                                   const CheckpointOrigins& origins, const std::string& what) {
     ByteReader in(data, size, what);
     for (std::uint8_t m : kCheckpointMagic) {
         if (in.byte() != m) in.fail("expected a checkpoint (magic PTCP), found other bytes");
     }
     const std::uint8_t major = in.byte(), minor = in.byte();
-    if (major != kCheckpointMajor) {
+    if (major < kFirstCheckpointMajor || major > kCheckpointMajor) {
         in.fail("checkpoint version " + std::to_string(major) + "." + std::to_string(minor) + ", this reader knows " +
-                std::to_string(kCheckpointMajor) + ".x only");
+                std::to_string(kFirstCheckpointMajor) + ".x to " + std::to_string(kCheckpointMajor) + ".x only");
     }
+    const int last_symbol = major >= 2 ? kCheckpointOrigin + 1 : kCheckpointRepeats;
     const std::uint64_t count = in.varint(), nv = in.varint();
     if (count != tets || nv != static_cast<std::uint64_t>(vertices)) {
         in.fail("checkpoint of " + std::to_string(count) + " tets over " + std::to_string(nv) + " vertices; expected " +
@@ -289,10 +361,37 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
     CheckpointModels models;
     const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
     std::vector<Tet> out(static_cast<std::size_t>(tets));
+    const bool forest_known = major >= 2 && origins.split_parent && vertices >= origins.base_vertices &&
+                              origins.split_parent->size() >= static_cast<std::size_t>(vertices - origins.base_vertices);
+    const std::vector<VertexId> none;
+    const SplitForest forest(forest_known ? *origins.split_parent : none,
+                             forest_known ? static_cast<std::size_t>(vertices - origins.base_vertices) : 0,
+                             forest_known ? origins.base_vertices : 0);
+    std::size_t split = 0;
     for (std::size_t t = 0; t < out.size(); ++t) {
         for (int c = 0; c < 4; ++c) {
             const std::uint32_t symbol = models.corner[c].decode(rc);
-            if (symbol < kCheckpointRepeats) {
+            if (static_cast<int>(symbol) > last_symbol) {
+                in.fail("tet " + std::to_string(t) + ": unknown corner code " + std::to_string(symbol));
+            } else if (symbol >= static_cast<std::uint32_t>(kCheckpointOrigin)) {
+                VertexId origin[2];
+                checkpoint_origins(origins, t, c, split, origin);
+                VertexId x = origin[symbol - kCheckpointOrigin];
+                if (!forest_known || x < 0 || x >= vertices) in.fail("tet " + std::to_string(t) + ": names an origin it does not have");
+                // Down the split forest from the origin; each step consumes stream bits, and
+                // the ids grow, so the walk ends.
+                for (std::size_t d = 0;; ++d) {
+                    const std::size_t count = forest.child_count(x);
+                    if (count == 0 || !rc.bit(models.deeper[std::min<std::size_t>(d, 3)])) break;
+                    std::uint64_t i = 0;
+                    if (count > 1 && (!models.child.decode(rc, i) || i >= count)) {
+                        in.fail("tet " + std::to_string(t) + ": child index out of range");
+                    }
+                    x = forest.child(x, static_cast<std::size_t>(i));
+                    if (rc.overran()) in.fail("checkpoint stream ends early");
+                }
+                out[t][c] = x;
+            } else if (symbol < kCheckpointRepeats) {
                 const std::size_t back = symbol / 4 + 1;
                 if (t < back) in.fail("tet " + std::to_string(t) + " repeats a corner of a tet before the first");
                 out[t][c] = out[t - back][symbol % 4];

@@ -18,6 +18,7 @@ struct ChunkExpect {
     std::uint64_t tets = 0;
     std::uint64_t input_vertices = 0;  // bounds for input ids
     std::uint64_t input_tets = 0;
+    std::uint8_t stream_major = 0;  // the stream version the archive's chunks must have; 0: any this reader knows
 };
 
 // Decodes splits up to `stop_split` (at most the chunk's end) into `state`. With
@@ -28,7 +29,8 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
 
 // The inverse of encode_checkpoint; the stream must hold exactly `tets` tets with corners below
 // `vertices`, and nothing after them.
+// `origins` as the encoder had them (checkpoint 1 ignores them).
 std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
-                                   const std::string& what);
+                                   const CheckpointOrigins& origins, const std::string& what);
 
 }  // namespace ptet::codec

@@ -146,11 +146,21 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     const std::size_t W = vertex_width_, Wc = cell_width_;
     const bool midpoint = kept_vertex_changes(p_.placement);
 
-    RangeEncoder heads_rc, topo_rc, order_rc;
+    RangeEncoder heads_rc, values_rc, topo_rc, cells_rc, order_rc;
     HeadModels heads;
+    ValueModels values(W * (midpoint ? 2 : 1)), cells(Wc);
     TopologyModels topo;
     OrderModels order;
-    std::vector<std::uint64_t> vertex_res, cell_res;
+    if (!prepare_free_ids(state.free_vertex_ids, p_.mesh.points.size(), state.input_vertex) ||
+        !prepare_free_ids(state.free_tet_ids, p_.mesh.tets.size(), state.input_tet)) {
+        contract("the input ids are no permutation");
+    }
+    // Rank of a free input id among the free ones, relative to the rank of a reference id.
+    const auto rank_residual = [](const FreeIds& free, std::int64_t id, std::int64_t reference) {
+        if (!free.is_free(static_cast<std::size_t>(id))) contract("an input id repeats");
+        return zigzag(static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(id))) -
+                      static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(reference))));
+    };
     Star star;
     std::vector<char> moved, coded;
     std::vector<double> row(W), u_row(W);
@@ -163,7 +173,8 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         if (u < 0 || u >= nv || t_end < t_begin) contract("split " + std::to_string(k) + " is malformed");
         heads.parent.encode(heads_rc, static_cast<std::uint64_t>(nv - 1 - u));
         heads.created.encode(heads_rc, static_cast<std::uint64_t>(t_end - t_begin));
-        heads.input_vertex.encode(heads_rc, zigzag(static_cast<std::int64_t>(p_.input_vertex[v]) - state.input_vertex[u]));
+        heads.input_vertex.encode(heads_rc, rank_residual(state.free_vertex_ids, p_.input_vertex[v], state.input_vertex[u]));
+        state.free_vertex_ids.take(static_cast<std::size_t>(p_.input_vertex[v]));
         state.input_vertex.push_back(p_.input_vertex[v]);
 
         analyse_star(state, u, star);
@@ -185,13 +196,13 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         }
         for (std::size_t c = 0; c < W; ++c) {
             const auto& col = layout_.vertex_columns[c];
-            vertex_res.push_back(residual(value_key(col, row[c]), value_key(col, u_old[c])));
+            values.column[c].encode(values_rc, residual(value_key(col, row[c]), value_key(col, u_old[c])));
         }
         if (midpoint) {
             value_at(u, k + 1, u_row.data());
             for (std::size_t c = 0; c < W; ++c) {
                 const auto& col = layout_.vertex_columns[c];
-                vertex_res.push_back(residual(value_key(col, u_row[c]), value_key(col, u_old[c])));
+                values.column[W + c].encode(values_rc, residual(value_key(col, u_row[c]), value_key(col, u_old[c])));
             }
             state.split_coarse_values.insert(state.split_coarse_values.end(), u_old, u_old + W);
         }
@@ -315,10 +326,11 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
                 } else if (t_begin > 0) {
                     predicted = state.input_tet[t_begin - 1];
                 }
-                order.first_tet.encode(order_rc, zigzag(id - predicted));
+                order.first_tet.encode(order_rc, rank_residual(state.free_tet_ids, id, predicted));
             } else {
-                order.next_tet.encode(order_rc, zigzag(static_cast<std::int64_t>(id) - p_.input_tet[t_begin + j - 1]));
+                order.next_tet.encode(order_rc, rank_residual(state.free_tet_ids, id, p_.input_tet[t_begin + j - 1]));
             }
+            state.free_tet_ids.take(static_cast<std::size_t>(id));
         }
         state.input_tet.insert(state.input_tet.end(), p_.input_tet.begin() + t_begin, p_.input_tet.begin() + t_end);
 
@@ -338,7 +350,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
                     const double x = f.values[static_cast<std::size_t>(t) * f.components + c];
                     const std::int64_t predicted =
                         t > 0 ? value_key(col, state.cell_values[static_cast<std::size_t>(t - 1) * Wc + o]) : 0;
-                    cell_res.push_back(residual(value_key(col, x), predicted));
+                    cells.column[o].encode(cells_rc, residual(value_key(col, x), predicted));
                     state.cell_values.push_back(x);
                 }
             }
@@ -351,9 +363,10 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     const std::size_t splits = end_split - k0;
     std::vector<std::uint8_t> sections[kSectionCount];
     sections[static_cast<int>(Section::heads)] = heads_rc.finish();
-    sections[static_cast<int>(Section::vertex_values)] = pack_planes(vertex_res, vertex_res.size() / (W ? W : 1), W);
+    if (end_split > k0) sections[static_cast<int>(Section::vertex_values)] = values_rc.finish();
     sections[static_cast<int>(Section::topology)] = topo_rc.finish();
-    sections[static_cast<int>(Section::cell_values)] = pack_planes(cell_res, Wc ? cell_res.size() / Wc : 0, Wc);
+    // No cell values: an empty section rather than an empty stream.
+    if (Wc > 0 && p_.level_tets[end_split] > p_.level_tets[k0]) sections[static_cast<int>(Section::cell_values)] = cells_rc.finish();
     sections[static_cast<int>(Section::input_order)] = order_rc.finish();
 
     std::vector<std::uint8_t> out(std::begin(kChunkMagic), std::end(kChunkMagic));
@@ -372,7 +385,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     return out;
 }
 
-std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices) {
+std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices, const CheckpointOrigins& origins) {
     std::vector<std::uint8_t> out(std::begin(kCheckpointMagic), std::end(kCheckpointMagic));
     out.push_back(kCheckpointMajor);
     out.push_back(kCheckpointMinor);
@@ -381,17 +394,47 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     RangeEncoder rc;
     CheckpointModels models;
     const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
+    const std::size_t splits = static_cast<std::size_t>(vertices - origins.base_vertices);
+    if (origins.split_parent && (vertices < origins.base_vertices || origins.split_parent->size() < splits)) {
+        contract("checkpoint origins do not reach the level");
+    }
+    const std::vector<VertexId> none;
+    const SplitForest forest(origins.split_parent ? *origins.split_parent : none, origins.split_parent ? splits : 0,
+                             origins.base_vertices);
+    std::vector<std::uint32_t> steps, best;
+    std::size_t split = 0;
     for (std::size_t t = 0; t < tets.size(); ++t) {
         for (int c = 0; c < 4; ++c) {
             const VertexId x = tets[t][c];
             if (x < 0 || x >= vertices) contract("checkpoint corner outside the level");
+            VertexId origin[2];
+            checkpoint_origins(origins, t, c, split, origin);
             int symbol = kCheckpointRepeats;
+            // The origins first: a corner is always in its origin's subtree when it has one,
+            // mostly near its top. v (origin 1) is a child of u (origin 0): try it first.
+            for (int o = 1; o >= 0 && symbol == kCheckpointRepeats; --o) {
+                if (origin[o] >= 0 && forest.path(origin[o], x, steps)) {
+                    symbol = kCheckpointOrigin + o;
+                    best = steps;
+                }
+            }
             for (int r = 0; r < kCheckpointRepeats && symbol == kCheckpointRepeats; ++r) {
                 const std::size_t back = static_cast<std::size_t>(r / 4 + 1);
                 if (t >= back && tets[t - back][r % 4] == x) symbol = r;
             }
             models.corner[c].encode(rc, static_cast<std::uint32_t>(symbol));
             if (symbol == kCheckpointRepeats) rc.direct(static_cast<std::uint32_t>(x), id_bits);
+            if (symbol >= kCheckpointOrigin) {
+                VertexId at = origin[symbol - kCheckpointOrigin];
+                for (std::size_t d = 0; d <= best.size(); ++d) {
+                    const std::size_t count = forest.child_count(at);
+                    if (count == 0) break;  // a leaf: the path ends here
+                    rc.bit(models.deeper[std::min<std::size_t>(d, 3)], d < best.size() ? 1u : 0u);
+                    if (d == best.size()) break;
+                    if (count > 1) models.child.encode(rc, best[d]);
+                    at = forest.child(at, best[d]);
+                }
+            }
         }
     }
     const std::vector<std::uint8_t> body = rc.finish();

@@ -46,6 +46,8 @@ private:
 };
 
 // A checkpoint: the tets of one level (corners < vertices) as a compact byte stream.
-std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices);
+// Corners may name their origins (checkpoint 2); the decoder must be given the same `origins`.
+std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices,
+                                            const CheckpointOrigins& origins = {});
 
 }  // namespace ptet::codec

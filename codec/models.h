@@ -5,13 +5,21 @@
 #include "codec/range_coder.h"
 
 #include <array>
+#include <vector>
 
 namespace ptet::codec {
 
 struct HeadModels {
     UIntModel parent;        // vertices - 1 - u
     UIntModel created;       // tets the split re-creates
-    UIntModel input_vertex;  // zigzag(input id of v - input id of u)
+    UIntModel input_vertex;  // zigzag(input id of v - input id of u); stream 2: of their ranks
+};
+
+// Stream 2 value sections: one UInt per value column and row kind, for the zigzagged residual
+// of the column's key.
+struct ValueModels {
+    std::vector<UIntModel> column;
+    explicit ValueModels(std::size_t columns) : column(columns) {}
 };
 
 struct TopologyModels {
@@ -28,12 +36,18 @@ struct TopologyModels {
 };
 
 struct OrderModels {
-    UIntModel first_tet;  // zigzag(input id of the first re-created tet - that of its reference tet)
-    UIntModel next_tet;   // zigzag(input id - previous input id) for the others
+    // zigzag(input id of the first re-created tet - that of its reference tet); stream 2: of
+    // their ranks among the free ids.
+    UIntModel first_tet;
+    UIntModel next_tet;   // the same for the others, from the previous re-created tet
 };
 
 struct CheckpointModels {
-    std::array<BitTreeModel<4>, 4> corner;  // per corner position: 0..7 repeats, 8 a new vertex id
+    std::array<BitTreeModel<4>, 4> corner;  // per corner position: 0..7 repeats, 8 a new vertex id, 9 and 10 origins
+    // Checkpoint 2, the path from an origin down the split forest: go deeper (1) or stop (0), by
+    // depth min(d, 3); the child's index when the vertex has more than one child.
+    std::array<std::uint16_t, 4> deeper{kProbInit, kProbInit, kProbInit, kProbInit};
+    UIntModel child;
 };
 
 // Context of a moved bit from the already coded face neighbours in the star.

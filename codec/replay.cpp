@@ -194,6 +194,48 @@ int find_edge(const Star& star, VertexId a, VertexId b) {
     return static_cast<int>(it - star.edges.begin());
 }
 
+void checkpoint_origins(const CheckpointOrigins& o, std::size_t t, int c, std::size_t& split, VertexId out[2]) {
+    out[0] = out[1] = -1;
+    if (!o.level0 || !o.split_parent || !o.level_tets) return;
+    if (t < o.level0->size()) {
+        out[0] = (*o.level0)[t][c];
+        return;
+    }
+    const auto& lt = *o.level_tets;
+    while (split < o.split_parent->size() && split + 1 < lt.size() && static_cast<std::size_t>(lt[split + 1]) <= t) ++split;
+    if (split < o.split_parent->size() && split + 1 < lt.size() && static_cast<std::size_t>(lt[split]) <= t) {
+        out[0] = (*o.split_parent)[split];
+        out[1] = o.base_vertices + static_cast<VertexId>(split);
+    }
+}
+
+SplitForest::SplitForest(const std::vector<VertexId>& split_parent, std::size_t splits, VertexId base)
+    : base_vertices(base), parent(&split_parent) {
+    const std::size_t n = static_cast<std::size_t>(base) + splits;
+    begin.assign(n + 1, 0);
+    for (std::size_t j = 0; j < splits; ++j) ++begin[static_cast<std::size_t>(split_parent[j]) + 1];
+    for (std::size_t i = 0; i < n; ++i) begin[i + 1] += begin[i];
+    std::vector<std::int64_t> fill(begin.begin(), begin.end() - 1);
+    children.resize(splits);
+    for (std::size_t j = 0; j < splits; ++j) {
+        children[static_cast<std::size_t>(fill[split_parent[j]]++)] = base + static_cast<VertexId>(j);
+    }
+}
+
+bool SplitForest::path(VertexId root, VertexId x, std::vector<std::uint32_t>& steps) const {
+    steps.clear();
+    // Parents have smaller ids, so the walk up stops at root or below it.
+    while (x > root && x >= base_vertices) {
+        const VertexId up = (*parent)[static_cast<std::size_t>(x - base_vertices)];
+        const auto first = children.begin() + begin[up], last = children.begin() + begin[up + 1];
+        steps.push_back(static_cast<std::uint32_t>(std::lower_bound(first, last, x) - first));
+        x = up;
+    }
+    if (x != root) return false;
+    std::reverse(steps.begin(), steps.end());
+    return true;
+}
+
 Tet canonical_corners(const ReplayState& state, VertexId u, VertexId v, VertexId a, VertexId b) {
     Tet t{u, v, a, b};
     const auto key = [&](VertexId x) { return std::make_pair(state.input_vertex[x], x); };

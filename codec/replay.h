@@ -4,6 +4,7 @@
 // every vertex shows at that level, and the local analysis of a split vertex's star. Both
 // sides update it through the same functions, so they cannot drift apart.
 #include "codec/codec_constants.h"
+#include "codec/free_ids.h"
 #include "mesh/tet_mesh.h"
 #include "progressive/progressive.h"
 
@@ -43,6 +44,9 @@ struct ReplayState {
     std::vector<double> split_coarse_values;   // midpoint: u's value before each split
     std::vector<VertexId> input_vertex;        // always (coded in the heads)
     std::vector<TetId> input_tet;              // input_order only
+    // Stream 2: the input ids no vertex (tet) has yet, set up from input_vertex (input_tet) on
+    // first use; tets only with input_order.
+    FreeIds free_vertex_ids, free_tet_ids;
 
     VertexId vertex_count() const { return static_cast<VertexId>(vertex_values.size() / (vertex_width ? vertex_width : 1)); }
     TetId tet_count() const { return level_tets.back(); }
@@ -50,6 +54,19 @@ struct ReplayState {
 
 // Sets `tets` (the mesh of state.level) and rebuilds the incidence from it.
 void set_level_tets(ReplayState& state, std::vector<Tet> tets);
+
+// Sets up `free` as [0, n) less `used` unless it is already. Returns false if an id of `used` is
+// outside [0, n) or repeats.
+template <class Id>
+bool prepare_free_ids(FreeIds& free, std::size_t n, const std::vector<Id>& used) {
+    if (free.ready()) return true;
+    free.reset(n);
+    for (Id x : used) {
+        if (x < 0 || static_cast<std::size_t>(x) >= n || !free.is_free(static_cast<std::size_t>(x))) return false;
+        free.take(static_cast<std::size_t>(x));
+    }
+    return true;
+}
 
 // The tets around a vertex u at the current level, and how they touch each other.
 struct Star {
@@ -98,6 +115,34 @@ Tet canonical_corners(const ReplayState& state, VertexId u, VertexId v, VertexId
 // The 24 corner orders, lexicographic: a tet is t[i] = canonical[kCornerOrders[symbol][i]].
 extern const int kCornerOrders[24][4];
 int corner_order_symbol(const Tet& canonical, const Tet& t);  // -1 if t is no reordering
+
+// What a stream-2 checkpoint codes corners against, all known without the topology: the base
+// tets at level 0 and, for each later tet, the split that re-created it. Null members: none.
+struct CheckpointOrigins {
+    const std::vector<Tet>* level0 = nullptr;             // the base tets, corners at level 0
+    const std::vector<VertexId>* split_parent = nullptr;  // u of every split before the level
+    const std::vector<TetId>* level_tets = nullptr;       // tets at levels 0, 1, ... (at least to the level)
+    VertexId base_vertices = 0;
+};
+
+// The two origin vertices of corner c of tet t (-1: none): for a base tet, its corner c at level
+// 0 (and none); for a tet split j re-created, u_j and v_j. Call with t increasing: `split` (start
+// at 0) follows the tets through the splits.
+void checkpoint_origins(const CheckpointOrigins& origins, std::size_t t, int c, std::size_t& split, VertexId out[2]);
+
+// The split forest of the first `splits` splits: the vertices each vertex's splits created, in
+// increasing id. A checkpoint-2 corner is coded as the path from its origin down to it.
+struct SplitForest {
+    VertexId base_vertices = 0;
+    const std::vector<VertexId>* parent = nullptr;  // split_parent
+    std::vector<std::int64_t> begin;                // per vertex below base_vertices + splits
+    std::vector<VertexId> children;
+    SplitForest(const std::vector<VertexId>& split_parent, std::size_t splits, VertexId base_vertices);
+    std::size_t child_count(VertexId x) const { return static_cast<std::size_t>(begin[x + 1] - begin[x]); }
+    VertexId child(VertexId x, std::size_t i) const { return children[static_cast<std::size_t>(begin[x]) + i]; }
+    // The child indices leading from `root` down to x, or false if x is not in root's subtree.
+    bool path(VertexId root, VertexId x, std::vector<std::uint32_t>& steps) const;
+};
 
 // Context of the corner order: the exact orientation sign of the canonical tet at this level
 // (0 negative, 1 flat or not finite, 2 positive).

@@ -1,4 +1,4 @@
-// The ptet archive, format version 1: spec/FORMAT.md.
+// The ptet archive, format version 2 (the writer; the reader reads 1 and 2): spec/FORMAT.md.
 #include "format/archive.h"
 
 #include "codec/bytes.h"
@@ -185,7 +185,8 @@ void write_field_datasets(const h5::Group& g, const std::string& prefix, const s
     }
 }
 
-void write_vtkhdf(const h5::Group& root, const TetMesh& m) {
+// With `base` (the preview is level 0) the arrays /base holds already are linked, not copied.
+void write_vtkhdf(const h5::Group& root, const TetMesh& m, const h5::Group* base) {
     const h5::Group g = root.create_group("VTKHDF");
     g.set_attribute<std::int64_t>("Version", std::vector<std::int64_t>{1, 0});
     g.set_string_attribute("Type", "UnstructuredGrid");
@@ -196,19 +197,35 @@ void write_vtkhdf(const h5::Group& root, const TetMesh& m) {
     std::vector<double> points;
     points.reserve(m.points.size() * 3);
     for (const auto& p : m.points) points.insert(points.end(), p.begin(), p.end());
-    g.write("Points", points, 3);
+    if (base) {
+        g.link("Points", *base, "points");
+    } else {
+        g.write("Points", points, 3);
+    }
     std::vector<std::int64_t> connectivity, offsets{0};
     for (const auto& tet : m.tets) {
         connectivity.insert(connectivity.end(), tet.begin(), tet.end());
         offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
     }
-    g.write("Connectivity", connectivity);
+    if (base) {
+        g.link("Connectivity", *base, "tets");
+    } else {
+        g.write("Connectivity", connectivity);
+    }
     g.write("Offsets", offsets);
     g.write("Types", std::vector<std::uint8_t>(m.tets.size(), 10));  // VTK_TETRA
-    const h5::Group pd = g.create_group("PointData");
-    for (const auto& f : m.point_fields) pd.write(f.name, f.values, f.components > 1 ? static_cast<std::uint64_t>(f.components) : 0);
-    const h5::Group cd = g.create_group("CellData");
-    for (const auto& f : m.cell_fields) cd.write(f.name, f.values, f.components > 1 ? static_cast<std::uint64_t>(f.components) : 0);
+    const auto write_fields = [&](const h5::Group& group, const std::vector<Field>& fields, const char* base_prefix) {
+        for (std::size_t i = 0; i < fields.size(); ++i) {
+            const Field& f = fields[i];
+            if (base) {
+                group.link(f.name, *base, base_prefix + std::to_string(i));
+            } else {
+                group.write(f.name, f.values, f.components > 1 ? static_cast<std::uint64_t>(f.components) : 0);
+            }
+        }
+    };
+    write_fields(g.create_group("PointData"), m.point_fields, "point_field_");
+    write_fields(g.create_group("CellData"), m.cell_fields, "cell_field_");
 }
 
 std::vector<std::size_t> checkpoint_levels(const Progressive& p, const ArchiveOptions& o) {
@@ -252,6 +269,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     layout.cell_columns = q.cell;
     const codec::ChunkEncoder encoder(p, layout);
     ReplayState state = encoder.initial_state();
+    const std::vector<Tet> level0 = state.tets;
 
     AtomicFile out(path);
     h5::File file = h5::File::create(out.temp_path());
@@ -333,9 +351,10 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
             base.write("point_field_" + std::to_string(f), values, comps > 1 ? static_cast<std::uint64_t>(comps) : 0);
             o += static_cast<std::size_t>(comps);
         }
-        std::vector<std::int32_t> tets;
+        // Flat, as VTK's Connectivity, so that a level-0 preview shares it.
+        std::vector<std::int64_t> tets;
         for (const Tet& t : state.tets) tets.insert(tets.end(), t.begin(), t.end());
-        base.write("tets", tets, 4);
+        base.write("tets", tets);
         std::vector<Field> base_cells;
         o = 0;
         for (const auto& f : p.mesh.cell_fields) {
@@ -378,7 +397,12 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
                                    p.level_tets[k1] - p.level_tets[k0]});
         stream.insert(stream.end(), chunk.begin(), chunk.end());
         if (std::binary_search(cp_levels.begin(), cp_levels.end(), k1)) {
-            checkpoints.push_back(codec::encode_checkpoint(state.tets, state.vertex_count()));
+            codec::CheckpointOrigins origins;
+            origins.level0 = &level0;
+            origins.split_parent = &state.split_parent;
+            origins.level_tets = &state.level_tets;
+            origins.base_vertices = p.base_vertices;
+            checkpoints.push_back(codec::encode_checkpoint(state.tets, state.vertex_count(), origins));
         }
     }
     // The replay must have rebuilt the hierarchy exactly.
@@ -465,7 +489,8 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     if (preview_tets < 0) preview_tets = static_cast<std::int64_t>(p.mesh.tets.size() / 100);
     const std::size_t preview_level = level_with_tets(p, preview_tets);
     top.set_attribute<std::int64_t>("preview_level", static_cast<std::int64_t>(preview_level));
-    write_vtkhdf(root, extract_level(p, preview_level));
+    const h5::Group base = top.open_group("base");
+    write_vtkhdf(root, extract_level(p, preview_level), preview_level == 0 ? &base : nullptr);
 
     file.close();
     out.commit();

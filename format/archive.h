@@ -1,7 +1,7 @@
 #pragma once
 // The ptet archive: one HDF5 file holding a whole progressive tetrahedralization, from which
 // any level is extracted by a bounded replay. spec/FORMAT.md is the contract; this is the
-// reader and writer of format version 1.
+// reader and writer of format versions 1 and 2.
 #include "common/error.h"
 #include "mesh/tet_mesh.h"
 #include "progressive/progressive.h"
@@ -14,8 +14,11 @@
 
 namespace ptet {
 
-constexpr int kArchiveFormatMajor = 1;  // a reader refuses any other major version
-constexpr int kArchiveFormatMinor = 0;  // newer minors are read for what this reader knows
+// The writer writes format 2.0 (vsplit stream 2); the reader reads majors 1 and 2 and refuses
+// any other. Newer minors are read for what this reader knows.
+constexpr int kArchiveFormatMajor = 2;
+constexpr int kArchiveFormatMinor = 0;
+constexpr int kFirstArchiveFormatMajor = 1;
 
 struct ArchiveOptions {
     std::string creator = "ptet 0.1.0";

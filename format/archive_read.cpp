@@ -1,4 +1,4 @@
-// Reading a ptet archive (format version 1, spec/FORMAT.md): open, level queries, extraction
+// Reading a ptet archive (format versions 1 and 2, spec/FORMAT.md): open, level queries, extraction
 // by replay from the nearest checkpoint, verification and the summary.
 #include "codec/decoder.h"
 #include "common/error.h"
@@ -46,10 +46,13 @@ struct Archive::Impl {
     void run_chunk(ReplayState& state, std::size_t c, std::size_t stop) const;
     void run_to(ReplayState& state, std::size_t level) const;
     ReplayState state_at(std::size_t level) const;
-    std::vector<Tet> checkpoint_tets(std::size_t i) const;
+    // `level0`: the base tets at level 0; `state`: a replay at least at the checkpoint's level.
+    std::vector<Tet> checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const;
 };
 
 namespace {
+
+std::vector<std::int64_t> widen(const std::vector<std::int32_t>& v) { return {v.begin(), v.end()}; }
 
 template <class T>
 std::vector<T> read_checked(const h5::Group& g, const std::string& name, std::uint64_t rows, std::uint64_t width,
@@ -98,9 +101,10 @@ Archive Archive::open(const std::string& path) {
     if (version.size() != 2) m.bad("/ptet@format_version", "expected two integers (major, minor)");
     m.major = version[0];
     m.minor = version[1];
-    if (m.major != kArchiveFormatMajor) {
+    if (m.major < kFirstArchiveFormatMajor || m.major > kArchiveFormatMajor) {
         m.bad("/ptet@format_version", "archive format version " + std::to_string(m.major) + "." + std::to_string(m.minor) +
-                                          "; this reader reads version " + std::to_string(kArchiveFormatMajor) + ".x only");
+                                          "; this reader reads versions " + std::to_string(kFirstArchiveFormatMajor) +
+                                          ".x to " + std::to_string(kArchiveFormatMajor) + ".x only");
     }
     m.input_vertices = scalar_int(top, "input_vertices");
     m.input_tets = scalar_int(top, "input_tets");
@@ -247,13 +251,15 @@ ReplayState Archive::Impl::base_state(bool input_order) const {
         }
         o += comps;
     }
-    const auto tets = read_checked<std::int32_t>(base, "tets", nt, 4, path);
+    // Format 1: i32 [T0 x 4]; format 2: i64 [4 T0], as VTK's Connectivity.
+    const auto tets = major >= 2 ? read_checked<std::int64_t>(base, "tets", 4 * nt, 0, path)
+                                 : widen(read_checked<std::int32_t>(base, "tets", nt, 4, path));
     std::vector<Tet> level0(nt);
     for (std::size_t t = 0; t < nt; ++t) {
         for (int c = 0; c < 4; ++c) {
-            const std::int32_t x = tets[t * 4 + c];
+            const std::int64_t x = tets[t * 4 + c];
             if (x < 0 || x >= base_vertices) fail(path, "/ptet/base/tets", "tet " + std::to_string(t) + " names vertex " + std::to_string(x) + ", outside the base");
-            level0[t][c] = x;
+            level0[t][c] = static_cast<VertexId>(x);
         }
     }
     set_level_tets(s, std::move(level0));
@@ -307,6 +313,8 @@ void Archive::Impl::run_chunk(ReplayState& state, std::size_t c, std::size_t sto
     e.tets = static_cast<std::uint64_t>(chunk(c, kTets));
     e.input_vertices = static_cast<std::uint64_t>(input_vertices);
     e.input_tets = static_cast<std::uint64_t>(input_tets);
+    // Format 1 archives hold stream 1 chunks, format 2 archives stream 2 chunks.
+    e.stream_major = static_cast<std::uint8_t>(major);
     codec::decode_chunk(bytes.data(), bytes.size(), layout, e, state, stop,
                         path + ": /ptet/vsplits chunk " + std::to_string(c));
 }
@@ -318,7 +326,7 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
     }
 }
 
-std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i) const {
+std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const {
     const std::int64_t L = checkpoint_levels[i];
     const std::size_t c = static_cast<std::size_t>(L / splits_per_chunk);
     const std::int64_t tets_at = chunk(c, kFirstTet);
@@ -329,8 +337,13 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i) const {
     if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(crc[i]) || crc[i] < 0 || crc[i] > 0xFFFFFFFFll) {
         fail(path, "/ptet/checkpoints/" + name, "CRC32 mismatch: the checkpoint is damaged");
     }
+    codec::CheckpointOrigins origins;
+    origins.level0 = &level0;
+    origins.split_parent = &state.split_parent;
+    origins.level_tets = &state.level_tets;
+    origins.base_vertices = static_cast<VertexId>(base_vertices);
     return codec::decode_checkpoint(bytes.data(), bytes.size(), static_cast<std::uint64_t>(tets_at),
-                                    static_cast<VertexId>(base_vertices + L), path + ": /ptet/checkpoints/" + name);
+                                    static_cast<VertexId>(base_vertices + L), origins, path + ": /ptet/checkpoints/" + name);
 }
 
 ReplayState Archive::Impl::state_at(std::size_t level) const {
@@ -342,10 +355,11 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
     if (cp < checkpoint_levels.size()) {
         // Values (cheap) up to the checkpoint, then its tets, then the full replay.
         s.topology = false;
+        const std::vector<Tet> level0 = std::move(s.tets);
         s.tets.clear();
         s.incident.clear();
         run_to(s, static_cast<std::size_t>(checkpoint_levels[cp]));
-        set_level_tets(s, checkpoint_tets(cp));
+        set_level_tets(s, checkpoint_tets(cp, level0, s));
         s.topology = true;
     }
     run_to(s, level);
@@ -498,9 +512,10 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     if (bad_chunks == 0) {
         replayed = attempt("decoding every chunk from the base", [&] {
             ReplayState s = m.base_state(true);
+            const std::vector<Tet> level0 = s.tets;
             for (std::size_t i = 0; i < m.checkpoint_levels.size(); ++i) {
                 m.run_to(s, static_cast<std::size_t>(m.checkpoint_levels[i]));
-                const std::vector<Tet> cp = m.checkpoint_tets(i);
+                const std::vector<Tet> cp = m.checkpoint_tets(i, level0, s);
                 if (cp != s.tets) {
                     fail(m.path, "/ptet/checkpoints/tets_" + std::to_string(i),
                          "checkpoint of level " + std::to_string(m.checkpoint_levels[i]) + " differs from the replay");
@@ -597,14 +612,15 @@ ArchiveSummary Archive::summary() const {
     s.error_bounds = m.vertex_bounds;
     for (const auto& f : m.point_fields) s.fields.push_back({f.name, f.components, false});
     for (const auto& f : m.cell_fields) s.fields.push_back({f.name, f.components, true});
-    const auto group_bytes = [&](const h5::Group& g) {
+    // Datasets of the preview linked to /base (a level-0 preview) are counted with the base.
+    const auto group_bytes = [&](const h5::Group& g, bool skip_shared = false) {
         std::uint64_t total = 0;
         for (const auto& name : g.member_names()) {
             const htri_t is_group = H5Lexists(g.id(), name.c_str(), H5P_DEFAULT) > 0 ? 1 : 0;
             (void)is_group;
             H5O_info_t info;
             if (H5Oget_info_by_name2(g.id(), name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) continue;
-            if (info.type == H5O_TYPE_DATASET) total += g.open_dataset(name).storage_size();
+            if (info.type == H5O_TYPE_DATASET && !(skip_shared && info.rc > 1)) total += g.open_dataset(name).storage_size();
         }
         return total;
     };
@@ -613,7 +629,8 @@ ArchiveSummary Archive::summary() const {
     s.checkpoint_bytes = group_bytes(top.open_group("checkpoints"));
     s.index_bytes = group_bytes(top.open_group("levels")) + top.open_group("vsplits").open_dataset("chunks").storage_size();
     const h5::Group vtk = m.file.root().open_group("VTKHDF");
-    s.preview_bytes = group_bytes(vtk) + group_bytes(vtk.open_group("PointData")) + group_bytes(vtk.open_group("CellData"));
+    s.preview_bytes = group_bytes(vtk, true) + group_bytes(vtk.open_group("PointData"), true) +
+                      group_bytes(vtk.open_group("CellData"), true);
     const auto sb = top.open_group("vsplits").attribute<std::int64_t>("section_bytes");
     for (auto b : sb) s.vsplit_section_bytes.push_back(static_cast<std::uint64_t>(b));
     struct stat st;

@@ -174,6 +174,11 @@ void Group::write_raw(const std::string& name, hid_t file_type, hid_t memory_typ
     }
 }
 
+void Group::link(const std::string& name, const Group& from, const std::string& from_name) const {
+    check(H5Lcreate_hard(from.id(), from_name.c_str(), handle_.id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), file_,
+          child(name), "cannot link a dataset");
+}
+
 Dataset Group::open_dataset(const std::string& name) const {
     if (!exists(name)) fail(file_, child(name), "expected a dataset, found nothing");
     const hid_t id = H5Dopen2(handle_.id(), name.c_str(), H5P_DEFAULT);

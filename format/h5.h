@@ -114,6 +114,8 @@ public:
         write_raw(name, Type<T>::file(), Type<T>::memory(), data.data(), data.size(), width, options);
     }
     Dataset open_dataset(const std::string& name) const;
+    // A second name for dataset `from_name` of `from`: one object, stored once.
+    void link(const std::string& name, const Group& from, const std::string& from_name) const;
 
     // Attributes: scalars, small arrays and fixed-length ASCII strings.
     template <class T>

@@ -123,10 +123,20 @@ TEST_CASE("a chunk of another stream major version is refused", "[archive][damag
     codec::ReplayState s = encoder.initial_state();
     const codec::ReplayState start = s;
     std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
-    chunk[4] = 2;
+    // A chunk the archive says is of stream 1 but is of stream 2.
+    codec::ChunkExpect old = expect_of(p);
+    old.stream_major = 1;
     codec::ReplayState t = start;
+    CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, old, t, p.splits(), "chunk"),
+                      Catch::Contains("archive of stream 1.x"));
+    chunk[4] = 3;
+    t = start;
     CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), t, p.splits(), "chunk"),
-                      Catch::Contains("version 2.0"));
+                      Catch::Contains("version 3.0"));
+    chunk[4] = 0;
+    t = start;
+    CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), t, p.splits(), "chunk"),
+                      Catch::Contains("version 0.0"));
 }
 
 TEST_CASE("flipped bytes anywhere in an archive give an error or the right mesh", "[archive][damage]") {
@@ -233,11 +243,15 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
                 H5Gclose(g);
             };
         };
-        const std::string major = modify("v2.ptet.h5", set_version(2, 0));
-        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 2.0"));
-        const std::string minor = modify("v1_9.ptet.h5", set_version(1, 9));
+        const std::string major = modify("v3.ptet.h5", set_version(3, 0));
+        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 3.0"));
+        const std::string minor = modify("v2_9.ptet.h5", set_version(2, 9));
         const Archive a = open_archive(minor);
         CHECK(identical(a.extract(a.finest_level()), restore_input(p)));
+        // Format 1 names stream-1 chunks and a flat i32 /base/tets: a format-2 file relabelled 1
+        // is refused, not misread.
+        const std::string older = modify("v1_0.ptet.h5", set_version(1, 0));
+        CHECK_THROWS_AS(open_archive(older).extract(a.finest_level()), Error);
     }
     SECTION("a file that is no archive") {
         test::write_text(dir.file("text.ptet.h5"), "not hdf5 at all");
@@ -251,18 +265,18 @@ TEST_CASE("every truncation of a checkpoint stream is refused, flips never crash
     const TetMesh level = extract_level(p, 10);
     const auto vertices = static_cast<VertexId>(level.points.size());
     const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(level.tets, vertices);
-    CHECK(codec::decode_checkpoint(bytes.data(), bytes.size(), level.tets.size(), vertices, "cp") == level.tets);
+    CHECK(codec::decode_checkpoint(bytes.data(), bytes.size(), level.tets.size(), vertices, {}, "cp") == level.tets);
     for (std::size_t n = 0; n < bytes.size(); ++n) {
         INFO("truncated to " << n << " of " << bytes.size() << " bytes");
-        CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), n, level.tets.size(), vertices, "cp"), Error);
+        CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), n, level.tets.size(), vertices, {}, "cp"), Error);
     }
-    CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), bytes.size(), level.tets.size() + 1, vertices, "cp"), Error);
+    CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), bytes.size(), level.tets.size() + 1, vertices, {}, "cp"), Error);
     std::mt19937 rng(5);
     for (int trial = 0; trial < 300; ++trial) {
         std::vector<std::uint8_t> bad = bytes;
         bad[rng() % bad.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
         try {
-            const auto tets = codec::decode_checkpoint(bad.data(), bad.size(), level.tets.size(), vertices, "cp");
+            const auto tets = codec::decode_checkpoint(bad.data(), bad.size(), level.tets.size(), vertices, {}, "cp");
             for (const Tet& t : tets) {
                 for (VertexId x : t) REQUIRE((x >= 0 && x < vertices));
             }

@@ -1,7 +1,8 @@
 // Golden archives, kept forever (STYLE.md 9): each format version's file must still decode
-// to its mesh. tests/data/golden/cube2-endpoint-v1.ptet.h5 and cube2-midpoint-v1.ptet.h5 are
-// format 1.0 archives of fielded_cube(2) after the collapses below; the hidden test case
-// "[.golden-writer]" made them once. Never regenerate a frozen file: add new ones instead.
+// to its mesh. tests/data/golden/cube2-{endpoint,midpoint}-v1.ptet.h5 are format 1.0 archives
+// and cube2-{endpoint,midpoint}-v2.ptet.h5 format 2.0 archives of fielded_cube(2) after the
+// collapses below; the hidden test case "[.golden-writer]" made them once, each with the writer
+// of its version. Never regenerate a frozen file: add new ones instead.
 #include "format/archive.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
@@ -58,9 +59,9 @@ std::uint64_t fingerprint(const TetMesh& m) {
     return h;
 }
 
-std::string golden_path(Placement placement) {
+std::string golden_path(Placement placement, int version = 1) {
     return test::data_path(std::string("golden/cube2-") + (placement == Placement::midpoint ? "midpoint" : "endpoint") +
-                           "-v1.ptet.h5");
+                           "-v" + std::to_string(version) + ".ptet.h5");
 }
 
 }  // namespace
@@ -87,6 +88,29 @@ TEST_CASE("golden archives of format 1.0 still decode to their meshes", "[archiv
     CHECK(archive.verify(&input).ok());
 }
 
+TEST_CASE("golden archives of format 2.0 still decode to their meshes", "[archive][golden]") {
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const TetMesh input = test::fielded_cube(2);
+    const Progressive p = build_progressive(input, golden_sequence(input, placement));
+    const Archive archive = open_archive(golden_path(placement, 2));
+    const ArchiveSummary s = archive.summary();
+    CHECK(s.version_major == 2);
+    CHECK(s.version_minor == 0);
+    CHECK(!s.checkpoint_levels.empty());  // checkpoint 2 is covered too
+    REQUIRE(archive.levels() == p.finest_level() + 1);
+    for (std::size_t level = 0; level <= p.finest_level(); ++level) {
+        INFO("level " << level);
+        CHECK(first_difference(archive.extract_renumbered(level), extract_level(p, level)) == "");
+    }
+    const TetMesh finest = archive.extract(archive.finest_level());
+    CHECK(first_difference(finest, input) == "");
+    // The same meshes as the format 1.0 files: the same frozen fingerprints.
+    const std::uint64_t base = fingerprint(archive.extract(0));
+    CHECK(base == (placement == Placement::endpoint ? 0x23b2d06b5c85ff34ull : 0x8bed4f467b8e1d21ull));
+    CHECK(fingerprint(finest) == 0x19a77a77193d8314ull);
+    CHECK(archive.verify(&input).ok());
+}
+
 TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]") {
     for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
         const TetMesh input = test::fielded_cube(2);
@@ -97,6 +121,6 @@ TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]
         o.splits_per_chunk = 5;
         o.checkpoint_fractions = {0.5};
         o.preview_tets = 10;
-        write_archive(golden_path(placement), p, o);
+        write_archive(golden_path(placement, kArchiveFormatMajor), p, o);
     }
 }
