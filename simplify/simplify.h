@@ -33,7 +33,7 @@ struct SimplifyOptions {
     double w_field = 100;  // field quadric error (field_quadrics.h) / its mean over input edges
     double w_grad = 1.0;   // eq. 5: field difference along the edge / field range
     double w_vol = 1.0;    // eq. 6: volume change / mean input tet volume
-    double w_equi = 0.5;   // eq. 7: change of edge-length spread / mean squared input edge length
+    double w_equi = 0;     // eq. 7: change of edge-length spread / mean squared input edge length (off: README.md)
     double w_len = 0.25;   // edge length / mean input edge length
 
     Placement placement = Placement::endpoint;

@@ -195,7 +195,7 @@ Subcommand add_simplify_command(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--w-grad", o.w_grad, "weight of the field gradient term (default 1)")->check(CLI::NonNegativeNumber);
     sub->add_option("--w-vol", o.w_vol, "weight of the volume change term (default 1)")->check(CLI::NonNegativeNumber);
-    sub->add_option("--w-equi", o.w_equi, "weight of the edge-length spread term (default 0.5)")
+    sub->add_option("--w-equi", o.w_equi, "weight of the edge-length spread term, eq. 7 (default 0)")
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--w-len", o.w_len, "weight of the edge length term (default 0.25)")->check(CLI::NonNegativeNumber);
     sub->add_flag("--allow-dents", o.allow_dents, "let boundary vertices collapse onto interior ones (the paper's dent)");

@@ -184,7 +184,7 @@ TEST_CASE("intersection: a collapse that would push the boundary through itself 
 TEST_CASE("refusals are counted and the stop reason reported", "[simplify][refusal]") {
     SimplifyOptions o;
     o.keep_ratio = 0;
-    const auto r = simplify(test::cube_of_tets(3), o);
+    const auto r = simplify(test::cube_of_tets(4), o);
     CHECK(r.stats.stop == StopReason::no_legal_collapse);
     // Static refusals count the input edges no direction of which is allowed.
     CHECK(r.stats.refusals[static_cast<int>(Refusal::interior_edge_between_boundary_vertices)] > 0);
