@@ -1,7 +1,8 @@
 #pragma once
 // The input ids not yet given to any vertex (or tet) of the replay. Stream 2 codes an input id
 // by its rank among the free ones, so ids already taken cost no code space (spec/FORMAT.md,
-// "Ranks"). A Fenwick tree of free counts: rank, select and take in O(log n).
+// "Ranks"). One bit per id, and a Fenwick tree of the free counts of 256-id blocks: the tree
+// is small enough to stay in cache, so rank, select and take cost a few cache lines each.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -14,52 +15,82 @@ public:
     // All of [0, n) free.
     void reset(std::size_t n) {
         size_ = n;
-        ready_ = true;
         free_ = n;
-        tree_.assign(n + 1, 0);
-        for (std::size_t i = 1; i <= n; ++i) {
-            tree_[i] += 1;
-            const std::size_t up = i + (i & (~i + 1));
-            if (up <= n) tree_[up] += tree_[i];
+        ready_ = true;
+        words_.assign((n + 63) / 64, ~std::uint64_t(0));
+        if (n % 64 != 0) words_.back() = (std::uint64_t(1) << (n % 64)) - 1;
+        const std::size_t blocks = (words_.size() + kBlockWords - 1) / kBlockWords;
+        tree_.assign(blocks + 1, 0);
+        for (std::size_t b = 0; b < blocks; ++b) {
+            std::uint32_t count = 0;
+            for (std::size_t w = b * kBlockWords; w < words_.size() && w < (b + 1) * kBlockWords; ++w) count += popcount(words_[w]);
+            tree_[b + 1] += count;
+            const std::size_t up = (b + 1) + ((b + 1) & (~(b + 1) + 1));
+            if (up <= blocks) tree_[up] += tree_[b + 1];
         }
+        top_ = 1;
+        while (top_ * 2 <= blocks) top_ *= 2;
     }
     std::size_t size() const { return size_; }
     std::size_t free_count() const { return free_; }
     // Free ids below x (x <= size()).
     std::size_t rank(std::size_t x) const {
+        const std::size_t word = x / 64, block = word / kBlockWords;
         std::size_t r = 0;
-        for (std::size_t i = x; i > 0; i -= i & (~i + 1)) r += tree_[i];
+        for (std::size_t i = block; i > 0; i -= i & (~i + 1)) r += tree_[i];
+        for (std::size_t w = block * kBlockWords; w < word; ++w) r += popcount(words_[w]);
+        if (x % 64 != 0) r += popcount(words_[word] & ((std::uint64_t(1) << (x % 64)) - 1));
         return r;
     }
-    bool is_free(std::size_t x) const { return rank(x + 1) - rank(x) == 1; }
+    bool is_free(std::size_t x) const { return (words_[x / 64] >> (x % 64)) & 1u; }
     // The free id with exactly r free ids below it (r < free_count()).
     std::size_t select(std::size_t r) const {
-        std::size_t pos = 0;
-        std::size_t step = 1;
-        while (step * 2 <= size_) step *= 2;
-        for (; step > 0; step /= 2) {
-            if (pos + step <= size_ && tree_[pos + step] <= r) {
-                pos += step;
-                r -= tree_[pos];
+        std::size_t block = 0;  // blocks before the one holding the id
+        for (std::size_t step = top_; step > 0; step /= 2) {
+            if (block + step < tree_.size() && tree_[block + step] <= r) {
+                block += step;
+                r -= tree_[block];
             }
         }
-        return pos;  // 0-based: the (pos + 1)-th position holds the id
+        std::size_t w = block * kBlockWords;
+        for (;; ++w) {
+            const std::size_t c = popcount(words_[w]);
+            if (r < c) break;
+            r -= c;
+        }
+        std::uint64_t bits = words_[w];
+        for (; r > 0; --r) bits &= bits - 1;  // drop the r lowest free ids of the word
+        return w * 64 + static_cast<std::size_t>(lowest_bit(bits));
     }
     // Marks free id x as taken (x < size(), is_free(x)), or a taken one as free again.
     void take(std::size_t x) {
-        for (std::size_t i = x + 1; i <= size_; i += i & (~i + 1)) --tree_[i];
+        words_[x / 64] &= ~(std::uint64_t(1) << (x % 64));
+        for (std::size_t i = x / 64 / kBlockWords + 1; i < tree_.size(); i += i & (~i + 1)) --tree_[i];
         --free_;
     }
     void give_back(std::size_t x) {
-        for (std::size_t i = x + 1; i <= size_; i += i & (~i + 1)) ++tree_[i];
+        words_[x / 64] |= std::uint64_t(1) << (x % 64);
+        for (std::size_t i = x / 64 / kBlockWords + 1; i < tree_.size(); i += i & (~i + 1)) ++tree_[i];
         ++free_;
     }
 
 private:
+    static constexpr std::size_t kBlockWords = 4;
+    // Bit counting without a library call (the baseline x86-64 target has no popcnt).
+    static std::uint32_t popcount(std::uint64_t v) {
+        v = v - ((v >> 1) & 0x5555555555555555ull);
+        v = (v & 0x3333333333333333ull) + ((v >> 2) & 0x3333333333333333ull);
+        v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+        return static_cast<std::uint32_t>((v * 0x0101010101010101ull) >> 56);
+    }
+    static int lowest_bit(std::uint64_t v) { return __builtin_ctzll(v); }
+
     std::size_t size_ = 0;
     std::size_t free_ = 0;
+    std::size_t top_ = 1;
     bool ready_ = false;
-    std::vector<std::uint32_t> tree_;
+    std::vector<std::uint64_t> words_;
+    std::vector<std::uint32_t> tree_;  // Fenwick tree over the blocks' free counts, 1-based
 };
 
 }  // namespace ptet::codec

@@ -96,13 +96,11 @@ public:
     }
     std::uint32_t direct(int count) {
         std::uint32_t value = 0;
+        // Without branches: these bits are noise, a branch on them would mispredict half the time.
         for (int i = 0; i < count; ++i) {
             range_ >>= 1;
-            std::uint32_t b = 0;
-            if (code_ >= range_) {
-                code_ -= range_;
-                b = 1;
-            }
+            const std::uint32_t b = code_ >= range_ ? 1u : 0u;
+            code_ -= range_ & (0u - b);
             value = (value << 1) | b;
             normalize();
         }

@@ -87,7 +87,21 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
         keys.push_back((l0 << 42) | (l2 << 21) | i);
         keys.push_back((l1 << 42) | (l2 << 21) | i);
     }
-    std::sort(keys.begin(), keys.end());
+    // Sorted as the packed keys would sort, in linear time: by b, then stably by a (keys are made
+    // in increasing tet order, so equal edges keep it). Counting sorts over the local indices.
+    {
+        constexpr std::uint64_t kLocalMask = (std::uint64_t(1) << 21) - 1;
+        auto& counts = star.scratch_radix;
+        auto& sorted = star.scratch_sorted;
+        sorted.resize(keys.size());
+        for (const int shift : {21, 42}) {
+            counts.assign(star.link_vertices.size() + 1, 0);
+            for (std::uint64_t k : keys) ++counts[((k >> shift) & kLocalMask) + 1];
+            for (std::size_t i = 1; i < counts.size(); ++i) counts[i] += counts[i - 1];
+            for (std::uint64_t k : keys) sorted[static_cast<std::size_t>(counts[(k >> shift) & kLocalMask]++)] = k;
+            keys.swap(sorted);
+        }
+    }
     star.edges.clear();
     star.edge_begin.clear();
     star.edge_tets.clear();

@@ -83,7 +83,8 @@ struct Star {
     std::vector<int> order;                      // breadth-first over shared faces
     std::vector<VertexId> link_vertices;         // sorted, unique
     // Buffers reused from split to split.
-    std::vector<std::uint64_t> scratch_keys;
+    std::vector<std::uint64_t> scratch_keys, scratch_sorted;
+    std::vector<int> scratch_radix;
     std::vector<int> scratch_count;
     std::vector<char> scratch_seen;
     std::vector<unsigned> stamp;  // per vertex: the generation that last saw it in a link

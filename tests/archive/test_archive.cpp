@@ -8,9 +8,11 @@
 
 #include <vtkHDFReader.h>
 #include <vtkNew.h>
+#include <vtkCellData.h>
 #include <vtkPointData.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace ptet;
@@ -160,4 +162,44 @@ TEST_CASE("VTK's vtkHDFReader opens the preview level", "[archive]") {
     grid->GetPoint(1, q);
     CHECK(q[0] == level.points[1][0]);
     CHECK(q[2] == level.points[1][2]);
+}
+
+TEST_CASE("a level-0 preview shares the base's datasets and VTK reads it", "[archive]") {
+    const Progressive p = test::random_progressive(4, 60, 21);
+    test::ScratchDir dir("archive");
+    ArchiveOptions o = small_chunks(16);
+    o.preview_tets = 0;  // level 0
+    write_archive(dir.file("a.ptet.h5"), p, o);
+    o.preview_tets = static_cast<std::int64_t>(p.mesh.tets.size());  // the finest level: nothing shared
+    write_archive(dir.file("b.ptet.h5"), p, o);
+    const Archive archive = open_archive(dir.file("a.ptet.h5"));
+    const ArchiveSummary s = archive.summary();
+    REQUIRE(s.preview_level == 0);
+    // Only the offsets, types and counts are the preview's own.
+    CHECK(s.preview_bytes < 200);
+    CHECK(s.file_bytes < open_archive(dir.file("b.ptet.h5")).summary().file_bytes);
+    check_every_level(archive, p);
+    CHECK(archive.verify().ok());
+
+    const TetMesh level = extract_level(p, 0);
+    vtkNew<vtkHDFReader> reader;
+    reader->SetFileName(dir.file("a.ptet.h5").c_str());
+    reader->Update();
+    auto* grid = vtkUnstructuredGrid::SafeDownCast(reader->GetOutputDataObject(0));
+    REQUIRE(grid != nullptr);
+    REQUIRE(grid->GetNumberOfPoints() == static_cast<vtkIdType>(level.points.size()));
+    REQUIRE(grid->GetNumberOfCells() == static_cast<vtkIdType>(level.tets.size()));
+    for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
+        vtkIdType n = 0;
+        const vtkIdType* ids = nullptr;
+        grid->GetCellPoints(c, n, ids);
+        REQUIRE(n == 4);
+        for (int i = 0; i < 4; ++i) CHECK(ids[i] == level.tets[static_cast<std::size_t>(c)][i]);
+    }
+    REQUIRE(grid->GetPointData()->GetArray("velocity") != nullptr);
+    const auto velocity = std::find_if(level.point_fields.begin(), level.point_fields.end(),
+                                       [](const Field& f) { return f.name == "velocity"; });
+    REQUIRE(velocity != level.point_fields.end());
+    CHECK(grid->GetPointData()->GetArray("velocity")->GetComponent(2, 1) == velocity->values[2 * 3 + 1]);
+    REQUIRE(grid->GetCellData()->GetNumberOfArrays() == static_cast<int>(level.cell_fields.size()));
 }

@@ -284,3 +284,88 @@ TEST_CASE("every truncation of a checkpoint stream is refused, flips never crash
         }
     }
 }
+
+TEST_CASE("checkpoint 2 corners coded from their origins: truncations refused and flips never crash", "[archive][damage]") {
+    const Progressive p = test::random_progressive(3, 40, 9, Placement::midpoint);
+    const codec::ChunkEncoder encoder(p, lossless_layout(p));
+    codec::ReplayState s = encoder.initial_state();
+    const std::vector<Tet> level0 = s.tets;
+    encoder.encode(s, 25);
+    codec::CheckpointOrigins origins;
+    origins.level0 = &level0;
+    origins.split_parent = &s.split_parent;
+    origins.level_tets = &s.level_tets;
+    origins.base_vertices = p.base_vertices;
+    const VertexId vertices = s.vertex_count();
+    const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(s.tets, vertices, origins);
+    CHECK(bytes[4] == 2);
+    CHECK(codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), vertices, origins, "cp") == s.tets);
+    // The origins pay: without them every changed corner is a vertex id.
+    CHECK(bytes.size() < codec::encode_checkpoint(s.tets, vertices).size());
+    // Without the origins the reader cannot follow them.
+    CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), vertices, {}, "cp"), Error);
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+        INFO("truncated to " << n << " of " << bytes.size() << " bytes");
+        CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), n, s.tets.size(), vertices, origins, "cp"), Error);
+    }
+    std::mt19937 rng(11);
+    int refused = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        std::vector<std::uint8_t> bad = bytes;
+        bad[6 + rng() % (bad.size() - 6)] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+        try {
+            const auto tets = codec::decode_checkpoint(bad.data(), bad.size(), s.tets.size(), vertices, origins, "cp");
+            for (const Tet& t : tets) {
+                for (VertexId x : t) REQUIRE((x >= 0 && x < vertices));
+            }
+        } catch (const Error&) {
+            ++refused;
+        }
+    }
+    CHECK(refused > 0);
+}
+
+TEST_CASE("free input ids: rank and select agree with a sorted list", "[archive]") {
+    std::mt19937 rng(3);
+    for (std::size_t n : {1u, 2u, 7u, 64u, 100u, 513u, 1500u}) {
+        codec::FreeIds free;
+        free.reset(n);
+        std::vector<std::size_t> list(n);
+        for (std::size_t i = 0; i < n; ++i) list[i] = i;
+        while (!list.empty()) {
+            bool same = true;
+            for (std::size_t x = 0; x <= n; ++x) {
+                same = same && free.rank(x) == static_cast<std::size_t>(std::lower_bound(list.begin(), list.end(), x) - list.begin());
+                same = same && (x == n || free.is_free(x) == std::binary_search(list.begin(), list.end(), x));
+            }
+            for (std::size_t r = 0; r < list.size(); ++r) same = same && free.select(r) == list[r];
+            REQUIRE(same);
+            const std::size_t r = rng() % list.size();
+            free.take(list[r]);
+            if (rng() % 4 == 0) {
+                free.give_back(list[r]);
+            } else {
+                list.erase(list.begin() + static_cast<std::ptrdiff_t>(r));
+            }
+            REQUIRE(free.free_count() == list.size());
+        }
+    }
+}
+
+TEST_CASE("a chunk decoded part way leaves the ids of the later splits free", "[archive][damage]") {
+    const Progressive p = test::random_progressive(2, 14, 3);
+    const codec::StreamLayout layout = lossless_layout(p);
+    const codec::ChunkEncoder encoder(p, layout);
+    codec::ReplayState s = encoder.initial_state();
+    const codec::ReplayState start = s;
+    const std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
+    for (std::size_t stop = 0; stop <= p.splits(); ++stop) {
+        codec::ReplayState t = start;
+        t.input_order = true;
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), t, stop, "chunk");
+        CHECK(t.level == stop);
+        CHECK(t.free_vertex_ids.free_count() == p.mesh.points.size() - static_cast<std::size_t>(t.vertex_count()));
+        for (VertexId x = 0; x < t.vertex_count(); ++x) CHECK(!t.free_vertex_ids.is_free(static_cast<std::size_t>(t.input_vertex[x])));
+        CHECK(t.free_tet_ids.free_count() == p.mesh.tets.size() - t.input_tet.size());
+    }
+}
