@@ -28,7 +28,8 @@ double length_spread(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3&
 }  // namespace
 
 CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
-    : w_field_(options.w_field), w_grad_(options.w_grad), w_vol_(options.w_vol), w_equi_(options.w_equi), w_len_(options.w_len) {
+    : w_field_(options.w_field), w_grad_(options.w_grad), w_vol_(options.w_vol), w_equi_(options.w_equi),
+      w_len_(options.w_len) {
     std::vector<const Field*> chosen;
     if (options.fields.empty()) {
         for (const auto& f : input.point_fields) chosen.push_back(&f);
