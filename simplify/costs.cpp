@@ -212,9 +212,12 @@ double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge
     cost += w_vol_ * std::abs(volume_change) * inverse_mean_volume_;
     cost += w_equi_ * spread_change * inverse_mean_squared_edge_;
     cost += w_len_ * std::sqrt(squared_distance(P[removed], P[kept])) * inverse_mean_edge_;
-    // Per tet the collapse removes: targets count tets, so of two collapses with the same cost
-    // the one that gets further towards the target goes first.
-    return cost / static_cast<double>(std::max<std::size_t>(1, edge.shared.size()));
+    // Divided by the square of the tets the collapse removes. Targets count tets: once per tet
+    // makes the order go furthest towards the target for the least cost, and the second factor
+    // favours collapses that remove many tets per vertex, which leaves more vertices to carry the
+    // field at a given tet count (simplify/README.md has the measurements).
+    const double removed_tets = static_cast<double>(std::max<std::size_t>(1, edge.shared.size()));
+    return cost / (removed_tets * removed_tets);
 }
 
 }  // namespace ptet

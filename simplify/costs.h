@@ -9,7 +9,8 @@
 //                                                    σ on squared lengths, see costs.cpp)
 //        + w_len  * |a - b| / mean input edge length
 //
-// The sum is divided by the number of tets the collapse removes (the tets around the edge).
+// The sum is divided by the square of the number of tets the collapse removes (the tets around
+// the edge): see costs.cpp.
 //
 // Vector fields: each component is scaled by its own range, and the field contributes the root
 // mean square of its scaled component differences, so a 3-vector weighs as much as a scalar.
