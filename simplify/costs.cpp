@@ -145,7 +145,10 @@ double CollapseCost::inverse_mean_edge_error(const TetMesh& input) const {
 void CollapseCost::fitted_values(VertexId removed, VertexId kept, const Vec3& position, double* out) const {
     std::copy_n(values_of(kept), width_, out);
     quadrics_.fit(removed, kept, position, out);
-    for (int c = 0; c < width_; ++c) out[c] = std::min(max_[c], std::max(min_[c], out[c]));
+    // Within the input's range; constant or non-finite components (scale 0) were left alone.
+    for (int c = 0; c < width_; ++c) {
+        if (inverse_range_[c] != 0) out[c] = std::min(max_[c], std::max(min_[c], out[c]));
+    }
 }
 
 double CollapseCost::field_error_term(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) const {

@@ -107,3 +107,24 @@ TEST_CASE("fitted placement keeps coordinates and fits values within the input's
     }
     CHECK(changed > 0);  // the field (x + 2y^2 + 3z) is curved in y: some values are refitted
 }
+
+TEST_CASE("fitted placement leaves constant fields and fields not driving the cost alone", "[simplify][replay]") {
+    TetMesh input = test::cube_of_tets(4);
+    Field constant{"constant", 1, std::vector<double>(input.points.size(), 2.5)};
+    Field other{"other", 1, {}};
+    for (const auto& p : input.points) other.values.push_back(p[1] * p[1]);
+    input.point_fields.push_back(constant);
+    input.point_fields.push_back(other);
+    SimplifyOptions o;
+    o.keep_ratio = 0.2;
+    o.placement = Placement::fitted;
+    o.fields = {"f", "constant"};
+    const auto s = test::simplify_and_build(input, o);
+    const TetMesh coarse = extract_level(s.progressive, 0);
+    for (std::size_t i = 0; i < coarse.points.size(); ++i) {
+        const VertexId v = s.progressive.input_vertex[i];
+        CHECK(coarse.point_fields[1].values[i] == 2.5);
+        CHECK(coarse.point_fields[2].values[i] == input.point_fields[2].values[v]);
+    }
+    CHECK(first_difference(restore_input(s.progressive), input) == "");
+}
