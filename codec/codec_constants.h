@@ -7,10 +7,11 @@ namespace ptet::codec {
 
 // A chunk starts with these four bytes, then the stream version.
 constexpr std::uint8_t kChunkMagic[4] = {'P', 'T', 'V', 'S'};
-// The writer writes stream 2 (values range coded, input ids as ranks among the free ones); the
-// reader reads 1 (values as deflated byte planes, input ids as differences) and 2, and refuses
-// any other major version. A reader of minor m reads every minor <= m of its majors the same way.
-constexpr std::uint8_t kStreamMajor = 2;
+// The writer writes stream 3; the reader reads 1 (values as deflated byte planes, input ids as
+// differences), 2 (values range coded, input ids as ranks among the free ones) and 3 (as 2, the
+// value differences shifted right by the trailing zero bits they share), and refuses any other
+// major version. A reader of minor m reads every minor <= m of its majors the same way.
+constexpr std::uint8_t kStreamMajor = 3;
 constexpr std::uint8_t kStreamMinor = 0;
 constexpr std::uint8_t kFirstStreamMajor = 1;
 
@@ -40,6 +41,9 @@ enum class ValueCoding : std::uint8_t {
     lossless = 0,   // key = the IEEE-754 bit pattern read as int64
     quantized = 1,  // key = round((x - origin) / step); the value read back is origin + key * step
 };
+
+// Stream 3 value sections start with one shift per model, as this many direct bits.
+constexpr int kValueShiftBits = 6;
 
 // Contexts of the topology models.
 constexpr int kMovedContexts = 10;      // 9 neighbour-count classes + one for a star's first tet

@@ -16,24 +16,29 @@ std::int64_t add_residual(std::int64_t predicted, std::uint64_t residual) {
 }
 
 // The value residuals of one section in coding order: stream 1 inflates its byte planes at
-// once, stream 2 decodes each residual when it is asked for, through the model of its column.
+// once, streams 2 and 3 decode each residual when it is asked for, through the model of its
+// column (stream 3 after the shift of each model).
 class Residuals {
 public:
     Residuals(int major, const std::uint8_t* data, std::size_t size, std::size_t rows, std::size_t width,
               std::size_t models, const std::string& what)
         : v2_(major >= 2), rc_(data, size), models_(v2_ ? models : 0), what_(what) {
+        const bool shifted = major >= 3;
+        empty_ = rows * width == 0;
         if (!v2_) {
             planes_ = unpack_planes(data, size, rows, width, what);
-        } else if (rows * width == 0 && size != 0) {
+        } else if (empty_ && size != 0) {
             throw Error(what + ": expected an empty section, found " + std::to_string(size) + " bytes");
+        } else if (!empty_) {
+            for (std::size_t m = 0; m < models; ++m) shift_.push_back(shifted ? static_cast<int>(rc_.direct(kValueShiftBits)) : 0);
         }
-        empty_ = rows * width == 0;
     }
+    // The zigzagged difference of the next key from its prediction.
     std::uint64_t next(std::size_t model) {
         if (!v2_) return planes_[at_++];
-        std::uint64_t r = 0;
-        if (!models_.column[model].decode(rc_, r)) throw Error(what_ + ": residual longer than 64 bits");
-        return r;
+        std::uint64_t z = 0;
+        if (!models_.column[model].decode(rc_, z)) throw Error(what_ + ": residual longer than 64 bits");
+        return zigzag(static_cast<std::int64_t>(static_cast<std::uint64_t>(unzigzag(z)) << shift_[model]));
     }
     // Stream 2: the section holds exactly what was decoded (stream 1 is checked on inflating).
     bool consistent(bool whole) const {
@@ -46,6 +51,7 @@ private:
     bool empty_ = false;
     RangeDecoder rc_;
     ValueModels models_;
+    std::vector<int> shift_;  // per model (0 in stream 2)
     std::vector<std::uint64_t> planes_;
     std::size_t at_ = 0;
     std::string what_;
@@ -69,7 +75,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         bad("vsplit stream version " + std::to_string(major) + "." + std::to_string(minor) + " in an archive of stream " +
             std::to_string(expect.stream_major) + ".x chunks");
     }
-    const bool v2 = major >= 2;
+    const bool v2 = major >= 2;  // ranks and range-coded values (stream 3 too)
     const std::uint64_t first_split = in.varint(), splits = in.varint(), first_tet = in.varint(), tets = in.varint();
     if (first_split != expect.first_split || splits != expect.splits || first_tet != expect.first_tet ||
         tets != expect.tets) {

@@ -19,9 +19,35 @@ std::size_t cell_width_of(const TetMesh& mesh) {
 
 [[noreturn]] void contract(const std::string& what) { throw std::logic_error("vsplit encoder: " + what); }
 
-std::uint64_t residual(std::int64_t key, std::int64_t predicted) {
-    return zigzag(static_cast<std::int64_t>(static_cast<std::uint64_t>(key) - static_cast<std::uint64_t>(predicted)));
-}
+// A stream 3 value section: the differences are gathered, then coded after one shift per model,
+// the trailing zero bits all of the chunk's differences of that model share (29 for values
+// that were float32, whose low mantissa bits are zero).
+class ValueSectionWriter {
+public:
+    explicit ValueSectionWriter(std::size_t models) : models_(models) {}
+    void add(std::size_t model, std::int64_t key, std::int64_t predicted) {
+        items_.push_back({model, static_cast<std::uint64_t>(key) - static_cast<std::uint64_t>(predicted)});
+    }
+    std::vector<std::uint8_t> finish() {
+        if (items_.empty()) return {};
+        std::vector<int> shift(models_.column.size(), 64);
+        for (const auto& [m, d] : items_) {
+            if (d != 0) shift[m] = std::min(shift[m], __builtin_ctzll(d));
+        }
+        RangeEncoder rc;
+        for (int& s : shift) {
+            if (s == 64) s = 0;  // every difference 0
+            rc.direct(static_cast<std::uint32_t>(s), kValueShiftBits);
+        }
+        // An arithmetic shift: exact, the bits shifted out are zero.
+        for (const auto& [m, d] : items_) models_.column[m].encode(rc, zigzag(static_cast<std::int64_t>(d) >> shift[m]));
+        return rc.finish();
+    }
+
+private:
+    ValueModels models_;
+    std::vector<std::pair<std::size_t, std::uint64_t>> items_;
+};
 
 void put_section(std::vector<std::uint8_t>& out, const std::vector<std::uint8_t>& section) {
     put_varint(out, section.size());
@@ -146,9 +172,9 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     const std::size_t W = vertex_width_, Wc = cell_width_;
     const bool midpoint = kept_vertex_changes(p_.placement);
 
-    RangeEncoder heads_rc, values_rc, topo_rc, cells_rc, order_rc;
+    RangeEncoder heads_rc, topo_rc, order_rc;
     HeadModels heads;
-    ValueModels values(W * (midpoint ? 2 : 1)), cells(Wc);
+    ValueSectionWriter values(W * (midpoint ? 2 : 1)), cells(Wc);
     TopologyModels topo;
     OrderModels order;
     if (!prepare_free_ids(state.free_vertex_ids, p_.mesh.points.size(), state.input_vertex) ||
@@ -196,13 +222,13 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         }
         for (std::size_t c = 0; c < W; ++c) {
             const auto& col = layout_.vertex_columns[c];
-            values.column[c].encode(values_rc, residual(value_key(col, row[c]), value_key(col, u_old[c])));
+            values.add(c, value_key(col, row[c]), value_key(col, u_old[c]));
         }
         if (midpoint) {
             value_at(u, k + 1, u_row.data());
             for (std::size_t c = 0; c < W; ++c) {
                 const auto& col = layout_.vertex_columns[c];
-                values.column[W + c].encode(values_rc, residual(value_key(col, u_row[c]), value_key(col, u_old[c])));
+                values.add(W + c, value_key(col, u_row[c]), value_key(col, u_old[c]));
             }
             state.split_coarse_values.insert(state.split_coarse_values.end(), u_old, u_old + W);
         }
@@ -350,7 +376,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
                     const double x = f.values[static_cast<std::size_t>(t) * f.components + c];
                     const std::int64_t predicted =
                         t > 0 ? value_key(col, state.cell_values[static_cast<std::size_t>(t - 1) * Wc + o]) : 0;
-                    cells.column[o].encode(cells_rc, residual(value_key(col, x), predicted));
+                    cells.add(o, value_key(col, x), predicted);
                     state.cell_values.push_back(x);
                 }
             }
@@ -363,10 +389,9 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     const std::size_t splits = end_split - k0;
     std::vector<std::uint8_t> sections[kSectionCount];
     sections[static_cast<int>(Section::heads)] = heads_rc.finish();
-    if (end_split > k0) sections[static_cast<int>(Section::vertex_values)] = values_rc.finish();
+    sections[static_cast<int>(Section::vertex_values)] = values.finish();
     sections[static_cast<int>(Section::topology)] = topo_rc.finish();
-    // No cell values: an empty section rather than an empty stream.
-    if (Wc > 0 && p_.level_tets[end_split] > p_.level_tets[k0]) sections[static_cast<int>(Section::cell_values)] = cells_rc.finish();
+    sections[static_cast<int>(Section::cell_values)] = cells.finish();
     sections[static_cast<int>(Section::input_order)] = order_rc.finish();
 
     std::vector<std::uint8_t> out(std::begin(kChunkMagic), std::end(kChunkMagic));

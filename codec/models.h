@@ -12,10 +12,10 @@ namespace ptet::codec {
 struct HeadModels {
     UIntModel parent;        // vertices - 1 - u
     UIntModel created;       // tets the split re-creates
-    UIntModel input_vertex;  // zigzag(input id of v - input id of u); stream 2: of their ranks
+    UIntModel input_vertex;  // zigzag(input id of v - input id of u); streams 2 and 3: of their ranks
 };
 
-// Stream 2 value sections: one UInt per value column and row kind, for the zigzagged residual
+// Stream 2 and 3 value sections: one UInt per value column and row kind, for the zigzagged residual
 // of the column's key.
 struct ValueModels {
     std::vector<UIntModel> column;
@@ -36,7 +36,7 @@ struct TopologyModels {
 };
 
 struct OrderModels {
-    // zigzag(input id of the first re-created tet - that of its reference tet); stream 2: of
+    // zigzag(input id of the first re-created tet - that of its reference tet); streams 2, 3: of
     // their ranks among the free ids.
     UIntModel first_tet;
     UIntModel next_tet;   // the same for the others, from the previous re-created tet

@@ -1,4 +1,4 @@
-// The ptet archive, format version 2 (the writer; the reader reads 1 and 2): spec/FORMAT.md.
+// The ptet archive, format version 3 (the writer; the reader reads 1 to 3): spec/FORMAT.md.
 #include "format/archive.h"
 
 #include "codec/bytes.h"

@@ -1,7 +1,7 @@
 #pragma once
 // The ptet archive: one HDF5 file holding a whole progressive tetrahedralization, from which
 // any level is extracted by a bounded replay. spec/FORMAT.md is the contract; this is the
-// reader and writer of format versions 1 and 2.
+// reader of format versions 1 to 3 and the writer of version 3.
 #include "common/error.h"
 #include "mesh/tet_mesh.h"
 #include "progressive/progressive.h"
@@ -14,9 +14,9 @@
 
 namespace ptet {
 
-// The writer writes format 2.0 (vsplit stream 2); the reader reads majors 1 and 2 and refuses
+// The writer writes format 3.0 (vsplit stream 3); the reader reads majors 1 to 3 and refuses
 // any other. Newer minors are read for what this reader knows.
-constexpr int kArchiveFormatMajor = 2;
+constexpr int kArchiveFormatMajor = 3;
 constexpr int kArchiveFormatMinor = 0;
 constexpr int kFirstArchiveFormatMajor = 1;
 

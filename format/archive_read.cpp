@@ -1,4 +1,4 @@
-// Reading a ptet archive (format versions 1 and 2, spec/FORMAT.md): open, level queries, extraction
+// Reading a ptet archive (format versions 1 to 3, spec/FORMAT.md): open, level queries, extraction
 // by replay from the nearest checkpoint, verification and the summary.
 #include "codec/decoder.h"
 #include "common/error.h"
@@ -251,7 +251,7 @@ ReplayState Archive::Impl::base_state(bool input_order) const {
         }
         o += comps;
     }
-    // Format 1: i32 [T0 x 4]; format 2: i64 [4 T0], as VTK's Connectivity.
+    // Format 1: i32 [T0 x 4]; formats 2 and 3: i64 [4 T0], as VTK's Connectivity.
     const auto tets = major >= 2 ? read_checked<std::int64_t>(base, "tets", 4 * nt, 0, path)
                                  : widen(read_checked<std::int32_t>(base, "tets", nt, 4, path));
     std::vector<Tet> level0(nt);
@@ -313,7 +313,7 @@ void Archive::Impl::run_chunk(ReplayState& state, std::size_t c, std::size_t sto
     e.tets = static_cast<std::uint64_t>(chunk(c, kTets));
     e.input_vertices = static_cast<std::uint64_t>(input_vertices);
     e.input_tets = static_cast<std::uint64_t>(input_tets);
-    // Format 1 archives hold stream 1 chunks, format 2 archives stream 2 chunks.
+    // A format n archive holds stream n chunks.
     e.stream_major = static_cast<std::uint8_t>(major);
     codec::decode_chunk(bytes.data(), bytes.size(), layout, e, state, stop,
                         path + ": /ptet/vsplits chunk " + std::to_string(c));

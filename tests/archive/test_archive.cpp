@@ -203,3 +203,25 @@ TEST_CASE("a level-0 preview shares the base's datasets and VTK reads it", "[arc
     CHECK(grid->GetPointData()->GetArray("velocity")->GetComponent(2, 1) == velocity->values[2 * 3 + 1]);
     REQUIRE(grid->GetCellData()->GetNumberOfArrays() == static_cast<int>(level.cell_fields.size()));
 }
+
+TEST_CASE("values that were float32 round trip exactly and cost far less than full doubles", "[archive]") {
+    // Stream 3 shifts out the 29 low mantissa bits such values leave zero.
+    TetMesh input = test::fielded_cube(4);
+    TetMesh rounded = input;
+    for (auto& f : rounded.point_fields) {
+        for (double& x : f.values) x = static_cast<double>(static_cast<float>(x));
+    }
+    test::ScratchDir dir("archive");
+    std::uint64_t bytes[2] = {0, 0};
+    for (int i = 0; i < 2; ++i) {
+        const TetMesh& m = i == 0 ? input : rounded;
+        const Progressive p = build_progressive(m, test::random_collapses(m, 150, 8));
+        const std::string path = dir.file("f" + std::to_string(i) + ".ptet.h5");
+        write_archive(path, p, small_chunks(40));
+        const Archive archive = open_archive(path);
+        check_every_level(archive, p);
+        CHECK(first_difference(archive.extract(archive.finest_level()), m) == "");
+        bytes[i] = archive.summary().vsplit_section_bytes.at(2);  // vertex values
+    }
+    CHECK(bytes[1] < bytes[0] * 3 / 4);
+}

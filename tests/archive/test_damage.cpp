@@ -123,16 +123,19 @@ TEST_CASE("a chunk of another stream major version is refused", "[archive][damag
     codec::ReplayState s = encoder.initial_state();
     const codec::ReplayState start = s;
     std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
-    // A chunk the archive says is of stream 1 but is of stream 2.
+    // A chunk the archive says is of an older stream than it is.
     codec::ChunkExpect old = expect_of(p);
-    old.stream_major = 1;
     codec::ReplayState t = start;
-    CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, old, t, p.splits(), "chunk"),
-                      Catch::Contains("archive of stream 1.x"));
-    chunk[4] = 3;
+    for (std::uint8_t major : {1, 2}) {
+        old.stream_major = major;
+        t = start;
+        CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, old, t, p.splits(), "chunk"),
+                          Catch::Contains("archive of stream " + std::to_string(major) + ".x"));
+    }
+    chunk[4] = 4;
     t = start;
     CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), t, p.splits(), "chunk"),
-                      Catch::Contains("version 3.0"));
+                      Catch::Contains("version 4.0"));
     chunk[4] = 0;
     t = start;
     CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), t, p.splits(), "chunk"),
@@ -243,15 +246,17 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
                 H5Gclose(g);
             };
         };
-        const std::string major = modify("v3.ptet.h5", set_version(3, 0));
-        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 3.0"));
-        const std::string minor = modify("v2_9.ptet.h5", set_version(2, 9));
+        const std::string major = modify("v4.ptet.h5", set_version(4, 0));
+        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 4.0"));
+        const std::string minor = modify("v3_9.ptet.h5", set_version(3, 9));
         const Archive a = open_archive(minor);
         CHECK(identical(a.extract(a.finest_level()), restore_input(p)));
-        // Format 1 names stream-1 chunks and a flat i32 /base/tets: a format-2 file relabelled 1
-        // is refused, not misread.
+        // Format n names stream-n chunks (and format 1 an i32 /base/tets): a file relabelled
+        // older is refused, not misread.
         const std::string older = modify("v1_0.ptet.h5", set_version(1, 0));
         CHECK_THROWS_AS(open_archive(older).extract(a.finest_level()), Error);
+        const std::string v2 = modify("v2_0.ptet.h5", set_version(2, 0));
+        CHECK_THROWS_WITH(open_archive(v2).extract(a.finest_level()), Catch::Contains("archive of stream 2.x"));
     }
     SECTION("a file that is no archive") {
         test::write_text(dir.file("text.ptet.h5"), "not hdf5 at all");

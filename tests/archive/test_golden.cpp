@@ -1,7 +1,6 @@
 // Golden archives, kept forever (STYLE.md 9): each format version's file must still decode
-// to its mesh. tests/data/golden/cube2-{endpoint,midpoint}-v1.ptet.h5 are format 1.0 archives
-// and cube2-{endpoint,midpoint}-v2.ptet.h5 format 2.0 archives of fielded_cube(2) after the
-// collapses below; the hidden test case "[.golden-writer]" made them once, each with the writer
+// to its mesh. tests/data/golden/cube2-{endpoint,midpoint}-vN.ptet.h5 are format N.0 archives
+// (N = 1, 2, 3) of fielded_cube(2) after the collapses below; the hidden test case "[.golden-writer]" made them once, each with the writer
 // of its version. Never regenerate a frozen file: add new ones instead.
 #include "format/archive.h"
 #include "tests/archive/archive_fixtures.h"
@@ -88,13 +87,15 @@ TEST_CASE("golden archives of format 1.0 still decode to their meshes", "[archiv
     CHECK(archive.verify(&input).ok());
 }
 
-TEST_CASE("golden archives of format 2.0 still decode to their meshes", "[archive][golden]") {
-    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+namespace {
+
+// Formats 2.0 and up: the same meshes as the format 1.0 files, the same frozen fingerprints.
+void check_golden(Placement placement, int version) {
     const TetMesh input = test::fielded_cube(2);
     const Progressive p = build_progressive(input, golden_sequence(input, placement));
-    const Archive archive = open_archive(golden_path(placement, 2));
+    const Archive archive = open_archive(golden_path(placement, version));
     const ArchiveSummary s = archive.summary();
-    CHECK(s.version_major == 2);
+    CHECK(s.version_major == version);
     CHECK(s.version_minor == 0);
     CHECK(!s.checkpoint_levels.empty());  // checkpoint 2 is covered too
     REQUIRE(archive.levels() == p.finest_level() + 1);
@@ -104,11 +105,20 @@ TEST_CASE("golden archives of format 2.0 still decode to their meshes", "[archiv
     }
     const TetMesh finest = archive.extract(archive.finest_level());
     CHECK(first_difference(finest, input) == "");
-    // The same meshes as the format 1.0 files: the same frozen fingerprints.
     const std::uint64_t base = fingerprint(archive.extract(0));
     CHECK(base == (placement == Placement::endpoint ? 0x23b2d06b5c85ff34ull : 0x8bed4f467b8e1d21ull));
     CHECK(fingerprint(finest) == 0x19a77a77193d8314ull);
     CHECK(archive.verify(&input).ok());
+}
+
+}  // namespace
+
+TEST_CASE("golden archives of format 2.0 still decode to their meshes", "[archive][golden]") {
+    check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 2);
+}
+
+TEST_CASE("golden archives of format 3.0 still decode to their meshes", "[archive][golden]") {
+    check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 3);
 }
 
 TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]") {
