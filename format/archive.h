@@ -29,7 +29,7 @@ struct ArchiveOptions {
     int quantize_bits = 0;           // 0: lossless; 1..52: coordinates and fields on a uniform grid
     std::size_t splits_per_chunk = 4096;
     // Checkpoints at the chunk boundaries nearest to these fractions of the input's tets. A
-    // checkpoint costs about 4 to 6 bytes per tet it holds, and a replay from the base is already
+    // checkpoint costs about 2 to 3 bytes per tet it holds, and a replay from the base is already
     // linear in the level's size, so the default keeps two small ones (under 8 % of a full mesh
     // together); add 1.0 / 4 for faster extraction of the finer levels at the price of a quarter mesh.
     std::vector<double> checkpoint_fractions = {1.0 / 64, 1.0 / 16};
