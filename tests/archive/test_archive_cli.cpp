@@ -116,4 +116,14 @@ TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against
     REQUIRE(r.exit_code == 0);
     CHECK(open_archive(dir.file("q.ptet.h5")).summary().quantize_bits == 20);
     CHECK(test::run_ptet({"verify", dir.file("q.ptet.h5"), "--against", small}).exit_code == 0);
+    // Fitted placement: coarse levels carry refitted values, the finest is still the input.
+    r = test::run_ptet({"simplify", input, "-o", dir.file("f.ptet.h5"), "--ratio", "0.2", "--quiet", "--placement",
+                        "fitted"});
+    REQUIRE(r.exit_code == 0);
+    r = test::run_ptet({"verify", dir.file("f.ptet.h5"), "--against", input});
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(test::run_ptet({"extract", dir.file("f.ptet.h5"), "-o", dir.file("f.vtu"), "--ratio", "1"}).exit_code == 0);
+    CHECK(first_difference(read_mesh(dir.file("f.vtu")), read_mesh(input)) == "");
+    CHECK(open_archive(dir.file("f.ptet.h5")).summary().placement == "fitted");
 }
