@@ -9,7 +9,6 @@ add_library(ptet_test_support STATIC
 target_link_libraries(ptet_test_support PUBLIC Catch2::Catch2 ptet_mesh)
 target_compile_definitions(ptet_test_support PUBLIC
   PTET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  PTET_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   PTET_EXECUTABLE="$<TARGET_FILE:ptet>")
 
 function(ptet_add_test name)
@@ -28,7 +27,7 @@ ptet_add_test(test_mesh
 
 # --- progressive ----------------------------------------------------------------
 ptet_add_test(test_progressive
-  SOURCES progressive/test_progressive.cpp
+  SOURCES progressive/test_progressive.cpp support/random_collapses.cpp
   LIBS ptet_progressive)
 
 # --- quality figures (ptet stats) ---------------------------------------------------
@@ -57,6 +56,6 @@ vtk_module_autoinit(TARGETS test_cli MODULES ${VTK_LIBRARIES})
 # --- the archive: codec and HDF5 format ------------------------------------------------
 ptet_add_test(test_archive
   SOURCES archive/test_archive.cpp archive/test_damage.cpp archive/test_golden.cpp archive/test_archive_cli.cpp
-          archive/archive_fixtures.cpp
+          archive/archive_fixtures.cpp support/random_collapses.cpp
   LIBS ptet_format ptet_converters ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS test_archive MODULES ${VTK_LIBRARIES})

@@ -1,46 +1,19 @@
 #include "mesh/topology.h"
 #include "progressive/progressive.h"
+#include "tests/support/random_collapses.h"
 #include "tests/support/test_support.h"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <map>
-#include <random>
 #include <set>
 
 using namespace ptet;
+using test::collapse_naively;
+using test::random_collapses;
 
 namespace {
-
-// Renames `removed` to `kept` and drops the tets that held both.
-std::vector<Tet> collapse_naively(const std::vector<Tet>& tets, VertexId removed, VertexId kept) {
-    std::vector<Tet> next;
-    for (Tet t : tets) {
-        const bool has_removed = std::count(t.begin(), t.end(), removed) > 0;
-        const bool has_kept = std::count(t.begin(), t.end(), kept) > 0;
-        if (has_removed && has_kept) continue;
-        std::replace(t.begin(), t.end(), removed, kept);
-        next.push_back(t);
-    }
-    return next;
-}
-
-// Collapses along random edges of the current mesh (geometry is not this test's concern).
-CollapseSequence random_collapses(const TetMesh& mesh, std::size_t count, unsigned seed) {
-    std::mt19937 rng(seed);
-    std::vector<Tet> tets = mesh.tets;
-    CollapseSequence seq;
-    for (std::size_t c = 0; c < count && !tets.empty(); ++c) {
-        const auto edges = unique_edges(tets);
-        const Edge e = edges[rng() % edges.size()];
-        const bool flip = rng() % 2;
-        const VertexId removed = flip ? e[0] : e[1], kept = flip ? e[1] : e[0];
-        seq.collapses.push_back({removed, kept});
-        tets = collapse_naively(tets, removed, kept);
-    }
-    return seq;
-}
 
 // The level after `c` collapses, replayed naively, as a sorted list of tets in input ids.
 std::vector<Tet> naive_level(const TetMesh& mesh, const CollapseSequence& seq, std::size_t c) {
