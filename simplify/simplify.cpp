@@ -105,6 +105,7 @@ private:
     // `known_cost`: the cost is already known (a fresh heap entry), skip computing it.
     std::optional<Refusal> direction(VertexId removed, VertexId kept, Choice& choice, const float* known_cost = nullptr);
     void push_edge(VertexId u, VertexId v, double cost, bool estimate, VertexId removed, std::uint8_t refusals);
+    void drop_dead_entries();
     void refuse(const Candidate& c);
     void readmit_refused(VertexId x, bool all_that_changed);
     bool readmit_all_changed();
@@ -212,9 +213,22 @@ std::optional<Refusal> Simplifier::verdict(VertexId removed, VertexId kept) {
 void Simplifier::push_edge(VertexId u, VertexId v, double cost, bool estimate, VertexId removed,
                            std::uint8_t refusals) {
     if (u > v) std::swap(u, v);
+    if (heap_.size() == heap_.capacity()) drop_dead_entries();
     const std::uint8_t removes = removed == u ? 0 : removed == v ? 1 : kUnknownDirection;
     heap_.push_back({static_cast<float>(cost), u, v, stamp_[u], stamp_[v], estimate, removes, refusals});
     std::push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+}
+
+// The heap is full: rather than let it reallocate (which doubles it and holds both copies for a
+// moment), drop the entries of edges that a collapse took away (an end is gone; they would be
+// skipped when popped). It grows only when that frees too few to pay for the pass: fewer than
+// 1/256 of the entries (and at least 1024), so the passes cost a few operations per push.
+void Simplifier::drop_dead_entries() {
+    const auto dead = [this](const Candidate& c) { return !mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]; };
+    heap_.erase(std::remove_if(heap_.begin(), heap_.end(), dead), heap_.end());
+    std::make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+    const std::size_t freed = heap_.capacity() - heap_.size();
+    if (freed < std::max<std::size_t>(1024, heap_.capacity() / 256)) heap_.reserve(2 * heap_.capacity());
 }
 
 // Cheapest and most often failing first: the tets (a few filtered orientation tests), then the
