@@ -8,6 +8,7 @@
 
 #include <vtkHDFReader.h>
 #include <vtkNew.h>
+#include <vtkSmartPointer.h>
 #include <vtkCellData.h>
 #include <vtkPointData.h>
 #include <vtkUnstructuredGrid.h>
@@ -35,6 +36,17 @@ void check_every_level(const Archive& archive, const Progressive& p) {
         CHECK(first_difference(archive.extract_renumbered(level), expected) == "");
         CHECK(archive.level_info(level).tets == static_cast<std::int64_t>(expected.tets.size()));
     }
+}
+
+// The archive as VTK's vtkHDFReader sees it: its /VTKHDF preview.
+vtkSmartPointer<vtkUnstructuredGrid> read_with_vtk(const std::string& path) {
+    vtkNew<vtkHDFReader> reader;
+    REQUIRE(reader->CanReadFile(path.c_str()));
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    vtkSmartPointer<vtkUnstructuredGrid> grid = vtkUnstructuredGrid::SafeDownCast(reader->GetOutputDataObject(0));
+    REQUIRE(grid != nullptr);
+    return grid;
 }
 
 }  // namespace
@@ -148,12 +160,7 @@ TEST_CASE("VTK's vtkHDFReader opens the preview level", "[archive]") {
     const TetMesh level = extract_level(p, static_cast<std::size_t>(s.preview_level));
     CHECK(level.tets.size() >= 100);
 
-    vtkNew<vtkHDFReader> reader;
-    REQUIRE(reader->CanReadFile(dir.file("a.ptet.h5").c_str()));
-    reader->SetFileName(dir.file("a.ptet.h5").c_str());
-    reader->Update();
-    auto* grid = vtkUnstructuredGrid::SafeDownCast(reader->GetOutputDataObject(0));
-    REQUIRE(grid != nullptr);
+    const auto grid = read_with_vtk(dir.file("a.ptet.h5"));
     CHECK(grid->GetNumberOfPoints() == static_cast<vtkIdType>(level.points.size()));
     CHECK(grid->GetNumberOfCells() == static_cast<vtkIdType>(level.tets.size()));
     REQUIRE(grid->GetPointData()->GetArray("velocity") != nullptr);
@@ -182,11 +189,7 @@ TEST_CASE("a level-0 preview shares the base's datasets and VTK reads it", "[arc
     CHECK(archive.verify().ok());
 
     const TetMesh level = extract_level(p, 0);
-    vtkNew<vtkHDFReader> reader;
-    reader->SetFileName(dir.file("a.ptet.h5").c_str());
-    reader->Update();
-    auto* grid = vtkUnstructuredGrid::SafeDownCast(reader->GetOutputDataObject(0));
-    REQUIRE(grid != nullptr);
+    const auto grid = read_with_vtk(dir.file("a.ptet.h5"));
     REQUIRE(grid->GetNumberOfPoints() == static_cast<vtkIdType>(level.points.size()));
     REQUIRE(grid->GetNumberOfCells() == static_cast<vtkIdType>(level.tets.size()));
     for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {

@@ -21,22 +21,8 @@ CollapseSequence golden_sequence(const TetMesh& mesh, Placement placement) {
     CollapseSequence seq;
     seq.placement = placement;
     seq.collapses.assign(std::begin(kCollapses), std::end(kCollapses));
-    if (placement == Placement::midpoint) {
-        // The kept vertex moves to the midpoint, its values averaged.
-        const std::size_t width = vertex_value_size(mesh);
-        std::vector<std::vector<double>> value(mesh.points.size(), std::vector<double>(width));
-        for (std::size_t v = 0; v < mesh.points.size(); ++v) {
-            for (int c = 0; c < 3; ++c) value[v][c] = mesh.points[v][c];
-            std::size_t o = 3;
-            for (const auto& f : mesh.point_fields) {
-                for (int c = 0; c < f.components; ++c) value[v][o++] = f.values[v * f.components + c];
-            }
-        }
-        for (const auto& c : seq.collapses) {
-            for (std::size_t i = 0; i < width; ++i) value[c.kept][i] = 0.5 * (value[c.kept][i] + value[c.removed][i]);
-            seq.kept_values.insert(seq.kept_values.end(), value[c.kept].begin(), value[c.kept].end());
-        }
-    }
+    // The kept vertex moves to the midpoint, its values averaged.
+    if (placement == Placement::midpoint) seq.kept_values = test::midpoint_kept_values(mesh, seq.collapses);
     return seq;
 }
 
@@ -58,38 +44,13 @@ std::uint64_t fingerprint(const TetMesh& m) {
     return h;
 }
 
-std::string golden_path(Placement placement, int version = 1) {
+std::string golden_path(Placement placement, int version) {
     return test::data_path(std::string("golden/cube2-") + (placement == Placement::midpoint ? "midpoint" : "endpoint") +
                            "-v" + std::to_string(version) + ".ptet.h5");
 }
 
-}  // namespace
-
-TEST_CASE("golden archives of format 1.0 still decode to their meshes", "[archive][golden]") {
-    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
-    const TetMesh input = test::fielded_cube(2);
-    const Progressive p = build_progressive(input, golden_sequence(input, placement));
-    const Archive archive = open_archive(golden_path(placement));
-    const ArchiveSummary s = archive.summary();
-    CHECK(s.version_major == 1);
-    CHECK(s.version_minor == 0);
-    REQUIRE(archive.levels() == p.finest_level() + 1);
-    for (std::size_t level = 0; level <= p.finest_level(); ++level) {
-        INFO("level " << level);
-        CHECK(first_difference(archive.extract_renumbered(level), extract_level(p, level)) == "");
-    }
-    const TetMesh finest = archive.extract(archive.finest_level());
-    CHECK(first_difference(finest, input) == "");
-    // Frozen fingerprints of the base and the finest level, independent of today's code.
-    const std::uint64_t base = fingerprint(archive.extract(0));
-    CHECK(base == (placement == Placement::endpoint ? 0x23b2d06b5c85ff34ull : 0x8bed4f467b8e1d21ull));
-    CHECK(fingerprint(finest) == 0x19a77a77193d8314ull);
-    CHECK(archive.verify(&input).ok());
-}
-
-namespace {
-
-// Formats 2.0 and up: the same meshes as the format 1.0 files, the same frozen fingerprints.
+// Every format's golden files hold the same meshes, with the same frozen fingerprints,
+// independent of today's code.
 void check_golden(Placement placement, int version) {
     const TetMesh input = test::fielded_cube(2);
     const Progressive p = build_progressive(input, golden_sequence(input, placement));
@@ -97,7 +58,7 @@ void check_golden(Placement placement, int version) {
     const ArchiveSummary s = archive.summary();
     CHECK(s.version_major == version);
     CHECK(s.version_minor == 0);
-    CHECK(!s.checkpoint_levels.empty());  // checkpoint 2 is covered too
+    if (version >= 2) CHECK(!s.checkpoint_levels.empty());  // checkpoint 2 is covered too
     REQUIRE(archive.levels() == p.finest_level() + 1);
     for (std::size_t level = 0; level <= p.finest_level(); ++level) {
         INFO("level " << level);
@@ -112,6 +73,10 @@ void check_golden(Placement placement, int version) {
 }
 
 }  // namespace
+
+TEST_CASE("golden archives of format 1.0 still decode to their meshes", "[archive][golden]") {
+    check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 1);
+}
 
 TEST_CASE("golden archives of format 2.0 still decode to their meshes", "[archive][golden]") {
     check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 2);

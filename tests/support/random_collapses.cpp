@@ -19,9 +19,7 @@ std::vector<Tet> collapse_naively(const std::vector<Tet>& tets, VertexId removed
     return next;
 }
 
-CollapseSequence random_collapses(const TetMesh& mesh, std::size_t count, unsigned seed, Placement placement) {
-    std::mt19937 rng(seed);
-    std::vector<Tet> tets = mesh.tets;
+std::vector<double> midpoint_kept_values(const TetMesh& mesh, const std::vector<Collapse>& collapses) {
     const std::size_t width = vertex_value_size(mesh);
     std::vector<std::vector<double>> value(mesh.points.size(), std::vector<double>(width));
     for (std::size_t v = 0; v < mesh.points.size(); ++v) {
@@ -31,6 +29,17 @@ CollapseSequence random_collapses(const TetMesh& mesh, std::size_t count, unsign
             for (int c = 0; c < f.components; ++c) value[v][o++] = f.values[v * f.components + c];
         }
     }
+    std::vector<double> kept_values;
+    for (const Collapse& c : collapses) {
+        for (std::size_t i = 0; i < width; ++i) value[c.kept][i] = 0.5 * (value[c.kept][i] + value[c.removed][i]);
+        kept_values.insert(kept_values.end(), value[c.kept].begin(), value[c.kept].end());
+    }
+    return kept_values;
+}
+
+CollapseSequence random_collapses(const TetMesh& mesh, std::size_t count, unsigned seed, Placement placement) {
+    std::mt19937 rng(seed);
+    std::vector<Tet> tets = mesh.tets;
     CollapseSequence seq;
     seq.placement = placement;
     for (std::size_t c = 0; c < count && !tets.empty(); ++c) {
@@ -40,11 +49,8 @@ CollapseSequence random_collapses(const TetMesh& mesh, std::size_t count, unsign
         const VertexId removed = flip ? e[0] : e[1], kept = flip ? e[1] : e[0];
         seq.collapses.push_back({removed, kept});
         tets = collapse_naively(tets, removed, kept);
-        if (kept_vertex_changes(placement)) {
-            for (std::size_t i = 0; i < width; ++i) value[kept][i] = 0.5 * (value[kept][i] + value[removed][i]);
-            seq.kept_values.insert(seq.kept_values.end(), value[kept].begin(), value[kept].end());
-        }
     }
+    if (kept_vertex_changes(placement)) seq.kept_values = midpoint_kept_values(mesh, seq.collapses);
     return seq;
 }
 
