@@ -88,7 +88,7 @@ CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
         for (const auto& f : fields_)
             for (int c = 0; c < f.components; ++c) weight[f.first + c] = 1.0 / f.components;
         quadrics_ = FieldQuadrics(input, values_, width_, inverse_range_, weight);
-        inverse_field_error_scale_ = inverse_mean_edge_error(input);
+        if (w_field_ != 0) inverse_field_error_scale_ = inverse_mean_edge_error(input);
     }
     if (w_equi_ != 0) {
         spread_.resize(input.tets.size());
