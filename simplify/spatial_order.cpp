@@ -49,15 +49,19 @@ SpatialOrder spatial_order(const TetMesh& mesh) {
     std::vector<VertexId> new_id(n);
     for (std::size_t i = 0; i < n; ++i) new_id[order.input_vertex[i]] = static_cast<VertexId>(i);
 
-    std::vector<VertexId> smallest(mesh.tets.size());
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-        const Tet& c = mesh.tets[t];
-        smallest[t] = std::min(std::min(new_id[c[0]], new_id[c[1]]), std::min(new_id[c[2]], new_id[c[3]]));
-    }
+    // Tets by their smallest new vertex id, ties in input order: a counting sort, which needs
+    // no per-tet key or merge buffer beside the result (this runs before the working state is
+    // built, and its peak adds to the simplifier's).
+    const auto smallest = [&](const Tet& c) {
+        return std::min(std::min(new_id[c[0]], new_id[c[1]]), std::min(new_id[c[2]], new_id[c[3]]));
+    };
+    std::vector<TetId> start(n + 1, 0);
+    for (const Tet& c : mesh.tets) ++start[static_cast<std::size_t>(smallest(c)) + 1];
+    for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
     order.input_tet.resize(mesh.tets.size());
-    std::iota(order.input_tet.begin(), order.input_tet.end(), 0);
-    std::stable_sort(order.input_tet.begin(), order.input_tet.end(),
-                     [&](TetId a, TetId b) { return smallest[a] < smallest[b]; });
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+        order.input_tet[start[smallest(mesh.tets[t])]++] = static_cast<TetId>(t);
+    }
     return order;
 }
 
