@@ -11,14 +11,15 @@
 // refuses the collapse and is counted. A passing collapse is applied and recorded as a
 // half-edge collapse {removed, kept}; build_progressive() turns the sequence into the vsplits.
 //
-// Heap bookkeeping: lazy, with version stamps and no per-edge storage. Each live edge has one
-// entry. Every vertex has a stamp, bumped whenever a collapse changes a tet around it; an entry
-// whose ends' stamps moved since it was pushed is stale: when it comes up its cost is
-// recomputed and, if it rose past the next candidate, it goes back in with the new cost (costs
-// mostly rise as the mesh coarsens, so this keeps the order while updating only what is
-// popped). Edges a collapse creates enter with the cost just spent as an estimate, so they come
-// up soon and get their real cost. Edges refused by a dynamic test leave the heap and come back
-// (as estimates) when a collapse changes their neighbourhood.
+// Heap bookkeeping: lazy, with time stamps and no per-edge storage. Each live edge has one
+// entry, stamped with the collapse count when it was pushed. An entry is stale when a collapse
+// since then may have changed its cost (Simplifier::may_have_changed says which, from what the
+// cost reads); when a stale entry comes up its cost is recomputed and, if it rose past the next
+// candidate, it goes back in with the new cost (costs mostly rise as the mesh coarsens, so this
+// keeps the order while updating only what is popped). Edges a collapse creates enter with the
+// cost just spent as an estimate, so they come up soon and get their real cost. Edges refused
+// by a dynamic test leave the heap and come back (as estimates) when a collapse changes their
+// neighbourhood.
 #include "simplify/simplify.h"
 
 #include "common/error.h"
@@ -50,15 +51,20 @@ const char* stop_reason_name(StopReason reason) {
 
 namespace {
 
+// 16 bytes: the heap holds about one entry per edge of the input and is the simplifier's
+// largest structure.
 struct Candidate {
     float cost;
-    VertexId u, v;         // u < v
-    std::uint32_t su, sv;  // the ends' stamps when pushed
-    bool estimate;         // the cost is a guess (new or re-admitted edge): recompute before use
-    std::uint8_t removes;  // which end the cost is for: 0 removes u, 1 removes v, 2 unknown
-    std::uint8_t refusals; // how often the edge was refused so far (saturating)
+    VertexId u, v;               // u < v
+    std::uint32_t pushed : 26;   // collapses applied when it was pushed (kClockLimit: too many to tell)
+    std::uint32_t estimate : 1;  // the cost is a guess (new or re-admitted edge): recompute before use
+    std::uint32_t removes : 2;   // which end the cost is for: 0 removes u, 1 removes v, 2 unknown
+    std::uint32_t refusals : 3;  // how often the edge was refused so far (saturating; 7 waits as long as more)
 };
+static_assert(sizeof(Candidate) == 16, "heap entries stay small");
 constexpr std::uint8_t kUnknownDirection = 2;
+constexpr std::uint32_t kClockLimit = (1u << 26) - 1;
+constexpr std::uint8_t kRefusalLimit = 7;
 
 struct CheaperOnTop {
     bool operator()(const Candidate& x, const Candidate& y) const {
@@ -76,11 +82,14 @@ struct Choice {
 
 class Simplifier {
 public:
-    Simplifier(const TetMesh& input, const SimplifyOptions& options)
-        : options_(options), mesh_(make_working_mesh(input, options.feature_angle_deg)),
-          cost_(input, options) {
-        const std::size_t n = input.points.size();
-        stamp_.assign(n, 0);
+    // Takes over the input's points and tets (the working mesh renames its tets in place); the
+    // cost reads them first.
+    Simplifier(TetMesh&& input, const SimplifyOptions& options)
+        : options_(options), cost_(input, options),
+          mesh_(make_working_mesh(std::move(input.points), std::move(input.tets), options.feature_angle_deg)) {
+        const std::size_t n = mesh_.points.size();
+        merged_at_.assign(n, 0);
+        touched_at_.assign(n, 0);
         mark_.assign(n, 0);
         refused_partners_.resize(n);
         grid_.build(mesh_.points, mesh_.triangles, mesh_.triangle_alive);
@@ -105,6 +114,9 @@ private:
     // `known_cost`: the cost is already known (a fresh heap entry), skip computing it.
     std::optional<Refusal> direction(VertexId removed, VertexId kept, Choice& choice, const float* known_cost = nullptr);
     void push_edge(VertexId u, VertexId v, double cost, bool estimate, VertexId removed, std::uint8_t refusals);
+    std::uint32_t clock() const {
+        return static_cast<std::uint32_t>(std::min<std::uint64_t>(result_.stats.collapses, kClockLimit));
+    }
     void drop_dead_entries();
     void refuse(const Candidate& c);
     void readmit_refused(VertexId x, bool all_that_changed);
@@ -117,14 +129,17 @@ private:
     void forget_one(VertexId x, VertexId other);
 
     const SimplifyOptions& options_;
-    WorkingMesh mesh_;
     CollapseCost cost_;
+    WorkingMesh mesh_;
     BoundaryGrid grid_;
     LinkCondition link_;
     BoundaryCheck boundary_check_;
     EdgeNeighbourhood edge_;
     std::vector<Candidate> heap_;
-    std::vector<std::uint32_t> stamp_;
+    // Per vertex, the collapse count after the last collapse that merged into it (its quadric,
+    // values and edges changed) and after the last that renamed, removed or moved a tet of it.
+    std::vector<std::uint32_t> merged_at_, touched_at_;
+    bool may_have_changed(const Candidate& c) const;
     std::vector<std::uint32_t> mark_;  // scratch: vertex marks for set differences
     std::uint32_t mark_value_ = 0;
     // Per vertex, the other ends of its edges a dynamic test refused (both ends list them),
@@ -140,7 +155,7 @@ private:
     static std::uint8_t wait_after(std::uint8_t refusals) {
         return static_cast<std::uint8_t>(1u << std::min<unsigned>(refusals > 0 ? refusals - 1u : 0u, 6u));
     }
-    std::vector<std::vector<Refused>> refused_partners_;
+    std::vector<PackedList<Refused>> refused_partners_;
     std::vector<VertexId> scratch_neighbors_, ring_;
     std::size_t value_width_ = 0;
     std::vector<double> all_values_;  // midpoint, fitted: every point-field component per vertex
@@ -215,7 +230,7 @@ void Simplifier::push_edge(VertexId u, VertexId v, double cost, bool estimate, V
     if (u > v) std::swap(u, v);
     if (heap_.size() == heap_.capacity()) drop_dead_entries();
     const std::uint8_t removes = removed == u ? 0 : removed == v ? 1 : kUnknownDirection;
-    heap_.push_back({static_cast<float>(cost), u, v, stamp_[u], stamp_[v], estimate, removes, refusals});
+    heap_.push_back({static_cast<float>(cost), u, v, clock(), estimate, removes, std::min(refusals, kRefusalLimit)});
     std::push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
 }
 
@@ -330,9 +345,9 @@ void Simplifier::apply(const Choice& choice) {
     // A dent makes an interior vertex a boundary one.
     if (m.kind[b] == VertexKind::interior && !m.vertex_triangles[b].empty()) m.kind[b] = VertexKind::surface;
 
-    std::vector<TetId>().swap(m.vertex_tets[a]);
-    std::vector<TriangleId>().swap(m.vertex_triangles[a]);
-    std::vector<VertexId>().swap(m.crease_neighbors[a]);
+    m.vertex_tets[a].release();
+    m.vertex_triangles[a].release();
+    m.crease_neighbors[a].release();
     m.vertex_alive[a] = 0;
     --m.alive_vertices;
 
@@ -345,20 +360,44 @@ void Simplifier::apply(const Choice& choice) {
     }
     ++result_.stats.collapses;
 
-    // Local updates: the ring's stamps move (their edges' entries become stale and get their
-    // cost recomputed when they come up), the edges the collapse created enter with the cost
-    // just spent as their estimate, and refused edges around come back as candidates.
+    // Local updates: `b` and every corner of the tets that vanished, were renamed or moved are
+    // stamped (entries they make stale get their cost recomputed when they come up), the edges
+    // the collapse created enter with the cost just spent as their estimate, and refused edges
+    // around come back as candidates.
+    const std::uint32_t now = clock();
+    merged_at_[b] = now;
+    const auto touch = [&](const std::vector<TetId>& tets) {
+        for (TetId t : tets)
+            for (VertexId x : m.tets[t]) touched_at_[x] = now;
+    };
+    touch(edge_.shared);
+    touch(edge_.only(a));
+    if (choice.move.kept_moves) touch(edge_.only(b));
     neighbors_of(b, ring_);
-    for (VertexId x : ring_) ++stamp_[x];
-    ++stamp_[b];
     forget_refusals(a);
     for (VertexId x : new_neighbors) push_edge(b, x, choice.cost, true, -1, 0);
     readmit_refused(b, false);
     for (VertexId x : ring_) readmit_refused(x, false);
 }
 
+// Whether a collapse since `c` was pushed may have changed its cost (costs.h). Collapsing x onto
+// y reads the quadrics and values of x and y, which change only when a collapse merges into one
+// of them; the number of tets around the edge, which changes only when a collapse renames or
+// removes a tet holding both ends, so both were touched; and the tets around x, through the
+// volume term (boundary x only) and the spread term (when weighted). Anything else leaves the
+// cost exactly as it was: an interior vertex two tets away from a collapse keeps its entries.
+bool Simplifier::may_have_changed(const Candidate& c) const {
+    if (c.pushed == kClockLimit) return true;
+    const auto since = [&c](std::uint32_t at) { return at > c.pushed; };
+    if (since(merged_at_[c.u]) || since(merged_at_[c.v])) return true;
+    const bool touched_u = since(touched_at_[c.u]), touched_v = since(touched_at_[c.v]);
+    if (touched_u && touched_v) return true;
+    const bool star_terms = options_.w_equi != 0;
+    return (touched_u && (star_terms || mesh_.on_boundary(c.u))) || (touched_v && (star_terms || mesh_.on_boundary(c.v)));
+}
+
 void Simplifier::refuse(const Candidate& c) {
-    const std::uint8_t refusals = static_cast<std::uint8_t>(std::min(255, c.refusals + 1));
+    const std::uint8_t refusals = static_cast<std::uint8_t>(std::min<unsigned>(255, c.refusals + 1u));
     refused_partners_[c.u].push_back({c.v, c.cost, refusals, wait_after(refusals)});
     refused_partners_[c.v].push_back({c.u, c.cost, refusals, wait_after(refusals)});
 }
@@ -379,8 +418,8 @@ void Simplifier::readmit_refused(VertexId x, bool all_that_changed) {
         forget_one(r.other, x);
         push_edge(x, r.other, r.cost, true, -1, r.refusals);
     }
-    partners.resize(kept);
-    if (partners.empty()) std::vector<Refused>().swap(partners);
+    partners.truncate(kept);
+    if (partners.empty()) partners.release();
 }
 
 // Before giving up: every refused edge whose neighbourhood changed at all since its refusal.
@@ -395,13 +434,13 @@ bool Simplifier::readmit_all_changed() {
 // x's edges are all re-evaluated (or x is gone): its refusals need no remembering.
 void Simplifier::forget_refusals(VertexId x) {
     for (const Refused& r : refused_partners_[x]) forget_one(r.other, x);
-    std::vector<Refused>().swap(refused_partners_[x]);
+    refused_partners_[x].release();
 }
 
 void Simplifier::forget_one(VertexId x, VertexId other) {
     auto& list = refused_partners_[x];
-    list.erase(std::remove_if(list.begin(), list.end(), [other](const Refused& r) { return r.other == other; }),
-               list.end());
+    const auto kept = std::remove_if(list.begin(), list.end(), [other](const Refused& r) { return r.other == other; });
+    list.truncate(static_cast<std::size_t>(kept - list.begin()));
 }
 
 void Simplifier::report_progress() {
@@ -448,7 +487,7 @@ SimplifyResult Simplifier::run() {
                 const int n = evaluate(u, v, choices, true);
                 if (n > 0) {
                     const std::uint8_t removes = choices[0].move.removed == u ? 0 : 1;
-                    heap_.push_back({static_cast<float>(choices[0].cost), u, v, 0, 0, false, removes, 0});
+                    heap_.push_back({static_cast<float>(choices[0].cost), u, v, 0, 0, removes, 0});
                 }
             }
         }
@@ -473,7 +512,7 @@ SimplifyResult Simplifier::run() {
         if (!edge_.edge_exists()) continue;
         // The direction the entry was costed for first; the other one only if that is refused.
         // A fresh entry (nothing changed around the edge since it was costed) keeps its cost.
-        const bool fresh = !c.estimate && stamp_[c.u] == c.su && stamp_[c.v] == c.sv;
+        const bool fresh = !c.estimate && !may_have_changed(c);
         int n = 0;
         bool other_direction_pending = false;
         if (c.removes != kUnknownDirection) {
@@ -578,9 +617,9 @@ SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options) {
     SimplifyResult result;
     {
         TetMesh work = reorder(input, order);
-        Simplifier simplifier(work, options);
+        Simplifier simplifier(std::move(work), options);
         simplifier.check_faces();
-        work = TetMesh{};
+        work = TetMesh{};  // its fields
         const double setup = seconds_since(start);
         result = simplifier.run();
         result.stats.seconds_setup = setup;
@@ -608,7 +647,7 @@ std::optional<Refusal> check_collapse(const TetMesh& mesh, VertexId removed, Ver
                                       const SimplifyOptions& options) {
     check_options(options);
     check_input(mesh);
-    Simplifier simplifier(mesh, options);
+    Simplifier simplifier(TetMesh(mesh), options);
     simplifier.check_faces();
     return simplifier.verdict(removed, kept);
 }

@@ -150,23 +150,28 @@ bool boundary_is_disk_at(const WorkingMesh& w, VertexId v) {
 }  // namespace
 
 WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg) {
+    return make_working_mesh(mesh.points, mesh.tets, feature_angle_deg);
+}
+
+WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, double feature_angle_deg) {
     WorkingMesh w;
-    const std::size_t n = mesh.points.size();
-    w.points = mesh.points;
-    w.tets = mesh.tets;
-    w.tet_alive.assign(mesh.tets.size(), 1);
-    w.tet_relative_volume.resize(mesh.tets.size());
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t) w.update_relative_volume(static_cast<TetId>(t));
-    w.alive_tets = static_cast<std::int64_t>(mesh.tets.size());
+    const std::size_t n = points.size();
+    w.points = std::move(points);
+    w.tets = std::move(tets);
+    const std::size_t tet_count = w.tets.size();
+    w.tet_alive.assign(tet_count, 1);
+    w.tet_relative_volume.resize(tet_count);
+    for (std::size_t t = 0; t < tet_count; ++t) w.update_relative_volume(static_cast<TetId>(t));
+    w.alive_tets = static_cast<std::int64_t>(tet_count);
     w.vertex_tets.resize(n);
     {
         std::vector<std::uint32_t> counts(n, 0);
-        for (const Tet& t : mesh.tets)
+        for (const Tet& t : w.tets)
             for (VertexId v : t) ++counts[v];
         for (std::size_t v = 0; v < n; ++v) w.vertex_tets[v].reserve(counts[v]);
     }
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-        for (VertexId v : mesh.tets[t]) w.vertex_tets[v].push_back(static_cast<TetId>(t));
+    for (std::size_t t = 0; t < tet_count; ++t)
+        for (VertexId v : w.tets[t]) w.vertex_tets[v].push_back(static_cast<TetId>(t));
     w.vertex_alive.assign(n, 0);
     for (std::size_t v = 0; v < n; ++v) {
         w.vertex_alive[v] = !w.vertex_tets[v].empty();

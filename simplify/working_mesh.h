@@ -5,6 +5,7 @@
 // collapse only renames one vertex in the tets and triangles around it.
 #include "mesh/tet_mesh.h"
 #include "mesh/topology.h"
+#include "simplify/packed_list.h"
 #include "simplify/vertex_kinds.h"
 
 #include <cstdint>
@@ -19,7 +20,7 @@ struct WorkingMesh {
     std::vector<Tet> tets;     // current corners; orientation is kept by renaming in place
     std::vector<char> tet_alive;
     std::vector<float> tet_relative_volume;  // kept current for the deformed-tet threshold
-    std::vector<std::vector<TetId>> vertex_tets;
+    std::vector<PackedList<TetId>> vertex_tets;
     std::vector<char> vertex_alive;
     std::int64_t alive_tets = 0;
     std::int64_t alive_vertices = 0;
@@ -27,10 +28,10 @@ struct WorkingMesh {
     // Boundary triangles, outward oriented (corner order of the tet face, topology.h).
     std::vector<Triangle> triangles;
     std::vector<char> triangle_alive;
-    std::vector<std::vector<TriangleId>> vertex_triangles;  // empty for interior vertices
+    std::vector<PackedList<TriangleId>> vertex_triangles;  // empty for interior vertices
 
     // Neighbours along boundary crease (feature) edges; empty for most vertices.
-    std::vector<std::vector<VertexId>> crease_neighbors;
+    std::vector<PackedList<VertexId>> crease_neighbors;
     std::vector<VertexKind> kind;
 
     // Found while building; the simplifier refuses such an input.
@@ -45,5 +46,7 @@ struct WorkingMesh {
 
 // Builds the working state. Precondition: the mesh is valid (no face in more than two tets).
 WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg);
+// The same, taking over the mesh's points and tets instead of copying them.
+WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, double feature_angle_deg);
 
 }  // namespace ptet
