@@ -2,8 +2,9 @@
 // reads is accepted (ascii, binary, appended raw or base64, zlib / lz4 / lzma, UInt32 and
 // UInt64 headers). Format: "VTK File Formats", XML section (VTK User's Guide, chapter 19;
 // https://docs.vtk.org/en/latest/design_documents/VTKFileFormats.html).
-// Before VTK sees the file, ptet checks that it is an XML UnstructuredGrid and that the
-// NumberOfPoints / NumberOfCells it declares could fit in its size (VTK allocates from them).
+// Before VTK sees the file, ptet checks that it is an XML UnstructuredGrid, that the
+// NumberOfPoints / NumberOfCells it declares could fit in its size and that every
+// NumberOfComponents is 1 to 9 (VTK allocates from them).
 // After VTK, every value is checked: cell types, offsets, ids in range, finite coordinates.
 // Cell types: linear tets (VTK_TETRA = 10); with ReadOptions::linearize, quadratic tets
 // (VTK_QUADRATIC_TETRA = 24) keep their four corners. Other volume cells are refused.
@@ -90,8 +91,10 @@ DeclaredCounts declared_counts(const std::string& path) {
             if (!last_block && at + 64 > text.size()) break;
             std::uintmax_t* total = nullptr;
             std::size_t value_start = 0;
+            std::uintmax_t components = 0;  // NumberOfComponents: checked, not summed
             for (const auto& [key, sum] : {std::pair<const char*, std::uintmax_t*>{"NumberOfPoints=\"", &counts.points},
-                                           std::pair<const char*, std::uintmax_t*>{"NumberOfCells=\"", &counts.cells}}) {
+                                           std::pair<const char*, std::uintmax_t*>{"NumberOfCells=\"", &counts.cells},
+                                           std::pair<const char*, std::uintmax_t*>{"NumberOfComponents=\"", &components}}) {
                 if (text.compare(at, std::strlen(key), key) == 0) {
                     total = sum;
                     value_start = at + std::strlen(key);
@@ -108,12 +111,19 @@ DeclaredCounts declared_counts(const std::string& path) {
                 const char c = text[i];
                 if (c == ' ') continue;
                 if (c < '0' || c > '9' || value > (UINTMAX_MAX - 9) / 10) {
-                    fail(path, "Piece", "expected a whole number in " + text.substr(at, value_start - at) +
-                                            "\", found '" + text.substr(value_start, std::min<std::size_t>(quote - value_start, 24)) + "'");
+                    fail(path, total == &components ? "DataArray" : "Piece",
+                         "expected a whole number in " + text.substr(at, value_start - at - 2) + ", found '" +
+                             text.substr(value_start, std::min<std::size_t>(quote - value_start, 24)) + "'");
                 }
                 value = value * 10 + (c - '0');
             }
             *total += value;
+            // VTK allocates tuples times components before reading a value, and a negative or
+            // huge count makes it throw or exhaust memory: only what a field may have passes.
+            if (total == &components && (value < 1 || value > static_cast<std::uintmax_t>(kMaxFieldComponents))) {
+                fail(path, "DataArray", "expected NumberOfComponents 1 to " + std::to_string(kMaxFieldComponents) +
+                                            ", found " + std::to_string(value));
+            }
             at = quote + 1;
             resume = at;
         }
@@ -278,7 +288,12 @@ TetMesh read(const std::string& path, const ReadOptions& options) {
     vtkNew<vtkXMLUnstructuredGridReader> reader;
     messages.observe(reader);
     reader->SetFileName(path.c_str());
-    reader->Update();
+    try {
+        reader->Update();
+    } catch (const std::exception& e) {
+        // VTK's reader lets some malformed files through to a throwing allocation.
+        fail(path, "", std::string("VTK cannot read it: its reader failed (") + e.what() + ")");
+    }
     vtkUnstructuredGrid* grid = reader->GetOutput();
     if (messages.has_errors() || !grid) {
         fail(path, "", "VTK cannot read it: " + (messages.has_errors() ? messages.first_error() : "no output"));

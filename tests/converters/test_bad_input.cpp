@@ -236,7 +236,22 @@ TEST_CASE("vtu: a count that is not a number", "[bad][vtu]") {
     check_refused("m.vtu",
                   "<VTKFile type=\"UnstructuredGrid\">\n<UnstructuredGrid>\n"
                   "<Piece NumberOfPoints=\"-4\" NumberOfCells=\"1\">\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n",
-                  {"m.vtu: Piece: expected a whole number in NumberOfPoints=\"", "found '-4'"});
+                  {"m.vtu: Piece: expected a whole number in NumberOfPoints, found '-4'"});
+}
+
+// VTK's reader allocates tuples times components before it reads a value: a negative count made
+// it throw std::length_error out of Update() (found by the fuzz target, tools/fuzz/), a huge one
+// would exhaust memory.
+TEST_CASE("vtu: NumberOfComponents negative, zero or huge", "[bad][vtu]") {
+    const auto file = [](const std::string& components) {
+        return "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\">\n<UnstructuredGrid>\n"
+               "<Piece NumberOfPoints=\"1\" NumberOfCells=\"0\">\n<Points>\n"
+               "<DataArray type=\"Float64\" NumberOfComponents=\"" + components + "\" format=\"ascii\">0 0 0</DataArray>\n"
+               "</Points>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+    };
+    check_refused("m.vtu", file("-1"), {"m.vtu: DataArray: expected a whole number in NumberOfComponents, found '-1'"});
+    check_refused("m.vtu", file("0"), {"m.vtu: DataArray: expected NumberOfComponents 1 to 9, found 0"});
+    check_refused("m.vtu", file("4000000000"), {"m.vtu: DataArray: expected NumberOfComponents 1 to 9, found 4000000000"});
 }
 
 TEST_CASE("vtu: binary junk", "[bad][vtu]") {
