@@ -12,6 +12,7 @@ endif()
 option(PTET_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(PTET_BUILD_BENCH "Build the benchmark harness (links VTK's decimator)" ON)
 option(PTET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PTET_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers), tools/fuzz/README.md" OFF)
 
 # --- Dependencies -----------------------------------------------------------
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -28,6 +29,14 @@ add_library(ptet_sanitizers INTERFACE)
 if(PTET_SANITIZE)
   target_compile_options(ptet_sanitizers INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(ptet_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+if(PTET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PTET_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  target_compile_options(ptet_sanitizers INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(ptet_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
 

@@ -60,3 +60,9 @@ ptet_add_test(test_archive
           archive/archive_fixtures.cpp support/random_collapses.cpp
   LIBS ptet_format ptet_converters ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS test_archive MODULES ${VTK_LIBRARIES})
+
+# --- fuzz targets on their seeds and seeded mutations (tools/fuzz/) ------------------
+ptet_add_test(test_fuzz
+  SOURCES fuzz/test_fuzz_targets.cpp
+  LIBS ptet_fuzz_targets)
+vtk_module_autoinit(TARGETS test_fuzz MODULES ${VTK_LIBRARIES})

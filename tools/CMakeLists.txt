@@ -16,3 +16,5 @@ target_link_libraries(ptet PRIVATE ptet_quality)  # ptet stats
 target_link_libraries(ptet PRIVATE ptet_simplify)  # ptet simplify
 target_link_libraries(ptet PRIVATE ptet_format)  # ptet extract, verify, info on archives
 vtk_module_autoinit(TARGETS ptet MODULES ${VTK_LIBRARIES})
+
+add_subdirectory(fuzz)  # fuzz targets: a library for the corpus test, libFuzzer binaries with PTET_FUZZ

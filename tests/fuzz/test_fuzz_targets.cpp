@@ -1,0 +1,85 @@
+// The fuzz targets (tools/fuzz/fuzz_targets.h) on their seeds and on seeded mutations of them:
+// flipped bits, cut and repeated ranges, inserted bytes, and numbers swapped for huge, negative
+// or malformed ones. Every input must be accepted or refused with a ptet::Error; a crash or
+// another exception fails the test (and, in the sanitizer build, any memory error). This is a
+// short deterministic run of what the libFuzzer binaries do for as long as they are let.
+#include "tools/fuzz/fuzz_targets.h"
+
+#include <catch2/catch.hpp>
+
+#include <random>
+
+using namespace ptet;
+using fuzz::Bytes;
+
+namespace {
+
+Bytes mutated(const Bytes& seed, std::mt19937& rng) {
+    Bytes b = seed;
+    const auto pick = [&](std::size_t n) { return n ? static_cast<std::size_t>(rng() % n) : 0; };
+    static const char* const numbers[] = {"0", "-1", "1e308", "nan", "2147483648", "99999999999999999999", "-0",
+                                          "4294967295", "1.5", "inf", ""};
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+        switch (rng() % 6) {
+            case 0:  // flip a bit
+                if (!b.empty()) b[pick(b.size())] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+                break;
+            case 1:  // cut the end
+                b.resize(pick(b.size() + 1));
+                break;
+            case 2: {  // cut a range out
+                const std::size_t at = pick(b.size() + 1), n = std::min<std::size_t>(pick(64), b.size() - at);
+                b.erase(b.begin() + static_cast<std::ptrdiff_t>(at), b.begin() + static_cast<std::ptrdiff_t>(at + n));
+                break;
+            }
+            case 3: {  // repeat a range
+                const std::size_t at = pick(b.size() + 1), n = std::min<std::size_t>(pick(64), b.size() - at);
+                const Bytes piece(b.begin() + static_cast<std::ptrdiff_t>(at), b.begin() + static_cast<std::ptrdiff_t>(at + n));
+                b.insert(b.begin() + static_cast<std::ptrdiff_t>(pick(b.size() + 1)), piece.begin(), piece.end());
+                break;
+            }
+            case 4:  // insert a random byte
+                b.insert(b.begin() + static_cast<std::ptrdiff_t>(pick(b.size() + 1)), static_cast<std::uint8_t>(rng()));
+                break;
+            default: {  // a digit run becomes another number (text formats' counts and ids)
+                std::size_t at = pick(b.size());
+                while (at < b.size() && !(b[at] >= '0' && b[at] <= '9')) ++at;
+                std::size_t end = at;
+                while (end < b.size() && b[end] >= '0' && b[end] <= '9') ++end;
+                const std::string number = numbers[rng() % (sizeof(numbers) / sizeof(numbers[0]))];
+                b.erase(b.begin() + static_cast<std::ptrdiff_t>(at), b.begin() + static_cast<std::ptrdiff_t>(end));
+                b.insert(b.begin() + static_cast<std::ptrdiff_t>(at), number.begin(), number.end());
+                break;
+            }
+        }
+    }
+    return b;
+}
+
+void run_target(const std::string& name, int mutations) {
+    const fuzz::Target& target = fuzz::target(name);
+    const std::vector<Bytes> seeds = target.seeds();
+    REQUIRE(!seeds.empty());
+    std::mt19937 rng(20261216);
+    for (const Bytes& seed : seeds) REQUIRE_NOTHROW(target.run(seed.data(), seed.size()));
+    for (int i = 0; i < mutations; ++i) {
+        const Bytes input = mutated(seeds[static_cast<std::size_t>(i) % seeds.size()], rng);
+        INFO("target " << name << ", mutation " << i << ", " << input.size() << " bytes");
+        REQUIRE_NOTHROW(target.run(input.data(), input.size()));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("fuzz target tetgen: mutated .node/.ele pairs are read or refused", "[fuzz]") { run_target("tetgen", 1500); }
+TEST_CASE("fuzz target off: mutated OFF files are read or refused", "[fuzz]") { run_target("off", 1500); }
+TEST_CASE("fuzz target vtu: mutated VTU files are read or refused", "[fuzz]") { run_target("vtu", 400); }
+TEST_CASE("fuzz target vsplit_chunk: mutated chunks are decoded or refused", "[fuzz]") { run_target("vsplit_chunk", 1500); }
+TEST_CASE("fuzz target checkpoint: mutated checkpoints are decoded or refused", "[fuzz]") { run_target("checkpoint", 1500); }
+
+TEST_CASE("every fuzz target has a test case here") {
+    std::vector<std::string> names;
+    for (const auto& t : fuzz::targets()) names.push_back(t.name);
+    CHECK(names == std::vector<std::string>{"tetgen", "off", "vtu", "vsplit_chunk", "checkpoint"});
+}

@@ -1,0 +1,262 @@
+#include "tools/fuzz/fuzz_targets.h"
+
+#include "codec/decoder.h"
+#include "codec/encoder.h"
+#include "common/error.h"
+#include "converters/converters.h"
+#include "mesh/geometry.h"
+#include "progressive/progressive.h"
+#include "simplify/simplify.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+namespace ptet::fuzz {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The readers take paths: inputs go through one scratch folder per process.
+const fs::path& scratch() {
+    static const fs::path dir = [] {
+        fs::path d = fs::temp_directory_path() / ("ptet-fuzz-" + std::to_string(::getpid()));
+        fs::create_directories(d);
+        return d;
+    }();
+    return dir;
+}
+
+void write_file(const fs::path& path, const std::uint8_t* data, std::size_t size) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+    if (!out) throw std::runtime_error("fuzz: cannot write " + path.string());
+}
+
+Bytes read_file(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return Bytes(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void read_expecting_errors(const fs::path& path) {
+    try {
+        (void)read_mesh(path.string());
+    } catch (const Error&) {
+        // refused with a message: what hostile input must give
+    }
+}
+
+// A small mesh with a point field and a cell field: n^3 cubes of six tets each.
+TetMesh small_mesh(int n) {
+    TetMesh m;
+    const auto id = [n](int i, int j, int k) { return static_cast<VertexId>((k * (n + 1) + j) * (n + 1) + i); };
+    Field p{"p", 1, {}};
+    for (int k = 0; k <= n; ++k)
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) {
+                const Vec3 x{i / double(n), j / double(n), k / double(n)};
+                m.points.push_back(x);
+                p.values.push_back(std::sin(3 * x[0]) + x[1] * x[2] + (x[0] > 0.5 ? 1.0 : 0.0));
+            }
+    // Six tets per cube along the main diagonal, each a path through the cube's corners.
+    const int paths[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i)
+                for (const auto& path : paths) {
+                    int c[3] = {i, j, k};
+                    Tet t;
+                    t[0] = id(c[0], c[1], c[2]);
+                    for (int s = 0; s < 3; ++s) {
+                        ++c[path[s]];
+                        t[s + 1] = id(c[0], c[1], c[2]);
+                    }
+                    if (signed_volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]) < 0) std::swap(t[2], t[3]);
+                    m.tets.push_back(t);
+                }
+    m.point_fields.push_back(std::move(p));
+    Field c{"cell", 2, {}};
+    for (std::size_t t = 0; t < m.tets.size(); ++t) {
+        c.values.push_back(static_cast<double>(t));
+        c.values.push_back(0.25 * static_cast<double>(t % 7));
+    }
+    m.cell_fields.push_back(std::move(c));
+    return m;
+}
+
+Bytes written_as(const TetMesh& mesh, const std::string& name) {
+    const fs::path path = scratch() / ("seed-" + name);
+    write_mesh(path.string(), mesh);
+    return read_file(path);
+}
+
+// A hierarchy with its stream layout, the base state, the whole stream as one chunk, and a
+// checkpoint at its middle level.
+struct Hierarchy {
+    Progressive p;
+    codec::StreamLayout layout;
+    codec::ReplayState start;
+    Bytes chunk;
+    std::size_t checkpoint_level = 0;
+    codec::ReplayState at_checkpoint;  // the state the checkpoint is decoded against
+    std::vector<Tet> level0;
+    Bytes checkpoint;
+};
+
+Hierarchy make_hierarchy(Placement placement) {
+    Hierarchy h;
+    TetMesh mesh = small_mesh(4);
+    if (placement == Placement::endpoint) mesh.cell_fields.clear();
+    SimplifyOptions options;
+    options.keep_ratio = 0.1;
+    options.placement = placement;
+    const SimplifyResult result = simplify(mesh, options);
+    h.p = build_progressive(mesh, result.sequence);
+    h.layout.placement = h.p.placement;
+    h.layout.base_vertices = h.p.base_vertices;
+    h.layout.vertex_columns.resize(vertex_value_size(h.p.mesh));
+    std::size_t cell_width = 0;
+    for (const auto& f : h.p.mesh.cell_fields) cell_width += static_cast<std::size_t>(f.components);
+    h.layout.cell_columns.resize(cell_width);
+    const codec::ChunkEncoder encoder(h.p, h.layout);
+    h.start = encoder.initial_state();
+    h.level0 = h.start.tets;
+    codec::ReplayState whole = h.start;
+    h.chunk = encoder.encode(whole, h.p.splits());
+    h.checkpoint_level = h.p.splits() / 2;
+    h.at_checkpoint = h.start;
+    (void)encoder.encode(h.at_checkpoint, h.checkpoint_level);
+    codec::CheckpointOrigins origins;
+    origins.level0 = &h.level0;
+    origins.split_parent = &h.at_checkpoint.split_parent;
+    origins.level_tets = &h.at_checkpoint.level_tets;
+    origins.base_vertices = h.p.base_vertices;
+    h.checkpoint = codec::encode_checkpoint(h.at_checkpoint.tets, h.at_checkpoint.vertex_count(), origins);
+    return h;
+}
+
+const Hierarchy& hierarchy(std::uint8_t selector) {
+    static const Hierarchy endpoint = make_hierarchy(Placement::endpoint);
+    static const Hierarchy midpoint = make_hierarchy(Placement::midpoint);
+    return selector % 2 == 0 ? endpoint : midpoint;
+}
+
+codec::ChunkExpect expect_of(const Progressive& p) {
+    codec::ChunkExpect e;
+    e.splits = p.splits();
+    e.first_tet = static_cast<std::uint64_t>(p.level_tets[0]);
+    e.tets = static_cast<std::uint64_t>(p.level_tets.back() - p.level_tets[0]);
+    e.input_vertices = p.mesh.points.size();
+    e.input_tets = p.mesh.tets.size();
+    return e;
+}
+
+Bytes with_selector(std::uint8_t selector, const Bytes& body) {
+    Bytes out;
+    out.reserve(body.size() + 1);
+    out.push_back(selector);
+    out.insert(out.end(), body.begin(), body.end());
+    return out;
+}
+
+std::vector<Bytes> tetgen_seeds() {
+    const TetMesh mesh = small_mesh(2);
+    const fs::path base = scratch() / "seed-tetgen";
+    write_mesh((base.string() + ".node"), mesh);
+    Bytes out = read_file(base.string() + ".node");
+    const std::string separator = kTetgenSeparator;
+    out.insert(out.end(), separator.begin(), separator.end());
+    const Bytes ele = read_file(base.string() + ".ele");
+    out.insert(out.end(), ele.begin(), ele.end());
+    return {out};
+}
+
+std::vector<Bytes> off_seeds() {
+    TetMesh mesh = small_mesh(2);
+    mesh.cell_fields.clear();  // OFF has none
+    return {written_as(mesh, "mesh.off")};
+}
+
+std::vector<Bytes> vtu_seeds() { return {written_as(small_mesh(2), "mesh.vtu")}; }
+
+std::vector<Bytes> chunk_seeds() { return {with_selector(0, hierarchy(0).chunk), with_selector(1, hierarchy(1).chunk)}; }
+
+std::vector<Bytes> checkpoint_seeds() {
+    return {with_selector(0, hierarchy(0).checkpoint), with_selector(1, hierarchy(1).checkpoint)};
+}
+
+}  // namespace
+
+void read_tetgen(const std::uint8_t* data, std::size_t size) {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    const std::string separator = kTetgenSeparator;
+    const std::size_t at = text.find(separator);
+    const std::string node = at == std::string::npos ? text : text.substr(0, at);
+    const std::string ele = at == std::string::npos ? std::string() : text.substr(at + separator.size());
+    const fs::path base = scratch() / "in";
+    write_file(base.string() + ".node", reinterpret_cast<const std::uint8_t*>(node.data()), node.size());
+    write_file(base.string() + ".ele", reinterpret_cast<const std::uint8_t*>(ele.data()), ele.size());
+    read_expecting_errors(base.string() + ".node");
+}
+
+void read_off(const std::uint8_t* data, std::size_t size) {
+    const fs::path path = scratch() / "in.off";
+    write_file(path, data, size);
+    read_expecting_errors(path);
+}
+
+void read_vtu(const std::uint8_t* data, std::size_t size) {
+    const fs::path path = scratch() / "in.vtu";
+    write_file(path, data, size);
+    read_expecting_errors(path);
+}
+
+void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size) {
+    if (size == 0) return;
+    const Hierarchy& h = hierarchy(data[0]);
+    codec::ReplayState state = h.start;
+    try {
+        codec::decode_chunk(data + 1, size - 1, h.layout, expect_of(h.p), state, h.p.splits(), "fuzz chunk");
+    } catch (const Error&) {
+    }
+}
+
+void decode_checkpoint(const std::uint8_t* data, std::size_t size) {
+    if (size == 0) return;
+    const Hierarchy& h = hierarchy(data[0]);
+    codec::CheckpointOrigins origins;
+    origins.level0 = &h.level0;
+    origins.split_parent = &h.at_checkpoint.split_parent;
+    origins.level_tets = &h.at_checkpoint.level_tets;
+    origins.base_vertices = h.p.base_vertices;
+    try {
+        (void)codec::decode_checkpoint(data + 1, size - 1, static_cast<std::uint64_t>(h.at_checkpoint.tet_count()),
+                                       h.at_checkpoint.vertex_count(), origins, "fuzz checkpoint");
+    } catch (const Error&) {
+    }
+}
+
+const std::vector<Target>& targets() {
+    static const std::vector<Target> all = {
+        {"tetgen", read_tetgen, tetgen_seeds},
+        {"off", read_off, off_seeds},
+        {"vtu", read_vtu, vtu_seeds},
+        {"vsplit_chunk", decode_vsplit_chunk, chunk_seeds},
+        {"checkpoint", decode_checkpoint, checkpoint_seeds},
+    };
+    return all;
+}
+
+const Target& target(const std::string& name) {
+    for (const Target& t : targets())
+        if (t.name == name) return t;
+    throw std::invalid_argument("no fuzz target named " + name);
+}
+
+}  // namespace ptet::fuzz

@@ -1,0 +1,39 @@
+#pragma once
+// What each fuzz target feeds to ptet, as plain functions, so that the libFuzzer binaries
+// (-DPTET_FUZZ=ON with clang, tools/fuzz/README.md) and the corpus test (tests/fuzz/, every
+// build, also under the sanitizers) run the same code on hostile bytes.
+//
+// A target returns normally when its input is accepted or refused with a ptet::Error, which is
+// what hostile input must give. Anything else (a crash, a sanitizer report, another exception,
+// a huge allocation) is a bug.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ptet::fuzz {
+
+using Bytes = std::vector<std::uint8_t>;
+
+struct Target {
+    std::string name;                                  // fuzz_<name> is its libFuzzer binary
+    void (*run)(const std::uint8_t* data, std::size_t size);
+    std::vector<Bytes> (*seeds)();                     // valid inputs to start from
+};
+
+// Every target: tetgen, off, vtu, vsplit_chunk, checkpoint.
+const std::vector<Target>& targets();
+const Target& target(const std::string& name);
+
+// TetGen .node and .ele: the input is the .node text, the separator line, then the .ele text.
+constexpr const char* kTetgenSeparator = "\n#ptet-fuzz: ele\n";
+void read_tetgen(const std::uint8_t* data, std::size_t size);
+void read_off(const std::uint8_t* data, std::size_t size);
+void read_vtu(const std::uint8_t* data, std::size_t size);
+// A vsplit chunk decoded onto the base of a small hierarchy. The first byte picks the hierarchy
+// (even: endpoint placement, odd: midpoint with a cell field); the rest is the chunk.
+void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size);
+// A checkpoint-2 stream decoded against the same hierarchies (first byte as above).
+void decode_checkpoint(const std::uint8_t* data, std::size_t size);
+
+}  // namespace ptet::fuzz
