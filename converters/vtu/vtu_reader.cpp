@@ -32,6 +32,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <map>
 
 namespace ptet::vtu {
@@ -290,8 +291,11 @@ TetMesh read(const std::string& path, const ReadOptions& options) {
     reader->SetFileName(path.c_str());
     try {
         reader->Update();
+    } catch (const std::bad_alloc&) {
+        // VTK allocates a compressed block as large as its header says before decompressing it.
+        fail(path, "", "VTK cannot read it: a size the file states is too large to allocate (std::bad_alloc)");
     } catch (const std::exception& e) {
-        // VTK's reader lets some malformed files through to a throwing allocation.
+        // VTK's reader lets some other malformed files through to a throwing allocation.
         fail(path, "", std::string("VTK cannot read it: its reader failed (") + e.what() + ")");
     }
     vtkUnstructuredGrid* grid = reader->GetOutput();

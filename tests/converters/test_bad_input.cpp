@@ -1,10 +1,12 @@
 // Hostile and malformed input: every case is refused by `ptet convert` with exit code 1, a
 // message "FILE: line N (or array NAME): expected X, found Y", and no output file left.
+#include "converters/converters.h"
 #include "tests/converters/converter_test_helpers.h"
 
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <iterator>
 
 using ptet::test::check_refused;
 
@@ -252,6 +254,25 @@ TEST_CASE("vtu: NumberOfComponents negative, zero or huge", "[bad][vtu]") {
     check_refused("m.vtu", file("-1"), {"m.vtu: DataArray: expected a whole number in NumberOfComponents, found '-1'"});
     check_refused("m.vtu", file("0"), {"m.vtu: DataArray: expected NumberOfComponents 1 to 9, found 0"});
     check_refused("m.vtu", file("4000000000"), {"m.vtu: DataArray: expected NumberOfComponents 1 to 9, found 4000000000"});
+}
+
+// VTK allocates a block as large as the block header of compressed appended data says, before
+// it decompresses anything (found by the libFuzzer target, tools/fuzz/).
+TEST_CASE("vtu: a compressed block header claiming a huge block", "[bad][vtu]") {
+    const ptet::test::ScratchDir dir("huge-block");
+    const std::string written = dir.file("seed.vtu");
+    ptet::write_mesh(written, ptet::test::cube_of_tets(1));
+    std::ifstream in(written, std::ios::binary);
+    std::string vtu((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    REQUIRE(vtu.find("header_type=\"UInt64\"") != std::string::npos);
+    REQUIRE(vtu.find("vtkZLibDataCompressor") != std::string::npos);
+    const std::size_t data = vtu.find('_', vtu.find("<AppendedData"));
+    REQUIRE(data != std::string::npos);
+    // The first array's header: block count, block size, last block size (UInt64 each); both
+    // sizes become 2^60 - 1.
+    for (int word = 1; word <= 2; ++word)
+        for (int byte = 0; byte < 8; ++byte) vtu[data + 1 + 8 * word + byte] = byte < 7 ? '\xff' : '\x0f';
+    check_refused("m.vtu", vtu, {"m.vtu: VTK cannot read it: a size the file states is too large to allocate"});
 }
 
 TEST_CASE("vtu: binary junk", "[bad][vtu]") {
