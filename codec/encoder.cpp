@@ -410,6 +410,27 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     return out;
 }
 
+StreamLayout lossless_layout(const Progressive& progressive) {
+    StreamLayout layout;
+    layout.placement = progressive.placement;
+    layout.base_vertices = progressive.base_vertices;
+    layout.vertex_columns.resize(vertex_value_size(progressive.mesh));
+    std::size_t cell_width = 0;
+    for (const auto& f : progressive.mesh.cell_fields) cell_width += static_cast<std::size_t>(f.components);
+    layout.cell_columns.resize(cell_width);
+    return layout;
+}
+
+ChunkExpect whole_stream_expect(const Progressive& progressive) {
+    ChunkExpect e;
+    e.splits = progressive.splits();
+    e.first_tet = static_cast<std::uint64_t>(progressive.level_tets[0]);
+    e.tets = static_cast<std::uint64_t>(progressive.level_tets.back() - progressive.level_tets[0]);
+    e.input_vertices = progressive.mesh.points.size();
+    e.input_tets = progressive.mesh.tets.size();
+    return e;
+}
+
 std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices, const CheckpointOrigins& origins) {
     std::vector<std::uint8_t> out(std::begin(kCheckpointMagic), std::end(kCheckpointMagic));
     out.push_back(kCheckpointMajor);

@@ -2,6 +2,7 @@
 // Vsplit encoder: turns the splits of a Progressive into independently decodable chunks
 // (spec/FORMAT.md, "Vsplit chunk"). Each chunk starts from the mesh the previous chunks
 // built; the encoder keeps that mesh in a ReplayState exactly as the decoder does.
+#include "codec/decoder.h"
 #include "codec/replay.h"
 
 #include <cstdint>
@@ -44,6 +45,11 @@ private:
     std::vector<std::int64_t> parent_begin_;      // CSR: the splits each vertex is the parent of
     std::vector<std::int64_t> parent_splits_;
 };
+
+// The layout of `progressive` with every column lossless, and what one chunk holding all of its
+// splits must declare: the fixtures of the decoder's tests and fuzz targets.
+StreamLayout lossless_layout(const Progressive& progressive);
+ChunkExpect whole_stream_expect(const Progressive& progressive);
 
 // A checkpoint: the tets of one level (corners < vertices) as a compact byte stream.
 // Corners may name their origins (checkpoint 2); the decoder must be given the same `origins`.

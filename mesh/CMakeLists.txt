@@ -5,5 +5,6 @@ add_library(ptet_mesh STATIC
   predicates.cpp
   surface_intersections.cpp
   validity.cpp
+  unit_cube.cpp
 )
 target_link_libraries(ptet_mesh PUBLIC ptet_common PRIVATE CGAL::CGAL)

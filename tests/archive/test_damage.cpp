@@ -16,28 +16,6 @@ using namespace ptet;
 
 namespace {
 
-codec::StreamLayout lossless_layout(const Progressive& p) {
-    codec::StreamLayout layout;
-    layout.placement = p.placement;
-    layout.base_vertices = p.base_vertices;
-    layout.vertex_columns.resize(vertex_value_size(p.mesh));
-    std::size_t wc = 0;
-    for (const auto& f : p.mesh.cell_fields) wc += static_cast<std::size_t>(f.components);
-    layout.cell_columns.resize(wc);
-    return layout;
-}
-
-codec::ChunkExpect expect_of(const Progressive& p) {
-    codec::ChunkExpect e;
-    e.first_split = 0;
-    e.splits = p.splits();
-    e.first_tet = static_cast<std::uint64_t>(p.level_tets[0]);
-    e.tets = static_cast<std::uint64_t>(p.level_tets.back() - p.level_tets[0]);
-    e.input_vertices = p.mesh.points.size();
-    e.input_tets = p.mesh.tets.size();
-    return e;
-}
-
 // Open, extract the finest level and a middle one: either an error, or exactly the truth.
 enum class Outcome { error, intact };
 Outcome read_back(const std::string& path, const Progressive& p, std::string& message) {
@@ -71,31 +49,31 @@ std::size_t find_bytes(const std::string& haystack, const std::string& needle) {
 TEST_CASE("every truncation of a vsplit chunk is refused by the decoder", "[archive][damage]") {
     const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
     const Progressive p = test::random_progressive(2, 14, 3, placement);
-    const codec::StreamLayout layout = lossless_layout(p);
+    const codec::StreamLayout layout = codec::lossless_layout(p);
     const codec::ChunkEncoder encoder(p, layout);
     const codec::ReplayState start = encoder.initial_state();
     codec::ReplayState s = start;
     const std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
     {
         codec::ReplayState ok = start;
-        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), ok, p.splits(), "chunk");
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, codec::whole_stream_expect(p), ok, p.splits(), "chunk");
         CHECK(ok.tets == p.mesh.tets);
     }
     for (std::size_t n = 0; n < chunk.size(); ++n) {
         codec::ReplayState t = start;
         INFO("truncated to " << n << " of " << chunk.size() << " bytes");
-        CHECK_THROWS_AS(codec::decode_chunk(chunk.data(), n, layout, expect_of(p), t, p.splits(), "chunk"), Error);
+        CHECK_THROWS_AS(codec::decode_chunk(chunk.data(), n, layout, codec::whole_stream_expect(p), t, p.splits(), "chunk"), Error);
     }
     // A byte more is refused too.
     std::vector<std::uint8_t> longer = chunk;
     longer.push_back(0);
     codec::ReplayState t = start;
-    CHECK_THROWS_AS(codec::decode_chunk(longer.data(), longer.size(), layout, expect_of(p), t, p.splits(), "chunk"), Error);
+    CHECK_THROWS_AS(codec::decode_chunk(longer.data(), longer.size(), layout, codec::whole_stream_expect(p), t, p.splits(), "chunk"), Error);
 }
 
 TEST_CASE("random byte flips in a vsplit chunk never crash the decoder", "[archive][damage]") {
     const Progressive p = test::random_progressive(2, 14, 8, Placement::midpoint);
-    const codec::StreamLayout layout = lossless_layout(p);
+    const codec::StreamLayout layout = codec::lossless_layout(p);
     const codec::ChunkEncoder encoder(p, layout);
     const codec::ReplayState start = encoder.initial_state();
     codec::ReplayState s = start;
@@ -107,7 +85,7 @@ TEST_CASE("random byte flips in a vsplit chunk never crash the decoder", "[archi
         bad[rng() % bad.size()] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
         codec::ReplayState t = start;
         try {
-            codec::decode_chunk(bad.data(), bad.size(), layout, expect_of(p), t, p.splits(), "chunk");
+            codec::decode_chunk(bad.data(), bad.size(), layout, codec::whole_stream_expect(p), t, p.splits(), "chunk");
         } catch (const Error&) {
             ++refused;
         }
@@ -118,13 +96,13 @@ TEST_CASE("random byte flips in a vsplit chunk never crash the decoder", "[archi
 
 TEST_CASE("a chunk of another stream major version is refused", "[archive][damage]") {
     const Progressive p = test::random_progressive(2, 6, 3);
-    const codec::StreamLayout layout = lossless_layout(p);
+    const codec::StreamLayout layout = codec::lossless_layout(p);
     const codec::ChunkEncoder encoder(p, layout);
     codec::ReplayState s = encoder.initial_state();
     const codec::ReplayState start = s;
     std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
     // A chunk the archive says is of an older stream than it is.
-    codec::ChunkExpect old = expect_of(p);
+    codec::ChunkExpect old = codec::whole_stream_expect(p);
     codec::ReplayState t = start;
     for (std::uint8_t major : {1, 2}) {
         old.stream_major = major;
@@ -134,11 +112,11 @@ TEST_CASE("a chunk of another stream major version is refused", "[archive][damag
     }
     chunk[4] = 4;
     t = start;
-    CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), t, p.splits(), "chunk"),
+    CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, codec::whole_stream_expect(p), t, p.splits(), "chunk"),
                       Catch::Contains("version 4.0"));
     chunk[4] = 0;
     t = start;
-    CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), t, p.splits(), "chunk"),
+    CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, codec::whole_stream_expect(p), t, p.splits(), "chunk"),
                       Catch::Contains("version 0.0"));
 }
 
@@ -292,7 +270,7 @@ TEST_CASE("every truncation of a checkpoint stream is refused, flips never crash
 
 TEST_CASE("checkpoint 2 corners coded from their origins: truncations refused and flips never crash", "[archive][damage]") {
     const Progressive p = test::random_progressive(3, 40, 9, Placement::midpoint);
-    const codec::ChunkEncoder encoder(p, lossless_layout(p));
+    const codec::ChunkEncoder encoder(p, codec::lossless_layout(p));
     codec::ReplayState s = encoder.initial_state();
     const std::vector<Tet> level0 = s.tets;
     encoder.encode(s, 25);
@@ -359,7 +337,7 @@ TEST_CASE("free input ids: rank and select agree with a sorted list", "[archive]
 
 TEST_CASE("a chunk decoded part way leaves the ids of the later splits free", "[archive][damage]") {
     const Progressive p = test::random_progressive(2, 14, 3);
-    const codec::StreamLayout layout = lossless_layout(p);
+    const codec::StreamLayout layout = codec::lossless_layout(p);
     const codec::ChunkEncoder encoder(p, layout);
     codec::ReplayState s = encoder.initial_state();
     const codec::ReplayState start = s;
@@ -367,7 +345,7 @@ TEST_CASE("a chunk decoded part way leaves the ids of the later splits free", "[
     for (std::size_t stop = 0; stop <= p.splits(); ++stop) {
         codec::ReplayState t = start;
         t.input_order = true;
-        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect_of(p), t, stop, "chunk");
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, codec::whole_stream_expect(p), t, stop, "chunk");
         CHECK(t.level == stop);
         CHECK(t.free_vertex_ids.free_count() == p.mesh.points.size() - static_cast<std::size_t>(t.vertex_count()));
         for (VertexId x = 0; x < t.vertex_count(); ++x) CHECK(!t.free_vertex_ids.is_free(static_cast<std::size_t>(t.input_vertex[x])));

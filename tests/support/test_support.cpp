@@ -1,5 +1,7 @@
 #include "tests/support/test_support.h"
 
+#include "mesh/unit_cube.h"
+
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
@@ -98,30 +100,7 @@ TetMesh single_tet() {
 }
 
 TetMesh cube_of_tets(int n) {
-    TetMesh m;
-    const auto id = [n](int i, int j, int k) { return static_cast<VertexId>((k * (n + 1) + j) * (n + 1) + i); };
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) m.points.push_back({double(i) / n, double(j) / n, double(k) / n});
-    // Kuhn split of each cube along the main diagonal (0,0,0)-(1,1,1): six positive tets.
-    const int paths[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (const auto& path : paths) {
-                    int c[3] = {i, j, k};
-                    Tet t;
-                    t[0] = id(c[0], c[1], c[2]);
-                    for (int s = 0; s < 3; ++s) {
-                        ++c[path[s]];
-                        t[s + 1] = id(c[0], c[1], c[2]);
-                    }
-                    // Orientation of a Kuhn simplex alternates with the parity of the path.
-                    const bool odd = (path[0] == 0 && path[1] == 2) || (path[0] == 1 && path[1] == 0) ||
-                                     (path[0] == 2 && path[1] == 1);
-                    if (odd) std::swap(t[2], t[3]);
-                    m.tets.push_back(t);
-                }
+    TetMesh m = unit_cube_of_tets(n);
     Field f{"f", 1, {}};
     for (const auto& p : m.points) f.values.push_back(p[0] + 2 * p[1] * p[1] + 3 * p[2]);
     m.point_fields.push_back(f);

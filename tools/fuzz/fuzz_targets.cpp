@@ -4,12 +4,13 @@
 #include "codec/encoder.h"
 #include "common/error.h"
 #include "converters/converters.h"
-#include "mesh/geometry.h"
+#include "mesh/unit_cube.h"
 #include "progressive/progressive.h"
 #include "simplify/simplify.h"
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -52,34 +53,11 @@ void read_expecting_errors(const fs::path& path) {
     }
 }
 
-// A small mesh with a point field and a cell field: n^3 cubes of six tets each.
+// A small mesh with a point field (with a jump) and a two-component cell field.
 TetMesh small_mesh(int n) {
-    TetMesh m;
-    const auto id = [n](int i, int j, int k) { return static_cast<VertexId>((k * (n + 1) + j) * (n + 1) + i); };
+    TetMesh m = unit_cube_of_tets(n);
     Field p{"p", 1, {}};
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) {
-                const Vec3 x{i / double(n), j / double(n), k / double(n)};
-                m.points.push_back(x);
-                p.values.push_back(std::sin(3 * x[0]) + x[1] * x[2] + (x[0] > 0.5 ? 1.0 : 0.0));
-            }
-    // Six tets per cube along the main diagonal, each a path through the cube's corners.
-    const int paths[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (const auto& path : paths) {
-                    int c[3] = {i, j, k};
-                    Tet t;
-                    t[0] = id(c[0], c[1], c[2]);
-                    for (int s = 0; s < 3; ++s) {
-                        ++c[path[s]];
-                        t[s + 1] = id(c[0], c[1], c[2]);
-                    }
-                    if (signed_volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]) < 0) std::swap(t[2], t[3]);
-                    m.tets.push_back(t);
-                }
+    for (const Vec3& x : m.points) p.values.push_back(std::sin(3 * x[0]) + x[1] * x[2] + (x[0] > 0.5 ? 1.0 : 0.0));
     m.point_fields.push_back(std::move(p));
     Field c{"cell", 2, {}};
     for (std::size_t t = 0; t < m.tets.size(); ++t) {
@@ -118,12 +96,7 @@ Hierarchy make_hierarchy(Placement placement) {
     options.placement = placement;
     const SimplifyResult result = simplify(mesh, options);
     h.p = build_progressive(mesh, result.sequence);
-    h.layout.placement = h.p.placement;
-    h.layout.base_vertices = h.p.base_vertices;
-    h.layout.vertex_columns.resize(vertex_value_size(h.p.mesh));
-    std::size_t cell_width = 0;
-    for (const auto& f : h.p.mesh.cell_fields) cell_width += static_cast<std::size_t>(f.components);
-    h.layout.cell_columns.resize(cell_width);
+    h.layout = codec::lossless_layout(h.p);
     const codec::ChunkEncoder encoder(h.p, h.layout);
     h.start = encoder.initial_state();
     h.level0 = h.start.tets;
@@ -147,21 +120,10 @@ const Hierarchy& hierarchy(std::uint8_t selector) {
     return selector % 2 == 0 ? endpoint : midpoint;
 }
 
-codec::ChunkExpect expect_of(const Progressive& p) {
-    codec::ChunkExpect e;
-    e.splits = p.splits();
-    e.first_tet = static_cast<std::uint64_t>(p.level_tets[0]);
-    e.tets = static_cast<std::uint64_t>(p.level_tets.back() - p.level_tets[0]);
-    e.input_vertices = p.mesh.points.size();
-    e.input_tets = p.mesh.tets.size();
-    return e;
-}
-
 Bytes with_selector(std::uint8_t selector, const Bytes& body) {
-    Bytes out;
-    out.reserve(body.size() + 1);
-    out.push_back(selector);
-    out.insert(out.end(), body.begin(), body.end());
+    Bytes out(body.size() + 1);
+    out[0] = selector;
+    std::copy(body.begin(), body.end(), out.begin() + 1);
     return out;
 }
 
@@ -222,7 +184,7 @@ void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size) {
     const Hierarchy& h = hierarchy(data[0]);
     codec::ReplayState state = h.start;
     try {
-        codec::decode_chunk(data + 1, size - 1, h.layout, expect_of(h.p), state, h.p.splits(), "fuzz chunk");
+        codec::decode_chunk(data + 1, size - 1, h.layout, codec::whole_stream_expect(h.p), state, h.p.splits(), "fuzz chunk");
     } catch (const Error&) {
     }
 }
