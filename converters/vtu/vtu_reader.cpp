@@ -32,8 +32,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <new>
 #include <map>
+#include <new>
 
 namespace ptet::vtu {
 
@@ -150,6 +150,102 @@ void check_counts_fit(const std::string& path) {
     };
     check(counts.points, kMaxPointsPerByte, "NumberOfPoints");
     check(counts.cells, kMaxCellsPerByte, "NumberOfCells");
+}
+
+// The text of attribute `name` in `tag` ("" when absent).
+std::string attribute(const std::string& tag, const std::string& name) {
+    const std::string key = " " + name + "=\"";
+    const auto at = tag.find(key);
+    if (at == std::string::npos) return "";
+    const auto start = at + key.size();
+    const auto end = tag.find('"', start);
+    return end == std::string::npos ? "" : tag.substr(start, end - start);
+}
+
+// Compressed appended data (VTK File Formats, "Compressed data"): each array starts with a header
+// of block count, block size, last block size and the compressed size of every block. VTK
+// allocates every block as large as the header says before it decompresses anything, so the
+// header is checked first: no block may claim more bytes than its compressed size can give
+// (deflate's limit is 1032:1, LZ4's lower; LZMA's is set far higher), and the compressed blocks
+// must lie within the file.
+void check_compressed_blocks(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head;
+    std::vector<char> block(1 << 16);
+    std::size_t appended = std::string::npos;
+    while (in && appended == std::string::npos) {
+        in.read(block.data(), static_cast<std::streamsize>(block.size()));
+        head.append(block.data(), static_cast<std::size_t>(in.gcount()));
+        appended = head.find("<AppendedData");
+        if (head.size() > (std::size_t{64} << 20)) return;  // inline (ascii or base64) data: nothing appended to check
+    }
+    if (appended == std::string::npos) return;
+    const auto file_tag = head.find("<VTKFile");
+    if (file_tag == std::string::npos) return;
+    const std::string vtk_file = head.substr(file_tag, head.find('>', file_tag) - file_tag);
+    const std::string compressor = attribute(vtk_file, "compressor");
+    const auto appended_end = head.find('>', appended);
+    if (compressor.empty() || appended_end == std::string::npos) return;
+    if (attribute(head.substr(appended, appended_end - appended), "encoding") != "raw") return;
+    const std::uint64_t word = attribute(vtk_file, "header_type") == "UInt64" ? 8 : 4;
+    const bool big_endian = attribute(vtk_file, "byte_order") == "BigEndian";
+    const std::uint64_t ratio = compressor.find("LZMA") != std::string::npos ? 100000 : 1032;
+
+    std::error_code ec;
+    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(appended_end + 1));
+    std::uint64_t data_start = appended_end + 1;
+    for (char c; in.get(c) && c != '_';) ++data_start;
+    ++data_start;  // past '_'
+    const auto read_words = [&](std::uint64_t at, std::uint64_t count, std::vector<std::uint64_t>& out) {
+        out.assign(count, 0);
+        if (at > file_size || count > (file_size - at) / word) return false;
+        in.clear();
+        in.seekg(static_cast<std::streamoff>(at));
+        for (std::uint64_t i = 0; i < count; ++i) {
+            unsigned char b[8] = {};
+            in.read(reinterpret_cast<char*>(b), static_cast<std::streamsize>(word));
+            if (!in) return false;
+            std::uint64_t v = 0;
+            for (std::uint64_t k = 0; k < word; ++k) v |= std::uint64_t{b[big_endian ? word - 1 - k : k]} << (8 * k);
+            out[i] = v;
+        }
+        return true;
+    };
+
+    std::vector<std::uint64_t> words;
+    for (std::size_t at = head.find("<DataArray"); at != std::string::npos && at < appended;
+         at = head.find("<DataArray", at + 1)) {
+        const std::string tag = head.substr(at, head.find('>', at) - at);
+        if (attribute(tag, "format") != "appended") continue;
+        const std::string name = "array " + (attribute(tag, "Name").empty() ? std::string("(unnamed)") : attribute(tag, "Name"));
+        const std::string offset_text = attribute(tag, "offset");
+        if (offset_text.empty() || offset_text.find_first_not_of("0123456789 ") != std::string::npos) continue;  // VTK's to refuse
+        const std::uint64_t header_at = data_start + std::stoull(offset_text);
+        if (!read_words(header_at, 3, words)) fail(path, name, "expected a compressed-data header within the file");
+        const std::uint64_t blocks = words[0], block_size = words[1], last_size = words[2];
+        if (blocks == 0) continue;
+        std::vector<std::uint64_t> compressed;
+        if (!read_words(header_at + 3 * word, blocks, compressed)) {
+            fail(path, name, "expected " + std::to_string(blocks) + " compressed block sizes within the file");
+        }
+        std::uint64_t total = 0;
+        for (std::uint64_t i = 0; i < blocks; ++i) {
+            if (compressed[i] > file_size - total) {
+                fail(path, name, "expected compressed blocks within the file (" + std::to_string(file_size) +
+                                     " bytes), found block sizes adding up to more");
+            }
+            total += compressed[i];
+            const std::uint64_t size = (i + 1 < blocks || last_size == 0) ? block_size : last_size;
+            const std::uint64_t most = ratio * compressed[i] + 1024;  // no overflow: compressed[i] <= file size
+            if (size > most) {
+                fail(path, name,
+                     "expected a compressed block of at most " + std::to_string(most) + " bytes from its " +
+                         std::to_string(compressed[i]) + " compressed bytes, found a claim of " + std::to_string(size));
+            }
+        }
+    }
 }
 
 std::string type_name(int type) {
@@ -284,6 +380,7 @@ std::vector<vtkIdType> read_cells(const std::string& path, vtkUnstructuredGrid* 
 TetMesh read(const std::string& path, const ReadOptions& options) {
     if (!std::filesystem::is_regular_file(path)) fail(path, "", "cannot open the file: no such file");
     check_counts_fit(path);
+    check_compressed_blocks(path);
 
     VtkMessageCapture messages;
     vtkNew<vtkXMLUnstructuredGridReader> reader;

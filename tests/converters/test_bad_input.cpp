@@ -257,7 +257,8 @@ TEST_CASE("vtu: NumberOfComponents negative, zero or huge", "[bad][vtu]") {
 }
 
 // VTK allocates a block as large as the block header of compressed appended data says, before
-// it decompresses anything (found by the libFuzzer target, tools/fuzz/).
+// it decompresses anything (found by the libFuzzer target, tools/fuzz/): the header is checked
+// against the compressed sizes first.
 TEST_CASE("vtu: a compressed block header claiming a huge block", "[bad][vtu]") {
     const ptet::test::ScratchDir dir("huge-block");
     const std::string written = dir.file("seed.vtu");
@@ -272,7 +273,7 @@ TEST_CASE("vtu: a compressed block header claiming a huge block", "[bad][vtu]") 
     // sizes become 2^60 - 1.
     for (int word = 1; word <= 2; ++word)
         for (int byte = 0; byte < 8; ++byte) vtu[data + 1 + 8 * word + byte] = byte < 7 ? '\xff' : '\x0f';
-    check_refused("m.vtu", vtu, {"m.vtu: VTK cannot read it: a size the file states is too large to allocate"});
+    check_refused("m.vtu", vtu, {"m.vtu: array", "expected a compressed block of at most", "found a claim of 1152921504606846975"});
 }
 
 TEST_CASE("vtu: binary junk", "[bad][vtu]") {
