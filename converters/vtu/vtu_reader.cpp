@@ -199,8 +199,8 @@ void check_compressed_blocks(const std::string& path) {
     for (char c; in.get(c) && c != '_';) ++data_start;
     ++data_start;  // past '_'
     const auto read_words = [&](std::uint64_t at, std::uint64_t count, std::vector<std::uint64_t>& out) {
-        out.assign(count, 0);
         if (at > file_size || count > (file_size - at) / word) return false;
+        out.assign(count, 0);
         in.clear();
         in.seekg(static_cast<std::streamoff>(at));
         for (std::uint64_t i = 0; i < count; ++i) {
@@ -222,8 +222,16 @@ void check_compressed_blocks(const std::string& path) {
         const std::string name = "array " + (attribute(tag, "Name").empty() ? std::string("(unnamed)") : attribute(tag, "Name"));
         const std::string offset_text = attribute(tag, "offset");
         if (offset_text.empty() || offset_text.find_first_not_of("0123456789 ") != std::string::npos) continue;  // VTK's to refuse
-        const std::uint64_t header_at = data_start + std::stoull(offset_text);
-        if (!read_words(header_at, 3, words)) fail(path, name, "expected a compressed-data header within the file");
+        std::uint64_t offset = 0;
+        for (char c : offset_text) {
+            if (c == ' ') continue;
+            if (offset > file_size) break;  // beyond the file already: no overflow below
+            offset = offset * 10 + static_cast<std::uint64_t>(c - '0');
+        }
+        if (offset > file_size || !read_words(data_start + offset, 3, words)) {
+            fail(path, name, "expected a compressed-data header within the file, found offset " + offset_text);
+        }
+        const std::uint64_t header_at = data_start + offset;
         const std::uint64_t blocks = words[0], block_size = words[1], last_size = words[2];
         if (blocks == 0) continue;
         std::vector<std::uint64_t> compressed;
