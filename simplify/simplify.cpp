@@ -16,10 +16,9 @@
 // since then may have changed its cost (Simplifier::may_have_changed says which, from what the
 // cost reads); when a stale entry comes up its cost is recomputed and, if it rose past the next
 // candidate, it goes back in with the new cost (costs mostly rise as the mesh coarsens, so this
-// keeps the order while updating only what is popped). Edges a collapse creates enter with the
-// cost just spent as an estimate, so they come up soon and get their real cost. Edges refused
-// by a dynamic test leave the heap and come back (as estimates) when a collapse changes their
-// neighbourhood.
+// keeps the order while updating only what is popped). Edges a collapse creates are costed at
+// once. Edges refused by a dynamic test leave the heap and come back (with their old cost as an
+// estimate, recomputed when they come up) when a collapse changes their neighbourhood.
 #include "simplify/simplify.h"
 
 #include "common/error.h"
@@ -57,7 +56,7 @@ struct Candidate {
     float cost;
     VertexId u, v;               // u < v
     std::uint32_t pushed : 26;   // collapses applied when it was pushed (kClockLimit: too many to tell)
-    std::uint32_t estimate : 1;  // the cost is a guess (new or re-admitted edge): recompute before use
+    std::uint32_t estimate : 1;  // the cost is a guess (a re-admitted edge): recompute before use
     std::uint32_t removes : 2;   // which end the cost is for: 0 removes u, 1 removes v, 2 unknown
     std::uint32_t refusals : 3;  // how often the edge was refused so far (saturating; 7 waits as long as more)
 };
@@ -362,8 +361,8 @@ void Simplifier::apply(const Choice& choice) {
 
     // Local updates: `b` and every corner of the tets that vanished, were renamed or moved are
     // stamped (entries they make stale get their cost recomputed when they come up), the edges
-    // the collapse created enter with the cost just spent as their estimate, and refused edges
-    // around come back as candidates.
+    // the collapse created are costed and pushed, and refused edges around come back as
+    // candidates.
     const std::uint32_t now = clock();
     merged_at_[b] = now;
     const auto touch = [&](const std::vector<TetId>& tets) {
@@ -375,7 +374,11 @@ void Simplifier::apply(const Choice& choice) {
     if (choice.move.kept_moves) touch(edge_.only(b));
     neighbors_of(b, ring_);
     forget_refusals(a);
-    for (VertexId x : new_neighbors) push_edge(b, x, choice.cost, true, -1, 0);
+    Choice created[2];
+    for (VertexId x : new_neighbors) {
+        edge_.gather(mesh_, b, x);
+        if (evaluate(b, x, created, false) > 0) push_edge(b, x, created[0].cost, false, created[0].move.removed, 0);
+    }
     readmit_refused(b, false);
     for (VertexId x : ring_) readmit_refused(x, false);
 }
