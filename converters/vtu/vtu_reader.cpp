@@ -233,7 +233,15 @@ void check_compressed_blocks(const std::string& path) {
         }
         const std::uint64_t header_at = data_start + offset;
         const std::uint64_t blocks = words[0], block_size = words[1], last_size = words[2];
-        if (blocks == 0) continue;
+        if (blocks == 0) {
+            // An empty array: VTK still allocates the stated block size (its writer states 32 KiB).
+            constexpr std::uint64_t kEmptyArrayBlock = std::uint64_t{1} << 20;
+            if (block_size > kEmptyArrayBlock || last_size > kEmptyArrayBlock) {
+                fail(path, name, "expected the block sizes of an array of no blocks to be at most " +
+                                     std::to_string(kEmptyArrayBlock) + ", found " + std::to_string(std::max(block_size, last_size)));
+            }
+            continue;
+        }
         std::vector<std::uint64_t> compressed;
         if (!read_words(header_at + 3 * word, blocks, compressed)) {
             fail(path, name, "expected " + std::to_string(blocks) + " compressed block sizes within the file");

@@ -274,6 +274,9 @@ TEST_CASE("vtu: a compressed block header claiming a huge block", "[bad][vtu]") 
     for (int word = 1; word <= 2; ++word)
         for (int byte = 0; byte < 8; ++byte) vtu[data + 1 + 8 * word + byte] = byte < 7 ? '\xff' : '\x0f';
     check_refused("m.vtu", vtu, {"m.vtu: array", "expected a compressed block of at most", "found a claim of 1152921504606846975"});
+    // No blocks at all, but a huge block size: VTK allocates that too.
+    for (int byte = 0; byte < 8; ++byte) vtu[data + 1 + byte] = 0;
+    check_refused("m.vtu", vtu, {"m.vtu: array", "expected the block sizes of an array of no blocks to be at most 1048576"});
 }
 
 TEST_CASE("vtu: binary junk", "[bad][vtu]") {
