@@ -195,8 +195,17 @@ void check_compressed_blocks(const std::string& path) {
     const std::uint64_t file_size = std::filesystem::file_size(path, ec);
     in.clear();
     in.seekg(static_cast<std::streamoff>(appended_end + 1));
+    // The data starts after the '_' that follows the tag; anything but white space before it
+    // would make VTK look elsewhere than these checks do.
     std::uint64_t data_start = appended_end + 1;
-    for (char c; in.get(c) && c != '_';) ++data_start;
+    for (char c;; ++data_start) {
+        if (!in.get(c)) fail(path, "AppendedData", "expected '_' before the appended data, found the end of the file");
+        if (c == '_') break;
+        if (c != ' ' && c != '\n' && c != '\r' && c != '\t') {
+            fail(path, "AppendedData", "expected only white space before its '_', found byte " +
+                                           std::to_string(static_cast<unsigned char>(c)));
+        }
+    }
     ++data_start;  // past '_'
     const auto read_words = [&](std::uint64_t at, std::uint64_t count, std::vector<std::uint64_t>& out) {
         if (at > file_size || count > (file_size - at) / word) return false;

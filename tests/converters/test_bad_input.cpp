@@ -277,6 +277,11 @@ TEST_CASE("vtu: a compressed block header claiming a huge block", "[bad][vtu]") 
     // No blocks at all, but a huge block size: VTK allocates that too.
     for (int byte = 0; byte < 8; ++byte) vtu[data + 1 + byte] = 0;
     check_refused("m.vtu", vtu, {"m.vtu: array", "expected the block sizes of an array of no blocks to be at most 1048576"});
+    // A byte before the '_' that starts the data: VTK would read the headers from elsewhere.
+    std::ifstream again(written, std::ios::binary);
+    std::string shifted((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
+    shifted.insert(shifted.find('_', shifted.find("<AppendedData")), 1, '\0');
+    check_refused("m.vtu", shifted, {"m.vtu: AppendedData: expected only white space before its '_', found byte 0"});
 }
 
 TEST_CASE("vtu: binary junk", "[bad][vtu]") {
