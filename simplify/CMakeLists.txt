@@ -11,4 +11,5 @@ add_library(ptet_simplify STATIC
   boundary_grid.cpp       # dynamic hashed grid over boundary triangles
   spatial_order.cpp       # Morton renumbering for memory locality
 )
-target_link_libraries(ptet_simplify PUBLIC ptet_progressive PRIVATE ptet_build_flags)
+find_package(Threads REQUIRED)
+target_link_libraries(ptet_simplify PUBLIC ptet_progressive PRIVATE ptet_build_flags Threads::Threads)

@@ -154,13 +154,15 @@ void CollapseCost::fitted_values(VertexId removed, VertexId kept, const Vec3& po
 double CollapseCost::field_error_term(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) const {
     const double* sa = values_.data() + static_cast<std::size_t>(removed) * width_;
     const double* sb = values_.data() + static_cast<std::size_t>(kept) * width_;
+    // Per thread: the simplifier costs the input's edges on two threads.
+    thread_local std::vector<double> values;
     if (fit_) {
-        scratch_values_.resize(static_cast<std::size_t>(width_));
-        fitted_values(removed, kept, position, scratch_values_.data());
-        return quadrics_.merged_error(removed, kept, position, scratch_values_.data()) * inverse_field_error_scale_;
+        values.resize(static_cast<std::size_t>(width_));
+        fitted_values(removed, kept, position, values.data());
+        return quadrics_.merged_error(removed, kept, position, values.data()) * inverse_field_error_scale_;
     }
     if (!kept_moves) return quadrics_.merged_error(removed, kept, position, sb) * inverse_field_error_scale_;
-    std::vector<double>& mean = scratch_values_;
+    std::vector<double>& mean = values;
     mean.resize(static_cast<std::size_t>(width_));
     for (int c = 0; c < width_; ++c) mean[c] = 0.5 * (sa[c] + sb[c]);
     return quadrics_.merged_error(removed, kept, position, mean.data()) * inverse_field_error_scale_;

@@ -65,7 +65,7 @@ private:
     FieldQuadrics quadrics_;
     bool fit_ = false;                            // fitted placement
     void fitted_values(VertexId removed, VertexId kept, const Vec3& position, double* out) const;
-    mutable std::vector<double> scratch_values_;  // midpoint: the mean of both ends' values; fitted: the fit
+    std::vector<double> scratch_values_;  // collapsed(), fitted: the fit of both quadrics
     double inverse_field_error_scale_ = 1;
 
     double w_field_, w_grad_, w_vol_, w_equi_, w_len_;

@@ -33,10 +33,12 @@
 #include "simplify/working_mesh.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 namespace ptet {
 
@@ -109,9 +111,14 @@ public:
     std::optional<Refusal> verdict(VertexId removed, VertexId kept);
 
 private:
-    int evaluate(VertexId u, VertexId v, Choice choices[2], bool count_refusals);
+    // Both take the edge's neighbourhood; they only read the simplifier (cost_every_edge runs
+    // them on two threads), counting into `stats`.
+    int evaluate(const EdgeNeighbourhood& edge, VertexId u, VertexId v, Choice choices[2], SimplifyStats& stats,
+                 bool count_refusals) const;
     // `known_cost`: the cost is already known (a fresh heap entry), skip computing it.
-    std::optional<Refusal> direction(VertexId removed, VertexId kept, Choice& choice, const float* known_cost = nullptr);
+    std::optional<Refusal> direction(const EdgeNeighbourhood& edge, VertexId removed, VertexId kept, Choice& choice,
+                                     const float* known_cost = nullptr) const;
+    void cost_every_edge();
     void push_edge(VertexId u, VertexId v, double cost, bool estimate, VertexId removed, std::uint8_t refusals);
     std::uint32_t clock() const {
         return static_cast<std::uint32_t>(std::min<std::uint64_t>(result_.stats.collapses, kClockLimit));
@@ -170,9 +177,10 @@ void Simplifier::neighbors_of(VertexId x, std::vector<VertexId>& out) const {
     out.erase(std::unique(out.begin(), out.end()), out.end());
 }
 
-// One direction of the edge in edge_: the static tests, then the placement and the cost.
-std::optional<Refusal> Simplifier::direction(VertexId removed, VertexId kept, Choice& c, const float* known_cost) {
-    const EdgeKind edge_kind{edge_.boundary_edge(), mesh_.is_crease_edge(removed, kept)};
+// One direction of `edge`: the static tests, then the placement and the cost.
+std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, VertexId removed, VertexId kept, Choice& c,
+                                             const float* known_cost) const {
+    const EdgeKind edge_kind{edge.boundary_edge(), mesh_.is_crease_edge(removed, kept)};
     const VertexKind rk = mesh_.kind[removed], kk = mesh_.kind[kept];
     if (const auto refusal = static_refusal(rk, kk, edge_kind, options_.allow_dents)) return refusal;
     c.move.removed = removed;
@@ -187,14 +195,15 @@ std::optional<Refusal> Simplifier::direction(VertexId removed, VertexId kept, Ch
         c.move.position = mesh_.points[kept];
         c.move.kept_moves = false;
     }
-    c.cost = known_cost ? *known_cost : cost_.cost(mesh_, edge_, removed, kept, c.move.position, c.move.kept_moves);
+    c.cost = known_cost ? *known_cost : cost_.cost(mesh_, edge, removed, kept, c.move.position, c.move.kept_moves);
     return std::nullopt;
 }
 
-// The legal directions of edge (u, v) by the static tests, cheapest first. Expects edge_ to hold
-// the edge's neighbourhood.
-int Simplifier::evaluate(VertexId u, VertexId v, Choice choices[2], bool count_refusals) {
-    ++result_.stats.edges_evaluated;
+// The legal directions of edge (u, v) by the static tests, cheapest first; `edge` holds its
+// neighbourhood.
+int Simplifier::evaluate(const EdgeNeighbourhood& edge, VertexId u, VertexId v, Choice choices[2], SimplifyStats& stats,
+                         bool count_refusals) const {
+    ++stats.edges_evaluated;
     const bool midpoint = options_.placement == Placement::midpoint;
     int count = 0;
     std::optional<Refusal> counted;
@@ -204,14 +213,14 @@ int Simplifier::evaluate(VertexId u, VertexId v, Choice choices[2], bool count_r
         // Midpoint: the geometry is the same either way, so only the more permissive direction
         // (the higher kind survives) is considered.
         if (midpoint && (rk > kk || (rk == kk && d == 1))) continue;
-        if (const auto refusal = direction(removed, kept, choices[count])) {
+        if (const auto refusal = direction(edge, removed, kept, choices[count])) {
             // Counted for the direction that keeps the higher kind, the one that had a chance.
             if (!counted || kk >= rk) counted = refusal;
         } else {
             ++count;
         }
     }
-    if (count == 0 && count_refusals && counted) ++result_.stats.refusals[static_cast<int>(*counted)];
+    if (count == 0 && count_refusals && counted) ++stats.refusals[static_cast<int>(*counted)];
     if (count == 2 && choices[1].cost < choices[0].cost) std::swap(choices[0], choices[1]);
     return count;
 }
@@ -220,7 +229,7 @@ std::optional<Refusal> Simplifier::verdict(VertexId removed, VertexId kept) {
     edge_.gather(mesh_, removed, kept);
     if (!edge_.edge_exists()) throw std::logic_error("check_collapse: the vertices share no edge");
     Choice c;
-    if (const auto refusal = direction(removed, kept, c)) return refusal;
+    if (const auto refusal = direction(edge_, removed, kept, c)) return refusal;
     return test(c);
 }
 
@@ -377,7 +386,9 @@ void Simplifier::apply(const Choice& choice) {
     Choice created[2];
     for (VertexId x : new_neighbors) {
         edge_.gather(mesh_, b, x);
-        if (evaluate(b, x, created, false) > 0) push_edge(b, x, created[0].cost, false, created[0].move.removed, 0);
+        if (evaluate(edge_, b, x, created, result_.stats, false) > 0) {
+            push_edge(b, x, created[0].cost, false, created[0].move.removed, 0);
+        }
     }
     readmit_refused(b, false);
     for (VertexId x : ring_) readmit_refused(x, false);
@@ -463,6 +474,74 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Every edge once, from its smaller end. The heap is the largest structure here: sized for
+// every edge at once (Euler: E = V + T + boundary triangles / 2 - χ, with a margin for χ < 0)
+// rather than grown by doubling, which would peak at three times its size. The two halves of the
+// vertex range are costed on two threads when there are two: the first half's candidates fill
+// the heap from the front, the second's from the back, and they are joined in vertex order, so
+// the heap is the same whichever ran where (and with one thread).
+void Simplifier::cost_every_edge() {
+    const std::size_t capacity = static_cast<std::size_t>(mesh_.alive_vertices) +
+                                 static_cast<std::size_t>(mesh_.alive_tets) + mesh_.triangles.size() / 2 + 1024;
+    heap_.reserve(capacity);
+    heap_.resize(capacity);
+    struct Part {
+        VertexId begin = 0, end = 0;
+        std::size_t written = 0;           // into the heap: from the front (part 0) or the back (part 1)
+        std::vector<Candidate> overflow;   // what did not fit (more edges than the margin allows)
+        SimplifyStats stats;
+    };
+    const auto n = static_cast<VertexId>(mesh_.points.size());
+    Part parts[2];
+    parts[0].end = parts[1].begin = n / 2;
+    parts[1].end = n;
+    std::atomic<std::int64_t> free_slots{static_cast<std::int64_t>(capacity)};
+    const auto cost_part = [&](int k) {
+        Part& part = parts[k];
+        EdgeNeighbourhood edge;
+        std::vector<VertexId> neighbors;
+        Choice choices[2];
+        for (VertexId u = part.begin; u < part.end; ++u) {
+            if (!mesh_.vertex_alive[u]) continue;
+            neighbors_of(u, neighbors);
+            for (VertexId v : neighbors) {
+                if (v < u) continue;
+                edge.gather(mesh_, u, v);
+                if (evaluate(edge, u, v, choices, part.stats, true) == 0) continue;
+                const std::uint8_t removes = choices[0].move.removed == u ? 0 : 1;
+                const Candidate c{static_cast<float>(choices[0].cost), u, v, 0, 0, removes, 0};
+                if (free_slots.fetch_sub(1) > 0) {
+                    heap_[k == 0 ? part.written : capacity - 1 - part.written] = c;
+                    ++part.written;
+                } else {
+                    part.overflow.push_back(c);
+                }
+            }
+        }
+    };
+    if (options_.threads != 1 && std::thread::hardware_concurrency() > 1 && mesh_.alive_tets > 20000) {
+        std::thread second(cost_part, 1);
+        cost_part(0);
+        second.join();
+    } else {
+        cost_part(0);
+        cost_part(1);
+    }
+    // Part 0, its overflow, part 1 (written backwards from the end), its overflow.
+    const auto back = heap_.end() - static_cast<std::ptrdiff_t>(parts[1].written);
+    std::reverse(back, heap_.end());
+    std::move(back, heap_.end(), heap_.begin() + static_cast<std::ptrdiff_t>(parts[0].written));
+    heap_.resize(parts[0].written + parts[1].written);
+    heap_.insert(heap_.begin() + static_cast<std::ptrdiff_t>(parts[0].written), parts[0].overflow.begin(),
+                 parts[0].overflow.end());
+    heap_.insert(heap_.end(), parts[1].overflow.begin(), parts[1].overflow.end());
+    std::make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+    for (const Part& part : parts) {
+        result_.stats.edges_evaluated += part.stats.edges_evaluated;
+        for (std::size_t r = 0; r < part.stats.refusals.size(); ++r) result_.stats.refusals[r] += part.stats.refusals[r];
+    }
+}
+
 SimplifyResult Simplifier::run() {
     auto& stats = result_.stats;
     auto phase_start = std::chrono::steady_clock::now();
@@ -473,29 +552,7 @@ SimplifyResult Simplifier::run() {
                             ? options_.target_tets
                             : static_cast<std::int64_t>(std::llround(options_.keep_ratio * static_cast<double>(stats.tets_start)));
 
-    // Every edge once, from its smaller end. The heap is the largest structure here: reserved
-    // for every edge at once (Euler: E = V + T + boundary triangles / 2 - χ, with a margin for
-    // χ < 0) rather than grown by doubling, which would peak at three times its size.
-    {
-        heap_.reserve(static_cast<std::size_t>(mesh_.alive_vertices) + static_cast<std::size_t>(mesh_.alive_tets) +
-                      mesh_.triangles.size() / 2 + 1024);
-        std::vector<VertexId> neighbors;
-        Choice choices[2];
-        for (VertexId u = 0; u < static_cast<VertexId>(mesh_.points.size()); ++u) {
-            if (!mesh_.vertex_alive[u]) continue;
-            neighbors_of(u, neighbors);
-            for (VertexId v : neighbors) {
-                if (v < u) continue;
-                edge_.gather(mesh_, u, v);
-                const int n = evaluate(u, v, choices, true);
-                if (n > 0) {
-                    const std::uint8_t removes = choices[0].move.removed == u ? 0 : 1;
-                    heap_.push_back({static_cast<float>(choices[0].cost), u, v, 0, 0, removes, 0});
-                }
-            }
-        }
-        std::make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
-    }
+    cost_every_edge();
     stats.seconds_initial_costs = seconds_since(phase_start);
     phase_start = std::chrono::steady_clock::now();
     report_progress();
@@ -520,12 +577,12 @@ SimplifyResult Simplifier::run() {
         bool other_direction_pending = false;
         if (c.removes != kUnknownDirection) {
             const VertexId removed = c.removes == 0 ? c.u : c.v, kept = c.removes == 0 ? c.v : c.u;
-            if (!direction(removed, kept, choices[0], fresh ? &c.cost : nullptr)) {
+            if (!direction(edge_, removed, kept, choices[0], fresh ? &c.cost : nullptr)) {
                 n = 1;
                 other_direction_pending = options_.placement != Placement::midpoint;
             }
         }
-        if (n == 0) n = evaluate(c.u, c.v, choices, false);
+        if (n == 0) n = evaluate(edge_, c.u, c.v, choices, result_.stats, false);
         if (n == 0) continue;
         if (!fresh && !heap_.empty() && static_cast<float>(choices[0].cost) > heap_.front().cost) {
             // Dearer than it was: wait for its turn.
@@ -537,7 +594,8 @@ SimplifyResult Simplifier::run() {
         for (int i = 0; i < n && !collapsed; ++i) {
             if (const auto refusal = test(choices[i])) {
                 ++stats.refusals[static_cast<int>(*refusal)];
-                if (i == 0 && other_direction_pending && !direction(choices[0].move.kept, choices[0].move.removed, choices[1])) {
+                if (i == 0 && other_direction_pending &&
+                    !direction(edge_, choices[0].move.kept, choices[0].move.removed, choices[1])) {
                     n = 2;
                 }
             } else {

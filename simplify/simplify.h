@@ -43,6 +43,10 @@ struct SimplifyOptions {
     // as large as the smallest one around the edge before the collapse, whichever is lower.
     double min_relative_volume = 0.02;
 
+    // Threads for costing every input edge at the start: 0 uses two if the machine has them, 1
+    // one. The result is the same either way.
+    int threads = 0;
+
     // Called now and then while collapsing (cheap to ignore).
     std::function<void(const SimplifyProgress&)> progress;
 };

@@ -128,3 +128,25 @@ TEST_CASE("fitted placement leaves constant fields and fields not driving the co
     }
     CHECK(first_difference(restore_input(s.progressive), input) == "");
 }
+
+TEST_CASE("costing the input's edges on one or two threads gives the same collapses", "[simplify][replay]") {
+    // Over 20,000 tets, where two threads cost the two halves of the vertex range.
+    const TetMesh input = test::cube_of_tets(16);
+    REQUIRE(input.tet_count() > 20000);
+    for (const Placement placement : {Placement::endpoint, Placement::fitted}) {
+        SimplifyOptions o;
+        o.keep_ratio = 0.2;
+        o.placement = placement;
+        o.threads = 1;
+        const SimplifyResult one = simplify(input, o);
+        o.threads = 0;
+        const SimplifyResult two = simplify(input, o);
+        INFO("placement " << static_cast<int>(placement));
+        REQUIRE(one.sequence.collapses.size() == two.sequence.collapses.size());
+        CHECK(std::equal(one.sequence.collapses.begin(), one.sequence.collapses.end(), two.sequence.collapses.begin(),
+                         [](const Collapse& x, const Collapse& y) { return x.removed == y.removed && x.kept == y.kept; }));
+        CHECK(one.sequence.kept_values == two.sequence.kept_values);
+        CHECK(one.stats.edges_evaluated == two.stats.edges_evaluated);
+        CHECK(one.stats.refusals == two.stats.refusals);
+    }
+}
