@@ -477,9 +477,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 // Every edge once, from its smaller end. The heap is the largest structure here: sized for
 // every edge at once (Euler: E = V + T + boundary triangles / 2 - χ, with a margin for χ < 0)
 // rather than grown by doubling, which would peak at three times its size. The two halves of the
-// vertex range are costed on two threads when there are two: the first half's candidates fill
-// the heap from the front, the second's from the back, and they are joined in vertex order, so
-// the heap is the same whichever ran where (and with one thread).
+// vertex range are costed on two threads on a big mesh: the first half's candidates fill the heap
+// from the front, the second's from the back, and they are joined in vertex order, so the heap is
+// the same whichever ran where (and with one thread).
 void Simplifier::cost_every_edge() {
     const std::size_t capacity = static_cast<std::size_t>(mesh_.alive_vertices) +
                                  static_cast<std::size_t>(mesh_.alive_tets) + mesh_.triangles.size() / 2 + 1024;
@@ -519,7 +519,11 @@ void Simplifier::cost_every_edge() {
             }
         }
     };
-    if (options_.threads != 1 && std::thread::hardware_concurrency() > 1 && mesh_.alive_tets > 20000) {
+    // A second thread costs about 1 MB of resident memory (its stack and allocator arena): on a
+    // small mesh that is a tenth of the heap, and the time it saves is tens of milliseconds.
+    const bool two_threads = options_.threads == 0 ? std::thread::hardware_concurrency() > 1 && mesh_.alive_tets > 200000
+                                                   : options_.threads > 1;
+    if (two_threads) {
         std::thread second(cost_part, 1);
         cost_part(0);
         second.join();

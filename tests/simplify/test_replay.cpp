@@ -130,16 +130,14 @@ TEST_CASE("fitted placement leaves constant fields and fields not driving the co
 }
 
 TEST_CASE("costing the input's edges on one or two threads gives the same collapses", "[simplify][replay]") {
-    // Over 20,000 tets, where two threads cost the two halves of the vertex range.
     const TetMesh input = test::cube_of_tets(16);
-    REQUIRE(input.tet_count() > 20000);
     for (const Placement placement : {Placement::endpoint, Placement::fitted}) {
         SimplifyOptions o;
         o.keep_ratio = 0.2;
         o.placement = placement;
         o.threads = 1;
         const SimplifyResult one = simplify(input, o);
-        o.threads = 0;
+        o.threads = 2;
         const SimplifyResult two = simplify(input, o);
         INFO("placement " << static_cast<int>(placement));
         REQUIRE(one.sequence.collapses.size() == two.sequence.collapses.size());
