@@ -41,6 +41,9 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
     if (d >= kMaxStarTets) throw Error("vertex " + std::to_string(u) + " has " + std::to_string(d) + " tets, more than a star may hold");
     star.corner.resize(d);
     star.link.resize(3 * d);
+    // The star's tets lie anywhere in the tet array: ask for all of them before the first is
+    // needed, so that the cache misses overlap instead of following one another.
+    for (std::size_t i = 0; i < d; ++i) __builtin_prefetch(&state.tets[star.tets[i]]);
     for (std::size_t i = 0; i < d; ++i) {
         const Tet& t = state.tets[star.tets[i]];
         VertexId other[3] = {0, 0, 0};
@@ -57,32 +60,46 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
         if (other[0] > other[1]) std::swap(other[0], other[1]);
         for (int j = 0; j < 3; ++j) star.link[3 * i + j] = other[j];
     }
-    // Distinct link vertices through a per-vertex stamp (no sort of all 3d corners), then sorted.
-    if (star.stamp.size() < state.incident.size()) {
-        star.stamp.resize(state.incident.size() + 1024, 0);
-        star.local.resize(state.incident.size() + 1024, 0);
+    // Distinct link vertices through a small hash table of the star's own (it stays in the
+    // cache, unlike a mark per vertex of the mesh), then sorted.
+    std::size_t table_size = 256;
+    while (table_size < 6 * d) table_size *= 2;  // at most half full: 3 d link corners
+    if (star.table.size() < table_size) {
+        star.table.assign(table_size, {});
+        star.generation = 0;
     }
     if (++star.generation == 0) {
-        std::fill(star.stamp.begin(), star.stamp.end(), 0);
+        std::fill(star.table.begin(), star.table.end(), Star::Slot{});
         star.generation = 1;
     }
-    star.link_vertices.clear();
-    for (VertexId x : star.link) {
-        if (star.stamp[x] != star.generation) {
-            star.stamp[x] = star.generation;
-            star.link_vertices.push_back(x);
+    const std::size_t mask = star.table.size() - 1;
+    star.link_slot.resize(3 * d);
+    auto& found = star.scratch_keys;
+    found.clear();
+    for (std::size_t q = 0; q < 3 * d; ++q) {
+        const VertexId x = star.link[q];
+        std::size_t h = (static_cast<std::uint32_t>(x) * 0x9E3779B1u) & mask;
+        while (star.table[h].generation == star.generation && star.table[h].vertex != x) h = (h + 1) & mask;
+        if (star.table[h].generation != star.generation) {
+            star.table[h] = {star.generation, x, 0};
+            found.push_back((static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32) | h);
         }
+        star.link_slot[q] = static_cast<std::uint32_t>(h);
     }
-    std::sort(star.link_vertices.begin(), star.link_vertices.end());
-    for (std::size_t i = 0; i < star.link_vertices.size(); ++i) star.local[star.link_vertices[i]] = static_cast<int>(i);
+    std::sort(found.begin(), found.end());
+    star.link_vertices.resize(found.size());
+    for (std::size_t i = 0; i < found.size(); ++i) {
+        star.link_vertices[i] = static_cast<VertexId>(found[i] >> 32);
+        star.table[found[i] & 0xFFFFFFFFu].local = static_cast<int>(i);
+    }
 
     // Link edges as packed keys (local index of a, local index of b, tet), sorted: the local
     // indices keep the order of the vertex ids, so edges come out sorted by (a, b).
-    const auto local = [&](VertexId x) { return static_cast<std::uint64_t>(star.local[x]); };
+    const auto local = [&](std::size_t q) { return static_cast<std::uint64_t>(star.table[star.link_slot[q]].local); };
     auto& keys = star.scratch_keys;
     keys.clear();
     for (std::size_t i = 0; i < d; ++i) {
-        const std::uint64_t l0 = local(star.link[3 * i]), l1 = local(star.link[3 * i + 1]), l2 = local(star.link[3 * i + 2]);
+        const std::uint64_t l0 = local(3 * i), l1 = local(3 * i + 1), l2 = local(3 * i + 2);
         keys.push_back((l0 << 42) | (l1 << 21) | i);
         keys.push_back((l0 << 42) | (l2 << 21) | i);
         keys.push_back((l1 << 42) | (l2 << 21) | i);

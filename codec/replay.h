@@ -87,8 +87,15 @@ struct Star {
     std::vector<int> scratch_radix;
     std::vector<int> scratch_count;
     std::vector<char> scratch_seen;
-    std::vector<unsigned> stamp;  // per vertex: the generation that last saw it in a link
-    std::vector<int> local;       // per vertex: its index in link_vertices, valid when stamped
+    // Link vertex -> its index in link_vertices: open addressing, a slot valid when it carries
+    // the current generation; link_slot: the slot of each link corner.
+    struct Slot {
+        unsigned generation = 0;
+        VertexId vertex = 0;
+        int local = 0;
+    };
+    std::vector<Slot> table;
+    std::vector<std::uint32_t> link_slot;
     unsigned generation = 0;
 };
 void analyse_star(const ReplayState& state, VertexId u, Star& star);

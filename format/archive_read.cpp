@@ -46,6 +46,8 @@ struct Archive::Impl {
     void run_chunk(ReplayState& state, std::size_t c, std::size_t stop) const;
     void run_to(ReplayState& state, std::size_t level) const;
     ReplayState state_at(std::size_t level) const;
+    // Room for everything a replay up to `level` adds, allocated once instead of grown chunk by chunk.
+    void reserve_to(ReplayState& state, std::size_t level) const;
     // `level0`: the base tets at level 0; `state`: a replay at least at the checkpoint's level.
     std::vector<Tet> checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const;
 };
@@ -346,6 +348,23 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector
                                     static_cast<VertexId>(base_vertices + L), origins, path + ": /ptet/checkpoints/" + name);
 }
 
+void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
+    load_levels();
+    const std::size_t vertices = static_cast<std::size_t>(base_vertices) + level;
+    const auto tets = static_cast<std::size_t>(level_tets[level]);
+    s.vertex_values.reserve(vertices * s.vertex_width);
+    s.cell_values.reserve(tets * s.cell_width);
+    s.input_vertex.reserve(vertices);
+    s.split_parent.reserve(level);
+    s.level_tets.reserve(level + 1);
+    if (kept_vertex_changes(layout.placement)) s.split_coarse_values.reserve(level * s.vertex_width);
+    if (s.topology) {
+        s.tets.reserve(tets);
+        s.incident.reserve(vertices);
+    }
+    if (s.input_order) s.input_tet.reserve(tets);
+}
+
 ReplayState Archive::Impl::state_at(std::size_t level) const {
     std::size_t cp = checkpoint_levels.size();
     for (std::size_t i = 0; i < checkpoint_levels.size(); ++i) {
@@ -355,6 +374,7 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
     if (cp < checkpoint_levels.size()) {
         // Values (cheap) up to the checkpoint, then its tets, then the full replay.
         s.topology = false;
+        reserve_to(s, level);
         const std::vector<Tet> level0 = std::move(s.tets);
         s.tets.clear();
         s.incident.clear();
@@ -362,6 +382,7 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
         set_level_tets(s, checkpoint_tets(cp, level0, s));
         s.topology = true;
     }
+    reserve_to(s, level);
     run_to(s, level);
     return s;
 }
@@ -416,6 +437,7 @@ TetMesh Archive::extract_renumbered(std::size_t level) const {
 
 Progressive Archive::read_progressive() const {
     ReplayState s = impl_->base_state(true);
+    impl_->reserve_to(s, finest_level());
     impl_->run_to(s, finest_level());
     Progressive p;
     p.mesh = mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
