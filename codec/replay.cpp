@@ -165,14 +165,10 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
 }
 
 int candidate_class(const Star& star, int edge, const std::vector<char>& moved) {
-    int m = 0, s = 0;
-    for (int k = star.edge_begin[edge]; k < star.edge_begin[edge + 1]; ++k) {
-        if (moved[star.edge_tets[k]]) {
-            ++m;
-        } else {
-            ++s;
-        }
-    }
+    int m = 0;
+    const int n = star.edge_begin[edge + 1] - star.edge_begin[edge];
+    for (int k = star.edge_begin[edge]; k < star.edge_begin[edge + 1]; ++k) m += moved[star.edge_tets[k]] != 0;
+    const int s = n - m;
     if (m > 0 && s > 0) return 0;
     if (m + s == 1) return m == 1 ? 1 : 2;
     return -1;
@@ -203,19 +199,19 @@ void apply_topology(ReplayState& state, const Star& star, VertexId v, const std:
 
 void coded_neighbours(const Star& star, int i, const std::vector<char>& coded, const std::vector<char>& moved,
                       int& moved_count, int& kept_count) {
-    moved_count = kept_count = 0;
+    // Without branches: the moved bits are what is being coded, a branch on them mispredicts.
+    int seen = 0, moved_seen = 0;
     for (int e : star.tet_edges[i]) {
         if (e < 0) continue;
         for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
             const int j = star.edge_tets[k];
-            if (j == i || !coded[j]) continue;
-            if (moved[j]) {
-                ++moved_count;
-            } else {
-                ++kept_count;
-            }
+            const int counted = (j != i) & (coded[j] != 0);
+            seen += counted;
+            moved_seen += counted & (moved[j] != 0);
         }
     }
+    moved_count = moved_seen;
+    kept_count = seen - moved_seen;
 }
 
 int find_edge(const Star& star, VertexId a, VertexId b) {
@@ -268,10 +264,24 @@ bool SplitForest::path(VertexId root, VertexId x, std::vector<std::uint32_t>& st
 }
 
 Tet canonical_corners(const ReplayState& state, VertexId u, VertexId v, VertexId a, VertexId b) {
-    Tet t{u, v, a, b};
-    const auto key = [&](VertexId x) { return std::make_pair(state.input_vertex[x], x); };
-    std::sort(t.begin(), t.end(), [&](VertexId x, VertexId y) { return key(x) < key(y); });
-    return t;
+    // (input id, id) packed in one word (both are non-negative), sorted by a network of five
+    // compare-exchanges.
+    const auto key = [&](VertexId x) {
+        return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(state.input_vertex[x])) << 32) | static_cast<std::uint32_t>(x);
+    };
+    std::uint64_t k[4] = {key(u), key(v), key(a), key(b)};
+    const auto exchange = [&](int i, int j) {
+        const std::uint64_t lo = std::min(k[i], k[j]), hi = std::max(k[i], k[j]);
+        k[i] = lo;
+        k[j] = hi;
+    };
+    exchange(0, 1);
+    exchange(2, 3);
+    exchange(0, 2);
+    exchange(1, 3);
+    exchange(1, 2);
+    return {static_cast<VertexId>(k[0] & 0xFFFFFFFFu), static_cast<VertexId>(k[1] & 0xFFFFFFFFu),
+            static_cast<VertexId>(k[2] & 0xFFFFFFFFu), static_cast<VertexId>(k[3] & 0xFFFFFFFFu)};
 }
 
 const int kCornerOrders[24][4] = {
