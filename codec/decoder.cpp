@@ -239,6 +239,8 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                 if (topo_rc.bit(topo.candidate[cls])) {
                     if (static_cast<int>(pairs.size()) == m) bad_split("more re-created tets than the heads announce");
                     pairs.push_back(star.edges[e]);
+                    prefetch_vertex(state, star.edges[e][0]);
+                    prefetch_vertex(state, star.edges[e][1]);
                 }
             }
             const int link_bits = bits_for(star.link_vertices.size());
@@ -257,6 +259,8 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                 const VertexId a = get_ref(), b = get_ref();
                 if (a >= b || a == u || b == u) bad_split("malformed re-created tet");
                 pairs.push_back({a, b});
+                prefetch_vertex(state, a);
+                prefetch_vertex(state, b);
             }
             remaining = pairs;
             ordered.clear();

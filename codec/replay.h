@@ -116,6 +116,14 @@ void coded_neighbours(const Star& star, int i, const std::vector<char>& coded, c
 // The edge (a, b) of the star's link, or -1.
 int find_edge(const Star& star, VertexId a, VertexId b);
 
+// A vertex of a re-created tet is known some time before its input id and coordinates are read
+// (canonical order, orientation) and its incident list grows: start loading them.
+inline void prefetch_vertex(const ReplayState& state, VertexId x) {
+    __builtin_prefetch(state.input_vertex.data() + x);
+    __builtin_prefetch(state.vertex_values.data() + static_cast<std::size_t>(x) * state.vertex_width);
+    __builtin_prefetch(state.incident.data() + x);
+}
+
 // The four corners of a re-created tet in canonical order: by input vertex id (ties, possible
 // only in a damaged stream, by vertex id).
 Tet canonical_corners(const ReplayState& state, VertexId u, VertexId v, VertexId a, VertexId b);
