@@ -502,12 +502,15 @@ std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
     return static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), data, static_cast<uInt>(size)));
 }
 
-TetMesh mesh_from_state(const codec::ReplayState& s, const std::vector<FieldShape>& point_fields,
-                        const std::vector<FieldShape>& cell_fields) {
+namespace {
+
+// `tets`: the state's first tet_count() tets.
+TetMesh mesh_with_tets(const codec::ReplayState& s, std::vector<Tet> tets, const std::vector<FieldShape>& point_fields,
+                       const std::vector<FieldShape>& cell_fields) {
     TetMesh m;
     const std::size_t W = s.vertex_width, Wc = s.cell_width;
     const std::size_t n = static_cast<std::size_t>(s.vertex_count());
-    const std::size_t t = static_cast<std::size_t>(s.tet_count());
+    const std::size_t t = tets.size();
     m.points.resize(n);
     for (std::size_t i = 0; i < n; ++i) m.points[i] = {s.vertex_values[i * W], s.vertex_values[i * W + 1], s.vertex_values[i * W + 2]};
     std::size_t o = 3;
@@ -520,7 +523,7 @@ TetMesh mesh_from_state(const codec::ReplayState& s, const std::vector<FieldShap
         o += static_cast<std::size_t>(fd.components);
         m.point_fields.push_back(std::move(fd));
     }
-    m.tets.assign(s.tets.begin(), s.tets.begin() + static_cast<std::ptrdiff_t>(t));
+    m.tets = std::move(tets);
     o = 0;
     for (const auto& shape : cell_fields) {
         Field fd{shape.name, shape.components, {}};
@@ -532,6 +535,22 @@ TetMesh mesh_from_state(const codec::ReplayState& s, const std::vector<FieldShap
         m.cell_fields.push_back(std::move(fd));
     }
     return m;
+}
+
+}  // namespace
+
+TetMesh mesh_from_state(const codec::ReplayState& s, const std::vector<FieldShape>& point_fields,
+                        const std::vector<FieldShape>& cell_fields) {
+    const auto t = static_cast<std::ptrdiff_t>(s.tet_count());
+    return mesh_with_tets(s, std::vector<Tet>(s.tets.begin(), s.tets.begin() + t), point_fields, cell_fields);
+}
+
+TetMesh take_mesh_from_state(codec::ReplayState& s, const std::vector<FieldShape>& point_fields,
+                             const std::vector<FieldShape>& cell_fields) {
+    std::vector<Tet> tets = std::move(s.tets);
+    s.tets.clear();
+    tets.resize(static_cast<std::size_t>(s.tet_count()));
+    return mesh_with_tets(s, std::move(tets), point_fields, cell_fields);
 }
 
 }  // namespace archive_layout

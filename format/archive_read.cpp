@@ -431,8 +431,8 @@ std::size_t Archive::level_for_field_error(double error) const {
 
 TetMesh Archive::extract_renumbered(std::size_t level) const {
     if (level > finest_level()) throw Error(path_ + ": no level " + std::to_string(level) + " (the finest is " + std::to_string(finest_level()) + ")");
-    const ReplayState s = impl_->state_at(level);
-    return mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
+    ReplayState s = impl_->state_at(level);
+    return take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
 }
 
 Progressive Archive::read_progressive() const {
@@ -440,7 +440,7 @@ Progressive Archive::read_progressive() const {
     impl_->reserve_to(s, finest_level());
     impl_->run_to(s, finest_level());
     Progressive p;
-    p.mesh = mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
+    p.mesh = take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
     p.base_vertices = static_cast<VertexId>(impl_->base_vertices);
     p.split_parent = std::move(s.split_parent);
     p.level_tets = std::move(s.level_tets);

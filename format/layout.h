@@ -19,6 +19,9 @@ struct FieldShape {
 // The mesh a replay state holds at its level, fields named and shaped as given.
 TetMesh mesh_from_state(const codec::ReplayState& state, const std::vector<FieldShape>& point_fields,
                         const std::vector<FieldShape>& cell_fields);
+// The same, moving the tets out of the state instead of copying them (the rest of it stays).
+TetMesh take_mesh_from_state(codec::ReplayState& state, const std::vector<FieldShape>& point_fields,
+                             const std::vector<FieldShape>& cell_fields);
 
 std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size);
 

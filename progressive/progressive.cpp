@@ -203,10 +203,8 @@ TetMesh extract_level(const Progressive& p, std::size_t level) {
 
 TetMesh restore_input(const Progressive& p) {
     const std::size_t n = p.mesh.points.size();
-    std::vector<VertexId> new_id(n);
-    for (std::size_t i = 0; i < n; ++i) new_id[p.input_vertex[i]] = static_cast<VertexId>(i);
     std::vector<VertexId> vertex_order(n);  // input id -> renumbered id
-    for (std::size_t i = 0; i < n; ++i) vertex_order[i] = new_id[i];
+    for (std::size_t i = 0; i < n; ++i) vertex_order[p.input_vertex[i]] = static_cast<VertexId>(i);
     std::vector<TetId> tet_order(p.input_tet.size());
     for (std::size_t i = 0; i < p.input_tet.size(); ++i) tet_order[p.input_tet[i]] = static_cast<TetId>(i);
 
