@@ -44,21 +44,32 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
     // The star's tets lie anywhere in the tet array: ask for all of them before the first is
     // needed, so that the cache misses overlap instead of following one another.
     for (std::size_t i = 0; i < d; ++i) __builtin_prefetch(&state.tets[star.tets[i]]);
+    // The corners other than u of each corner position of u.
+    static constexpr int kOthers[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
     for (std::size_t i = 0; i < d; ++i) {
         const Tet& t = state.tets[star.tets[i]];
         VertexId other[3] = {0, 0, 0};
-        int n = 0;
-        for (int c = 0; c < 4; ++c) {
-            if (t[c] == u) {
-                star.corner[i] = c;
-            } else if (n < 3) {
-                other[n++] = t[c];
+        const unsigned at_u = static_cast<unsigned>(t[0] == u) | static_cast<unsigned>(t[1] == u) << 1 |
+                              static_cast<unsigned>(t[2] == u) << 2 | static_cast<unsigned>(t[3] == u) << 3;
+        if ((at_u & (at_u - 1)) == 0 && at_u != 0) {
+            // u once, as in every tet of a valid mesh: no branch on where.
+            const int c = __builtin_ctz(at_u);
+            star.corner[i] = c;
+            for (int j = 0; j < 3; ++j) other[j] = t[kOthers[c][j]];
+        } else {
+            int n = 0;
+            for (int c = 0; c < 4; ++c) {
+                if (t[c] == u) {
+                    star.corner[i] = c;
+                } else if (n < 3) {
+                    other[n++] = t[c];
+                }
             }
         }
-        if (other[0] > other[1]) std::swap(other[0], other[1]);
-        if (other[1] > other[2]) std::swap(other[1], other[2]);
-        if (other[0] > other[1]) std::swap(other[0], other[1]);
-        for (int j = 0; j < 3; ++j) star.link[3 * i + j] = other[j];
+        const VertexId lo = std::min(other[0], other[1]), hi = std::max(other[0], other[1]);
+        star.link[3 * i] = std::min(lo, other[2]);
+        star.link[3 * i + 1] = std::max(lo, std::min(hi, other[2]));
+        star.link[3 * i + 2] = std::max(hi, other[2]);
     }
     // Distinct link vertices through a small hash table of the star's own (it stays in the
     // cache, unlike a mark per vertex of the mesh), then sorted.
@@ -97,12 +108,12 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
     // indices keep the order of the vertex ids, so edges come out sorted by (a, b).
     const auto local = [&](std::size_t q) { return static_cast<std::uint64_t>(star.table[star.link_slot[q]].local); };
     auto& keys = star.scratch_keys;
-    keys.clear();
+    keys.resize(3 * d);
     for (std::size_t i = 0; i < d; ++i) {
         const std::uint64_t l0 = local(3 * i), l1 = local(3 * i + 1), l2 = local(3 * i + 2);
-        keys.push_back((l0 << 42) | (l1 << 21) | i);
-        keys.push_back((l0 << 42) | (l2 << 21) | i);
-        keys.push_back((l1 << 42) | (l2 << 21) | i);
+        keys[3 * i] = (l0 << 42) | (l1 << 21) | i;
+        keys[3 * i + 1] = (l0 << 42) | (l2 << 21) | i;
+        keys[3 * i + 2] = (l1 << 42) | (l2 << 21) | i;
     }
     // Sorted as the packed keys would sort, in linear time: by b, then stably by a (keys are made
     // in increasing tet order, so equal edges keep it). Counting sorts over the local indices.
@@ -119,49 +130,57 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
             keys.swap(sorted);
         }
     }
-    star.edges.clear();
-    star.edge_begin.clear();
-    star.edge_tets.clear();
+    // At most one edge per key: sized once, filled by index, trimmed.
+    star.edges.resize(keys.size());
+    star.edge_begin.resize(keys.size() + 1);
+    star.edge_tets.resize(keys.size());
     star.tet_edges.assign(d, {-1, -1, -1});
     auto& filled = star.scratch_count;
     filled.assign(d, 0);
     constexpr std::uint64_t kTetMask = (std::uint64_t(1) << 21) - 1;
+    int edge_count = 0;
     for (std::size_t i = 0; i < keys.size(); ++i) {
         const std::uint64_t pair = keys[i] >> 21;
         if (i == 0 || pair != (keys[i - 1] >> 21)) {
-            star.edges.push_back({star.link_vertices[pair >> 21], star.link_vertices[pair & kTetMask]});
-            star.edge_begin.push_back(static_cast<int>(star.edge_tets.size()));
+            star.edges[edge_count] = {star.link_vertices[pair >> 21], star.link_vertices[pair & kTetMask]};
+            star.edge_begin[edge_count] = static_cast<int>(i);
+            ++edge_count;
         }
-        const int e = static_cast<int>(star.edges.size()) - 1;
         const int t = static_cast<int>(keys[i] & kTetMask);
-        star.edge_tets.push_back(t);
-        if (filled[t] < 3) star.tet_edges[t][filled[t]++] = e;
+        star.edge_tets[i] = t;
+        if (filled[t] < 3) star.tet_edges[t][filled[t]++] = edge_count - 1;
     }
-    star.edge_begin.push_back(static_cast<int>(star.edge_tets.size()));
+    star.edges.resize(edge_count);
+    star.edge_begin.resize(edge_count + 1);
+    star.edge_begin[edge_count] = static_cast<int>(keys.size());
 
     // Breadth-first order over faces through u; unreached tets start new searches in order.
-    star.order.clear();
+    // Each tet is queued once, so the queue is the order; a tet is written at the tail always
+    // and kept there only if unseen (no branch on it).
+    star.order.resize(d + 1);
+    int* queue = star.order.data();
     auto& seen = star.scratch_seen;
     seen.assign(d, 0);
+    std::size_t tail = 0;
     for (std::size_t root = 0; root < d; ++root) {
         if (seen[root]) continue;
         seen[root] = 1;
-        std::size_t head = star.order.size();
-        star.order.push_back(static_cast<int>(root));
-        while (head < star.order.size()) {
-            const int i = star.order[head++];
+        std::size_t head = tail;
+        queue[tail++] = static_cast<int>(root);
+        while (head < tail) {
+            const int i = queue[head++];
             for (int e : star.tet_edges[i]) {
                 if (e < 0) continue;
                 for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
                     const int j = star.edge_tets[k];
-                    if (!seen[j]) {
-                        seen[j] = 1;
-                        star.order.push_back(j);
-                    }
+                    queue[tail] = j;
+                    tail += seen[j] == 0;
+                    seen[j] = 1;
                 }
             }
         }
     }
+    star.order.resize(d);
 }
 
 int candidate_class(const Star& star, int edge, const std::vector<char>& moved) {
