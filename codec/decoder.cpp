@@ -202,6 +202,9 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         const auto tet_begin = static_cast<TetId>(state.tet_count());
         const auto bad_split = [&](const char* message) -> void { bad("split " + std::to_string(k) + ": " + message); };
 
+        // The next split starts from its split vertex's values: start loading them.
+        if (first_split + j + 1 < stop) prefetch_vertex(state, parent[j + 1]);
+
         // Values.
         const std::size_t u_at = static_cast<std::size_t>(u) * W;
         std::size_t grow = state.vertex_values.size();
@@ -241,6 +244,8 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                     pairs.push_back(star.edges[e]);
                     prefetch_vertex(state, star.edges[e][0]);
                     prefetch_vertex(state, star.edges[e][1]);
+                    // The input order predicts the first re-created tet from its edge's first tet.
+                    if (want_order) __builtin_prefetch(state.input_tet.data() + star.tets[star.edge_tets[star.edge_begin[e]]]);
                 }
             }
             const int link_bits = bits_for(star.link_vertices.size());
