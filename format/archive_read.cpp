@@ -28,8 +28,9 @@ struct Archive::Impl {
     std::vector<double> vertex_bounds;
     std::vector<std::int64_t> chunks;  // the chunk table, kChunkColumns per row
     std::vector<std::int64_t> checkpoint_levels;
-    // The level index, read on first use.
-    mutable bool levels_loaded = false;
+    // The level index, read on first use: the tet counts alone (all that choosing a level by
+    // tets and replaying need), or with the errors.
+    mutable bool level_tets_loaded = false, levels_loaded = false;
     mutable std::vector<std::int64_t> level_tets;
     mutable std::vector<float> volume_change, field_error;
 
@@ -40,6 +41,7 @@ struct Archive::Impl {
     std::size_t chunk_count() const { return chunks.size() / kChunkColumns; }
     std::int64_t chunk(std::size_t c, ChunkColumn col) const { return chunks[c * kChunkColumns + col]; }
 
+    void load_level_tets() const;
     void load_levels() const;
     ReplayState base_state(bool input_order) const;
     std::vector<std::uint8_t> chunk_bytes(std::size_t c) const;
@@ -215,20 +217,28 @@ Archive Archive::open(const std::string& path) {
     return a;
 }
 
-void Archive::Impl::load_levels() const {
-    if (levels_loaded) return;
+void Archive::Impl::load_level_tets() const {
+    if (level_tets_loaded) return;
     const h5::Group lv = top().open_group("levels");
     const auto L = static_cast<std::uint64_t>(splits + 1);
     level_tets = read_checked<std::int64_t>(lv, "tets", L, 0, path);
-    volume_change = read_checked<float>(lv, "volume_change", L, 0, path);
-    const std::uint64_t F = point_fields.size();
-    field_error = F > 0 ? read_checked<float>(lv, "field_error", F, L, path) : std::vector<float>{};
     for (std::size_t k = 0; k < L; ++k) {
         if ((k == 0 && level_tets[0] != base_tets) || (k > 0 && level_tets[k] < level_tets[k - 1]) ||
             level_tets[k] > input_tets) {
             fail(path, "/ptet/levels/tets", "tet counts must grow from the base to the input");
         }
     }
+    level_tets_loaded = true;
+}
+
+void Archive::Impl::load_levels() const {
+    if (levels_loaded) return;
+    load_level_tets();
+    const h5::Group lv = top().open_group("levels");
+    const auto L = static_cast<std::uint64_t>(splits + 1);
+    volume_change = read_checked<float>(lv, "volume_change", L, 0, path);
+    const std::uint64_t F = point_fields.size();
+    field_error = F > 0 ? read_checked<float>(lv, "field_error", F, L, path) : std::vector<float>{};
     levels_loaded = true;
 }
 
@@ -349,9 +359,10 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector
 }
 
 void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
-    load_levels();
+    const bool finest = level == static_cast<std::size_t>(splits);
+    if (!finest) load_level_tets();
     const std::size_t vertices = static_cast<std::size_t>(base_vertices) + level;
-    const auto tets = static_cast<std::size_t>(level_tets[level]);
+    const auto tets = static_cast<std::size_t>(finest ? input_tets : level_tets[level]);
     s.vertex_values.reserve(vertices * s.vertex_width);
     s.cell_values.reserve(tets * s.cell_width);
     s.input_vertex.reserve(vertices);
@@ -400,7 +411,7 @@ LevelInfo Archive::level_info(std::size_t level) const {
 }
 
 std::size_t Archive::level_with_tets(std::int64_t tets) const {
-    impl_->load_levels();
+    impl_->load_level_tets();
     const auto& lt = impl_->level_tets;
     const auto it = std::lower_bound(lt.begin(), lt.end(), tets);
     if (it == lt.end()) return finest_level();
@@ -410,7 +421,7 @@ std::size_t Archive::level_with_tets(std::int64_t tets) const {
 std::size_t Archive::level_for_ratio(double ratio) const {
     if (!(ratio > 0) || ratio > 1) throw Error(path_ + ": --ratio: expected a value in (0, 1], found " + std::to_string(ratio));
     if (ratio == 1) return finest_level();
-    impl_->load_levels();
+    impl_->load_level_tets();
     const auto target = static_cast<std::int64_t>(std::llround(ratio * static_cast<double>(impl_->input_tets)));
     std::size_t k = level_with_tets(target);
     if (k > 0 && target - impl_->level_tets[k - 1] < impl_->level_tets[k] - target) --k;
