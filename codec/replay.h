@@ -102,7 +102,15 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star);
 
 // Kinds of link edge a re-created tet (u, v, a, b) is likely to sit on, given the moved set.
 // Returns -1 if the edge is no candidate.
-int candidate_class(const Star& star, int edge, const std::vector<char>& moved);
+inline int candidate_class(const Star& star, int edge, const std::vector<char>& moved) {
+    int m = 0;
+    const int n = star.edge_begin[edge + 1] - star.edge_begin[edge];
+    for (int k = star.edge_begin[edge]; k < star.edge_begin[edge + 1]; ++k) m += moved[star.edge_tets[k]] != 0;
+    const int s = n - m;
+    if (m > 0 && s > 0) return 0;
+    if (m + s == 1) return m == 1 ? 1 : 2;
+    return -1;
+}
 
 // Moves corner u -> v in the star tets flagged `moved` (indexed like star.tets) and appends
 // the re-created tets. The caller has already appended v's value.
@@ -110,8 +118,22 @@ void apply_topology(ReplayState& state, const Star& star, VertexId v, const std:
                     const std::vector<Tet>& created);
 
 // Already coded face neighbours of star tet i that moved / stayed.
-void coded_neighbours(const Star& star, int i, const std::vector<char>& coded, const std::vector<char>& moved,
-                      int& moved_count, int& kept_count);
+inline void coded_neighbours(const Star& star, int i, const std::vector<char>& coded, const std::vector<char>& moved,
+                             int& moved_count, int& kept_count) {
+    // Without branches: the moved bits are what is being coded, a branch on them mispredicts.
+    int seen = 0, moved_seen = 0;
+    for (int e : star.tet_edges[i]) {
+        if (e < 0) continue;
+        for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
+            const int j = star.edge_tets[k];
+            const int counted = (j != i) & (coded[j] != 0);
+            seen += counted;
+            moved_seen += counted & (moved[j] != 0);
+        }
+    }
+    moved_count = moved_seen;
+    kept_count = seen - moved_seen;
+}
 
 // The edge (a, b) of the star's link, or -1.
 int find_edge(const Star& star, VertexId a, VertexId b);
