@@ -87,15 +87,30 @@ struct Star {
     std::vector<int> scratch_radix;
     std::vector<int> scratch_count;
     std::vector<char> scratch_seen;
-    std::vector<unsigned> stamp;  // per vertex: the generation that last saw it in a link
-    std::vector<int> local;       // per vertex: its index in link_vertices, valid when stamped
+    // Link vertex -> its index in link_vertices: open addressing, a slot valid when it carries
+    // the current generation; link_slot: the slot of each link corner.
+    struct Slot {
+        unsigned generation = 0;
+        VertexId vertex = 0;
+        int local = 0;
+    };
+    std::vector<Slot> table;
+    std::vector<std::uint32_t> link_slot;
     unsigned generation = 0;
 };
 void analyse_star(const ReplayState& state, VertexId u, Star& star);
 
 // Kinds of link edge a re-created tet (u, v, a, b) is likely to sit on, given the moved set.
 // Returns -1 if the edge is no candidate.
-int candidate_class(const Star& star, int edge, const std::vector<char>& moved);
+inline int candidate_class(const Star& star, int edge, const std::vector<char>& moved) {
+    int m = 0;
+    const int n = star.edge_begin[edge + 1] - star.edge_begin[edge];
+    for (int k = star.edge_begin[edge]; k < star.edge_begin[edge + 1]; ++k) m += moved[star.edge_tets[k]] != 0;
+    const int s = n - m;
+    if (m > 0 && s > 0) return 0;
+    if (m + s == 1) return m == 1 ? 1 : 2;
+    return -1;
+}
 
 // Moves corner u -> v in the star tets flagged `moved` (indexed like star.tets) and appends
 // the re-created tets. The caller has already appended v's value.
@@ -103,11 +118,33 @@ void apply_topology(ReplayState& state, const Star& star, VertexId v, const std:
                     const std::vector<Tet>& created);
 
 // Already coded face neighbours of star tet i that moved / stayed.
-void coded_neighbours(const Star& star, int i, const std::vector<char>& coded, const std::vector<char>& moved,
-                      int& moved_count, int& kept_count);
+inline void coded_neighbours(const Star& star, int i, const std::vector<char>& coded, const std::vector<char>& moved,
+                             int& moved_count, int& kept_count) {
+    // Without branches: the moved bits are what is being coded, a branch on them mispredicts.
+    int seen = 0, moved_seen = 0;
+    for (int e : star.tet_edges[i]) {
+        if (e < 0) continue;
+        for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
+            const int j = star.edge_tets[k];
+            const int counted = (j != i) & (coded[j] != 0);
+            seen += counted;
+            moved_seen += counted & (moved[j] != 0);
+        }
+    }
+    moved_count = moved_seen;
+    kept_count = seen - moved_seen;
+}
 
 // The edge (a, b) of the star's link, or -1.
 int find_edge(const Star& star, VertexId a, VertexId b);
+
+// A vertex of a re-created tet is known some time before its input id and coordinates are read
+// (canonical order, orientation) and its incident list grows: start loading them.
+inline void prefetch_vertex(const ReplayState& state, VertexId x) {
+    __builtin_prefetch(state.input_vertex.data() + x);
+    __builtin_prefetch(state.vertex_values.data() + static_cast<std::size_t>(x) * state.vertex_width);
+    __builtin_prefetch(state.incident.data() + x);
+}
 
 // The four corners of a re-created tet in canonical order: by input vertex id (ties, possible
 // only in a damaged stream, by vertex id).

@@ -28,8 +28,9 @@ struct Archive::Impl {
     std::vector<double> vertex_bounds;
     std::vector<std::int64_t> chunks;  // the chunk table, kChunkColumns per row
     std::vector<std::int64_t> checkpoint_levels;
-    // The level index, read on first use.
-    mutable bool levels_loaded = false;
+    // The level index, read on first use: the tet counts alone (all that choosing a level by
+    // tets and replaying need), or with the errors.
+    mutable bool level_tets_loaded = false, levels_loaded = false;
     mutable std::vector<std::int64_t> level_tets;
     mutable std::vector<float> volume_change, field_error;
 
@@ -40,12 +41,15 @@ struct Archive::Impl {
     std::size_t chunk_count() const { return chunks.size() / kChunkColumns; }
     std::int64_t chunk(std::size_t c, ChunkColumn col) const { return chunks[c * kChunkColumns + col]; }
 
+    void load_level_tets() const;
     void load_levels() const;
     ReplayState base_state(bool input_order) const;
     std::vector<std::uint8_t> chunk_bytes(std::size_t c) const;
     void run_chunk(ReplayState& state, std::size_t c, std::size_t stop) const;
     void run_to(ReplayState& state, std::size_t level) const;
     ReplayState state_at(std::size_t level) const;
+    // Room for everything a replay up to `level` adds, allocated once instead of grown chunk by chunk.
+    void reserve_to(ReplayState& state, std::size_t level) const;
     // `level0`: the base tets at level 0; `state`: a replay at least at the checkpoint's level.
     std::vector<Tet> checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const;
 };
@@ -213,20 +217,28 @@ Archive Archive::open(const std::string& path) {
     return a;
 }
 
-void Archive::Impl::load_levels() const {
-    if (levels_loaded) return;
+void Archive::Impl::load_level_tets() const {
+    if (level_tets_loaded) return;
     const h5::Group lv = top().open_group("levels");
     const auto L = static_cast<std::uint64_t>(splits + 1);
     level_tets = read_checked<std::int64_t>(lv, "tets", L, 0, path);
-    volume_change = read_checked<float>(lv, "volume_change", L, 0, path);
-    const std::uint64_t F = point_fields.size();
-    field_error = F > 0 ? read_checked<float>(lv, "field_error", F, L, path) : std::vector<float>{};
     for (std::size_t k = 0; k < L; ++k) {
         if ((k == 0 && level_tets[0] != base_tets) || (k > 0 && level_tets[k] < level_tets[k - 1]) ||
             level_tets[k] > input_tets) {
             fail(path, "/ptet/levels/tets", "tet counts must grow from the base to the input");
         }
     }
+    level_tets_loaded = true;
+}
+
+void Archive::Impl::load_levels() const {
+    if (levels_loaded) return;
+    load_level_tets();
+    const h5::Group lv = top().open_group("levels");
+    const auto L = static_cast<std::uint64_t>(splits + 1);
+    volume_change = read_checked<float>(lv, "volume_change", L, 0, path);
+    const std::uint64_t F = point_fields.size();
+    field_error = F > 0 ? read_checked<float>(lv, "field_error", F, L, path) : std::vector<float>{};
     levels_loaded = true;
 }
 
@@ -346,6 +358,24 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector
                                     static_cast<VertexId>(base_vertices + L), origins, path + ": /ptet/checkpoints/" + name);
 }
 
+void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
+    const bool finest = level == static_cast<std::size_t>(splits);
+    if (!finest) load_level_tets();
+    const std::size_t vertices = static_cast<std::size_t>(base_vertices) + level;
+    const auto tets = static_cast<std::size_t>(finest ? input_tets : level_tets[level]);
+    s.vertex_values.reserve(vertices * s.vertex_width);
+    s.cell_values.reserve(tets * s.cell_width);
+    s.input_vertex.reserve(vertices);
+    s.split_parent.reserve(level);
+    s.level_tets.reserve(level + 1);
+    if (kept_vertex_changes(layout.placement)) s.split_coarse_values.reserve(level * s.vertex_width);
+    if (s.topology) {
+        s.tets.reserve(tets);
+        s.incident.reserve(vertices);
+    }
+    if (s.input_order) s.input_tet.reserve(tets);
+}
+
 ReplayState Archive::Impl::state_at(std::size_t level) const {
     std::size_t cp = checkpoint_levels.size();
     for (std::size_t i = 0; i < checkpoint_levels.size(); ++i) {
@@ -355,6 +385,7 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
     if (cp < checkpoint_levels.size()) {
         // Values (cheap) up to the checkpoint, then its tets, then the full replay.
         s.topology = false;
+        reserve_to(s, level);
         const std::vector<Tet> level0 = std::move(s.tets);
         s.tets.clear();
         s.incident.clear();
@@ -362,6 +393,7 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
         set_level_tets(s, checkpoint_tets(cp, level0, s));
         s.topology = true;
     }
+    reserve_to(s, level);
     run_to(s, level);
     return s;
 }
@@ -379,7 +411,7 @@ LevelInfo Archive::level_info(std::size_t level) const {
 }
 
 std::size_t Archive::level_with_tets(std::int64_t tets) const {
-    impl_->load_levels();
+    impl_->load_level_tets();
     const auto& lt = impl_->level_tets;
     const auto it = std::lower_bound(lt.begin(), lt.end(), tets);
     if (it == lt.end()) return finest_level();
@@ -389,7 +421,7 @@ std::size_t Archive::level_with_tets(std::int64_t tets) const {
 std::size_t Archive::level_for_ratio(double ratio) const {
     if (!(ratio > 0) || ratio > 1) throw Error(path_ + ": --ratio: expected a value in (0, 1], found " + std::to_string(ratio));
     if (ratio == 1) return finest_level();
-    impl_->load_levels();
+    impl_->load_level_tets();
     const auto target = static_cast<std::int64_t>(std::llround(ratio * static_cast<double>(impl_->input_tets)));
     std::size_t k = level_with_tets(target);
     if (k > 0 && target - impl_->level_tets[k - 1] < impl_->level_tets[k] - target) --k;
@@ -410,15 +442,16 @@ std::size_t Archive::level_for_field_error(double error) const {
 
 TetMesh Archive::extract_renumbered(std::size_t level) const {
     if (level > finest_level()) throw Error(path_ + ": no level " + std::to_string(level) + " (the finest is " + std::to_string(finest_level()) + ")");
-    const ReplayState s = impl_->state_at(level);
-    return mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
+    ReplayState s = impl_->state_at(level);
+    return take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
 }
 
 Progressive Archive::read_progressive() const {
     ReplayState s = impl_->base_state(true);
+    impl_->reserve_to(s, finest_level());
     impl_->run_to(s, finest_level());
     Progressive p;
-    p.mesh = mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
+    p.mesh = take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
     p.base_vertices = static_cast<VertexId>(impl_->base_vertices);
     p.split_parent = std::move(s.split_parent);
     p.level_tets = std::move(s.level_tets);
