@@ -618,6 +618,12 @@ SimplifyResult Simplifier::run() {
 
     stats.tets_end = mesh_.alive_tets;
     stats.vertices_end = mesh_.alive_vertices;
+    // The heap and the refusals are done with: given back before the final mesh is copied out,
+    // which at a low reduction is as large as they are.
+    std::vector<Candidate>().swap(heap_);
+    std::vector<PackedList<Refused>>().swap(refused_partners_);
+    result_.final_tet_ids.reserve(static_cast<std::size_t>(mesh_.alive_tets));
+    result_.final_tets.reserve(static_cast<std::size_t>(mesh_.alive_tets));
     for (std::size_t t = 0; t < mesh_.tets.size(); ++t) {
         if (!mesh_.tet_alive[t]) continue;
         result_.final_tet_ids.push_back(static_cast<TetId>(t));
