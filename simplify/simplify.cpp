@@ -58,8 +58,9 @@ struct Candidate {
     float cost;
     VertexId u, v;               // u < v
     std::uint32_t pushed : 26;   // collapses applied when it was pushed (kClockLimit: too many to tell)
-    std::uint32_t estimate : 1;  // the cost is a guess (a re-admitted edge): recompute before use
-    std::uint32_t removes : 2;   // which end the cost is for: 0 removes u, 1 removes v, 2 unknown
+    // Which end the cost is for: 0 removes u, 1 removes v, 2 unknown: the cost is then an
+    // estimate (a re-admitted edge's old cost), recomputed before use.
+    std::uint32_t removes : 2;
     std::uint32_t refusals : 3;  // how often the edge was refused so far (saturating; 7 waits as long as more)
 };
 static_assert(sizeof(Candidate) == 16, "heap entries stay small");
@@ -119,7 +120,8 @@ private:
     std::optional<Refusal> direction(const EdgeNeighbourhood& edge, VertexId removed, VertexId kept, Choice& choice,
                                      const float* known_cost = nullptr) const;
     void cost_every_edge();
-    void push_edge(VertexId u, VertexId v, double cost, bool estimate, VertexId removed, std::uint8_t refusals);
+    // `removed`: the end the cost is for, or -1 when the cost is only an estimate.
+    void push_edge(VertexId u, VertexId v, double cost, VertexId removed, std::uint8_t refusals);
     std::uint32_t clock() const {
         return static_cast<std::uint32_t>(std::min<std::uint64_t>(result_.stats.collapses, kClockLimit));
     }
@@ -233,12 +235,11 @@ std::optional<Refusal> Simplifier::verdict(VertexId removed, VertexId kept) {
     return test(c);
 }
 
-void Simplifier::push_edge(VertexId u, VertexId v, double cost, bool estimate, VertexId removed,
-                           std::uint8_t refusals) {
+void Simplifier::push_edge(VertexId u, VertexId v, double cost, VertexId removed, std::uint8_t refusals) {
     if (u > v) std::swap(u, v);
     if (heap_.size() == heap_.capacity()) drop_dead_entries();
     const std::uint8_t removes = removed == u ? 0 : removed == v ? 1 : kUnknownDirection;
-    heap_.push_back({static_cast<float>(cost), u, v, clock(), estimate, removes, std::min(refusals, kRefusalLimit)});
+    heap_.push_back({static_cast<float>(cost), u, v, clock(), removes, std::min(refusals, kRefusalLimit)});
     std::push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
 }
 
@@ -387,7 +388,7 @@ void Simplifier::apply(const Choice& choice) {
     for (VertexId x : new_neighbors) {
         edge_.gather(mesh_, b, x);
         if (evaluate(edge_, b, x, created, result_.stats, false) > 0) {
-            push_edge(b, x, created[0].cost, false, created[0].move.removed, 0);
+            push_edge(b, x, created[0].cost, created[0].move.removed, 0);
         }
     }
     readmit_refused(b, false);
@@ -430,7 +431,7 @@ void Simplifier::readmit_refused(VertexId x, bool all_that_changed) {
             continue;
         }
         forget_one(r.other, x);
-        push_edge(x, r.other, r.cost, true, -1, r.refusals);
+        push_edge(x, r.other, r.cost, -1, r.refusals);
     }
     partners.truncate(kept);
     if (partners.empty()) partners.release();
@@ -509,7 +510,7 @@ void Simplifier::cost_every_edge() {
                 edge.gather(mesh_, u, v);
                 if (evaluate(edge, u, v, choices, part.stats, true) == 0) continue;
                 const std::uint8_t removes = choices[0].move.removed == u ? 0 : 1;
-                const Candidate c{static_cast<float>(choices[0].cost), u, v, 0, 0, removes, 0};
+                const Candidate c{static_cast<float>(choices[0].cost), u, v, 0, removes, 0};
                 if (free_slots.fetch_sub(1) > 0) {
                     heap_[k == 0 ? part.written : capacity - 1 - part.written] = c;
                     ++part.written;
@@ -576,7 +577,7 @@ SimplifyResult Simplifier::run() {
         if (!edge_.edge_exists()) continue;
         // The direction the entry was costed for first; the other one only if that is refused.
         // A fresh entry (nothing changed around the edge since it was costed) keeps its cost.
-        const bool fresh = !c.estimate && !may_have_changed(c);
+        const bool fresh = c.removes != kUnknownDirection && !may_have_changed(c);
         int n = 0;
         bool other_direction_pending = false;
         if (c.removes != kUnknownDirection) {
@@ -590,7 +591,7 @@ SimplifyResult Simplifier::run() {
         if (n == 0) continue;
         if (!fresh && !heap_.empty() && static_cast<float>(choices[0].cost) > heap_.front().cost) {
             // Dearer than it was: wait for its turn.
-            push_edge(c.u, c.v, choices[0].cost, false, choices[0].move.removed, c.refusals);
+            push_edge(c.u, c.v, choices[0].cost, choices[0].move.removed, c.refusals);
             continue;
         }
         ++stats.candidates_popped;
