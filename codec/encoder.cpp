@@ -415,9 +415,7 @@ StreamLayout lossless_layout(const Progressive& progressive) {
     layout.placement = progressive.placement;
     layout.base_vertices = progressive.base_vertices;
     layout.vertex_columns.resize(vertex_value_size(progressive.mesh));
-    std::size_t cell_width = 0;
-    for (const auto& f : progressive.mesh.cell_fields) cell_width += static_cast<std::size_t>(f.components);
-    layout.cell_columns.resize(cell_width);
+    layout.cell_columns.resize(cell_width_of(progressive.mesh));
     return layout;
 }
 

@@ -163,6 +163,17 @@ struct CheckpointOrigins {
     VertexId base_vertices = 0;
 };
 
+// The origins of a checkpoint of `state`'s level: the base tets `level0` and the splits `state`
+// replayed. Both must outlive the result.
+inline CheckpointOrigins origins_at(const std::vector<Tet>& level0, const ReplayState& state, VertexId base_vertices) {
+    CheckpointOrigins origins;
+    origins.level0 = &level0;
+    origins.split_parent = &state.split_parent;
+    origins.level_tets = &state.level_tets;
+    origins.base_vertices = base_vertices;
+    return origins;
+}
+
 // The two origin vertices of corner c of tet t (-1: none): for a base tet, its corner c at level
 // 0 (and none); for a tet split j re-created, u_j and v_j. Call with t increasing: `split` (start
 // at 0) follows the tets through the splits.

@@ -397,11 +397,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
                                    p.level_tets[k1] - p.level_tets[k0]});
         stream.insert(stream.end(), chunk.begin(), chunk.end());
         if (std::binary_search(cp_levels.begin(), cp_levels.end(), k1)) {
-            codec::CheckpointOrigins origins;
-            origins.level0 = &level0;
-            origins.split_parent = &state.split_parent;
-            origins.level_tets = &state.level_tets;
-            origins.base_vertices = p.base_vertices;
+            const codec::CheckpointOrigins origins = codec::origins_at(level0, state, p.base_vertices);
             checkpoints.push_back(codec::encode_checkpoint(state.tets, state.vertex_count(), origins));
         }
     }

@@ -349,11 +349,7 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector
     if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(crc[i]) || crc[i] < 0 || crc[i] > 0xFFFFFFFFll) {
         fail(path, "/ptet/checkpoints/" + name, "CRC32 mismatch: the checkpoint is damaged");
     }
-    codec::CheckpointOrigins origins;
-    origins.level0 = &level0;
-    origins.split_parent = &state.split_parent;
-    origins.level_tets = &state.level_tets;
-    origins.base_vertices = static_cast<VertexId>(base_vertices);
+    const codec::CheckpointOrigins origins = codec::origins_at(level0, state, static_cast<VertexId>(base_vertices));
     return codec::decode_checkpoint(bytes.data(), bytes.size(), static_cast<std::uint64_t>(tets_at),
                                     static_cast<VertexId>(base_vertices + L), origins, path + ": /ptet/checkpoints/" + name);
 }

@@ -274,11 +274,7 @@ TEST_CASE("checkpoint 2 corners coded from their origins: truncations refused an
     codec::ReplayState s = encoder.initial_state();
     const std::vector<Tet> level0 = s.tets;
     encoder.encode(s, 25);
-    codec::CheckpointOrigins origins;
-    origins.level0 = &level0;
-    origins.split_parent = &s.split_parent;
-    origins.level_tets = &s.level_tets;
-    origins.base_vertices = p.base_vertices;
+    const codec::CheckpointOrigins origins = codec::origins_at(level0, s, p.base_vertices);
     const VertexId vertices = s.vertex_count();
     const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(s.tets, vertices, origins);
     CHECK(bytes[4] == 2);

@@ -12,7 +12,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -81,8 +80,7 @@ struct Hierarchy {
     codec::StreamLayout layout;
     codec::ReplayState start;
     Bytes chunk;
-    std::size_t checkpoint_level = 0;
-    codec::ReplayState at_checkpoint;  // the state the checkpoint is decoded against
+    codec::ReplayState at_checkpoint;  // at the middle level: the state the checkpoint is decoded against
     std::vector<Tet> level0;
     Bytes checkpoint;
 };
@@ -102,15 +100,10 @@ Hierarchy make_hierarchy(Placement placement) {
     h.level0 = h.start.tets;
     codec::ReplayState whole = h.start;
     h.chunk = encoder.encode(whole, h.p.splits());
-    h.checkpoint_level = h.p.splits() / 2;
     h.at_checkpoint = h.start;
-    (void)encoder.encode(h.at_checkpoint, h.checkpoint_level);
-    codec::CheckpointOrigins origins;
-    origins.level0 = &h.level0;
-    origins.split_parent = &h.at_checkpoint.split_parent;
-    origins.level_tets = &h.at_checkpoint.level_tets;
-    origins.base_vertices = h.p.base_vertices;
-    h.checkpoint = codec::encode_checkpoint(h.at_checkpoint.tets, h.at_checkpoint.vertex_count(), origins);
+    (void)encoder.encode(h.at_checkpoint, h.p.splits() / 2);
+    h.checkpoint = codec::encode_checkpoint(h.at_checkpoint.tets, h.at_checkpoint.vertex_count(),
+                                            codec::origins_at(h.level0, h.at_checkpoint, h.p.base_vertices));
     return h;
 }
 
@@ -192,11 +185,7 @@ void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size) {
 void decode_checkpoint(const std::uint8_t* data, std::size_t size) {
     if (size == 0) return;
     const Hierarchy& h = hierarchy(data[0]);
-    codec::CheckpointOrigins origins;
-    origins.level0 = &h.level0;
-    origins.split_parent = &h.at_checkpoint.split_parent;
-    origins.level_tets = &h.at_checkpoint.level_tets;
-    origins.base_vertices = h.p.base_vertices;
+    const codec::CheckpointOrigins origins = codec::origins_at(h.level0, h.at_checkpoint, h.p.base_vertices);
     try {
         (void)codec::decode_checkpoint(data + 1, size - 1, static_cast<std::uint64_t>(h.at_checkpoint.tet_count()),
                                        h.at_checkpoint.vertex_count(), origins, "fuzz checkpoint");
