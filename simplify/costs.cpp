@@ -201,8 +201,10 @@ double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge
             if (w_equi_ != 0) spread_change += length_spread(q[0], q[1], q[2], q[3]) - spread_[t];
         }
     };
-    deform(edge.only(removed), removed);
-    if (kept_moves) deform(edge.only(kept), kept);
+    if (volume_may_change || w_equi_ != 0) {
+        deform(edge.only(removed), removed);
+        if (kept_moves) deform(edge.only(kept), kept);
+    }
     // Tets that vanish lose all their volume; the deformed ones gain some of it back.
     if (volume_may_change) {
         for (TetId t : edge.shared) {

@@ -278,15 +278,22 @@ void Simplifier::apply(const Choice& choice) {
         std::fill(mark_.begin(), mark_.end(), 0);
         mark_value_ = 1;
     }
+    // `ring_`: b's neighbours after the collapse, the old ones then the new ones.
+    ring_.clear();
     mark_[a] = mark_[b] = mark_value_;
     for (TetId t : m.vertex_tets[b])
-        for (VertexId x : m.tets[t]) mark_[x] = mark_value_;
+        for (VertexId x : m.tets[t])
+            if (mark_[x] != mark_value_) {
+                mark_[x] = mark_value_;
+                ring_.push_back(x);
+            }
     for (TetId t : edge_.only(a))
         for (VertexId x : m.tets[t])
             if (mark_[x] != mark_value_) {
                 mark_[x] = mark_value_;
                 new_neighbors.push_back(x);
             }
+    ring_.insert(ring_.end(), new_neighbors.begin(), new_neighbors.end());
     const auto erase_from = [](auto& list, auto value) {
         const auto it = std::find(list.begin(), list.end(), value);
         *it = list.back();
@@ -382,7 +389,6 @@ void Simplifier::apply(const Choice& choice) {
     touch(edge_.shared);
     touch(edge_.only(a));
     if (choice.move.kept_moves) touch(edge_.only(b));
-    neighbors_of(b, ring_);
     forget_refusals(a);
     Choice created[2];
     for (VertexId x : new_neighbors) {
