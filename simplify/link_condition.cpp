@@ -1,140 +1,130 @@
 #include "simplify/link_condition.h"
 
 #include <algorithm>
-#include <limits>
+#include <array>
 
 namespace ptet {
 
 namespace {
-constexpr VertexId kVirtual = std::numeric_limits<VertexId>::max();  // ω
 
-std::uint64_t edge_key(VertexId x, VertexId y) {
-    if (x > y) std::swap(x, y);
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) << 32) | static_cast<std::uint32_t>(y);
+// The corners of tet t other than v, as a face of Lk(v).
+std::array<VertexId, 3> face_without(const Tet& t, VertexId v) {
+    std::array<VertexId, 3> f{};
+    int k = 0;
+    for (VertexId x : t) {
+        if (x != v && k < 3) f[k++] = x;
+    }
+    return f;
 }
 
-template <class T>
-void sort_unique(std::vector<T>& v) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
+bool holds_both(const std::array<VertexId, 3>& f, VertexId x, VertexId y) {
+    const bool hx = f[0] == x || f[1] == x || f[2] == x;
+    const bool hy = f[0] == y || f[1] == y || f[2] == y;
+    return hx && hy;
 }
 
-// Size of the intersection of two sorted unique vectors.
-template <class T>
-std::size_t common_count(const std::vector<T>& x, const std::vector<T>& y) {
-    std::size_t i = 0, j = 0, n = 0;
-    while (i < x.size() && j < y.size()) {
-        if (x[i] < y[j]) {
-            ++i;
-        } else if (y[j] < x[i]) {
-            ++j;
-        } else {
-            ++n;
-            ++i;
-            ++j;
-        }
-    }
-    return n;
+bool same_set(std::array<VertexId, 3> f, std::array<VertexId, 3> g) {
+    std::sort(f.begin(), f.end());
+    std::sort(g.begin(), g.end());
+    return f == g;
 }
 
-// Lk(v) restricted to simplices without `other` (the other end of the edge): vertices, edges
-// and triangles, with the virtual cone over the boundary.
-void link_without(const WorkingMesh& mesh, VertexId v, VertexId other, const std::vector<TetId>& tets_only_v,
-                  const std::vector<TetId>& shared, const std::vector<TriangleId>& triangles_of_v,
-                  std::vector<VertexId>& vertices, std::vector<std::uint64_t>& edges,
-                  std::vector<std::array<VertexId, 3>>& triangles) {
-    vertices.clear();
-    edges.clear();
-    triangles.clear();
-    for (TetId t : tets_only_v) {
-        std::array<VertexId, 3> face;
-        int k = 0;
-        for (VertexId x : mesh.tets[t]) {
-            if (x != v) face[k++] = x;
-        }
-        std::sort(face.begin(), face.end());
-        triangles.push_back(face);
-        for (int i = 0; i < 3; ++i) vertices.push_back(face[i]);
-        edges.push_back(edge_key(face[0], face[1]));
-        edges.push_back(edge_key(face[0], face[2]));
-        edges.push_back(edge_key(face[1], face[2]));
+// The corners of boundary triangle t other than v and w (one, or two when t holds only v).
+int others(const Triangle& t, VertexId v, VertexId w, VertexId out[2]) {
+    int k = 0;
+    for (VertexId x : t) {
+        if (x != v && x != w && k < 2) out[k++] = x;
     }
-    for (TetId t : shared) {
-        // Tet (v, other, x, y): its simplices without `other` in Lk(v) are x, y and xy.
-        VertexId xy[2];
-        int k = 0;
-        for (VertexId x : mesh.tets[t]) {
-            if (x != v && x != other) xy[k++] = x;
-        }
-        vertices.push_back(xy[0]);
-        vertices.push_back(xy[1]);
-        edges.push_back(edge_key(xy[0], xy[1]));
-    }
-    if (!triangles_of_v.empty()) vertices.push_back(kVirtual);
-    for (TriangleId t : triangles_of_v) {
-        // Virtual tet (ω, v, x, y): ω, ωx, ωy and, if `other` is not among x, y, ωxy.
-        VertexId xy[2];
-        int k = 0;
-        bool touches_other = false;
-        for (VertexId x : mesh.triangles[t]) {
-            if (x == v) continue;
-            if (x == other) {
-                touches_other = true;
-                continue;
-            }
-            xy[k++] = x;
-        }
-        for (int i = 0; i < k; ++i) edges.push_back(edge_key(kVirtual, xy[i]));
-        if (!touches_other) {
-            std::array<VertexId, 3> face{xy[0], xy[1], kVirtual};
-            std::sort(face.begin(), face.end());
-            triangles.push_back(face);
-        }
-    }
-    sort_unique(vertices);
-    sort_unique(edges);
-    sort_unique(triangles);
+    return k;
 }
 
 }  // namespace
 
 bool LinkCondition::holds(const WorkingMesh& mesh, const EdgeNeighbourhood& e) {
-    auto& tris_a = tris_a_;
-    auto& tris_b = tris_b_;
-    tris_a.clear();
-    tris_b.clear();
-    tris_a.insert(tris_a.end(), e.triangles_shared.begin(), e.triangles_shared.end());
-    tris_a.insert(tris_a.end(), e.triangles_only_a.begin(), e.triangles_only_a.end());
-    tris_b.insert(tris_b.end(), e.triangles_shared.begin(), e.triangles_shared.end());
-    tris_b.insert(tris_b.end(), e.triangles_only_b.begin(), e.triangles_only_b.end());
-    link_without(mesh, e.a, e.b, e.only_a, e.shared, tris_a, va_, ea_, ta_);
-    link_without(mesh, e.b, e.a, e.only_b, e.shared, tris_b, vb_, eb_, tb_);
-
-    // Lk(ab): the opposite edges of the tets around ab, and ω x for every boundary triangle abx.
-    vab_.clear();
-    eab_.clear();
-    for (TetId t : e.shared) {
-        VertexId xy[2];
-        int k = 0;
-        for (VertexId x : mesh.tets[t]) {
-            if (x != e.a && x != e.b) xy[k++] = x;
-        }
-        vab_.push_back(xy[0]);
-        vab_.push_back(xy[1]);
-        eab_.push_back(edge_key(xy[0], xy[1]));
+    const VertexId a = e.a, b = e.b;
+    if (stamp_.size() < mesh.points.size()) stamp_.resize(mesh.points.size(), 0);
+    base_ += 2;
+    if (base_ < 2) {  // wrapped: old stamps could collide
+        std::fill(stamp_.begin(), stamp_.end(), 0);
+        base_ = 2;
     }
-    if (!e.triangles_shared.empty()) vab_.push_back(kVirtual);
-    for (TriangleId t : e.triangles_shared) {
-        for (VertexId x : mesh.triangles[t]) {
-            if (x != e.a && x != e.b) eab_.push_back(edge_key(kVirtual, x));
+    const std::uint32_t in_a = base_, in_ab = base_ + 1;
+    const auto in_link_a = [&](VertexId x) { return stamp_[x] >= in_a; };
+
+    // Vertices of Lk(a) without b, then those of Lk(ab): the far edges of the tets around ab.
+    for (TetId t : e.only_a)
+        for (VertexId x : mesh.tets[t])
+            if (x != a) stamp_[x] = in_a;
+    for (TetId t : e.shared)
+        for (VertexId x : mesh.tets[t])
+            if (x != a && x != b) stamp_[x] = in_ab;
+
+    // Lk(a) ∩ Lk(b) ⊆ Lk(ab), vertices. The virtual vertex ω is in Lk(v) when v is on the
+    // boundary, and in Lk(ab) when ab is a boundary edge.
+    const bool a_on_boundary = !e.triangles_shared.empty() || !e.triangles_only_a.empty();
+    const bool b_on_boundary = !e.triangles_shared.empty() || !e.triangles_only_b.empty();
+    if (a_on_boundary && b_on_boundary && e.triangles_shared.empty()) return false;
+    for (TetId t : e.only_b)
+        for (VertexId x : mesh.tets[t])
+            if (x != b && stamp_[x] == in_a) return false;
+
+    // Edges and triangles of Lk(b) from the tets around b alone (faces xyz of tets bxyz), looked
+    // up in Lk(a) only when all their corners are vertices of Lk(a).
+    for (TetId t : e.only_b) {
+        const std::array<VertexId, 3> f = face_without(mesh.tets[t], b);
+        for (int i = 0; i < 3; ++i) {
+            const VertexId x = f[i], y = f[(i + 1) % 3];
+            if (!in_link_a(x) || !in_link_a(y)) continue;
+            // Lk(ab) holds edge xy when the tet abxy exists.
+            if (stamp_[x] == in_ab && stamp_[y] == in_ab) {
+                bool around_ab = false;
+                for (TetId s : e.shared) around_ab = around_ab || holds_both(face_without(mesh.tets[s], a), x, y);
+                if (around_ab) continue;
+            }
+            for (TetId s : e.only_a)
+                if (holds_both(face_without(mesh.tets[s], a), x, y)) return false;
+        }
+        if (in_link_a(f[0]) && in_link_a(f[1]) && in_link_a(f[2])) {
+            for (TetId s : e.only_a)
+                if (same_set(face_without(mesh.tets[s], a), f)) return false;
         }
     }
-    sort_unique(vab_);
-    sort_unique(eab_);
 
-    if (common_count(va_, vb_) != vab_.size()) return false;
-    if (common_count(ea_, eb_) != eab_.size()) return false;
-    return common_count(ta_, tb_) == 0;
+    // The cone over the boundary: edge ωx of Lk(v) for every boundary triangle vx.. (x not the
+    // other end), in Lk(ab) for boundary triangles abx; triangle ωxy for boundary triangles vxy.
+    if (a_on_boundary && b_on_boundary) {
+        const auto in_shared_triangle = [&](VertexId x) {
+            for (TriangleId s : e.triangles_shared) {
+                const Triangle& tri = mesh.triangles[s];
+                if (tri[0] == x || tri[1] == x || tri[2] == x) return true;
+            }
+            return false;
+        };
+        const auto in_triangles_of_a = [&](VertexId x) {
+            for (const auto* list : {&e.triangles_shared, &e.triangles_only_a})
+                for (TriangleId s : *list) {
+                    const Triangle& tri = mesh.triangles[s];
+                    if (tri[0] == x || tri[1] == x || tri[2] == x) return true;
+                }
+            return false;
+        };
+        for (TriangleId t : e.triangles_only_b) {
+            VertexId xs[2];
+            const int k = others(mesh.triangles[t], a, b, xs);
+            for (int i = 0; i < k; ++i)
+                if (in_triangles_of_a(xs[i]) && !in_shared_triangle(xs[i])) return false;
+        }
+        for (TriangleId t : e.triangles_only_b) {
+            VertexId xb[2];
+            others(mesh.triangles[t], b, b, xb);
+            for (TriangleId s : e.triangles_only_a) {
+                VertexId xa[2];
+                others(mesh.triangles[s], a, a, xa);
+                if ((xa[0] == xb[0] && xa[1] == xb[1]) || (xa[0] == xb[1] && xa[1] == xb[0])) return false;
+            }
+        }
+    }
+    return true;
 }
 
 }  // namespace ptet

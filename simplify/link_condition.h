@@ -5,11 +5,12 @@
 // boundary is coned to one extra "virtual" vertex ω (every boundary triangle xyz adds the tet
 // ωxyz). Staadt & Gross 1998 did not check it; without it collapses can pinch the mesh.
 //
-// Since Lk(ab) ⊆ Lk(a) ∩ Lk(b) always holds, the test compares sizes, dimension by dimension:
-// vertices, edges, and triangles (Lk(ab) of a 3-complex has none).
+// Since Lk(ab) ⊆ Lk(a) ∩ Lk(b) always holds, the test looks for a simplex of Lk(a) ∩ Lk(b)
+// outside Lk(ab), dimension by dimension: a vertex, an edge, a triangle (Lk(ab) of a 3-complex
+// has none). Vertices of Lk(a) are stamped per vertex, so each simplex of Lk(b) is tested in
+// constant time; only a simplex whose corners are all stamped is looked up in Lk(a)'s lists.
 #include "simplify/edge_neighbourhood.h"
 
-#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -20,10 +21,9 @@ public:
     bool holds(const WorkingMesh& mesh, const EdgeNeighbourhood& edge);
 
 private:
-    std::vector<VertexId> va_, vb_, vab_;
-    std::vector<std::uint64_t> ea_, eb_, eab_;
-    std::vector<std::array<VertexId, 3>> ta_, tb_;
-    std::vector<TriangleId> tris_a_, tris_b_;
+    // stamp_[x] == base_: x in Lk(a); base_ + 1: x in Lk(ab) as well. Two values per call.
+    std::vector<std::uint32_t> stamp_;
+    std::uint32_t base_ = 0;
 };
 
 }  // namespace ptet
