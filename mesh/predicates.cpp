@@ -17,7 +17,17 @@ int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     return static_cast<int>(CGAL::orientation(to_point(a), to_point(b), to_point(c), to_point(d)));
 }
 
+namespace {
+// Both points strictly on one side of the plane of (a, b, c): the common case, decided by one
+// statically filtered orientation each. A degenerate triangle has no side (orientation 0).
+bool strictly_one_side(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, const Vec3& q) {
+    const int op = orient3d(a, b, c, p);
+    return op != 0 && op == orient3d(a, b, c, q);
+}
+}  // namespace
+
 bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+    if (strictly_one_side(a, b, c, p, q)) return false;
     const Point pa = to_point(a), pb = to_point(b), pc = to_point(c);
     if (CGAL::collinear(pa, pb, pc)) {
         // A degenerate triangle is the union of its edges.
@@ -35,6 +45,8 @@ bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, co
 
 bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
                          const Vec3& b2) {
+    if (strictly_one_side(a0, a1, a2, b0, b1) && orient3d(a0, a1, a2, b2) == orient3d(a0, a1, a2, b0)) return false;
+    if (strictly_one_side(b0, b1, b2, a0, a1) && orient3d(b0, b1, b2, a2) == orient3d(b0, b1, b2, a0)) return false;
     const Point p0 = to_point(a0), p1 = to_point(a1), p2 = to_point(a2);
     const Point q0 = to_point(b0), q1 = to_point(b1), q2 = to_point(b2);
     if (CGAL::collinear(p0, p1, p2)) {
@@ -76,6 +88,8 @@ bool surface_triangles_cross(const std::vector<Vec3>& points, const Triangle& a,
         for (int i = 0; i < 3; ++i) {
             if (a_shared[i]) (p < 0 ? p : q) = a[i];
         }
+        // Not coplanar (the common case, one filtered orientation): they meet only on the edge.
+        if (orient3d(P(p), P(q), P(a[ia]), P(b[ib])) != 0) return false;
         const Point pp = to_point(P(p)), pq = to_point(P(q)), ra = to_point(P(a[ia])), rb = to_point(P(b[ib]));
         if (CGAL::collinear(pp, pq, ra) || CGAL::collinear(pp, pq, rb)) {
             // A degenerate triangle on the shared edge line: it overlaps the other iff its
@@ -83,7 +97,6 @@ bool surface_triangles_cross(const std::vector<Vec3>& points, const Triangle& a,
             return segment_intersects_triangle(P(a[ia]), P(a[ia]), P(b[0]), P(b[1]), P(b[2])) ||
                    segment_intersects_triangle(P(b[ib]), P(b[ib]), P(a[0]), P(a[1]), P(a[2]));
         }
-        if (CGAL::orientation(pp, pq, ra, rb) != CGAL::COPLANAR) return false;
         return CGAL::coplanar_orientation(pp, pq, ra, rb) == CGAL::POSITIVE;
     }
     // One shared corner: the triangles meet beyond it exactly when the edge opposite the shared

@@ -64,3 +64,50 @@ TEST_CASE("dihedral angles and relative volume of the regular tet", "[mesh][geom
     CHECK(point_triangle_squared_distance({0, 0, 1}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}) == Approx(1.0));
     CHECK(point_triangle_squared_distance({2, 0, 0}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}) == Approx(1.0));
 }
+
+// The side-of-plane shortcuts in the intersection predicates must agree with CGAL's own tests,
+// above all where they do not apply: points on a coarse grid make coplanar, collinear and
+// touching configurations common.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+
+#include <random>
+
+TEST_CASE("intersection predicates agree with CGAL on degenerate-rich grid configurations", "[mesh][predicates]") {
+    using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+    const auto pt = [](const Vec3& p) { return K::Point_3(p[0], p[1], p[2]); };
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> coord(0, 2);
+    const auto random_point = [&] { return Vec3{double(coord(rng)), double(coord(rng)), double(coord(rng))}; };
+    int segment_hits = 0, triangle_hits = 0, edge_pairs = 0, coplanar_edge_pairs = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 a = random_point(), b = random_point(), c = random_point();
+        const Vec3 p = random_point(), q = random_point(), r = random_point();
+        if (CGAL::collinear(pt(a), pt(b), pt(c))) continue;  // CGAL's triangles must be proper
+        if (!(p == q)) {
+            const bool expected = CGAL::do_intersect(K::Segment_3(pt(p), pt(q)), K::Triangle_3(pt(a), pt(b), pt(c)));
+            CHECK(segment_intersects_triangle(p, q, a, b, c) == expected);
+            segment_hits += expected;
+        }
+        if (!CGAL::collinear(pt(p), pt(q), pt(r))) {
+            const bool expected = CGAL::do_intersect(K::Triangle_3(pt(a), pt(b), pt(c)), K::Triangle_3(pt(p), pt(q), pt(r)));
+            CHECK(triangles_intersect(a, b, c, p, q, r) == expected);
+            triangle_hits += expected;
+            // Sharing edge (a, b) with corner r: they cross iff they overlap beyond that edge,
+            // which for proper triangles means coplanar with r and c on one side of ab.
+            if (!CGAL::collinear(pt(a), pt(b), pt(r))) {
+                const std::vector<Vec3> points{a, b, c, r};
+                const bool coplanar = CGAL::coplanar(pt(a), pt(b), pt(c), pt(r));
+                const bool folded = coplanar && CGAL::coplanar_orientation(pt(a), pt(b), pt(c), pt(r)) == CGAL::POSITIVE;
+                CHECK(surface_triangles_cross(points, {0, 1, 2}, {1, 0, 3}) == folded);
+                ++edge_pairs;
+                coplanar_edge_pairs += coplanar;
+            }
+        }
+    }
+    // The grid does produce both answers and the coplanar cases.
+    CHECK(segment_hits > 1000);
+    CHECK(triangle_hits > 1000);
+    CHECK(coplanar_edge_pairs > 500);
+    CHECK(edge_pairs > coplanar_edge_pairs);
+}
