@@ -1,7 +1,11 @@
 #include "mesh/predicates.h"
 
+#include "mesh/geometry.h"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
+
+#include <cmath>
 
 namespace ptet {
 
@@ -18,16 +22,82 @@ int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 }
 
 namespace {
+using Point2 = Kernel::Point_2;
+
 // Both points strictly on one side of the plane of (a, b, c): the common case, decided by one
 // statically filtered orientation each. A degenerate triangle has no side (orientation 0).
 bool strictly_one_side(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, const Vec3& q) {
     const int op = orient3d(a, b, c, p);
     return op != 0 && op == orient3d(a, b, c, q);
 }
+
+// Points of one plane, dropped to the coordinate plane that drops `axis`: taking two of the
+// three coordinates is exact, and 2D orientations of the projections are those in the plane
+// (up to one sign for all of them) whenever the triangle projects to a proper triangle.
+struct Projection {
+    int u, v;
+    Point2 operator()(const Vec3& p) const { return Point2(p[u], p[v]); }
+};
+
+Projection projection_for(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 n = cross(b - a, c - a);
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+        if (std::abs(n[k]) > std::abs(n[axis])) axis = k;
+    return {(axis + 1) % 3, (axis + 2) % 3};
+}
+
+// Closed 2D point in closed triangle of orientation `o` (+1 or -1).
+bool inside_2d(const Point2& p, const Point2& a, const Point2& b, const Point2& c, int o) {
+    return CGAL::orientation(a, b, p) * o >= 0 && CGAL::orientation(b, c, p) * o >= 0 &&
+           CGAL::orientation(c, a, p) * o >= 0;
+}
+
+// Closed 2D segments pq and ab meet.
+bool segments_meet_2d(const Point2& p, const Point2& q, const Point2& a, const Point2& b) {
+    const int d1 = CGAL::orientation(p, q, a), d2 = CGAL::orientation(p, q, b);
+    const int d3 = CGAL::orientation(a, b, p), d4 = CGAL::orientation(a, b, q);
+    if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+    // Collinear touching: an endpoint of one on the other (exact, the points are collinear).
+    const auto on = [](const Point2& x, const Point2& y, const Point2& z) {  // z on segment xy
+        return CGAL::collinear_are_ordered_along_line(x, z, y);
+    };
+    return (d1 == 0 && on(p, q, a)) || (d2 == 0 && on(p, q, b)) || (d3 == 0 && on(a, b, p)) || (d4 == 0 && on(a, b, q));
+}
+
+// Segment pq and triangle abc, all in one plane, with the triangle proper in `proj`: a point of
+// the segment in the triangle means an endpoint inside or a crossing of an edge; both endpoints
+// strictly outside one edge's line (the common case) means none.
+bool coplanar_segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c,
+                                     const Projection& proj, int o) {
+    const Point2 P = proj(p), Q = proj(q), A = proj(a), B = proj(b), C = proj(c);
+    const Point2* corner[3] = {&A, &B, &C};
+    int side_p[3], side_q[3];
+    for (int e = 0; e < 3; ++e) {
+        const Point2 &x = *corner[e], &y = *corner[(e + 1) % 3];
+        side_p[e] = CGAL::orientation(x, y, P) * o;
+        side_q[e] = CGAL::orientation(x, y, Q) * o;
+        if (side_p[e] < 0 && side_q[e] < 0) return false;
+    }
+    const auto inside = [](const int* side) { return side[0] >= 0 && side[1] >= 0 && side[2] >= 0; };
+    if (inside(side_p) || inside(side_q)) return true;
+    return segments_meet_2d(P, Q, A, B) || segments_meet_2d(P, Q, B, C) || segments_meet_2d(P, Q, C, A);
+}
 }  // namespace
 
 bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
-    if (strictly_one_side(a, b, c, p, q)) return false;
+    const int op = orient3d(a, b, c, p), oq = orient3d(a, b, c, q);
+    if (op != 0 && op == oq) return false;
+    if (op == 0 || oq == 0) {
+        // An endpoint in the plane: the test is in that plane (the whole segment when both are),
+        // fast when the triangle projects to a proper one; degenerate triangles go on below.
+        const Projection proj = projection_for(a, b, c);
+        const int o = CGAL::orientation(proj(a), proj(b), proj(c));
+        if (o != 0) {
+            if (op == 0 && oq == 0) return coplanar_segment_meets_triangle(p, q, a, b, c, proj, o);
+            return inside_2d(proj(op == 0 ? p : q), proj(a), proj(b), proj(c), o);
+        }
+    }
     const Point pa = to_point(a), pb = to_point(b), pc = to_point(c);
     if (CGAL::collinear(pa, pb, pc)) {
         // A degenerate triangle is the union of its edges.

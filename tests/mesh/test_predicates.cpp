@@ -77,17 +77,22 @@ TEST_CASE("intersection predicates agree with CGAL on degenerate-rich grid confi
     using K = CGAL::Exact_predicates_inexact_constructions_kernel;
     const auto pt = [](const Vec3& p) { return K::Point_3(p[0], p[1], p[2]); };
     std::mt19937 rng(7);
-    std::uniform_int_distribution<int> coord(0, 2);
+    std::uniform_int_distribution<int> coord(0, 3);
     const auto random_point = [&] { return Vec3{double(coord(rng)), double(coord(rng)), double(coord(rng))}; };
-    int segment_hits = 0, triangle_hits = 0, edge_pairs = 0, coplanar_edge_pairs = 0;
+    int segment_hits = 0, coplanar_segment_hits = 0, triangle_hits = 0, edge_pairs = 0, coplanar_edge_pairs = 0;
     for (int i = 0; i < 20000; ++i) {
         const Vec3 a = random_point(), b = random_point(), c = random_point();
         const Vec3 p = random_point(), q = random_point(), r = random_point();
         if (CGAL::collinear(pt(a), pt(b), pt(c))) continue;  // CGAL's triangles must be proper
+        {
+            const bool on = CGAL::coplanar(pt(a), pt(b), pt(c), pt(p)) && K::Triangle_3(pt(a), pt(b), pt(c)).has_on(pt(p));
+            CHECK(segment_intersects_triangle(p, p, a, b, c) == on);
+        }
         if (!(p == q)) {
             const bool expected = CGAL::do_intersect(K::Segment_3(pt(p), pt(q)), K::Triangle_3(pt(a), pt(b), pt(c)));
             CHECK(segment_intersects_triangle(p, q, a, b, c) == expected);
             segment_hits += expected;
+            coplanar_segment_hits += expected && CGAL::coplanar(pt(a), pt(b), pt(c), pt(p)) && CGAL::coplanar(pt(a), pt(b), pt(c), pt(q));
         }
         if (!CGAL::collinear(pt(p), pt(q), pt(r))) {
             const bool expected = CGAL::do_intersect(K::Triangle_3(pt(a), pt(b), pt(c)), K::Triangle_3(pt(p), pt(q), pt(r)));
@@ -107,6 +112,7 @@ TEST_CASE("intersection predicates agree with CGAL on degenerate-rich grid confi
     }
     // The grid does produce both answers and the coplanar cases.
     CHECK(segment_hits > 1000);
+    CHECK(coplanar_segment_hits > 300);
     CHECK(triangle_hits > 1000);
     CHECK(coplanar_edge_pairs > 500);
     CHECK(edge_pairs > coplanar_edge_pairs);
