@@ -16,6 +16,8 @@ bool boxes_overlap(const Box& x, const Box& y) {
     return true;
 }
 
+constexpr double kSurelyPositive = 1e-9;
+
 bool has(const Triangle& t, VertexId v) { return t[0] == v || t[1] == v || t[2] == v; }
 
 }  // namespace
@@ -37,11 +39,15 @@ std::optional<Refusal> check_tets(const WorkingMesh& mesh, const EdgeNeighbourho
             const Tet& c = mesh.tets[t];
             Vec3 q[4];
             for (int i = 0; i < 4; ++i) q[i] = c[i] == moving ? move.position : P[c[i]];
-            if (orient3d(q[0], q[1], q[2], q[3]) <= 0) {
+            // A relative volume this far above zero proves the orientation positive: the
+            // rounding error of the determinant is below 1e-13 of the mean edge length cubed.
+            // Only the others go to the exact predicate.
+            const double relative = relative_volume(q[0], q[1], q[2], q[3]);
+            if (!(relative > kSurelyPositive) && orient3d(q[0], q[1], q[2], q[3]) <= 0) {
                 refusal = Refusal::inverted_tet;
                 return;
             }
-            if (relative_volume(q[0], q[1], q[2], q[3]) < threshold) refusal = Refusal::flat_tet;
+            if (relative < threshold) refusal = Refusal::flat_tet;
         }
     };
     test(edge.only(move.removed), move.removed);

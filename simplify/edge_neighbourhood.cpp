@@ -26,6 +26,24 @@ void EdgeNeighbourhood::gather(const WorkingMesh& mesh, VertexId a_, VertexId b_
     for (TriangleId t : mesh.vertex_triangles[b]) {
         if (!has(mesh.triangles[t], a)) triangles_only_b.push_back(t);
     }
+    complete = true;
+}
+
+void EdgeNeighbourhood::gather_shared(const WorkingMesh& mesh, VertexId a_, VertexId b_) {
+    a = a_;
+    b = b_;
+    shared.clear();
+    only_a.clear();
+    only_b.clear();
+    triangles_shared.clear();
+    triangles_only_a.clear();
+    triangles_only_b.clear();
+    const bool from_a = mesh.vertex_tets[a].size() <= mesh.vertex_tets[b].size();
+    const VertexId scanned = from_a ? a : b, other = from_a ? b : a;
+    for (TetId t : mesh.vertex_tets[scanned]) {
+        if (has(mesh.tets[t], other)) shared.push_back(t);
+    }
+    complete = false;
 }
 
 }  // namespace ptet

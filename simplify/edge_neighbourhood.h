@@ -4,6 +4,7 @@
 // those holding one end only (they deform), and the boundary triangles split the same way.
 #include "simplify/working_mesh.h"
 
+#include <cassert>
 #include <vector>
 
 namespace ptet {
@@ -15,13 +16,24 @@ struct EdgeNeighbourhood {
 
     // Buffers are reused from call to call: no allocation once they have grown.
     void gather(const WorkingMesh& mesh, VertexId a, VertexId b);
+    // Only the tets around the edge, from the shorter of the two incidence lists: all that the
+    // cost of an edge with no boundary end reads (without the spread term). The lists of one
+    // end are left empty, and `only` may not be asked for.
+    void gather_shared(const WorkingMesh& mesh, VertexId a, VertexId b);
     bool edge_exists() const { return !shared.empty(); }
     bool boundary_edge() const { return !triangles_shared.empty(); }
 
-    const std::vector<TetId>& only(VertexId v) const { return v == a ? only_a : only_b; }
+    const std::vector<TetId>& only(VertexId v) const {
+        assert(complete);
+        return v == a ? only_a : only_b;
+    }
     const std::vector<TriangleId>& triangles_only(VertexId v) const {
+        assert(complete);
         return v == a ? triangles_only_a : triangles_only_b;
     }
+
+private:
+    bool complete = false;
 };
 
 }  // namespace ptet

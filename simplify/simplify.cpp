@@ -120,6 +120,8 @@ private:
     std::optional<Refusal> direction(const EdgeNeighbourhood& edge, VertexId removed, VertexId kept, Choice& choice,
                                      const float* known_cost = nullptr) const;
     void cost_every_edge();
+    // The neighbourhood of (u, v) as far as its cost reads it.
+    void gather_for_cost(EdgeNeighbourhood& edge, VertexId u, VertexId v) const;
     // `removed`: the end the cost is for, or -1 when the cost is only an estimate.
     void push_edge(VertexId u, VertexId v, double cost, VertexId removed, std::uint8_t refusals);
     std::uint32_t clock() const {
@@ -225,6 +227,14 @@ int Simplifier::evaluate(const EdgeNeighbourhood& edge, VertexId u, VertexId v, 
     if (count == 0 && count_refusals && counted) ++stats.refusals[static_cast<int>(*counted)];
     if (count == 2 && choices[1].cost < choices[0].cost) std::swap(choices[0], choices[1]);
     return count;
+}
+
+void Simplifier::gather_for_cost(EdgeNeighbourhood& edge, VertexId u, VertexId v) const {
+    if (options_.w_equi == 0 && !mesh_.on_boundary(u) && !mesh_.on_boundary(v)) {
+        edge.gather_shared(mesh_, u, v);
+    } else {
+        edge.gather(mesh_, u, v);
+    }
 }
 
 std::optional<Refusal> Simplifier::verdict(VertexId removed, VertexId kept) {
@@ -392,7 +402,7 @@ void Simplifier::apply(const Choice& choice) {
     forget_refusals(a);
     Choice created[2];
     for (VertexId x : new_neighbors) {
-        edge_.gather(mesh_, b, x);
+        gather_for_cost(edge_, b, x);
         if (evaluate(edge_, b, x, created, result_.stats, false) > 0) {
             push_edge(b, x, created[0].cost, created[0].move.removed, 0);
         }
@@ -513,7 +523,7 @@ void Simplifier::cost_every_edge() {
             neighbors_of(u, neighbors);
             for (VertexId v : neighbors) {
                 if (v < u) continue;
-                edge.gather(mesh_, u, v);
+                gather_for_cost(edge, u, v);
                 if (evaluate(edge, u, v, choices, part.stats, true) == 0) continue;
                 const std::uint8_t removes = choices[0].move.removed == u ? 0 : 1;
                 const Candidate c{static_cast<float>(choices[0].cost), u, v, 0, removes, 0};
