@@ -26,7 +26,7 @@ void EdgeNeighbourhood::gather(const WorkingMesh& mesh, VertexId a_, VertexId b_
     for (TriangleId t : mesh.vertex_triangles[b]) {
         if (!has(mesh.triangles[t], a)) triangles_only_b.push_back(t);
     }
-    complete = true;
+    complete_ = true;
 }
 
 void EdgeNeighbourhood::gather_shared(const WorkingMesh& mesh, VertexId a_, VertexId b_) {
@@ -43,7 +43,7 @@ void EdgeNeighbourhood::gather_shared(const WorkingMesh& mesh, VertexId a_, Vert
     for (TetId t : mesh.vertex_tets[scanned]) {
         if (has(mesh.tets[t], other)) shared.push_back(t);
     }
-    complete = false;
+    complete_ = false;
 }
 
 }  // namespace ptet

@@ -21,19 +21,20 @@ struct EdgeNeighbourhood {
     // end are left empty, and `only` may not be asked for.
     void gather_shared(const WorkingMesh& mesh, VertexId a, VertexId b);
     bool edge_exists() const { return !shared.empty(); }
+    bool complete() const { return complete_; }
     bool boundary_edge() const { return !triangles_shared.empty(); }
 
     const std::vector<TetId>& only(VertexId v) const {
-        assert(complete);
+        assert(complete_);
         return v == a ? only_a : only_b;
     }
     const std::vector<TriangleId>& triangles_only(VertexId v) const {
-        assert(complete);
+        assert(complete_);
         return v == a ? triangles_only_a : triangles_only_b;
     }
 
 private:
-    bool complete = false;
+    bool complete_ = false;
 };
 
 }  // namespace ptet

@@ -589,7 +589,8 @@ SimplifyResult Simplifier::run() {
         const Candidate c = heap_.back();
         heap_.pop_back();
         if (!mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]) continue;
-        edge_.gather(mesh_, c.u, c.v);
+        // What the cost reads first; the rest only for an edge that goes on to be tested.
+        gather_for_cost(edge_, c.u, c.v);
         if (!edge_.edge_exists()) continue;
         // The direction the entry was costed for first; the other one only if that is refused.
         // A fresh entry (nothing changed around the edge since it was costed) keeps its cost.
@@ -610,6 +611,7 @@ SimplifyResult Simplifier::run() {
             push_edge(c.u, c.v, choices[0].cost, choices[0].move.removed, c.refusals);
             continue;
         }
+        if (!edge_.complete()) edge_.gather(mesh_, c.u, c.v);
         ++stats.candidates_popped;
         bool collapsed = false;
         for (int i = 0; i < n && !collapsed; ++i) {

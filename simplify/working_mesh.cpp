@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 namespace ptet {
 
@@ -31,28 +32,45 @@ namespace {
 // Boundary faces: each face is looked at from its smallest vertex, among the faces of that
 // vertex's tets that it is the smallest vertex of; a face seen once there is on the boundary.
 // Small sorts per vertex: cheaper in time and memory than sorting all faces of a big mesh.
+// Within one vertex's list every face shares that vertex, so the other two, packed into one
+// key, are all a face needs to be compared by.
 void find_boundary(WorkingMesh& w) {
     struct LocalFace {
-        std::array<VertexId, 3> sorted;
+        std::uint64_t others;  // the two larger corners, high word first
         TetId tet;
-        int face;
-        bool operator<(const LocalFace& o) const { return sorted < o.sorted; }
+        int face;              // the corner the face is opposite to
+        bool operator<(const LocalFace& o) const { return others < o.others; }
+    };
+    const auto pack = [](VertexId hi, VertexId lo) {
+        return static_cast<std::uint64_t>(static_cast<std::uint32_t>(hi)) << 32 | static_cast<std::uint32_t>(lo);
     };
     std::vector<LocalFace> faces;
     for (VertexId x = 0; x < static_cast<VertexId>(w.vertex_tets.size()); ++x) {
         faces.clear();
         for (TetId t : w.vertex_tets[x]) {
             const Tet& tet = w.tets[t];
-            for (int f = 0; f < 4; ++f) {
-                std::array<VertexId, 3> s{tet[kTetFaceCorners[f][0]], tet[kTetFaceCorners[f][1]], tet[kTetFaceCorners[f][2]]};
-                std::sort(s.begin(), s.end());
-                if (s[0] == x) faces.push_back({s, t, f});
+            // Corners sorted by id with their positions (a sorting network on packed keys).
+            std::uint64_t k[4];
+            for (int i = 0; i < 4; ++i) k[i] = static_cast<std::uint64_t>(static_cast<std::uint32_t>(tet[i])) << 2 | i;
+            const auto order = [&k](int i, int j) {
+                if (k[j] < k[i]) std::swap(k[i], k[j]);
+            };
+            order(0, 1), order(2, 3), order(0, 2), order(1, 3), order(1, 2);
+            const auto id = [&k](int i) { return static_cast<VertexId>(k[i] >> 2); };
+            const auto at = [&k](int i) { return static_cast<int>(k[i] & 3); };
+            if (id(0) == x) {
+                // The three faces holding x, each opposite one of the other corners.
+                faces.push_back({pack(id(2), id(3)), t, at(1)});
+                faces.push_back({pack(id(1), id(3)), t, at(2)});
+                faces.push_back({pack(id(1), id(2)), t, at(3)});
+            } else if (id(1) == x) {
+                faces.push_back({pack(id(2), id(3)), t, at(0)});  // the face without the smallest
             }
         }
         std::sort(faces.begin(), faces.end());
         for (std::size_t i = 0; i < faces.size();) {
             std::size_t j = i + 1;
-            while (j < faces.size() && faces[j].sorted == faces[i].sorted) ++j;
+            while (j < faces.size() && faces[j].others == faces[i].others) ++j;
             if (j - i > 2) ++w.nonmanifold_faces;
             if (j - i == 2) {
                 // Two tets on one face are the same tet if their fourth corners agree.
