@@ -83,6 +83,29 @@ bool coplanar_segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a
     if (inside(side_p) || inside(side_q)) return true;
     return segments_meet_2d(P, Q, A, B) || segments_meet_2d(P, Q, B, C) || segments_meet_2d(P, Q, C, A);
 }
+// Two proper triangles of one plane: disjoint when one lies strictly outside an edge of the
+// other (the common case); else they meet iff a corner lies in the other or two edges meet.
+bool coplanar_triangles_meet(const Vec3 (&a)[3], const Vec3 (&b)[3], const Projection& proj, int oa, int ob) {
+    const Point2 A[3] = {proj(a[0]), proj(a[1]), proj(a[2])}, B[3] = {proj(b[0]), proj(b[1]), proj(b[2])};
+    const auto outside_an_edge = [](const Point2 (&t)[3], int o, const Point2 (&u)[3]) {
+        for (int e = 0; e < 3; ++e) {
+            const Point2 &x = t[e], &y = t[(e + 1) % 3];
+            if (CGAL::orientation(x, y, u[0]) * o < 0 && CGAL::orientation(x, y, u[1]) * o < 0 &&
+                CGAL::orientation(x, y, u[2]) * o < 0) {
+                return true;
+            }
+        }
+        return false;
+    };
+    if (outside_an_edge(A, oa, B) || outside_an_edge(B, ob, A)) return false;
+    for (int i = 0; i < 3; ++i) {
+        if (inside_2d(A[i], B[0], B[1], B[2], ob) || inside_2d(B[i], A[0], A[1], A[2], oa)) return true;
+    }
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            if (segments_meet_2d(A[i], A[(i + 1) % 3], B[j], B[(j + 1) % 3])) return true;
+    return false;
+}
 }  // namespace
 
 bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -97,6 +120,11 @@ bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, co
             if (op == 0 && oq == 0) return coplanar_segment_meets_triangle(p, q, a, b, c, proj, o);
             return inside_2d(proj(op == 0 ? p : q), proj(a), proj(b), proj(c), o);
         }
+    } else {
+        // The ends strictly on either side: the segment meets the plane in one point, inside
+        // the closed triangle iff the line pq passes no edge on opposite sides.
+        const int x = orient3d(p, q, a, b), y = orient3d(p, q, b, c), z = orient3d(p, q, c, a);
+        return !((x > 0 || y > 0 || z > 0) && (x < 0 || y < 0 || z < 0));
     }
     const Point pa = to_point(a), pb = to_point(b), pc = to_point(c);
     if (CGAL::collinear(pa, pb, pc)) {
@@ -115,8 +143,16 @@ bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, co
 
 bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0, const Vec3& b1,
                          const Vec3& b2) {
-    if (strictly_one_side(a0, a1, a2, b0, b1) && orient3d(a0, a1, a2, b2) == orient3d(a0, a1, a2, b0)) return false;
+    const int s0 = orient3d(a0, a1, a2, b0), s1 = orient3d(a0, a1, a2, b1), s2 = orient3d(a0, a1, a2, b2);
+    if (s0 != 0 && s0 == s1 && s1 == s2) return false;  // b strictly on one side of a's plane
     if (strictly_one_side(b0, b1, b2, a0, a1) && orient3d(b0, b1, b2, a2) == orient3d(b0, b1, b2, a0)) return false;
+    if (s0 == 0 && s1 == 0 && s2 == 0) {
+        // One plane (or a degenerate): in 2D when both project to proper triangles.
+        const Projection proj = projection_for(a0, a1, a2);
+        const int oa = CGAL::orientation(proj(a0), proj(a1), proj(a2));
+        const int ob = CGAL::orientation(proj(b0), proj(b1), proj(b2));
+        if (oa != 0 && ob != 0) return coplanar_triangles_meet({a0, a1, a2}, {b0, b1, b2}, proj, oa, ob);
+    }
     const Point p0 = to_point(a0), p1 = to_point(a1), p2 = to_point(a2);
     const Point q0 = to_point(b0), q1 = to_point(b1), q2 = to_point(b2);
     if (CGAL::collinear(p0, p1, p2)) {
@@ -177,6 +213,22 @@ bool surface_triangles_cross(const std::vector<Vec3>& points, const Triangle& a,
     while (!b_shared[ib]) ++ib;
     const VertexId a1 = a[(ia + 1) % 3], a2 = a[(ia + 2) % 3];
     const VertexId b1 = b[(ib + 1) % 3], b2 = b[(ib + 2) % 3];
+    // Either triangle's free corners strictly on one side of the other's plane: it meets that
+    // plane only at the shared corner, so nothing beyond it.
+    const int oa1 = orient3d(P(b[0]), P(b[1]), P(b[2]), P(a1)), oa2 = orient3d(P(b[0]), P(b[1]), P(b[2]), P(a2));
+    if (oa1 != 0 && oa1 == oa2) return false;
+    const int ob1 = orient3d(P(a[0]), P(a[1]), P(a[2]), P(b1)), ob2 = orient3d(P(a[0]), P(a[1]), P(a[2]), P(b2));
+    if (ob1 != 0 && ob1 == ob2) return false;
+    if (oa1 == 0 && oa2 == 0 && ob1 == 0 && ob2 == 0) {
+        // One plane (a flat stretch of boundary): both edge tests in 2D, one projection.
+        const Projection proj = projection_for(P(a[0]), P(a[1]), P(a[2]));
+        const int oa = CGAL::orientation(proj(P(a[0])), proj(P(a[1])), proj(P(a[2])));
+        const int ob = CGAL::orientation(proj(P(b[0])), proj(P(b[1])), proj(P(b[2])));
+        if (oa != 0 && ob != 0) {
+            return coplanar_segment_meets_triangle(P(a1), P(a2), P(b[0]), P(b[1]), P(b[2]), proj, ob) ||
+                   coplanar_segment_meets_triangle(P(b1), P(b2), P(a[0]), P(a[1]), P(a[2]), proj, oa);
+        }
+    }
     return segment_intersects_triangle(P(a1), P(a2), P(b[0]), P(b[1]), P(b[2])) ||
            segment_intersects_triangle(P(b1), P(b2), P(a[0]), P(a[1]), P(a[2]));
 }

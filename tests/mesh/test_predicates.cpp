@@ -80,9 +80,14 @@ TEST_CASE("intersection predicates agree with CGAL on degenerate-rich grid confi
     std::uniform_int_distribution<int> coord(0, 3);
     const auto random_point = [&] { return Vec3{double(coord(rng)), double(coord(rng)), double(coord(rng))}; };
     int segment_hits = 0, coplanar_segment_hits = 0, triangle_hits = 0, edge_pairs = 0, coplanar_edge_pairs = 0;
+    int coplanar_triangle_pairs = 0, corner_crossings = 0;
     for (int i = 0; i < 20000; ++i) {
-        const Vec3 a = random_point(), b = random_point(), c = random_point();
-        const Vec3 p = random_point(), q = random_point(), r = random_point();
+        Vec3 a = random_point(), b = random_point(), c = random_point();
+        Vec3 p = random_point(), q = random_point(), r = random_point();
+        if (i % 4 == 0) {
+            // All six in the tilted plane z = x.
+            for (Vec3* x : {&a, &b, &c, &p, &q, &r}) (*x)[2] = (*x)[0];
+        }
         if (CGAL::collinear(pt(a), pt(b), pt(c))) continue;  // CGAL's triangles must be proper
         {
             const bool on = CGAL::coplanar(pt(a), pt(b), pt(c), pt(p)) && K::Triangle_3(pt(a), pt(b), pt(c)).has_on(pt(p));
@@ -98,6 +103,8 @@ TEST_CASE("intersection predicates agree with CGAL on degenerate-rich grid confi
             const bool expected = CGAL::do_intersect(K::Triangle_3(pt(a), pt(b), pt(c)), K::Triangle_3(pt(p), pt(q), pt(r)));
             CHECK(triangles_intersect(a, b, c, p, q, r) == expected);
             triangle_hits += expected;
+            coplanar_triangle_pairs += CGAL::coplanar(pt(a), pt(b), pt(c), pt(p)) &&
+                                       CGAL::coplanar(pt(a), pt(b), pt(c), pt(q)) && CGAL::coplanar(pt(a), pt(b), pt(c), pt(r));
             // Sharing edge (a, b) with corner r: they cross iff they overlap beyond that edge,
             // which for proper triangles means coplanar with r and c on one side of ab.
             if (!CGAL::collinear(pt(a), pt(b), pt(r))) {
@@ -108,12 +115,24 @@ TEST_CASE("intersection predicates agree with CGAL on degenerate-rich grid confi
                 ++edge_pairs;
                 coplanar_edge_pairs += coplanar;
             }
+            // Sharing corner a with free corners q, r: they cross iff one's opposite edge
+            // touches the other triangle.
+            if (!CGAL::collinear(pt(a), pt(q), pt(r))) {
+                const std::vector<Vec3> points{a, b, c, q, r};
+                const bool crossing =
+                    CGAL::do_intersect(K::Segment_3(pt(b), pt(c)), K::Triangle_3(pt(a), pt(q), pt(r))) ||
+                    CGAL::do_intersect(K::Segment_3(pt(q), pt(r)), K::Triangle_3(pt(a), pt(b), pt(c)));
+                CHECK(surface_triangles_cross(points, {0, 1, 2}, {3, 0, 4}) == crossing);
+                corner_crossings += crossing;
+            }
         }
     }
     // The grid does produce both answers and the coplanar cases.
     CHECK(segment_hits > 1000);
     CHECK(coplanar_segment_hits > 300);
     CHECK(triangle_hits > 1000);
+    CHECK(coplanar_triangle_pairs > 1000);
+    CHECK(corner_crossings > 1000);
     CHECK(coplanar_edge_pairs > 500);
     CHECK(edge_pairs > coplanar_edge_pairs);
 }
