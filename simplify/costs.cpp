@@ -182,35 +182,53 @@ void CollapseCost::collapsed(VertexId removed, VertexId kept, const Vec3& positi
     for (int c = 0; c < width_; ++c) sb[c] = 0.5 * (sa[c] + sb[c]);
 }
 
+// The net volume change of the tets around the edge (deformed ones minus vanished ones), from
+// the boundary triangles that move instead of the tets: signed tet volumes, inverted or not,
+// sum to (1/6) Σ det(p0, p1, p2) over the outward boundary triangles (the interior faces
+// cancel), so only triangles holding a moving vertex change the sum. About the kept vertex's
+// old position, where a triangle through it and the removed one contributes exactly nothing.
+double CollapseCost::boundary_volume_change(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed,
+                                            VertexId kept, const Vec3& position, bool kept_moves) {
+    const auto& P = mesh.points;
+    const Vec3 o = P[kept];
+    const auto moved = [&](VertexId x) { return x == removed || (kept_moves && x == kept) ? position : P[x]; };
+    double sum = 0;
+    const auto add = [&](const std::vector<TriangleId>& triangles) {
+        for (TriangleId t : triangles) {
+            const Triangle& c = mesh.triangles[t];
+            const Vec3 n0 = moved(c[0]) - o, n1 = moved(c[1]) - o, n2 = moved(c[2]) - o;
+            const Vec3 p0 = P[c[0]] - o, p1 = P[c[1]] - o, p2 = P[c[2]] - o;
+            sum += dot(cross(n0, n1), n2) - dot(cross(p0, p1), p2);
+        }
+    };
+    add(edge.triangles_only(removed));
+    if (kept_moves) {
+        add(edge.triangles_shared);
+        add(edge.triangles_only(kept));
+    }
+    return sum / 6.0;
+}
+
 double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
                           const Vec3& position, bool kept_moves) const {
     const auto& P = mesh.points;
     // Moving interior vertices cannot change the volume of a valid mesh (the deformed tets tile
     // the same star): only boundary moves are measured.
     const bool volume_may_change = mesh.on_boundary(removed) || (kept_moves && mesh.on_boundary(kept));
-    double volume_change = 0, spread_change = 0;
-    // Tets that deform: the moving vertex is replaced by `position`.
-    const auto deform = [&](const std::vector<TetId>& tets, VertexId moving) {
-        for (TetId t : tets) {
-            const Tet& c = mesh.tets[t];
-            Vec3 q[4];
-            for (int i = 0; i < 4; ++i) q[i] = c[i] == moving ? position : P[c[i]];
-            if (volume_may_change) {
-                volume_change += signed_volume(q[0], q[1], q[2], q[3]) - signed_volume(P[c[0]], P[c[1]], P[c[2]], P[c[3]]);
+    const double volume_change = volume_may_change ? boundary_volume_change(mesh, edge, removed, kept, position, kept_moves) : 0.0;
+    double spread_change = 0;
+    if (w_equi_ != 0) {
+        // Tets that deform: the moving vertex is replaced by `position`.
+        const auto deform = [&](const std::vector<TetId>& tets, VertexId moving) {
+            for (TetId t : tets) {
+                const Tet& c = mesh.tets[t];
+                Vec3 q[4];
+                for (int i = 0; i < 4; ++i) q[i] = c[i] == moving ? position : P[c[i]];
+                spread_change += length_spread(q[0], q[1], q[2], q[3]) - spread_[t];
             }
-            if (w_equi_ != 0) spread_change += length_spread(q[0], q[1], q[2], q[3]) - spread_[t];
-        }
-    };
-    if (volume_may_change || w_equi_ != 0) {
+        };
         deform(edge.only(removed), removed);
         if (kept_moves) deform(edge.only(kept), kept);
-    }
-    // Tets that vanish lose all their volume; the deformed ones gain some of it back.
-    if (volume_may_change) {
-        for (TetId t : edge.shared) {
-            const Tet& c = mesh.tets[t];
-            volume_change -= signed_volume(P[c[0]], P[c[1]], P[c[2]], P[c[3]]);
-        }
     }
 
     double cost = 0;

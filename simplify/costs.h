@@ -50,6 +50,8 @@ private:
     double gradient_term(VertexId a, VertexId b) const;
     double inverse_mean_edge_error(const TetMesh& input) const;
     double field_error_term(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) const;
+    static double boundary_volume_change(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed,
+                                         VertexId kept, const Vec3& position, bool kept_moves);
 
     struct FieldColumns {
         int first = 0;       // first column in values_
