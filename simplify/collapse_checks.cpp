@@ -23,7 +23,8 @@ bool has(const Triangle& t, VertexId v) { return t[0] == v || t[1] == v || t[2] 
 }  // namespace
 
 std::optional<Refusal> check_tets(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, const MovedVertices& move,
-                                  double min_relative_volume) {
+                                  double min_relative_volume, std::vector<float>& relative_volumes) {
+    relative_volumes.clear();
     const auto& P = mesh.points;
     // The threshold never asks for more than the worst deformed tet already has.
     double threshold = min_relative_volume;
@@ -43,6 +44,7 @@ std::optional<Refusal> check_tets(const WorkingMesh& mesh, const EdgeNeighbourho
             // rounding error of the determinant is below 1e-13 of the mean edge length cubed.
             // Only the others go to the exact predicate.
             const double relative = relative_volume(q[0], q[1], q[2], q[3]);
+            relative_volumes.push_back(static_cast<float>(relative));
             if (!(relative > kSurelyPositive) && orient3d(q[0], q[1], q[2], q[3]) <= 0) {
                 refusal = Refusal::inverted_tet;
                 return;

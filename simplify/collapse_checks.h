@@ -19,8 +19,10 @@ struct MovedVertices {
 // Every tet that survives deformed must stay positively oriented (exact orient3d) and keep a
 // relative volume of at least min(min_relative_volume, the smallest of the deformed tets
 // before): a collapse may not make the worst tet around it worse than the threshold allows.
+// `relative_volumes` gets the deformed tets' relative volumes after the collapse, those of
+// edge.only(removed) then (kept moving) of edge.only(kept): complete when no refusal.
 std::optional<Refusal> check_tets(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, const MovedVertices& move,
-                                  double min_relative_volume);
+                                  double min_relative_volume, std::vector<float>& relative_volumes);
 
 // The boundary after the collapse: no changed triangle turns over (its normal reverses), and
 // none crosses any other boundary triangle, changed or not. Every indexed triangle near a

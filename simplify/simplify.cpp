@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -144,6 +145,7 @@ private:
     BoundaryGrid grid_;
     LinkCondition link_;
     BoundaryCheck boundary_check_;
+    std::vector<float> deformed_relative_volumes_;  // of the last tet test
     EdgeNeighbourhood edge_;
     std::vector<Candidate> heap_;
     // Per vertex, the collapse count after the last collapse that merged into it (its quadric,
@@ -268,7 +270,9 @@ void Simplifier::drop_dead_entries() {
 // Cheapest and most often failing first: the tets (a few filtered orientation tests), then the
 // link condition (a few small sorts), then the boundary (only for boundary moves).
 std::optional<Refusal> Simplifier::test(const Choice& choice) {
-    if (auto r = check_tets(mesh_, edge_, choice.move, options_.min_relative_volume)) return r;
+    if (auto r = check_tets(mesh_, edge_, choice.move, options_.min_relative_volume, deformed_relative_volumes_)) {
+        return r;
+    }
     if (!link_.holds(mesh_, edge_)) return Refusal::link_condition;
     const bool boundary_changes = !edge_.triangles_only(choice.move.removed).empty() ||
                                   (choice.move.kept_moves && mesh_.on_boundary(choice.move.kept));
@@ -353,10 +357,14 @@ void Simplifier::apply(const Choice& choice) {
     }
     for (TriangleId t : edge_.triangles_only(a)) grid_.insert(t, m.triangles[t], m.points);
     cost_.update_spread(m, edge_.only(a));
-    for (TetId t : edge_.only(a)) m.update_relative_volume(t);
+    // The deformed tets' relative volumes, as the tet test computed them on these very corners.
+    assert(deformed_relative_volumes_.size() ==
+           edge_.only(a).size() + (choice.move.kept_moves ? edge_.only(b).size() : 0));
+    const float* relative = deformed_relative_volumes_.data();
+    for (TetId t : edge_.only(a)) m.tet_relative_volume[t] = *relative++;
     if (choice.move.kept_moves) {
         cost_.update_spread(m, edge_.only(b));
-        for (TetId t : edge_.only(b)) m.update_relative_volume(t);
+        for (TetId t : edge_.only(b)) m.tet_relative_volume[t] = *relative++;
     }
     if (grid_.wants_rebuild()) grid_.build(m.points, m.triangles, m.triangle_alive);
 
