@@ -83,7 +83,8 @@ std::optional<Refusal> BoundaryCheck::check(WorkingMesh& mesh, BoundaryGrid& gri
     add(removed_triangles);
     if (move.kept_moves) add(kept_triangles);
 
-    std::vector<Vec3> old_normals(changed_.size());
+    auto& old_normals = old_normals_;
+    old_normals.resize(changed_.size());
     for (std::size_t i = 0; i < changed_.size(); ++i) {
         const Triangle& t = mesh.triangles[changed_ids_[i]];
         old_normals[i] = triangle_normal(P[t[0]], P[t[1]], P[t[2]]);

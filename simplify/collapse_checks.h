@@ -35,6 +35,7 @@ public:
 private:
     std::vector<Triangle> changed_;
     std::vector<TriangleId> changed_ids_;
+    std::vector<Vec3> old_normals_;
 };
 
 }  // namespace ptet
