@@ -1,7 +1,7 @@
 // ptet_bench: ptet against VTK on one mesh, side by side in one run.
 //
 //   ptet_bench MESH [--field NAME] [--reductions 0.5,0.9,0.97] [--levels 0.03,0.1,0.3,1]
-//              [--out PREFIX] [--work DIR] [--repeat N] [--fitted]
+//              [--out PREFIX] [--work DIR] [--repeat N] [--time-repeat N] [--fitted]
 //
 // For each reduction, in forked children (each method's memory peak is its own):
 //   VTK   vtkUnstructuredGridQuadricDecimation (VTK 9.1) towards (1 - reduction) * tets,
@@ -12,7 +12,9 @@
 // structure: a vtkUnstructuredGrid for VTK, a TetMesh for ptet), the resident set when it
 // started and its high-water mark during the run (VmRSS / VmHWM after resetting the mark
 // through /proc/self/clear_refs), and every `ptet stats` figure (quality/compare.h) of the
-// result against the input, computed afterwards and not timed.
+// result against the input, computed afterwards and not timed. With --time-repeat N every
+// method runs N times per reduction, the methods taking turns, and the time is the median of
+// the N (the other figures are the first run's; both methods are deterministic).
 // Then the archive: ptet's whole archive (every level, from the deepest reduction's run)
 // against VTK's zlib VTU of the input, in bytes and write time; and extraction of several
 // levels (fractions of the input's tets, --levels): ptet opening the archive and extracting
@@ -95,8 +97,10 @@ struct MethodRun {
     int method = 0;
     double reduction = 0, target_tets = 0;
     double tets = 0, verts = 0;
-    double ms = 0;        // the method: decimation, or simplify + build_progressive
+    double ms = 0;        // the method: decimation, or simplify + build_progressive (median of the timed runs)
     double build_ms = 0;  // ptet: of which build_progressive
+    int timed_runs = 1;   // --time-repeat: how many alternating runs `ms` is the median of
+    double ms_min = 0, ms_max = 0;
     MemoryFigures memory;
     double child_maxrss = 0;  // whole child process (ru_maxrss), input included
     FixedText<64> stop;       // why it stopped
@@ -172,6 +176,7 @@ struct Config {
     std::vector<double> reductions{0.5, 0.9, 0.97};
     std::vector<double> levels{0.03, 0.1, 0.3, 1.0};
     int repeat = 3;
+    int time_repeat = 1;  // runs of each simplification, alternating between the methods
     int curve_points = 6;
     std::size_t input_tets = 0, input_verts = 0;
     bool skip_vtk = false, skip_ptet = false;
@@ -421,7 +426,12 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
     table << config.label << ": " << config.input_tets << " tets, " << config.input_verts << " vertices, field '"
           << config.field << "' (read in " << cell(read_ms, "%.0f") << " ms)\n";
     table << "load average (1, 5, 15 min) at start " << load_start << ", at end " << load_end << "; "
-          << std::thread::hardware_concurrency() << " hardware threads\n\n";
+          << std::thread::hardware_concurrency() << " hardware threads\n";
+    if (config.time_repeat > 1) {
+        table << "time ms: median of " << config.time_repeat
+              << " runs per method, the methods taking turns (range in the JSON and CSV)\n";
+    }
+    table << "\n";
     table << pad("reduction", 9) << pad("method", 6) << pad("tets", 9) << pad("time ms", 9) << pad("peak MB", 8)
           << pad("+MB", 7) << pad("B/tet", 6) << pad("field_rms", 10) << pad("field_max", 10) << pad("outside", 8)
           << pad("vol_ratio", 9) << pad("hausdorff", 10) << pad("nonpos", 6) << pad("nonman", 6) << pad("selfint", 7)
@@ -516,7 +526,8 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
             continue;
         }
         j << ", \"target_tets\": " << num(r.target_tets, 12) << ", \"tets\": " << num(r.tets, 12)
-          << ", \"verts\": " << num(r.verts, 12) << ", \"ms\": " << num(r.ms) << ", \"build_ms\": " << num(r.build_ms)
+          << ", \"verts\": " << num(r.verts, 12) << ", \"ms\": " << num(r.ms) << ", \"timed_runs\": " << r.timed_runs << ", \"ms_min\": " << num(r.ms_min)
+          << ", \"ms_max\": " << num(r.ms_max) << ", \"build_ms\": " << num(r.build_ms)
           << ", \"rss_start_bytes\": " << num(r.memory.rss_start, 12)
           << ", \"rss_peak_bytes\": " << num(r.memory.rss_peak, 12)
           << ", \"rss_growth_bytes\": " << num(r.memory.growth(), 12)
@@ -554,14 +565,14 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
 
     // CSV: one row per method and reduction.
     std::ofstream csv(config.out_prefix + ".csv");
-    csv << "mesh,method,reduction,target_tets,tets,verts,ms,build_ms,rss_start_bytes,rss_peak_bytes,rss_growth_bytes,"
+    csv << "mesh,method,reduction,target_tets,tets,verts,ms,timed_runs,ms_min,ms_max,build_ms,rss_start_bytes,rss_peak_bytes,rss_growth_bytes,"
            "field_rms,field_max,outside,vol_ratio,hausdorff,nonpos,nonmanifold,self_intersections,min_dihedral_deg,"
            "p01_dihedral_deg,stop\n";
     for (const auto& r : runs) {
         if (!r.ok) continue;
         csv << config.label << "," << method_name(static_cast<Method>(r.method)) << "," << num(r.reduction) << ","
             << num(r.target_tets, 12) << "," << num(r.tets, 12) << "," << num(r.verts, 12) << "," << num(r.ms) << ","
-            << num(r.build_ms) << "," << num(r.memory.rss_start, 12) << "," << num(r.memory.rss_peak, 12) << ","
+            << r.timed_runs << "," << num(r.ms_min) << "," << num(r.ms_max) << "," << num(r.build_ms) << "," << num(r.memory.rss_start, 12) << "," << num(r.memory.rss_peak, 12) << ","
             << num(r.memory.growth(), 12) << "," << num(r.q.field_rms) << "," << num(r.q.field_max) << ","
             << num(r.q.outside) << "," << num(r.q.vol_ratio, 9) << "," << num(r.q.hausdorff) << "," << num(r.q.nonpos)
             << "," << num(r.q.nonmanifold) << "," << num(r.q.self_intersections) << "," << num(r.q.min_dihedral_deg)
@@ -626,6 +637,9 @@ int run(int argc, char** argv) {
     app.add_option("--work", config.work_dir, "folder for the VTU and archive files (default: beside --out)");
     app.add_option("--label", config.label, "name of the mesh in the outputs (default: the file name)");
     app.add_option("--repeat", config.repeat, "repetitions of each read or extraction (median)")->capture_default_str();
+    app.add_option("--time-repeat", config.time_repeat,
+                   "runs of each simplification, the methods taking turns; time = median")
+        ->capture_default_str();
     app.add_option("--curve", config.curve_points,
                    "intermediate levels of ptet's deepest hierarchy measured for the plot (at most 16)")
         ->capture_default_str();
@@ -640,6 +654,7 @@ int run(int argc, char** argv) {
     config.reductions = parse_list(reductions);
     config.levels = parse_list(levels);
     config.repeat = std::max(1, config.repeat);
+    config.time_repeat = std::max(1, config.time_repeat);
     if (config.label.empty()) config.label = std::filesystem::path(config.mesh_path).filename().string();
     if (config.work_dir.empty()) {
         config.work_dir = config.out_prefix.empty()
@@ -689,24 +704,52 @@ int run(int argc, char** argv) {
     bool archive_written = false;
     for (const double reduction : config.reductions) {
         const auto target = static_cast<long long>(std::llround((1.0 - reduction) * static_cast<double>(config.input_tets)));
-        if (!config.skip_vtk) {
-            std::cerr << "ptet_bench: VTK at " << 100 * reduction << " % (" << target << " tets)\n";
-            runs.push_back(run_vtk(config, reduction, target));
-        }
-#ifdef PTET_BENCH_HAVE_SIMPLIFY
-        if (!config.skip_ptet) {
-            std::cerr << "ptet_bench: ptet at " << 100 * reduction << " % (" << target << " tets)\n";
-            // The deepest run also writes the archive (when this build has one) and measures
-            // intermediate levels of its hierarchy.
-            const std::string path = reduction == deepest ? archive_path : std::string();
-            runs.push_back(run_ptet(config, reduction, target, path));
-            archive_written = archive_written || (runs.back().ok && runs.back().archive_bytes > 0);
-            if (config.fitted) {
-                std::cerr << "ptet_bench: ptet fitted at " << 100 * reduction << " % (" << target << " tets)\n";
-                runs.push_back(run_ptet(config, reduction, target, std::string(), Placement::fitted));
+        // Each method runs --time-repeat times, the methods taking turns, so that a slow spell
+        // of the machine falls on all of them; the first run of each gives every figure but the
+        // time, which is the median over all of them.
+        const std::size_t first = runs.size();
+        std::vector<std::vector<double>> times;
+        for (int round = 0; round < config.time_repeat; ++round) {
+            std::size_t k = first;
+            const auto timed = [&](MethodRun run) {
+                if (round == 0) {
+                    runs.push_back(run);
+                    times.emplace_back();
+                }
+                if (run.ok) times[k - first].push_back(run.ms);
+                ++k;
+            };
+            const std::string of = config.time_repeat > 1 ? " (run " + std::to_string(round + 1) + " of " +
+                                                                std::to_string(config.time_repeat) + ")"
+                                                          : std::string();
+            if (!config.skip_vtk) {
+                std::cerr << "ptet_bench: VTK at " << 100 * reduction << " % (" << target << " tets)" << of << "\n";
+                timed(run_vtk(config, reduction, target));
             }
-        }
+#ifdef PTET_BENCH_HAVE_SIMPLIFY
+            if (!config.skip_ptet) {
+                std::cerr << "ptet_bench: ptet at " << 100 * reduction << " % (" << target << " tets)" << of << "\n";
+                // The deepest run also writes the archive (when this build has one) and measures
+                // intermediate levels of its hierarchy, the first time round.
+                const std::string path = reduction == deepest && round == 0 ? archive_path : std::string();
+                timed(run_ptet(config, reduction, target, path));
+                if (round == 0) archive_written = archive_written || (runs.back().ok && runs.back().archive_bytes > 0);
+                if (config.fitted) {
+                    std::cerr << "ptet_bench: ptet fitted at " << 100 * reduction << " % (" << target << " tets)" << of
+                              << "\n";
+                    timed(run_ptet(config, reduction, target, std::string(), Placement::fitted));
+                }
+            }
 #endif
+        }
+        for (std::size_t k = first; k < runs.size(); ++k) {
+            const std::vector<double>& t = times[k - first];
+            if (t.empty()) continue;
+            runs[k].ms = median(t);
+            runs[k].timed_runs = static_cast<int>(t.size());
+            runs[k].ms_min = *std::min_element(t.begin(), t.end());
+            runs[k].ms_max = *std::max_element(t.begin(), t.end());
+        }
     }
     (void)deepest;
     std::cerr << "ptet_bench: VTK zlib VTU of the input\n";

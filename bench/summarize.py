@@ -24,6 +24,10 @@ def runs_table(d):
     n = d["tets"]
     out = [f"**{d['label']}**: {n:,} tets, {d['verts']:,} vertices, field `{d['field']}`; "
            f"load average at start {d.get('loadavg_start', '?')}, at end {d.get('loadavg_end', '?')}", ""]
+    timed = max((r.get("timed_runs", 1) for r in d["runs"]), default=1)
+    if timed > 1:
+        out.append(f"Time: median (and range) of {timed} runs per method, the methods taking turns.")
+        out.append("")
     out.append("| reduction | method | tets | time ms | peak MB | +MB | peak B/tet | field_rms | field_max | outside "
                "| vol_ratio | hausdorff | nonpos | nonmanifold | self_int | min_dih ° | p01_dih ° | stop |")
     out.append("|" + "---|" * 18)
@@ -32,8 +36,11 @@ def runs_table(d):
         if not r["ok"]:
             out.append(f"| {red} | {r['method']} | failed: {r.get('error', '')} |" + " |" * 15)
             continue
+        time = f"{r['ms']:.0f}"
+        if r.get("timed_runs", 1) > 1:
+            time += f" ({r['ms_min']:.0f}-{r['ms_max']:.0f})"
         out.append(
-            f"| {red} | {r['method']} | {r['tets']:.0f} | {r['ms']:.0f} | {r['rss_peak_bytes'] / 1e6:.1f} "
+            f"| {red} | {r['method']} | {r['tets']:.0f} | {time} | {r['rss_peak_bytes'] / 1e6:.1f} "
             f"| {r['rss_growth_bytes'] / 1e6:.1f} | {r['rss_peak_bytes'] / n:.0f} | {fmt(r['field_rms'], '.3e')} "
             f"| {fmt(r['field_max'], '.3e')} | {fmt(r['outside'], '.4f')} | {fmt(r['vol_ratio'], '.5f')} "
             f"| {fmt(r['hausdorff'], '.3e')} | {fmt(r['nonpos'], '.0f')} | {fmt(r['nonmanifold'], '.0f')} "
