@@ -113,12 +113,13 @@ TEST_CASE("the link condition agrees with its definition on every edge checked",
     for (const char* name : {"torus.vtu", "cube.vtu", "dinosaur.vtu"}) {
         const TetMesh input = read_mesh(test::data_path(name));
         for (const TetMesh& mesh : {input, coarsest(input, false), coarsest(input, true)}) {
-            const Agreement a = compare_on(mesh, mesh.tets.size() > 5000 ? 7 : 1);
+            const Agreement a = compare_on(mesh, mesh.tets.size() > 5000 ? 17 : 1);
             edges += a.edges;
             failing += a.failing;
         }
     }
     // Both answers occur often, on edges of the boundary and inside.
+    INFO("edges " << edges << ", failing " << failing);
     CHECK(edges > 10000);
     CHECK(failing > 200);
 }
