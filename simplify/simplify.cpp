@@ -69,16 +69,11 @@ constexpr std::uint8_t kUnknownDirection = 2;
 constexpr std::uint32_t kClockLimit = (1u << 26) - 1;
 constexpr std::uint8_t kRefusalLimit = 7;
 
-// A total order: entries that compare equal are identical, so the order collapses come in does
-// not depend on how the heap is arranged (dropping dead entries rearranges it).
 struct CheaperOnTop {
     bool operator()(const Candidate& x, const Candidate& y) const {
         if (x.cost != y.cost) return x.cost > y.cost;
         if (x.u != y.u) return x.u > y.u;
-        if (x.v != y.v) return x.v > y.v;
-        if (x.pushed != y.pushed) return x.pushed > y.pushed;
-        if (x.removes != y.removes) return x.removes > y.removes;
-        return x.refusals > y.refusals;
+        return x.v > y.v;
     }
 };
 
@@ -134,7 +129,6 @@ private:
         return static_cast<std::uint32_t>(std::min<std::uint64_t>(result_.stats.collapses, kClockLimit));
     }
     void drop_dead_entries();
-    std::size_t dead_entries_ = 0;  // entries of removed vertices' edges in the heap (estimated)
     void refuse(const Candidate& c);
     void readmit_refused(VertexId x, bool all_that_changed);
     bool readmit_all_changed();
@@ -261,16 +255,14 @@ void Simplifier::push_edge(VertexId u, VertexId v, double cost, VertexId removed
     std::push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
 }
 
-// The heap is full or half dead: rather than let it reallocate (which doubles it and holds both
-// copies for a moment), drop the entries of edges that a collapse took away (an end is gone;
-// they would be skipped when popped). It grows only when that frees too few to pay for the
-// pass: fewer than 1/256 of the entries (and at least 1024), so the passes cost a few
-// operations per push.
+// The heap is full: rather than let it reallocate (which doubles it and holds both copies for a
+// moment), drop the entries of edges that a collapse took away (an end is gone; they would be
+// skipped when popped). It grows only when that frees too few to pay for the pass: fewer than
+// 1/256 of the entries (and at least 1024), so the passes cost a few operations per push.
 void Simplifier::drop_dead_entries() {
     const auto dead = [this](const Candidate& c) { return !mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]; };
     heap_.erase(std::remove_if(heap_.begin(), heap_.end(), dead), heap_.end());
     std::make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
-    dead_entries_ = 0;
     const std::size_t freed = heap_.capacity() - heap_.size();
     if (freed < std::max<std::size_t>(1024, heap_.capacity() / 256)) heap_.reserve(2 * heap_.capacity());
 }
@@ -392,11 +384,6 @@ void Simplifier::apply(const Choice& choice) {
     m.crease_neighbors[a].release();
     m.vertex_alive[a] = 0;
     --m.alive_vertices;
-    // The entries of a's edges are dead now; a's edges number about half its tets plus two
-    // (Euler's formula on its link). Once about half the heap is dead, one pass that drops them
-    // and rebuilds the heap is cheaper than popping each one.
-    dead_entries_ += (edge_.shared.size() + edge_.only(a).size()) / 2 + 2;
-    if (2 * dead_entries_ > heap_.size()) drop_dead_entries();
 
     result_.sequence.collapses.push_back({a, b});
     if (kept_vertex_changes(options_.placement)) {
