@@ -1,6 +1,8 @@
 #pragma once
 // Exact geometric predicates (CGAL's filtered kernel: exact signs at floating-point speed in
-// all but near-degenerate cases). Every validity decision in ptet goes through these.
+// all but near-degenerate cases). Every validity decision in ptet goes through these. The
+// intersection tests settle the common cases by plane sides, and points of one plane in 2D on
+// a coordinate plane (taking two of three coordinates is exact), before CGAL's general tests.
 #include "mesh/tet_mesh.h"
 #include "mesh/topology.h"
 
