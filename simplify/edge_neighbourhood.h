@@ -34,6 +34,7 @@ struct EdgeNeighbourhood {
     }
 
 private:
+    void start(VertexId a, VertexId b, bool complete);  // empty lists for edge (a, b)
     bool complete_ = false;
 };
 
