@@ -83,6 +83,7 @@ bool coplanar_segment_meets_triangle(const Vec3& p, const Vec3& q, const Vec3& a
     if (inside(side_p) || inside(side_q)) return true;
     return segments_meet_2d(P, Q, A, B) || segments_meet_2d(P, Q, B, C) || segments_meet_2d(P, Q, C, A);
 }
+
 // Two proper triangles of one plane: disjoint when one lies strictly outside an edge of the
 // other (the common case); else they meet iff a corner lies in the other or two edges meet.
 bool coplanar_triangles_meet(const Vec3 (&a)[3], const Vec3 (&b)[3], const Projection& proj, int oa, int ob) {

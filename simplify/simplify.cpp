@@ -268,7 +268,7 @@ void Simplifier::drop_dead_entries() {
 }
 
 // Cheapest and most often failing first: the tets (a few filtered orientation tests), then the
-// link condition (a few small sorts), then the boundary (only for boundary moves).
+// link condition (vertex stamps), then the boundary (only for boundary moves).
 std::optional<Refusal> Simplifier::test(const Choice& choice) {
     if (auto r = check_tets(mesh_, edge_, choice.move, options_.min_relative_volume, deformed_relative_volumes_)) {
         return r;
