@@ -1,6 +1,7 @@
 #include "codec/replay.h"
 
 #include "common/error.h"
+#include "common/sort4.h"
 #include "mesh/predicates.h"
 
 #include <algorithm>
@@ -256,22 +257,12 @@ bool SplitForest::path(VertexId root, VertexId x, std::vector<std::uint32_t>& st
 }
 
 Tet canonical_corners(const ReplayState& state, VertexId u, VertexId v, VertexId a, VertexId b) {
-    // (input id, id) packed in one word (both are non-negative), sorted by a network of five
-    // compare-exchanges.
+    // (input id, id) packed in one word (both are non-negative), sorted.
     const auto key = [&](VertexId x) {
         return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(state.input_vertex[x])) << 32) | static_cast<std::uint32_t>(x);
     };
     std::uint64_t k[4] = {key(u), key(v), key(a), key(b)};
-    const auto exchange = [&](int i, int j) {
-        const std::uint64_t lo = std::min(k[i], k[j]), hi = std::max(k[i], k[j]);
-        k[i] = lo;
-        k[j] = hi;
-    };
-    exchange(0, 1);
-    exchange(2, 3);
-    exchange(0, 2);
-    exchange(1, 3);
-    exchange(1, 2);
+    sort4(k);
     return {static_cast<VertexId>(k[0] & 0xFFFFFFFFu), static_cast<VertexId>(k[1] & 0xFFFFFFFFu),
             static_cast<VertexId>(k[2] & 0xFFFFFFFFu), static_cast<VertexId>(k[3] & 0xFFFFFFFFu)};
 }

@@ -1,5 +1,6 @@
 #include "simplify/working_mesh.h"
 
+#include "common/sort4.h"
 #include "mesh/geometry.h"
 
 #include <algorithm>
@@ -49,13 +50,10 @@ void find_boundary(WorkingMesh& w) {
         faces.clear();
         for (TetId t : w.vertex_tets[x]) {
             const Tet& tet = w.tets[t];
-            // Corners sorted by id with their positions (a sorting network on packed keys).
+            // Corners sorted by id, each packed with its position.
             std::uint64_t k[4];
             for (int i = 0; i < 4; ++i) k[i] = static_cast<std::uint64_t>(static_cast<std::uint32_t>(tet[i])) << 2 | i;
-            const auto order = [&k](int i, int j) {
-                if (k[j] < k[i]) std::swap(k[i], k[j]);
-            };
-            order(0, 1), order(2, 3), order(0, 2), order(1, 3), order(1, 2);
+            sort4(k);
             const auto id = [&k](int i) { return static_cast<VertexId>(k[i] >> 2); };
             const auto at = [&k](int i) { return static_cast<int>(k[i] & 3); };
             if (id(0) == x) {
