@@ -544,8 +544,9 @@ void Simplifier::cost_every_edge() {
             }
         }
     };
-    // A second thread costs about 1 MB of resident memory (its stack and allocator arena): on a
-    // small mesh that is a tenth of the heap, and the time it saves is tens of milliseconds.
+    // A second thread costs about 0.8 MB of resident memory (its stack and its copy of every
+    // loaded library's thread-local storage; limiting malloc to one arena changes nothing): on
+    // a small mesh that is a tenth of the heap, and the time it saves is tens of milliseconds.
     const bool two_threads = options_.threads == 0 ? std::thread::hardware_concurrency() > 1 && mesh_.alive_tets > 200000
                                                    : options_.threads > 1;
     if (two_threads) {

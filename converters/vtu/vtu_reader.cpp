@@ -228,7 +228,8 @@ void check_compressed_blocks(const std::string& path) {
          at = head.find("<DataArray", at + 1)) {
         const std::string tag = head.substr(at, head.find('>', at) - at);
         if (attribute(tag, "format") != "appended") continue;
-        const std::string name = "array " + (attribute(tag, "Name").empty() ? std::string("(unnamed)") : attribute(tag, "Name"));
+        const std::string array_name = attribute(tag, "Name");
+        const std::string name = "array " + (array_name.empty() ? std::string("(unnamed)") : array_name);
         const std::string offset_text = attribute(tag, "offset");
         if (offset_text.empty() || offset_text.find_first_not_of("0123456789 ") != std::string::npos) continue;  // VTK's to refuse
         std::uint64_t offset = 0;
