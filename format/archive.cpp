@@ -32,6 +32,7 @@ const char* placement_name(Placement p) {
         case Placement::endpoint: return "endpoint";
         case Placement::midpoint: return "midpoint";
         case Placement::fitted: return "fitted";
+        case Placement::quadric: return "quadric";
     }
     return "endpoint";
 }

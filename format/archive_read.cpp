@@ -132,8 +132,10 @@ Archive Archive::open(const std::string& path) {
         m.layout.placement = Placement::midpoint;
     } else if (placement == "fitted") {
         m.layout.placement = Placement::fitted;
+    } else if (placement == "quadric") {
+        m.layout.placement = Placement::quadric;
     } else {
-        m.bad("/ptet@placement", "expected endpoint, midpoint or fitted, found '" + placement + "'");
+        m.bad("/ptet@placement", "expected endpoint, midpoint, fitted or quadric, found '" + placement + "'");
     }
     m.layout.base_vertices = static_cast<VertexId>(m.base_vertices);
     const auto read_fields = [&](const std::string& name, std::vector<FieldShape>& out) {

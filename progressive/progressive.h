@@ -27,6 +27,8 @@ enum class Placement : std::uint8_t {
     midpoint = 1,  // the paper's choice: the kept vertex moves to the edge midpoint, fields averaged
     fitted = 2,    // the kept vertex stays; its cost fields take the values that fit the field
                    // best over the tets merged into it (simplify/field_quadrics.h)
+    quadric = 3,   // the kept vertex stays or moves to the edge midpoint, whichever the field
+                   // quadric prefers; its cost fields fitted there as for `fitted`
 };
 
 // Midpoint and fitted placement change the kept vertex's value: a split records it.

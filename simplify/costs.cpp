@@ -82,7 +82,7 @@ CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
             len += std::sqrt(d);
         }
     }
-    fit_ = options.placement == Placement::fitted && width_ > 0;
+    fit_ = (options.placement == Placement::fitted || options.placement == Placement::quadric) && width_ > 0;
     if ((w_field_ != 0 || fit_) && width_ > 0) {
         std::vector<double> weight(static_cast<std::size_t>(width_));
         for (const auto& f : fields_)
@@ -168,6 +168,10 @@ double CollapseCost::field_error_term(VertexId removed, VertexId kept, const Vec
     return quadrics_.merged_error(removed, kept, position, mean.data()) * inverse_field_error_scale_;
 }
 
+double CollapseCost::quadric_minimum_along(const WorkingMesh& mesh, VertexId removed, VertexId kept) const {
+    return quadrics_.minimum_along(removed, kept, mesh.points[kept], mesh.points[removed]);
+}
+
 void CollapseCost::collapsed(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) {
     if (fit_) {
         // The fit of both quadrics, computed before they merge.
@@ -176,7 +180,7 @@ void CollapseCost::collapsed(VertexId removed, VertexId kept, const Vec3& positi
         std::copy_n(scratch_values_.data(), width_, values_.data() + static_cast<std::size_t>(kept) * width_);
     }
     quadrics_.merge(removed, kept);
-    if (!kept_moves) return;
+    if (!kept_moves || fit_) return;
     double* sa = values_.data() + static_cast<std::size_t>(removed) * width_;
     double* sb = values_.data() + static_cast<std::size_t>(kept) * width_;
     for (int c = 0; c < width_; ++c) sb[c] = 0.5 * (sa[c] + sb[c]);
@@ -209,8 +213,8 @@ double CollapseCost::boundary_volume_change(const WorkingMesh& mesh, const EdgeN
     return sum / 6.0;
 }
 
-double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
-                          const Vec3& position, bool kept_moves) const {
+double CollapseCost::placed_terms(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed,
+                                  VertexId kept, const Vec3& position, bool kept_moves) const {
     const auto& P = mesh.points;
     // Moving interior vertices cannot change the volume of a valid mesh (the deformed tets tile
     // the same star): only boundary moves are measured.
@@ -230,19 +234,41 @@ double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge
         deform(edge.only(removed), removed);
         if (kept_moves) deform(edge.only(kept), kept);
     }
-
     double cost = 0;
     if (w_field_ != 0 && !quadrics_.empty()) cost += w_field_ * field_error_term(removed, kept, position, kept_moves);
-    if (w_grad_ != 0 && width_ > 0) cost += w_grad_ * gradient_term(removed, kept);
     cost += w_vol_ * std::abs(volume_change) * inverse_mean_volume_;
     cost += w_equi_ * spread_change * inverse_mean_squared_edge_;
-    cost += w_len_ * std::sqrt(squared_distance(P[removed], P[kept])) * inverse_mean_edge_;
-    // Divided by the square of the tets the collapse removes. Targets count tets: once per tet
-    // makes the order go furthest towards the target for the least cost, and the second factor
-    // favours collapses that remove many tets per vertex, which leaves more vertices to carry the
-    // field at a given tet count (simplify/README.md has the measurements).
+    return cost;
+}
+
+double CollapseCost::unplaced_terms(const WorkingMesh& mesh, VertexId removed, VertexId kept) const {
+    double cost = 0;
+    if (w_grad_ != 0 && width_ > 0) cost += w_grad_ * gradient_term(removed, kept);
+    cost += w_len_ * std::sqrt(squared_distance(mesh.points[removed], mesh.points[kept])) * inverse_mean_edge_;
+    return cost;
+}
+
+// Divided by the square of the tets the collapse removes. Targets count tets: once per tet
+// makes the order go furthest towards the target for the least cost, and the second factor
+// favours collapses that remove many tets per vertex, which leaves more vertices to carry the
+// field at a given tet count (simplify/README.md has the measurements).
+double CollapseCost::per_removed_tet(const EdgeNeighbourhood& edge, double cost) {
     const double removed_tets = static_cast<double>(std::max<std::size_t>(1, edge.shared.size()));
     return cost / (removed_tets * removed_tets);
+}
+
+double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
+                          const Vec3& position, bool kept_moves) const {
+    return per_removed_tet(edge, unplaced_terms(mesh, removed, kept) +
+                                     placed_terms(mesh, edge, removed, kept, position, kept_moves));
+}
+
+std::array<double, 2> CollapseCost::cost_staying_and_moving(const WorkingMesh& mesh, const EdgeNeighbourhood& edge,
+                                                            VertexId removed, VertexId kept,
+                                                            const Vec3& moved_to) const {
+    const double unplaced = unplaced_terms(mesh, removed, kept);
+    return {per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, mesh.points[kept], false)),
+            per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, moved_to, true))};
 }
 
 }  // namespace ptet

@@ -19,6 +19,7 @@
 #include "simplify/field_quadrics.h"
 #include "simplify/simplify.h"
 
+#include <array>
 #include <vector>
 
 namespace ptet {
@@ -32,6 +33,15 @@ public:
     // `position`; `kept_moves` when that is not where `kept` already is (midpoint placement).
     double cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
                 const Vec3& position, bool kept_moves) const;
+
+    // Quadric placement: the costs of keeping `kept` where it is and of moving it to
+    // `moved_to`, the terms that do not depend on the place computed once.
+    std::array<double, 2> cost_staying_and_moving(const WorkingMesh& mesh, const EdgeNeighbourhood& edge,
+                                                  VertexId removed, VertexId kept, const Vec3& moved_to) const;
+
+    // Fitted placement: where on the edge from `kept` (0) to `removed` (1) the field quadric,
+    // with the values fitted there, is smallest (a parabola through 0, 1/2 and 1).
+    double quadric_minimum_along(const WorkingMesh& mesh, VertexId removed, VertexId kept) const;
 
     // A collapse happened: the kept vertex inherits the removed one's field quadric; with
     // midpoint placement (`kept_moves`) it gets the mean of both ends' cost values, with fitted
@@ -47,6 +57,11 @@ public:
     void update_spread(const WorkingMesh& mesh, const std::vector<TetId>& tets);
 
 private:
+    // The terms that depend on where the kept vertex goes, and those that do not.
+    double placed_terms(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
+                        const Vec3& position, bool kept_moves) const;
+    double unplaced_terms(const WorkingMesh& mesh, VertexId removed, VertexId kept) const;
+    static double per_removed_tet(const EdgeNeighbourhood& edge, double cost);
     double gradient_term(VertexId a, VertexId b) const;
     double inverse_mean_edge_error(const TetMesh& input) const;
     double field_error_term(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) const;

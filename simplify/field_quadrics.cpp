@@ -1,5 +1,6 @@
 #include "simplify/field_quadrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ptet {
@@ -109,6 +110,40 @@ void FieldQuadrics::fit(VertexId a, VertexId b, const Vec3& position, double* va
         const double fitted = hu / (weight_[c] * count) / scale_[c];
         if (std::isfinite(fitted)) values[c] = fitted;
     }
+}
+
+double FieldQuadrics::minimum_along(VertexId a, VertexId b, const Vec3& p0, const Vec3& p1) const {
+    if (stride_ == 0) return 0;
+    const double* qa = at(a);
+    const double* qb = at(b);
+    const Vec3 x = p0 - origin_, e = p1 - p0;
+    const double u[4] = {x[0], x[1], x[2], 1.0};
+    const double d[4] = {e[0], e[1], e[2], 0.0};
+    // E(t) = uAu + 2t uAd + t^2 dAd - Σ_c ((B_c.u) + t (B_c.d))^2 / (w_c n)
+    double dad = 0, uad = 0;
+    for (int i = 0; i < 4; ++i) {
+        double row_d = 0;
+        for (int j = 0; j < 4; ++j) row_d += (qa[kUpper[i][j]] + qb[kUpper[i][j]]) * d[j];
+        dad += row_d * d[i];
+        uad += row_d * u[i];
+    }
+    const double count = qa[stride_ - 1] + qb[stride_ - 1];
+    double quadratic = dad, linear = uad;  // E = const + 2 linear t + quadratic t^2
+    for (int c = 0; c < width_; ++c) {
+        if (scale_[c] == 0 || weight_[c] == 0) continue;
+        const double* ba = qa + kMatrixSize + 4 * c;
+        const double* bb = qb + kMatrixSize + 4 * c;
+        double bu = 0, bd = 0;
+        for (int i = 0; i < 4; ++i) {
+            bu += (ba[i] + bb[i]) * u[i];
+            bd += (ba[i] + bb[i]) * d[i];
+        }
+        const double inv = 1.0 / (weight_[c] * count);
+        quadratic -= bd * bd * inv;
+        linear -= bu * bd * inv;
+    }
+    if (!(quadratic > 0) || !std::isfinite(linear)) return linear < -0.5 * quadratic ? 1.0 : 0.0;
+    return std::min(1.0, std::max(0.0, -linear / quadratic));
 }
 
 void FieldQuadrics::merge(VertexId removed, VertexId kept) {

@@ -43,6 +43,11 @@ public:
     // fit. Components with scale 0 (constant ones) keep what `values` holds.
     void fit(VertexId a, VertexId b, const Vec3& position, double* values) const;
 
+    // Where on the segment from p0 (t = 0) to p1 (t = 1) the merged quadric of `a` and `b` is
+    // least with the values fitted at each point (fit()): that error is
+    // u^T A u - Σ_c (B_c . u)^2 / (w_c n), a quadratic in t along the segment. Returns t in [0, 1].
+    double minimum_along(VertexId a, VertexId b, const Vec3& p0, const Vec3& p1) const;
+
     // `removed` collapsed into `kept`: the kept vertex answers for both from now on.
     void merge(VertexId removed, VertexId kept);
 

@@ -68,6 +68,9 @@ static_assert(sizeof(Candidate) == 16, "heap entries stay small");
 constexpr std::uint8_t kUnknownDirection = 2;
 constexpr std::uint32_t kClockLimit = (1u << 26) - 1;
 constexpr std::uint8_t kRefusalLimit = 7;
+// Quadric placement: a kept vertex moves only if its best place is at least this fraction of
+// the edge away (nearer, staying costs no more and keeps the dynamic tests to one star).
+constexpr double kMinimumMove = 0.1;
 
 struct CheaperOnTop {
     bool operator()(const Candidate& x, const Candidate& y) const {
@@ -193,6 +196,26 @@ std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, Vert
     c.move.kept = kept;
     const bool dent = options_.allow_dents && ((rk == VertexKind::interior && kk == VertexKind::surface) ||
                                                (rk == VertexKind::surface && kk == VertexKind::interior));
+    if (options_.placement == Placement::quadric && (rk == kk || dent)) {
+        // The kept vertex stays, or moves along the edge to where its merged field quadric is
+        // least, whichever costs less.
+        c.move.position = mesh_.points[kept];
+        c.move.kept_moves = false;
+        const double t = cost_.quadric_minimum_along(mesh_, removed, kept);
+        if (!(t > kMinimumMove)) {
+            c.cost = cost_.cost(mesh_, edge, removed, kept, c.move.position, false);
+            return std::nullopt;
+        }
+        const Vec3 there = (1 - t) * mesh_.points[kept] + t * mesh_.points[removed];
+        const auto costs = cost_.cost_staying_and_moving(mesh_, edge, removed, kept, there);
+        c.cost = costs[0];
+        if (costs[1] < costs[0]) {
+            c.move.position = there;
+            c.move.kept_moves = true;
+            c.cost = costs[1];
+        }
+        return std::nullopt;
+    }
     if (options_.placement == Placement::midpoint && (rk == kk || dent)) {
         c.move.position = 0.5 * (mesh_.points[removed] + mesh_.points[kept]);
         c.move.kept_moves = true;
@@ -342,11 +365,6 @@ void Simplifier::apply(const Choice& choice) {
         m.vertex_triangles[b].push_back(t);
     }
     cost_.collapsed(a, b, choice.move.position, choice.move.kept_moves);
-    if (options_.placement == Placement::fitted) {
-        const double* fitted = cost_.values_of(b);
-        const auto& columns = cost_.columns_in_all_fields();
-        for (std::size_t c = 0; c < columns.size(); ++c) all_values_[b * value_width_ + columns[c]] = fitted[c];
-    }
     if (choice.move.kept_moves) {
         for (TriangleId t : edge_.triangles_only(b)) grid_.remove(t);
         m.points[b] = choice.move.position;
@@ -354,6 +372,12 @@ void Simplifier::apply(const Choice& choice) {
             all_values_[b * value_width_ + c] = 0.5 * (all_values_[a * value_width_ + c] + all_values_[b * value_width_ + c]);
         }
         for (TriangleId t : edge_.triangles_only(b)) grid_.insert(t, m.triangles[t], m.points);
+    }
+    if (options_.placement == Placement::fitted || options_.placement == Placement::quadric) {
+        // The cost fields fitted at the kept vertex's place; the others as placed.
+        const double* fitted = cost_.values_of(b);
+        const auto& columns = cost_.columns_in_all_fields();
+        for (std::size_t c = 0; c < columns.size(); ++c) all_values_[b * value_width_ + columns[c]] = fitted[c];
     }
     for (TriangleId t : edge_.triangles_only(a)) grid_.insert(t, m.triangles[t], m.points);
     cost_.update_spread(m, edge_.only(a));

@@ -137,6 +137,7 @@ int run_simplify(SimplifyArgs& args) {
     if (args.ratio >= 0) options.keep_ratio = args.ratio;
     if (args.placement == "midpoint") options.placement = Placement::midpoint;
     if (args.placement == "fitted") options.placement = Placement::fitted;
+    if (args.placement == "quadric") options.placement = Placement::quadric;
     if (archive && args.tets < 0 && args.ratio < 0) options.target_tets = 0;  // as far as the tests allow
 
     const TetMesh input = read_mesh(args.input);
@@ -190,7 +191,7 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "endpoint: half-edge collapse, every level keeps original vertices and values (default); "
                     "midpoint: the paper's choice, coordinates and fields averaged; "
                     "fitted: vertices kept, the cost fields' values fitted to the tets merged into them")
-        ->check(CLI::IsMember({"endpoint", "midpoint", "fitted"}));
+        ->check(CLI::IsMember({"endpoint", "midpoint", "fitted", "quadric"}));
     sub->add_option("--w-field", o.w_field, "weight of the field error quadric term (default 100)")
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--w-grad", o.w_grad, "weight of the field gradient term (default 1)")->check(CLI::NonNegativeNumber);

@@ -126,4 +126,15 @@ TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against
     CHECK(test::run_ptet({"extract", dir.file("f.ptet.h5"), "-o", dir.file("f.vtu"), "--ratio", "1"}).exit_code == 0);
     CHECK(first_difference(read_mesh(dir.file("f.vtu")), read_mesh(input)) == "");
     CHECK(open_archive(dir.file("f.ptet.h5")).summary().placement == "fitted");
+    // Quadric placement: kept vertices move along their edges and carry fitted values; the
+    // finest level is still the input.
+    r = test::run_ptet({"simplify", input, "-o", dir.file("m.ptet.h5"), "--ratio", "0.2", "--quiet", "--placement",
+                        "quadric"});
+    REQUIRE(r.exit_code == 0);
+    r = test::run_ptet({"verify", dir.file("m.ptet.h5"), "--against", input});
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(test::run_ptet({"extract", dir.file("m.ptet.h5"), "-o", dir.file("m.vtu"), "--ratio", "1"}).exit_code == 0);
+    CHECK(first_difference(read_mesh(dir.file("m.vtu")), read_mesh(input)) == "");
+    CHECK(open_archive(dir.file("m.ptet.h5")).summary().placement == "quadric");
 }

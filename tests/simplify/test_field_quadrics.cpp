@@ -85,4 +85,42 @@ TEST_CASE("the field quadric term lowers the field error of a level", "[simplify
     const double fitted = rms_error(m, o);
     INFO("fitted " << fitted);
     CHECK(fitted < 0.7 * without);
+    // Quadric placement also moves the kept vertex to where the quadric is least: lower still.
+    o.placement = Placement::quadric;
+    const double quadric = rms_error(m, o);
+    INFO("quadric " << quadric);
+    CHECK(quadric < fitted);
+}
+
+TEST_CASE("the quadric's least point along an edge is the sampled minimum", "[simplify][costs]") {
+    TetMesh m = test::cube_of_tets(3);
+    auto& f = m.point_fields[0].values;
+    for (std::size_t v = 0; v < m.points.size(); ++v) {
+        const Vec3& p = m.points[v];
+        f[v] = std::sin(3 * p[0]) + p[1] * p[1] - 2 * p[2] * p[0];
+    }
+    const FieldQuadrics q(m, f, 1, {0.5}, {1.0});
+    int interior_minima = 0;
+    for (const Tet& t : m.tets) {
+        const VertexId a = t[0], b = t[1];
+        const Vec3 &p0 = m.points[b], &p1 = m.points[a];
+        // The error with the values fitted at each point, sampled along the edge.
+        const auto error_at = [&](double s) {
+            const Vec3 x = (1 - s) * p0 + s * p1;
+            double value = 0;
+            q.fit(a, b, x, &value);
+            return q.merged_error(a, b, x, &value);
+        };
+        double best = 0, least = error_at(0);
+        for (int k = 1; k <= 1000; ++k) {
+            const double e = error_at(k / 1000.0);
+            if (e < least) least = e, best = k / 1000.0;
+        }
+        const double t_min = q.minimum_along(a, b, p0, p1);
+        INFO("sampled " << best << " closed form " << t_min);
+        CHECK(t_min == Approx(best).margin(2e-3));
+        CHECK(error_at(t_min) <= least + 1e-12);
+        if (best > 0.01 && best < 0.99) ++interior_minima;
+    }
+    CHECK(interior_minima > 0);  // the test sees minima between the ends, not only at them
 }

@@ -57,6 +57,10 @@ TEST_CASE("every level of a simplified tet grid is valid, both placements", "[si
         o.placement = Placement::fitted;
         check_levels(input, o, 0, 100000);
     }
+    SECTION("quadric") {
+        o.placement = Placement::quadric;
+        check_levels(input, o, 0, 100000);
+    }
     SECTION("midpoint with dents") {
         o.placement = Placement::midpoint;
         o.allow_dents = true;
@@ -81,6 +85,9 @@ TEST_CASE("sampled levels of the post and torus fixtures are valid", "[simplify]
     check_levels(fixture("post.vtu"), o, 4, 0);
     o.placement = Placement::midpoint;
     check_levels(fixture("torus.vtu"), o, 6, 1200);
+    o.placement = Placement::quadric;
+    check_levels(fixture("torus.vtu"), o, 6, 1200);
+    check_levels(fixture("post.vtu"), o, 4, 0);
 }
 
 TEST_CASE("sampled levels of the dinosaur fixture are valid", "[simplify][levels]") {

@@ -1,12 +1,14 @@
 // The records: replaying every vsplit gives back the input exactly, and replaying a prefix
 // gives the mesh the simplifier held when it had done that many collapses.
 #include "converters/converters.h"
+#include "mesh/validity.h"
 #include "tests/simplify/level_checks.h"
 #include "tests/support/test_support.h"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 using namespace ptet;
 
@@ -39,7 +41,8 @@ void check_prefix(const TetMesh& input, SimplifyOptions o) {
 TEST_CASE("replaying all vsplits restores the input bit for bit", "[simplify][replay]") {
     const TetMesh post = read_mesh(test::data_path("post.vtu"));
     const TetMesh grid = test::cube_of_tets(4);
-    for (const Placement placement : {Placement::endpoint, Placement::midpoint, Placement::fitted}) {
+    for (const Placement placement :
+         {Placement::endpoint, Placement::midpoint, Placement::fitted, Placement::quadric}) {
         for (const TetMesh* input : {&post, &grid}) {
             SimplifyOptions o;
             o.keep_ratio = 0.1;
@@ -62,6 +65,10 @@ TEST_CASE("a replayed prefix equals the simplifier's own mesh at that point", "[
     }
     SECTION("fitted") {
         o.placement = Placement::fitted;
+        check_prefix(read_mesh(test::data_path("post.vtu")), o);
+    }
+    SECTION("quadric") {
+        o.placement = Placement::quadric;
         check_prefix(read_mesh(test::data_path("post.vtu")), o);
     }
 }
@@ -108,6 +115,35 @@ TEST_CASE("fitted placement keeps coordinates and fits values within the input's
     CHECK(changed > 0);  // the field (x + 2y^2 + 3z) is curved in y: some values are refitted
 }
 
+TEST_CASE("quadric placement moves kept vertices along their edges, values within the input's range",
+          "[simplify][replay]") {
+    SimplifyOptions o;
+    o.keep_ratio = 0.2;
+    o.placement = Placement::quadric;
+    TetMesh input = test::cube_of_tets(4);
+    // A field curved across the grid's diagonal, so that the best place of a kept vertex is
+    // often between an edge's ends.
+    for (std::size_t v = 0; v < input.points.size(); ++v) {
+        const Vec3& p = input.points[v];
+        input.point_fields[0].values[v] = std::tanh(6 * (p[0] + p[1] + p[2] - 1.5));
+    }
+    const auto s = test::simplify_and_build(input, o);
+    const TetMesh coarse = extract_level(s.progressive, 0);
+    const auto& f = input.point_fields[0].values;
+    const double lo = *std::min_element(f.begin(), f.end()), hi = *std::max_element(f.begin(), f.end());
+    std::size_t moved = 0;
+    for (std::size_t i = 0; i < coarse.points.size(); ++i) {
+        const VertexId v = s.progressive.input_vertex[i];
+        if (coarse.points[i] != input.points[v]) ++moved;
+        const double value = coarse.point_fields[0].values[i];
+        CHECK(value >= lo);
+        CHECK(value <= hi);
+    }
+    CHECK(moved > 0);
+    CHECK(check_validity(coarse).valid());
+    CHECK(first_difference(restore_input(s.progressive), input) == "");
+}
+
 TEST_CASE("fitted placement leaves constant fields and fields not driving the cost alone", "[simplify][replay]") {
     TetMesh input = test::cube_of_tets(4);
     Field constant{"constant", 1, std::vector<double>(input.points.size(), 2.5)};
@@ -131,7 +167,7 @@ TEST_CASE("fitted placement leaves constant fields and fields not driving the co
 
 TEST_CASE("costing the input's edges on one or two threads gives the same collapses", "[simplify][replay]") {
     const TetMesh input = test::cube_of_tets(16);
-    for (const Placement placement : {Placement::endpoint, Placement::fitted}) {
+    for (const Placement placement : {Placement::endpoint, Placement::fitted, Placement::quadric}) {
         SimplifyOptions o;
         o.keep_ratio = 0.2;
         o.placement = placement;
