@@ -1,13 +1,13 @@
 // ptet_bench: ptet against VTK on one mesh, side by side in one run.
 //
 //   ptet_bench MESH [--field NAME] [--reductions 0.5,0.9,0.97] [--levels 0.03,0.1,0.3,1]
-//              [--out PREFIX] [--work DIR] [--repeat N] [--time-repeat N] [--fitted]
+//              [--out PREFIX] [--work DIR] [--repeat N] [--time-repeat N] [--fitted] [--quadric]
 //
 // For each reduction, in forked children (each method's memory peak is its own):
 //   VTK   vtkUnstructuredGridQuadricDecimation (VTK 9.1) towards (1 - reduction) * tets,
 //         driven by the one point field (VTK's quadric takes one scalar);
 //   ptet  simplify() to the same tet count with the same single field, then build_progressive()
-//         (the whole vsplit sequence recorded); with --fitted also with fitted placement.
+//         (the whole vsplit sequence recorded); with --fitted and --quadric also with those placements.
 // Reported per run: wall time (ms) of the method alone (the input already in the method's own
 // structure: a vtkUnstructuredGrid for VTK, a TetMesh for ptet), the resident set when it
 // started and its high-water mark during the run (VmRSS / VmHWM after resetting the mark
@@ -58,13 +58,15 @@ namespace ptet::bench {
 
 namespace {
 
-// ptet_fitted: ptet with fitted placement (--fitted), quality figures only.
-enum class Method : int { vtk = 0, ptet = 1, ptet_fitted = 2 };
+// ptet_fitted, ptet_quadric: ptet with fitted or quadric placement (--fitted, --quadric), quality
+// figures and time, no archive.
+enum class Method : int { vtk = 0, ptet = 1, ptet_fitted = 2, ptet_quadric = 3 };
 const char* method_name(Method m) {
     switch (m) {
         case Method::vtk: return "VTK";
         case Method::ptet: return "ptet";
         case Method::ptet_fitted: return "ptet fitted";
+        case Method::ptet_quadric: return "ptet quadric";
     }
     return "?";
 }
@@ -180,7 +182,8 @@ struct Config {
     int curve_points = 6;
     std::size_t input_tets = 0, input_verts = 0;
     bool skip_vtk = false, skip_ptet = false;
-    bool fitted = false;  // also run ptet with fitted placement
+    bool fitted = false;   // also run ptet with fitted placement
+    bool quadric = false;  // also run ptet with quadric placement
 };
 
 // The input as each child loads it, untimed: with the allocator's free memory returned to the
@@ -243,7 +246,9 @@ MethodRun run_vtk(const Config& config, double reduction, long long target) {
 MethodRun run_ptet(const Config& config, double reduction, long long target, const std::string& archive_path,
                    Placement placement = Placement::endpoint) {
     MethodRun run;
-    run.method = static_cast<int>(placement == Placement::fitted ? Method::ptet_fitted : Method::ptet);
+    run.method = static_cast<int>(placement == Placement::fitted    ? Method::ptet_fitted
+                                  : placement == Placement::quadric ? Method::ptet_quadric
+                                                                    : Method::ptet);
     run.reduction = reduction;
     run.target_tets = static_cast<double>(target);
     std::string error;
@@ -455,7 +460,7 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
     table << pad("reduction", 9) << pad("method", 12) << pad("time", 7) << pad("peak mem", 9) << pad("field_rms", 10)
           << pad("outside", 8) << "\n";
     for (const double red : config.reductions) {
-        for (const Method m : {Method::ptet, Method::ptet_fitted}) {
+        for (const Method m : {Method::ptet, Method::ptet_fitted, Method::ptet_quadric}) {
             const MethodRun* v = find_run(runs, Method::vtk, red);
             const MethodRun* p = find_run(runs, m, red);
             if (!v || !p || !v->ok || !p->ok) continue;
@@ -592,8 +597,11 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
     // SVG: field error against tet count, both methods.
     Plot rms{config.label + ": RMS field error against tet count", "tets", "RMS error / field range", true, true, {}};
     Plot mx{config.label + ": max field error against tet count", "tets", "max error / field range", true, true, {}};
-    for (const Method m : {Method::ptet, Method::ptet_fitted, Method::vtk}) {
-        const char* colour = m == Method::ptet ? "#1f77b4" : m == Method::ptet_fitted ? "#2ca02c" : "#d62728";
+    for (const Method m : {Method::ptet, Method::ptet_fitted, Method::ptet_quadric, Method::vtk}) {
+        const char* colour = m == Method::ptet           ? "#1f77b4"
+                             : m == Method::ptet_fitted  ? "#2ca02c"
+                             : m == Method::ptet_quadric ? "#9467bd"
+                                                         : "#d62728";
         PlotSeries s_rms{method_name(m), colour, {}, {}, true};
         PlotSeries s_max = s_rms;
         for (const auto& r : runs) {
@@ -603,7 +611,7 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
             s_max.x.push_back(r.tets);
             s_max.y.push_back(r.q.field_max);
         }
-        if (m == Method::ptet_fitted && s_rms.x.empty()) continue;  // not run
+        if (m != Method::ptet && m != Method::vtk && s_rms.x.empty()) continue;  // not run
         rms.series.push_back(s_rms);
         mx.series.push_back(s_max);
     }
@@ -646,6 +654,7 @@ int run(int argc, char** argv) {
     app.add_flag("--skip-vtk", config.skip_vtk, "do not run VTK's decimator");
     app.add_flag("--skip-ptet", config.skip_ptet, "do not run ptet's simplifier");
     app.add_flag("--fitted", config.fitted, "also run ptet with fitted placement (quality figures, no archive)");
+    app.add_flag("--quadric", config.quadric, "also run ptet with quadric placement (quality figures, no archive)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -738,6 +747,11 @@ int run(int argc, char** argv) {
                     std::cerr << "ptet_bench: ptet fitted at " << 100 * reduction << " % (" << target << " tets)" << of
                               << "\n";
                     timed(run_ptet(config, reduction, target, std::string(), Placement::fitted));
+                }
+                if (config.quadric) {
+                    std::cerr << "ptet_bench: ptet quadric at " << 100 * reduction << " % (" << target << " tets)"
+                              << of << "\n";
+                    timed(run_ptet(config, reduction, target, std::string(), Placement::quadric));
                 }
             }
 #endif

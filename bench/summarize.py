@@ -49,7 +49,7 @@ def runs_table(d):
     out.append("")
     rows = []
     reductions = sorted({r["reduction"] for r in d["runs"]})
-    for red, method in ((red, m) for red in reductions for m in ("ptet", "ptet fitted")):
+    for red, method in ((red, m) for red in reductions for m in ("ptet", "ptet fitted", "ptet quadric")):
         v = next((r for r in d["runs"] if r["method"] == "VTK" and r["reduction"] == red and r["ok"]), None)
         p = next((r for r in d["runs"] if r["method"] == method and r["reduction"] == red and r["ok"]), None)
         if not v or not p:
