@@ -63,6 +63,7 @@ struct Candidate {
     // estimate (a re-admitted edge's old cost), recomputed before use.
     std::uint32_t removes : 2;
     std::uint32_t refusals : 3;  // how often the edge was refused so far (saturating; 7 waits as long as more)
+    std::uint32_t moves : 1;     // quadric placement: the cost is for the kept vertex moved
 };
 static_assert(sizeof(Candidate) == 16, "heap entries stay small");
 constexpr std::uint8_t kUnknownDirection = 2;
@@ -120,14 +121,15 @@ private:
     // them on two threads), counting into `stats`.
     int evaluate(const EdgeNeighbourhood& edge, VertexId u, VertexId v, Choice choices[2], SimplifyStats& stats,
                  bool count_refusals) const;
-    // `known_cost`: the cost is already known (a fresh heap entry), skip computing it.
+    // `known_cost`: the cost is already known (a fresh heap entry), skip computing it;
+    // `known_moves`: with quadric placement, whether that cost is for the kept vertex moved.
     std::optional<Refusal> direction(const EdgeNeighbourhood& edge, VertexId removed, VertexId kept, Choice& choice,
-                                     const float* known_cost = nullptr) const;
+                                     const float* known_cost = nullptr, bool known_moves = false) const;
     void cost_every_edge();
     // The neighbourhood of (u, v) as far as its cost reads it.
     void gather_for_cost(EdgeNeighbourhood& edge, VertexId u, VertexId v) const;
     // `removed`: the end the cost is for, or -1 when the cost is only an estimate.
-    void push_edge(VertexId u, VertexId v, double cost, VertexId removed, std::uint8_t refusals);
+    void push_edge(VertexId u, VertexId v, double cost, VertexId removed, std::uint8_t refusals, bool moves = false);
     std::uint32_t clock() const {
         return static_cast<std::uint32_t>(std::min<std::uint64_t>(result_.stats.collapses, kClockLimit));
     }
@@ -188,7 +190,7 @@ void Simplifier::neighbors_of(VertexId x, std::vector<VertexId>& out) const {
 
 // One direction of `edge`: the static tests, then the placement and the cost.
 std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, VertexId removed, VertexId kept, Choice& c,
-                                             const float* known_cost) const {
+                                             const float* known_cost, bool known_moves) const {
     const EdgeKind edge_kind{edge.boundary_edge(), mesh_.is_crease_edge(removed, kept)};
     const VertexKind rk = mesh_.kind[removed], kk = mesh_.kind[kept];
     if (const auto refusal = static_refusal(rk, kk, edge_kind, options_.allow_dents)) return refusal;
@@ -202,6 +204,15 @@ std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, Vert
         c.move.position = mesh_.points[kept];
         c.move.kept_moves = false;
         const double t = cost_.quadric_minimum_along(mesh_, removed, kept);
+        if (known_cost) {
+            // A fresh entry: nothing merged into either end since, so `t` is the same as then.
+            if (known_moves) {
+                c.move.position = (1 - t) * mesh_.points[kept] + t * mesh_.points[removed];
+                c.move.kept_moves = true;
+            }
+            c.cost = *known_cost;
+            return std::nullopt;
+        }
         if (!(t > kMinimumMove)) {
             c.cost = cost_.cost(mesh_, edge, removed, kept, c.move.position, false);
             return std::nullopt;
@@ -270,11 +281,11 @@ std::optional<Refusal> Simplifier::verdict(VertexId removed, VertexId kept) {
     return test(c);
 }
 
-void Simplifier::push_edge(VertexId u, VertexId v, double cost, VertexId removed, std::uint8_t refusals) {
+void Simplifier::push_edge(VertexId u, VertexId v, double cost, VertexId removed, std::uint8_t refusals, bool moves) {
     if (u > v) std::swap(u, v);
     if (heap_.size() == heap_.capacity()) drop_dead_entries();
     const std::uint8_t removes = removed == u ? 0 : removed == v ? 1 : kUnknownDirection;
-    heap_.push_back({static_cast<float>(cost), u, v, clock(), removes, std::min(refusals, kRefusalLimit)});
+    heap_.push_back({static_cast<float>(cost), u, v, clock(), removes, std::min(refusals, kRefusalLimit), moves});
     std::push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
 }
 
@@ -436,7 +447,7 @@ void Simplifier::apply(const Choice& choice) {
     for (VertexId x : new_neighbors) {
         gather_for_cost(edge_, b, x);
         if (evaluate(edge_, b, x, created, result_.stats, false) > 0) {
-            push_edge(b, x, created[0].cost, created[0].move.removed, 0);
+            push_edge(b, x, created[0].cost, created[0].move.removed, 0, created[0].move.kept_moves);
         }
     }
     readmit_refused(b, false);
@@ -558,7 +569,7 @@ void Simplifier::cost_every_edge() {
                 gather_for_cost(edge, u, v);
                 if (evaluate(edge, u, v, choices, part.stats, true) == 0) continue;
                 const std::uint8_t removes = choices[0].move.removed == u ? 0 : 1;
-                const Candidate c{static_cast<float>(choices[0].cost), u, v, 0, removes, 0};
+                const Candidate c{static_cast<float>(choices[0].cost), u, v, 0, removes, 0, choices[0].move.kept_moves};
                 if (free_slots.fetch_sub(1) > 0) {
                     heap_[k == 0 ? part.written : capacity - 1 - part.written] = c;
                     ++part.written;
@@ -632,7 +643,7 @@ SimplifyResult Simplifier::run() {
         bool other_direction_pending = false;
         if (c.removes != kUnknownDirection) {
             const VertexId removed = c.removes == 0 ? c.u : c.v, kept = c.removes == 0 ? c.v : c.u;
-            if (!direction(edge_, removed, kept, choices[0], fresh ? &c.cost : nullptr)) {
+            if (!direction(edge_, removed, kept, choices[0], fresh ? &c.cost : nullptr, c.moves)) {
                 n = 1;
                 other_direction_pending = options_.placement != Placement::midpoint;
             }
@@ -641,7 +652,7 @@ SimplifyResult Simplifier::run() {
         if (n == 0) continue;
         if (!fresh && !heap_.empty() && static_cast<float>(choices[0].cost) > heap_.front().cost) {
             // Dearer than it was: wait for its turn.
-            push_edge(c.u, c.v, choices[0].cost, choices[0].move.removed, c.refusals);
+            push_edge(c.u, c.v, choices[0].cost, choices[0].move.removed, c.refusals, choices[0].move.kept_moves);
             continue;
         }
         if (!edge_.complete()) edge_.gather(mesh_, c.u, c.v);
