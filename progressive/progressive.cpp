@@ -40,7 +40,7 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     const std::size_t k_total = sequence.collapses.size();
     const std::size_t value_size = vertex_value_size(input);
     if (kept_vertex_changes(sequence.placement) && sequence.kept_values.size() != k_total * value_size) {
-        throw std::logic_error("build_progressive: midpoint and fitted placement need one kept value per collapse");
+        throw std::logic_error("build_progressive: midpoint, fitted and quadric placement need one kept value per collapse");
     }
 
     // Replay the collapses on a vertex -> tets incidence to learn when each tet vanishes.

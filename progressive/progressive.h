@@ -31,7 +31,7 @@ enum class Placement : std::uint8_t {
                    // quadric prefers; its cost fields fitted there as for `fitted`
 };
 
-// Midpoint and fitted placement change the kept vertex's value: a split records it.
+// Every placement but endpoint changes the kept vertex's value: a split records it.
 inline bool kept_vertex_changes(Placement p) { return p != Placement::endpoint; }
 
 // One edge collapse, in input vertex ids: `removed` disappears and its tets go to `kept`.

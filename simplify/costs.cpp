@@ -168,10 +168,6 @@ double CollapseCost::field_error_term(VertexId removed, VertexId kept, const Vec
     return quadrics_.merged_error(removed, kept, position, mean.data()) * inverse_field_error_scale_;
 }
 
-double CollapseCost::quadric_minimum_along(const WorkingMesh& mesh, VertexId removed, VertexId kept) const {
-    return quadrics_.minimum_along(removed, kept, mesh.points[kept], mesh.points[removed]);
-}
-
 void CollapseCost::collapsed(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) {
     if (fit_) {
         // The fit of both quadrics, computed before they merge.
@@ -214,7 +210,8 @@ double CollapseCost::boundary_volume_change(const WorkingMesh& mesh, const EdgeN
 }
 
 double CollapseCost::placed_terms(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed,
-                                  VertexId kept, const Vec3& position, bool kept_moves) const {
+                                  VertexId kept, const Vec3& position, bool kept_moves,
+                                  const double* field_error) const {
     const auto& P = mesh.points;
     // Moving interior vertices cannot change the volume of a valid mesh (the deformed tets tile
     // the same star): only boundary moves are measured.
@@ -235,7 +232,8 @@ double CollapseCost::placed_terms(const WorkingMesh& mesh, const EdgeNeighbourho
         if (kept_moves) deform(edge.only(kept), kept);
     }
     double cost = 0;
-    if (w_field_ != 0 && !quadrics_.empty()) cost += w_field_ * field_error_term(removed, kept, position, kept_moves);
+    if (w_field_ != 0 && !quadrics_.empty())
+        cost += w_field_ * (field_error ? *field_error : field_error_term(removed, kept, position, kept_moves));
     cost += w_vol_ * std::abs(volume_change) * inverse_mean_volume_;
     cost += w_equi_ * spread_change * inverse_mean_squared_edge_;
     return cost;
@@ -263,12 +261,33 @@ double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge
                                      placed_terms(mesh, edge, removed, kept, position, kept_moves));
 }
 
-std::array<double, 2> CollapseCost::cost_staying_and_moving(const WorkingMesh& mesh, const EdgeNeighbourhood& edge,
-                                                            VertexId removed, VertexId kept,
-                                                            const Vec3& moved_to) const {
+CollapseCost::Place CollapseCost::quadric_place(const WorkingMesh& mesh, const EdgeNeighbourhood& edge,
+                                                VertexId removed, VertexId kept, double min_move) const {
+    const Vec3& from = mesh.points[kept];
+    const Vec3& to = mesh.points[removed];
+    thread_local FieldQuadrics::Segment segment;
+    thread_local std::vector<double> values;
+    quadrics_.segment(removed, kept, from, to, segment);
+    const double t = segment.minimum();
+    values.resize(static_cast<std::size_t>(width_));
+    const auto field_error = [&](double at) {
+        std::copy_n(values_of(kept), width_, values.data());
+        return segment.fitted_error(at, min_.data(), max_.data(), values.data()) * inverse_field_error_scale_;
+    };
     const double unplaced = unplaced_terms(mesh, removed, kept);
-    return {per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, mesh.points[kept], false)),
-            per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, moved_to, true))};
+    const double staying = field_error(0);
+    Place place{from, false, per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, from, false, &staying))};
+    if (!(t > min_move)) return place;
+    const Vec3 there = (1 - t) * from + t * to;
+    const double moved = field_error(t);
+    const double cost = per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, there, true, &moved));
+    if (cost < place.cost) place = {there, true, cost};
+    return place;
+}
+
+Vec3 CollapseCost::quadric_target(const WorkingMesh& mesh, VertexId removed, VertexId kept) const {
+    const double t = quadrics_.minimum_along(removed, kept, mesh.points[kept], mesh.points[removed]);
+    return (1 - t) * mesh.points[kept] + t * mesh.points[removed];
 }
 
 }  // namespace ptet

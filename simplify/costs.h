@@ -19,7 +19,6 @@
 #include "simplify/field_quadrics.h"
 #include "simplify/simplify.h"
 
-#include <array>
 #include <vector>
 
 namespace ptet {
@@ -34,14 +33,19 @@ public:
     double cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
                 const Vec3& position, bool kept_moves) const;
 
-    // Quadric placement: the costs of keeping `kept` where it is and of moving it to
-    // `moved_to`, the terms that do not depend on the place computed once.
-    std::array<double, 2> cost_staying_and_moving(const WorkingMesh& mesh, const EdgeNeighbourhood& edge,
-                                                  VertexId removed, VertexId kept, const Vec3& moved_to) const;
-
-    // Fitted placement: where on the edge from `kept` (0) to `removed` (1) the field quadric,
-    // with the values fitted there, is smallest (a parabola through 0, 1/2 and 1).
-    double quadric_minimum_along(const WorkingMesh& mesh, VertexId removed, VertexId kept) const;
+    // Quadric placement: the kept vertex stays, or moves along the edge to where its merged
+    // field quadric with the values fitted there is least (FieldQuadrics::Segment) when that is
+    // more than `min_move` of the edge away; whichever costs less. The terms that do not depend
+    // on the place are computed once.
+    struct Place {
+        Vec3 position;
+        bool moves = false;
+        double cost = 0;
+    };
+    Place quadric_place(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
+                        double min_move) const;
+    // Where quadric_place() moves the kept vertex to when it moves.
+    Vec3 quadric_target(const WorkingMesh& mesh, VertexId removed, VertexId kept) const;
 
     // A collapse happened: the kept vertex inherits the removed one's field quadric; with
     // midpoint placement (`kept_moves`) it gets the mean of both ends' cost values, with fitted
@@ -58,8 +62,9 @@ public:
 
 private:
     // The terms that depend on where the kept vertex goes, and those that do not.
+    // `field_error`: the field term's error when the caller has it already.
     double placed_terms(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
-                        const Vec3& position, bool kept_moves) const;
+                        const Vec3& position, bool kept_moves, const double* field_error = nullptr) const;
     double unplaced_terms(const WorkingMesh& mesh, VertexId removed, VertexId kept) const;
     static double per_removed_tet(const EdgeNeighbourhood& edge, double cost);
     double gradient_term(VertexId a, VertexId b) const;

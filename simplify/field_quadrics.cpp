@@ -112,25 +112,30 @@ void FieldQuadrics::fit(VertexId a, VertexId b, const Vec3& position, double* va
     }
 }
 
-double FieldQuadrics::minimum_along(VertexId a, VertexId b, const Vec3& p0, const Vec3& p1) const {
-    if (stride_ == 0) return 0;
+void FieldQuadrics::segment(VertexId a, VertexId b, const Vec3& p0, const Vec3& p1, Segment& out) const {
+    out.q_ = this;
+    out.uau_ = out.uad_ = out.dad_ = out.count_ = 0;
+    if (stride_ == 0) return;
+    out.bu_.resize(static_cast<std::size_t>(width_));  // every component is written below
+    out.bd_.resize(static_cast<std::size_t>(width_));
     const double* qa = at(a);
     const double* qb = at(b);
     const Vec3 x = p0 - origin_, e = p1 - p0;
     const double u[4] = {x[0], x[1], x[2], 1.0};
     const double d[4] = {e[0], e[1], e[2], 0.0};
-    // E(t) = uAu + 2t uAd + t^2 dAd - Σ_c ((B_c.u) + t (B_c.d))^2 / (w_c n)
-    double dad = 0, uad = 0;
     for (int i = 0; i < 4; ++i) {
-        double row_d = 0;
-        for (int j = 0; j < 4; ++j) row_d += (qa[kUpper[i][j]] + qb[kUpper[i][j]]) * d[j];
-        dad += row_d * d[i];
-        uad += row_d * u[i];
+        double row_u = 0, row_d = 0;
+        for (int j = 0; j < 4; ++j) {
+            const double m = qa[kUpper[i][j]] + qb[kUpper[i][j]];
+            row_u += m * u[j];
+            row_d += m * d[j];
+        }
+        out.uau_ += row_u * u[i];
+        out.uad_ += row_d * u[i];
+        out.dad_ += row_d * d[i];
     }
-    const double count = qa[stride_ - 1] + qb[stride_ - 1];
-    double quadratic = dad, linear = uad;  // E = const + 2 linear t + quadratic t^2
+    out.count_ = qa[stride_ - 1] + qb[stride_ - 1];
     for (int c = 0; c < width_; ++c) {
-        if (scale_[c] == 0 || weight_[c] == 0) continue;
         const double* ba = qa + kMatrixSize + 4 * c;
         const double* bb = qb + kMatrixSize + 4 * c;
         double bu = 0, bd = 0;
@@ -138,12 +143,46 @@ double FieldQuadrics::minimum_along(VertexId a, VertexId b, const Vec3& p0, cons
             bu += (ba[i] + bb[i]) * u[i];
             bd += (ba[i] + bb[i]) * d[i];
         }
-        const double inv = 1.0 / (weight_[c] * count);
-        quadratic -= bd * bd * inv;
-        linear -= bu * bd * inv;
+        out.bu_[c] = bu;
+        out.bd_[c] = bd;
+    }
+}
+
+double FieldQuadrics::Segment::minimum() const {
+    if (!q_ || q_->stride_ == 0 || !(count_ > 0)) return 0;
+    // E(t) = const + 2 linear t + quadratic t^2
+    double quadratic = dad_, linear = uad_;
+    for (int c = 0; c < q_->width_; ++c) {
+        if (q_->scale_[c] == 0 || q_->weight_[c] == 0) continue;
+        const double inv = 1.0 / (q_->weight_[c] * count_);
+        quadratic -= bd_[c] * bd_[c] * inv;
+        linear -= bu_[c] * bd_[c] * inv;
     }
     if (!(quadratic > 0) || !std::isfinite(linear)) return linear < -0.5 * quadratic ? 1.0 : 0.0;
     return std::min(1.0, std::max(0.0, -linear / quadratic));
+}
+
+double FieldQuadrics::Segment::fitted_error(double t, const double* lo, const double* hi, double* values) const {
+    if (!q_ || q_->stride_ == 0) return 0;
+    double error = uau_ + t * (2 * uad_ + t * dad_);
+    for (int c = 0; c < q_->width_; ++c) {
+        const double scale = q_->scale_[c], weight = q_->weight_[c];
+        if (scale == 0) continue;
+        const double hu = bu_[c] + t * bd_[c];
+        if (weight != 0 && count_ > 0) {
+            const double fitted = hu / (weight * count_) / scale;
+            if (std::isfinite(fitted)) values[c] = std::min(hi[c], std::max(lo[c], fitted));
+        }
+        const double s = values[c] * scale;
+        error += -2 * s * hu + weight * count_ * s * s;
+    }
+    return error > 0 && std::isfinite(error) ? error : 0.0;
+}
+
+double FieldQuadrics::minimum_along(VertexId a, VertexId b, const Vec3& p0, const Vec3& p1) const {
+    Segment s;
+    segment(a, b, p0, p1, s);
+    return s.minimum();
 }
 
 void FieldQuadrics::merge(VertexId removed, VertexId kept) {

@@ -43,9 +43,26 @@ public:
     // fit. Components with scale 0 (constant ones) keep what `values` holds.
     void fit(VertexId a, VertexId b, const Vec3& position, double* values) const;
 
-    // Where on the segment from p0 (t = 0) to p1 (t = 1) the merged quadric of `a` and `b` is
-    // least with the values fitted at each point (fit()): that error is
-    // u^T A u - Σ_c (B_c . u)^2 / (w_c n), a quadratic in t along the segment. Returns t in [0, 1].
+    // The merged quadric of `a` and `b` on the segment u(t) = p0 + t (p1 - p0): u^T A u and
+    // B_c . u are polynomials in t, so a handful of numbers gathered once give the error with
+    // fitted values anywhere on it.
+    class Segment {
+    public:
+        // Where on the segment the error with the values fitted at each point (fit()) is
+        // least: that error is u^T A u - Σ_c (B_c . u)^2 / (w_c n), a parabola in t. In [0, 1].
+        double minimum() const;
+        // The error at u(t) with the values fitted there, each clamped to [lo[c], hi[c]]
+        // (unscaled); the fitted values go to `values` (components with scale 0 untouched).
+        double fitted_error(double t, const double* lo, const double* hi, double* values) const;
+
+    private:
+        friend class FieldQuadrics;
+        const FieldQuadrics* q_ = nullptr;
+        double uau_ = 0, uad_ = 0, dad_ = 0, count_ = 0;
+        std::vector<double> bu_, bd_;  // per component
+    };
+    // Fills `out` (its buffers are reused) for the segment from p0 to p1.
+    void segment(VertexId a, VertexId b, const Vec3& p0, const Vec3& p1, Segment& out) const;
     double minimum_along(VertexId a, VertexId b, const Vec3& p0, const Vec3& p1) const;
 
     // `removed` collapsed into `kept`: the kept vertex answers for both from now on.

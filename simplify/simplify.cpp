@@ -198,33 +198,22 @@ std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, Vert
     c.move.kept = kept;
     const bool dent = options_.allow_dents && ((rk == VertexKind::interior && kk == VertexKind::surface) ||
                                                (rk == VertexKind::surface && kk == VertexKind::interior));
-    if (options_.placement == Placement::quadric && (rk == kk || dent)) {
-        // The kept vertex stays, or moves along the edge to where its merged field quadric is
-        // least, whichever costs less.
-        c.move.position = mesh_.points[kept];
-        c.move.kept_moves = false;
-        const double t = cost_.quadric_minimum_along(mesh_, removed, kept);
+    // A moved kept vertex makes the same mesh from either direction (the surviving vertex's id
+    // aside), so only one direction considers moving: the one that removes the lower id, or
+    // the only direction the static tests allow.
+    const bool may_move = removed < kept || static_refusal(kk, rk, edge_kind, options_.allow_dents).has_value();
+    if (options_.placement == Placement::quadric && (rk == kk || dent) && may_move) {
         if (known_cost) {
-            // A fresh entry: nothing merged into either end since, so `t` is the same as then.
-            if (known_moves) {
-                c.move.position = (1 - t) * mesh_.points[kept] + t * mesh_.points[removed];
-                c.move.kept_moves = true;
-            }
+            // A fresh entry: nothing merged into either end since, so the place is as then.
+            c.move.kept_moves = known_moves;
+            c.move.position = known_moves ? cost_.quadric_target(mesh_, removed, kept) : mesh_.points[kept];
             c.cost = *known_cost;
             return std::nullopt;
         }
-        if (!(t > kMinimumMove)) {
-            c.cost = cost_.cost(mesh_, edge, removed, kept, c.move.position, false);
-            return std::nullopt;
-        }
-        const Vec3 there = (1 - t) * mesh_.points[kept] + t * mesh_.points[removed];
-        const auto costs = cost_.cost_staying_and_moving(mesh_, edge, removed, kept, there);
-        c.cost = costs[0];
-        if (costs[1] < costs[0]) {
-            c.move.position = there;
-            c.move.kept_moves = true;
-            c.cost = costs[1];
-        }
+        const CollapseCost::Place place = cost_.quadric_place(mesh_, edge, removed, kept, kMinimumMove);
+        c.move.position = place.position;
+        c.move.kept_moves = place.moves;
+        c.cost = place.cost;
         return std::nullopt;
     }
     if (options_.placement == Placement::midpoint && (rk == kk || dent)) {
@@ -657,8 +646,16 @@ SimplifyResult Simplifier::run() {
         }
         if (!edge_.complete()) edge_.gather(mesh_, c.u, c.v);
         ++stats.candidates_popped;
-        bool collapsed = false;
-        for (int i = 0; i < n && !collapsed; ++i) {
+        bool collapsed = false, waits = false;
+        for (int i = 0; i < n && !collapsed && !waits; ++i) {
+            if (i == 1 && options_.placement == Placement::quadric && !heap_.empty() &&
+                static_cast<float>(choices[1].cost) > heap_.front().cost) {
+                // The cheaper place was refused: a dearer one waits for its turn rather than
+                // jump the queue (a forced stay would smear what the move was to keep sharp).
+                push_edge(c.u, c.v, choices[1].cost, choices[1].move.removed, c.refusals, choices[1].move.kept_moves);
+                waits = true;
+                break;
+            }
             if (const auto refusal = test(choices[i])) {
                 ++stats.refusals[static_cast<int>(*refusal)];
                 if (i == 0 && other_direction_pending &&
@@ -670,6 +667,7 @@ SimplifyResult Simplifier::run() {
                 collapsed = true;
             }
         }
+        if (waits) continue;
         if (!collapsed) {
             refuse(c);
         } else if ((stats.collapses & 1023) == 0) {

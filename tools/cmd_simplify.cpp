@@ -1,4 +1,4 @@
-// `ptet simplify IN -o OUT (--tets N | --ratio R) [--field NAME]... [--placement endpoint|midpoint|fitted]
+// `ptet simplify IN -o OUT (--tets N | --ratio R) [--field NAME]... [--placement endpoint|midpoint|fitted|quadric]
 //  [--w-field X --w-grad X --w-vol X --w-equi X --w-len X] [--allow-dents] [--feature-angle DEG]
 //  [--min-relative-volume Q] [--stats] [--quiet]`
 // Simplifies a mesh by edge collapse (simplify/simplify.h) and writes the coarsest level asked
@@ -190,7 +190,9 @@ Subcommand add_simplify_command(CLI::App& app) {
     sub->add_option("--placement", args->placement,
                     "endpoint: half-edge collapse, every level keeps original vertices and values (default); "
                     "midpoint: the paper's choice, coordinates and fields averaged; "
-                    "fitted: vertices kept, the cost fields' values fitted to the tets merged into them")
+                    "fitted: vertices kept, the cost fields' values fitted to the tets merged into them; "
+                    "quadric: the kept vertex stays or moves along the edge to where the fitted field error is least "
+                    "(lowest field error)")
         ->check(CLI::IsMember({"endpoint", "midpoint", "fitted", "quadric"}));
     sub->add_option("--w-field", o.w_field, "weight of the field error quadric term (default 100)")
         ->check(CLI::NonNegativeNumber);
