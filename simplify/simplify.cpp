@@ -102,13 +102,25 @@ public:
         grid_.build(mesh_.points, mesh_.triangles, mesh_.triangle_alive);
         if (kept_vertex_changes(options.placement)) {
             value_width_ = vertex_value_size(input) - 3;
-            all_values_.resize(n * value_width_);
-            std::size_t offset = 0;
+            cost_column_.assign(value_width_, -1);
+            const auto& columns = cost_.columns_in_all_fields();
+            for (std::size_t c = 0; c < columns.size(); ++c) cost_column_[columns[c]] = static_cast<int>(c);
+            other_width_ = value_width_ - columns.size();
+            other_values_.resize(n * other_width_);
+            std::size_t column = 0, other = 0;
             for (const auto& f : input.point_fields) {
-                for (std::size_t v = 0; v < n; ++v)
-                    for (int c = 0; c < f.components; ++c) all_values_[v * value_width_ + offset + c] = f.at(v, c);
-                offset += static_cast<std::size_t>(f.components);
+                for (int c = 0; c < f.components; ++c, ++column) {
+                    if (cost_column_[column] >= 0) continue;
+                    for (std::size_t v = 0; v < n; ++v) other_values_[v * other_width_ + other] = f.at(v, c);
+                    ++other;
+                }
             }
+            // About one collapse per vertex removed, the target's share of them.
+            const double removed_share = 1.0 - static_cast<double>(options.target_tets >= 0 ? options.target_tets : 0) /
+                                                   static_cast<double>(std::max<std::size_t>(1, mesh_.tets.size()));
+            const double share = options.target_tets >= 0 ? removed_share : 1.0 - options.keep_ratio;
+            const auto collapses = static_cast<std::size_t>(std::max(0.0, std::min(1.0, share)) * static_cast<double>(n));
+            result_.sequence.kept_values.reserve(collapses * (3 + value_width_));
         }
     }
 
@@ -174,8 +186,13 @@ private:
     }
     std::vector<PackedList<Refused>> refused_partners_;
     std::vector<VertexId> scratch_neighbors_, ring_;
-    std::size_t value_width_ = 0;
-    std::vector<double> all_values_;  // midpoint, fitted: every point-field component per vertex
+    // Midpoint, fitted and quadric placement record every point-field column of the kept vertex
+    // after each collapse. The cost keeps the columns it reads (CollapseCost::values_of); the
+    // others are kept here, per vertex.
+    std::size_t value_width_ = 0;     // every point-field component
+    std::vector<int> cost_column_;    // per column: its place among the cost's values, or -1
+    std::size_t other_width_ = 0;
+    std::vector<double> other_values_;
     SimplifyResult result_;
 };
 
@@ -368,16 +385,12 @@ void Simplifier::apply(const Choice& choice) {
     if (choice.move.kept_moves) {
         for (TriangleId t : edge_.triangles_only(b)) grid_.remove(t);
         m.points[b] = choice.move.position;
-        for (std::size_t c = 0; c < value_width_; ++c) {
-            all_values_[b * value_width_ + c] = 0.5 * (all_values_[a * value_width_ + c] + all_values_[b * value_width_ + c]);
+        // The fields the cost does not read average (it set its own: averaged or fitted).
+        for (std::size_t c = 0; c < other_width_; ++c) {
+            double& kept = other_values_[b * other_width_ + c];
+            kept = 0.5 * (other_values_[a * other_width_ + c] + kept);
         }
         for (TriangleId t : edge_.triangles_only(b)) grid_.insert(t, m.triangles[t], m.points);
-    }
-    if (options_.placement == Placement::fitted || options_.placement == Placement::quadric) {
-        // The cost fields fitted at the kept vertex's place; the others as placed.
-        const double* fitted = cost_.values_of(b);
-        const auto& columns = cost_.columns_in_all_fields();
-        for (std::size_t c = 0; c < columns.size(); ++c) all_values_[b * value_width_ + columns[c]] = fitted[c];
     }
     for (TriangleId t : edge_.triangles_only(a)) grid_.insert(t, m.triangles[t], m.points);
     cost_.update_spread(m, edge_.only(a));
@@ -413,8 +426,10 @@ void Simplifier::apply(const Choice& choice) {
     if (kept_vertex_changes(options_.placement)) {
         auto& kv = result_.sequence.kept_values;
         kv.insert(kv.end(), m.points[b].begin(), m.points[b].end());
-        kv.insert(kv.end(), all_values_.begin() + static_cast<std::ptrdiff_t>(b * value_width_),
-                  all_values_.begin() + static_cast<std::ptrdiff_t>((b + 1) * value_width_));
+        const double* cost_values = cost_.values_of(b);
+        const double* other = other_values_.data() + b * other_width_;
+        for (std::size_t c = 0; c < value_width_; ++c)
+            kv.push_back(cost_column_[c] >= 0 ? cost_values[cost_column_[c]] : *other++);
     }
     ++result_.stats.collapses;
 
