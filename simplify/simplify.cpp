@@ -663,10 +663,10 @@ SimplifyResult Simplifier::run() {
         ++stats.candidates_popped;
         bool collapsed = false, waits = false;
         for (int i = 0; i < n && !collapsed && !waits; ++i) {
-            if (i == 1 && options_.placement == Placement::quadric && !heap_.empty() &&
-                static_cast<float>(choices[1].cost) > heap_.front().cost) {
-                // The cheaper place was refused: a dearer one waits for its turn rather than
-                // jump the queue (a forced stay would smear what the move was to keep sharp).
+            if (i == 1 && !heap_.empty() && static_cast<float>(choices[1].cost) > heap_.front().cost) {
+                // The cheaper direction (or place) was refused: the dearer one waits for its turn
+                // instead of jumping the queue. Taking it at once, as before, doubled the RMS
+                // field error on the combustor at 90 % (simplify/README.md, "Order").
                 push_edge(c.u, c.v, choices[1].cost, choices[1].move.removed, c.refusals, choices[1].move.kept_moves);
                 waits = true;
                 break;
