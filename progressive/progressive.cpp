@@ -1,6 +1,11 @@
 #include "progressive/progressive.h"
 
+#include "mesh/topology.h"
+
 #include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -33,6 +38,52 @@ std::vector<Field> permute_fields(const std::vector<Field>& fields, const std::v
     return out;
 }
 
+// The vertex sets the collapses merge (the removed vertex's into the kept one's), as a
+// union-by-rank forest whose links carry the collapse that made them. Link times grow towards
+// the roots and the depth is at most log2 n, so when two vertices merged is found by walking
+// up from both, always from the earlier link: the latest link on the way is the answer. This
+// replaces replaying the collapses on vertex -> tet lists.
+class MergeForest {
+public:
+    static constexpr std::int32_t kNever = std::numeric_limits<std::int32_t>::max();
+
+    explicit MergeForest(VertexId n)
+        : parent_(static_cast<std::size_t>(n)), rank_(static_cast<std::size_t>(n), 0),
+          time_(static_cast<std::size_t>(n), kNever) {
+        std::iota(parent_.begin(), parent_.end(), 0);
+    }
+
+    void merge(VertexId a, VertexId b, std::int32_t time) {
+        a = root(a);
+        b = root(b);
+        if (rank_[a] < rank_[b]) std::swap(a, b);
+        parent_[b] = a;
+        time_[b] = time;
+        if (rank_[a] == rank_[b]) ++rank_[a];
+    }
+
+    // The collapse that put x and y in one set, or kNever.
+    std::int32_t merged_at(VertexId x, VertexId y) const {
+        std::int32_t at = -1;
+        while (x != y) {
+            VertexId& lower = time_[x] <= time_[y] ? x : y;
+            if (time_[lower] == kNever) return kNever;  // two roots: never merged
+            at = std::max(at, time_[lower]);
+            lower = parent_[lower];
+        }
+        return at;
+    }
+
+private:
+    VertexId root(VertexId v) const {
+        while (parent_[v] != v) v = parent_[v];
+        return v;
+    }
+    std::vector<VertexId> parent_;
+    std::vector<std::uint8_t> rank_;
+    std::vector<std::int32_t> time_;
+};
+
 }  // namespace
 
 Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequence) {
@@ -43,45 +94,32 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
         throw std::logic_error("build_progressive: midpoint, fitted and quadric placement need one kept value per collapse");
     }
 
-    // Replay the collapses on a vertex -> tets incidence to learn when each tet vanishes.
-    std::vector<std::vector<TetId>> incident(static_cast<std::size_t>(n));
-    for (std::size_t t = 0; t < input.tets.size(); ++t) {
-        for (VertexId v : input.tets[t]) incident[v].push_back(static_cast<TetId>(t));
-    }
-    std::vector<Tet> current = input.tets;
-    std::vector<std::int64_t> vanished_at(input.tets.size(), -1);  // collapse index, or -1
+    // When each tet vanishes: at the first collapse that merges two of its corners.
     std::vector<char> alive(static_cast<std::size_t>(n), 1);
+    MergeForest forest(n);
     for (std::size_t c = 0; c < k_total; ++c) {
         const auto [v, u] = sequence.collapses[c];
         if (v < 0 || u < 0 || v >= n || u >= n || v == u || !alive[v] || !alive[u]) {
             throw std::logic_error("build_progressive: collapse " + std::to_string(c) + " names a vertex that does not exist");
         }
-        bool shares_edge = false;
-        for (TetId t : incident[v]) {
-            auto& corners = current[t];
-            if (std::find(corners.begin(), corners.end(), u) != corners.end()) {
-                vanished_at[t] = static_cast<std::int64_t>(c);
-                shares_edge = true;
-            } else {
-                std::replace(corners.begin(), corners.end(), v, u);
-                incident[u].push_back(t);
-            }
-        }
-        if (!shares_edge) {
+        forest.merge(v, u, static_cast<std::int32_t>(c));
+        alive[v] = 0;
+    }
+    std::vector<std::int32_t> vanished_at(input.tets.size(), -1);  // collapse index, or -1
+    std::vector<char> removes_a_tet(k_total, 0);
+    for (std::size_t t = 0; t < input.tets.size(); ++t) {
+        const Tet& corners = input.tets[t];
+        std::int32_t first = MergeForest::kNever;
+        for (const auto& e : kTetEdgeCorners) first = std::min(first, forest.merged_at(corners[e[0]], corners[e[1]]));
+        if (first == MergeForest::kNever) continue;
+        vanished_at[t] = first;
+        removes_a_tet[static_cast<std::size_t>(first)] = 1;
+    }
+    // A collapse along an edge removes the tets around it: at least one.
+    for (std::size_t c = 0; c < k_total; ++c) {
+        if (!removes_a_tet[c]) {
             throw std::logic_error("build_progressive: collapse " + std::to_string(c) + " is not along an edge");
         }
-        // Drop vanished tets from the lists of their other corners.
-        for (TetId t : incident[v]) {
-            if (vanished_at[t] != static_cast<std::int64_t>(c)) continue;
-            for (VertexId w : current[t]) {
-                if (w == v) continue;
-                auto& list = incident[w];
-                list.erase(std::remove(list.begin(), list.end(), t), list.end());
-            }
-        }
-        incident[v].clear();
-        incident[v].shrink_to_fit();
-        alive[v] = 0;
     }
 
     Progressive p;
@@ -107,21 +145,24 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
         p.split_parent[j] = new_id[sequence.collapses[k_total - 1 - j].kept];
     }
 
-    // Tet order: base tets in input order, then per split the tets it re-creates, in input order.
-    std::vector<std::vector<TetId>> created(k_total);
-    p.input_tet.reserve(input.tets.size());
+    // Tet order: base tets in input order, then per split the tets it re-creates, in input order
+    // (a counting sort by split).
+    p.level_tets.assign(k_total + 1, 0);
     for (std::size_t t = 0; t < input.tets.size(); ++t) {
-        if (vanished_at[t] < 0) {
-            p.input_tet.push_back(static_cast<TetId>(t));
-        } else {
-            created[k_total - 1 - static_cast<std::size_t>(vanished_at[t])].push_back(static_cast<TetId>(t));
-        }
+        const std::size_t level = vanished_at[t] < 0 ? 0 : k_total - static_cast<std::size_t>(vanished_at[t]);
+        ++p.level_tets[level];  // tets first present at `level`, for now
     }
-    p.level_tets.reserve(k_total + 1);
-    p.level_tets.push_back(static_cast<TetId>(p.input_tet.size()));
-    for (std::size_t j = 0; j < k_total; ++j) {
-        p.input_tet.insert(p.input_tet.end(), created[j].begin(), created[j].end());
-        p.level_tets.push_back(static_cast<TetId>(p.input_tet.size()));
+    std::vector<TetId> next(k_total + 1);
+    TetId total = 0;
+    for (std::size_t level = 0; level <= k_total; ++level) {
+        next[level] = total;
+        total += p.level_tets[level];
+        p.level_tets[level] = total;
+    }
+    p.input_tet.resize(input.tets.size());
+    for (std::size_t t = 0; t < input.tets.size(); ++t) {
+        const std::size_t level = vanished_at[t] < 0 ? 0 : k_total - static_cast<std::size_t>(vanished_at[t]);
+        p.input_tet[static_cast<std::size_t>(next[level]++)] = static_cast<TetId>(t);
     }
 
     p.mesh.points.resize(static_cast<std::size_t>(n));

@@ -99,4 +99,14 @@ TEST_CASE("a collapse that is not along an edge is a contract violation", "[prog
     CollapseSequence seq;
     seq.collapses.push_back({0, 0});
     CHECK_THROWS_AS(build_progressive(input, seq), std::logic_error);
+    // Two vertices that share no tet: the first and the last corner of a 2x2x2 grid of cubes.
+    const TetMesh grid = test::cube_of_tets(2);
+    CollapseSequence apart;
+    apart.collapses.push_back({0, static_cast<VertexId>(grid.points.size() - 1)});
+    CHECK_THROWS_AS(build_progressive(grid, apart), std::logic_error);
+    // A vertex that a collapse already removed.
+    CollapseSequence twice;
+    twice.collapses.push_back({0, 1});
+    twice.collapses.push_back({0, 2});
+    CHECK_THROWS_AS(build_progressive(grid, twice), std::logic_error);
 }
