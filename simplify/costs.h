@@ -49,7 +49,7 @@ public:
 
     // A collapse happened: the kept vertex inherits the removed one's field quadric; with
     // midpoint placement (`kept_moves`) it gets the mean of both ends' cost values, with fitted
-    // placement the values that fit the merged quadric best.
+    // and quadric placement the values that fit the merged quadric best at `position`.
     void collapsed(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves);
 
     // The cost fields' current values at `v`, and where each column sits among all the input's

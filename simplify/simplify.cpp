@@ -70,7 +70,7 @@ constexpr std::uint8_t kUnknownDirection = 2;
 constexpr std::uint32_t kClockLimit = (1u << 26) - 1;
 constexpr std::uint8_t kRefusalLimit = 7;
 // Quadric placement: a kept vertex moves only if its best place is at least this fraction of
-// the edge away (nearer, staying costs no more and keeps the dynamic tests to one star).
+// the edge away; nearer, the gain is small and staying keeps the dynamic tests to one star.
 constexpr double kMinimumMove = 0.1;
 
 struct CheaperOnTop {
@@ -115,11 +115,14 @@ public:
                     ++other;
                 }
             }
-            // About one collapse per vertex removed, the target's share of them.
-            const double removed_share = 1.0 - static_cast<double>(options.target_tets >= 0 ? options.target_tets : 0) /
-                                                   static_cast<double>(std::max<std::size_t>(1, mesh_.tets.size()));
-            const double share = options.target_tets >= 0 ? removed_share : 1.0 - options.keep_ratio;
-            const auto collapses = static_cast<std::size_t>(std::max(0.0, std::min(1.0, share)) * static_cast<double>(n));
+            // Reserved for the expected collapses (about the share of the vertices that the share of
+            // tets to remove names), so the record does not double past what it needs.
+            const double kept_share = options.target_tets >= 0
+                                          ? static_cast<double>(options.target_tets) /
+                                                static_cast<double>(std::max<std::size_t>(1, mesh_.tets.size()))
+                                          : options.keep_ratio;
+            const double removed_share = std::max(0.0, std::min(1.0, 1.0 - kept_share));
+            const auto collapses = static_cast<std::size_t>(removed_share * static_cast<double>(n));
             result_.sequence.kept_values.reserve(collapses * (3 + value_width_));
         }
     }
@@ -662,7 +665,7 @@ SimplifyResult Simplifier::run() {
         if (!edge_.complete()) edge_.gather(mesh_, c.u, c.v);
         ++stats.candidates_popped;
         bool collapsed = false, waits = false;
-        for (int i = 0; i < n && !collapsed && !waits; ++i) {
+        for (int i = 0; i < n && !collapsed; ++i) {
             if (i == 1 && !heap_.empty() && static_cast<float>(choices[1].cost) > heap_.front().cost) {
                 // The cheaper direction (or place) was refused: the dearer one waits for its turn
                 // instead of jumping the queue. Taking it at once, as before, doubled the RMS
