@@ -116,25 +116,18 @@ TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against
     REQUIRE(r.exit_code == 0);
     CHECK(open_archive(dir.file("q.ptet.h5")).summary().quantize_bits == 20);
     CHECK(test::run_ptet({"verify", dir.file("q.ptet.h5"), "--against", small}).exit_code == 0);
-    // Fitted placement: coarse levels carry refitted values, the finest is still the input.
-    r = test::run_ptet({"simplify", input, "-o", dir.file("f.ptet.h5"), "--ratio", "0.2", "--quiet", "--placement",
-                        "fitted"});
-    REQUIRE(r.exit_code == 0);
-    r = test::run_ptet({"verify", dir.file("f.ptet.h5"), "--against", input});
-    INFO(r.out << r.err);
-    CHECK(r.exit_code == 0);
-    CHECK(test::run_ptet({"extract", dir.file("f.ptet.h5"), "-o", dir.file("f.vtu"), "--ratio", "1"}).exit_code == 0);
-    CHECK(first_difference(read_mesh(dir.file("f.vtu")), read_mesh(input)) == "");
-    CHECK(open_archive(dir.file("f.ptet.h5")).summary().placement == "fitted");
-    // Quadric placement: kept vertices move along their edges and carry fitted values; the
-    // finest level is still the input.
-    r = test::run_ptet({"simplify", input, "-o", dir.file("m.ptet.h5"), "--ratio", "0.2", "--quiet", "--placement",
-                        "quadric"});
-    REQUIRE(r.exit_code == 0);
-    r = test::run_ptet({"verify", dir.file("m.ptet.h5"), "--against", input});
-    INFO(r.out << r.err);
-    CHECK(r.exit_code == 0);
-    CHECK(test::run_ptet({"extract", dir.file("m.ptet.h5"), "-o", dir.file("m.vtu"), "--ratio", "1"}).exit_code == 0);
-    CHECK(first_difference(read_mesh(dir.file("m.vtu")), read_mesh(input)) == "");
-    CHECK(open_archive(dir.file("m.ptet.h5")).summary().placement == "quadric");
+    // Fitted placement (coarse levels carry refitted values) and quadric placement (kept vertices
+    // also move along their edges): the finest level is still the input.
+    for (const std::string placement : {"fitted", "quadric"}) {
+        INFO("placement " << placement);
+        const std::string archive_path = dir.file(placement + ".ptet.h5"), level = dir.file(placement + ".vtu");
+        r = test::run_ptet({"simplify", input, "-o", archive_path, "--ratio", "0.2", "--quiet", "--placement", placement});
+        REQUIRE(r.exit_code == 0);
+        r = test::run_ptet({"verify", archive_path, "--against", input});
+        INFO(r.out << r.err);
+        CHECK(r.exit_code == 0);
+        CHECK(test::run_ptet({"extract", archive_path, "-o", level, "--ratio", "1"}).exit_code == 0);
+        CHECK(first_difference(read_mesh(level), read_mesh(input)) == "");
+        CHECK(open_archive(archive_path).summary().placement == placement);
+    }
 }
