@@ -286,7 +286,9 @@ CollapseCost::Place CollapseCost::quadric_place(const WorkingMesh& mesh, const E
 }
 
 Vec3 CollapseCost::quadric_target(const WorkingMesh& mesh, VertexId removed, VertexId kept) const {
-    const double t = quadrics_.minimum_along(removed, kept, mesh.points[kept], mesh.points[removed]);
+    thread_local FieldQuadrics::Segment segment;  // its buffers reused from call to call
+    quadrics_.segment(removed, kept, mesh.points[kept], mesh.points[removed], segment);
+    const double t = segment.minimum();
     return (1 - t) * mesh.points[kept] + t * mesh.points[removed];
 }
 

@@ -218,11 +218,13 @@ std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, Vert
     c.move.kept = kept;
     const bool dent = options_.allow_dents && ((rk == VertexKind::interior && kk == VertexKind::surface) ||
                                                (rk == VertexKind::surface && kk == VertexKind::interior));
+    // Where midpoint and quadric placement may move the kept vertex off its place.
+    const bool may_move = rk == kk || dent;
     // A moved kept vertex makes the same mesh from either direction (the surviving vertex's id
     // aside), so only one direction considers moving: the one that removes the lower id, or
     // the only direction the static tests allow.
-    const bool may_move = removed < kept || static_refusal(kk, rk, edge_kind, options_.allow_dents).has_value();
-    if (options_.placement == Placement::quadric && (rk == kk || dent) && may_move) {
+    if (options_.placement == Placement::quadric && may_move &&
+        (removed < kept || static_refusal(kk, rk, edge_kind, options_.allow_dents))) {
         if (known_cost) {
             // A fresh entry: nothing merged into either end since, so the place is as then.
             c.move.kept_moves = known_moves;
@@ -236,7 +238,7 @@ std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, Vert
         c.cost = place.cost;
         return std::nullopt;
     }
-    if (options_.placement == Placement::midpoint && (rk == kk || dent)) {
+    if (options_.placement == Placement::midpoint && may_move) {
         c.move.position = 0.5 * (mesh_.points[removed] + mesh_.points[kept]);
         c.move.kept_moves = true;
     } else {
