@@ -105,15 +105,18 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
         forest.merge(v, u, static_cast<std::int32_t>(c));
         alive[v] = 0;
     }
-    std::vector<std::int32_t> vanished_at(input.tets.size(), -1);  // collapse index, or -1
+    // Per tet, the level where it first appears: 0 for a base tet, else the split that undoes
+    // the collapse it vanished in (split k_total - 1 - c re-creates the tets of collapse c).
+    std::vector<std::uint32_t> first_level(input.tets.size(), 0);  // levels < 2^31: collapses are vertex ids
     std::vector<char> removes_a_tet(k_total, 0);
     for (std::size_t t = 0; t < input.tets.size(); ++t) {
         const Tet& corners = input.tets[t];
-        std::int32_t first = MergeForest::kNever;
-        for (const auto& e : kTetEdgeCorners) first = std::min(first, forest.merged_at(corners[e[0]], corners[e[1]]));
-        if (first == MergeForest::kNever) continue;
-        vanished_at[t] = first;
-        removes_a_tet[static_cast<std::size_t>(first)] = 1;
+        std::int32_t vanished_at = MergeForest::kNever;
+        for (const auto& e : kTetEdgeCorners)
+            vanished_at = std::min(vanished_at, forest.merged_at(corners[e[0]], corners[e[1]]));
+        if (vanished_at == MergeForest::kNever) continue;
+        first_level[t] = static_cast<std::uint32_t>(k_total - static_cast<std::size_t>(vanished_at));
+        removes_a_tet[static_cast<std::size_t>(vanished_at)] = 1;
     }
     // A collapse along an edge removes the tets around it: at least one.
     for (std::size_t c = 0; c < k_total; ++c) {
@@ -148,10 +151,7 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     // Tet order: base tets in input order, then per split the tets it re-creates, in input order
     // (a counting sort by split).
     p.level_tets.assign(k_total + 1, 0);
-    for (std::size_t t = 0; t < input.tets.size(); ++t) {
-        const std::size_t level = vanished_at[t] < 0 ? 0 : k_total - static_cast<std::size_t>(vanished_at[t]);
-        ++p.level_tets[level];  // tets first present at `level`, for now
-    }
+    for (const std::uint32_t level : first_level) ++p.level_tets[level];  // tets first present there, for now
     std::vector<TetId> next(k_total + 1);
     TetId total = 0;
     for (std::size_t level = 0; level <= k_total; ++level) {
@@ -161,8 +161,7 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     }
     p.input_tet.resize(input.tets.size());
     for (std::size_t t = 0; t < input.tets.size(); ++t) {
-        const std::size_t level = vanished_at[t] < 0 ? 0 : k_total - static_cast<std::size_t>(vanished_at[t]);
-        p.input_tet[static_cast<std::size_t>(next[level]++)] = static_cast<TetId>(t);
+        p.input_tet[static_cast<std::size_t>(next[first_level[t]]++)] = static_cast<TetId>(t);
     }
 
     p.mesh.points.resize(static_cast<std::size_t>(n));
