@@ -27,8 +27,8 @@ enum class Placement : std::uint8_t {
     midpoint = 1,  // the paper's choice: the kept vertex moves to the edge midpoint, fields averaged
     fitted = 2,    // the kept vertex stays; its cost fields take the values that fit the field
                    // best over the tets merged into it (simplify/field_quadrics.h)
-    quadric = 3,   // the kept vertex stays, or moves along the edge to where its field quadric
-                   // is least if that costs less; its cost fields fitted there as for `fitted`
+    quadric = 3,   // the kept vertex stays, or (both ends interior) moves along the edge to where
+                   // its field quadric is least if that costs less; cost fields fitted as for `fitted`
 };
 
 // Every placement but endpoint changes the kept vertex's value: a split records it.

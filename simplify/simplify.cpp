@@ -218,13 +218,13 @@ std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, Vert
     c.move.kept = kept;
     const bool dent = options_.allow_dents && ((rk == VertexKind::interior && kk == VertexKind::surface) ||
                                                (rk == VertexKind::surface && kk == VertexKind::interior));
-    // Where midpoint and quadric placement may move the kept vertex off its place.
+    // Where midpoint placement may move the kept vertex off its place.
     const bool may_move = rk == kk || dent;
-    // A moved kept vertex makes the same mesh from either direction (the surviving vertex's id
-    // aside), so only one direction considers moving: the one that removes the lower id, or
-    // the only direction the static tests allow.
-    if (options_.placement == Placement::quadric && may_move &&
-        (removed < kept || static_refusal(kk, rk, edge_kind, options_.allow_dents))) {
+    // Quadric placement moves interior vertices only, so the boundary keeps input vertices. A
+    // moved kept vertex makes the same mesh from either direction (the surviving vertex's id
+    // aside), so only the direction that removes the lower id considers moving.
+    if (options_.placement == Placement::quadric && rk == VertexKind::interior && kk == VertexKind::interior &&
+        removed < kept) {
         if (known_cost) {
             // A fresh entry: nothing merged into either end since, so the place is as then.
             c.move.kept_moves = known_moves;

@@ -191,7 +191,7 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "endpoint: half-edge collapse, every level keeps original vertices and values (default); "
                     "midpoint: the paper's choice, coordinates and fields averaged; "
                     "fitted: vertices kept, the cost fields' values fitted to the tets merged into them; "
-                    "quadric: the kept vertex stays or moves along the edge to where the fitted field error is least "
+                    "quadric: fitted, and an interior kept vertex may move along the edge to where the fitted field error is least "
                     "(lowest field error)")
         ->check(CLI::IsMember({"endpoint", "midpoint", "fitted", "quadric"}));
     sub->add_option("--w-field", o.w_field, "weight of the field error quadric term (default 100)")

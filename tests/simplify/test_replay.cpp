@@ -1,6 +1,7 @@
 // The records: replaying every vsplit gives back the input exactly, and replaying a prefix
 // gives the mesh the simplifier held when it had done that many collapses.
 #include "converters/converters.h"
+#include "mesh/topology.h"
 #include "mesh/validity.h"
 #include "tests/simplify/level_checks.h"
 #include "tests/support/test_support.h"
@@ -115,7 +116,7 @@ TEST_CASE("fitted placement keeps coordinates and fits values within the input's
     CHECK(changed > 0);  // the field (x + 2y^2 + 3z) is curved in y: some values are refitted
 }
 
-TEST_CASE("quadric placement moves kept vertices along their edges, values within the input's range",
+TEST_CASE("quadric placement moves interior kept vertices along their edges, values within the input's range",
           "[simplify][replay]") {
     SimplifyOptions o;
     o.keep_ratio = 0.2;
@@ -142,6 +143,17 @@ TEST_CASE("quadric placement moves kept vertices along their edges, values withi
     CHECK(moved > 0);
     CHECK(check_validity(coarse).valid());
     CHECK(first_difference(restore_input(s.progressive), input) == "");
+    // Only interior vertices move: every level's boundary sits on input vertices where they were.
+    for (const std::size_t level : {std::size_t{0}, s.progressive.splits() / 2}) {
+        const TetMesh m = extract_level(s.progressive, level);
+        const auto on_boundary = boundary_vertex_flags(boundary_faces(m.tets), m.points.size());
+        std::size_t boundary_moved = 0;
+        for (std::size_t i = 0; i < m.points.size(); ++i) {
+            if (on_boundary[i] && m.points[i] != input.points[s.progressive.input_vertex[i]]) ++boundary_moved;
+        }
+        INFO("level " << level);
+        CHECK(boundary_moved == 0);
+    }
 }
 
 TEST_CASE("fitted placement leaves constant fields and fields not driving the cost alone", "[simplify][replay]") {
