@@ -29,6 +29,7 @@
 #include "simplify/costs.h"
 #include "simplify/edge_neighbourhood.h"
 #include "simplify/link_condition.h"
+#include "simplify/quaternary_heap.h"
 #include "simplify/spatial_order.h"
 #include "simplify/working_mesh.h"
 
@@ -73,11 +74,17 @@ constexpr std::uint8_t kRefusalLimit = 7;
 // the edge away; nearer, the gain is small and staying keeps the dynamic tests to one star.
 constexpr double kMinimumMove = 0.1;
 
+// A total order, so the collapses do not depend on how the heap breaks ties between entries
+// of the same edge and cost.
 struct CheaperOnTop {
     bool operator()(const Candidate& x, const Candidate& y) const {
         if (x.cost != y.cost) return x.cost > y.cost;
         if (x.u != y.u) return x.u > y.u;
-        return x.v > y.v;
+        if (x.v != y.v) return x.v > y.v;
+        if (x.removes != y.removes) return x.removes > y.removes;
+        if (x.moves != y.moves) return x.moves > y.moves;
+        if (x.refusals != y.refusals) return x.refusals > y.refusals;
+        return x.pushed > y.pushed;
     }
 };
 
@@ -297,7 +304,7 @@ void Simplifier::push_edge(VertexId u, VertexId v, double cost, VertexId removed
     if (heap_.size() == heap_.capacity()) drop_dead_entries();
     const std::uint8_t removes = removed == u ? 0 : removed == v ? 1 : kUnknownDirection;
     heap_.push_back({static_cast<float>(cost), u, v, clock(), removes, std::min(refusals, kRefusalLimit), moves});
-    std::push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+    quaternary_push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
 }
 
 // The heap is full: rather than let it reallocate (which doubles it and holds both copies for a
@@ -307,7 +314,7 @@ void Simplifier::push_edge(VertexId u, VertexId v, double cost, VertexId removed
 void Simplifier::drop_dead_entries() {
     const auto dead = [this](const Candidate& c) { return !mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]; };
     heap_.erase(std::remove_if(heap_.begin(), heap_.end(), dead), heap_.end());
-    std::make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+    quaternary_make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
     const std::size_t freed = heap_.capacity() - heap_.size();
     if (freed < std::max<std::size_t>(1024, heap_.capacity() / 256)) heap_.reserve(2 * heap_.capacity());
 }
@@ -609,7 +616,7 @@ void Simplifier::cost_every_edge() {
     heap_.insert(heap_.begin() + static_cast<std::ptrdiff_t>(parts[0].written), parts[0].overflow.begin(),
                  parts[0].overflow.end());
     heap_.insert(heap_.end(), parts[1].overflow.begin(), parts[1].overflow.end());
-    std::make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+    quaternary_make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
     for (const Part& part : parts) {
         result_.stats.edges_evaluated += part.stats.edges_evaluated;
         for (std::size_t r = 0; r < part.stats.refusals.size(); ++r) result_.stats.refusals[r] += part.stats.refusals[r];
@@ -638,7 +645,7 @@ SimplifyResult Simplifier::run() {
             stats.stop = StopReason::no_legal_collapse;
             break;
         }
-        std::pop_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
+        quaternary_pop_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
         const Candidate c = heap_.back();
         heap_.pop_back();
         if (!mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]) continue;
