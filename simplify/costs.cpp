@@ -27,18 +27,21 @@ double length_spread(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3&
 
 }  // namespace
 
-CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
+CollapseCost::CollapseCost(const std::vector<Vec3>& points, const std::vector<Tet>& tets,
+                           const std::vector<Field>& point_fields, const SimplifyOptions& options)
     : w_field_(options.w_field), w_grad_(options.w_grad), w_vol_(options.w_vol), w_equi_(options.w_equi),
       w_len_(options.w_len) {
     std::vector<const Field*> chosen;
     if (options.fields.empty()) {
-        for (const auto& f : input.point_fields) chosen.push_back(&f);
+        for (const auto& f : point_fields) chosen.push_back(&f);
     } else {
         for (const auto& name : options.fields) {
-            const Field* f = input.find_point_field(name);
+            const auto named = std::find_if(point_fields.begin(), point_fields.end(),
+                                            [&](const Field& g) { return g.name == name; });
+            const Field* f = named == point_fields.end() ? nullptr : &*named;
             if (!f) {
                 std::string known;
-                for (const auto& g : input.point_fields) known += (known.empty() ? "" : ", ") + g.name;
+                for (const auto& g : point_fields) known += (known.empty() ? "" : ", ") + g.name;
                 throw Error("--field " + name + ": expected a point field of the input (" +
                             (known.empty() ? std::string("it has none") : known) + ")");
             }
@@ -47,7 +50,7 @@ CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
     }
     for (const Field* f : chosen) {
         int offset = 0;
-        for (const auto& g : input.point_fields) {
+        for (const auto& g : point_fields) {
             if (&g == f) break;
             offset += g.components;
         }
@@ -62,7 +65,7 @@ CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
         }
         width_ += f->components;
     }
-    const std::size_t n = input.points.size();
+    const std::size_t n = points.size();
     values_.resize(n * static_cast<std::size_t>(width_));
     for (std::size_t k = 0; k < chosen.size(); ++k) {
         const Field& f = *chosen[k];
@@ -73,11 +76,11 @@ CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
     // Scales of the input: mean tet volume, mean squared and mean edge length (over tet edges,
     // each edge counted once per tet: a cheap and stable stand-in for the unique edges).
     double volume = 0, sq = 0, len = 0;
-    for (const Tet& t : input.tets) {
-        const Vec3 &p0 = input.points[t[0]], &p1 = input.points[t[1]], &p2 = input.points[t[2]], &p3 = input.points[t[3]];
+    for (const Tet& t : tets) {
+        const Vec3 &p0 = points[t[0]], &p1 = points[t[1]], &p2 = points[t[2]], &p3 = points[t[3]];
         volume += std::abs(signed_volume(p0, p1, p2, p3));
         for (const auto& e : kTetEdgeCorners) {
-            const double d = squared_distance(input.points[t[e[0]]], input.points[t[e[1]]]);
+            const double d = squared_distance(points[t[e[0]]], points[t[e[1]]]);
             sq += d;
             len += std::sqrt(d);
         }
@@ -87,20 +90,20 @@ CollapseCost::CollapseCost(const TetMesh& input, const SimplifyOptions& options)
         std::vector<double> weight(static_cast<std::size_t>(width_));
         for (const auto& f : fields_)
             for (int c = 0; c < f.components; ++c) weight[f.first + c] = 1.0 / f.components;
-        quadrics_ = FieldQuadrics(input, values_, width_, inverse_range_, weight);
-        if (w_field_ != 0) inverse_field_error_scale_ = inverse_mean_edge_error(input);
+        quadrics_ = FieldQuadrics(points, tets, values_, width_, inverse_range_, weight);
+        if (w_field_ != 0) inverse_field_error_scale_ = inverse_mean_edge_error(points, tets);
     }
     if (w_equi_ != 0) {
-        spread_.resize(input.tets.size());
-        for (std::size_t t = 0; t < input.tets.size(); ++t) {
-            const Tet& c = input.tets[t];
-            spread_[t] = length_spread(input.points[c[0]], input.points[c[1]], input.points[c[2]], input.points[c[3]]);
+        spread_.resize(tets.size());
+        for (std::size_t t = 0; t < tets.size(); ++t) {
+            const Tet& c = tets[t];
+            spread_[t] = length_spread(points[c[0]], points[c[1]], points[c[2]], points[c[3]]);
         }
     }
-    const double tets = static_cast<double>(std::max<std::size_t>(1, input.tets.size()));
-    if (volume > 0) inverse_mean_volume_ = tets / volume;
-    if (sq > 0) inverse_mean_squared_edge_ = 6 * tets / sq;
-    if (len > 0) inverse_mean_edge_ = 6 * tets / len;
+    const double tet_count = static_cast<double>(std::max<std::size_t>(1, tets.size()));
+    if (volume > 0) inverse_mean_volume_ = tet_count / volume;
+    if (sq > 0) inverse_mean_squared_edge_ = 6 * tet_count / sq;
+    if (len > 0) inverse_mean_edge_ = 6 * tet_count / len;
 }
 
 void CollapseCost::update_spread(const WorkingMesh& mesh, const std::vector<TetId>& tets) {
@@ -129,14 +132,14 @@ double CollapseCost::gradient_term(VertexId a, VertexId b) const {
 
 // The scale of the field term: the mean quadric error of collapsing one end of an input edge
 // onto the other, over a sample of edges (the first edge of every k-th tet, about 20,000).
-double CollapseCost::inverse_mean_edge_error(const TetMesh& input) const {
+double CollapseCost::inverse_mean_edge_error(const std::vector<Vec3>& points, const std::vector<Tet>& tets) const {
     if (quadrics_.empty()) return 1;
-    const std::size_t step = input.tets.size() / 20000 + 1;
+    const std::size_t step = tets.size() / 20000 + 1;
     double sum = 0;
     std::size_t count = 0;
-    for (std::size_t t = 0; t < input.tets.size(); t += step) {
-        const VertexId a = input.tets[t][0], b = input.tets[t][1];
-        sum += quadrics_.merged_error(a, b, input.points[b], values_.data() + static_cast<std::size_t>(b) * width_);
+    for (std::size_t t = 0; t < tets.size(); t += step) {
+        const VertexId a = tets[t][0], b = tets[t][1];
+        sum += quadrics_.merged_error(a, b, points[b], values_.data() + static_cast<std::size_t>(b) * width_);
         ++count;
     }
     return sum > 0 ? static_cast<double>(count) / sum : 1.0;

@@ -25,8 +25,11 @@ namespace ptet {
 
 class CollapseCost {
 public:
-    // Throws ptet::Error if a field named in options.fields is not a point field of `input`.
-    CollapseCost(const TetMesh& input, const SimplifyOptions& options);
+    // Reads the input's points, tets and point fields (and nothing else: the simplifier builds it
+    // while another thread builds the working mesh on the same points and tets). Throws
+    // ptet::Error if a field named in options.fields is not one of `point_fields`.
+    CollapseCost(const std::vector<Vec3>& points, const std::vector<Tet>& tets, const std::vector<Field>& point_fields,
+                 const SimplifyOptions& options);
 
     // Cost of moving `removed` onto `kept` (both ends of `edge`), the surviving vertex placed at
     // `position`; `kept_moves` when that is not where `kept` already is (midpoint placement).
@@ -68,7 +71,7 @@ private:
     double unplaced_terms(const WorkingMesh& mesh, VertexId removed, VertexId kept) const;
     static double per_removed_tet(const EdgeNeighbourhood& edge, double cost);
     double gradient_term(VertexId a, VertexId b) const;
-    double inverse_mean_edge_error(const TetMesh& input) const;
+    double inverse_mean_edge_error(const std::vector<Vec3>& points, const std::vector<Tet>& tets) const;
     double field_error_term(VertexId removed, VertexId kept, const Vec3& position, bool kept_moves) const;
     static double boundary_volume_change(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed,
                                          VertexId kept, const Vec3& position, bool kept_moves);

@@ -13,24 +13,25 @@ constexpr int kMatrixSize = 10;
 
 }  // namespace
 
-FieldQuadrics::FieldQuadrics(const TetMesh& input, const std::vector<double>& values, int width,
-                             const std::vector<double>& component_scale, const std::vector<double>& component_weight)
+FieldQuadrics::FieldQuadrics(const std::vector<Vec3>& points, const std::vector<Tet>& tets,
+                             const std::vector<double>& values, int width, const std::vector<double>& component_scale,
+                             const std::vector<double>& component_weight)
     : width_(width), scale_(component_scale), weight_(component_weight) {
     bool any = false;
     for (double s : scale_) any = any || s != 0;
     if (width_ <= 0 || !any) return;
     stride_ = kMatrixSize + 4 * static_cast<std::size_t>(width_) + 1;
-    const Box box = bounding_box(input.points);
+    const Box box = bounding_box(points);
     origin_ = 0.5 * (box.lo + box.hi);
-    q_.assign(input.points.size() * stride_, 0.0);
+    q_.assign(points.size() * stride_, 0.0);
 
     std::vector<double> h(4 * static_cast<std::size_t>(width_));
     double tet_matrix[kMatrixSize];
-    for (const Tet& t : input.tets) {
-        const Vec3 p0 = input.points[t[0]] - origin_;
-        const Vec3 e1 = input.points[t[1]] - input.points[t[0]];
-        const Vec3 e2 = input.points[t[2]] - input.points[t[0]];
-        const Vec3 e3 = input.points[t[3]] - input.points[t[0]];
+    for (const Tet& t : tets) {
+        const Vec3 p0 = points[t[0]] - origin_;
+        const Vec3 e1 = points[t[1]] - points[t[0]];
+        const Vec3 e2 = points[t[2]] - points[t[0]];
+        const Vec3 e3 = points[t[3]] - points[t[0]];
         const Vec3 c23 = cross(e2, e3), c31 = cross(e3, e1), c12 = cross(e1, e2);
         const double det = dot(e1, c23);
         if (!(std::abs(det) > 0)) continue;  // a flat tet has no gradient (the simplifier refuses it anyway)

@@ -38,6 +38,7 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -88,6 +89,43 @@ struct CheaperOnTop {
     }
 };
 
+// Whether to use a second thread: as asked, or by default on a big mesh with two cores. A
+// second thread costs about 0.8 MB of resident memory (its stack and its copy of every loaded
+// library's thread-local storage; limiting malloc to one arena changes nothing): on a small mesh
+// that is a tenth of the heap, and the time it saves is tens of milliseconds.
+bool two_threads(const SimplifyOptions& options, std::size_t tets) {
+    return options.threads == 0 ? std::thread::hardware_concurrency() > 1 && tets > 200000 : options.threads > 1;
+}
+
+// The cost and the rest of the working mesh read the same points and tets and nothing of each
+// other: with two threads, the working mesh is derived while the cost is built.
+CollapseCost cost_while_deriving(WorkingMesh& mesh, const std::vector<Field>& point_fields,
+                                 const SimplifyOptions& options) {
+    if (!two_threads(options, mesh.tets.size())) {
+        CollapseCost cost(mesh.points, mesh.tets, point_fields, options);
+        derive_working_mesh(mesh, options.feature_angle_deg);
+        return cost;
+    }
+    std::exception_ptr failure;
+    std::thread second([&] {
+        try {
+            derive_working_mesh(mesh, options.feature_angle_deg);
+        } catch (...) {
+            failure = std::current_exception();
+        }
+    });
+    std::optional<CollapseCost> cost;
+    try {
+        cost.emplace(mesh.points, mesh.tets, point_fields, options);
+    } catch (...) {
+        second.join();
+        throw;
+    }
+    second.join();
+    if (failure) std::rethrow_exception(failure);
+    return std::move(*cost);
+}
+
 // One direction of an edge that passed the static tests.
 struct Choice {
     MovedVertices move;
@@ -99,8 +137,9 @@ public:
     // Takes over the input's points and tets (the working mesh renames its tets in place); the
     // cost reads them first.
     Simplifier(TetMesh&& input, const SimplifyOptions& options)
-        : options_(options), cost_(input, options),
-          mesh_(make_working_mesh(std::move(input.points), std::move(input.tets), options.feature_angle_deg)) {
+        : options_(options),
+          mesh_(adopt_points_and_tets(std::move(input.points), std::move(input.tets))),
+          cost_(cost_while_deriving(mesh_, input.point_fields, options)) {
         const std::size_t n = mesh_.points.size();
         merged_at_.assign(n, 0);
         touched_at_.assign(n, 0);
@@ -167,8 +206,8 @@ private:
     void forget_one(VertexId x, VertexId other);
 
     const SimplifyOptions& options_;
-    CollapseCost cost_;
     WorkingMesh mesh_;
+    CollapseCost cost_;
     BoundaryGrid grid_;
     LinkCondition link_;
     BoundaryCheck boundary_check_;
@@ -595,12 +634,7 @@ void Simplifier::cost_every_edge() {
             }
         }
     };
-    // A second thread costs about 0.8 MB of resident memory (its stack and its copy of every
-    // loaded library's thread-local storage; limiting malloc to one arena changes nothing): on
-    // a small mesh that is a tenth of the heap, and the time it saves is tens of milliseconds.
-    const bool two_threads = options_.threads == 0 ? std::thread::hardware_concurrency() > 1 && mesh_.alive_tets > 200000
-                                                   : options_.threads > 1;
-    if (two_threads) {
+    if (two_threads(options_, static_cast<std::size_t>(mesh_.alive_tets))) {
         std::thread second(cost_part, 1);
         cost_part(0);
         second.join();

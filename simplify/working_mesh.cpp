@@ -170,10 +170,20 @@ WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg) {
 }
 
 WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, double feature_angle_deg) {
+    WorkingMesh w = adopt_points_and_tets(std::move(points), std::move(tets));
+    derive_working_mesh(w, feature_angle_deg);
+    return w;
+}
+
+WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tets) {
     WorkingMesh w;
-    const std::size_t n = points.size();
     w.points = std::move(points);
     w.tets = std::move(tets);
+    return w;
+}
+
+void derive_working_mesh(WorkingMesh& w, double feature_angle_deg) {
+    const std::size_t n = w.points.size();
     const std::size_t tet_count = w.tets.size();
     w.tet_alive.assign(tet_count, 1);
     w.tet_relative_volume.resize(tet_count);
@@ -213,7 +223,6 @@ WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, d
         }
         if (nonmanifold[v] || !boundary_is_disk_at(w, static_cast<VertexId>(v))) w.kind[v] = VertexKind::corner;
     }
-    return w;
 }
 
 }  // namespace ptet

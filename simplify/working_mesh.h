@@ -48,5 +48,9 @@ struct WorkingMesh {
 WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg);
 // The same, taking over the mesh's points and tets instead of copying them.
 WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, double feature_angle_deg);
+// The same in two steps, so that other state can be built from the points and tets meanwhile:
+// they are taken over, then everything else is derived from them, which only reads them.
+WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tets);
+void derive_working_mesh(WorkingMesh& w, double feature_angle_deg);
 
 }  // namespace ptet

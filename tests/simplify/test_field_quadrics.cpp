@@ -33,7 +33,7 @@ TEST_CASE("field quadrics are exact for a linear field", "[simplify][costs]") {
     auto& f = m.point_fields[0].values;
     const auto linear = [](const Vec3& p) { return 2 * p[0] - 3 * p[1] + p[2] + 5; };
     for (std::size_t v = 0; v < m.points.size(); ++v) f[v] = linear(m.points[v]);
-    const FieldQuadrics q(m, f, 1, {1.0 / 6.0}, {1.0});
+    const FieldQuadrics q(m.points, m.tets, f, 1, {1.0 / 6.0}, {1.0});
     for (const Tet& t : m.tets) {
         for (int i = 0; i < 4; ++i) {
             const VertexId a = t[i], b = t[(i + 1) % 4];
@@ -53,7 +53,7 @@ TEST_CASE("field quadrics on one tet give the hand-worked error and fit", "[simp
     m.tets = {{0, 1, 2, 3}};
     const std::vector<double> z = {0, 0, 0, 1};  // the field is s = z
     // Scale 1/2 (range 2, say) and weight 1: the scaled field is z/2.
-    const FieldQuadrics q(m, z, 1, {0.5}, {1.0});
+    const FieldQuadrics q(m.points, m.tets, z, 1, {0.5}, {1.0});
     // Vertices 0 and 1 each hold the tet once: merged, it counts twice. At the origin with
     // value 1 (scaled 1/2) the interpolant says 0: error 2 * (0 - 1/2)^2.
     const double one = 1;
@@ -62,7 +62,7 @@ TEST_CASE("field quadrics on one tet give the hand-worked error and fit", "[simp
     q.fit(0, 1, {0.2, 0.3, 0.4}, &fitted);
     CHECK(fitted == Approx(0.4));
     // A constant component (scale 0) contributes nothing and keeps its value.
-    const FieldQuadrics none(m, z, 1, {0.0}, {1.0});
+    const FieldQuadrics none(m.points, m.tets, z, 1, {0.0}, {1.0});
     CHECK(none.empty());
     CHECK(none.merged_error(0, 1, m.points[0], &one) == 0);
 }
@@ -99,7 +99,7 @@ TEST_CASE("the quadric's least point along an edge is the sampled minimum", "[si
         const Vec3& p = m.points[v];
         f[v] = std::sin(3 * p[0]) + p[1] * p[1] - 2 * p[2] * p[0];
     }
-    const FieldQuadrics q(m, f, 1, {0.5}, {1.0});
+    const FieldQuadrics q(m.points, m.tets, f, 1, {0.5}, {1.0});
     int interior_minima = 0;
     for (const Tet& t : m.tets) {
         const VertexId a = t[0], b = t[1];
