@@ -1,4 +1,5 @@
 add_library(ptet_progressive STATIC
   progressive.cpp
 )
-target_link_libraries(ptet_progressive PUBLIC ptet_mesh)
+find_package(Threads REQUIRED)
+target_link_libraries(ptet_progressive PUBLIC ptet_mesh PRIVATE Threads::Threads)

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace ptet {
 
@@ -108,17 +109,29 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     // Per tet, the level where it first appears: 0 for a base tet, else the split that undoes
     // the collapse it vanished in (split k_total - 1 - c re-creates the tets of collapse c).
     std::vector<std::uint32_t> first_level(input.tets.size(), 0);  // levels < 2^31: collapses are vertex ids
-    std::vector<char> removes_a_tet(k_total, 0);
-    for (std::size_t t = 0; t < input.tets.size(); ++t) {
-        const Tet& corners = input.tets[t];
-        std::int32_t vanished_at = MergeForest::kNever;
-        for (const auto& e : kTetEdgeCorners)
-            vanished_at = std::min(vanished_at, forest.merged_at(corners[e[0]], corners[e[1]]));
-        if (vanished_at == MergeForest::kNever) continue;
-        first_level[t] = static_cast<std::uint32_t>(k_total - static_cast<std::size_t>(vanished_at));
-        removes_a_tet[static_cast<std::size_t>(vanished_at)] = 1;
+    const auto find_first_levels = [&](std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t) {
+            const Tet& corners = input.tets[t];
+            std::int32_t vanished_at = MergeForest::kNever;
+            for (const auto& e : kTetEdgeCorners)
+                vanished_at = std::min(vanished_at, forest.merged_at(corners[e[0]], corners[e[1]]));
+            if (vanished_at != MergeForest::kNever)
+                first_level[t] = static_cast<std::uint32_t>(k_total - static_cast<std::size_t>(vanished_at));
+        }
+    };
+    // The forest is only read and each tet written once: on a big mesh, the two halves of the
+    // tets on two threads (each walk is a few cache misses).
+    const std::size_t half = input.tets.size() / 2;
+    if (std::thread::hardware_concurrency() > 1 && input.tets.size() > 200000) {
+        std::thread second(find_first_levels, half, input.tets.size());
+        find_first_levels(0, half);
+        second.join();
+    } else {
+        find_first_levels(0, input.tets.size());
     }
     // A collapse along an edge removes the tets around it: at least one.
+    std::vector<char> removes_a_tet(k_total + 1, 0);
+    for (const std::uint32_t level : first_level) removes_a_tet[k_total - level] = 1;  // level 0: index k_total
     for (std::size_t c = 0; c < k_total; ++c) {
         if (!removes_a_tet[c]) {
             throw std::logic_error("build_progressive: collapse " + std::to_string(c) + " is not along an edge");
