@@ -273,19 +273,27 @@ CollapseCost::Place CollapseCost::quadric_place(const WorkingMesh& mesh, const E
     quadrics_.segment(removed, kept, from, to, segment);
     const double t = segment.minimum();
     values.resize(static_cast<std::size_t>(width_));
-    const auto field_error = [&](double at) {
+    const auto field_error = [&](double at, bool* unclamped) {
         std::copy_n(values_of(kept), width_, values.data());
-        return segment.fitted_error(at, min_.data(), max_.data(), values.data()) * inverse_field_error_scale_;
+        return segment.fitted_error(at, min_.data(), max_.data(), values.data(), unclamped) * inverse_field_error_scale_;
     };
     const double unplaced = unplaced_terms(mesh, removed, kept);
-    const double staying = field_error(0);
-    Place place{from, false, per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, from, false, &staying))};
-    if (!(t > min_move)) return place;
+    const auto staying = [&] {
+        const double error = field_error(0, nullptr);
+        return Place{from, false, per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, from, false, &error))};
+    };
+    if (!(t > min_move)) return staying();
     const Vec3 there = (1 - t) * from + t * to;
-    const double moved = field_error(t);
-    const double cost = per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, there, true, &moved));
-    if (cost < place.cost) place = {there, true, cost};
-    return place;
+    bool unclamped = false;
+    const double moved_error = field_error(t, &unclamped);
+    const Place moved{there, true, per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, there, true, &moved_error))};
+    // Inside the domain and without the spread term, the field error is the only term that
+    // depends on the place; fitted as it is, it is least at t, so staying cannot cost less.
+    const bool only_field_error_placed = w_field_ != 0 && w_equi_ == 0 && !mesh.on_boundary(removed) &&
+                                         !mesh.on_boundary(kept);
+    if (only_field_error_placed && unclamped) return moved;
+    const Place stay = staying();
+    return moved.cost < stay.cost ? moved : stay;
 }
 
 Vec3 CollapseCost::quadric_target(const WorkingMesh& mesh, VertexId removed, VertexId kept) const {

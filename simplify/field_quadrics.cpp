@@ -163,17 +163,24 @@ double FieldQuadrics::Segment::minimum() const {
     return std::min(1.0, std::max(0.0, -linear / quadratic));
 }
 
-double FieldQuadrics::Segment::fitted_error(double t, const double* lo, const double* hi, double* values) const {
+double FieldQuadrics::Segment::fitted_error(double t, const double* lo, const double* hi, double* values,
+                                            bool* unclamped) const {
+    if (unclamped) *unclamped = true;
     if (!q_ || q_->stride_ == 0) return 0;
     double error = uau_ + t * (2 * uad_ + t * dad_);
     for (int c = 0; c < q_->width_; ++c) {
         const double scale = q_->scale_[c], weight = q_->weight_[c];
         if (scale == 0) continue;
         const double hu = bu_[c] + t * bd_[c];
+        bool fit_as_is = false;
         if (weight != 0 && count_ > 0) {
             const double fitted = hu / (weight * count_) / scale;
-            if (std::isfinite(fitted)) values[c] = std::min(hi[c], std::max(lo[c], fitted));
+            if (std::isfinite(fitted)) {
+                values[c] = std::min(hi[c], std::max(lo[c], fitted));
+                fit_as_is = values[c] == fitted;
+            }
         }
+        if (unclamped && !fit_as_is) *unclamped = false;
         const double s = values[c] * scale;
         error += -2 * s * hu + weight * count_ * s * s;
     }

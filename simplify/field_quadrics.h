@@ -54,7 +54,11 @@ public:
         double minimum() const;
         // The error at u(t) with the values fitted there, each clamped to [lo[c], hi[c]]
         // (unscaled); the fitted values go to `values` (components with scale 0 untouched).
-        double fitted_error(double t, const double* lo, const double* hi, double* values) const;
+        // `unclamped`, if given, tells whether every compared component took its fit as it
+        // was: the error is then the parabola's value, and at minimum() no point of the
+        // segment does better.
+        double fitted_error(double t, const double* lo, const double* hi, double* values,
+                            bool* unclamped = nullptr) const;
 
     private:
         friend class FieldQuadrics;

@@ -124,3 +124,26 @@ TEST_CASE("the quadric's least point along an edge is the sampled minimum", "[si
     }
     CHECK(interior_minima > 0);  // the test sees minima between the ends, not only at them
 }
+
+TEST_CASE("a segment's fitted error says when a value was clamped", "[simplify][costs]") {
+    TetMesh m = test::cube_of_tets(3);
+    auto& f = m.point_fields[0].values;
+    for (std::size_t v = 0; v < m.points.size(); ++v) {
+        const Vec3& p = m.points[v];
+        f[v] = std::sin(3 * p[0]) + p[1] * p[1];
+    }
+    const FieldQuadrics q(m.points, m.tets, f, 1, {0.5}, {1.0});
+    FieldQuadrics::Segment s;
+    const Tet& t = m.tets[0];
+    q.segment(t[0], t[1], m.points[t[1]], m.points[t[0]], s);
+    double wide = 0, narrow = 0;
+    bool unclamped = false;
+    const double lo = -10, hi = 10;
+    const double error = s.fitted_error(0.5, &lo, &hi, &wide, &unclamped);
+    CHECK(unclamped);
+    // The same point with the range closing in below the fit: clamped, and no better.
+    const double tight = wide - 0.25;
+    CHECK(s.fitted_error(0.5, &lo, &tight, &narrow, &unclamped) >= error);
+    CHECK_FALSE(unclamped);
+    CHECK(narrow == tight);
+}
