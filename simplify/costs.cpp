@@ -265,7 +265,8 @@ double CollapseCost::cost(const WorkingMesh& mesh, const EdgeNeighbourhood& edge
 }
 
 CollapseCost::Place CollapseCost::quadric_place(const WorkingMesh& mesh, const EdgeNeighbourhood& edge,
-                                                VertexId removed, VertexId kept, double min_move) const {
+                                                VertexId removed, VertexId kept, double min_move,
+                                                double* reverse_cost) const {
     const Vec3& from = mesh.points[kept];
     const Vec3& to = mesh.points[removed];
     thread_local FieldQuadrics::Segment segment;
@@ -273,11 +274,16 @@ CollapseCost::Place CollapseCost::quadric_place(const WorkingMesh& mesh, const E
     quadrics_.segment(removed, kept, from, to, segment);
     const double t = segment.minimum();
     values.resize(static_cast<std::size_t>(width_));
-    const auto field_error = [&](double at, bool* unclamped) {
-        std::copy_n(values_of(kept), width_, values.data());
+    const auto field_error = [&](double at, bool* unclamped, VertexId defaults = -1) {
+        std::copy_n(values_of(defaults >= 0 ? defaults : kept), width_, values.data());
         return segment.fitted_error(at, min_.data(), max_.data(), values.data(), unclamped) * inverse_field_error_scale_;
     };
+    // The same both ways: the gradient and length terms are symmetric.
     const double unplaced = unplaced_terms(mesh, removed, kept);
+    if (reverse_cost) {
+        const double error = field_error(1, nullptr, removed);
+        *reverse_cost = per_removed_tet(edge, unplaced + placed_terms(mesh, edge, kept, removed, to, false, &error));
+    }
     const auto staying = [&] {
         const double error = field_error(0, nullptr);
         return Place{from, false, per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, from, false, &error))};

@@ -39,14 +39,15 @@ public:
     // Quadric placement: the kept vertex stays, or moves along the edge to where its merged
     // field quadric with the values fitted there is least (FieldQuadrics::Segment) when that is
     // more than `min_move` of the edge away; whichever costs less. The terms that do not depend
-    // on the place are computed once.
+    // on the place are computed once. `reverse_cost`, if given, gets the cost of the reverse
+    // collapse (`kept` onto `removed`, which stays): the far end of the same segment.
     struct Place {
         Vec3 position;
         bool moves = false;
         double cost = 0;
     };
     Place quadric_place(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed, VertexId kept,
-                        double min_move) const;
+                        double min_move, double* reverse_cost = nullptr) const;
     // Where quadric_place() moves the kept vertex to when it moves.
     Vec3 quadric_target(const WorkingMesh& mesh, VertexId removed, VertexId kept) const;
 

@@ -39,6 +39,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -182,10 +183,13 @@ private:
     // them on two threads), counting into `stats`.
     int evaluate(const EdgeNeighbourhood& edge, VertexId u, VertexId v, Choice choices[2], SimplifyStats& stats,
                  bool count_refusals) const;
-    // `known_cost`: the cost is already known (a fresh heap entry), skip computing it;
-    // `known_moves`: with quadric placement, whether that cost is for the kept vertex moved.
+    // `known_cost`: the cost is already known (a fresh heap entry, or the reverse of a direction
+    // costed on the same segment), skip computing it; `known_moves`: with quadric placement,
+    // whether that cost is for the kept vertex moved. `reverse_cost`: quadric placement, where
+    // the segment also gives the reverse direction's cost (the other end staying) if it is legal.
     std::optional<Refusal> direction(const EdgeNeighbourhood& edge, VertexId removed, VertexId kept, Choice& choice,
-                                     const float* known_cost = nullptr, bool known_moves = false) const;
+                                     const double* known_cost = nullptr, bool known_moves = false,
+                                     double* reverse_cost = nullptr) const;
     void cost_every_edge();
     // The neighbourhood of (u, v) as far as its cost reads it.
     void gather_for_cost(EdgeNeighbourhood& edge, VertexId u, VertexId v) const;
@@ -256,7 +260,7 @@ void Simplifier::neighbors_of(VertexId x, std::vector<VertexId>& out) const {
 
 // One direction of `edge`: the static tests, then the placement and the cost.
 std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, VertexId removed, VertexId kept, Choice& c,
-                                             const float* known_cost, bool known_moves) const {
+                                             const double* known_cost, bool known_moves, double* reverse_cost) const {
     const EdgeKind edge_kind{edge.boundary_edge(), mesh_.is_crease_edge(removed, kept)};
     const VertexKind rk = mesh_.kind[removed], kk = mesh_.kind[kept];
     if (const auto refusal = static_refusal(rk, kk, edge_kind, options_.allow_dents)) return refusal;
@@ -278,7 +282,7 @@ std::optional<Refusal> Simplifier::direction(const EdgeNeighbourhood& edge, Vert
             c.cost = *known_cost;
             return std::nullopt;
         }
-        const CollapseCost::Place place = cost_.quadric_place(mesh_, edge, removed, kept, kMinimumMove);
+        const CollapseCost::Place place = cost_.quadric_place(mesh_, edge, removed, kept, kMinimumMove, reverse_cost);
         c.move.position = place.position;
         c.move.kept_moves = place.moves;
         c.cost = place.cost;
@@ -304,13 +308,19 @@ int Simplifier::evaluate(const EdgeNeighbourhood& edge, VertexId u, VertexId v, 
     const bool midpoint = options_.placement == Placement::midpoint;
     int count = 0;
     std::optional<Refusal> counted;
+    // Quadric placement: the direction that removes the lower id first; its segment gives the
+    // other direction's cost too.
+    if (options_.placement == Placement::quadric && v < u) std::swap(u, v);
+    double reverse_cost = std::numeric_limits<double>::quiet_NaN();
     for (int d = 0; d < 2; ++d) {
         const VertexId removed = d == 0 ? u : v, kept = d == 0 ? v : u;
         const VertexKind rk = mesh_.kind[removed], kk = mesh_.kind[kept];
         // Midpoint: the geometry is the same either way, so only the more permissive direction
         // (the higher kind survives) is considered.
         if (midpoint && (rk > kk || (rk == kk && d == 1))) continue;
-        if (const auto refusal = direction(edge, removed, kept, choices[count])) {
+        const bool known = d == 1 && !std::isnan(reverse_cost);
+        if (const auto refusal = direction(edge, removed, kept, choices[count], known ? &reverse_cost : nullptr, false,
+                                           d == 0 ? &reverse_cost : nullptr)) {
             // Counted for the direction that keeps the higher kind, the one that had a chance.
             if (!counted || kk >= rk) counted = refusal;
         } else {
@@ -693,7 +703,8 @@ SimplifyResult Simplifier::run() {
         bool other_direction_pending = false;
         if (c.removes != kUnknownDirection) {
             const VertexId removed = c.removes == 0 ? c.u : c.v, kept = c.removes == 0 ? c.v : c.u;
-            if (!direction(edge_, removed, kept, choices[0], fresh ? &c.cost : nullptr, c.moves)) {
+            const double known_cost = c.cost;
+            if (!direction(edge_, removed, kept, choices[0], fresh ? &known_cost : nullptr, c.moves)) {
                 n = 1;
                 other_direction_pending = options_.placement != Placement::midpoint;
             }
