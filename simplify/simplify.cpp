@@ -72,6 +72,7 @@ static_assert(sizeof(Candidate) == 16, "heap entries stay small");
 constexpr std::uint8_t kUnknownDirection = 2;
 constexpr std::uint32_t kClockLimit = (1u << 26) - 1;
 constexpr std::uint8_t kRefusalLimit = 7;
+constexpr std::size_t kCompactAbove = 4096;  // heap entries below which dead ones are left to pop
 // Quadric placement: a kept vertex moves only if its best place is at least this fraction of
 // the edge away; nearer, the gain is small and staying keeps the dynamic tests to one star.
 constexpr double kMinimumMove = 0.1;
@@ -218,6 +219,7 @@ private:
     std::vector<float> deformed_relative_volumes_;  // of the last tet test
     EdgeNeighbourhood edge_;
     std::vector<Candidate> heap_;
+    std::size_t dead_pops_ = 0;  // entries of removed vertices popped since the heap was last cleaned
     // Per vertex, the collapse count after the last collapse that merged into it (its quadric,
     // values and edges changed) and after the last that renamed, removed or moved a tet of it.
     std::vector<std::uint32_t> merged_at_, touched_at_;
@@ -350,22 +352,27 @@ std::optional<Refusal> Simplifier::verdict(VertexId removed, VertexId kept) {
 
 void Simplifier::push_edge(VertexId u, VertexId v, double cost, VertexId removed, std::uint8_t refusals, bool moves) {
     if (u > v) std::swap(u, v);
-    if (heap_.size() == heap_.capacity()) drop_dead_entries();
+    // The heap is full: rather than let it reallocate (which doubles it and holds both copies
+    // for a moment), it drops its dead entries. It grows only when that frees too few to pay for
+    // the pass: fewer than 1/256 of the entries (and at least 1024), so the passes cost a few
+    // operations per push.
+    if (heap_.size() == heap_.capacity()) {
+        drop_dead_entries();
+        const std::size_t freed = heap_.capacity() - heap_.size();
+        if (freed < std::max<std::size_t>(1024, heap_.capacity() / 256)) heap_.reserve(2 * heap_.capacity());
+    }
     const std::uint8_t removes = removed == u ? 0 : removed == v ? 1 : kUnknownDirection;
     heap_.push_back({static_cast<float>(cost), u, v, clock(), removes, std::min(refusals, kRefusalLimit), moves});
     quaternary_push_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
 }
 
-// The heap is full: rather than let it reallocate (which doubles it and holds both copies for a
-// moment), drop the entries of edges that a collapse took away (an end is gone; they would be
-// skipped when popped). It grows only when that frees too few to pay for the pass: fewer than
-// 1/256 of the entries (and at least 1024), so the passes cost a few operations per push.
+// Drops the entries of edges that a collapse took away (an end is gone; they would be skipped
+// when popped).
 void Simplifier::drop_dead_entries() {
     const auto dead = [this](const Candidate& c) { return !mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]; };
     heap_.erase(std::remove_if(heap_.begin(), heap_.end(), dead), heap_.end());
     quaternary_make_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
-    const std::size_t freed = heap_.capacity() - heap_.size();
-    if (freed < std::max<std::size_t>(1024, heap_.capacity() / 256)) heap_.reserve(2 * heap_.capacity());
+    dead_pops_ = 0;
 }
 
 // Cheapest and most often failing first: the tets (a few filtered orientation tests), then the
@@ -692,7 +699,13 @@ SimplifyResult Simplifier::run() {
         quaternary_pop_heap(heap_.begin(), heap_.end(), CheaperOnTop{});
         const Candidate c = heap_.back();
         heap_.pop_back();
-        if (!mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]) continue;
+        if (!mesh_.vertex_alive[c.u] || !mesh_.vertex_alive[c.v]) {
+            // Entries of removed vertices sink through the heap only to be dropped when they
+            // come up: once a quarter of the heap has come up dead, the rest go in one pass
+            // (the same live entries in the same order, for fewer and shallower pops).
+            if (++dead_pops_ > heap_.size() / 4 && heap_.size() > kCompactAbove) drop_dead_entries();
+            continue;
+        }
         // What the cost reads first; the rest only for an edge that goes on to be tested.
         gather_for_cost(edge_, c.u, c.v);
         if (!edge_.edge_exists()) continue;
