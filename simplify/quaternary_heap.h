@@ -30,6 +30,31 @@ void sift_down(It first, std::ptrdiff_t size, std::ptrdiff_t hole, typename std:
     first[hole] = std::move(value);
 }
 
+// The hole at the root goes down to a leaf along the greater children, then `value` rises from
+// there (Floyd's variant for pops: `value` comes from the bottom and seldom rises far, so this
+// saves the comparison with it on every level on the way down).
+template <class It, class Less>
+void sift_down_to_leaf(It first, std::ptrdiff_t size, typename std::iterator_traits<It>::value_type value, Less less) {
+    std::ptrdiff_t hole = 0;
+    for (;;) {
+        const std::ptrdiff_t child = 4 * hole + 1;
+        if (child >= size) break;
+        std::ptrdiff_t best = child;
+        const std::ptrdiff_t end = child + 4 < size ? child + 4 : size;
+        for (std::ptrdiff_t c = child + 1; c < end; ++c)
+            if (less(first[best], first[c])) best = c;
+        first[hole] = std::move(first[best]);
+        hole = best;
+    }
+    while (hole > 0) {
+        const std::ptrdiff_t parent = (hole - 1) / 4;
+        if (!less(first[parent], value)) break;
+        first[hole] = std::move(first[parent]);
+        hole = parent;
+    }
+    first[hole] = std::move(value);
+}
+
 }  // namespace quaternary_heap_detail
 
 // The last element of [first, last) joins the heap [first, last - 1).
@@ -54,7 +79,7 @@ void quaternary_pop_heap(It first, It last, Less less) {
     if (size <= 0) return;
     auto value = std::move(first[size]);
     first[size] = std::move(first[0]);
-    quaternary_heap_detail::sift_down(first, size, 0, std::move(value), less);
+    quaternary_heap_detail::sift_down_to_leaf(first, size, std::move(value), less);
 }
 
 template <class It, class Less>
