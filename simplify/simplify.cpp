@@ -192,6 +192,18 @@ private:
                                      const double* known_cost = nullptr, bool known_moves = false,
                                      double* reverse_cost = nullptr) const;
     void cost_every_edge();
+    // A moved kept vertex makes the same mesh whichever end of the edge survives (its id aside).
+    // Quadric placement costs moves from one fixed direction; the collapse itself then removes
+    // the end with fewer tets, which renames fewer tets and creates fewer edges: on the
+    // combustor at 90 %, 2.9 new edges per collapse instead of 5.8. Other choices as they are.
+    Choice oriented(const Choice& choice) const {
+        if (options_.placement != Placement::quadric || !choice.move.kept_moves) return choice;
+        Choice c = choice;
+        if (mesh_.vertex_tets[c.move.removed].size() > mesh_.vertex_tets[c.move.kept].size()) {
+            std::swap(c.move.removed, c.move.kept);
+        }
+        return c;
+    }
     // The neighbourhood of (u, v) as far as its cost reads it.
     void gather_for_cost(EdgeNeighbourhood& edge, VertexId u, VertexId v) const;
     // `removed`: the end the cost is for, or -1 when the cost is only an estimate.
@@ -741,14 +753,14 @@ SimplifyResult Simplifier::run() {
                 waits = true;
                 break;
             }
-            if (const auto refusal = test(choices[i])) {
+            if (const auto refusal = test(oriented(choices[i]))) {
                 ++stats.refusals[static_cast<int>(*refusal)];
                 if (i == 0 && other_direction_pending &&
                     !direction(edge_, choices[0].move.kept, choices[0].move.removed, choices[1])) {
                     n = 2;
                 }
             } else {
-                apply(choices[i]);
+                apply(oriented(choices[i]));
                 collapsed = true;
             }
         }
