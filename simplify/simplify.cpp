@@ -137,7 +137,7 @@ struct Choice {
 class Simplifier {
 public:
     // Takes over the input's points and tets (the working mesh renames its tets in place); the
-    // cost reads them first.
+    // cost reads them there, before any collapse.
     Simplifier(TetMesh&& input, const SimplifyOptions& options)
         : options_(options),
           mesh_(adopt_points_and_tets(std::move(input.points), std::move(input.tets))),
