@@ -13,19 +13,38 @@ namespace ptet {
 
 namespace quaternary_heap_detail {
 
+// The greatest of the children of `node`, or -1 if it has none.
+template <class It, class Less>
+std::ptrdiff_t greatest_child(It first, std::ptrdiff_t size, std::ptrdiff_t node, Less less) {
+    const std::ptrdiff_t child = 4 * node + 1;
+    if (child >= size) return -1;
+    std::ptrdiff_t best = child;
+    const std::ptrdiff_t end = child + 4 < size ? child + 4 : size;
+    for (std::ptrdiff_t c = child + 1; c < end; ++c)
+        if (less(first[best], first[c])) best = c;
+    return best;
+}
+
 template <class It, class Less>
 void sift_down(It first, std::ptrdiff_t size, std::ptrdiff_t hole, typename std::iterator_traits<It>::value_type value,
                Less less) {
     for (;;) {
-        const std::ptrdiff_t child = 4 * hole + 1;
-        if (child >= size) break;
-        std::ptrdiff_t best = child;
-        const std::ptrdiff_t end = child + 4 < size ? child + 4 : size;
-        for (std::ptrdiff_t c = child + 1; c < end; ++c)
-            if (less(first[best], first[c])) best = c;
-        if (!less(value, first[best])) break;
+        const std::ptrdiff_t best = greatest_child(first, size, hole, less);
+        if (best < 0 || !less(value, first[best])) break;
         first[hole] = std::move(first[best]);
         hole = best;
+    }
+    first[hole] = std::move(value);
+}
+
+// `value` rises from `hole` to where its parent is not less than it.
+template <class It, class Less>
+void sift_up(It first, std::ptrdiff_t hole, typename std::iterator_traits<It>::value_type value, Less less) {
+    while (hole > 0) {
+        const std::ptrdiff_t parent = (hole - 1) / 4;
+        if (!less(first[parent], value)) break;
+        first[hole] = std::move(first[parent]);
+        hole = parent;
     }
     first[hole] = std::move(value);
 }
@@ -36,23 +55,10 @@ void sift_down(It first, std::ptrdiff_t size, std::ptrdiff_t hole, typename std:
 template <class It, class Less>
 void sift_down_to_leaf(It first, std::ptrdiff_t size, typename std::iterator_traits<It>::value_type value, Less less) {
     std::ptrdiff_t hole = 0;
-    for (;;) {
-        const std::ptrdiff_t child = 4 * hole + 1;
-        if (child >= size) break;
-        std::ptrdiff_t best = child;
-        const std::ptrdiff_t end = child + 4 < size ? child + 4 : size;
-        for (std::ptrdiff_t c = child + 1; c < end; ++c)
-            if (less(first[best], first[c])) best = c;
+    for (std::ptrdiff_t best; (best = greatest_child(first, size, hole, less)) >= 0; hole = best) {
         first[hole] = std::move(first[best]);
-        hole = best;
     }
-    while (hole > 0) {
-        const std::ptrdiff_t parent = (hole - 1) / 4;
-        if (!less(first[parent], value)) break;
-        first[hole] = std::move(first[parent]);
-        hole = parent;
-    }
-    first[hole] = std::move(value);
+    sift_up(first, hole, std::move(value), less);
 }
 
 }  // namespace quaternary_heap_detail
@@ -60,16 +66,9 @@ void sift_down_to_leaf(It first, std::ptrdiff_t size, typename std::iterator_tra
 // The last element of [first, last) joins the heap [first, last - 1).
 template <class It, class Less>
 void quaternary_push_heap(It first, It last, Less less) {
-    std::ptrdiff_t hole = (last - first) - 1;
+    const std::ptrdiff_t hole = (last - first) - 1;
     if (hole <= 0) return;
-    auto value = std::move(first[hole]);
-    while (hole > 0) {
-        const std::ptrdiff_t parent = (hole - 1) / 4;
-        if (!less(first[parent], value)) break;
-        first[hole] = std::move(first[parent]);
-        hole = parent;
-    }
-    first[hole] = std::move(value);
+    quaternary_heap_detail::sift_up(first, hole, std::move(first[hole]), less);
 }
 
 // The front moves to last - 1; [first, last - 1) is a heap again.
