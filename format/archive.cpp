@@ -27,16 +27,6 @@ using codec::ReplayState;
 using codec::StreamLayout;
 using namespace archive_layout;
 
-const char* placement_name(Placement p) {
-    switch (p) {
-        case Placement::endpoint: return "endpoint";
-        case Placement::midpoint: return "midpoint";
-        case Placement::fitted: return "fitted";
-        case Placement::quadric: return "quadric";
-    }
-    return "endpoint";
-}
-
 double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};

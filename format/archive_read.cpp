@@ -126,14 +126,8 @@ Archive Archive::open(const std::string& path) {
         m.bad("/ptet", "inconsistent counts in the attributes");
     }
     const std::string placement = top.string_attribute("placement");
-    if (placement == "endpoint") {
-        m.layout.placement = Placement::endpoint;
-    } else if (placement == "midpoint") {
-        m.layout.placement = Placement::midpoint;
-    } else if (placement == "fitted") {
-        m.layout.placement = Placement::fitted;
-    } else if (placement == "quadric") {
-        m.layout.placement = Placement::quadric;
+    if (const auto named = placement_named(placement)) {
+        m.layout.placement = *named;
     } else {
         m.bad("/ptet@placement", "expected endpoint, midpoint, fitted or quadric, found '" + placement + "'");
     }

@@ -12,6 +12,22 @@
 
 namespace ptet {
 
+const char* placement_name(Placement p) {
+    switch (p) {
+        case Placement::endpoint: return "endpoint";
+        case Placement::midpoint: return "midpoint";
+        case Placement::fitted: return "fitted";
+        case Placement::quadric: return "quadric";
+    }
+    return "endpoint";
+}
+
+std::optional<Placement> placement_named(const std::string& name) {
+    for (const Placement p : kPlacements)
+        if (name == placement_name(p)) return p;
+    return std::nullopt;
+}
+
 std::size_t vertex_value_size(const TetMesh& mesh) {
     std::size_t size = 3;
     for (const auto& f : mesh.point_fields) size += static_cast<std::size_t>(f.components);

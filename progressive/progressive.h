@@ -17,6 +17,8 @@
 #include "mesh/tet_mesh.h"
 
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace ptet {
@@ -30,6 +32,11 @@ enum class Placement : std::uint8_t {
     quadric = 3,   // the kept vertex stays, or (both ends interior) moves along the edge to where
                    // its field quadric is least if that costs less; cost fields fitted as for `fitted`
 };
+
+constexpr Placement kPlacements[] = {Placement::endpoint, Placement::midpoint, Placement::fitted, Placement::quadric};
+// The names archives and the command line give them, and back (nullopt for no placement).
+const char* placement_name(Placement p);
+std::optional<Placement> placement_named(const std::string& name);
 
 // Every placement but endpoint changes the kept vertex's value: a split records it.
 inline bool kept_vertex_changes(Placement p) { return p != Placement::endpoint; }

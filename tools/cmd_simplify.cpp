@@ -17,16 +17,24 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace ptet::tools {
 
 namespace {
 
+std::vector<std::string> placement_names() {
+    std::vector<std::string> names;
+    for (const Placement p : kPlacements) names.emplace_back(placement_name(p));
+    return names;
+}
+
 struct SimplifyArgs {
     std::string input, output;
     std::int64_t tets = -1;
     double ratio = -1;
-    std::string placement = "endpoint";
+    std::string placement = placement_name(Placement::endpoint);
     bool stats = false;
     bool quiet = false;
     std::int64_t preview_tets = -1;  // archive output only
@@ -135,9 +143,7 @@ int run_simplify(SimplifyArgs& args) {
     SimplifyOptions options = args.options;
     options.target_tets = args.tets;
     if (args.ratio >= 0) options.keep_ratio = args.ratio;
-    if (args.placement == "midpoint") options.placement = Placement::midpoint;
-    if (args.placement == "fitted") options.placement = Placement::fitted;
-    if (args.placement == "quadric") options.placement = Placement::quadric;
+    options.placement = *placement_named(args.placement);  // one of them: CLI11 checked it
     if (archive && args.tets < 0 && args.ratio < 0) options.target_tets = 0;  // as far as the tests allow
 
     const TetMesh input = read_mesh(args.input);
@@ -193,7 +199,7 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "fitted: vertices kept, the cost fields' values fitted to the tets merged into them; "
                     "quadric: fitted, and an interior kept vertex may move along the edge to where the fitted field error is least "
                     "(lowest field error)")
-        ->check(CLI::IsMember({"endpoint", "midpoint", "fitted", "quadric"}));
+        ->check(CLI::IsMember(placement_names()));
     sub->add_option("--w-field", o.w_field, "weight of the field error quadric term (default 100)")
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--w-grad", o.w_grad, "weight of the field gradient term (default 1)")->check(CLI::NonNegativeNumber);
