@@ -1,5 +1,6 @@
 #include "progressive/progressive.h"
 
+#include "common/second_thread.h"
 #include "mesh/topology.h"
 
 #include <algorithm>
@@ -138,7 +139,7 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     // The forest is only read and each tet written once: on a big mesh, the two halves of the
     // tets on two threads (each walk is a few cache misses).
     const std::size_t half = input.tets.size() / 2;
-    if (std::thread::hardware_concurrency() > 1 && input.tets.size() > 200000) {
+    if (second_thread_pays(input.tets.size())) {
         std::thread second(find_first_levels, half, input.tets.size());
         find_first_levels(0, half);
         second.join();

@@ -22,6 +22,7 @@
 #include "simplify/simplify.h"
 
 #include "common/error.h"
+#include "common/second_thread.h"
 #include "mesh/geometry.h"
 #include "mesh/predicates.h"
 #include "simplify/boundary_grid.h"
@@ -91,12 +92,9 @@ struct CheaperOnTop {
     }
 };
 
-// Whether to use a second thread: as asked, or by default on a big mesh with two cores. A
-// second thread costs about 0.8 MB of resident memory (its stack and its copy of every loaded
-// library's thread-local storage; limiting malloc to one arena changes nothing): on a small mesh
-// that is a tenth of the heap, and the time it saves is tens of milliseconds.
+// Whether to use a second thread: as asked, or by default when it pays (common/second_thread.h).
 bool two_threads(const SimplifyOptions& options, std::size_t tets) {
-    return options.threads == 0 ? std::thread::hardware_concurrency() > 1 && tets > 200000 : options.threads > 1;
+    return options.threads == 0 ? second_thread_pays(tets) : options.threads > 1;
 }
 
 // The cost and the rest of the working mesh read the same points and tets and nothing of each

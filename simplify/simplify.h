@@ -43,8 +43,9 @@ struct SimplifyOptions {
     // as large as the smallest one around the edge before the collapse, whichever is lower.
     double min_relative_volume = 0.02;
 
-    // Threads for costing every input edge at the start: 0 uses two on meshes of over 200,000
-    // tets if the machine has two cores, 1 one, 2 or more two. The result is the same either way.
+    // Threads for the setup and for costing every input edge at the start: 0 uses two on meshes
+    // of over 200,000 tets if the machine has two cores, 1 one, 2 or more two. The result is the
+    // same either way.
     int threads = 0;
 
     // Called now and then while collapsing (cheap to ignore).
