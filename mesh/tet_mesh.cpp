@@ -9,19 +9,16 @@
 
 namespace ptet {
 
-const Field* TetMesh::find_point_field(const std::string& name) const {
-    for (const auto& f : point_fields) {
+const Field* find_field(const std::vector<Field>& fields, const std::string& name) {
+    for (const auto& f : fields) {
         if (f.name == name) return &f;
     }
     return nullptr;
 }
 
-const Field* TetMesh::find_cell_field(const std::string& name) const {
-    for (const auto& f : cell_fields) {
-        if (f.name == name) return &f;
-    }
-    return nullptr;
-}
+const Field* TetMesh::find_point_field(const std::string& name) const { return find_field(point_fields, name); }
+
+const Field* TetMesh::find_cell_field(const std::string& name) const { return find_field(cell_fields, name); }
 
 namespace {
 void check_fields(const std::vector<Field>& fields, std::size_t tuples, const char* kind,

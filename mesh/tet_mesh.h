@@ -43,6 +43,9 @@ struct TetMesh {
     const Field* find_cell_field(const std::string& name) const;
 };
 
+// The field called `name` among `fields`, or nullptr.
+const Field* find_field(const std::vector<Field>& fields, const std::string& name);
+
 // Throws ptet::Error (naming `source`) if field sizes or component counts disagree with the
 // point and tet counts, or if names repeat. Readers call it before returning a mesh.
 void check_field_shapes(const TetMesh& mesh, const std::string& source);

@@ -36,9 +36,7 @@ CollapseCost::CollapseCost(const std::vector<Vec3>& points, const std::vector<Te
         for (const auto& f : point_fields) chosen.push_back(&f);
     } else {
         for (const auto& name : options.fields) {
-            const auto named = std::find_if(point_fields.begin(), point_fields.end(),
-                                            [&](const Field& g) { return g.name == name; });
-            const Field* f = named == point_fields.end() ? nullptr : &*named;
+            const Field* f = find_field(point_fields, name);
             if (!f) {
                 std::string known;
                 for (const auto& g : point_fields) known += (known.empty() ? "" : ", ") + g.name;
