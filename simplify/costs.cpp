@@ -272,24 +272,25 @@ CollapseCost::Place CollapseCost::quadric_place(const WorkingMesh& mesh, const E
     quadrics_.segment(removed, kept, from, to, segment);
     const double t = segment.minimum();
     values.resize(static_cast<std::size_t>(width_));
-    const auto field_error = [&](double at, bool* unclamped, VertexId defaults = -1) {
-        std::copy_n(values_of(defaults >= 0 ? defaults : kept), width_, values.data());
+    // At `at`; components that are not fitted keep the values of `survivor`, the end that stays.
+    const auto field_error = [&](double at, VertexId survivor, bool* unclamped) {
+        std::copy_n(values_of(survivor), width_, values.data());
         return segment.fitted_error(at, min_.data(), max_.data(), values.data(), unclamped) * inverse_field_error_scale_;
     };
     // The same both ways: the gradient and length terms are symmetric.
     const double unplaced = unplaced_terms(mesh, removed, kept);
     if (reverse_cost) {
-        const double error = field_error(1, nullptr, removed);
+        const double error = field_error(1, removed, nullptr);
         *reverse_cost = per_removed_tet(edge, unplaced + placed_terms(mesh, edge, kept, removed, to, false, &error));
     }
     const auto staying = [&] {
-        const double error = field_error(0, nullptr);
+        const double error = field_error(0, kept, nullptr);
         return Place{from, false, per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, from, false, &error))};
     };
     if (!(t > min_move)) return staying();
     const Vec3 there = (1 - t) * from + t * to;
     bool unclamped = false;
-    const double moved_error = field_error(t, &unclamped);
+    const double moved_error = field_error(t, kept, &unclamped);
     const Place moved{there, true, per_removed_tet(edge, unplaced + placed_terms(mesh, edge, removed, kept, there, true, &moved_error))};
     // Inside the domain and without the spread term, the field error is the only term that
     // depends on the place; fitted as it is, it is least at t, so staying cannot cost less.

@@ -30,8 +30,7 @@ public:
     // compared (1 / range, 0 to ignore a constant one); `component_weight[c]` weighs its error
     // (1 / components of its field, so a vector weighs as much as a scalar).
     FieldQuadrics(const std::vector<Vec3>& points, const std::vector<Tet>& tets, const std::vector<double>& values,
-                  int width,
-                  const std::vector<double>& component_scale, const std::vector<double>& component_weight);
+                  int width, const std::vector<double>& component_scale, const std::vector<double>& component_weight);
 
     bool empty() const { return stride_ == 0; }
 
