@@ -210,6 +210,13 @@ private:
         return static_cast<std::uint32_t>(std::min<std::uint64_t>(result_.stats.collapses, kClockLimit));
     }
     void drop_dead_entries();
+    // If `choice` for the edge of `c` costs more than the cheapest entry left, it goes back into
+    // the heap (true).
+    bool waits_for_its_turn(const Candidate& c, const Choice& choice) {
+        if (heap_.empty() || !(static_cast<float>(choice.cost) > heap_.front().cost)) return false;
+        push_edge(c.u, c.v, choice.cost, choice.move.removed, c.refusals, choice.move.kept_moves);
+        return true;
+    }
     void refuse(const Candidate& c);
     void readmit_refused(VertexId x, bool all_that_changed);
     bool readmit_all_changed();
@@ -734,20 +741,15 @@ SimplifyResult Simplifier::run() {
         }
         if (n == 0) n = evaluate(edge_, c.u, c.v, choices, result_.stats, false);
         if (n == 0) continue;
-        if (!fresh && !heap_.empty() && static_cast<float>(choices[0].cost) > heap_.front().cost) {
-            // Dearer than it was: wait for its turn.
-            push_edge(c.u, c.v, choices[0].cost, choices[0].move.removed, c.refusals, choices[0].move.kept_moves);
-            continue;
-        }
+        if (!fresh && waits_for_its_turn(c, choices[0])) continue;  // dearer than it was
         if (!edge_.complete()) edge_.gather(mesh_, c.u, c.v);
         ++stats.candidates_popped;
         bool collapsed = false, waits = false;
         for (int i = 0; i < n && !collapsed; ++i) {
-            if (i == 1 && !heap_.empty() && static_cast<float>(choices[1].cost) > heap_.front().cost) {
+            if (i == 1 && waits_for_its_turn(c, choices[1])) {
                 // The cheaper direction (or place) was refused: the dearer one waits for its turn
                 // instead of jumping the queue. Taking it at once, as before, doubled the RMS
                 // field error on the combustor at 90 % (simplify/README.md, "Order").
-                push_edge(c.u, c.v, choices[1].cost, choices[1].move.removed, c.refusals, choices[1].move.kept_moves);
                 waits = true;
                 break;
             }
