@@ -37,6 +37,16 @@ void check_prefix(const TetMesh& input, SimplifyOptions o) {
     }
 }
 
+// Every value of the first point field of `level` lies within the input's range of it.
+void check_values_within_input_range(const TetMesh& input, const TetMesh& level) {
+    const auto& f = input.point_fields[0].values;
+    const double lo = *std::min_element(f.begin(), f.end()), hi = *std::max_element(f.begin(), f.end());
+    for (const double value : level.point_fields[0].values) {
+        CHECK(value >= lo);
+        CHECK(value <= hi);
+    }
+}
+
 }  // namespace
 
 TEST_CASE("replaying all vsplits restores the input bit for bit", "[simplify][replay]") {
@@ -102,16 +112,12 @@ TEST_CASE("fitted placement keeps coordinates and fits values within the input's
     const TetMesh input = test::cube_of_tets(4);
     const auto s = test::simplify_and_build(input, o);
     const TetMesh coarse = extract_level(s.progressive, 0);
-    const auto& f = input.point_fields[0].values;
-    const double lo = *std::min_element(f.begin(), f.end()), hi = *std::max_element(f.begin(), f.end());
+    check_values_within_input_range(input, coarse);
     std::size_t changed = 0;
     for (std::size_t i = 0; i < coarse.points.size(); ++i) {
         const VertexId v = s.progressive.input_vertex[i];
         CHECK(coarse.points[i] == input.points[v]);
-        const double value = coarse.point_fields[0].values[i];
-        CHECK(value >= lo);
-        CHECK(value <= hi);
-        if (value != f[v]) ++changed;
+        if (coarse.point_fields[0].values[i] != input.point_fields[0].values[v]) ++changed;
     }
     CHECK(changed > 0);  // the field (x + 2y^2 + 3z) is curved in y: some values are refitted
 }
@@ -130,15 +136,10 @@ TEST_CASE("quadric placement moves interior kept vertices along their edges, val
     }
     const auto s = test::simplify_and_build(input, o);
     const TetMesh coarse = extract_level(s.progressive, 0);
-    const auto& f = input.point_fields[0].values;
-    const double lo = *std::min_element(f.begin(), f.end()), hi = *std::max_element(f.begin(), f.end());
+    check_values_within_input_range(input, coarse);
     std::size_t moved = 0;
     for (std::size_t i = 0; i < coarse.points.size(); ++i) {
-        const VertexId v = s.progressive.input_vertex[i];
-        if (coarse.points[i] != input.points[v]) ++moved;
-        const double value = coarse.point_fields[0].values[i];
-        CHECK(value >= lo);
-        CHECK(value <= hi);
+        if (coarse.points[i] != input.points[s.progressive.input_vertex[i]]) ++moved;
     }
     CHECK(moved > 0);
     CHECK(check_validity(coarse).valid());
