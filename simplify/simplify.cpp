@@ -753,14 +753,15 @@ SimplifyResult Simplifier::run() {
                 waits = true;
                 break;
             }
-            if (const auto refusal = test(oriented(choices[i]))) {
+            const Choice tried = oriented(choices[i]);
+            if (const auto refusal = test(tried)) {
                 ++stats.refusals[static_cast<int>(*refusal)];
                 if (i == 0 && other_direction_pending &&
                     !direction(edge_, choices[0].move.kept, choices[0].move.removed, choices[1])) {
                     n = 2;
                 }
             } else {
-                apply(oriented(choices[i]));
+                apply(tried);
                 collapsed = true;
             }
         }
