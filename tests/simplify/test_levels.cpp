@@ -44,7 +44,7 @@ TEST_CASE("every level of the cube fixture is valid (brute-force intersections)"
     check_levels(fixture("cube.vtu"), o, 0, 100000);
 }
 
-TEST_CASE("every level of a simplified tet grid is valid, both placements", "[simplify][levels]") {
+TEST_CASE("every level of a simplified tet grid is valid, every placement", "[simplify][levels]") {
     const TetMesh input = test::cube_of_tets(4);
     SimplifyOptions o;
     o.keep_ratio = 0.05;
