@@ -215,6 +215,63 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     return p;
 }
 
+CollapseSequence batch_collapses(const CollapseSequence& sequence, VertexId vertices) {
+    const std::size_t k_total = sequence.collapses.size();
+    if (sequence.layer.empty()) return sequence;
+    const auto bad = [](const std::string& what) { throw std::logic_error("batch_collapses: " + what); };
+    if (sequence.layer.size() != k_total) bad("expected one layer per collapse");
+    const std::size_t width = kept_vertex_changes(sequence.placement) ? sequence.kept_values.size() / std::max<std::size_t>(1, k_total) : 0;
+
+    // The collapses of each layer, in collapse order (a counting sort by layer).
+    const std::uint32_t top = *std::max_element(sequence.layer.begin(), sequence.layer.end());
+    std::vector<std::size_t> begin(static_cast<std::size_t>(top) + 2, 0);
+    for (std::uint32_t l : sequence.layer) ++begin[l + 1];
+    for (std::size_t l = 0; l + 1 < begin.size(); ++l) begin[l + 1] += begin[l];
+    std::vector<std::size_t> by_layer(k_total), fill(begin.begin(), begin.end() - 1);
+    for (std::size_t c = 0; c < k_total; ++c) by_layer[fill[sequence.layer[c]]++] = c;
+
+    // Progressive ids as build_progressive() gives them: base vertices in input order, then the
+    // removed vertices in split order, which is built here layer by layer from the top.
+    std::vector<VertexId> id(static_cast<std::size_t>(vertices), 0);
+    for (const Collapse& c : sequence.collapses) {
+        if (c.removed < 0 || c.removed >= vertices || id[c.removed] != 0) bad("a removed vertex is no vertex or repeats");
+        id[c.removed] = -1;
+    }
+    VertexId next = 0;
+    for (auto& x : id) x = x == 0 ? next++ : -1;
+    std::vector<std::size_t> split_order;  // collapse indices, finest last
+    split_order.reserve(k_total);
+    for (std::size_t l = begin.size() - 1; l-- > 0;) {
+        const auto first = by_layer.begin() + static_cast<std::ptrdiff_t>(begin[l]);
+        const auto last = by_layer.begin() + static_cast<std::ptrdiff_t>(begin[l + 1]);
+        for (auto it = first; it != last; ++it) {
+            const VertexId kept = sequence.collapses[*it].kept;
+            if (kept < 0 || kept >= vertices || id[kept] < 0) bad("a collapse's kept vertex is removed in its layer or below");
+        }
+        std::sort(first, last, [&](std::size_t x, std::size_t y) { return id[sequence.collapses[x].kept] < id[sequence.collapses[y].kept]; });
+        for (auto it = first; it != last; ++it) {
+            if (it != first && id[sequence.collapses[*it].kept] == id[sequence.collapses[*(it - 1)].kept]) {
+                bad("two collapses of one layer keep the same vertex");
+            }
+            id[sequence.collapses[*it].removed] = next++;
+            split_order.push_back(*it);
+        }
+    }
+
+    CollapseSequence out;
+    out.placement = sequence.placement;
+    out.collapses.reserve(k_total);
+    out.layer.reserve(k_total);
+    out.kept_values.reserve(sequence.kept_values.size());
+    for (auto it = split_order.rbegin(); it != split_order.rend(); ++it) {
+        out.collapses.push_back(sequence.collapses[*it]);
+        out.layer.push_back(sequence.layer[*it]);
+        const auto values = sequence.kept_values.begin() + static_cast<std::ptrdiff_t>(*it * width);
+        out.kept_values.insert(out.kept_values.end(), values, values + static_cast<std::ptrdiff_t>(width));
+    }
+    return out;
+}
+
 TetMesh extract_level(const Progressive& p, std::size_t level) {
     if (level > p.finest_level()) throw std::logic_error("extract_level: no such level");
     const VertexId nv = p.vertices_at(level);

@@ -54,7 +54,18 @@ struct CollapseSequence {
     // kept_vertex_changes(placement) only: after each collapse, the kept vertex's xyz followed by its
     // point-field components (all fields, in mesh order): vertex_value_size() doubles each.
     std::vector<double> kept_values;
+    // Optional, one per collapse: its layer (simplify/split_layers.h). Collapses of one layer do not
+    // depend on each other; a collapse's layer is above the layer of every earlier one it depends on.
+    std::vector<std::uint32_t> layer;
 };
+
+// The same collapses, reordered so that each layer's come together: layers in increasing order,
+// and within a layer in decreasing id of the kept vertex in the progressive order, so that the
+// splits of one layer come with their split vertices in increasing id (a batch, which the archive
+// codes as gaps). The input and the coarsest mesh are the same as those of `sequence`, and every
+// level is valid when every level of `sequence` is (split_layers.h says why). Without layers,
+// `sequence` as it is. Throws std::logic_error if the layers contradict the collapses.
+CollapseSequence batch_collapses(const CollapseSequence& sequence, VertexId vertices);
 
 // Doubles per vertex value: 3 coordinates and every point-field component.
 std::size_t vertex_value_size(const TetMesh& mesh);

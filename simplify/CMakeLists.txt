@@ -10,6 +10,7 @@ add_library(ptet_simplify STATIC
   collapse_checks.cpp     # orientation, volume, boundary flips and self-intersections
   boundary_grid.cpp       # dynamic hashed grid over boundary triangles
   spatial_order.cpp       # Morton renumbering for memory locality
+  split_layers.cpp        # layers of independent collapses, for batched vsplits
 )
 find_package(Threads REQUIRED)
 target_link_libraries(ptet_simplify PUBLIC ptet_progressive PRIVATE ptet_build_flags Threads::Threads)

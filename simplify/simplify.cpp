@@ -32,6 +32,7 @@
 #include "simplify/link_condition.h"
 #include "simplify/quaternary_heap.h"
 #include "simplify/spatial_order.h"
+#include "simplify/split_layers.h"
 #include "simplify/working_mesh.h"
 
 #include <algorithm>
@@ -146,6 +147,7 @@ public:
         mark_.assign(n, 0);
         refused_partners_.resize(n);
         grid_.build(mesh_.points, mesh_.triangles, mesh_.triangle_alive);
+        layers_.emplace(mesh_.tets.size(), static_cast<VertexId>(n), bounding_box(mesh_.points), mesh_.triangles.size());
         if (kept_vertex_changes(options.placement)) {
             value_width_ = vertex_value_size(input) - 3;
             cost_column_.assign(value_width_, -1);
@@ -223,6 +225,7 @@ private:
     std::optional<Refusal> test(const Choice& choice);
     void apply(const Choice& choice);
     void neighbors_of(VertexId x, std::vector<VertexId>& out) const;
+    void record_layer(const Choice& choice);
     void report_progress();
     void forget_refusals(VertexId x);
     void forget_one(VertexId x, VertexId other);
@@ -265,6 +268,7 @@ private:
     std::vector<int> cost_column_;    // per column: its place among the cost's values, or -1
     std::size_t other_width_ = 0;
     std::vector<double> other_values_;
+    std::optional<SplitLayers> layers_;
     SimplifyResult result_;
 };
 
@@ -407,6 +411,36 @@ std::optional<Refusal> Simplifier::test(const Choice& choice) {
     return std::nullopt;
 }
 
+// Before the collapse changes the mesh: its layer (split_layers.h), from the tets around the edge
+// and, if the boundary changes, the box around its changed triangles before and after.
+void Simplifier::record_layer(const Choice& choice) {
+    const VertexId a = choice.move.removed, b = choice.move.kept;
+    const auto& m = mesh_;
+    const bool moves = choice.move.kept_moves;
+    const bool changes_boundary = !edge_.triangles_shared.empty() || !edge_.triangles_only(a).empty() ||
+                                  (moves && !edge_.triangles_only(b).empty());
+    Box box;
+    if (changes_boundary) {
+        box.lo = box.hi = m.points[b];
+        const auto grow = [&](const Vec3& p) {
+            for (int i = 0; i < 3; ++i) {
+                box.lo[i] = std::min(box.lo[i], p[i]);
+                box.hi[i] = std::max(box.hi[i], p[i]);
+            }
+        };
+        if (moves) grow(choice.move.position);
+        const auto grow_by = [&](const std::vector<TriangleId>& triangles) {
+            for (TriangleId t : triangles)
+                for (VertexId x : m.triangles[t]) grow(m.points[x]);
+        };
+        grow_by(edge_.triangles_shared);
+        grow_by(edge_.triangles_only(a));
+        if (moves) grow_by(edge_.triangles_only(b));
+    }
+    result_.sequence.layer.push_back(layers_->record({&edge_.shared, &edge_.only(a), &edge_.only(b)},
+                                                     changes_boundary ? &box : nullptr, m.alive_vertices));
+}
+
 void Simplifier::apply(const Choice& choice) {
     const VertexId a = choice.move.removed, b = choice.move.kept;
     auto& m = mesh_;
@@ -433,6 +467,7 @@ void Simplifier::apply(const Choice& choice) {
                 new_neighbors.push_back(x);
             }
     ring_.insert(ring_.end(), new_neighbors.begin(), new_neighbors.end());
+    record_layer(choice);
     const auto erase_from = [](auto& list, auto value) {
         const auto it = std::find(list.begin(), list.end(), value);
         *it = list.back();

@@ -104,7 +104,9 @@ std::string text(double x) {
 // simplification parameter recorded (format/archive.h, spec/FORMAT.md).
 void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, const SimplifyOptions& options,
                                const SimplifyResult& result) {
-    const Progressive progressive = build_progressive(input, result.sequence);
+    // The splits in batches (progressive.h), which the archive codes compactly.
+    const Progressive progressive =
+        build_progressive(input, batch_collapses(result.sequence, static_cast<VertexId>(input.points.size())));
     ArchiveOptions archive;
     archive.input_name = args.input;
     archive.preview_tets = args.preview_tets;

@@ -35,10 +35,12 @@ std::string level_problem(const TetMesh& level, const Invariants& expected, Inte
     return "";
 }
 
-SimplifiedMesh simplify_and_build(const TetMesh& input, const SimplifyOptions& options) {
+SimplifiedMesh simplify_and_build(const TetMesh& input, const SimplifyOptions& options, SplitOrder order) {
     SimplifiedMesh s;
     s.result = simplify(input, options);
-    s.progressive = build_progressive(input, s.result.sequence);
+    s.progressive = build_progressive(input, order == SplitOrder::batched
+                                                 ? batch_collapses(s.result.sequence, static_cast<VertexId>(input.points.size()))
+                                                 : s.result.sequence);
     return s;
 }
 

@@ -26,7 +26,11 @@ struct SimplifiedMesh {
     SimplifyResult result;
     Progressive progressive;
 };
-SimplifiedMesh simplify_and_build(const TetMesh& input, const SimplifyOptions& options);
+// `batched`: the splits in batches, as archives hold them (batch_collapses()); else in the order
+// the simplifier collapsed.
+enum class SplitOrder { batched, performed };
+SimplifiedMesh simplify_and_build(const TetMesh& input, const SimplifyOptions& options,
+                                  SplitOrder order = SplitOrder::batched);
 
 // The tets of a level as a sorted list of input-id tets (corner order kept).
 std::vector<Tet> level_tets_in_input_ids(const Progressive& p, std::size_t level);

@@ -1,6 +1,7 @@
 // Every level the simplifier produces is a valid mesh homeomorphic to the input: no inverted
 // tet, no face in more than two tets, no boundary self-intersection, Euler characteristic and
-// number of boundary components unchanged.
+// number of boundary components unchanged. The levels are those an archive stores: the splits in
+// batches (batch_collapses()), which checks that reordering them keeps every level valid.
 #include "converters/converters.h"
 #include "mesh/topology.h"
 #include "tests/simplify/level_checks.h"

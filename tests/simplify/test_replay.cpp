@@ -21,7 +21,7 @@ std::vector<Tet> sorted(std::vector<Tet> tets) {
 }
 
 void check_prefix(const TetMesh& input, SimplifyOptions o) {
-    const auto full = test::simplify_and_build(input, o);
+    const auto full = test::simplify_and_build(input, o, test::SplitOrder::performed);
     const std::size_t k = full.result.sequence.collapses.size();
     REQUIRE(k > 4);
     for (std::size_t done : {k / 4, k / 2, k - 1}) {
