@@ -7,11 +7,13 @@ namespace ptet::codec {
 
 // A chunk starts with these four bytes, then the stream version.
 constexpr std::uint8_t kChunkMagic[4] = {'P', 'T', 'V', 'S'};
-// The writer writes stream 3; the reader reads 1 (values as deflated byte planes, input ids as
-// differences), 2 (values range coded, input ids as ranks among the free ones) and 3 (as 2, the
-// value differences shifted right by the trailing zero bits they share), and refuses any other
-// major version. A reader of minor m reads every minor <= m of its majors the same way.
-constexpr std::uint8_t kStreamMajor = 3;
+// The writer writes stream 4; the reader reads 1 (values as deflated byte planes, input ids as
+// differences), 2 (values range coded, input ids as ranks among the free ones), 3 (as 2, the
+// value differences shifted right by the trailing zero bits they share) and 4 (as 3, split
+// vertices coded in batches, and what only keeps the input's order in sections of its own), and
+// refuses any other major version. A reader of minor m reads every minor <= m of its majors the
+// same way.
+constexpr std::uint8_t kStreamMajor = 4;
 constexpr std::uint8_t kStreamMinor = 0;
 constexpr std::uint8_t kFirstStreamMajor = 1;
 
@@ -28,13 +30,19 @@ constexpr int kCheckpointOrigin = 9;
 
 // Sections of a chunk, in stream order. Each is a varint byte length and that many bytes.
 enum class Section : int {
-    heads = 0,          // range coded: per split the parent u, the tets it re-creates, v's input id
+    heads = 0,          // range coded: per split the parent u, the tets it re-creates (streams 1-3: v's input id)
     vertex_values = 1,  // the new vertex's value (and u's, midpoint): stream 1 deflated byte planes, 2 range coded
-    topology = 2,       // range coded: moved tets, re-created tets and their corner order
+    topology = 2,       // range coded: moved tets, re-created tets (streams 1-3: their order and corner order)
     cell_values = 3,    // cell-field values of the re-created tets, coded as section 1
     input_order = 4,    // range coded: input ids of the re-created tets
+    vertex_order = 5,   // stream 4, range coded: v's input id
+    tet_order = 6,      // stream 4, range coded: the order and corner order of the re-created tets
 };
-constexpr int kSectionCount = 5;
+constexpr int kSectionCount = 7;  // stream 4; streams 1 to 3 have the first five
+constexpr int section_count(int stream_major) { return stream_major >= 4 ? 7 : 5; }
+// Sections 0 and 2 of stream 4 are the connectivity alone; in streams 1 to 3 they also hold
+// what sections 5 and 6 hold in stream 4.
+constexpr int kBatchedStreamMajor = 4;
 
 // Value columns are coded either as float64 bit patterns or as integers on a uniform grid.
 enum class ValueCoding : std::uint8_t {

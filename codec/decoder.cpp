@@ -93,9 +93,10 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         first_tet + tets > static_cast<std::uint64_t>(kMaxElements)) {
         bad("chunk counts exceed the 2e9 element limit");
     }
-    const std::uint8_t* section[kSectionCount];
-    std::size_t section_size[kSectionCount];
-    for (int s = 0; s < kSectionCount; ++s) {
+    const bool batched = major >= kBatchedStreamMajor;
+    const std::uint8_t* section[kSectionCount] = {};
+    std::size_t section_size[kSectionCount] = {};
+    for (int s = 0; s < section_count(major); ++s) {
         const std::uint64_t n = in.varint();
         section[s] = in.take(n);
         section_size[s] = static_cast<std::size_t>(n);
@@ -129,20 +130,45 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     }
     {
         RangeDecoder rc(section[0], section_size[0]);
+        // Stream 4 codes v's input id in a section of its own, streams 1 to 3 in the heads.
+        RangeDecoder vertex_order_rc(section[5], section_size[5]);
+        RangeDecoder& ids_rc = batched ? vertex_order_rc : rc;
         HeadModels models;
         std::uint64_t total = 0;
+        std::uint64_t batch_left = 0, batch_vertices = 0;  // stream 4: splits still to come in the batch, vertices at its start
+        std::int64_t previous_u = -1;
         for (std::uint64_t j = 0; j < splits; ++j) {
             const std::uint64_t nv = static_cast<std::uint64_t>(state.vertex_count()) + j;
-            std::uint64_t back = 0, m = 0;
-            if (!models.parent.decode(rc, back) || back >= nv) bad("heads: split " + std::to_string(first_split + j) + ": parent outside the mesh");
-            if (!models.created.decode(rc, m) || m > kMaxTetsPerSplit || total + m > tets) {
-                bad("heads: split " + std::to_string(first_split + j) + ": impossible count of re-created tets");
+            const std::string at = "split " + std::to_string(first_split + j);
+            std::uint64_t m = 0;
+            if (batched) {
+                if (batch_left == 0) {
+                    std::uint64_t more = 0;
+                    if (!models.batch.decode(rc, more) || more >= splits - j) bad("heads: " + at + ": batch longer than the chunk");
+                    batch_left = more + 1;
+                    batch_vertices = nv;
+                    previous_u = -1;
+                }
+                std::uint64_t gap = 0;
+                if (!models.gap.decode(rc, gap) || gap >= batch_vertices ||
+                    static_cast<std::uint64_t>(previous_u + 1) + gap >= batch_vertices) {
+                    bad("heads: " + at + ": split vertex outside the mesh at the batch's start");
+                }
+                previous_u += static_cast<std::int64_t>(gap) + 1;
+                parent[j] = static_cast<VertexId>(previous_u);
+                --batch_left;
+            } else {
+                std::uint64_t back = 0;
+                if (!models.parent.decode(rc, back) || back >= nv) bad("heads: " + at + ": parent outside the mesh");
+                parent[j] = static_cast<VertexId>(nv - 1 - back);
             }
-            parent[j] = static_cast<VertexId>(nv - 1 - back);
+            if (!models.created.decode(rc, m) || m > kMaxTetsPerSplit || total + m > tets) {
+                bad("heads: " + at + ": impossible count of re-created tets");
+            }
             created_count[j] = static_cast<std::uint32_t>(m);
             total += m;
             std::uint64_t z = 0;
-            if (!models.input_vertex.decode(rc, z)) bad("heads: split " + std::to_string(first_split + j) + ": bad input vertex id");
+            if (!models.input_vertex.decode(ids_rc, z)) bad((batched ? "vertex order: " : "heads: ") + at + ": bad input vertex id");
             std::int64_t iv;
             if (v2) {
                 // A rank among the free ids, relative to the rank of u's id.
@@ -163,6 +189,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         }
         if (total != tets) bad("heads: the splits re-create " + std::to_string(total) + " tets, the header says " + std::to_string(tets));
         if (!rc.consumed_exactly()) bad("heads: section length does not match its content");
+        if (batched && !vertex_order_rc.consumed_exactly()) bad("vertex order: section length does not match its content");
     }
     const std::size_t rows_per_split = midpoint ? 2 : 1;
     Residuals vertex_res(major, section[1], section_size[1], splits * rows_per_split, W, W * rows_per_split,
@@ -186,6 +213,8 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
 
     RangeDecoder topo_rc(section[2], section_size[2]);
     RangeDecoder order_rc(section[4], section_size[4]);
+    RangeDecoder tet_order_rc(section[6], section_size[6]);
+    RangeDecoder& arrange_rc = batched ? tet_order_rc : topo_rc;  // the tets' order and corner order
     TopologyModels topo;
     OrderModels order;
     Star star;
@@ -273,8 +302,8 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                 const int left = static_cast<int>(remaining.size());
                 std::uint64_t digit;
                 if (left <= 16) {
-                    digit = topo.digit[std::min(left - 1, kPermutationContexts - 1)].decode(topo_rc);
-                } else if (!topo.long_digit.decode(topo_rc, digit)) {
+                    digit = topo.digit[std::min(left - 1, kPermutationContexts - 1)].decode(arrange_rc);
+                } else if (!topo.long_digit.decode(arrange_rc, digit)) {
                     digit = static_cast<std::uint64_t>(left);
                 }
                 if (digit >= static_cast<std::uint64_t>(left)) bad_split("tet order digit out of range");
@@ -284,7 +313,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             new_tets.clear();
             for (int i = 0; i < m; ++i) {
                 const Tet canonical = canonical_corners(state, u, v, ordered[i][0], ordered[i][1]);
-                const std::uint32_t symbol = topo.corner_order[orientation_context(state, canonical)].decode(topo_rc);
+                const std::uint32_t symbol = topo.corner_order[orientation_context(state, canonical)].decode(arrange_rc);
                 if (symbol >= 24) bad_split("corner order out of range");
                 Tet t;
                 for (int c = 0; c < 4; ++c) t[c] = canonical[kCornerOrders[symbol][c]];
@@ -347,6 +376,9 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     if (!cell_res.consistent(whole)) bad("cell values: section length does not match its content");
     if (state.topology && (topo_rc.overran() || (whole && !topo_rc.consumed_exactly()))) {
         bad("topology: section length does not match its content");
+    }
+    if (batched && state.topology && (tet_order_rc.overran() || (whole && !tet_order_rc.consumed_exactly()))) {
+        bad("tet order: section length does not match its content");
     }
     if (want_order && (order_rc.overran() || (whole && !order_rc.consumed_exactly()))) {
         bad("input order: section length does not match its content");

@@ -19,7 +19,7 @@ std::size_t cell_width_of(const TetMesh& mesh) {
 
 [[noreturn]] void contract(const std::string& what) { throw std::logic_error("vsplit encoder: " + what); }
 
-// A stream 3 value section: the differences are gathered, then coded after one shift per model,
+// A stream 3 (and 4) value section: the differences are gathered, then coded after one shift per model,
 // the trailing zero bits all of the chunk's differences of that model share (29 for values
 // that were float32, whose low mantissa bits are zero).
 class ValueSectionWriter {
@@ -172,7 +172,8 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     const std::size_t W = vertex_width_, Wc = cell_width_;
     const bool midpoint = kept_vertex_changes(p_.placement);
 
-    RangeEncoder heads_rc, topo_rc, order_rc;
+    // Sections 0, 2, 4, 5 and 6 (section 6: the tets' order and corner order).
+    RangeEncoder heads_rc, topo_rc, order_rc, vertex_order_rc, arrange_rc;
     HeadModels heads;
     ValueSectionWriter values(W * (midpoint ? 2 : 1)), cells(Wc);
     TopologyModels topo;
@@ -191,15 +192,29 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     std::vector<char> moved, coded;
     std::vector<double> row(W), u_row(W);
 
+    std::size_t batch_end = k0;  // the batch of the split being coded ends before this split
+    VertexId previous_u = -1;
     for (std::size_t k = k0; k < end_split; ++k) {
         const VertexId nv = p_.base_vertices + static_cast<VertexId>(k);
         const VertexId v = nv;
         const VertexId u = p_.split_parent[k];
         const TetId t_begin = p_.level_tets[k], t_end = p_.level_tets[k + 1];
         if (u < 0 || u >= nv || t_end < t_begin) contract("split " + std::to_string(k) + " is malformed");
-        heads.parent.encode(heads_rc, static_cast<std::uint64_t>(nv - 1 - u));
+        if (k == batch_end) {
+            // A batch: the longest run of splits from here whose parents increase and all exist
+            // at its first split (batch_collapses() orders each layer so).
+            batch_end = k + 1;
+            while (batch_end < end_split && p_.split_parent[batch_end] > p_.split_parent[batch_end - 1] &&
+                   p_.split_parent[batch_end] < nv) {
+                ++batch_end;
+            }
+            heads.batch.encode(heads_rc, static_cast<std::uint64_t>(batch_end - k - 1));
+            previous_u = -1;
+        }
+        heads.gap.encode(heads_rc, static_cast<std::uint64_t>(u - previous_u - 1));
+        previous_u = u;
         heads.created.encode(heads_rc, static_cast<std::uint64_t>(t_end - t_begin));
-        heads.input_vertex.encode(heads_rc, rank_residual(state.free_vertex_ids, p_.input_vertex[v], state.input_vertex[u]));
+        heads.input_vertex.encode(vertex_order_rc, rank_residual(state.free_vertex_ids, p_.input_vertex[v], state.input_vertex[u]));
         state.free_vertex_ids.take(static_cast<std::size_t>(p_.input_vertex[v]));
         state.input_vertex.push_back(p_.input_vertex[v]);
 
@@ -324,9 +339,9 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
             const int digit = static_cast<int>(std::find(remaining.begin(), remaining.end(), j) - remaining.begin());
             const int left = static_cast<int>(remaining.size());
             if (left <= 16) {
-                topo.digit[std::min(left - 1, kPermutationContexts - 1)].encode(topo_rc, static_cast<std::uint32_t>(digit));
+                topo.digit[std::min(left - 1, kPermutationContexts - 1)].encode(arrange_rc, static_cast<std::uint32_t>(digit));
             } else {
-                topo.long_digit.encode(topo_rc, static_cast<std::uint64_t>(digit));
+                topo.long_digit.encode(arrange_rc, static_cast<std::uint64_t>(digit));
             }
             remaining.erase(remaining.begin() + digit);
         }
@@ -337,7 +352,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
             const Tet canonical = canonical_corners(state, u, v, created[j].a, created[j].b);
             const int symbol = corner_order_symbol(canonical, t);
             if (symbol < 0) contract("re-created tet of split " + std::to_string(k) + " has repeated corners");
-            topo.corner_order[orientation_context(state, canonical)].encode(topo_rc, static_cast<std::uint32_t>(symbol));
+            topo.corner_order[orientation_context(state, canonical)].encode(arrange_rc, static_cast<std::uint32_t>(symbol));
             new_tets.push_back(t);
         }
 
@@ -393,6 +408,8 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     sections[static_cast<int>(Section::topology)] = topo_rc.finish();
     sections[static_cast<int>(Section::cell_values)] = cells.finish();
     sections[static_cast<int>(Section::input_order)] = order_rc.finish();
+    sections[static_cast<int>(Section::vertex_order)] = vertex_order_rc.finish();
+    sections[static_cast<int>(Section::tet_order)] = arrange_rc.finish();
 
     std::vector<std::uint8_t> out(std::begin(kChunkMagic), std::end(kChunkMagic));
     out.push_back(kStreamMajor);

@@ -10,9 +10,11 @@
 namespace ptet::codec {
 
 struct HeadModels {
-    UIntModel parent;        // vertices - 1 - u
+    UIntModel parent;        // streams 1-3: vertices - 1 - u
+    UIntModel batch;         // stream 4: splits in the batch - 1
+    UIntModel gap;           // stream 4: u - the previous u of the batch - 1 (the first: u itself)
     UIntModel created;       // tets the split re-creates
-    UIntModel input_vertex;  // zigzag(input id of v - input id of u); streams 2 and 3: of their ranks
+    UIntModel input_vertex;  // zigzag(input id of v - input id of u); streams 2 to 4: of their ranks (stream 4: section 5)
 };
 
 // Stream 2 and 3 value sections: one UInt per value column and row kind, for the zigzagged residual

@@ -14,9 +14,9 @@
 
 namespace ptet {
 
-// The writer writes format 3.0 (vsplit stream 3); the reader reads majors 1 to 3 and refuses
+// The writer writes format 4.0 (vsplit stream 4); the reader reads majors 1 to 4 and refuses
 // any other. Newer minors are read for what this reader knows.
-constexpr int kArchiveFormatMajor = 3;
+constexpr int kArchiveFormatMajor = 4;
 constexpr int kArchiveFormatMinor = 0;
 constexpr int kFirstArchiveFormatMajor = 1;
 

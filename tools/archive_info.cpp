@@ -25,9 +25,13 @@ std::string fixed(double x, int digits = 2) {
     return buf;
 }
 
+// The chunk headers, then the chunk sections in stream order (codec_constants.h); archives before
+// format 4.0 have the first six.
 const char* const kSectionNames[] = {"headers", "heads (split vertex, counts)", "vertex values", "topology",
-                                     "cell values", "input order"};
-const char* const kSectionKeys[] = {"headers", "heads", "vertex_values", "topology", "cell_values", "input_order"};
+                                     "cell values", "input order (tets)", "vertex order", "tet order (corner order)"};
+const char* const kSectionKeys[] = {"headers", "heads", "vertex_values", "topology", "cell_values", "input_order",
+                                    "vertex_order", "tet_order"};
+constexpr std::size_t kSectionRows = sizeof kSectionKeys / sizeof kSectionKeys[0];
 
 }  // namespace
 
@@ -38,9 +42,12 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     const ArchiveSummary s = archive.summary();
     const double splits = static_cast<double>(s.levels - 1);
     const auto section = [&](std::size_t i) { return i < s.vsplit_section_bytes.size() ? s.vsplit_section_bytes[i] : 0; };
-    // Connectivity of the vsplit stream: heads and topology sections, in bits per new vertex.
+    // Connectivity of the vsplit stream: heads and topology sections, in bits per new vertex. What
+    // keeps the input's order: the input order, vertex order and tet order sections (before
+    // format 4.0 the vertex and tet order were part of the heads and the topology).
     const double connectivity_bits = splits > 0 ? 8.0 * static_cast<double>(section(1) + section(3)) / splits : 0;
-    const double order_bits = splits > 0 ? 8.0 * static_cast<double>(section(5)) / splits : 0;
+    const double order_bits = splits > 0 ? 8.0 * static_cast<double>(section(5) + section(6) + section(7)) / splits : 0;
+    const std::size_t rows = std::min(kSectionRows, std::max<std::size_t>(6, s.vsplit_section_bytes.size()));
     const LevelInfo base = archive.level_info(0);
     if (json) {
         out << "{\"file\": " << json_quoted(path) << ", \"format\": \"ptet-archive\", \"format_version\": [" << s.version_major
@@ -62,7 +69,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         out << "}, \"bytes\": {\"file\": " << s.file_bytes << ", \"base\": " << s.base_bytes << ", \"vsplits\": " << s.vsplit_bytes
             << ", \"checkpoints\": " << s.checkpoint_bytes << ", \"index\": " << s.index_bytes << ", \"preview\": " << s.preview_bytes
             << ", \"hdf5_metadata\": " << s.metadata_bytes << ", \"vsplit_sections\": {";
-        for (std::size_t i = 0; i < 6; ++i) out << (i ? ", " : "") << "\"" << kSectionKeys[i] << "\": " << section(i);
+        for (std::size_t i = 0; i < rows; ++i) out << (i ? ", " : "") << "\"" << kSectionKeys[i] << "\": " << section(i);
         out << "}}, \"bits_per_split\": {\"connectivity\": " << fixed(connectivity_bits) << ", \"input_order\": " << fixed(order_bits)
             << "}, \"base_volume_change\": " << fixed(base.volume_change, 6) << "}\n";
         return kExitOk;
@@ -96,15 +103,16 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     out << "\nbytes: " << s.file_bytes << "\n"
         << "  base mesh    " << s.base_bytes << " (" << percent(s.base_bytes, s.file_bytes) << ")\n"
         << "  vsplits      " << s.vsplit_bytes << " (" << percent(s.vsplit_bytes, s.file_bytes) << ")\n";
-    for (std::size_t i = 0; i < 6; ++i) {
+    for (std::size_t i = 0; i < rows; ++i) {
         out << "    " << kSectionNames[i] << ": " << section(i) << " (" << percent(section(i), s.file_bytes) << ")\n";
     }
     out << "  checkpoints  " << s.checkpoint_bytes << " (" << percent(s.checkpoint_bytes, s.file_bytes) << ")\n"
         << "  level index  " << s.index_bytes << " (" << percent(s.index_bytes, s.file_bytes) << ")\n"
         << "  preview      " << s.preview_bytes << " (" << percent(s.preview_bytes, s.file_bytes) << ")\n"
         << "  HDF5 metadata " << s.metadata_bytes << " (" << percent(s.metadata_bytes, s.file_bytes) << ")\n"
-        << "connectivity: " << fixed(connectivity_bits) << " bits per split (heads + topology); input order "
-        << fixed(order_bits) << " bits per split\n";
+        << "connectivity: " << fixed(connectivity_bits) << " bits per split (heads + topology"
+        << (s.version_major < 4 ? ", with the vertex and tet order" : "") << "); input order " << fixed(order_bits)
+        << " bits per split\n";
     return kExitOk;
 }
 

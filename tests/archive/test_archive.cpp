@@ -1,6 +1,7 @@
 // Round trips through the archive: every level, the input order, determinism, quantization,
 // the VTK preview.
 #include "format/archive.h"
+#include "simplify/simplify.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
 
@@ -227,4 +228,31 @@ TEST_CASE("values that were float32 round trip exactly and cost far less than fu
         bytes[i] = archive.summary().vsplit_section_bytes.at(2);  // vertex values
     }
     CHECK(bytes[1] < bytes[0] * 3 / 4);
+}
+
+TEST_CASE("batched splits decode to the same levels and code their split vertices in fewer bytes", "[archive]") {
+    const TetMesh input = test::fielded_cube(12);
+    SimplifyOptions options;
+    options.keep_ratio = 0.05;
+    const SimplifyResult r = simplify(input, options);
+    test::ScratchDir dir("archive");
+    std::uint64_t heads[2] = {0, 0};
+    for (int batched = 0; batched < 2; ++batched) {
+        const Progressive p = build_progressive(
+            input, batched ? batch_collapses(r.sequence, static_cast<VertexId>(input.points.size())) : r.sequence);
+        const std::string path = dir.file("b" + std::to_string(batched) + ".ptet.h5");
+        write_archive(path, p, small_chunks(200));
+        const Archive archive = open_archive(path);
+        INFO((batched ? "batched" : "in the simplifier's order"));
+        REQUIRE(archive.levels() == p.finest_level() + 1);
+        for (std::size_t level = 0; level <= p.finest_level(); level += 37) {
+            INFO("level " << level);
+            CHECK(first_difference(archive.extract_renumbered(level), extract_level(p, level)) == "");
+        }
+        CHECK(first_difference(archive.extract(archive.finest_level()), input) == "");
+        CHECK(archive.verify(&input).ok());
+        heads[batched] = archive.summary().vsplit_section_bytes.at(1);  // section 0, heads
+    }
+    INFO("heads: " << heads[0] << " bytes in the simplifier's order, " << heads[1] << " batched");
+    CHECK(heads[1] < heads[0] * 9 / 10);
 }

@@ -104,16 +104,16 @@ TEST_CASE("a chunk of another stream major version is refused", "[archive][damag
     // A chunk the archive says is of an older stream than it is.
     codec::ChunkExpect old = codec::whole_stream_expect(p);
     codec::ReplayState t = start;
-    for (std::uint8_t major : {1, 2}) {
+    for (std::uint8_t major : {1, 2, 3}) {
         old.stream_major = major;
         t = start;
         CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, old, t, p.splits(), "chunk"),
                           Catch::Contains("archive of stream " + std::to_string(major) + ".x"));
     }
-    chunk[4] = 4;
+    chunk[4] = 5;
     t = start;
     CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, codec::whole_stream_expect(p), t, p.splits(), "chunk"),
-                      Catch::Contains("version 4.0"));
+                      Catch::Contains("version 5.0"));
     chunk[4] = 0;
     t = start;
     CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, codec::whole_stream_expect(p), t, p.splits(), "chunk"),
@@ -224,9 +224,9 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
                 H5Gclose(g);
             };
         };
-        const std::string major = modify("v4.ptet.h5", set_version(4, 0));
-        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 4.0"));
-        const std::string minor = modify("v3_9.ptet.h5", set_version(3, 9));
+        const std::string major = modify("v5.ptet.h5", set_version(5, 0));
+        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 5.0"));
+        const std::string minor = modify("v4_9.ptet.h5", set_version(4, 9));
         const Archive a = open_archive(minor);
         CHECK(identical(a.extract(a.finest_level()), restore_input(p)));
         // Format n names stream-n chunks (and format 1 an i32 /base/tets): a file relabelled
@@ -235,6 +235,8 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         CHECK_THROWS_AS(open_archive(older).extract(a.finest_level()), Error);
         const std::string v2 = modify("v2_0.ptet.h5", set_version(2, 0));
         CHECK_THROWS_WITH(open_archive(v2).extract(a.finest_level()), Catch::Contains("archive of stream 2.x"));
+        const std::string v3 = modify("v3_0.ptet.h5", set_version(3, 0));
+        CHECK_THROWS_WITH(open_archive(v3).extract(a.finest_level()), Catch::Contains("archive of stream 3.x"));
     }
     SECTION("a file that is no archive") {
         test::write_text(dir.file("text.ptet.h5"), "not hdf5 at all");

@@ -1,6 +1,6 @@
 // Golden archives, kept forever (STYLE.md 9): each format version's file must still decode
 // to its mesh. tests/data/golden/cube2-{endpoint,midpoint}-vN.ptet.h5 are format N.0 archives
-// (N = 1, 2, 3) of fielded_cube(2) after the collapses below; the hidden test case "[.golden-writer]" made them once, each with the writer
+// (N = 1, 2, 3, 4) of fielded_cube(2) after the collapses below; the hidden test case "[.golden-writer]" made them once, each with the writer
 // of its version. Never regenerate a frozen file: add new ones instead.
 #include "format/archive.h"
 #include "tests/archive/archive_fixtures.h"
@@ -84,6 +84,10 @@ TEST_CASE("golden archives of format 2.0 still decode to their meshes", "[archiv
 
 TEST_CASE("golden archives of format 3.0 still decode to their meshes", "[archive][golden]") {
     check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 3);
+}
+
+TEST_CASE("golden archives of format 4.0 still decode to their meshes", "[archive][golden]") {
+    check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 4);
 }
 
 TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]") {
