@@ -265,8 +265,8 @@ MethodRun run_ptet(const Config& config, double reduction, long long target, con
             SimplifyResult result = simplify(input, options);
             const Stopwatch build_clock;
             // As `ptet simplify` builds it for an archive: the splits in batches.
-            const Progressive progressive =
-                build_progressive(input, batch_collapses(result.sequence, static_cast<VertexId>(input.points.size())));
+            const auto vertices = static_cast<VertexId>(input.points.size());
+            const Progressive progressive = build_progressive(input, batch_collapses(std::move(result.sequence), vertices));
             r.build_ms = build_clock.ms();
             r.ms = clock.ms();
             r.memory.rss_peak = static_cast<double>(peak_rss_bytes());

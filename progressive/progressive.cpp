@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 
 namespace ptet {
 
@@ -215,20 +216,23 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     return p;
 }
 
-CollapseSequence batch_collapses(const CollapseSequence& sequence, VertexId vertices) {
+CollapseSequence batch_collapses(CollapseSequence sequence, VertexId vertices) {
     const std::size_t k_total = sequence.collapses.size();
     if (sequence.layer.empty()) return sequence;
     const auto bad = [](const std::string& what) { throw std::logic_error("batch_collapses: " + what); };
     if (sequence.layer.size() != k_total) bad("expected one layer per collapse");
-    const std::size_t width = kept_vertex_changes(sequence.placement) ? sequence.kept_values.size() / std::max<std::size_t>(1, k_total) : 0;
+    if (k_total >= std::numeric_limits<std::uint32_t>::max()) bad("too many collapses");
 
     // The collapses of each layer, in collapse order (a counting sort by layer).
     const std::uint32_t top = *std::max_element(sequence.layer.begin(), sequence.layer.end());
-    std::vector<std::size_t> begin(static_cast<std::size_t>(top) + 2, 0);
+    std::vector<std::uint32_t> begin(static_cast<std::size_t>(top) + 2, 0);
     for (std::uint32_t l : sequence.layer) ++begin[l + 1];
     for (std::size_t l = 0; l + 1 < begin.size(); ++l) begin[l + 1] += begin[l];
-    std::vector<std::size_t> by_layer(k_total), fill(begin.begin(), begin.end() - 1);
-    for (std::size_t c = 0; c < k_total; ++c) by_layer[fill[sequence.layer[c]]++] = c;
+    std::vector<std::uint32_t> order(k_total);  // collapse indices by layer, then the batched order
+    {
+        std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+        for (std::size_t c = 0; c < k_total; ++c) order[fill[sequence.layer[c]]++] = static_cast<std::uint32_t>(c);
+    }
 
     // Progressive ids as build_progressive() gives them: base vertices in input order, then the
     // removed vertices in split order, which is built here layer by layer from the top.
@@ -239,37 +243,37 @@ CollapseSequence batch_collapses(const CollapseSequence& sequence, VertexId vert
     }
     VertexId next = 0;
     for (auto& x : id) x = x == 0 ? next++ : -1;
-    std::vector<std::size_t> split_order;  // collapse indices, finest last
-    split_order.reserve(k_total);
+    const auto kept_id = [&](std::uint32_t c) { return id[sequence.collapses[c].kept]; };
     for (std::size_t l = begin.size() - 1; l-- > 0;) {
-        const auto first = by_layer.begin() + static_cast<std::ptrdiff_t>(begin[l]);
-        const auto last = by_layer.begin() + static_cast<std::ptrdiff_t>(begin[l + 1]);
+        const auto first = order.begin() + begin[l], last = order.begin() + begin[l + 1];
         for (auto it = first; it != last; ++it) {
             const VertexId kept = sequence.collapses[*it].kept;
             if (kept < 0 || kept >= vertices || id[kept] < 0) bad("a collapse's kept vertex is removed in its layer or below");
         }
-        std::sort(first, last, [&](std::size_t x, std::size_t y) { return id[sequence.collapses[x].kept] < id[sequence.collapses[y].kept]; });
+        std::sort(first, last, [&](std::uint32_t x, std::uint32_t y) { return kept_id(x) < kept_id(y); });
         for (auto it = first; it != last; ++it) {
-            if (it != first && id[sequence.collapses[*it].kept] == id[sequence.collapses[*(it - 1)].kept]) {
-                bad("two collapses of one layer keep the same vertex");
-            }
+            if (it != first && kept_id(*it) == kept_id(*(it - 1))) bad("two collapses of one layer keep the same vertex");
             id[sequence.collapses[*it].removed] = next++;
-            split_order.push_back(*it);
         }
     }
+    // `order` now holds the layers in increasing order, each in split order: reversing each layer
+    // gives the collapse order.
+    for (std::size_t l = 0; l + 1 < begin.size(); ++l) std::reverse(order.begin() + begin[l], order.begin() + begin[l + 1]);
 
-    CollapseSequence out;
-    out.placement = sequence.placement;
-    out.collapses.reserve(k_total);
-    out.layer.reserve(k_total);
-    out.kept_values.reserve(sequence.kept_values.size());
-    for (auto it = split_order.rbegin(); it != split_order.rend(); ++it) {
-        out.collapses.push_back(sequence.collapses[*it]);
-        out.layer.push_back(sequence.layer[*it]);
-        const auto values = sequence.kept_values.begin() + static_cast<std::ptrdiff_t>(*it * width);
-        out.kept_values.insert(out.kept_values.end(), values, values + static_cast<std::ptrdiff_t>(width));
-    }
-    return out;
+    // Each array permuted in turn, the old one freed before the next is made.
+    const auto permuted = [&](auto& values, std::size_t width) {
+        std::remove_reference_t<decltype(values)> out;
+        out.reserve(values.size());
+        for (std::uint32_t c : order) {
+            const auto from = values.begin() + static_cast<std::ptrdiff_t>(c * width);
+            out.insert(out.end(), from, from + static_cast<std::ptrdiff_t>(width));
+        }
+        values.swap(out);
+    };
+    permuted(sequence.collapses, 1);
+    permuted(sequence.layer, 1);
+    if (kept_vertex_changes(sequence.placement) && k_total > 0) permuted(sequence.kept_values, sequence.kept_values.size() / k_total);
+    return sequence;
 }
 
 TetMesh extract_level(const Progressive& p, std::size_t level) {

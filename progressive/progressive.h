@@ -64,8 +64,10 @@ struct CollapseSequence {
 // splits of one layer come with their split vertices in increasing id (a batch, which the archive
 // codes as gaps). The input and the coarsest mesh are the same as those of `sequence`, and every
 // level is valid when every level of `sequence` is (split_layers.h says why). Without layers,
-// `sequence` as it is. Throws std::logic_error if the layers contradict the collapses.
-CollapseSequence batch_collapses(const CollapseSequence& sequence, VertexId vertices);
+// `sequence` as it is. Throws std::logic_error if the layers contradict the collapses. Pass the
+// sequence with std::move when it is not needed after: it is reordered in place, one array at a
+// time.
+CollapseSequence batch_collapses(CollapseSequence sequence, VertexId vertices);
 
 // Doubles per vertex value: 3 coordinates and every point-field component.
 std::size_t vertex_value_size(const TetMesh& mesh);

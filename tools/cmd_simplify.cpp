@@ -101,12 +101,12 @@ std::string text(double x) {
 }
 
 // The archive output (`-o NAME.ptet.h5`): every level of the progressive mesh, with every
-// simplification parameter recorded (format/archive.h, spec/FORMAT.md).
+// simplification parameter recorded (format/archive.h, spec/FORMAT.md). Takes over the
+// collapses, reordered into batches (progressive.h), which the archive codes compactly.
 void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, const SimplifyOptions& options,
-                               const SimplifyResult& result) {
-    // The splits in batches (progressive.h), which the archive codes compactly.
-    const Progressive progressive =
-        build_progressive(input, batch_collapses(result.sequence, static_cast<VertexId>(input.points.size())));
+                               SimplifyResult& result) {
+    const auto vertices = static_cast<VertexId>(input.points.size());
+    const Progressive progressive = build_progressive(input, batch_collapses(std::move(result.sequence), vertices));
     ArchiveOptions archive;
     archive.input_name = args.input;
     archive.preview_tets = args.preview_tets;

@@ -40,7 +40,7 @@ SimplifiedMesh simplify_and_build(const TetMesh& input, const SimplifyOptions& o
     s.result = simplify(input, options);
     s.progressive = build_progressive(input, order == SplitOrder::batched
                                                  ? batch_collapses(s.result.sequence, static_cast<VertexId>(input.points.size()))
-                                                 : s.result.sequence);
+                                                 : s.result.sequence);  // the sequence stays for the tests
     return s;
 }
 
