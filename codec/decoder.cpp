@@ -139,12 +139,12 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         std::int64_t previous_u = -1;
         for (std::uint64_t j = 0; j < splits; ++j) {
             const std::uint64_t nv = static_cast<std::uint64_t>(state.vertex_count()) + j;
-            const std::string at = "split " + std::to_string(first_split + j);
+            const auto at = [&] { return "split " + std::to_string(first_split + j); };  // for messages only
             std::uint64_t m = 0;
             if (batched) {
                 if (batch_left == 0) {
                     std::uint64_t more = 0;
-                    if (!models.batch.decode(rc, more) || more >= splits - j) bad("heads: " + at + ": batch longer than the chunk");
+                    if (!models.batch.decode(rc, more) || more >= splits - j) bad("heads: " + at() + ": batch longer than the chunk");
                     batch_left = more + 1;
                     batch_vertices = nv;
                     previous_u = -1;
@@ -152,37 +152,37 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                 std::uint64_t gap = 0;
                 if (!models.gap.decode(rc, gap) || gap >= batch_vertices ||
                     static_cast<std::uint64_t>(previous_u + 1) + gap >= batch_vertices) {
-                    bad("heads: " + at + ": split vertex outside the mesh at the batch's start");
+                    bad("heads: " + at() + ": split vertex outside the mesh at the batch's start");
                 }
                 previous_u += static_cast<std::int64_t>(gap) + 1;
                 parent[j] = static_cast<VertexId>(previous_u);
                 --batch_left;
             } else {
                 std::uint64_t back = 0;
-                if (!models.parent.decode(rc, back) || back >= nv) bad("heads: " + at + ": parent outside the mesh");
+                if (!models.parent.decode(rc, back) || back >= nv) bad("heads: " + at() + ": parent outside the mesh");
                 parent[j] = static_cast<VertexId>(nv - 1 - back);
             }
             if (!models.created.decode(rc, m) || m > kMaxTetsPerSplit || total + m > tets) {
-                bad("heads: " + at + ": impossible count of re-created tets");
+                bad("heads: " + at() + ": impossible count of re-created tets");
             }
             created_count[j] = static_cast<std::uint32_t>(m);
             total += m;
             std::uint64_t z = 0;
-            if (!models.input_vertex.decode(ids_rc, z)) bad((batched ? "vertex order: " : "heads: ") + at + ": bad input vertex id");
+            if (!models.input_vertex.decode(ids_rc, z)) bad((batched ? "vertex order: " : "heads: ") + at() + ": bad input vertex id");
             std::int64_t iv;
             if (v2) {
                 // A rank among the free ids, relative to the rank of u's id.
                 auto& free = state.free_vertex_ids;
                 const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(state.input_vertex[parent[j]]))) + unzigzag(z);
                 if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) {
-                    bad("heads: split " + std::to_string(first_split + j) + ": input vertex rank out of range");
+                    bad((batched ? "vertex order: " : "heads: ") + at() + ": input vertex rank out of range");
                 }
                 iv = static_cast<std::int64_t>(free.select(static_cast<std::size_t>(rank)));
                 free.take(static_cast<std::size_t>(iv));
             } else {
                 iv = state.input_vertex[parent[j]] + unzigzag(z);
                 if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) {
-                    bad("heads: split " + std::to_string(first_split + j) + ": input vertex id out of range");
+                    bad("heads: " + at() + ": input vertex id out of range");
                 }
             }
             state.input_vertex.push_back(static_cast<VertexId>(iv));
