@@ -62,12 +62,7 @@ Box bounding_box(const std::vector<Vec3>& points) {
     Box box;
     if (points.empty()) return box;
     box.lo = box.hi = points[0];
-    for (const auto& p : points) {
-        for (int k = 0; k < 3; ++k) {
-            box.lo[k] = std::min(box.lo[k], p[k]);
-            box.hi[k] = std::max(box.hi[k], p[k]);
-        }
-    }
+    for (const auto& p : points) box.include(p);
     return box;
 }
 

@@ -3,6 +3,7 @@
 // exact predicates in predicates.h; these are the measured quantities.
 #include "mesh/tet_mesh.h"
 
+#include <algorithm>
 #include <array>
 
 namespace ptet {
@@ -37,6 +38,13 @@ inline Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { retur
 struct Box {
     Vec3 lo{0, 0, 0}, hi{0, 0, 0};
     double diagonal() const;
+    // Grows to hold p.
+    void include(const Vec3& p) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], p[k]);
+            hi[k] = std::max(hi[k], p[k]);
+        }
+    }
 };
 Box bounding_box(const std::vector<Vec3>& points);
 

@@ -7,11 +7,7 @@ namespace ptet {
 
 Box triangle_box(const std::vector<Vec3>& points, const Triangle& t) {
     Box b{points[t[0]], points[t[0]]};
-    for (int i = 1; i < 3; ++i)
-        for (int k = 0; k < 3; ++k) {
-            b.lo[k] = std::min(b.lo[k], points[t[i]][k]);
-            b.hi[k] = std::max(b.hi[k], points[t[i]][k]);
-        }
+    for (int i = 1; i < 3; ++i) b.include(points[t[i]]);
     return b;
 }
 
