@@ -140,14 +140,15 @@ public:
     Simplifier(TetMesh&& input, const SimplifyOptions& options)
         : options_(options),
           mesh_(adopt_points_and_tets(std::move(input.points), std::move(input.tets))),
-          cost_(cost_while_deriving(mesh_, input.point_fields, options)) {
+          cost_(cost_while_deriving(mesh_, input.point_fields, options)),
+          layers_(mesh_.tets.size(), static_cast<VertexId>(mesh_.points.size()), bounding_box(mesh_.points),
+                  mesh_.triangles.size()) {
         const std::size_t n = mesh_.points.size();
         merged_at_.assign(n, 0);
         touched_at_.assign(n, 0);
         mark_.assign(n, 0);
         refused_partners_.resize(n);
         grid_.build(mesh_.points, mesh_.triangles, mesh_.triangle_alive);
-        layers_.emplace(mesh_.tets.size(), static_cast<VertexId>(n), bounding_box(mesh_.points), mesh_.triangles.size());
         if (kept_vertex_changes(options.placement)) {
             value_width_ = vertex_value_size(input) - 3;
             cost_column_.assign(value_width_, -1);
@@ -233,6 +234,7 @@ private:
     const SimplifyOptions& options_;
     WorkingMesh mesh_;
     CollapseCost cost_;
+    SplitLayers layers_;  // built from the derived mesh, after the cost
     BoundaryGrid grid_;
     LinkCondition link_;
     BoundaryCheck boundary_check_;
@@ -268,7 +270,6 @@ private:
     std::vector<int> cost_column_;    // per column: its place among the cost's values, or -1
     std::size_t other_width_ = 0;
     std::vector<double> other_values_;
-    std::optional<SplitLayers> layers_;
     SimplifyResult result_;
 };
 
@@ -422,22 +423,16 @@ void Simplifier::record_layer(const Choice& choice) {
     Box box;
     if (changes_boundary) {
         box.lo = box.hi = m.points[b];
-        const auto grow = [&](const Vec3& p) {
-            for (int i = 0; i < 3; ++i) {
-                box.lo[i] = std::min(box.lo[i], p[i]);
-                box.hi[i] = std::max(box.hi[i], p[i]);
-            }
-        };
-        if (moves) grow(choice.move.position);
+        if (moves) box.include(choice.move.position);
         const auto grow_by = [&](const std::vector<TriangleId>& triangles) {
             for (TriangleId t : triangles)
-                for (VertexId x : m.triangles[t]) grow(m.points[x]);
+                for (VertexId x : m.triangles[t]) box.include(m.points[x]);
         };
         grow_by(edge_.triangles_shared);
         grow_by(edge_.triangles_only(a));
         if (moves) grow_by(edge_.triangles_only(b));
     }
-    result_.sequence.layer.push_back(layers_->record({&edge_.shared, &edge_.only(a), &edge_.only(b)},
+    result_.sequence.layer.push_back(layers_.record({&edge_.shared, &edge_.only(a), &edge_.only(b)},
                                                      changes_boundary ? &box : nullptr, m.alive_vertices));
 }
 

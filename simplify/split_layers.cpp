@@ -47,19 +47,12 @@ std::uint32_t SplitLayers::record(const std::vector<const std::vector<TetId>*>& 
     std::uint32_t layer = epoch_first_;
     for (const auto* tets : touched)
         for (TetId t : *tets) layer = std::max(layer, tet_layer_[t] + 1);
-    int lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
-    if (boundary) {
-        cell_range(*boundary, lo, hi);
-        for (int z = lo[2]; z <= hi[2]; ++z)
-            for (int y = lo[1]; y <= hi[1]; ++y)
-                for (int x = lo[0]; x <= hi[0]; ++x)
-                    layer = std::max(layer, cell_layer_[(static_cast<std::size_t>(z) * cells_[1] + y) * cells_[0] + x] + 1);
-    }
+    int lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};  // no cells
+    if (boundary) cell_range(*boundary, lo, hi);
+    for_each_cell(lo, hi, [&](std::uint32_t& cell) { layer = std::max(layer, cell + 1); });
     for (const auto* tets : touched)
         for (TetId t : *tets) tet_layer_[t] = layer;
-    for (int z = lo[2]; z <= hi[2]; ++z)
-        for (int y = lo[1]; y <= hi[1]; ++y)
-            for (int x = lo[0]; x <= hi[0]; ++x) cell_layer_[(static_cast<std::size_t>(z) * cells_[1] + y) * cells_[0] + x] = layer;
+    for_each_cell(lo, hi, [&](std::uint32_t& cell) { cell = layer; });
     top_ = std::max(top_, layer);
     return layer;
 }

@@ -42,6 +42,12 @@ public:
 
 private:
     void cell_range(const Box& b, int lo[3], int hi[3]) const;
+    template <class F>
+    void for_each_cell(const int lo[3], const int hi[3], F f) {
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x) f(cell_layer_[(static_cast<std::size_t>(z) * cells_[1] + y) * cells_[0] + x]);
+    }
 
     std::vector<std::uint32_t> tet_layer_;
     std::uint32_t epoch_first_ = 1;  // the lowest layer of the current epoch

@@ -29,9 +29,10 @@ ArchiveOptions small_chunks(std::size_t splits_per_chunk) {
     return o;
 }
 
-void check_every_level(const Archive& archive, const Progressive& p) {
+// Levels 0, `step`, 2 `step`, ... (all by default).
+void check_every_level(const Archive& archive, const Progressive& p, std::size_t step = 1) {
     REQUIRE(archive.levels() == p.finest_level() + 1);
-    for (std::size_t level = 0; level <= p.finest_level(); ++level) {
+    for (std::size_t level = 0; level <= p.finest_level(); level += step) {
         INFO("level " << level);
         const TetMesh expected = extract_level(p, level);
         CHECK(first_difference(archive.extract_renumbered(level), expected) == "");
@@ -244,11 +245,7 @@ TEST_CASE("batched splits decode to the same levels and code their split vertice
         write_archive(path, p, small_chunks(200));
         const Archive archive = open_archive(path);
         INFO((batched ? "batched" : "in the simplifier's order"));
-        REQUIRE(archive.levels() == p.finest_level() + 1);
-        for (std::size_t level = 0; level <= p.finest_level(); level += 37) {
-            INFO("level " << level);
-            CHECK(first_difference(archive.extract_renumbered(level), extract_level(p, level)) == "");
-        }
+        check_every_level(archive, p, 37);
         CHECK(first_difference(archive.extract(archive.finest_level()), input) == "");
         CHECK(archive.verify(&input).ok());
         heads[batched] = archive.summary().vsplit_section_bytes.at(1);  // section 0, heads
