@@ -202,6 +202,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     room(state.split_parent, splits);
     room(state.level_tets, splits);
     if (state.topology) {
+        ensure_incidence(state);
         room(state.tets, tets);
         room(state.incident, splits);
     }

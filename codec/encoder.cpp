@@ -149,6 +149,7 @@ ReplayState ChunkEncoder::initial_state() const {
         for (int c = 0; c < 4; ++c) tets[t][c] = resolve(p_.mesh.tets[t][c], nb);
     }
     set_level_tets(s, std::move(tets));
+    ensure_incidence(s);
     s.cell_values.resize(static_cast<std::size_t>(nt) * cell_width_);
     for (TetId t = 0; t < nt; ++t) {
         std::size_t o = 0;

@@ -29,10 +29,17 @@ double key_value(const ColumnCoding& column, std::int64_t key) {
 
 void set_level_tets(ReplayState& state, std::vector<Tet> tets) {
     state.tets = std::move(tets);
+    state.incident.clear();
+    state.incidence_built = false;
+}
+
+void ensure_incidence(ReplayState& state) {
+    if (state.incidence_built) return;
     state.incident.assign(static_cast<std::size_t>(state.vertex_count()), {});
     for (std::size_t t = 0; t < state.tets.size(); ++t) {
         for (VertexId w : state.tets[t]) state.incident[w].push_back(static_cast<TetId>(t));
     }
+    state.incidence_built = true;
 }
 
 void analyse_star(const ReplayState& state, VertexId u, Star& star) {

@@ -39,6 +39,7 @@ struct ReplayState {
     std::vector<double> cell_values;    // per tet
     std::vector<Tet> tets;              // corners at this level
     std::vector<std::vector<TetId>> incident;  // per vertex, its tets in increasing order
+    bool incidence_built = false;              // incident matches tets (ensure_incidence)
     std::vector<VertexId> split_parent;        // of every split applied
     std::vector<TetId> level_tets;             // level_tets[k] for k = 0 .. level
     std::vector<double> split_coarse_values;   // midpoint: u's value before each split
@@ -52,8 +53,10 @@ struct ReplayState {
     TetId tet_count() const { return level_tets.back(); }
 };
 
-// Sets `tets` (the mesh of state.level) and rebuilds the incidence from it.
+// Sets `tets` (the mesh of state.level). The incidence is built only when a split needs it
+// (ensure_incidence): a level taken as it is, the base or a checkpoint, never needs it.
 void set_level_tets(ReplayState& state, std::vector<Tet> tets);
+void ensure_incidence(ReplayState& state);
 
 // Sets up `free` as [0, n) less `used` unless it is already. Returns false if an id of `used` is
 // outside [0, n) or repeats.

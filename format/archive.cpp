@@ -463,7 +463,10 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         }
         const h5::Group lv = top.create_group("levels");
         lv.write("vertices", vertices);
-        lv.write("tets", tets);
+        // One HDF5 chunk per vsplit chunk: a level is chosen by reading its own chunk's counts.
+        h5::DatasetOptions per_chunk;
+        per_chunk.chunk_rows = S;
+        lv.write("tets", tets, 0, per_chunk);
         lv.write("chunk", chunk);
         lv.write("split_in_chunk", split_in_chunk);
         lv.write("byte_offset", offset);

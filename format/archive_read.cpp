@@ -43,6 +43,10 @@ struct Archive::Impl {
 
     void load_level_tets() const;
     void load_levels() const;
+    // The tet counts of chunk c's levels, c S .. c S + its splits, read alone: choosing and
+    // extracting a level reads the level index near it only, not all of it.
+    std::vector<std::int64_t> chunk_level_tets(std::size_t c) const;
+    std::int64_t tets_at(std::size_t level) const;
     ReplayState base_state(bool input_order) const;
     std::vector<std::uint8_t> chunk_bytes(std::size_t c) const;
     void run_chunk(ReplayState& state, std::size_t c, std::size_t stop) const;
@@ -227,6 +231,32 @@ void Archive::Impl::load_level_tets() const {
     level_tets_loaded = true;
 }
 
+std::vector<std::int64_t> Archive::Impl::chunk_level_tets(std::size_t c) const {
+    const auto first = static_cast<std::uint64_t>(chunk(c, kFirstSplit)), count = static_cast<std::uint64_t>(chunk(c, kSplits)) + 1;
+    if (level_tets_loaded) return {level_tets.begin() + static_cast<std::ptrdiff_t>(first), level_tets.begin() + static_cast<std::ptrdiff_t>(first + count)};
+    const h5::Dataset d = top().open_group("levels").open_dataset("tets");
+    const auto shape = d.shape();
+    if (shape.size() != 1 || shape[0] != static_cast<std::uint64_t>(splits + 1)) {
+        fail(path, "/ptet/levels/tets", "expected " + std::to_string(splits + 1) + " tet counts");
+    }
+    auto tets = d.read_rows<std::int64_t>(first, count);
+    // The same rule as the whole index's, within the chunk, and its ends as the chunk table says.
+    const std::int64_t begin = chunk(c, kFirstTet), end = begin + chunk(c, kTets);
+    for (std::size_t i = 0; i < tets.size(); ++i) {
+        if ((i == 0 && tets[i] != begin) || (i > 0 && tets[i] < tets[i - 1]) || tets[i] > end ||
+            (i + 1 == tets.size() && tets[i] != end)) {
+            fail(path, "/ptet/levels/tets", "tet counts must grow from the base to the input (level " + std::to_string(first + i) + ")");
+        }
+    }
+    return tets;
+}
+
+std::int64_t Archive::Impl::tets_at(std::size_t level) const {
+    if (level == static_cast<std::size_t>(splits)) return input_tets;
+    const std::size_t c = level / static_cast<std::size_t>(splits_per_chunk);
+    return chunk_level_tets(c)[level - static_cast<std::size_t>(chunk(c, kFirstSplit))];
+}
+
 void Archive::Impl::load_levels() const {
     if (levels_loaded) return;
     load_level_tets();
@@ -351,10 +381,8 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector
 }
 
 void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
-    const bool finest = level == static_cast<std::size_t>(splits);
-    if (!finest) load_level_tets();
     const std::size_t vertices = static_cast<std::size_t>(base_vertices) + level;
-    const auto tets = static_cast<std::size_t>(finest ? input_tets : level_tets[level]);
+    const auto tets = static_cast<std::size_t>(tets_at(level));
     s.vertex_values.reserve(vertices * s.vertex_width);
     s.cell_values.reserve(tets * s.cell_width);
     s.input_vertex.reserve(vertices);
@@ -403,20 +431,29 @@ LevelInfo Archive::level_info(std::size_t level) const {
 }
 
 std::size_t Archive::level_with_tets(std::int64_t tets) const {
-    impl_->load_level_tets();
-    const auto& lt = impl_->level_tets;
-    const auto it = std::lower_bound(lt.begin(), lt.end(), tets);
-    if (it == lt.end()) return finest_level();
-    return static_cast<std::size_t>(it - lt.begin());
+    const Impl& m = *impl_;
+    if (tets <= m.base_tets || m.chunk_count() == 0) return 0;
+    // The first chunk that ends with at least `tets` tets holds the level; all before it end with fewer.
+    std::size_t lo = 0, hi = m.chunk_count();
+    while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (m.chunk(mid, kFirstTet) + m.chunk(mid, kTets) >= tets) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    if (lo == m.chunk_count()) return finest_level();
+    const auto lt = m.chunk_level_tets(lo);
+    return static_cast<std::size_t>(m.chunk(lo, kFirstSplit)) + static_cast<std::size_t>(std::lower_bound(lt.begin(), lt.end(), tets) - lt.begin());
 }
 
 std::size_t Archive::level_for_ratio(double ratio) const {
     if (!(ratio > 0) || ratio > 1) throw Error(path_ + ": --ratio: expected a value in (0, 1], found " + std::to_string(ratio));
     if (ratio == 1) return finest_level();
-    impl_->load_level_tets();
     const auto target = static_cast<std::int64_t>(std::llround(ratio * static_cast<double>(impl_->input_tets)));
     std::size_t k = level_with_tets(target);
-    if (k > 0 && target - impl_->level_tets[k - 1] < impl_->level_tets[k] - target) --k;
+    if (k > 0 && target - impl_->tets_at(k - 1) < impl_->tets_at(k) - target) --k;
     return k;
 }
 
