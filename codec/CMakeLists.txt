@@ -1,6 +1,7 @@
 # The vsplit stream <-> bytes: prediction, quantization, range coding; no HDF5 here.
 add_library(ptet_codec STATIC
   bytes.cpp
+  incidence.cpp  # vertex -> tets lists in one pool
   replay.cpp
   encoder.cpp
   decoder.cpp

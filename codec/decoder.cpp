@@ -196,17 +196,21 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                          what + ": vertex values");
     Residuals cell_res(major, section[3], section_size[3], Wc ? tets : 0, Wc, Wc, what + ": cell values");
 
-    // Room for everything this chunk adds, growing geometrically across chunks.
-    room(state.vertex_values, splits * W);
-    room(state.cell_values, tets * Wc);
-    room(state.split_parent, splits);
-    room(state.level_tets, splits);
+    // Room for everything the splits up to the stop add, growing geometrically across chunks
+    // (a caller that reserved up to its stop sees no reallocation).
+    const std::size_t used = stop > first_split ? stop - static_cast<std::size_t>(first_split) : 0;
+    std::size_t used_tets = 0;
+    for (std::size_t j = 0; j < used; ++j) used_tets += created_count[j];
+    room(state.vertex_values, used * W);
+    room(state.cell_values, used_tets * Wc);
+    room(state.split_parent, used);
+    room(state.level_tets, used);
     if (state.topology) {
         ensure_incidence(state);
-        room(state.tets, tets);
-        room(state.incident, splits);
+        room(state.tets, used_tets);
+        state.incident.reserve_vertices(static_cast<std::size_t>(state.vertex_count()) + used);
     }
-    if (state.input_order) room(state.input_tet, tets);
+    if (state.input_order) room(state.input_tet, used_tets);
     const bool want_order = state.input_order && state.topology;
     if (v2 && want_order && !prepare_free_ids(state.free_tet_ids, static_cast<std::size_t>(expect.input_tets), state.input_tet)) {
         bad("the input tet ids before the chunk are no part of a permutation");

@@ -35,16 +35,27 @@ void set_level_tets(ReplayState& state, std::vector<Tet> tets) {
 
 void ensure_incidence(ReplayState& state) {
     if (state.incidence_built) return;
-    state.incident.assign(static_cast<std::size_t>(state.vertex_count()), {});
+    // Each list sized for its tets at once, then filled in tet order (so increasing).
+    const auto n = static_cast<std::size_t>(state.vertex_count());
+    std::vector<std::uint32_t> degree(n, 0);
+    for (const Tet& t : state.tets) {
+        for (VertexId w : t) ++degree[w];
+    }
+    // Room for the lists of every tet the replay is to reach (tets is reserved for them), with
+    // the slack of blocks twice as large as their lists: the pool then never moves.
+    state.incident.reset(n, 10 * state.tets.capacity() + 8 * n);
+    for (std::size_t x = 0; x < n; ++x) {
+        if (degree[x] > 0) state.incident.reserve(static_cast<VertexId>(x), degree[x]);
+    }
     for (std::size_t t = 0; t < state.tets.size(); ++t) {
-        for (VertexId w : state.tets[t]) state.incident[w].push_back(static_cast<TetId>(t));
+        for (VertexId w : state.tets[t]) state.incident.push(w, static_cast<TetId>(t));
     }
     state.incidence_built = true;
 }
 
 void analyse_star(const ReplayState& state, VertexId u, Star& star) {
     star.u = u;
-    star.tets = state.incident[u];
+    star.tets.assign(state.incident.begin(u), state.incident.end(u));
     const std::size_t d = star.tets.size();
     if (d >= kMaxStarTets) throw Error("vertex " + std::to_string(u) + " has " + std::to_string(d) + " tets, more than a star may hold");
     star.corner.resize(d);
@@ -194,23 +205,29 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
 void apply_topology(ReplayState& state, const Star& star, VertexId v, const std::vector<char>& moved,
                     const std::vector<Tet>& created) {
     const VertexId u = star.u;
-    if (state.incident.size() < static_cast<std::size_t>(v) + 1) state.incident.resize(static_cast<std::size_t>(v) + 1);
-    auto& keep = state.incident[u];
-    auto& to = state.incident[v];
-    keep.clear();
+    auto& incident = state.incident;
+    incident.grow_to(static_cast<std::size_t>(v) + 1);
+    // v's list: the moved tets, then the re-created ones (all of which hold v).
+    std::size_t moved_count = 0;
+    for (std::size_t i = 0; i < star.tets.size(); ++i) moved_count += moved[i] != 0;
+    incident.reserve(v, moved_count + created.size());
+    // u's list is rewritten in place from the star's copy of it: the tets that stay, in order.
+    std::size_t kept = 0;
+    TetId* keep = incident.data(u);
     for (std::size_t i = 0; i < star.tets.size(); ++i) {
         const TetId t = star.tets[i];
         if (moved[i]) {
             state.tets[t][star.corner[i]] = v;
-            to.push_back(t);
+            incident.push(v, t);
         } else {
-            keep.push_back(t);
+            keep[kept++] = t;
         }
     }
+    incident.truncate(u, kept);
     for (const Tet& t : created) {
         const auto id = static_cast<TetId>(state.tets.size());
         state.tets.push_back(t);
-        for (VertexId w : t) state.incident[w].push_back(id);
+        for (VertexId w : t) incident.push(w, id);
     }
 }
 

@@ -5,6 +5,7 @@
 // sides update it through the same functions, so they cannot drift apart.
 #include "codec/codec_constants.h"
 #include "codec/free_ids.h"
+#include "codec/incidence.h"
 #include "mesh/tet_mesh.h"
 #include "progressive/progressive.h"
 
@@ -38,7 +39,7 @@ struct ReplayState {
     std::vector<double> vertex_values;  // per vertex, the value it shows at this level
     std::vector<double> cell_values;    // per tet
     std::vector<Tet> tets;              // corners at this level
-    std::vector<std::vector<TetId>> incident;  // per vertex, its tets in increasing order
+    Incidence incident;                        // per vertex, its tets in increasing order
     bool incidence_built = false;              // incident matches tets (ensure_incidence)
     std::vector<VertexId> split_parent;        // of every split applied
     std::vector<TetId> level_tets;             // level_tets[k] for k = 0 .. level
@@ -146,7 +147,7 @@ int find_edge(const Star& star, VertexId a, VertexId b);
 inline void prefetch_vertex(const ReplayState& state, VertexId x) {
     __builtin_prefetch(state.input_vertex.data() + x);
     __builtin_prefetch(state.vertex_values.data() + static_cast<std::size_t>(x) * state.vertex_width);
-    __builtin_prefetch(state.incident.data() + x);
+    __builtin_prefetch(state.incident.header(x));
 }
 
 // The four corners of a re-created tet in canonical order: by input vertex id (ties, possible

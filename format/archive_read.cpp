@@ -2,6 +2,7 @@
 // by replay from the nearest checkpoint, verification and the summary.
 #include "codec/decoder.h"
 #include "common/error.h"
+#include "common/huge_pages.h"
 #include "format/archive.h"
 #include "format/h5.h"
 #include "format/layout.h"
@@ -48,8 +49,9 @@ struct Archive::Impl {
     std::vector<std::int64_t> chunk_level_tets(std::size_t c) const;
     std::int64_t tets_at(std::size_t level) const;
     ReplayState base_state(bool input_order) const;
-    std::vector<std::uint8_t> chunk_bytes(std::size_t c) const;
-    void run_chunk(ReplayState& state, std::size_t c, std::size_t stop) const;
+    // Chunk c's bytes, checksum checked, into `bytes` (its storage reused from chunk to chunk).
+    void chunk_bytes(std::size_t c, std::vector<std::uint8_t>& bytes) const;
+    void run_chunk(ReplayState& state, std::size_t c, std::size_t stop, std::vector<std::uint8_t>& bytes) const;
     void run_to(ReplayState& state, std::size_t level) const;
     ReplayState state_at(std::size_t level) const;
     // Room for everything a replay up to `level` adds, allocated once instead of grown chunk by chunk.
@@ -332,18 +334,16 @@ ReplayState Archive::Impl::base_state(bool input_order) const {
     return s;
 }
 
-std::vector<std::uint8_t> Archive::Impl::chunk_bytes(std::size_t c) const {
+void Archive::Impl::chunk_bytes(std::size_t c, std::vector<std::uint8_t>& bytes) const {
     const h5::Dataset d = top().open_group("vsplits").open_dataset("bytes");
-    const auto bytes = d.read_rows<std::uint8_t>(static_cast<std::uint64_t>(chunk(c, kByteOffset)),
-                                                 static_cast<std::uint64_t>(chunk(c, kByteSize)));
+    d.read_rows_into(static_cast<std::uint64_t>(chunk(c, kByteOffset)), static_cast<std::uint64_t>(chunk(c, kByteSize)), bytes);
     if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(chunk(c, kCrc32))) {
         fail(path, "/ptet/vsplits chunk " + std::to_string(c), "CRC32 mismatch: the chunk is damaged");
     }
-    return bytes;
 }
 
-void Archive::Impl::run_chunk(ReplayState& state, std::size_t c, std::size_t stop) const {
-    const std::vector<std::uint8_t> bytes = chunk_bytes(c);
+void Archive::Impl::run_chunk(ReplayState& state, std::size_t c, std::size_t stop, std::vector<std::uint8_t>& bytes) const {
+    chunk_bytes(c, bytes);
     codec::ChunkExpect e;
     e.first_split = static_cast<std::uint64_t>(chunk(c, kFirstSplit));
     e.splits = static_cast<std::uint64_t>(chunk(c, kSplits));
@@ -358,9 +358,16 @@ void Archive::Impl::run_chunk(ReplayState& state, std::size_t c, std::size_t sto
 }
 
 void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
+    // One buffer for every chunk, as large as the largest: no chunk allocates or faults it in again.
+    std::vector<std::uint8_t> bytes;
+    std::int64_t largest = 0;
+    for (std::size_t c = state.level / static_cast<std::size_t>(splits_per_chunk); c < chunk_count() && chunk(c, kFirstSplit) < static_cast<std::int64_t>(level); ++c) {
+        largest = std::max(largest, chunk(c, kByteSize));
+    }
+    bytes.reserve(static_cast<std::size_t>(largest));
     while (state.level < level) {
         const std::size_t c = state.level / static_cast<std::size_t>(splits_per_chunk);
-        run_chunk(state, c, level);
+        run_chunk(state, c, level, bytes);
     }
 }
 
@@ -385,15 +392,21 @@ void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
     const auto tets = static_cast<std::size_t>(tets_at(level));
     s.vertex_values.reserve(vertices * s.vertex_width);
     s.cell_values.reserve(tets * s.cell_width);
-    s.input_vertex.reserve(vertices);
+    // The heads give input ids to all splits of the chunk the level ends in.
+    const auto S = static_cast<std::size_t>(splits_per_chunk);
+    s.input_vertex.reserve(static_cast<std::size_t>(base_vertices) + std::min((level + S - 1) / S * S, static_cast<std::size_t>(splits)));
     s.split_parent.reserve(level);
     s.level_tets.reserve(level + 1);
     if (kept_vertex_changes(layout.placement)) s.split_coarse_values.reserve(level * s.vertex_width);
     if (s.topology) {
         s.tets.reserve(tets);
-        s.incident.reserve(vertices);
+        s.incident.reserve_vertices(vertices);
     }
     if (s.input_order) s.input_tet.reserve(tets);
+    for (const auto* v : {&s.vertex_values, &s.cell_values, &s.split_coarse_values}) advise_huge_pages(*v);
+    advise_huge_pages(s.tets);
+    advise_huge_pages(s.input_tet);
+    advise_huge_pages(s.input_vertex);
 }
 
 ReplayState Archive::Impl::state_at(std::size_t level) const {
@@ -559,9 +572,10 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     };
     // 1. Every chunk's checksum.
     std::size_t bad_chunks = 0;
+    std::vector<std::uint8_t> bytes;
     for (std::size_t c = 0; c < m.chunk_count(); ++c) {
         try {
-            (void)m.chunk_bytes(c);
+            m.chunk_bytes(c, bytes);
         } catch (const Error& e) {
             ++bad_chunks;
             r.problems.push_back(e.what());

@@ -80,11 +80,17 @@ public:
     // Rows [first, first + count) of a dataset of rank 1 or 2.
     template <class T>
     std::vector<T> read_rows(std::uint64_t first, std::uint64_t count) const {
+        std::vector<T> out;
+        read_rows_into(first, count, out);
+        return out;
+    }
+    // The same into `out`, whose storage is reused when large enough.
+    template <class T>
+    void read_rows_into(std::uint64_t first, std::uint64_t count, std::vector<T>& out) const {
         const auto s = shape();
         std::uint64_t width = s.size() == 2 ? s[1] : 1;
-        std::vector<T> out(static_cast<std::size_t>(count * width));
+        out.resize(static_cast<std::size_t>(count * width));
         read_rows_raw(Type<T>::memory(), first, count, out.data());
-        return out;
     }
     hid_t id() const { return handle_.id(); }
 

@@ -1,0 +1,48 @@
+#include "codec/incidence.h"
+
+#include "common/huge_pages.h"
+
+#include <algorithm>
+
+namespace ptet::codec {
+
+namespace {
+
+std::uint32_t class_for(std::size_t n) {
+    std::uint32_t c = 2;  // blocks of at least 4 tets
+    while ((std::size_t(1) << c) < n) ++c;
+    return c;
+}
+
+}  // namespace
+
+void Incidence::reset(std::size_t vertices, std::size_t entries) {
+    lists_.assign(vertices, List{});
+    pool_.clear();
+    pool_.reserve(entries);
+    advise_huge_pages(pool_);
+    free_blocks_.clear();
+}
+
+void Incidence::move_to_larger(VertexId x, std::size_t needed) {
+    const std::uint32_t c = class_for(needed);
+    std::size_t offset;
+    if (c < free_blocks_.size() && !free_blocks_[c].empty()) {
+        offset = free_blocks_[c].back();
+        free_blocks_[c].pop_back();
+    } else {
+        offset = pool_.size();
+        pool_.resize(pool_.size() + (std::size_t(1) << c));
+    }
+    List& l = lists_[x];
+    std::copy(pool_.begin() + static_cast<std::ptrdiff_t>(l.offset), pool_.begin() + static_cast<std::ptrdiff_t>(l.offset + l.size),
+              pool_.begin() + static_cast<std::ptrdiff_t>(offset));
+    if (l.size_class != 0) {
+        if (free_blocks_.size() <= l.size_class) free_blocks_.resize(l.size_class + 1);
+        free_blocks_[l.size_class].push_back(l.offset);
+    }
+    l.offset = offset;
+    l.size_class = c;
+}
+
+}  // namespace ptet::codec
