@@ -149,6 +149,25 @@ TEST_CASE("level queries pick levels by tets, ratio and field error", "[archive]
     }
     CHECK(archive.level_info(archive.finest_level()).volume_change == 0);
     CHECK_THROWS_AS(archive.extract(archive.finest_level() + 1), Error);
+    // Choosing by tets or ratio reads one chunk's counts only; it must choose as a search of
+    // all the counts would (5 chunks here).
+    REQUIRE(archive.summary().chunks >= 4);
+    for (std::int64_t tets = 0; tets <= p.level_tets.back() + 1; ++tets) {
+        INFO("tets " << tets);
+        CHECK(archive.level_with_tets(tets) == level_with_tets(p, tets));
+    }
+    for (int i = 1; i <= 200; ++i) {
+        const double ratio = i / 200.0;
+        const auto target = static_cast<std::int64_t>(std::llround(ratio * static_cast<double>(p.level_tets.back())));
+        // The level whose count is nearest the target, the finer one on a tie.
+        std::size_t nearest = 0;
+        for (std::size_t k = 1; k < p.level_tets.size(); ++k) {
+            const auto d = std::llabs(p.level_tets[k] - target), best = std::llabs(p.level_tets[nearest] - target);
+            if (d < best || (d == best && p.level_tets[k] > p.level_tets[nearest])) nearest = k;
+        }
+        INFO("ratio " << ratio);
+        CHECK(archive.level_info(archive.level_for_ratio(ratio)).tets == p.level_tets[nearest]);
+    }
 }
 
 TEST_CASE("VTK's vtkHDFReader opens the preview level", "[archive]") {
