@@ -5,6 +5,7 @@
 #include "common/error.h"
 
 #include <algorithm>
+#include <optional>
 #include <string>
 
 namespace ptet::codec {
@@ -60,7 +61,8 @@ private:
 }  // namespace
 
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
-                  ReplayState& state, std::size_t stop_split, const std::string& what) {
+                  ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record,
+                  const ChunkValues* given) {
     const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
     ByteReader in(data, size, what);
     for (std::uint8_t m : kChunkMagic) {
@@ -115,20 +117,35 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     const bool midpoint = kept_vertex_changes(layout.placement);
     const std::size_t stop = std::min<std::uint64_t>(stop_split, first_split + splits);
     const bool whole = stop == first_split + splits;
+    const std::size_t used = stop > first_split ? stop - static_cast<std::size_t>(first_split) : 0;  // splits to apply
 
     const auto room = [](auto& v, std::size_t extra) {
         if (v.capacity() < v.size() + extra) v.reserve(std::max(v.size() + extra, 2 * v.capacity()));
     };
     // Heads: parents, re-created tet counts and input vertex ids of every split in the chunk.
     // The ids are appended to the state at once (a stop inside the chunk trims them below).
-    std::vector<VertexId> parent(splits);
-    std::vector<std::uint32_t> created_count(splits);
+    const std::size_t rows_per_split = midpoint ? 2 : 1;
+    if (given && (given->parent.size() != splits || given->created.size() != splits || given->input_vertex.size() != splits ||
+                  given->vertex_rows.size() < used * rows_per_split * W)) {
+        bad("the values decoded ahead do not fit the chunk");
+    }
+    std::vector<VertexId> own_parent;
+    std::vector<std::uint32_t> own_created;
+    if (!given) {
+        own_parent.resize(splits);
+        own_created.resize(splits);
+    }
+    const auto& parent = given ? given->parent : own_parent;
+    const auto& created_count = given ? given->created : own_created;
     if (state.input_vertex.size() != static_cast<std::size_t>(state.vertex_count())) bad("state lacks the input vertex ids");
     room(state.input_vertex, splits);
-    if (v2 && !prepare_free_ids(state.free_vertex_ids, static_cast<std::size_t>(expect.input_vertices), state.input_vertex)) {
+    if (given) {
+        state.input_vertex.insert(state.input_vertex.end(), given->input_vertex.begin(), given->input_vertex.end());
+        state.free_vertex_ids = FreeIds{};  // no longer follows the ids; set up again if ever needed
+    } else if (v2 && !prepare_free_ids(state.free_vertex_ids, static_cast<std::size_t>(expect.input_vertices), state.input_vertex)) {
         bad("the input vertex ids before the chunk are no part of a permutation");
     }
-    {
+    if (!given) {
         RangeDecoder rc(section[0], section_size[0]);
         // Stream 4 codes v's input id in a section of its own, streams 1 to 3 in the heads.
         RangeDecoder vertex_order_rc(section[5], section_size[5]);
@@ -155,17 +172,17 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                     bad("heads: " + at() + ": split vertex outside the mesh at the batch's start");
                 }
                 previous_u += static_cast<std::int64_t>(gap) + 1;
-                parent[j] = static_cast<VertexId>(previous_u);
+                own_parent[j] = static_cast<VertexId>(previous_u);
                 --batch_left;
             } else {
                 std::uint64_t back = 0;
                 if (!models.parent.decode(rc, back) || back >= nv) bad("heads: " + at() + ": parent outside the mesh");
-                parent[j] = static_cast<VertexId>(nv - 1 - back);
+                own_parent[j] = static_cast<VertexId>(nv - 1 - back);
             }
             if (!models.created.decode(rc, m) || m > kMaxTetsPerSplit || total + m > tets) {
                 bad("heads: " + at() + ": impossible count of re-created tets");
             }
-            created_count[j] = static_cast<std::uint32_t>(m);
+            own_created[j] = static_cast<std::uint32_t>(m);
             total += m;
             std::uint64_t z = 0;
             if (!models.input_vertex.decode(ids_rc, z)) bad((batched ? "vertex order: " : "heads: ") + at() + ": bad input vertex id");
@@ -173,14 +190,14 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             if (v2) {
                 // A rank among the free ids, relative to the rank of u's id.
                 auto& free = state.free_vertex_ids;
-                const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(state.input_vertex[parent[j]]))) + unzigzag(z);
+                const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(state.input_vertex[own_parent[j]]))) + unzigzag(z);
                 if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) {
                     bad((batched ? "vertex order: " : "heads: ") + at() + ": input vertex rank out of range");
                 }
                 iv = static_cast<std::int64_t>(free.select(static_cast<std::size_t>(rank)));
                 free.take(static_cast<std::size_t>(iv));
             } else {
-                iv = state.input_vertex[parent[j]] + unzigzag(z);
+                iv = state.input_vertex[own_parent[j]] + unzigzag(z);
                 if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) {
                     bad("heads: " + at() + ": input vertex id out of range");
                 }
@@ -190,15 +207,26 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         if (total != tets) bad("heads: the splits re-create " + std::to_string(total) + " tets, the header says " + std::to_string(tets));
         if (!rc.consumed_exactly()) bad("heads: section length does not match its content");
         if (batched && !vertex_order_rc.consumed_exactly()) bad("vertex order: section length does not match its content");
+        if (record) {
+            record->parent = own_parent;
+            record->created = own_created;
+            record->input_vertex.assign(state.input_vertex.end() - static_cast<std::ptrdiff_t>(splits), state.input_vertex.end());
+            record->vertex_rows.clear();
+            record->cell_rows.clear();
+        }
     }
-    const std::size_t rows_per_split = midpoint ? 2 : 1;
-    Residuals vertex_res(major, section[1], section_size[1], splits * rows_per_split, W, W * rows_per_split,
-                         what + ": vertex values");
-    Residuals cell_res(major, section[3], section_size[3], Wc ? tets : 0, Wc, Wc, what + ": cell values");
+    // Values come from their sections, or as they were decoded ahead.
+    std::optional<Residuals> vertex_res, cell_res;
+    if (!given) {
+        vertex_res.emplace(major, section[1], section_size[1], splits * rows_per_split, W, W * rows_per_split, what + ": vertex values");
+        cell_res.emplace(major, section[3], section_size[3], Wc ? tets : 0, Wc, Wc, what + ": cell values");
+    }
+    const double* given_vertex_rows = given ? given->vertex_rows.data() : nullptr;
+    const double* given_cell_rows = given ? given->cell_rows.data() : nullptr;
+    std::size_t given_cell_values = given ? given->cell_rows.size() : 0;
 
     // Room for everything the splits up to the stop add, growing geometrically across chunks
     // (a caller that reserved up to its stop sees no reallocation).
-    const std::size_t used = stop > first_split ? stop - static_cast<std::size_t>(first_split) : 0;
     std::size_t used_tets = 0;
     for (std::size_t j = 0; j < used; ++j) used_tets += created_count[j];
     room(state.vertex_values, used * W);
@@ -243,16 +271,31 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         const std::size_t u_at = static_cast<std::size_t>(u) * W;
         std::size_t grow = state.vertex_values.size();
         state.vertex_values.resize(grow + W);
-        for (std::size_t c = 0; c < W; ++c) {
-            const auto& col = layout.vertex_columns[c];
-            state.vertex_values[grow + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res.next(c)));
+        if (given) {
+            std::copy(given_vertex_rows, given_vertex_rows + W, state.vertex_values.begin() + static_cast<std::ptrdiff_t>(grow));
+            given_vertex_rows += W;
+        } else {
+            for (std::size_t c = 0; c < W; ++c) {
+                const auto& col = layout.vertex_columns[c];
+                state.vertex_values[grow + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res->next(c)));
+            }
         }
+        if (record) record->vertex_rows.insert(record->vertex_rows.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(grow), state.vertex_values.end());
         if (midpoint) {
             state.split_coarse_values.insert(state.split_coarse_values.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at),
                                              state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at + W));
-            for (std::size_t c = 0; c < W; ++c) {
-                const auto& col = layout.vertex_columns[c];
-                state.vertex_values[u_at + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res.next(W + c)));
+            if (given) {
+                std::copy(given_vertex_rows, given_vertex_rows + W, state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at));
+                given_vertex_rows += W;
+            } else {
+                for (std::size_t c = 0; c < W; ++c) {
+                    const auto& col = layout.vertex_columns[c];
+                    state.vertex_values[u_at + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res->next(W + c)));
+                }
+            }
+            if (record) {
+                record->vertex_rows.insert(record->vertex_rows.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at),
+                                           state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at + W));
             }
         }
 
@@ -360,25 +403,34 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         }
 
         // Cell values, each predicted from the tet before.
-        for (int i = 0; i < m; ++i) {
-            const std::size_t t = static_cast<std::size_t>(tet_begin) + static_cast<std::size_t>(i);
-            for (std::size_t c = 0; c < Wc; ++c) {
-                const auto& col = layout.cell_columns[c];
-                const std::int64_t predicted = t > 0 ? value_key(col, state.cell_values[(t - 1) * Wc + c]) : 0;
-                state.cell_values.push_back(key_value(col, add_residual(predicted, cell_res.next(c))));
+        if (given) {
+            const std::size_t n = static_cast<std::size_t>(m) * Wc;
+            if (n > given_cell_values) bad_split("the values decoded ahead do not fit the chunk");
+            state.cell_values.insert(state.cell_values.end(), given_cell_rows, given_cell_rows + n);
+            given_cell_rows += n;
+            given_cell_values -= n;
+        } else {
+            for (int i = 0; i < m; ++i) {
+                const std::size_t t = static_cast<std::size_t>(tet_begin) + static_cast<std::size_t>(i);
+                for (std::size_t c = 0; c < Wc; ++c) {
+                    const auto& col = layout.cell_columns[c];
+                    const std::int64_t predicted = t > 0 ? value_key(col, state.cell_values[(t - 1) * Wc + c]) : 0;
+                    state.cell_values.push_back(key_value(col, add_residual(predicted, cell_res->next(c))));
+                }
             }
+            if (record) record->cell_rows.insert(record->cell_rows.end(), state.cell_values.end() - static_cast<std::ptrdiff_t>(m * Wc), state.cell_values.end());
         }
         state.split_parent.push_back(u);
         state.level_tets.push_back(tet_begin + m);
         state.level = k + 1;
     }
     // Ids the heads gave to splits past the stop are free again.
-    for (std::size_t i = static_cast<std::size_t>(state.vertex_count()); v2 && i < state.input_vertex.size(); ++i) {
+    for (std::size_t i = static_cast<std::size_t>(state.vertex_count()); v2 && !given && i < state.input_vertex.size(); ++i) {
         state.free_vertex_ids.give_back(static_cast<std::size_t>(state.input_vertex[i]));
     }
     state.input_vertex.resize(static_cast<std::size_t>(state.vertex_count()));
-    if (!vertex_res.consistent(whole)) bad("vertex values: section length does not match its content");
-    if (!cell_res.consistent(whole)) bad("cell values: section length does not match its content");
+    if (vertex_res && !vertex_res->consistent(whole)) bad("vertex values: section length does not match its content");
+    if (cell_res && !cell_res->consistent(whole)) bad("cell values: section length does not match its content");
     if (state.topology && (topo_rc.overran() || (whole && !topo_rc.consumed_exactly()))) {
         bad("topology: section length does not match its content");
     }

@@ -21,11 +21,25 @@ struct ChunkExpect {
     std::uint8_t stream_major = 0;  // the stream version the archive's chunks must have; 0: any this reader knows
 };
 
+// What a chunk's heads and value sections give (sections 0, 1, 3 and 5): they need no
+// topology, so a values-only replay can decode them ahead, on another thread, for the replay
+// that keeps the topology.
+struct ChunkValues {
+    std::vector<VertexId> parent;         // every split of the chunk
+    std::vector<std::uint32_t> created;   // every split of the chunk
+    std::vector<VertexId> input_vertex;   // every split's new vertex
+    std::vector<double> vertex_rows;      // splits up to the stop: v's row, then (midpoint) u's row after the split
+    std::vector<double> cell_rows;        // the tets they re-create
+};
+
 // Decodes splits up to `stop_split` (at most the chunk's end) into `state`. With
 // state.topology false only heads and values are decoded; with state.input_order the input
 // ids too. When the whole chunk is decoded every section must be consumed exactly.
+// `record`: also keeps what sections 0, 1, 3 and 5 gave. `given`: takes that from a record of
+// the same chunk and stop instead of decoding those sections again.
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
-                  ReplayState& state, std::size_t stop_split, const std::string& what);
+                  ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record = nullptr,
+                  const ChunkValues* given = nullptr);
 
 // The inverse of encode_checkpoint; the stream must hold exactly `tets` tets with corners below
 // `vertices`, and nothing after them.

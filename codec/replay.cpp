@@ -53,6 +53,20 @@ void ensure_incidence(ReplayState& state) {
     state.incidence_built = true;
 }
 
+ReplayState values_only(const ReplayState& state) {
+    ReplayState v;
+    v.level = state.level;
+    v.topology = false;
+    v.input_order = false;
+    v.vertex_width = state.vertex_width;
+    v.cell_width = state.cell_width;
+    v.vertex_values = state.vertex_values;
+    v.cell_values = state.cell_values;
+    v.level_tets = {state.tet_count()};
+    v.input_vertex = state.input_vertex;  // its free ids are set up from these
+    return v;
+}
+
 void analyse_star(const ReplayState& state, VertexId u, Star& star) {
     star.u = u;
     star.tets.assign(state.incident.begin(u), state.incident.end(u));

@@ -59,6 +59,10 @@ struct ReplayState {
 void set_level_tets(ReplayState& state, std::vector<Tet> tets);
 void ensure_incidence(ReplayState& state);
 
+// A replay of the values alone (heads, vertex and cell values, input vertex ids) from where
+// `state` is: it decodes those sections ahead of `state`, which keeps the topology.
+ReplayState values_only(const ReplayState& state);
+
 // Sets up `free` as [0, n) less `used` unless it is already. Returns false if an id of `used` is
 // outside [0, n) or repeats.
 template <class Id>

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <future>
+#include <thread>
 #include <sys/stat.h>
 
 namespace ptet {
@@ -51,7 +53,8 @@ struct Archive::Impl {
     ReplayState base_state(bool input_order) const;
     // Chunk c's bytes, checksum checked, into `bytes` (its storage reused from chunk to chunk).
     void chunk_bytes(std::size_t c, std::vector<std::uint8_t>& bytes) const;
-    void run_chunk(ReplayState& state, std::size_t c, std::size_t stop, std::vector<std::uint8_t>& bytes) const;
+    codec::ChunkExpect expect(std::size_t c) const;  // what chunk c must hold, from the chunk table
+    std::string chunk_place(std::size_t c) const;    // chunk c, for messages
     void run_to(ReplayState& state, std::size_t level) const;
     ReplayState state_at(std::size_t level) const;
     // Room for everything a replay up to `level` adds, allocated once instead of grown chunk by chunk.
@@ -342,8 +345,7 @@ void Archive::Impl::chunk_bytes(std::size_t c, std::vector<std::uint8_t>& bytes)
     }
 }
 
-void Archive::Impl::run_chunk(ReplayState& state, std::size_t c, std::size_t stop, std::vector<std::uint8_t>& bytes) const {
-    chunk_bytes(c, bytes);
+codec::ChunkExpect Archive::Impl::expect(std::size_t c) const {
     codec::ChunkExpect e;
     e.first_split = static_cast<std::uint64_t>(chunk(c, kFirstSplit));
     e.splits = static_cast<std::uint64_t>(chunk(c, kSplits));
@@ -353,21 +355,49 @@ void Archive::Impl::run_chunk(ReplayState& state, std::size_t c, std::size_t sto
     e.input_tets = static_cast<std::uint64_t>(input_tets);
     // A format n archive holds stream n chunks.
     e.stream_major = static_cast<std::uint8_t>(major);
-    codec::decode_chunk(bytes.data(), bytes.size(), layout, e, state, stop,
-                        path + ": /ptet/vsplits chunk " + std::to_string(c));
+    return e;
 }
 
+std::string Archive::Impl::chunk_place(std::size_t c) const { return path + ": /ptet/vsplits chunk " + std::to_string(c); }
+
 void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
+    if (state.level >= level) return;
+    const auto S = static_cast<std::size_t>(splits_per_chunk);
+    const std::size_t first = state.level / S, last = (level - 1) / S;
     // One buffer for every chunk, as large as the largest: no chunk allocates or faults it in again.
     std::vector<std::uint8_t> bytes;
     std::int64_t largest = 0;
-    for (std::size_t c = state.level / static_cast<std::size_t>(splits_per_chunk); c < chunk_count() && chunk(c, kFirstSplit) < static_cast<std::int64_t>(level); ++c) {
-        largest = std::max(largest, chunk(c, kByteSize));
-    }
+    for (std::size_t c = first; c <= last; ++c) largest = std::max(largest, chunk(c, kByteSize));
     bytes.reserve(static_cast<std::size_t>(largest));
-    while (state.level < level) {
-        const std::size_t c = state.level / static_cast<std::size_t>(splits_per_chunk);
-        run_chunk(state, c, level, bytes);
+    if (!state.topology || first == last || std::thread::hardware_concurrency() < 2) {
+        for (std::size_t c = first; c <= last; ++c) {
+            chunk_bytes(c, bytes);
+            codec::decode_chunk(bytes.data(), bytes.size(), layout, expect(c), state, level, chunk_place(c));
+        }
+        return;
+    }
+    // Two threads: while this one replays the topology of chunk c, the other decodes the heads
+    // and values of chunk c + 1 (they need no topology) in a replay of its own. HDF5 is called
+    // from this thread only.
+    ReplayState ahead = codec::values_only(state);
+    std::vector<std::uint8_t> next_bytes;
+    next_bytes.reserve(bytes.capacity());
+    codec::ChunkValues values, next_values;
+    chunk_bytes(first, bytes);
+    codec::decode_chunk(bytes.data(), bytes.size(), layout, expect(first), ahead, level, chunk_place(first), &values);
+    for (std::size_t c = first; c <= last; ++c) {
+        std::future<void> decoding_ahead;  // waited for even when this chunk throws
+        if (c < last) {
+            chunk_bytes(c + 1, next_bytes);
+            decoding_ahead = std::async(std::launch::async, [&, c] {
+                codec::decode_chunk(next_bytes.data(), next_bytes.size(), layout, expect(c + 1), ahead, level, chunk_place(c + 1),
+                                    &next_values);
+            });
+        }
+        codec::decode_chunk(bytes.data(), bytes.size(), layout, expect(c), state, level, chunk_place(c), nullptr, &values);
+        if (decoding_ahead.valid()) decoding_ahead.get();
+        std::swap(bytes, next_bytes);
+        std::swap(values, next_values);
     }
 }
 

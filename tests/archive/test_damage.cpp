@@ -1,9 +1,11 @@
 // Damaged archives: truncated chunks, flipped bytes, missing pieces, unknown versions. Each
 // must give a ptet::Error with a message, never a crash and never a silently wrong mesh.
+#include "codec/bytes.h"
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "common/error.h"
 #include "format/archive.h"
+#include "format/layout.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
 
@@ -209,6 +211,45 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         CHECK(identical(a.extract(1), extract_level(p, 1)));  // levels below it are still there
         CHECK(!a.verify().ok());
     }
+    SECTION("a later chunk's heads are damaged behind a valid checksum") {
+        // The chunk is decoded ahead of the topology (on a second thread where there is one):
+        // its error must still come out of the extraction, naming the chunk.
+        const std::string copy = modify("heads.ptet.h5", [](hid_t file) {
+            const hid_t d = H5Dopen2(file, "/ptet/vsplits/bytes", H5P_DEFAULT);
+            hsize_t n = 0;
+            const hid_t space = H5Dget_space(d);
+            H5Sget_simple_extent_dims(space, &n, nullptr);
+            std::vector<std::uint8_t> data(n);
+            H5Dread(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+            const hid_t t = H5Dopen2(file, "/ptet/vsplits/chunks", H5P_DEFAULT);
+            const hid_t table_space = H5Dget_space(t);
+            hsize_t dims[2] = {0, 0};
+            H5Sget_simple_extent_dims(table_space, dims, nullptr);
+            std::vector<std::int64_t> table(dims[0] * dims[1]);
+            H5Dread(t, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, table.data());
+            // Chunk 2: past its header, the second byte of section 0 (heads) inverted (the
+            // range coder's first byte carries nothing).
+            const std::size_t row = 2 * dims[1];
+            const auto offset = static_cast<std::size_t>(table[row]), size = static_cast<std::size_t>(table[row + 1]);
+            codec::ByteReader in(data.data() + offset, size, "chunk 2");
+            in.take(6);
+            for (int i = 0; i < 4; ++i) in.varint();
+            in.varint();  // section 0's length
+            data[offset + in.position() + 1] ^= 0xFF;
+            table[row + 2] = static_cast<std::int64_t>(archive_layout::crc32_of(data.data() + offset, size));
+            H5Dwrite(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+            H5Dwrite(t, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, table.data());
+            H5Sclose(table_space);
+            H5Dclose(t);
+            H5Sclose(space);
+            H5Dclose(d);
+        });
+        const Archive a = open_archive(copy);
+        CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains("chunk 2"));
+        CHECK_THROWS_WITH(a.extract(3 * 8 + 1), Catch::Contains("chunk 2"));
+        CHECK(identical(a.extract(2 * 8), extract_level(p, 2 * 8)));  // levels before it are still there
+        CHECK(!a.verify().ok());
+    }
     SECTION("the vsplit group is gone") {
         const std::string copy = modify("novs.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/vsplits", H5P_DEFAULT); });
         CHECK_THROWS_WITH(open_archive(copy), Catch::Contains("/ptet/vsplits"));
@@ -330,6 +371,44 @@ TEST_CASE("free input ids: rank and select agree with a sorted list", "[archive]
             }
             REQUIRE(free.free_count() == list.size());
         }
+    }
+}
+
+TEST_CASE("a chunk's topology replayed from values decoded ahead equals one pass", "[archive]") {
+    // What the archive's two threads do: one replay of the values alone records them, and the
+    // topology replay takes them instead of decoding sections 0, 1, 3 and 5 itself.
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const Progressive p = test::random_progressive(3, 40, 6, placement);
+    const codec::StreamLayout layout = codec::lossless_layout(p);
+    const codec::ChunkEncoder encoder(p, layout);
+    codec::ReplayState s = encoder.initial_state();
+    const codec::ReplayState start = s;
+    const std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
+    for (const std::size_t stop : {p.splits(), p.splits() / 2, std::size_t(1)}) {
+        INFO("stop " << stop);
+        codec::ReplayState one = start, ahead = codec::values_only(start), two = start;
+        one.input_order = two.input_order = true;
+        const auto expect = codec::whole_stream_expect(p);
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, one, stop, "chunk");
+        codec::ChunkValues values;
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, ahead, stop, "chunk", &values);
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, two, stop, "chunk", nullptr, &values);
+        CHECK(ahead.level == stop);
+        CHECK(ahead.vertex_values == one.vertex_values);
+        CHECK(two.level == one.level);
+        CHECK(two.tets == one.tets);
+        CHECK(two.vertex_values == one.vertex_values);
+        CHECK(two.cell_values == one.cell_values);
+        CHECK(two.split_coarse_values == one.split_coarse_values);
+        CHECK(two.input_vertex == one.input_vertex);
+        CHECK(two.input_tet == one.input_tet);
+        CHECK(two.level_tets == one.level_tets);
+        // Values of another chunk do not fit.
+        codec::ChunkValues wrong = values;
+        wrong.parent.pop_back();
+        codec::ReplayState three = start;
+        CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, three, stop, "chunk", nullptr, &wrong),
+                          Catch::Contains("do not fit"));
     }
 }
 
