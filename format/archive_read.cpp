@@ -1,4 +1,4 @@
-// Reading a ptet archive (format versions 1 to 3, spec/FORMAT.md): open, level queries, extraction
+// Reading a ptet archive (format versions 1 to 4, spec/FORMAT.md): open, level queries, extraction
 // by replay from the nearest checkpoint, verification and the summary.
 #include "codec/decoder.h"
 #include "common/error.h"
