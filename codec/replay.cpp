@@ -187,6 +187,20 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
     star.edge_begin.resize(edge_count + 1);
     star.edge_begin[edge_count] = static_cast<int>(keys.size());
 
+    // Each tet's neighbours, flattened once: the search below and the moved-bit contexts walk them.
+    star.neighbour_begin.resize(d + 1);
+    star.neighbours.clear();
+    for (std::size_t i = 0; i < d; ++i) {
+        star.neighbour_begin[i] = static_cast<int>(star.neighbours.size());
+        for (int e : star.tet_edges[i]) {
+            if (e < 0) continue;
+            for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
+                if (star.edge_tets[k] != static_cast<int>(i)) star.neighbours.push_back(star.edge_tets[k]);
+            }
+        }
+    }
+    star.neighbour_begin[d] = static_cast<int>(star.neighbours.size());
+
     // Breadth-first order over faces through u; unreached tets start new searches in order.
     // Each tet is queued once, so the queue is the order; a tet is written at the tail always
     // and kept there only if unseen (no branch on it).
@@ -202,14 +216,11 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
         queue[tail++] = static_cast<int>(root);
         while (head < tail) {
             const int i = queue[head++];
-            for (int e : star.tet_edges[i]) {
-                if (e < 0) continue;
-                for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
-                    const int j = star.edge_tets[k];
-                    queue[tail] = j;
-                    tail += seen[j] == 0;
-                    seen[j] = 1;
-                }
+            for (int k = star.neighbour_begin[i]; k < star.neighbour_begin[i + 1]; ++k) {
+                const int j = star.neighbours[k];
+                queue[tail] = j;
+                tail += seen[j] == 0;
+                seen[j] = 1;
             }
         }
     }

@@ -88,6 +88,10 @@ struct Star {
     std::vector<int> edge_begin;
     std::vector<int> edge_tets;
     std::vector<std::array<int, 3>> tet_edges;  // the three edges of each tet
+    // The tets sharing each of tet i's edges, edge by edge, each edge's in increasing index, i
+    // itself left out: neighbours[neighbour_begin[i] .. neighbour_begin[i + 1]].
+    std::vector<int> neighbour_begin;
+    std::vector<int> neighbours;
     std::vector<int> order;                      // breadth-first over shared faces
     std::vector<VertexId> link_vertices;         // sorted, unique
     // Buffers reused from split to split.
@@ -130,14 +134,11 @@ inline void coded_neighbours(const Star& star, int i, const std::vector<char>& c
                              int& moved_count, int& kept_count) {
     // Without branches: the moved bits are what is being coded, a branch on them mispredicts.
     int seen = 0, moved_seen = 0;
-    for (int e : star.tet_edges[i]) {
-        if (e < 0) continue;
-        for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
-            const int j = star.edge_tets[k];
-            const int counted = (j != i) & (coded[j] != 0);
-            seen += counted;
-            moved_seen += counted & (moved[j] != 0);
-        }
+    for (int k = star.neighbour_begin[i]; k < star.neighbour_begin[i + 1]; ++k) {
+        const int j = star.neighbours[k];
+        const int counted = coded[j] != 0;
+        seen += counted;
+        moved_seen += counted & (moved[j] != 0);
     }
     moved_count = moved_seen;
     kept_count = seen - moved_seen;
