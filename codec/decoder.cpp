@@ -58,11 +58,41 @@ private:
     std::string what_;
 };
 
+// Section 4 for one split: the input ids of its m re-created tets, the first predicted from the
+// input id of tet `reference` (-1: predicted 0), each later one from the one before (streams 2
+// to 4: as ranks among the free ids). `bad` throws, naming the split.
+template <class Bad>
+void decode_split_order(RangeDecoder& rc, OrderModels& models, bool ranks, std::int64_t reference, std::uint32_t m,
+                        std::uint64_t input_tets, std::vector<TetId>& input_tet, FreeIds& free, const Bad& bad) {
+    for (std::uint32_t i = 0; i < m; ++i) {
+        std::uint64_t z;
+        std::int64_t predicted;
+        if (i == 0) {
+            predicted = reference >= 0 ? input_tet[static_cast<std::size_t>(reference)] : 0;
+            if (!models.first_tet.decode(rc, z)) bad("bad input tet id");
+        } else {
+            predicted = input_tet.back();
+            if (!models.next_tet.decode(rc, z)) bad("bad input tet id");
+        }
+        std::int64_t it;
+        if (ranks) {
+            const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(predicted))) + unzigzag(z);
+            if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) bad("input tet rank out of range");
+            it = static_cast<std::int64_t>(free.select(static_cast<std::size_t>(rank)));
+            free.take(static_cast<std::size_t>(it));
+        } else {
+            it = predicted + unzigzag(z);
+            if (it < 0 || static_cast<std::uint64_t>(it) >= input_tets) bad("input tet id out of range");
+        }
+        input_tet.push_back(static_cast<TetId>(it));
+    }
+}
+
 }  // namespace
 
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
                   ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record,
-                  const ChunkValues* given) {
+                  const ChunkValues* given, ChunkOrder* defer_order) {
     const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
     ByteReader in(data, size, what);
     for (std::uint8_t m : kChunkMagic) {
@@ -238,8 +268,21 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         room(state.tets, used_tets);
         state.incident.reserve_vertices(static_cast<std::size_t>(state.vertex_count()) + used);
     }
-    if (state.input_order) room(state.input_tet, used_tets);
-    const bool want_order = state.input_order && state.topology;
+    // Section 4 decoded here, or (defer_order) its references kept for decode_input_order.
+    const bool defer = state.input_order && state.topology && defer_order;
+    const bool want_order = state.input_order && state.topology && !defer;
+    if (want_order) room(state.input_tet, used_tets);
+    if (defer) {
+        defer_order->section.assign(section[4], section[4] + section_size[4]);
+        defer_order->ranks = v2;
+        defer_order->whole = whole;
+        defer_order->input_tets = expect.input_tets;
+        defer_order->first_split = first_split;
+        defer_order->first_tet = static_cast<std::uint64_t>(state.tet_count());
+        defer_order->created.assign(created_count.begin(), created_count.begin() + static_cast<std::ptrdiff_t>(used));
+        defer_order->reference.clear();
+        defer_order->reference.reserve(used);
+    }
     if (v2 && want_order && !prepare_free_ids(state.free_tet_ids, static_cast<std::size_t>(expect.input_tets), state.input_tet)) {
         bad("the input tet ids before the chunk are no part of a permutation");
     }
@@ -368,35 +411,19 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                 new_tets.push_back(t);
             }
 
-            if (want_order) {
-                std::uint64_t z;
-                for (int i = 0; i < m; ++i) {
-                    std::int64_t predicted;
-                    if (i == 0) {
-                        const int e = find_edge(star, ordered[0][0], ordered[0][1]);
-                        predicted = 0;
-                        if (e >= 0) {
-                            predicted = state.input_tet[star.tets[star.edge_tets[star.edge_begin[e]]]];
-                        } else if (tet_begin > 0) {
-                            predicted = state.input_tet[tet_begin - 1];
-                        }
-                        if (!order.first_tet.decode(order_rc, z)) bad_split("bad input tet id");
-                    } else {
-                        predicted = state.input_tet.back();
-                        if (!order.next_tet.decode(order_rc, z)) bad_split("bad input tet id");
-                    }
-                    std::int64_t it;
-                    if (v2) {
-                        auto& free = state.free_tet_ids;
-                        const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(predicted))) + unzigzag(z);
-                        if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) bad_split("input tet rank out of range");
-                        it = static_cast<std::int64_t>(free.select(static_cast<std::size_t>(rank)));
-                        free.take(static_cast<std::size_t>(it));
-                    } else {
-                        it = predicted + unzigzag(z);
-                        if (it < 0 || static_cast<std::uint64_t>(it) >= expect.input_tets) bad_split("input tet id out of range");
-                    }
-                    state.input_tet.push_back(static_cast<TetId>(it));
+            if (want_order || defer) {
+                // The first re-created tet's input id is predicted from that of the first tet on
+                // its edge, else from the tet before it.
+                std::int64_t reference = tet_begin > 0 ? static_cast<std::int64_t>(tet_begin) - 1 : -1;
+                if (m > 0) {
+                    const int e = find_edge(star, ordered[0][0], ordered[0][1]);
+                    if (e >= 0) reference = star.tets[star.edge_tets[star.edge_begin[e]]];
+                }
+                if (defer) {
+                    defer_order->reference.push_back(reference);
+                } else {
+                    decode_split_order(order_rc, order, v2, reference, static_cast<std::uint32_t>(m), expect.input_tets,
+                                       state.input_tet, state.free_tet_ids, bad_split);
                 }
             }
             apply_topology(state, star, v, moved, new_tets);
@@ -440,6 +467,28 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     if (want_order && (order_rc.overran() || (whole && !order_rc.consumed_exactly()))) {
         bad("input order: section length does not match its content");
     }
+}
+
+void decode_input_order(const ChunkOrder& order, std::vector<TetId>& input_tet, FreeIds& free, const std::string& what) {
+    if (input_tet.size() != order.first_tet || order.reference.size() != order.created.size()) {
+        throw Error(what + ": input order: the replay before the chunk is incomplete");
+    }
+    if (order.ranks && !prepare_free_ids(free, static_cast<std::size_t>(order.input_tets), input_tet)) {
+        throw Error(what + ": the input tet ids before the chunk are no part of a permutation");
+    }
+    RangeDecoder rc(order.section.data(), order.section.size());
+    OrderModels models;
+    std::uint64_t total = 0;
+    for (std::uint32_t m : order.created) total += m;
+    input_tet.reserve(input_tet.size() + static_cast<std::size_t>(total));
+    for (std::size_t j = 0; j < order.created.size(); ++j) {
+        const auto bad = [&](const char* message) -> void {
+            throw Error(what + ": input order: split " + std::to_string(order.first_split + j) + ": " + message);
+        };
+        if (order.reference[j] >= static_cast<std::int64_t>(input_tet.size())) bad("reference tet not yet known");
+        decode_split_order(rc, models, order.ranks, order.reference[j], order.created[j], order.input_tets, input_tet, free, bad);
+    }
+    if (rc.overran() || (order.whole && !rc.consumed_exactly())) throw Error(what + ": input order: section length does not match its content");
 }
 
 std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,

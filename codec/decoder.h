@@ -32,14 +32,34 @@ struct ChunkValues {
     std::vector<double> cell_rows;        // the tets they re-create
 };
 
+// Section 4 of a chunk (the input tet ids) needs the topology only for the reference tet of each
+// split's first re-created tet: a replay that keeps the topology can note those and leave the
+// decoding to decode_input_order, on another thread.
+struct ChunkOrder {
+    std::vector<std::uint8_t> section;      // section 4's bytes
+    bool ranks = true;                      // streams 2 to 4: ids coded as ranks among the free ones
+    bool whole = true;                      // the whole chunk was replayed: the section must be consumed exactly
+    std::uint64_t input_tets = 0;           // the input's tet count
+    std::uint64_t first_split = 0;          // the chunk's first split
+    std::uint64_t first_tet = 0;            // the chunk's first re-created tet
+    std::vector<std::uint32_t> created;     // per split replayed, the tets it re-creates
+    std::vector<std::int64_t> reference;    // per split replayed, the tet predicting its first one (-1: none)
+};
+
 // Decodes splits up to `stop_split` (at most the chunk's end) into `state`. With
 // state.topology false only heads and values are decoded; with state.input_order the input
 // ids too. When the whole chunk is decoded every section must be consumed exactly.
 // `record`: also keeps what sections 0, 1, 3 and 5 gave. `given`: takes that from a record of
-// the same chunk and stop instead of decoding those sections again.
+// the same chunk and stop instead of decoding those sections again. `defer_order` (with
+// state.input_order): section 4 is not decoded but noted there; state.input_tet and
+// state.free_tet_ids are then left alone, for decode_input_order to fill.
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
                   ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record = nullptr,
-                  const ChunkValues* given = nullptr);
+                  const ChunkValues* given = nullptr, ChunkOrder* defer_order = nullptr);
+
+// Section 4 of a chunk that decode_chunk deferred: appends the input ids of its re-created tets
+// to `input_tet` (which must hold those of every tet before the chunk), taking them from `free`.
+void decode_input_order(const ChunkOrder& order, std::vector<TetId>& input_tet, FreeIds& free, const std::string& what);
 
 // The inverse of encode_checkpoint; the stream must hold exactly `tets` tets with corners below
 // `vertices`, and nothing after them.

@@ -376,29 +376,47 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
         }
         return;
     }
-    // Two threads: while this one replays the topology of chunk c, the other decodes the heads
-    // and values of chunk c + 1 (they need no topology) in a replay of its own. HDF5 is called
-    // from this thread only.
+    // Two threads: while this one replays the topology of chunk c, the other decodes what needs
+    // none: the heads and values of chunk c + 1, in a replay of its own, and (input order) the
+    // input tet ids of chunk c - 1 from the reference tets its replay noted. HDF5 is called from
+    // this thread only.
     ReplayState ahead = codec::values_only(state);
+    const bool order = state.input_order;
+    std::vector<TetId> input_tet = std::move(state.input_tet);  // the other thread's during the replay
+    codec::FreeIds free_tet_ids = std::move(state.free_tet_ids);
+    state.input_tet.clear();
+    state.free_tet_ids = codec::FreeIds{};
     std::vector<std::uint8_t> next_bytes;
     next_bytes.reserve(bytes.capacity());
     codec::ChunkValues values, next_values;
+    codec::ChunkOrder noted, noted_before;  // chunk c's references, chunk c - 1's
+    bool before = false;                    // noted_before holds chunk c - 1's
     chunk_bytes(first, bytes);
     codec::decode_chunk(bytes.data(), bytes.size(), layout, expect(first), ahead, level, chunk_place(first), &values);
     for (std::size_t c = first; c <= last; ++c) {
-        std::future<void> decoding_ahead;  // waited for even when this chunk throws
-        if (c < last) {
-            chunk_bytes(c + 1, next_bytes);
-            decoding_ahead = std::async(std::launch::async, [&, c] {
-                codec::decode_chunk(next_bytes.data(), next_bytes.size(), layout, expect(c + 1), ahead, level, chunk_place(c + 1),
-                                    &next_values);
+        std::future<void> other_thread;  // waited for even when this chunk throws
+        const bool more = c < last;
+        if (more) chunk_bytes(c + 1, next_bytes);
+        if (more || before) {
+            other_thread = std::async(std::launch::async, [&, c, more, before] {
+                if (more) {
+                    codec::decode_chunk(next_bytes.data(), next_bytes.size(), layout, expect(c + 1), ahead, level,
+                                        chunk_place(c + 1), &next_values);
+                }
+                if (before) codec::decode_input_order(noted_before, input_tet, free_tet_ids, chunk_place(c - 1));
             });
         }
-        codec::decode_chunk(bytes.data(), bytes.size(), layout, expect(c), state, level, chunk_place(c), nullptr, &values);
-        if (decoding_ahead.valid()) decoding_ahead.get();
+        codec::decode_chunk(bytes.data(), bytes.size(), layout, expect(c), state, level, chunk_place(c), nullptr, &values,
+                            order ? &noted : nullptr);
+        if (other_thread.valid()) other_thread.get();
         std::swap(bytes, next_bytes);
         std::swap(values, next_values);
+        std::swap(noted, noted_before);
+        before = order;
     }
+    if (before) codec::decode_input_order(noted_before, input_tet, free_tet_ids, chunk_place(last));
+    state.input_tet = std::move(input_tet);
+    state.free_tet_ids = std::move(free_tet_ids);
 }
 
 std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const {

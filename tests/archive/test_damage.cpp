@@ -211,10 +211,12 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         CHECK(identical(a.extract(1), extract_level(p, 1)));  // levels below it are still there
         CHECK(!a.verify().ok());
     }
-    SECTION("a later chunk's heads are damaged behind a valid checksum") {
-        // The chunk is decoded ahead of the topology (on a second thread where there is one):
-        // its error must still come out of the extraction, naming the chunk.
-        const std::string copy = modify("heads.ptet.h5", [](hid_t file) {
+    SECTION("a later chunk's heads or input order are damaged behind a valid checksum") {
+        // Both are decoded apart from the topology (on the second thread where there is one):
+        // their errors must still come out of the extraction, naming the chunk.
+        const int section = GENERATE(0, 4);  // heads, input order
+        INFO("section " << section);
+        const std::string copy = modify("section.ptet.h5", [section](hid_t file) {
             const hid_t d = H5Dopen2(file, "/ptet/vsplits/bytes", H5P_DEFAULT);
             hsize_t n = 0;
             const hid_t space = H5Dget_space(d);
@@ -227,14 +229,15 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
             H5Sget_simple_extent_dims(table_space, dims, nullptr);
             std::vector<std::int64_t> table(dims[0] * dims[1]);
             H5Dread(t, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, table.data());
-            // Chunk 2: past its header, the second byte of section 0 (heads) inverted (the
-            // range coder's first byte carries nothing).
+            // Chunk 2: the second byte of the section inverted (the range coder's first byte
+            // carries nothing), and the chunk's checksum made to match.
             const std::size_t row = 2 * dims[1];
             const auto offset = static_cast<std::size_t>(table[row]), size = static_cast<std::size_t>(table[row + 1]);
             codec::ByteReader in(data.data() + offset, size, "chunk 2");
             in.take(6);
             for (int i = 0; i < 4; ++i) in.varint();
-            in.varint();  // section 0's length
+            for (int i = 0; i < section; ++i) in.take(in.varint());
+            REQUIRE(in.varint() >= 2);  // the section's length
             data[offset + in.position() + 1] ^= 0xFF;
             table[row + 2] = static_cast<std::int64_t>(archive_layout::crc32_of(data.data() + offset, size));
             H5Dwrite(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
@@ -246,7 +249,12 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         });
         const Archive a = open_archive(copy);
         CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains("chunk 2"));
-        CHECK_THROWS_WITH(a.extract(3 * 8 + 1), Catch::Contains("chunk 2"));
+        if (section == 0) {
+            CHECK_THROWS_WITH(a.extract(3 * 8 + 1), Catch::Contains("chunk 2"));
+        } else {
+            // The input order serves the finest level only.
+            CHECK(identical(a.extract(3 * 8 + 1), extract_level(p, 3 * 8 + 1)));
+        }
         CHECK(identical(a.extract(2 * 8), extract_level(p, 2 * 8)));  // levels before it are still there
         CHECK(!a.verify().ok());
     }
@@ -375,8 +383,9 @@ TEST_CASE("free input ids: rank and select agree with a sorted list", "[archive]
 }
 
 TEST_CASE("a chunk's topology replayed from values decoded ahead equals one pass", "[archive]") {
-    // What the archive's two threads do: one replay of the values alone records them, and the
-    // topology replay takes them instead of decoding sections 0, 1, 3 and 5 itself.
+    // What the archive's two threads do: one replay of the values alone records them, the
+    // topology replay takes them instead of decoding sections 0, 1, 3 and 5 itself and notes the
+    // reference tets of section 4, which is decoded from those afterwards.
     const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
     const Progressive p = test::random_progressive(3, 40, 6, placement);
     const codec::StreamLayout layout = codec::lossless_layout(p);
@@ -392,7 +401,11 @@ TEST_CASE("a chunk's topology replayed from values decoded ahead equals one pass
         codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, one, stop, "chunk");
         codec::ChunkValues values;
         codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, ahead, stop, "chunk", &values);
-        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, two, stop, "chunk", nullptr, &values);
+        codec::ChunkOrder noted;
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, two, stop, "chunk", nullptr, &values, &noted);
+        CHECK(two.input_tet == start.input_tet);  // section 4 left for later
+        CHECK(noted.reference.size() == stop);
+        codec::decode_input_order(noted, two.input_tet, two.free_tet_ids, "chunk");
         CHECK(ahead.level == stop);
         CHECK(ahead.vertex_values == one.vertex_values);
         CHECK(two.level == one.level);
@@ -409,6 +422,17 @@ TEST_CASE("a chunk's topology replayed from values decoded ahead equals one pass
         codec::ReplayState three = start;
         CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, three, stop, "chunk", nullptr, &wrong),
                           Catch::Contains("do not fit"));
+        // Section 4 decoded ahead of the ids it builds on is refused, and so is a damaged one.
+        std::vector<TetId> none;
+        codec::FreeIds free;
+        CHECK_THROWS_WITH(codec::decode_input_order(noted, none, free, "chunk"), Catch::Contains("incomplete"));
+        if (stop == p.splits() && !noted.section.empty()) {  // a whole chunk must use its section exactly
+            codec::ChunkOrder cut = noted;
+            cut.section.resize(cut.section.size() / 2);
+            std::vector<TetId> ids = start.input_tet;
+            codec::FreeIds free_ids;
+            CHECK_THROWS_WITH(codec::decode_input_order(cut, ids, free_ids, "chunk"), Catch::Contains("input order"));
+        }
     }
 }
 
