@@ -310,36 +310,32 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         // The next split starts from its split vertex's values: start loading them.
         if (first_split + j + 1 < stop) prefetch_vertex(state, parent[j + 1]);
 
-        // Values.
+        // Values: v's row, predicted from u's; midpoint, then u's new row, predicted from its
+        // own (the split's coarse value of u).
         const std::size_t u_at = static_cast<std::size_t>(u) * W;
-        std::size_t grow = state.vertex_values.size();
-        state.vertex_values.resize(grow + W);
-        if (given) {
-            std::copy(given_vertex_rows, given_vertex_rows + W, state.vertex_values.begin() + static_cast<std::ptrdiff_t>(grow));
-            given_vertex_rows += W;
-        } else {
-            for (std::size_t c = 0; c < W; ++c) {
-                const auto& col = layout.vertex_columns[c];
-                state.vertex_values[grow + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res->next(c)));
-            }
-        }
-        if (record) record->vertex_rows.insert(record->vertex_rows.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(grow), state.vertex_values.end());
-        if (midpoint) {
-            state.split_coarse_values.insert(state.split_coarse_values.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at),
-                                             state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at + W));
+        const auto next_row = [&](std::size_t to, std::size_t first_model) {
             if (given) {
-                std::copy(given_vertex_rows, given_vertex_rows + W, state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at));
+                std::copy(given_vertex_rows, given_vertex_rows + W, state.vertex_values.begin() + static_cast<std::ptrdiff_t>(to));
                 given_vertex_rows += W;
             } else {
                 for (std::size_t c = 0; c < W; ++c) {
                     const auto& col = layout.vertex_columns[c];
-                    state.vertex_values[u_at + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res->next(W + c)));
+                    state.vertex_values[to + c] =
+                        key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res->next(first_model + c)));
                 }
             }
             if (record) {
-                record->vertex_rows.insert(record->vertex_rows.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at),
-                                           state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at + W));
+                record->vertex_rows.insert(record->vertex_rows.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(to),
+                                           state.vertex_values.begin() + static_cast<std::ptrdiff_t>(to + W));
             }
+        };
+        const std::size_t grow = state.vertex_values.size();
+        state.vertex_values.resize(grow + W);
+        next_row(grow, 0);
+        if (midpoint) {
+            state.split_coarse_values.insert(state.split_coarse_values.end(), state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at),
+                                             state.vertex_values.begin() + static_cast<std::ptrdiff_t>(u_at + W));
+            next_row(u_at, W);
         }
 
         if (state.topology) {
