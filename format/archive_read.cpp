@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <future>
+#include <system_error>
 #include <thread>
 #include <sys/stat.h>
 
@@ -398,13 +399,18 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
         const bool more = c < last;
         if (more) chunk_bytes(c + 1, next_bytes);
         if (more || before) {
-            other_thread = std::async(std::launch::async, [&, c, more, before] {
+            const auto work = [&, c, more, before] {
                 if (more) {
                     codec::decode_chunk(next_bytes.data(), next_bytes.size(), layout, expect(c + 1), ahead, level,
                                         chunk_place(c + 1), &next_values);
                 }
                 if (before) codec::decode_input_order(noted_before, input_tet, free_tet_ids, chunk_place(c - 1));
-            });
+            };
+            try {
+                other_thread = std::async(std::launch::async, work);
+            } catch (const std::system_error&) {
+                work();  // no thread to be had (a process limit): the same work, in turn
+            }
         }
         codec::decode_chunk(bytes.data(), bytes.size(), layout, expect(c), state, level, chunk_place(c), nullptr, &values,
                             order ? &noted : nullptr);
