@@ -14,7 +14,6 @@ namespace ptet::codec {
 
 class Incidence {
 public:
-    std::size_t vertices() const { return lists_.size(); }
     // `vertices` empty lists, room for about `entries` tets over all of them.
     void reset(std::size_t vertices, std::size_t entries);
     void clear() { reset(0, 0); }
@@ -26,7 +25,6 @@ public:
 
     const TetId* begin(VertexId x) const { return pool_.data() + lists_[x].offset; }
     const TetId* end(VertexId x) const { return begin(x) + lists_[x].size; }
-    std::size_t size(VertexId x) const { return lists_[x].size; }
     const void* header(VertexId x) const { return lists_.data() + x; }  // for prefetching
 
     // Appends t (greater than every tet in the list).
@@ -42,8 +40,6 @@ public:
     // Keeps the first n tets (n <= size).
     void truncate(VertexId x, std::size_t n) { lists_[x].size = static_cast<std::uint32_t>(n); }
     TetId* data(VertexId x) { return pool_.data() + lists_[x].offset; }
-
-    const std::vector<TetId>& pool() const { return pool_; }
 
 private:
     struct List {

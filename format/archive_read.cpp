@@ -442,16 +442,21 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector
 }
 
 void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
-    const std::size_t vertices = static_cast<std::size_t>(base_vertices) + level;
-    const auto tets = static_cast<std::size_t>(tets_at(level));
+    // The counts are what the archive claims: room is made up to 2^26 tets (and vertices) at
+    // once, beyond that the arrays grow as splits are actually decoded.
+    constexpr std::size_t kReservedAtOnce = std::size_t(1) << 26;
+    const std::size_t vertices = std::min(static_cast<std::size_t>(base_vertices) + level, kReservedAtOnce);
+    const auto tets = std::min(static_cast<std::size_t>(tets_at(level)), kReservedAtOnce);
     s.vertex_values.reserve(vertices * s.vertex_width);
     s.cell_values.reserve(tets * s.cell_width);
     // The heads give input ids to all splits of the chunk the level ends in.
     const auto S = static_cast<std::size_t>(splits_per_chunk);
-    s.input_vertex.reserve(static_cast<std::size_t>(base_vertices) + std::min((level + S - 1) / S * S, static_cast<std::size_t>(splits)));
-    s.split_parent.reserve(level);
-    s.level_tets.reserve(level + 1);
-    if (kept_vertex_changes(layout.placement)) s.split_coarse_values.reserve(level * s.vertex_width);
+    s.input_vertex.reserve(std::min(static_cast<std::size_t>(base_vertices) + std::min((level + S - 1) / S * S, static_cast<std::size_t>(splits)),
+                                    kReservedAtOnce));
+    const std::size_t splits_reserved = std::min(level, kReservedAtOnce);
+    s.split_parent.reserve(splits_reserved);
+    s.level_tets.reserve(splits_reserved + 1);
+    if (kept_vertex_changes(layout.placement)) s.split_coarse_values.reserve(splits_reserved * s.vertex_width);
     if (s.topology) {
         s.tets.reserve(tets);
         s.incident.reserve_vertices(vertices);
