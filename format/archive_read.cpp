@@ -48,8 +48,12 @@ struct Archive::Impl {
     void load_level_tets() const;
     void load_levels() const;
     // The tet counts of chunk c's levels, c S .. c S + its splits, read alone: choosing and
-    // extracting a level reads the level index near it only, not all of it.
-    std::vector<std::int64_t> chunk_level_tets(std::size_t c) const;
+    // extracting a level reads the level index near it only, not all of it. The last chunk's
+    // are kept (choosing a level, then reserving for it, ask for the same chunk), so the
+    // reference holds until the next call.
+    const std::vector<std::int64_t>& chunk_level_tets(std::size_t c) const;
+    mutable std::size_t counts_chunk = static_cast<std::size_t>(-1);
+    mutable std::vector<std::int64_t> counts;
     std::int64_t tets_at(std::size_t level) const;
     ReplayState base_state(bool input_order) const;
     // Chunk c's bytes, checksum checked, into `bytes` (its storage reused from chunk to chunk).
@@ -237,9 +241,14 @@ void Archive::Impl::load_level_tets() const {
     level_tets_loaded = true;
 }
 
-std::vector<std::int64_t> Archive::Impl::chunk_level_tets(std::size_t c) const {
+const std::vector<std::int64_t>& Archive::Impl::chunk_level_tets(std::size_t c) const {
+    if (c == counts_chunk) return counts;
     const auto first = static_cast<std::uint64_t>(chunk(c, kFirstSplit)), count = static_cast<std::uint64_t>(chunk(c, kSplits)) + 1;
-    if (level_tets_loaded) return {level_tets.begin() + static_cast<std::ptrdiff_t>(first), level_tets.begin() + static_cast<std::ptrdiff_t>(first + count)};
+    if (level_tets_loaded) {
+        counts.assign(level_tets.begin() + static_cast<std::ptrdiff_t>(first), level_tets.begin() + static_cast<std::ptrdiff_t>(first + count));
+        counts_chunk = c;
+        return counts;
+    }
     const h5::Dataset d = top().open_group("levels").open_dataset("tets");
     const auto shape = d.shape();
     if (shape.size() != 1 || shape[0] != static_cast<std::uint64_t>(splits + 1)) {
@@ -254,7 +263,9 @@ std::vector<std::int64_t> Archive::Impl::chunk_level_tets(std::size_t c) const {
             fail(path, "/ptet/levels/tets", "tet counts must grow from the base to the input (level " + std::to_string(first + i) + ")");
         }
     }
-    return tets;
+    counts = std::move(tets);
+    counts_chunk = c;
+    return counts;
 }
 
 std::int64_t Archive::Impl::tets_at(std::size_t level) const {
@@ -370,6 +381,8 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
     std::int64_t largest = 0;
     for (std::size_t c = first; c <= last; ++c) largest = std::max(largest, chunk(c, kByteSize));
     bytes.reserve(static_cast<std::size_t>(largest));
+    // Not second_thread_pays()'s rule: that one weighs a thread's memory against a simplifier's
+    // heap; a replay over two chunks or more gains from it at any size.
     if (!state.topology || first == last || std::thread::hardware_concurrency() < 2) {
         for (std::size_t c = first; c <= last; ++c) {
             chunk_bytes(c, bytes);
@@ -516,7 +529,7 @@ std::size_t Archive::level_with_tets(std::int64_t tets) const {
         }
     }
     if (lo == m.chunk_count()) return finest_level();
-    const auto lt = m.chunk_level_tets(lo);
+    const auto& lt = m.chunk_level_tets(lo);
     return static_cast<std::size_t>(m.chunk(lo, kFirstSplit)) + static_cast<std::size_t>(std::lower_bound(lt.begin(), lt.end(), tets) - lt.begin());
 }
 
