@@ -44,7 +44,7 @@ public:
     // Stream 2: the section holds exactly what was decoded (stream 1 is checked on inflating).
     bool consistent(bool whole) const {
         if (!v2_ || empty_) return true;
-        return !rc_.overran() && (!whole || rc_.consumed_exactly());
+        return rc_.consistent(whole);
     }
 
 private:
@@ -454,13 +454,13 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     state.input_vertex.resize(static_cast<std::size_t>(state.vertex_count()));
     if (vertex_res && !vertex_res->consistent(whole)) bad("vertex values: section length does not match its content");
     if (cell_res && !cell_res->consistent(whole)) bad("cell values: section length does not match its content");
-    if (state.topology && (topo_rc.overran() || (whole && !topo_rc.consumed_exactly()))) {
+    if (state.topology && !topo_rc.consistent(whole)) {
         bad("topology: section length does not match its content");
     }
-    if (batched && state.topology && (tet_order_rc.overran() || (whole && !tet_order_rc.consumed_exactly()))) {
+    if (batched && state.topology && !tet_order_rc.consistent(whole)) {
         bad("tet order: section length does not match its content");
     }
-    if (want_order && (order_rc.overran() || (whole && !order_rc.consumed_exactly()))) {
+    if (want_order && !order_rc.consistent(whole)) {
         bad("input order: section length does not match its content");
     }
 }
@@ -484,7 +484,7 @@ void decode_input_order(const ChunkOrder& order, std::vector<TetId>& input_tet, 
         if (order.reference[j] >= static_cast<std::int64_t>(input_tet.size())) bad("reference tet not yet known");
         decode_split_order(rc, models, order.ranks, order.reference[j], order.created[j], order.input_tets, input_tet, free, bad);
     }
-    if (rc.overran() || (order.whole && !rc.consumed_exactly())) throw Error(what + ": input order: section length does not match its content");
+    if (!rc.consistent(order.whole)) throw Error(what + ": input order: section length does not match its content");
 }
 
 std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,

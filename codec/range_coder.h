@@ -109,6 +109,9 @@ public:
     // The encoder's flush writes exactly the bytes this decoder reads.
     bool consumed_exactly() const { return position_ == size_; }
     bool overran() const { return position_ > size_; }
+    // What a section's decoder must be once done: not past its end, and at it exactly if the
+    // whole section was to be decoded (`whole`).
+    bool consistent(bool whole) const { return !overran() && (!whole || consumed_exactly()); }
 
 private:
     std::uint32_t next_byte() {
