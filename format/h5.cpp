@@ -2,7 +2,10 @@
 
 #include "common/error.h"
 
+#include <zlib.h>
+
 #include <algorithm>
+#include <cstring>
 #include <mutex>
 
 namespace ptet::h5 {
@@ -299,8 +302,161 @@ bool Dataset::element_is(H5T_class_t cls, std::size_t bytes, bool is_signed) con
     return true;
 }
 
+namespace {
+
+// HDF5's Fletcher-32 (H5checksum.c): 16-bit big-endian words, sums folded every 360 words, an
+// odd last byte as the high byte of a word.
+std::uint32_t hdf5_fletcher32(const std::uint8_t* data, std::size_t size) {
+    std::uint32_t sum1 = 0, sum2 = 0;
+    std::size_t words = size / 2;
+    while (words > 0) {
+        const std::size_t run = std::min<std::size_t>(words, 360);
+        words -= run;
+        for (std::size_t i = 0; i < run; ++i, data += 2) {
+            sum1 += static_cast<std::uint32_t>(data[0]) << 8 | data[1];
+            sum2 += sum1;
+        }
+        sum1 = (sum1 & 0xFFFF) + (sum1 >> 16);
+        sum2 = (sum2 & 0xFFFF) + (sum2 >> 16);
+    }
+    if (size % 2) {
+        sum1 += static_cast<std::uint32_t>(*data) << 8;
+        sum2 += sum1;
+        sum1 = (sum1 & 0xFFFF) + (sum1 >> 16);
+        sum2 = (sum2 & 0xFFFF) + (sum2 >> 16);
+    }
+    sum1 = (sum1 & 0xFFFF) + (sum1 >> 16);
+    sum2 = (sum2 & 0xFFFF) + (sum2 >> 16);
+    return sum2 << 16 | sum1;
+}
+
+// The shuffle filter stores byte b of every element as plane b; `count` elements of `width` bytes
+// are gathered back from planes of `plane` bytes each.
+void unshuffle(const std::uint8_t* planes, std::size_t plane, std::size_t width, std::size_t count, std::uint8_t* out) {
+    if (width == 8) {
+        for (std::size_t i = 0; i < count; ++i) {
+            std::uint64_t word = 0;
+            for (std::size_t b = 0; b < 8; ++b) word |= static_cast<std::uint64_t>(planes[b * plane + i]) << (8 * b);
+            std::memcpy(out + 8 * i, &word, 8);  // little-endian host: byte b is bits 8b
+        }
+        return;
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+        for (std::size_t b = 0; b < width; ++b) out[i * width + b] = planes[b * plane + i];
+    }
+}
+
+// A deflate filter's zlib stream into exactly out.size() bytes. Under a Fletcher-32 that held,
+// the stream's own Adler-32 checks nothing more: the raw deflate data is inflated alone.
+bool inflate_chunk(const std::uint8_t* data, std::size_t size, bool checked, std::vector<std::uint8_t>& out) {
+    if (!checked) {
+        uLongf produced = static_cast<uLongf>(out.size());
+        return uncompress(out.data(), &produced, data, static_cast<uLong>(size)) == Z_OK && produced == out.size();
+    }
+    // Header: method 8 (deflate), a check value, no preset dictionary; trailer: 4 bytes.
+    if (size < 6 || (data[0] & 0x0F) != 8 || (data[0] << 8 | data[1]) % 31 != 0 || (data[1] & 0x20) != 0) return false;
+    z_stream z{};
+    if (inflateInit2(&z, -15) != Z_OK) return false;
+    z.next_in = const_cast<Bytef*>(data + 2);
+    z.avail_in = static_cast<uInt>(size - 6);
+    z.next_out = out.data();
+    z.avail_out = static_cast<uInt>(out.size());
+    const int result = inflate(&z, Z_FINISH);
+    const bool whole = result == Z_STREAM_END && z.avail_out == 0;
+    inflateEnd(&z);
+    return whole;
+}
+
+}  // namespace
+
+bool Dataset::read_chunks_directly(hid_t memory_type, void* out) const {
+    static_assert(sizeof(std::uint64_t) == 8, "");
+    const std::uint16_t probe = 1;
+    std::uint8_t first_byte;
+    std::memcpy(&first_byte, &probe, 1);
+    if (first_byte != 1) return false;  // the gather below assumes a little-endian host
+    Handle type(H5Dget_type(handle_.id()), H5Tclose);
+    if (!type.valid() || H5Tequal(type.id(), memory_type) <= 0) return false;
+    const std::size_t element = H5Tget_size(memory_type);
+    Handle dcpl(H5Dget_create_plist(handle_.id()), H5Pclose);
+    if (!dcpl.valid() || H5Pget_layout(dcpl.id()) != H5D_CHUNKED) return false;
+    const auto dims = shape();
+    hsize_t chunk[2] = {0, 0};
+    if (H5Pget_chunk(dcpl.id(), 2, chunk) != static_cast<int>(dims.size())) return false;
+    const std::uint64_t width = dims.size() == 2 ? dims[1] : 1;
+    if (dims.size() == 2 && chunk[1] != width) return false;  // chunks of whole rows only
+    const std::uint64_t rows_per_chunk = chunk[0];
+    if (rows_per_chunk == 0 || dims[0] == 0) return false;
+    // The filters this reader undoes, in the order the writer applies them.
+    bool shuffled = false, deflated = false, summed = false;
+    int stage = 0;
+    const int filters = H5Pget_nfilters(dcpl.id());
+    for (int i = 0; i < filters; ++i) {
+        unsigned flags = 0, config = 0;
+        std::size_t values = 0;
+        char name[16];
+        const H5Z_filter_t id = H5Pget_filter2(dcpl.id(), static_cast<unsigned>(i), &flags, &values, nullptr, sizeof name, name, &config);
+        const int at = id == H5Z_FILTER_SHUFFLE ? 1 : id == H5Z_FILTER_DEFLATE ? 2 : id == H5Z_FILTER_FLETCHER32 ? 3 : 0;
+        if (at <= stage) return false;
+        stage = at;
+        shuffled |= at == 1;
+        deflated |= at == 2;
+        summed |= at == 3;
+    }
+    const std::uint64_t chunk_bytes = rows_per_chunk * width * element;
+    const std::uint64_t total_bytes = dims[0] * width * element;
+    if (chunk_bytes > total_bytes + (std::uint64_t(1) << 20)) return false;  // a chunk far larger than the data
+    std::vector<std::uint8_t> stored, inflated;
+    if (shuffled || deflated) inflated.resize(static_cast<std::size_t>(chunk_bytes));
+    auto* target = static_cast<std::uint8_t*>(out);
+    for (std::uint64_t first = 0; first < dims[0]; first += rows_per_chunk) {
+        const hsize_t offset[2] = {first, 0};
+        hsize_t size = 0;
+        if (H5Dget_chunk_storage_size(handle_.id(), offset, &size) < 0) {
+            H5Eclear2(H5E_DEFAULT);
+            return false;
+        }
+        // What a chunk of these bytes can take: deflate adds a few bytes per 16 KiB at worst.
+        if (size == 0 || size > chunk_bytes + chunk_bytes / 256 + 64 + (summed ? 4 : 0)) return false;
+        stored.resize(static_cast<std::size_t>(size));
+        std::uint32_t skipped = 0;
+        if (H5Dread_chunk(handle_.id(), H5P_DEFAULT, offset, &skipped, stored.data()) < 0) {
+            H5Eclear2(H5E_DEFAULT);
+            return false;
+        }
+        if (skipped != 0) return false;
+        std::size_t body = stored.size();
+        if (summed) {
+            if (body < 4) return false;
+            body -= 4;
+            const std::uint8_t* s = stored.data() + body;
+            const std::uint32_t expected = static_cast<std::uint32_t>(s[0]) | static_cast<std::uint32_t>(s[1]) << 8 |
+                                           static_cast<std::uint32_t>(s[2]) << 16 | static_cast<std::uint32_t>(s[3]) << 24;
+            if (hdf5_fletcher32(stored.data(), body) != expected) return false;
+        }
+        const std::uint64_t rows = std::min(rows_per_chunk, dims[0] - first);
+        const std::size_t keep = static_cast<std::size_t>(rows * width * element);
+        std::uint8_t* into = target + first * width * element;
+        const std::uint8_t* plain = stored.data();
+        if (deflated) {
+            if (!inflate_chunk(stored.data(), body, summed, inflated)) return false;
+            plain = inflated.data();
+        } else if (body != chunk_bytes) {
+            return false;
+        }
+        if (shuffled) {
+            const std::size_t count = static_cast<std::size_t>(chunk_bytes / element);
+            unshuffle(plain, count, element, keep / element, into);
+        } else {
+            std::memcpy(into, plain, keep);
+        }
+    }
+    return true;
+}
+
 void Dataset::read_raw(hid_t memory_type, void* out) const {
     if (element_count() == 0) return;
+    if (read_chunks_directly(memory_type, out)) return;
     check(H5Dread(handle_.id(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out), file_, path_,
           "cannot read the dataset (damaged data or checksum mismatch)");
 }

@@ -94,6 +94,13 @@ public:
     }
     hid_t id() const { return handle_.id(); }
 
+    // The whole dataset into `out` (element_count() elements of `memory_type`), chunk by chunk
+    // past HDF5's filter pipeline, when it is stored as this library writes it: chunked by whole
+    // rows, in the memory type, with no filter but shuffle, deflate and Fletcher32 in that order.
+    // Returns false otherwise, or on anything unexpected in a chunk (a checksum that differs
+    // included): read() then takes HDF5's own path, which reports what is wrong.
+    bool read_chunks_directly(hid_t memory_type, void* out) const;
+
 private:
     std::uint64_t element_count() const;
     void read_raw(hid_t memory_type, void* out) const;

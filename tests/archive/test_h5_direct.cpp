@@ -1,0 +1,130 @@
+// Reading filtered datasets chunk by chunk past HDF5's pipeline (h5::Dataset::read_chunks_directly):
+// the same values as written for every layout the archive writer uses, HDF5's own path for any
+// other, and damage still reported.
+#include "common/error.h"
+#include "format/h5.h"
+#include "tests/support/test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <random>
+
+using namespace ptet;
+using ptet::test::ScratchDir;
+
+namespace {
+
+template <class T>
+std::vector<T> ramp(std::size_t n, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::vector<T> v(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if constexpr (std::is_floating_point_v<T>) {
+            v[i] = std::uniform_real_distribution<T>(-1e3, 1e3)(rng);
+        } else {
+            v[i] = static_cast<T>(i / 3 + rng() % 17);  // compressible, not constant
+        }
+    }
+    return v;
+}
+
+std::vector<char> file_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+TEST_CASE("filtered chunked datasets read chunk by chunk equal what was written", "[archive][h5]") {
+    const ScratchDir dir("h5_direct");
+    const std::string path = dir.file("d.h5");
+    const auto i64 = ramp<std::int64_t>(4 * 2503, 1);  // 2503 rows of 4: the last chunk is partial
+    const auto f64 = ramp<double>(3 * 1001, 2);
+    const auto i32 = ramp<std::int32_t>(777, 3);
+    const auto u8 = ramp<std::uint8_t>(1235, 4);  // odd chunk bytes: Fletcher-32's odd tail
+    const h5::DatasetOptions every{100, true, 6, true}, deflate_only{64, false, 6, false}, sum_only{50, false, 0, true},
+        shuffle_sum{128, true, 0, true}, whole{0, true, 6, true};
+    {
+        h5::File f = h5::File::create(path);
+        const h5::Group g = f.root();
+        g.write("i64_every", i64, 4, every);
+        g.write("i64_deflate", i64, 4, deflate_only);
+        g.write("i64_whole", i64, 4, whole);
+        g.write("f64_sum", f64, 3, sum_only);
+        g.write("f64_shuffle_sum", f64, 3, shuffle_sum);
+        g.write("i32_every", i32, 0, every);
+        g.write("u8_every", u8, 0, h5::DatasetOptions{247, true, 6, true});
+        g.write("contiguous", i64, 4, h5::DatasetOptions{0, false, 0, false});
+        f.close();
+    }
+    const h5::File f = h5::File::open_read(path);
+    const h5::Group g = f.root();
+    const auto direct = [&](const char* name, auto expected) {
+        INFO(name);
+        using T = typename decltype(expected)::value_type;
+        const h5::Dataset d = g.open_dataset(name);
+        std::vector<T> got(expected.size());
+        CHECK(d.read_chunks_directly(h5::Type<T>::memory(), got.data()));
+        CHECK(got == expected);
+        CHECK(d.read<T>() == expected);
+    };
+    direct("i64_every", i64);
+    direct("i64_deflate", i64);
+    direct("i64_whole", i64);
+    direct("f64_sum", f64);
+    direct("f64_shuffle_sum", f64);
+    direct("i32_every", i32);
+    direct("u8_every", u8);
+
+    // Stored otherwise, or asked for in another type: HDF5's own path, which converts.
+    std::vector<std::int64_t> untouched(i64.size());
+    CHECK_FALSE(g.open_dataset("contiguous").read_chunks_directly(h5::Type<std::int64_t>::memory(), untouched.data()));
+    CHECK(g.open_dataset("contiguous").read<std::int64_t>() == i64);
+    std::vector<double> as_double(i64.size());
+    CHECK_FALSE(g.open_dataset("i64_every").read_chunks_directly(h5::Type<double>::memory(), as_double.data()));
+    const auto converted = g.open_dataset("i64_every").read<double>();
+    CHECK(converted[5] == static_cast<double>(i64[5]));
+}
+
+TEST_CASE("a damaged chunk is not read directly, and HDF5 reports it", "[archive][h5][damage]") {
+    const ScratchDir dir("h5_direct_damage");
+    const std::string path = dir.file("d.h5");
+    const auto values = ramp<std::int64_t>(4 * 900, 5);
+    {
+        h5::File f = h5::File::create(path);
+        f.root().write("tets", values, 4, h5::DatasetOptions{300, true, 6, true});
+        f.close();
+    }
+    // The stored bytes of the second chunk, found in the file and one of them inverted.
+    std::vector<std::uint8_t> stored;
+    {
+        const h5::File f = h5::File::open_read(path);
+        const h5::Dataset d = f.root().open_dataset("tets");
+        const hsize_t offset[2] = {300, 0};
+        hsize_t size = 0;
+        REQUIRE(H5Dget_chunk_storage_size(d.id(), offset, &size) >= 0);
+        stored.resize(static_cast<std::size_t>(size));
+        std::uint32_t mask = 0;
+        REQUIRE(H5Dread_chunk(d.id(), H5P_DEFAULT, offset, &mask, stored.data()) >= 0);
+    }
+    std::vector<char> bytes = file_bytes(path);
+    const auto at = std::search(bytes.begin(), bytes.end(), stored.begin(), stored.end(),
+                                [](char a, std::uint8_t b) { return static_cast<std::uint8_t>(a) == b; });
+    REQUIRE(at != bytes.end());
+    for (const std::size_t flip : {std::size_t(0), stored.size() / 2, stored.size() - 1}) {
+        INFO("byte " << flip << " of " << stored.size());
+        std::vector<char> damaged = bytes;
+        damaged[static_cast<std::size_t>(at - bytes.begin()) + flip] ^= 0x10;
+        const std::string copy = dir.file("damaged.h5");
+        std::ofstream(copy, std::ios::binary).write(damaged.data(), static_cast<std::streamsize>(damaged.size()));
+        const h5::File f = h5::File::open_read(copy);
+        const h5::Dataset d = f.root().open_dataset("tets");
+        std::vector<std::int64_t> got(values.size());
+        CHECK_FALSE(d.read_chunks_directly(h5::Type<std::int64_t>::memory(), got.data()));
+        CHECK_THROWS_AS(d.read<std::int64_t>(), Error);
+    }
+}
