@@ -19,7 +19,9 @@
 // against VTK's zlib VTU of the input, in bytes and write time; and extraction of several
 // levels (fractions of the input's tets, --levels): ptet opening the archive and extracting
 // the level, against VTK's reader reading that same level from a zlib VTU file written by
-// VTK (median of --repeat runs each).
+// VTK (median of --repeat runs each, after one untimed run of each: the first run in a process
+// pays its libraries' set-up and the heap's first page faults, and would else fall on whichever
+// method runs first).
 //
 // Output: a table on stdout; PREFIX.json (everything), PREFIX.csv (one row per method and
 // reduction), PREFIX_levels.csv (extraction), PREFIX.svg (field error against tet count).
@@ -357,13 +359,13 @@ Extractions run_extractions(const Config& config, const std::string& archive_pat
                 e.fraction = fraction;
                 std::vector<double> times;
                 TetMesh level;
-                for (int i = 0; i < config.repeat; ++i) {
+                for (int i = -1; i < config.repeat; ++i) {  // run -1: untimed
                     const Stopwatch clock;
                     const Archive archive = open_archive(archive_path);
                     const auto tets = static_cast<std::int64_t>(std::llround(fraction * static_cast<double>(config.input_tets)));
                     const std::size_t index = archive.level_with_tets(tets);
                     level = archive.extract(index);
-                    times.push_back(clock.ms());
+                    if (i >= 0) times.push_back(clock.ms());
                     e.level = static_cast<double>(index);
                 }
                 e.ptet_ms = median(times);
@@ -372,10 +374,10 @@ Extractions run_extractions(const Config& config, const std::string& archive_pat
                 const std::string vtu = config.work_dir + "/level_" + num(fraction, 4) + ".vtu";
                 e.vtu_bytes = static_cast<double>(write_zlib_vtu(to_vtk(level), vtu));
                 times.clear();
-                for (int i = 0; i < config.repeat; ++i) {
+                for (int i = -1; i < config.repeat; ++i) {  // run -1: untimed
                     const Stopwatch clock;
                     auto grid = read_vtu(vtu);
-                    times.push_back(clock.ms());
+                    if (i >= 0) times.push_back(clock.ms());
                 }
                 e.vtk_ms = median(times);
                 std::filesystem::remove(vtu);
