@@ -88,17 +88,26 @@ void decode_split_order(RangeDecoder& rc, OrderModels& models, bool ranks, std::
     }
 }
 
-}  // namespace
+// A chunk's header and sections (spec/FORMAT.md, "Vsplit chunk"), checked against the chunk table
+// and against where the replay stands: `level` splits, `tets_before` tets, `vertices_before` vertices.
+struct ChunkView {
+    std::uint8_t major = 0, minor = 0;
+    std::uint64_t first_split = 0, splits = 0, first_tet = 0, tets = 0;
+    const std::uint8_t* section[kSectionCount] = {};
+    std::size_t section_size[kSectionCount] = {};
+};
 
-void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
-                  ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record,
-                  const ChunkValues* given, ChunkOrder* defer_order) {
+ChunkView parse_chunk(const std::uint8_t* data, std::size_t size, const ChunkExpect& expect, std::uint64_t level,
+                      std::uint64_t tets_before, std::uint64_t vertices_before, const std::string& what) {
     const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
+    ChunkView c;
     ByteReader in(data, size, what);
     for (std::uint8_t m : kChunkMagic) {
         if (in.byte() != m) bad("expected a vsplit chunk (magic PTVS), found other bytes");
     }
     const std::uint8_t major = in.byte(), minor = in.byte();
+    c.major = major;
+    c.minor = minor;
     if (major < kFirstStreamMajor || major > kStreamMajor) {
         bad("vsplit stream version " + std::to_string(major) + "." + std::to_string(minor) + ", this reader knows " +
             std::to_string(kFirstStreamMajor) + ".x to " + std::to_string(kStreamMajor) + ".x only");
@@ -107,7 +116,6 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         bad("vsplit stream version " + std::to_string(major) + "." + std::to_string(minor) + " in an archive of stream " +
             std::to_string(expect.stream_major) + ".x chunks");
     }
-    const bool v2 = major >= 2;  // ranks and range-coded values (stream 3 too)
     const std::uint64_t first_split = in.varint(), splits = in.varint(), first_tet = in.varint(), tets = in.varint();
     if (first_split != expect.first_split || splits != expect.splits || first_tet != expect.first_tet ||
         tets != expect.tets) {
@@ -116,22 +124,23 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             std::to_string(expect.first_split) + " + " + std::to_string(expect.splits) + ", tets " +
             std::to_string(expect.first_tet) + " + " + std::to_string(expect.tets) + ")");
     }
-    if (first_split != state.level || first_tet != static_cast<std::uint64_t>(state.tet_count())) {
+    if (first_split != level || first_tet != tets_before) {
         bad("chunk starts at split " + std::to_string(first_split) + ", tet " + std::to_string(first_tet) +
-            "; expected split " + std::to_string(state.level) + ", tet " + std::to_string(state.tet_count()));
+            "; expected split " + std::to_string(level) + ", tet " + std::to_string(tets_before));
     }
     if (splits > static_cast<std::uint64_t>(kMaxElements) || tets > static_cast<std::uint64_t>(kMaxElements) ||
-        static_cast<std::uint64_t>(state.vertex_count()) + splits > static_cast<std::uint64_t>(kMaxElements) ||
+        vertices_before + splits > static_cast<std::uint64_t>(kMaxElements) ||
         first_tet + tets > static_cast<std::uint64_t>(kMaxElements)) {
         bad("chunk counts exceed the 2e9 element limit");
     }
-    const bool batched = major >= kBatchedStreamMajor;
-    const std::uint8_t* section[kSectionCount] = {};
-    std::size_t section_size[kSectionCount] = {};
+    c.first_split = first_split;
+    c.splits = splits;
+    c.first_tet = first_tet;
+    c.tets = tets;
     for (int s = 0; s < section_count(major); ++s) {
         const std::uint64_t n = in.varint();
-        section[s] = in.take(n);
-        section_size[s] = static_cast<std::size_t>(n);
+        c.section[s] = in.take(n);
+        c.section_size[s] = static_cast<std::size_t>(n);
     }
     if (minor <= kStreamMinor) {
         if (in.remaining() != 0) bad(std::to_string(in.remaining()) + " trailing bytes after the last section");
@@ -139,6 +148,88 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         // A newer minor version may append sections; they must still be well formed.
         while (in.remaining() != 0) in.take(in.varint());
     }
+    return c;
+}
+
+// Section 0 of a chunk, whole: every split's parent u and the tets it re-creates, into parent[j]
+// and created[j]. after_head(j, at) runs after each split's head: streams 1 to 3 code v's input
+// id next, in the same section.
+template <class AfterHead>
+void decode_head_section(RangeDecoder& rc, HeadModels& models, const ChunkView& chunk, std::uint64_t vertices_before,
+                         VertexId* parent, std::uint32_t* created, const std::string& what, const AfterHead& after_head) {
+    const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
+    const bool batched = chunk.major >= kBatchedStreamMajor;
+    const std::uint64_t splits = chunk.splits;
+    std::uint64_t total = 0;
+    std::uint64_t batch_left = 0, batch_vertices = 0;  // stream 4: splits still to come in the batch, vertices at its start
+    std::int64_t previous_u = -1;
+    for (std::uint64_t j = 0; j < splits; ++j) {
+        const std::uint64_t nv = vertices_before + j;
+        const auto at = [&] { return "split " + std::to_string(chunk.first_split + j); };  // for messages only
+        std::uint64_t m = 0;
+        if (batched) {
+            if (batch_left == 0) {
+                std::uint64_t more = 0;
+                if (!models.batch.decode(rc, more) || more >= splits - j) bad("heads: " + at() + ": batch longer than the chunk");
+                batch_left = more + 1;
+                batch_vertices = nv;
+                previous_u = -1;
+            }
+            std::uint64_t gap = 0;
+            if (!models.gap.decode(rc, gap) || gap >= batch_vertices ||
+                static_cast<std::uint64_t>(previous_u + 1) + gap >= batch_vertices) {
+                bad("heads: " + at() + ": split vertex outside the mesh at the batch's start");
+            }
+            previous_u += static_cast<std::int64_t>(gap) + 1;
+            parent[j] = static_cast<VertexId>(previous_u);
+            --batch_left;
+        } else {
+            std::uint64_t back = 0;
+            if (!models.parent.decode(rc, back) || back >= nv) bad("heads: " + at() + ": parent outside the mesh");
+            parent[j] = static_cast<VertexId>(nv - 1 - back);
+        }
+        if (!models.created.decode(rc, m) || m > kMaxTetsPerSplit || total + m > chunk.tets) {
+            bad("heads: " + at() + ": impossible count of re-created tets");
+        }
+        created[j] = static_cast<std::uint32_t>(m);
+        total += m;
+        after_head(j, at);
+    }
+    if (total != chunk.tets) bad("heads: the splits re-create " + std::to_string(total) + " tets, the header says " + std::to_string(chunk.tets));
+    if (!rc.consumed_exactly()) bad("heads: section length does not match its content");
+}
+
+}  // namespace
+
+void decode_heads(const std::uint8_t* data, std::size_t size, const ChunkExpect& expect, std::vector<VertexId>& parent,
+                  std::vector<std::uint32_t>& created, std::uint64_t tets_before, VertexId base_vertices, const std::string& what) {
+    const std::uint64_t level = parent.size();
+    const ChunkView chunk = parse_chunk(data, size, expect, level, tets_before, static_cast<std::uint64_t>(base_vertices) + level, what);
+    parent.resize(static_cast<std::size_t>(level + chunk.splits));
+    created.resize(parent.size());
+    RangeDecoder rc(chunk.section[0], chunk.section_size[0]);
+    HeadModels models;
+    const bool ids_here = chunk.major < kBatchedStreamMajor;
+    decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(base_vertices) + level, parent.data() + level,
+                        created.data() + level, what, [&](std::uint64_t, const auto& at) {
+                            // Streams 1 to 3: v's input id comes next; decoded to stay in step, not kept.
+                            std::uint64_t z = 0;
+                            if (ids_here && !models.input_vertex.decode(rc, z)) throw Error(what + ": heads: " + at() + ": bad input vertex id");
+                        });
+}
+
+void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
+                  ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record,
+                  const ChunkValues* given, ChunkOrder* defer_order) {
+    const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
+    const ChunkView chunk = parse_chunk(data, size, expect, state.level, static_cast<std::uint64_t>(state.tet_count()),
+                                        static_cast<std::uint64_t>(state.vertex_count()), what);
+    const std::uint8_t major = chunk.major;
+    const bool v2 = major >= 2;  // ranks and range-coded values (stream 3 too)
+    const std::uint64_t first_split = chunk.first_split, splits = chunk.splits, tets = chunk.tets;
+    const bool batched = major >= kBatchedStreamMajor;
+    const auto& section = chunk.section;
+    const auto& section_size = chunk.section_size;
 
     const std::size_t W = state.vertex_width, Wc = state.cell_width;
     if (W != layout.vertex_columns.size() || Wc != layout.cell_columns.size() || W < 3) {
@@ -181,39 +272,9 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         RangeDecoder vertex_order_rc(section[5], section_size[5]);
         RangeDecoder& ids_rc = batched ? vertex_order_rc : rc;
         HeadModels models;
-        std::uint64_t total = 0;
-        std::uint64_t batch_left = 0, batch_vertices = 0;  // stream 4: splits still to come in the batch, vertices at its start
-        std::int64_t previous_u = -1;
-        for (std::uint64_t j = 0; j < splits; ++j) {
-            const std::uint64_t nv = static_cast<std::uint64_t>(state.vertex_count()) + j;
-            const auto at = [&] { return "split " + std::to_string(first_split + j); };  // for messages only
-            std::uint64_t m = 0;
-            if (batched) {
-                if (batch_left == 0) {
-                    std::uint64_t more = 0;
-                    if (!models.batch.decode(rc, more) || more >= splits - j) bad("heads: " + at() + ": batch longer than the chunk");
-                    batch_left = more + 1;
-                    batch_vertices = nv;
-                    previous_u = -1;
-                }
-                std::uint64_t gap = 0;
-                if (!models.gap.decode(rc, gap) || gap >= batch_vertices ||
-                    static_cast<std::uint64_t>(previous_u + 1) + gap >= batch_vertices) {
-                    bad("heads: " + at() + ": split vertex outside the mesh at the batch's start");
-                }
-                previous_u += static_cast<std::int64_t>(gap) + 1;
-                own_parent[j] = static_cast<VertexId>(previous_u);
-                --batch_left;
-            } else {
-                std::uint64_t back = 0;
-                if (!models.parent.decode(rc, back) || back >= nv) bad("heads: " + at() + ": parent outside the mesh");
-                own_parent[j] = static_cast<VertexId>(nv - 1 - back);
-            }
-            if (!models.created.decode(rc, m) || m > kMaxTetsPerSplit || total + m > tets) {
-                bad("heads: " + at() + ": impossible count of re-created tets");
-            }
-            own_created[j] = static_cast<std::uint32_t>(m);
-            total += m;
+        const VertexId vertices_before = state.vertex_count();
+        decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(vertices_before), own_parent.data(), own_created.data(), what,
+                            [&](std::uint64_t j, const auto& at) {
             std::uint64_t z = 0;
             if (!models.input_vertex.decode(ids_rc, z)) bad((batched ? "vertex order: " : "heads: ") + at() + ": bad input vertex id");
             std::int64_t iv;
@@ -233,9 +294,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                 }
             }
             state.input_vertex.push_back(static_cast<VertexId>(iv));
-        }
-        if (total != tets) bad("heads: the splits re-create " + std::to_string(total) + " tets, the header says " + std::to_string(tets));
-        if (!rc.consumed_exactly()) bad("heads: section length does not match its content");
+        });
         if (batched && !vertex_order_rc.consumed_exactly()) bad("vertex order: section length does not match its content");
         if (record) {
             record->parent = own_parent;
@@ -488,7 +547,7 @@ void decode_input_order(const ChunkOrder& order, std::vector<TetId>& input_tet, 
 }
 
 std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
-                                   const CheckpointOrigins& origins, const std::string& what) {
+                                   const CheckpointOrigins& origins, const std::string& what, const CheckpointCut* cut) {
     ByteReader in(data, size, what);
     for (std::uint8_t m : kCheckpointMagic) {
         if (in.byte() != m) in.fail("expected a checkpoint (magic PTCP), found other bytes");
@@ -509,7 +568,18 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
     RangeDecoder rc(in.take(body), body);
     CheckpointModels models;
     const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
-    std::vector<Tet> out(static_cast<std::size_t>(tets));
+    if (cut && (cut->tets > tets || cut->vertices > vertices || cut->vertices < cut->base_vertices || !cut->split_parent ||
+                cut->split_parent->size() < static_cast<std::size_t>(vertices - cut->base_vertices))) {
+        in.fail("a cut beyond the checkpoint, or without the splits before it");
+    }
+    // Corners at the cut's level: a vertex split off at or after it stands for its ancestor
+    // below it (parents have smaller ids, so the walk up ends).
+    const VertexId level_vertices = cut ? cut->vertices : vertices;
+    const auto at_level = [&](VertexId x) {
+        while (x >= level_vertices) x = (*cut->split_parent)[static_cast<std::size_t>(x - cut->base_vertices)];
+        return x;
+    };
+    std::vector<Tet> out(static_cast<std::size_t>(cut ? cut->tets : tets));
     const bool forest_known = major >= 2 && origins.split_parent && vertices >= origins.base_vertices &&
                               origins.split_parent->size() >= static_cast<std::size_t>(vertices - origins.base_vertices);
     const std::vector<VertexId> none;
@@ -528,7 +598,9 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
                 VertexId x = origin[symbol - kCheckpointOrigin];
                 if (!forest_known || x < 0 || x >= vertices) in.fail("tet " + std::to_string(t) + ": names an origin it does not have");
                 // Down the split forest from the origin; each step consumes stream bits, and
-                // the ids grow, so the walk ends.
+                // the ids grow, so the walk ends. The last vertex below the level is the
+                // corner's ancestor there.
+                VertexId below = x;
                 for (std::size_t d = 0;; ++d) {
                     const std::size_t count = forest.child_count(x);
                     if (count == 0 || !rc.bit(models.deeper[std::min<std::size_t>(d, 3)])) break;
@@ -537,9 +609,10 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
                         in.fail("tet " + std::to_string(t) + ": child index out of range");
                     }
                     x = forest.child(x, static_cast<std::size_t>(i));
+                    if (x < level_vertices) below = x;
                     if (rc.overran()) in.fail("checkpoint stream ends early");
                 }
-                out[t][c] = x;
+                out[t][c] = cut ? at_level(below) : x;
             } else if (symbol < kCheckpointRepeats) {
                 const std::size_t back = symbol / 4 + 1;
                 if (t < back) in.fail("tet " + std::to_string(t) + " repeats a corner of a tet before the first");
@@ -547,14 +620,14 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
             } else if (symbol == kCheckpointRepeats) {
                 const std::uint32_t x = rc.direct(id_bits);
                 if (x >= static_cast<std::uint32_t>(vertices)) in.fail("tet " + std::to_string(t) + ": vertex id out of range");
-                out[t][c] = static_cast<VertexId>(x);
+                out[t][c] = cut ? at_level(static_cast<VertexId>(x)) : static_cast<VertexId>(x);
             } else {
                 in.fail("tet " + std::to_string(t) + ": unknown corner code " + std::to_string(symbol));
             }
         }
         if (rc.overran()) in.fail("checkpoint stream ends early");
     }
-    if (minor <= kCheckpointMinor && !rc.consumed_exactly()) in.fail("checkpoint stream length does not match its content");
+    if (minor <= kCheckpointMinor && !rc.consistent(out.size() == tets)) in.fail("checkpoint stream length does not match its content");
     return out;
 }
 

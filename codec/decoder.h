@@ -57,14 +57,32 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                   ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record = nullptr,
                   const ChunkValues* given = nullptr, ChunkOrder* defer_order = nullptr);
 
+// Section 0 alone of a chunk, whole: every split's parent u and re-created tet count, appended to
+// `parent` (which holds those of every split before the chunk) and `created`; `tets_before` is
+// the tet count before the chunk. Streams 1 to 3, which code v's input id in the same section,
+// have those decoded and dropped. What a checkpoint's split forest needs, without the values.
+void decode_heads(const std::uint8_t* data, std::size_t size, const ChunkExpect& expect, std::vector<VertexId>& parent,
+                  std::vector<std::uint32_t>& created, std::uint64_t tets_before, VertexId base_vertices, const std::string& what);
+
 // Section 4 of a chunk that decode_chunk deferred: appends the input ids of its re-created tets
 // to `input_tet` (which must hold those of every tet before the chunk), taking them from `free`.
 void decode_input_order(const ChunkOrder& order, std::vector<TetId>& input_tet, FreeIds& free, const std::string& what);
 
+// A checkpoint read for a coarser level k (spec/FORMAT.md 5): the level's tets are the first
+// `tets` of the checkpoint, each corner taken to its ancestor at k (up the split forest to the
+// first vertex below `vertices`), in the same order and corner order as the replay gives them.
+struct CheckpointCut {
+    std::uint64_t tets = 0;   // of level k
+    VertexId vertices = 0;    // of level k
+    const std::vector<VertexId>* split_parent = nullptr;  // u of every split before the checkpoint
+    VertexId base_vertices = 0;
+};
+
 // The inverse of encode_checkpoint; the stream must hold exactly `tets` tets with corners below
 // `vertices`, and nothing after them.
-// `origins` as the encoder had them (checkpoint 1 ignores them).
+// `origins` as the encoder had them (checkpoint 1 ignores them). With `cut`, only the cut's tets
+// are decoded, and mapped to its level.
 std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
-                                   const CheckpointOrigins& origins, const std::string& what);
+                                   const CheckpointOrigins& origins, const std::string& what, const CheckpointCut* cut = nullptr);
 
 }  // namespace ptet::codec

@@ -79,6 +79,15 @@ struct VerifyReport {
     bool ok() const { return problems.empty(); }
 };
 
+// How an extraction reaches a level in the archive's order (spec/FORMAT.md 5): as stored (the
+// base or a checkpoint), by a replay from the stored level `from` below it, or cut from the
+// checkpoint at level `from` above it.
+struct LevelRoute {
+    enum Kind { stored, replay, cut };
+    Kind kind = stored;
+    std::size_t from = 0;
+};
+
 class Archive {
 public:
     // Reads the metadata, the chunk table and the checkpoint list; throws ptet::Error if the
@@ -102,6 +111,9 @@ public:
     TetMesh extract(std::size_t level) const;
     // Level `level` in the archive's order, the finest included.
     TetMesh extract_renumbered(std::size_t level) const;
+    // The route extract_renumbered takes (extract takes it too, but for the finest level, which
+    // is replayed from the base for the input's order).
+    LevelRoute route_to(std::size_t level) const;
     // Everything: the Progressive the archive was written from (after quantization).
     Progressive read_progressive() const;
 

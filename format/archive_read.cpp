@@ -61,7 +61,14 @@ struct Archive::Impl {
     codec::ChunkExpect expect(std::size_t c) const;  // what chunk c must hold, from the chunk table
     std::string chunk_place(std::size_t c) const;    // chunk c, for messages
     void run_to(ReplayState& state, std::size_t level) const;
+    LevelRoute route_to(std::size_t level) const;
+    LevelRoute replay_route(std::size_t level) const;  // from below only
     ReplayState state_at(std::size_t level) const;
+    // Level `level` cut from checkpoint i above it (LevelRoute::cut).
+    ReplayState cut_state(std::size_t level, std::size_t i) const;
+    // Checkpoint i's bytes, checksum checked, and the tets it holds (those before its level's chunk).
+    std::vector<std::uint8_t> checkpoint_bytes(std::size_t i) const;
+    std::int64_t checkpoint_tet_count(std::size_t i) const;
     // Room for everything a replay up to `level` adds, allocated once instead of grown chunk by chunk.
     void reserve_to(ReplayState& state, std::size_t level) const;
     // `level0`: the base tets at level 0; `state`: a replay at least at the checkpoint's level.
@@ -438,20 +445,93 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
     state.free_tet_ids = std::move(free_tet_ids);
 }
 
-std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const {
-    const std::int64_t L = checkpoint_levels[i];
-    const std::size_t c = static_cast<std::size_t>(L / splits_per_chunk);
-    const std::int64_t tets_at = chunk(c, kFirstTet);
+std::vector<std::uint8_t> Archive::Impl::checkpoint_bytes(std::size_t i) const {
     const std::string name = "tets_" + std::to_string(i);
     const h5::Group cp = top().open_group("checkpoints");
     const auto crc = read_checked<std::int64_t>(cp, "crc32", checkpoint_levels.size(), 0, path);
-    const auto bytes = cp.open_dataset(name).read<std::uint8_t>();
+    auto bytes = cp.open_dataset(name).read<std::uint8_t>();
     if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(crc[i]) || crc[i] < 0 || crc[i] > 0xFFFFFFFFll) {
         fail(path, "/ptet/checkpoints/" + name, "CRC32 mismatch: the checkpoint is damaged");
     }
+    return bytes;
+}
+
+std::int64_t Archive::Impl::checkpoint_tet_count(std::size_t i) const {
+    return chunk(static_cast<std::size_t>(checkpoint_levels[i] / splits_per_chunk), kFirstTet);
+}
+
+std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const {
+    const std::int64_t L = checkpoint_levels[i];
+    const auto bytes = checkpoint_bytes(i);
     const codec::CheckpointOrigins origins = codec::origins_at(level0, state, static_cast<VertexId>(base_vertices));
-    return codec::decode_checkpoint(bytes.data(), bytes.size(), static_cast<std::uint64_t>(tets_at),
-                                    static_cast<VertexId>(base_vertices + L), origins, path + ": /ptet/checkpoints/" + name);
+    return codec::decode_checkpoint(bytes.data(), bytes.size(), static_cast<std::uint64_t>(checkpoint_tet_count(i)),
+                                    static_cast<VertexId>(base_vertices + L), origins,
+                                    path + ": /ptet/checkpoints/tets_" + std::to_string(i));
+}
+
+ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
+    const auto L = static_cast<std::size_t>(checkpoint_levels[i]);
+    const auto S = static_cast<std::size_t>(splits_per_chunk);
+    ReplayState s = base_state(false);
+    const std::vector<Tet> level0 = std::move(s.tets);
+    s.tets.clear();
+    s.topology = false;
+    reserve_to(s, level);
+    // Every chunk up to the checkpoint and the checkpoint itself, read here: HDF5 stays on this thread.
+    const std::size_t last = (L - 1) / S;
+    std::vector<std::vector<std::uint8_t>> bytes(last + 1);
+    for (std::size_t c = 0; c <= last; ++c) chunk_bytes(c, bytes[c]);
+    const std::vector<std::uint8_t> cp_bytes = checkpoint_bytes(i);
+    const std::string cp_place = path + ": /ptet/checkpoints/tets_" + std::to_string(i);
+    // The other thread: the heads of every split before the checkpoint (its corners are coded down
+    // their split forest), then the checkpoint's first tets, taken to this level.
+    std::vector<Tet> tets;
+    const auto cut_work = [&] {
+        std::vector<VertexId> parent;
+        std::vector<std::uint32_t> created;
+        parent.reserve(L);
+        created.reserve(L);
+        std::vector<TetId> level_tets{static_cast<TetId>(base_tets)};
+        level_tets.reserve(L + 1);
+        for (std::size_t c = 0; c <= last; ++c) {
+            codec::decode_heads(bytes[c].data(), bytes[c].size(), expect(c), parent, created,
+                                static_cast<std::uint64_t>(level_tets.back()), static_cast<VertexId>(base_vertices), chunk_place(c));
+            for (std::size_t j = level_tets.size() - 1; j < created.size(); ++j) {
+                level_tets.push_back(level_tets.back() + static_cast<TetId>(created[j]));
+            }
+        }
+        if (parent.size() < L) fail(path, "/ptet/checkpoints/tets_" + std::to_string(i), "the chunks end before the checkpoint's level");
+        codec::CheckpointOrigins origins;
+        origins.level0 = &level0;
+        origins.split_parent = &parent;
+        origins.level_tets = &level_tets;
+        origins.base_vertices = static_cast<VertexId>(base_vertices);
+        codec::CheckpointCut cut;
+        cut.tets = static_cast<std::uint64_t>(level_tets[level]);
+        cut.vertices = static_cast<VertexId>(base_vertices + static_cast<std::int64_t>(level));
+        cut.split_parent = &parent;
+        cut.base_vertices = static_cast<VertexId>(base_vertices);
+        tets = codec::decode_checkpoint(cp_bytes.data(), cp_bytes.size(), static_cast<std::uint64_t>(level_tets[L]),
+                                        static_cast<VertexId>(base_vertices + static_cast<std::int64_t>(L)), origins, cp_place, &cut);
+    };
+    std::future<void> other_thread;  // waited for even when the values throw
+    try {
+        other_thread = std::async(std::launch::async, cut_work);
+    } catch (const std::system_error&) {
+        cut_work();  // no thread to be had: in turn
+    }
+    // Meanwhile, this thread: the values up to the level.
+    for (std::size_t c = 0; level > 0 && c <= (level - 1) / S; ++c) {
+        codec::decode_chunk(bytes[c].data(), bytes[c].size(), layout, expect(c), s, level, chunk_place(c));
+    }
+    if (other_thread.valid()) other_thread.get();
+    if (tets.size() != static_cast<std::size_t>(s.tet_count())) {
+        fail(path, "/ptet/checkpoints/tets_" + std::to_string(i), "the cut holds " + std::to_string(tets.size()) +
+                                                                      " tets, the level " + std::to_string(s.tet_count()));
+    }
+    set_level_tets(s, std::move(tets));
+    s.topology = true;
+    return s;
 }
 
 void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
@@ -481,11 +561,50 @@ void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
     advise_huge_pages(s.input_vertex);
 }
 
-ReplayState Archive::Impl::state_at(std::size_t level) const {
-    std::size_t cp = checkpoint_levels.size();
-    for (std::size_t i = 0; i < checkpoint_levels.size(); ++i) {
-        if (static_cast<std::size_t>(checkpoint_levels[i]) <= level) cp = i;
+LevelRoute Archive::Impl::replay_route(std::size_t level) const {
+    // From the base or the last checkpoint at or below the level.
+    std::size_t start = 0;
+    for (auto L : checkpoint_levels) {
+        if (static_cast<std::size_t>(L) <= level) start = static_cast<std::size_t>(L);
     }
+    return {start == level ? LevelRoute::stored : LevelRoute::replay, start};
+}
+
+LevelRoute Archive::Impl::route_to(std::size_t level) const {
+    const LevelRoute replay = replay_route(level);
+    if (replay.kind == LevelRoute::stored || major < 2) return replay;
+    const auto above = std::find_if(checkpoint_levels.begin(), checkpoint_levels.end(),
+                                    [&](std::int64_t L) { return static_cast<std::size_t>(L) > level; });
+    if (above == checkpoint_levels.end()) return replay;
+    // Work in units of one checkpoint tet decoded (about 0.1 us here): a split replayed costs about
+    // 50 of them (its star analysed), a head 1. The replay decodes its starting checkpoint too;
+    // the cut decodes the level's tets and the heads up to the checkpoint above. Both read the base
+    // and decode the values up to the level.
+    double replay_cost = 50.0 * static_cast<double>(level - replay.from);
+    for (std::size_t i = 0; i < checkpoint_levels.size(); ++i) {
+        if (static_cast<std::size_t>(checkpoint_levels[i]) == replay.from) replay_cost += static_cast<double>(checkpoint_tet_count(i));
+    }
+    const double cut_cost = static_cast<double>(tets_at(level)) + static_cast<double>(*above);
+    if (cut_cost < replay_cost) return {LevelRoute::cut, static_cast<std::size_t>(*above)};
+    return replay;
+}
+
+ReplayState Archive::Impl::state_at(std::size_t level) const {
+    LevelRoute route = route_to(level);
+    const auto checkpoint_at = [&](std::size_t L) {
+        return static_cast<std::size_t>(std::find(checkpoint_levels.begin(), checkpoint_levels.end(), static_cast<std::int64_t>(L)) -
+                                        checkpoint_levels.begin());
+    };
+    if (route.kind == LevelRoute::cut) {
+        try {
+            return cut_state(level, checkpoint_at(route.from));
+        } catch (const Error&) {
+            // A damaged or missing checkpoint: the level is still a replay away. What is damaged
+            // fails that replay too, or shows in verify.
+            route = replay_route(level);
+        }
+    }
+    const std::size_t cp = checkpoint_at(route.from);
     ReplayState s = base_state(false);
     if (cp < checkpoint_levels.size()) {
         // Values (cheap) up to the checkpoint, then its tets, then the full replay.
@@ -552,6 +671,11 @@ std::size_t Archive::level_for_field_error(double error) const {
         if (ok) return k;
     }
     return finest_level();
+}
+
+LevelRoute Archive::route_to(std::size_t level) const {
+    if (level > finest_level()) throw Error(path_ + ": no level " + std::to_string(level) + " (the finest is " + std::to_string(finest_level()) + ")");
+    return impl_->route_to(level);
 }
 
 TetMesh Archive::extract_renumbered(std::size_t level) const {

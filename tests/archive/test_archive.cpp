@@ -88,6 +88,38 @@ TEST_CASE("an archive of a bigger hierarchy, with checkpoints, decodes every lev
     CHECK(identical(archive.extract(archive.finest_level()), restore_input(p)));
 }
 
+TEST_CASE("levels below a checkpoint are cut from it, and equal the progressive mesh's", "[archive]") {
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const Progressive p = test::random_progressive(5, 190, 23, placement);
+    test::ScratchDir dir("archive");
+    const std::string path = dir.file("cube.ptet.h5");
+    ArchiveOptions o = small_chunks(16);
+    o.checkpoint_fractions = {0.9};
+    write_archive(path, p, o);
+    const Archive archive = open_archive(path);
+    REQUIRE(archive.summary().checkpoint_levels.size() == 1);
+    const auto L = static_cast<std::size_t>(archive.summary().checkpoint_levels[0]);
+    std::size_t cut = 0;
+    for (std::size_t level = 0; level <= archive.finest_level(); ++level) {
+        INFO("level " << level);
+        const LevelRoute route = archive.route_to(level);
+        if (level == 0 || level == L) {
+            CHECK(route.kind == LevelRoute::stored);
+        } else if (route.kind == LevelRoute::cut) {
+            CHECK(route.from == L);
+            CHECK(level < L);
+            ++cut;
+        } else {
+            CHECK(route.kind == LevelRoute::replay);
+            CHECK(route.from == (level > L ? L : 0));
+        }
+        CHECK(first_difference(archive.extract_renumbered(level), extract_level(p, level)) == "");
+    }
+    // Replays of a few splits stay replays; most levels below the checkpoint are cut.
+    CHECK(archive.route_to(1).kind == LevelRoute::replay);
+    CHECK(cut > L / 2);
+}
+
 TEST_CASE("a progressive mesh without splits or fields is an archive too", "[archive]") {
     const TetMesh input = test::single_tet();
     const Progressive p = build_progressive(input, {});

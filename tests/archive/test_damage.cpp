@@ -355,6 +355,56 @@ TEST_CASE("checkpoint 2 corners coded from their origins: truncations refused an
     CHECK(refused > 0);
 }
 
+TEST_CASE("a checkpoint cut for a coarser level gives that level's tets, as the replay does", "[archive]") {
+    // Every level k below a checkpoint: its first tets, corners taken to their ancestors at k,
+    // equal the replay's tets at k in order and corner order; the heads alone give the forest.
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const Progressive p = test::random_progressive(3, 40, 13, placement);
+    const codec::ChunkEncoder encoder(p, codec::lossless_layout(p));
+    codec::ReplayState s = encoder.initial_state();
+    const std::vector<Tet> level0 = s.tets;
+    const std::size_t L = 30;
+    const std::vector<std::uint8_t> chunk = encoder.encode(s, L);
+    std::vector<VertexId> parent;
+    std::vector<std::uint32_t> created;
+    codec::ChunkExpect expect = codec::whole_stream_expect(p);
+    expect.splits = L;
+    expect.tets = static_cast<std::uint64_t>(p.level_tets[L] - p.level_tets[0]);
+    codec::decode_heads(chunk.data(), chunk.size(), expect, parent, created, static_cast<std::uint64_t>(p.level_tets[0]),
+                        p.base_vertices, "chunk");
+    REQUIRE(parent == s.split_parent);
+    for (std::size_t j = 0; j < L; ++j) CHECK(static_cast<TetId>(created[j]) == p.level_tets[j + 1] - p.level_tets[j]);
+    const codec::CheckpointOrigins origins = codec::origins_at(level0, s, p.base_vertices);
+    const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(s.tets, s.vertex_count(), origins);
+    for (std::size_t k = 0; k <= L; ++k) {
+        INFO("level " << k);
+        codec::CheckpointCut cut;
+        cut.tets = static_cast<std::uint64_t>(p.level_tets[k]);
+        cut.vertices = p.base_vertices + static_cast<VertexId>(k);
+        cut.split_parent = &parent;
+        cut.base_vertices = p.base_vertices;
+        const auto tets = codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), s.vertex_count(), origins, "cp", &cut);
+        CHECK(tets == extract_level(p, k).tets);
+    }
+    // A cut past the checkpoint, or without the splits, is refused.
+    codec::CheckpointCut beyond;
+    beyond.tets = s.tets.size() + 1;
+    beyond.vertices = s.vertex_count();
+    beyond.split_parent = &parent;
+    beyond.base_vertices = p.base_vertices;
+    CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), s.vertex_count(), origins, "cp", &beyond), Error);
+    beyond.tets = 1;
+    beyond.split_parent = nullptr;
+    CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), s.vertex_count(), origins, "cp", &beyond), Error);
+    // Damaged heads are refused, naming them.
+    for (std::size_t n : {std::size_t(0), chunk.size() / 2}) {
+        std::vector<VertexId> none;
+        std::vector<std::uint32_t> counts;
+        CHECK_THROWS_AS(codec::decode_heads(chunk.data(), n, expect, none, counts, static_cast<std::uint64_t>(p.level_tets[0]),
+                                            p.base_vertices, "chunk"), Error);
+    }
+}
+
 TEST_CASE("free input ids: rank and select agree with a sorted list", "[archive]") {
     std::mt19937 rng(3);
     for (std::size_t n : {1u, 2u, 7u, 64u, 100u, 513u, 1500u}) {
