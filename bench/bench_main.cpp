@@ -21,7 +21,7 @@
 // the level, against VTK's reader reading that same level from a zlib VTU file written by
 // VTK (median of --repeat runs each, after one untimed run of each: the first run in a process
 // pays its libraries' set-up and the heap's first page faults, and would else fall on whichever
-// method runs first).
+// method runs first; glibc's heap trimming off, for both, so later runs do not).
 //
 // Output: a table on stdout; PREFIX.json (everything), PREFIX.csv (one row per method and
 // reduction), PREFIX_levels.csv (extraction), PREFIX.svg (field error against tet count).
@@ -349,6 +349,12 @@ Extractions run_extractions(const Config& config, const std::string& archive_pat
     double maxrss = 0;
     const bool ok = run_in_child<Extractions>(
         [&](Extractions& r) {
+            // Both methods free what they read before their next run. glibc would give large
+            // blocks back to the kernel and fault them in again, or not, by thresholds that move
+            // with the sizes freed so far: whether a run pays for fresh pages would depend on
+            // what ran before it. Off, for both: every run after the first reuses the heap.
+            ::mallopt(M_MMAP_THRESHOLD, 1 << 30);
+            ::mallopt(M_TRIM_THRESHOLD, 1 << 30);
             {
                 const Archive archive = open_archive(archive_path);
                 r.levels_total = static_cast<double>(archive.levels());

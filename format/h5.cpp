@@ -406,7 +406,9 @@ bool Dataset::read_chunks_directly(hid_t memory_type, void* out) const {
     const std::uint64_t chunk_bytes = rows_per_chunk * width * element;
     const std::uint64_t total_bytes = dims[0] * width * element;
     if (chunk_bytes > total_bytes + (std::uint64_t(1) << 20)) return false;  // a chunk far larger than the data
-    std::vector<std::uint8_t> stored, inflated;
+    // Kept from call to call, as HDF5 keeps its own buffers: freed, they would be faulted in
+    // afresh by every read.
+    thread_local std::vector<std::uint8_t> stored, inflated;
     if (shuffled || deflated) inflated.resize(static_cast<std::size_t>(chunk_bytes));
     auto* target = static_cast<std::uint8_t*>(out);
     for (std::uint64_t first = 0; first < dims[0]; first += rows_per_chunk) {
