@@ -226,7 +226,7 @@ std::vector<std::size_t> checkpoint_levels(const Progressive& p, const ArchiveOp
         if (!(f > 0) || !(f < 1)) continue;
         const auto target = static_cast<std::int64_t>(std::llround(f * static_cast<double>(p.mesh.tets.size())));
         const std::size_t level = level_with_tets(p, target);
-        std::size_t aligned = (level + S / 2) / S * S;  // nearest chunk boundary
+        const std::size_t aligned = (level + S - 1) / S * S;  // the level is cut from it
         if (aligned == 0 || aligned >= p.finest_level()) continue;
         levels.push_back(aligned);
     }

@@ -28,11 +28,12 @@ struct ArchiveOptions {
     std::int64_t preview_tets = -1;  // the /VTKHDF level: the smallest with this many tets; -1: 1 % of the input
     int quantize_bits = 0;           // 0: lossless; 1..52: coordinates and fields on a uniform grid
     std::size_t splits_per_chunk = 4096;
-    // Checkpoints at the chunk boundaries nearest to these fractions of the input's tets. A
-    // checkpoint costs about 2 to 3 bytes per tet it holds, and a replay from the base is already
-    // linear in the level's size, so the default keeps two small ones (under 8 % of a full mesh
-    // together); add 1.0 / 4 for faster extraction of the finer levels at the price of a quarter mesh.
-    std::vector<double> checkpoint_fractions = {1.0 / 64, 1.0 / 16};
+    // Checkpoints at the first chunk boundary at or above the level holding each of these
+    // fractions of the input's tets. Every level below a checkpoint is cut from it, with no
+    // replay (spec/FORMAT.md 5), and levels above it replay from there. A checkpoint costs 2 to 3.5
+    // bytes per tet it holds, so the default keeps one of about a tenth of the input (3 % of a
+    // lossless archive); a higher one speeds up more levels at the price of its tets.
+    std::vector<double> checkpoint_fractions = {0.1};
 };
 
 // Writes `progressive` to `path` through a temporary file renamed at the end. Throws

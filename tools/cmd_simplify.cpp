@@ -39,6 +39,8 @@ struct SimplifyArgs {
     bool quiet = false;
     std::int64_t preview_tets = -1;  // archive output only
     int quantize_bits = 0;           // archive output only
+    std::vector<double> checkpoints;  // archive output only; empty: the default
+    std::size_t splits_per_chunk = ArchiveOptions{}.splits_per_chunk;  // archive output only
     SimplifyOptions options;
 };
 
@@ -111,6 +113,8 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
     archive.input_name = args.input;
     archive.preview_tets = args.preview_tets;
     archive.quantize_bits = args.quantize_bits;
+    if (!args.checkpoints.empty()) archive.checkpoint_fractions = args.checkpoints;
+    archive.splits_per_chunk = args.splits_per_chunk;
     std::string fields;
     for (const auto& f : options.fields) fields += (fields.empty() ? "" : ",") + f;
     archive.parameters = {{"target_tets", std::to_string(options.target_tets)},
@@ -223,6 +227,15 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "archive output: store coordinates and fields on a grid of BITS bits per column (lossy, "
                     "the bound is recorded); default lossless")
         ->check(CLI::Range(1, 52));
+    sub->add_option("--checkpoints", args->checkpoints,
+                    "archive output: complete meshes at about these fractions of the input's tets, comma "
+                    "separated; every level below one is read from it without a replay (default 0.1; 0: none)")
+        ->delimiter(',')
+        ->check(CLI::Range(0.0, 1.0));
+    sub->add_option("--splits-per-chunk", args->splits_per_chunk,
+                    "archive output: vertex splits per independently decodable chunk; checkpoints lie on chunk "
+                    "boundaries (default 4096)")
+        ->check(CLI::Range(std::size_t(1), std::size_t(1) << 20));
     sub->add_flag("--stats", args->stats, "print collapses, the stop reason and how often each test refused");
     sub->add_flag("-q,--quiet", args->quiet, "no progress bar and no summary line");
     return {sub, [args] { return run_simplify(*args); }};

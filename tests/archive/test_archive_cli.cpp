@@ -116,6 +116,28 @@ TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against
     REQUIRE(r.exit_code == 0);
     CHECK(open_archive(dir.file("q.ptet.h5")).summary().quantize_bits == 20);
     CHECK(test::run_ptet({"verify", dir.file("q.ptet.h5"), "--against", small}).exit_code == 0);
+    // Checkpoints where asked for (on the chunk boundary at or above the level of each fraction),
+    // or none.
+    r = test::run_ptet({"simplify", input, "-o", dir.file("cp.ptet.h5"), "--ratio", "0.1", "--quiet", "--checkpoints", "0.3,0.6",
+                        "--splits-per-chunk", "256"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    {
+        const Archive cp = open_archive(dir.file("cp.ptet.h5"));
+        const auto levels = cp.summary().checkpoint_levels;
+        REQUIRE(levels.size() == 2);
+        const auto input_tets = static_cast<double>(cp.summary().input_tets);
+        CHECK(static_cast<double>(cp.level_info(static_cast<std::size_t>(levels[0])).tets) >= 0.3 * input_tets);
+        CHECK(static_cast<double>(cp.level_info(static_cast<std::size_t>(levels[1])).tets) >= 0.6 * input_tets);
+        CHECK(cp.route_to(static_cast<std::size_t>(levels[0]) - 1).kind != LevelRoute::replay);  // cut, it is so far from the base
+    }
+    CHECK(test::run_ptet({"verify", dir.file("cp.ptet.h5"), "--against", input}).exit_code == 0);
+    r = test::run_ptet({"simplify", input, "-o", dir.file("none.ptet.h5"), "--ratio", "0.1", "--quiet", "--checkpoints", "0",
+                        "--splits-per-chunk", "256"});
+    REQUIRE(r.exit_code == 0);
+    CHECK(open_archive(dir.file("none.ptet.h5")).summary().checkpoint_levels.empty());
+    CHECK(test::run_ptet({"simplify", input, "-o", dir.file("bad.ptet.h5"), "--checkpoints", "2"}).exit_code == 2);
+    CHECK(test::run_ptet({"simplify", input, "-o", dir.file("bad.ptet.h5"), "--splits-per-chunk", "0"}).exit_code == 2);
     // Fitted placement (coarse levels carry refitted values) and quadric placement (kept vertices
     // also move along their edges): the finest level is still the input.
     for (const std::string placement : {"fitted", "quadric"}) {
