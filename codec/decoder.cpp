@@ -258,12 +258,14 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     }
     const auto& parent = given ? given->parent : own_parent;
     const auto& created_count = given ? given->created : own_created;
-    if (state.input_vertex.size() != static_cast<std::size_t>(state.vertex_count())) bad("state lacks the input vertex ids");
-    room(state.input_vertex, splits);
+    const bool ids = state.vertex_ids;
+    if (!ids && (state.topology || record)) bad("a replay without input vertex ids keeps no topology and records nothing");
+    if (ids && state.input_vertex.size() != static_cast<std::size_t>(state.vertex_count())) bad("state lacks the input vertex ids");
+    if (ids) room(state.input_vertex, splits);
     if (given) {
         state.input_vertex.insert(state.input_vertex.end(), given->input_vertex.begin(), given->input_vertex.end());
         state.free_vertex_ids = FreeIds{};  // no longer follows the ids; set up again if ever needed
-    } else if (v2 && !prepare_free_ids(state.free_vertex_ids, static_cast<std::size_t>(expect.input_vertices), state.input_vertex)) {
+    } else if (ids && v2 && !prepare_free_ids(state.free_vertex_ids, static_cast<std::size_t>(expect.input_vertices), state.input_vertex)) {
         bad("the input vertex ids before the chunk are no part of a permutation");
     }
     if (!given) {
@@ -276,7 +278,9 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(vertices_before), own_parent.data(), own_created.data(), what,
                             [&](std::uint64_t j, const auto& at) {
             std::uint64_t z = 0;
+            if (!ids && batched) return;  // section 5 is not read at all
             if (!models.input_vertex.decode(ids_rc, z)) bad((batched ? "vertex order: " : "heads: ") + at() + ": bad input vertex id");
+            if (!ids) return;  // decoded to stay in step with the heads, not kept
             std::int64_t iv;
             if (v2) {
                 // A rank among the free ids, relative to the rank of u's id.
@@ -295,7 +299,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             }
             state.input_vertex.push_back(static_cast<VertexId>(iv));
         });
-        if (batched && !vertex_order_rc.consumed_exactly()) bad("vertex order: section length does not match its content");
+        if (ids && batched && !vertex_order_rc.consumed_exactly()) bad("vertex order: section length does not match its content");
         if (record) {
             record->parent = own_parent;
             record->created = own_created;
@@ -507,10 +511,10 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         state.level = k + 1;
     }
     // Ids the heads gave to splits past the stop are free again.
-    for (std::size_t i = static_cast<std::size_t>(state.vertex_count()); v2 && !given && i < state.input_vertex.size(); ++i) {
+    for (std::size_t i = static_cast<std::size_t>(state.vertex_count()); ids && v2 && !given && i < state.input_vertex.size(); ++i) {
         state.free_vertex_ids.give_back(static_cast<std::size_t>(state.input_vertex[i]));
     }
-    state.input_vertex.resize(static_cast<std::size_t>(state.vertex_count()));
+    if (ids) state.input_vertex.resize(static_cast<std::size_t>(state.vertex_count()));
     if (vertex_res && !vertex_res->consistent(whole)) bad("vertex values: section length does not match its content");
     if (cell_res && !cell_res->consistent(whole)) bad("cell values: section length does not match its content");
     if (state.topology && !topo_rc.consistent(whole)) {

@@ -35,6 +35,7 @@ struct ReplayState {
     std::size_t level = 0;     // splits applied
     bool topology = true;      // tets and incidence are kept (false: values only)
     bool input_order = false;  // input ids are kept (needs a replay from the base)
+    bool vertex_ids = true;    // input vertex ids are kept (false: values only, for a cut, which needs none)
     std::size_t vertex_width = 0, cell_width = 0;
     std::vector<double> vertex_values;  // per vertex, the value it shows at this level
     std::vector<double> cell_values;    // per tet
@@ -44,7 +45,7 @@ struct ReplayState {
     std::vector<VertexId> split_parent;        // of every split applied
     std::vector<TetId> level_tets;             // level_tets[k] for k = 0 .. level
     std::vector<double> split_coarse_values;   // midpoint: u's value before each split
-    std::vector<VertexId> input_vertex;        // always (coded in the heads)
+    std::vector<VertexId> input_vertex;        // with vertex_ids (the corner order is coded against them)
     std::vector<TetId> input_tet;              // input_order only
     // Stream 2: the input ids no vertex (tet) has yet, set up from input_vertex (input_tet) on
     // first use; tets only with input_order.

@@ -476,6 +476,8 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
     const std::vector<Tet> level0 = std::move(s.tets);
     s.tets.clear();
     s.topology = false;
+    s.vertex_ids = false;  // no corner order to decode against them
+    s.input_vertex.clear();
     reserve_to(s, level);
     // Every chunk up to the checkpoint and the checkpoint itself, read here: HDF5 stays on this thread.
     const std::size_t last = (L - 1) / S;
@@ -544,7 +546,7 @@ void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
     s.cell_values.reserve(tets * s.cell_width);
     // The heads give input ids to all splits of the chunk the level ends in.
     const auto S = static_cast<std::size_t>(splits_per_chunk);
-    s.input_vertex.reserve(std::min(static_cast<std::size_t>(base_vertices) + std::min((level + S - 1) / S * S, static_cast<std::size_t>(splits)),
+    if (s.vertex_ids) s.input_vertex.reserve(std::min(static_cast<std::size_t>(base_vertices) + std::min((level + S - 1) / S * S, static_cast<std::size_t>(splits)),
                                     kReservedAtOnce));
     const std::size_t splits_reserved = std::min(level, kReservedAtOnce);
     s.split_parent.reserve(splits_reserved);

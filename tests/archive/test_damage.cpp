@@ -386,6 +386,22 @@ TEST_CASE("a checkpoint cut for a coarser level gives that level's tets, as the 
         const auto tets = codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), s.vertex_count(), origins, "cp", &cut);
         CHECK(tets == extract_level(p, k).tets);
     }
+    // The values a cut takes with them, decoded without the input vertex ids it has no use for,
+    // are the values of a replay that keeps them.
+    for (const std::size_t stop : {std::size_t(1), std::size_t(17), L}) {
+        INFO("values to " << stop);
+        codec::ReplayState with = codec::values_only(encoder.initial_state()), without = with;
+        without.vertex_ids = false;
+        without.input_vertex.clear();
+        codec::decode_chunk(chunk.data(), chunk.size(), codec::lossless_layout(p), expect, with, stop, "chunk");
+        codec::decode_chunk(chunk.data(), chunk.size(), codec::lossless_layout(p), expect, without, stop, "chunk");
+        CHECK(without.vertex_values == with.vertex_values);
+        CHECK(without.cell_values == with.cell_values);
+        CHECK(without.split_coarse_values == with.split_coarse_values);
+        CHECK(without.level_tets == with.level_tets);
+        CHECK(without.split_parent == with.split_parent);
+        CHECK(without.input_vertex.empty());
+    }
     // A cut past the checkpoint, or without the splits, is refused.
     codec::CheckpointCut beyond;
     beyond.tets = s.tets.size() + 1;
