@@ -489,12 +489,14 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
     // their split forest), then the checkpoint's first tets, taken to this level.
     std::vector<Tet> tets;
     const auto cut_work = [&] {
+        // Room as reserve_to makes it: what the archive claims, up to 2^26 at once.
+        const std::size_t room = std::min(L, std::size_t(1) << 26);
         std::vector<VertexId> parent;
         std::vector<std::uint32_t> created;
-        parent.reserve(L);
-        created.reserve(L);
+        parent.reserve(room);
+        created.reserve(room);
         std::vector<TetId> level_tets{static_cast<TetId>(base_tets)};
-        level_tets.reserve(L + 1);
+        level_tets.reserve(room + 1);
         for (std::size_t c = 0; c <= last; ++c) {
             codec::decode_heads(bytes[c].data(), bytes[c].size(), expect(c), parent, created,
                                 static_cast<std::uint64_t>(level_tets.back()), static_cast<VertexId>(base_vertices), chunk_place(c));
