@@ -472,19 +472,16 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector
 ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
     const auto L = static_cast<std::size_t>(checkpoint_levels[i]);
     const auto S = static_cast<std::size_t>(splits_per_chunk);
-    ReplayState s = base_state(false);
-    const std::vector<Tet> level0 = std::move(s.tets);
-    s.tets.clear();
-    s.topology = false;
-    s.vertex_ids = false;  // no corner order to decode against them
-    s.input_vertex.clear();
-    reserve_to(s, level);
-    // Every chunk up to the checkpoint and the checkpoint itself, read here: HDF5 stays on this thread.
+    // Every chunk up to the checkpoint and the checkpoint itself, read first (HDF5 stays on this
+    // thread): the other thread starts on the heads while this one reads the base.
     const std::size_t last = (L - 1) / S;
     std::vector<std::vector<std::uint8_t>> bytes(last + 1);
     for (std::size_t c = 0; c <= last; ++c) chunk_bytes(c, bytes[c]);
     const std::vector<std::uint8_t> cp_bytes = checkpoint_bytes(i);
     const std::string cp_place = path + ": /ptet/checkpoints/tets_" + std::to_string(i);
+    std::vector<Tet> level0;  // the base tets, the origins of the checkpoint's first ones
+    std::promise<void> base_read;
+    std::shared_future<void> base_ready = base_read.get_future().share();
     // The other thread: the heads of every split before the checkpoint (its corners are coded down
     // their split forest), then the checkpoint's first tets, taken to this level.
     std::vector<Tet> tets;
@@ -505,6 +502,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
             }
         }
         if (parent.size() < L) fail(path, "/ptet/checkpoints/tets_" + std::to_string(i), "the chunks end before the checkpoint's level");
+        base_ready.get();  // rethrows what the base's reading threw
         codec::CheckpointOrigins origins;
         origins.level0 = &level0;
         origins.split_parent = &parent;
@@ -518,12 +516,27 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
         tets = codec::decode_checkpoint(cp_bytes.data(), cp_bytes.size(), static_cast<std::uint64_t>(level_tets[L]),
                                         static_cast<VertexId>(base_vertices + static_cast<std::int64_t>(L)), origins, cp_place, &cut);
     };
-    std::future<void> other_thread;  // waited for even when the values throw
+    std::future<void> other_thread;  // waited for even when this thread throws
     try {
         other_thread = std::async(std::launch::async, cut_work);
     } catch (const std::system_error&) {
-        cut_work();  // no thread to be had: in turn
+        // No thread to be had: the same work, in turn, once the base is read.
     }
+    ReplayState s;
+    try {
+        s = base_state(false);
+    } catch (...) {
+        base_read.set_exception(std::current_exception());
+        throw;
+    }
+    level0 = std::move(s.tets);
+    s.tets.clear();
+    base_read.set_value();
+    if (!other_thread.valid()) cut_work();
+    s.topology = false;
+    s.vertex_ids = false;  // no corner order to decode against them
+    s.input_vertex.clear();
+    reserve_to(s, level);
     // Meanwhile, this thread: the values up to the level.
     for (std::size_t c = 0; level > 0 && c <= (level - 1) / S; ++c) {
         codec::decode_chunk(bytes[c].data(), bytes[c].size(), layout, expect(c), s, level, chunk_place(c));
