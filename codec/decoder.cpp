@@ -142,6 +142,13 @@ ChunkView parse_chunk(const std::uint8_t* data, std::size_t size, const ChunkExp
         c.section[s] = in.take(n);
         c.section_size[s] = static_cast<std::size_t>(n);
     }
+    // Every split's head takes a dozen adaptive bits at least, each at least 1/45 bit (the
+    // probabilities stop at 31/2048): more splits than 64 per byte of heads are a lie, refused
+    // before anything is sized for them.
+    if (splits > 64 * (static_cast<std::uint64_t>(c.section_size[0]) + 16)) {
+        bad("chunk claims " + std::to_string(splits) + " splits, more than its " + std::to_string(c.section_size[0]) +
+            " bytes of heads can hold");
+    }
     if (minor <= kStreamMinor) {
         if (in.remaining() != 0) bad(std::to_string(in.remaining()) + " trailing bytes after the last section");
     } else {

@@ -412,6 +412,21 @@ TEST_CASE("a checkpoint cut for a coarser level gives that level's tets, as the 
     beyond.tets = 1;
     beyond.split_parent = nullptr;
     CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), s.vertex_count(), origins, "cp", &beyond), Error);
+    // A chunk claiming a billion splits in a few bytes is refused before anything is sized for them.
+    {
+        std::vector<std::uint8_t> liar(codec::kChunkMagic, codec::kChunkMagic + 4);
+        liar.push_back(codec::kStreamMajor);
+        liar.push_back(codec::kStreamMinor);
+        for (std::uint64_t x : {std::uint64_t(0), std::uint64_t(1) << 30, std::uint64_t(0), std::uint64_t(0)}) codec::put_varint(liar, x);
+        for (int section = 0; section < codec::kSectionCount; ++section) codec::put_varint(liar, 0);
+        codec::ChunkExpect claimed;
+        claimed.splits = std::uint64_t(1) << 30;
+        std::vector<VertexId> none;
+        std::vector<std::uint32_t> counts;
+        CHECK_THROWS_WITH(codec::decode_heads(liar.data(), liar.size(), claimed, none, counts, 0, p.base_vertices, "chunk"),
+                          Catch::Contains("more than its 0 bytes of heads"));
+        CHECK(none.capacity() < 1024);
+    }
     // Damaged heads are refused, naming them.
     for (std::size_t n : {std::size_t(0), chunk.size() / 2}) {
         std::vector<VertexId> none;
