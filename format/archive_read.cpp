@@ -278,6 +278,8 @@ const std::vector<std::int64_t>& Archive::Impl::chunk_level_tets(std::size_t c) 
 std::int64_t Archive::Impl::tets_at(std::size_t level) const {
     if (level == static_cast<std::size_t>(splits)) return input_tets;
     const std::size_t c = level / static_cast<std::size_t>(splits_per_chunk);
+    // A chunk's first level (the base among them) is in the chunk table.
+    if (level % static_cast<std::size_t>(splits_per_chunk) == 0 && c < chunk_count()) return chunk(c, kFirstTet);
     return chunk_level_tets(c)[level - static_cast<std::size_t>(chunk(c, kFirstSplit))];
 }
 

@@ -370,6 +370,11 @@ bool inflate_chunk(const std::uint8_t* data, std::size_t size, bool checked, std
 }  // namespace
 
 bool Dataset::read_chunks_directly(hid_t memory_type, void* out) const {
+    const auto dims = shape();
+    return !dims.empty() && read_rows_directly(memory_type, 0, dims[0], out);
+}
+
+bool Dataset::read_rows_directly(hid_t memory_type, std::uint64_t first_row, std::uint64_t row_count, void* out) const {
     static_assert(sizeof(std::uint64_t) == 8, "");
     const std::uint16_t probe = 1;
     std::uint8_t first_byte;
@@ -386,7 +391,7 @@ bool Dataset::read_chunks_directly(hid_t memory_type, void* out) const {
     const std::uint64_t width = dims.size() == 2 ? dims[1] : 1;
     if (dims.size() == 2 && chunk[1] != width) return false;  // chunks of whole rows only
     const std::uint64_t rows_per_chunk = chunk[0];
-    if (rows_per_chunk == 0 || dims[0] == 0) return false;
+    if (rows_per_chunk == 0 || dims[0] == 0 || first_row > dims[0] || row_count > dims[0] - first_row) return false;
     // The filters this reader undoes, in the order the writer applies them.
     bool shuffled = false, deflated = false, summed = false;
     int stage = 0;
@@ -411,7 +416,8 @@ bool Dataset::read_chunks_directly(hid_t memory_type, void* out) const {
     thread_local std::vector<std::uint8_t> stored, inflated;
     if (shuffled || deflated) inflated.resize(static_cast<std::size_t>(chunk_bytes));
     auto* target = static_cast<std::uint8_t*>(out);
-    for (std::uint64_t first = 0; first < dims[0]; first += rows_per_chunk) {
+    const std::uint64_t end_row = first_row + row_count;
+    for (std::uint64_t first = first_row / rows_per_chunk * rows_per_chunk; first < end_row; first += rows_per_chunk) {
         const hsize_t offset[2] = {first, 0};
         hsize_t size = 0;
         if (H5Dget_chunk_storage_size(handle_.id(), offset, &size) < 0) {
@@ -436,9 +442,10 @@ bool Dataset::read_chunks_directly(hid_t memory_type, void* out) const {
                                            static_cast<std::uint32_t>(s[2]) << 16 | static_cast<std::uint32_t>(s[3]) << 24;
             if (hdf5_fletcher32(stored.data(), body) != expected) return false;
         }
-        const std::uint64_t rows = std::min(rows_per_chunk, dims[0] - first);
-        const std::size_t keep = static_cast<std::size_t>(rows * width * element);
-        std::uint8_t* into = target + first * width * element;
+        // The rows of this chunk that were asked for: [lo, hi).
+        const std::uint64_t lo = std::max(first, first_row), hi = std::min({first + rows_per_chunk, dims[0], end_row});
+        const std::size_t skip = static_cast<std::size_t>((lo - first) * width), keep = static_cast<std::size_t>((hi - lo) * width);
+        std::uint8_t* into = target + (lo - first_row) * width * element;
         const std::uint8_t* plain = stored.data();
         if (deflated) {
             if (!inflate_chunk(stored.data(), body, summed, inflated)) return false;
@@ -447,10 +454,11 @@ bool Dataset::read_chunks_directly(hid_t memory_type, void* out) const {
             return false;
         }
         if (shuffled) {
+            // Element i of plane b is planes[b * plane + i]: the planes from element `skip` on.
             const std::size_t count = static_cast<std::size_t>(chunk_bytes / element);
-            unshuffle(plain, count, element, keep / element, into);
+            unshuffle(plain + skip, count, element, keep, into);
         } else {
-            std::memcpy(into, plain, keep);
+            std::memcpy(into, plain + skip * element, keep * element);
         }
     }
     return true;
@@ -469,6 +477,7 @@ void Dataset::read_rows_raw(hid_t memory_type, std::uint64_t first, std::uint64_
         fail(file_, path_, "rows " + std::to_string(first) + " + " + std::to_string(count) + " outside the dataset");
     }
     if (count == 0) return;
+    if (read_rows_directly(memory_type, first, count, out)) return;
     Handle space(check(H5Dget_space(handle_.id()), file_, path_, "cannot read the dataspace"), H5Sclose);
     const hsize_t start[2] = {first, 0};
     const hsize_t extent[2] = {count, s.size() == 2 ? s[1] : 1};

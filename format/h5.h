@@ -100,6 +100,9 @@ public:
     // Returns false otherwise, or on anything unexpected in a chunk (a checksum that differs
     // included): read() then takes HDF5's own path, which reports what is wrong.
     bool read_chunks_directly(hid_t memory_type, void* out) const;
+    // The same for rows [first, first + count) of a dataset of rank 1 or 2 (the chunks holding
+    // them are decoded whole, the rows asked for copied out).
+    bool read_rows_directly(hid_t memory_type, std::uint64_t first, std::uint64_t count, void* out) const;
 
 private:
     std::uint64_t element_count() const;

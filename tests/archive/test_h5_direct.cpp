@@ -80,6 +80,20 @@ TEST_CASE("filtered chunked datasets read chunk by chunk equal what was written"
     direct("i32_every", i32);
     direct("u8_every", u8);
 
+    // Row ranges: within a chunk, across chunks, to the partial last one.
+    {
+        const h5::Dataset d = g.open_dataset("i64_every");
+        for (const auto& [first, count] : std::vector<std::pair<std::uint64_t, std::uint64_t>>{{0, 1}, {37, 20}, {95, 10}, {150, 700}, {2400, 103}, {2502, 1}}) {
+            INFO("rows " << first << " + " << count);
+            std::vector<std::int64_t> rows(4 * count);
+            REQUIRE(d.read_rows_directly(h5::Type<std::int64_t>::memory(), first, count, rows.data()));
+            CHECK(std::equal(rows.begin(), rows.end(), i64.begin() + static_cast<std::ptrdiff_t>(4 * first)));
+            CHECK(d.read_rows<std::int64_t>(first, count) == rows);
+        }
+        std::vector<std::int64_t> past(8);
+        CHECK_FALSE(d.read_rows_directly(h5::Type<std::int64_t>::memory(), 2502, 2, past.data()));
+        CHECK_THROWS_AS(d.read_rows<std::int64_t>(2502, 2), Error);
+    }
     // Stored otherwise, or asked for in another type: HDF5's own path, which converts.
     std::vector<std::int64_t> untouched(i64.size());
     CHECK_FALSE(g.open_dataset("contiguous").read_chunks_directly(h5::Type<std::int64_t>::memory(), untouched.data()));
