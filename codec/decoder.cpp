@@ -158,19 +158,21 @@ ChunkView parse_chunk(const std::uint8_t* data, std::size_t size, const ChunkExp
     return c;
 }
 
-// Section 0 of a chunk, whole: every split's parent u and the tets it re-creates, into parent[j]
-// and created[j]. after_head(j, at) runs after each split's head: streams 1 to 3 code v's input
-// id next, in the same section.
+// Section 0 of a chunk, for its first `count` splits: each split's parent u and the tets it
+// re-creates, into parent[j] and created[j]. after_head(j, at) runs after each split's head:
+// streams 1 to 3 code v's input id next, in the same section. Decoded whole (count = the
+// chunk's splits), the section must add up and be consumed exactly.
 template <class AfterHead>
 void decode_head_section(RangeDecoder& rc, HeadModels& models, const ChunkView& chunk, std::uint64_t vertices_before,
-                         VertexId* parent, std::uint32_t* created, const std::string& what, const AfterHead& after_head) {
+                         std::uint64_t count, VertexId* parent, std::uint32_t* created, const std::string& what,
+                         const AfterHead& after_head) {
     const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
     const bool batched = chunk.major >= kBatchedStreamMajor;
     const std::uint64_t splits = chunk.splits;
     std::uint64_t total = 0;
     std::uint64_t batch_left = 0, batch_vertices = 0;  // stream 4: splits still to come in the batch, vertices at its start
     std::int64_t previous_u = -1;
-    for (std::uint64_t j = 0; j < splits; ++j) {
+    for (std::uint64_t j = 0; j < count; ++j) {
         const std::uint64_t nv = vertices_before + j;
         const auto at = [&] { return "split " + std::to_string(chunk.first_split + j); };  // for messages only
         std::uint64_t m = 0;
@@ -202,6 +204,10 @@ void decode_head_section(RangeDecoder& rc, HeadModels& models, const ChunkView& 
         total += m;
         after_head(j, at);
     }
+    if (count < splits) {
+        if (rc.overran()) bad("heads: section ends early");
+        return;
+    }
     if (total != chunk.tets) bad("heads: the splits re-create " + std::to_string(total) + " tets, the header says " + std::to_string(chunk.tets));
     if (!rc.consumed_exactly()) bad("heads: section length does not match its content");
 }
@@ -217,7 +223,7 @@ void decode_heads(const std::uint8_t* data, std::size_t size, const ChunkExpect&
     RangeDecoder rc(chunk.section[0], chunk.section_size[0]);
     HeadModels models;
     const bool ids_here = chunk.major < kBatchedStreamMajor;
-    decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(base_vertices) + level, parent.data() + level,
+    decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(base_vertices) + level, chunk.splits, parent.data() + level,
                         created.data() + level, what, [&](std::uint64_t, const auto& at) {
                             // Streams 1 to 3: v's input id comes next; decoded to stay in step, not kept.
                             std::uint64_t z = 0;
@@ -250,25 +256,25 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     const auto room = [](auto& v, std::size_t extra) {
         if (v.capacity() < v.size() + extra) v.reserve(std::max(v.size() + extra, 2 * v.capacity()));
     };
-    // Heads: parents, re-created tet counts and input vertex ids of every split in the chunk.
-    // The ids are appended to the state at once (a stop inside the chunk trims them below).
+    // Heads: parents, re-created tet counts and input vertex ids of the splits up to the stop
+    // (the ids appended to the state at once).
     const std::size_t rows_per_split = midpoint ? 2 : 1;
-    if (given && (given->parent.size() != splits || given->created.size() != splits || given->input_vertex.size() != splits ||
+    if (given && (given->parent.size() != used || given->created.size() != used || given->input_vertex.size() != used ||
                   given->vertex_rows.size() < used * rows_per_split * W)) {
         bad("the values decoded ahead do not fit the chunk");
     }
     std::vector<VertexId> own_parent;
     std::vector<std::uint32_t> own_created;
     if (!given) {
-        own_parent.resize(splits);
-        own_created.resize(splits);
+        own_parent.resize(used);
+        own_created.resize(used);
     }
     const auto& parent = given ? given->parent : own_parent;
     const auto& created_count = given ? given->created : own_created;
     const bool ids = state.vertex_ids;
     if (!ids && (state.topology || record)) bad("a replay without input vertex ids keeps no topology and records nothing");
     if (ids && state.input_vertex.size() != static_cast<std::size_t>(state.vertex_count())) bad("state lacks the input vertex ids");
-    if (ids) room(state.input_vertex, splits);
+    if (ids) room(state.input_vertex, used);
     if (given) {
         state.input_vertex.insert(state.input_vertex.end(), given->input_vertex.begin(), given->input_vertex.end());
         state.free_vertex_ids = FreeIds{};  // no longer follows the ids; set up again if ever needed
@@ -282,7 +288,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         RangeDecoder& ids_rc = batched ? vertex_order_rc : rc;
         HeadModels models;
         const VertexId vertices_before = state.vertex_count();
-        decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(vertices_before), own_parent.data(), own_created.data(), what,
+        decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(vertices_before), used, own_parent.data(), own_created.data(), what,
                             [&](std::uint64_t j, const auto& at) {
             std::uint64_t z = 0;
             if (!ids && batched) return;  // section 5 is not read at all
@@ -306,11 +312,11 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             }
             state.input_vertex.push_back(static_cast<VertexId>(iv));
         });
-        if (ids && batched && !vertex_order_rc.consumed_exactly()) bad("vertex order: section length does not match its content");
+        if (ids && batched && !vertex_order_rc.consistent(whole)) bad("vertex order: section length does not match its content");
         if (record) {
             record->parent = own_parent;
             record->created = own_created;
-            record->input_vertex.assign(state.input_vertex.end() - static_cast<std::ptrdiff_t>(splits), state.input_vertex.end());
+            record->input_vertex.assign(state.input_vertex.end() - static_cast<std::ptrdiff_t>(used), state.input_vertex.end());
             record->vertex_rows.clear();
             record->cell_rows.clear();
         }
@@ -517,11 +523,6 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         state.level_tets.push_back(tet_begin + m);
         state.level = k + 1;
     }
-    // Ids the heads gave to splits past the stop are free again.
-    for (std::size_t i = static_cast<std::size_t>(state.vertex_count()); ids && v2 && !given && i < state.input_vertex.size(); ++i) {
-        state.free_vertex_ids.give_back(static_cast<std::size_t>(state.input_vertex[i]));
-    }
-    if (ids) state.input_vertex.resize(static_cast<std::size_t>(state.vertex_count()));
     if (vertex_res && !vertex_res->consistent(whole)) bad("vertex values: section length does not match its content");
     if (cell_res && !cell_res->consistent(whole)) bad("cell values: section length does not match its content");
     if (state.topology && !topo_rc.consistent(whole)) {

@@ -25,9 +25,9 @@ struct ChunkExpect {
 // topology, so a values-only replay can decode them ahead, on another thread, for the replay
 // that keeps the topology.
 struct ChunkValues {
-    std::vector<VertexId> parent;         // every split of the chunk
-    std::vector<std::uint32_t> created;   // every split of the chunk
-    std::vector<VertexId> input_vertex;   // every split's new vertex
+    std::vector<VertexId> parent;         // every split up to the stop
+    std::vector<std::uint32_t> created;   // every split up to the stop
+    std::vector<VertexId> input_vertex;   // every such split's new vertex
     std::vector<double> vertex_rows;      // splits up to the stop: v's row, then (midpoint) u's row after the split
     std::vector<double> cell_rows;        // the tets they re-create
 };
