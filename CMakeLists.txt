@@ -17,6 +17,8 @@ option(PTET_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers), t
 # --- Dependencies -----------------------------------------------------------
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOHDF FiltersCore)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)

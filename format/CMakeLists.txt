@@ -4,4 +4,4 @@ add_library(ptet_format STATIC
   archive.cpp
   archive_read.cpp
 )
-target_link_libraries(ptet_format PUBLIC ptet_codec ptet_progressive HDF5::HDF5 PRIVATE ZLIB::ZLIB)
+target_link_libraries(ptet_format PUBLIC ptet_codec ptet_progressive HDF5::HDF5 PRIVATE ZLIB::ZLIB PkgConfig::LIBDEFLATE)

@@ -2,10 +2,11 @@
 
 #include "common/error.h"
 
-#include <zlib.h>
+#include <libdeflate.h>
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 #include <mutex>
 
 namespace ptet::h5 {
@@ -346,25 +347,24 @@ void unshuffle(const std::uint8_t* planes, std::size_t plane, std::size_t width,
     }
 }
 
-// A deflate filter's zlib stream into exactly out.size() bytes. Under a Fletcher-32 that held,
-// the stream's own Adler-32 checks nothing more: the raw deflate data is inflated alone.
+// A deflate filter's zlib stream into exactly out.size() bytes, through libdeflate (about twice
+// zlib's speed; one decompressor per thread, kept). Under a Fletcher-32 that held, the stream's
+// own Adler-32 checks nothing more: the raw deflate data is inflated alone.
 bool inflate_chunk(const std::uint8_t* data, std::size_t size, bool checked, std::vector<std::uint8_t>& out) {
+    struct Free {
+        void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
+    };
+    thread_local std::unique_ptr<libdeflate_decompressor, Free> decompressor(libdeflate_alloc_decompressor());
+    if (!decompressor) return false;
+    std::size_t produced = 0;
     if (!checked) {
-        uLongf produced = static_cast<uLongf>(out.size());
-        return uncompress(out.data(), &produced, data, static_cast<uLong>(size)) == Z_OK && produced == out.size();
+        return libdeflate_zlib_decompress(decompressor.get(), data, size, out.data(), out.size(), &produced) == LIBDEFLATE_SUCCESS &&
+               produced == out.size();
     }
     // Header: method 8 (deflate), a check value, no preset dictionary; trailer: 4 bytes.
     if (size < 6 || (data[0] & 0x0F) != 8 || (data[0] << 8 | data[1]) % 31 != 0 || (data[1] & 0x20) != 0) return false;
-    z_stream z{};
-    if (inflateInit2(&z, -15) != Z_OK) return false;
-    z.next_in = const_cast<Bytef*>(data + 2);
-    z.avail_in = static_cast<uInt>(size - 6);
-    z.next_out = out.data();
-    z.avail_out = static_cast<uInt>(out.size());
-    const int result = inflate(&z, Z_FINISH);
-    const bool whole = result == Z_STREAM_END && z.avail_out == 0;
-    inflateEnd(&z);
-    return whole;
+    return libdeflate_deflate_decompress(decompressor.get(), data + 2, size - 6, out.data(), out.size(), &produced) == LIBDEFLATE_SUCCESS &&
+           produced == out.size();
 }
 
 }  // namespace

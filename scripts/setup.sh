@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libhdf5-dev zlib1g-dev   # the archive
+  libdeflate-dev           # the archive's deflated datasets, inflated at twice zlib's speed
   libvtk9-dev              # VTU I/O, vtkHDFReader interop, the reference decimator in bench/
   libcgal-dev              # exact orientation and intersection predicates
   libcli11-dev             # the command-line parser
