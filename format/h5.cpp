@@ -375,7 +375,6 @@ bool Dataset::read_chunks_directly(hid_t memory_type, void* out) const {
 }
 
 bool Dataset::read_rows_directly(hid_t memory_type, std::uint64_t first_row, std::uint64_t row_count, void* out) const {
-    static_assert(sizeof(std::uint64_t) == 8, "");
     const std::uint16_t probe = 1;
     std::uint8_t first_byte;
     std::memcpy(&first_byte, &probe, 1);
