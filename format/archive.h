@@ -30,9 +30,9 @@ struct ArchiveOptions {
     std::size_t splits_per_chunk = 4096;
     // Checkpoints at the first chunk boundary at or above the level holding each of these
     // fractions of the input's tets. Every level below a checkpoint is cut from it, with no
-    // replay (spec/FORMAT.md 5), and levels above it replay from there. A checkpoint costs 2 to 3.5
-    // bytes per tet it holds, so the default keeps one of about a tenth of the input (3 % of a
-    // lossless archive); a higher one speeds up more levels at the price of its tets.
+    // replay (spec/FORMAT.md 5), and levels above it replay from there. A checkpoint costs about 3
+    // bytes per tet it holds, so the default keeps one of about a tenth of the input (4 to 8 % of
+    // the lossless archives in bench/); a higher one speeds up more levels at the price of its tets.
     std::vector<double> checkpoint_fractions = {0.1};
 };
 
