@@ -55,7 +55,8 @@ struct Archive::Impl {
     mutable std::size_t counts_chunk = static_cast<std::size_t>(-1);
     mutable std::vector<std::int64_t> counts;
     std::int64_t tets_at(std::size_t level) const;
-    ReplayState base_state(bool input_order) const;
+    // The base: values, tets, input vertex ids (unless !vertex_ids) and input tet ids (input_order).
+    ReplayState base_state(bool input_order, bool vertex_ids = true) const;
     // Chunk c's bytes, checksum checked, into `bytes` (its storage reused from chunk to chunk).
     void chunk_bytes(std::size_t c, std::vector<std::uint8_t>& bytes) const;
     codec::ChunkExpect expect(std::size_t c) const;  // what chunk c must hold, from the chunk table
@@ -69,6 +70,12 @@ struct Archive::Impl {
     // Checkpoint i's bytes, checksum checked, and the tets it holds (those before its level's chunk).
     std::vector<std::uint8_t> checkpoint_bytes(std::size_t i) const;
     std::int64_t checkpoint_tet_count(std::size_t i) const;
+    static std::string checkpoint_name(std::size_t i) { return "/ptet/checkpoints/tets_" + std::to_string(i); }
+    // The index of the checkpoint at level L, or checkpoint_levels.size() if there is none.
+    std::size_t checkpoint_at(std::size_t L) const {
+        return static_cast<std::size_t>(std::find(checkpoint_levels.begin(), checkpoint_levels.end(), static_cast<std::int64_t>(L)) -
+                                        checkpoint_levels.begin());
+    }
     // Room for everything a replay up to `level` adds, allocated once instead of grown chunk by chunk.
     void reserve_to(ReplayState& state, std::size_t level) const;
     // `level0`: the base tets at level 0; `state`: a replay at least at the checkpoint's level.
@@ -294,10 +301,11 @@ void Archive::Impl::load_levels() const {
     levels_loaded = true;
 }
 
-ReplayState Archive::Impl::base_state(bool input_order) const {
+ReplayState Archive::Impl::base_state(bool input_order, bool vertex_ids) const {
     const h5::Group base = top().open_group("base");
     ReplayState s;
     s.input_order = input_order;
+    s.vertex_ids = vertex_ids;
     s.vertex_width = layout.vertex_columns.size();
     s.cell_width = layout.cell_columns.size();
     const auto nb = static_cast<std::uint64_t>(base_vertices), nt = static_cast<std::uint64_t>(base_tets);
@@ -338,13 +346,15 @@ ReplayState Archive::Impl::base_state(bool input_order) const {
         o += comps;
     }
     s.level_tets = {static_cast<TetId>(base_tets)};
-    // Input vertex ids are always needed (the corner order is coded relative to them).
-    const auto dv = read_checked<std::int32_t>(base, "input_vertex_delta", nb, 0, path);
+    // Input vertex ids: a replay codes its corner order relative to them.
     std::int64_t x = 0;
-    for (std::size_t i = 0; i < nb; ++i) {
-        x += dv[i];
-        if (x < 0 || x >= input_vertices) fail(path, "/ptet/base/input_vertex_delta", "input id out of range");
-        s.input_vertex.push_back(static_cast<VertexId>(x));
+    if (vertex_ids) {
+        const auto dv = read_checked<std::int32_t>(base, "input_vertex_delta", nb, 0, path);
+        for (std::size_t i = 0; i < nb; ++i) {
+            x += dv[i];
+            if (x < 0 || x >= input_vertices) fail(path, "/ptet/base/input_vertex_delta", "input id out of range");
+            s.input_vertex.push_back(static_cast<VertexId>(x));
+        }
     }
     if (input_order) {
         const auto dt = read_checked<std::int32_t>(base, "input_tet_delta", nt, 0, path);
@@ -448,12 +458,11 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
 }
 
 std::vector<std::uint8_t> Archive::Impl::checkpoint_bytes(std::size_t i) const {
-    const std::string name = "tets_" + std::to_string(i);
     const h5::Group cp = top().open_group("checkpoints");
     const auto crc = read_checked<std::int64_t>(cp, "crc32", checkpoint_levels.size(), 0, path);
-    auto bytes = cp.open_dataset(name).read<std::uint8_t>();
+    auto bytes = cp.open_dataset("tets_" + std::to_string(i)).read<std::uint8_t>();
     if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(crc[i]) || crc[i] < 0 || crc[i] > 0xFFFFFFFFll) {
-        fail(path, "/ptet/checkpoints/" + name, "CRC32 mismatch: the checkpoint is damaged");
+        fail(path, checkpoint_name(i), "CRC32 mismatch: the checkpoint is damaged");
     }
     return bytes;
 }
@@ -467,8 +476,7 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector
     const auto bytes = checkpoint_bytes(i);
     const codec::CheckpointOrigins origins = codec::origins_at(level0, state, static_cast<VertexId>(base_vertices));
     return codec::decode_checkpoint(bytes.data(), bytes.size(), static_cast<std::uint64_t>(checkpoint_tet_count(i)),
-                                    static_cast<VertexId>(base_vertices + L), origins,
-                                    path + ": /ptet/checkpoints/tets_" + std::to_string(i));
+                                    static_cast<VertexId>(base_vertices + L), origins, path + ": " + checkpoint_name(i));
 }
 
 ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
@@ -480,7 +488,6 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
     std::vector<std::vector<std::uint8_t>> bytes(last + 1);
     for (std::size_t c = 0; c <= last; ++c) chunk_bytes(c, bytes[c]);
     const std::vector<std::uint8_t> cp_bytes = checkpoint_bytes(i);
-    const std::string cp_place = path + ": /ptet/checkpoints/tets_" + std::to_string(i);
     std::vector<Tet> level0;  // the base tets, the origins of the checkpoint's first ones
     std::promise<void> base_read;
     std::shared_future<void> base_ready = base_read.get_future().share();
@@ -503,7 +510,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
                 level_tets.push_back(level_tets.back() + static_cast<TetId>(created[j]));
             }
         }
-        if (parent.size() < L) fail(path, "/ptet/checkpoints/tets_" + std::to_string(i), "the chunks end before the checkpoint's level");
+        if (parent.size() < L) fail(path, checkpoint_name(i), "the chunks end before the checkpoint's level");
         base_ready.get();  // rethrows what the base's reading threw
         codec::CheckpointOrigins origins;
         origins.level0 = &level0;
@@ -516,7 +523,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
         cut.split_parent = &parent;
         cut.base_vertices = static_cast<VertexId>(base_vertices);
         tets = codec::decode_checkpoint(cp_bytes.data(), cp_bytes.size(), static_cast<std::uint64_t>(level_tets[L]),
-                                        static_cast<VertexId>(base_vertices + static_cast<std::int64_t>(L)), origins, cp_place, &cut);
+                                        static_cast<VertexId>(base_vertices + static_cast<std::int64_t>(L)), origins, path + ": " + checkpoint_name(i), &cut);
     };
     std::future<void> other_thread;  // waited for even when this thread throws
     try {
@@ -526,7 +533,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
     }
     ReplayState s;
     try {
-        s = base_state(false);
+        s = base_state(false, false);  // no corner order to decode against input vertex ids
     } catch (...) {
         base_read.set_exception(std::current_exception());
         throw;
@@ -536,8 +543,6 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
     base_read.set_value();
     if (!other_thread.valid()) cut_work();
     s.topology = false;
-    s.vertex_ids = false;  // no corner order to decode against them
-    s.input_vertex.clear();
     reserve_to(s, level);
     // Meanwhile, this thread: the values up to the level.
     for (std::size_t c = 0; level > 0 && c <= (level - 1) / S; ++c) {
@@ -545,8 +550,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
     }
     if (other_thread.valid()) other_thread.get();
     if (tets.size() != static_cast<std::size_t>(s.tet_count())) {
-        fail(path, "/ptet/checkpoints/tets_" + std::to_string(i), "the cut holds " + std::to_string(tets.size()) +
-                                                                      " tets, the level " + std::to_string(s.tet_count()));
+        fail(path, checkpoint_name(i), "the cut holds " + std::to_string(tets.size()) + " tets, the level " + std::to_string(s.tet_count()));
     }
     set_level_tets(s, std::move(tets));
     s.topology = true;
@@ -561,10 +565,7 @@ void Archive::Impl::reserve_to(ReplayState& s, std::size_t level) const {
     const auto tets = std::min(static_cast<std::size_t>(tets_at(level)), kReservedAtOnce);
     s.vertex_values.reserve(vertices * s.vertex_width);
     s.cell_values.reserve(tets * s.cell_width);
-    // The heads give input ids to all splits of the chunk the level ends in.
-    const auto S = static_cast<std::size_t>(splits_per_chunk);
-    if (s.vertex_ids) s.input_vertex.reserve(std::min(static_cast<std::size_t>(base_vertices) + std::min((level + S - 1) / S * S, static_cast<std::size_t>(splits)),
-                                    kReservedAtOnce));
+    if (s.vertex_ids) s.input_vertex.reserve(vertices);
     const std::size_t splits_reserved = std::min(level, kReservedAtOnce);
     s.split_parent.reserve(splits_reserved);
     s.level_tets.reserve(splits_reserved + 1);
@@ -600,9 +601,8 @@ LevelRoute Archive::Impl::route_to(std::size_t level) const {
     // the cut decodes the level's tets and the heads up to the checkpoint above. Both read the base
     // and decode the values up to the level.
     double replay_cost = 50.0 * static_cast<double>(level - replay.from);
-    for (std::size_t i = 0; i < checkpoint_levels.size(); ++i) {
-        if (static_cast<std::size_t>(checkpoint_levels[i]) == replay.from) replay_cost += static_cast<double>(checkpoint_tet_count(i));
-    }
+    const std::size_t start = checkpoint_at(replay.from);
+    if (start < checkpoint_levels.size()) replay_cost += static_cast<double>(checkpoint_tet_count(start));
     const double cut_cost = static_cast<double>(tets_at(level)) + static_cast<double>(*above);
     if (cut_cost < replay_cost) return {LevelRoute::cut, static_cast<std::size_t>(*above)};
     return replay;
@@ -610,10 +610,6 @@ LevelRoute Archive::Impl::route_to(std::size_t level) const {
 
 ReplayState Archive::Impl::state_at(std::size_t level) const {
     LevelRoute route = route_to(level);
-    const auto checkpoint_at = [&](std::size_t L) {
-        return static_cast<std::size_t>(std::find(checkpoint_levels.begin(), checkpoint_levels.end(), static_cast<std::int64_t>(L)) -
-                                        checkpoint_levels.begin());
-    };
     if (route.kind == LevelRoute::cut) {
         try {
             return cut_state(level, checkpoint_at(route.from));
@@ -808,7 +804,7 @@ VerifyReport Archive::verify(const TetMesh* original) const {
                 m.run_to(s, static_cast<std::size_t>(m.checkpoint_levels[i]));
                 const std::vector<Tet> cp = m.checkpoint_tets(i, level0, s);
                 if (cp != s.tets) {
-                    fail(m.path, "/ptet/checkpoints/tets_" + std::to_string(i),
+                    fail(m.path, Impl::checkpoint_name(i),
                          "checkpoint of level " + std::to_string(m.checkpoint_levels[i]) + " differs from the replay");
                 }
             }
