@@ -62,16 +62,11 @@ public:
         for (; r > 0; --r) bits &= bits - 1;  // drop the r lowest free ids of the word
         return w * 64 + static_cast<std::size_t>(lowest_bit(bits));
     }
-    // Marks free id x as taken (x < size(), is_free(x)), or a taken one as free again.
+    // Marks free id x as taken (x < size(), is_free(x)).
     void take(std::size_t x) {
         words_[x / 64] &= ~(std::uint64_t(1) << (x % 64));
         for (std::size_t i = x / 64 / kBlockWords + 1; i < tree_.size(); i += i & (~i + 1)) --tree_[i];
         --free_;
-    }
-    void give_back(std::size_t x) {
-        words_[x / 64] |= std::uint64_t(1) << (x % 64);
-        for (std::size_t i = x / 64 / kBlockWords + 1; i < tree_.size(); i += i & (~i + 1)) ++tree_[i];
-        ++free_;
     }
 
 private:

@@ -453,11 +453,7 @@ TEST_CASE("free input ids: rank and select agree with a sorted list", "[archive]
             REQUIRE(same);
             const std::size_t r = rng() % list.size();
             free.take(list[r]);
-            if (rng() % 4 == 0) {
-                free.give_back(list[r]);
-            } else {
-                list.erase(list.begin() + static_cast<std::ptrdiff_t>(r));
-            }
+            list.erase(list.begin() + static_cast<std::ptrdiff_t>(r));
             REQUIRE(free.free_count() == list.size());
         }
     }
