@@ -67,6 +67,119 @@ ReplayState values_only(const ReplayState& state) {
     return v;
 }
 
+namespace {
+
+// A star's link edges (a < b) sorted by (a, b), with the star tets holding each in increasing
+// order, and each tet's edges in increasing order: star.edges, edge_begin, edge_tets, tet_edges.
+// Both ways below give the same; they need the star's tets, link and link vertices.
+
+// Any star, repeated corners included: packed keys (local index of a, local index of b, tet),
+// sorted. The local indices keep the order of the vertex ids, so edges come out sorted by (a, b).
+void link_edges_by_sort(Star& star) {
+    const std::size_t d = star.tets.size();
+    const auto local = [&](std::size_t q) { return static_cast<std::uint64_t>(star.table[star.link_slot[q]].local); };
+    auto& keys = star.scratch_keys;
+    keys.resize(3 * d);
+    for (std::size_t i = 0; i < d; ++i) {
+        const std::uint64_t l0 = local(3 * i), l1 = local(3 * i + 1), l2 = local(3 * i + 2);
+        keys[3 * i] = (l0 << 42) | (l1 << 21) | i;
+        keys[3 * i + 1] = (l0 << 42) | (l2 << 21) | i;
+        keys[3 * i + 2] = (l1 << 42) | (l2 << 21) | i;
+    }
+    // Sorted as the packed keys would sort, in linear time: by b, then stably by a (keys are made
+    // in increasing tet order, so equal edges keep it). Counting sorts over the local indices.
+    {
+        constexpr std::uint64_t kLocalMask = (std::uint64_t(1) << 21) - 1;
+        auto& counts = star.scratch_radix;
+        auto& sorted = star.scratch_sorted;
+        sorted.resize(keys.size());
+        for (const int shift : {21, 42}) {
+            counts.assign(star.link_vertices.size() + 1, 0);
+            for (std::uint64_t k : keys) ++counts[((k >> shift) & kLocalMask) + 1];
+            for (std::size_t i = 1; i < counts.size(); ++i) counts[i] += counts[i - 1];
+            for (std::uint64_t k : keys) sorted[static_cast<std::size_t>(counts[(k >> shift) & kLocalMask]++)] = k;
+            keys.swap(sorted);
+        }
+    }
+    // At most one edge per key: sized once, filled by index, trimmed.
+    star.edges.resize(keys.size());
+    star.edge_begin.resize(keys.size() + 1);
+    star.edge_tets.resize(keys.size());
+    star.tet_edges.assign(d, {-1, -1, -1});
+    auto& filled = star.scratch_count;
+    filled.assign(d, 0);
+    constexpr std::uint64_t kTetMask = (std::uint64_t(1) << 21) - 1;
+    int edge_count = 0;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        const std::uint64_t pair = keys[i] >> 21;
+        if (i == 0 || pair != (keys[i - 1] >> 21)) {
+            star.edges[edge_count] = {star.link_vertices[pair >> 21], star.link_vertices[pair & kTetMask]};
+            star.edge_begin[edge_count] = static_cast<int>(i);
+            ++edge_count;
+        }
+        const int t = static_cast<int>(keys[i] & kTetMask);
+        star.edge_tets[i] = t;
+        if (filled[t] < 3) star.tet_edges[t][filled[t]++] = edge_count - 1;
+    }
+    star.edges.resize(edge_count);
+    star.edge_begin.resize(edge_count + 1);
+    star.edge_begin[edge_count] = static_cast<int>(keys.size());
+}
+
+// A star whose tets have three distinct link corners and whose link has at most 64 vertices
+// (every star of a valid mesh but the largest): the edges from each link vertex to higher ones
+// are one 64-bit row, so they come out sorted by (a, b) without a sort. Several times faster
+// than sorting keys.
+constexpr std::size_t kRowEdgesMaxLink = 64;
+
+void link_edges_by_rows(Star& star) {
+    const std::size_t d = star.tets.size();
+    const std::size_t L = star.link_vertices.size();
+    const auto local = [&](std::size_t q) { return static_cast<unsigned>(star.table[star.link_slot[q]].local); };
+    std::uint64_t row[kRowEdgesMaxLink];
+    std::fill(row, row + L, 0);
+    auto& corners = star.scratch_radix;  // the local link corners, 3 per tet
+    corners.resize(3 * d);
+    for (std::size_t i = 0; i < d; ++i) {
+        const unsigned l0 = local(3 * i), l1 = local(3 * i + 1), l2 = local(3 * i + 2);
+        corners[3 * i] = static_cast<int>(l0);
+        corners[3 * i + 1] = static_cast<int>(l1);
+        corners[3 * i + 2] = static_cast<int>(l2);
+        row[l0] |= std::uint64_t(1) << l1 | std::uint64_t(1) << l2;
+        row[l1] |= std::uint64_t(1) << l2;
+    }
+    // Edge (a, b) has index edge_at[a * 64 + b]; only the entries of this star's edges are read.
+    auto& edge_at = star.scratch_edge_at;
+    edge_at.resize(kRowEdgesMaxLink * kRowEdgesMaxLink);
+    star.edges.clear();
+    for (std::size_t a = 0; a < L; ++a) {
+        for (std::uint64_t r = row[a]; r != 0; r &= r - 1) {
+            const auto b = static_cast<std::size_t>(__builtin_ctzll(r));
+            edge_at[a * kRowEdgesMaxLink + b] = static_cast<std::uint16_t>(star.edges.size());
+            star.edges.push_back({star.link_vertices[a], star.link_vertices[b]});
+        }
+    }
+    const std::size_t edge_count = star.edges.size();
+    const auto index = [&](int a, int b) { return static_cast<int>(edge_at[static_cast<std::size_t>(a) * kRowEdgesMaxLink + static_cast<std::size_t>(b)]); };
+    // A tet's edges (l0, l1) < (l0, l2) < (l1, l2); each edge's tets in increasing order.
+    star.tet_edges.resize(d);
+    star.edge_begin.assign(edge_count + 1, 0);
+    for (std::size_t i = 0; i < d; ++i) {
+        const int l0 = corners[3 * i], l1 = corners[3 * i + 1], l2 = corners[3 * i + 2];
+        star.tet_edges[i] = {index(l0, l1), index(l0, l2), index(l1, l2)};
+        for (int e : star.tet_edges[i]) ++star.edge_begin[static_cast<std::size_t>(e) + 1];
+    }
+    for (std::size_t e = 0; e < edge_count; ++e) star.edge_begin[e + 1] += star.edge_begin[e];
+    auto& cursor = star.scratch_count;
+    cursor.assign(star.edge_begin.begin(), star.edge_begin.end() - 1);
+    star.edge_tets.resize(3 * d);
+    for (std::size_t i = 0; i < d; ++i) {
+        for (int e : star.tet_edges[i]) star.edge_tets[static_cast<std::size_t>(cursor[static_cast<std::size_t>(e)]++)] = static_cast<int>(i);
+    }
+}
+
+}  // namespace
+
 void analyse_star(const ReplayState& state, VertexId u, Star& star) {
     star.u = u;
     star.tets.assign(state.incident.begin(u), state.incident.end(u));
@@ -137,69 +250,44 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
         star.table[found[i] & 0xFFFFFFFFu].local = static_cast<int>(i);
     }
 
-    // Link edges as packed keys (local index of a, local index of b, tet), sorted: the local
-    // indices keep the order of the vertex ids, so edges come out sorted by (a, b).
     const auto local = [&](std::size_t q) { return static_cast<std::uint64_t>(star.table[star.link_slot[q]].local); };
-    auto& keys = star.scratch_keys;
-    keys.resize(3 * d);
-    for (std::size_t i = 0; i < d; ++i) {
-        const std::uint64_t l0 = local(3 * i), l1 = local(3 * i + 1), l2 = local(3 * i + 2);
-        keys[3 * i] = (l0 << 42) | (l1 << 21) | i;
-        keys[3 * i + 1] = (l0 << 42) | (l2 << 21) | i;
-        keys[3 * i + 2] = (l1 << 42) | (l2 << 21) | i;
+    // The local indices keep the order of the vertex ids, and each tet's link corners are
+    // sorted: they increase strictly unless a corner repeats (a damaged mesh).
+    bool distinct = star.link_vertices.size() <= kRowEdgesMaxLink;
+    for (std::size_t i = 0; i < d && distinct; ++i) distinct = local(3 * i) < local(3 * i + 1) && local(3 * i + 1) < local(3 * i + 2);
+    if (distinct) {
+        link_edges_by_rows(star);
+    } else {
+        link_edges_by_sort(star);
     }
-    // Sorted as the packed keys would sort, in linear time: by b, then stably by a (keys are made
-    // in increasing tet order, so equal edges keep it). Counting sorts over the local indices.
-    {
-        constexpr std::uint64_t kLocalMask = (std::uint64_t(1) << 21) - 1;
-        auto& counts = star.scratch_radix;
-        auto& sorted = star.scratch_sorted;
-        sorted.resize(keys.size());
-        for (const int shift : {21, 42}) {
-            counts.assign(star.link_vertices.size() + 1, 0);
-            for (std::uint64_t k : keys) ++counts[((k >> shift) & kLocalMask) + 1];
-            for (std::size_t i = 1; i < counts.size(); ++i) counts[i] += counts[i - 1];
-            for (std::uint64_t k : keys) sorted[static_cast<std::size_t>(counts[(k >> shift) & kLocalMask]++)] = k;
-            keys.swap(sorted);
-        }
-    }
-    // At most one edge per key: sized once, filled by index, trimmed.
-    star.edges.resize(keys.size());
-    star.edge_begin.resize(keys.size() + 1);
-    star.edge_tets.resize(keys.size());
-    star.tet_edges.assign(d, {-1, -1, -1});
-    auto& filled = star.scratch_count;
-    filled.assign(d, 0);
-    constexpr std::uint64_t kTetMask = (std::uint64_t(1) << 21) - 1;
-    int edge_count = 0;
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-        const std::uint64_t pair = keys[i] >> 21;
-        if (i == 0 || pair != (keys[i - 1] >> 21)) {
-            star.edges[edge_count] = {star.link_vertices[pair >> 21], star.link_vertices[pair & kTetMask]};
-            star.edge_begin[edge_count] = static_cast<int>(i);
-            ++edge_count;
-        }
-        const int t = static_cast<int>(keys[i] & kTetMask);
-        star.edge_tets[i] = t;
-        if (filled[t] < 3) star.tet_edges[t][filled[t]++] = edge_count - 1;
-    }
-    star.edges.resize(edge_count);
-    star.edge_begin.resize(edge_count + 1);
-    star.edge_begin[edge_count] = static_cast<int>(keys.size());
 
     // Each tet's neighbours, flattened once: the search below and the moved-bit contexts walk them.
+    // Every tet of each of its edges is written, and kept unless it is the tet itself (no branch
+    // on it): room for the sum of the squared edge sizes, and one past it.
+    std::size_t room = 1;
+    for (std::size_t e = 0; e + 1 < star.edge_begin.size(); ++e) {
+        const auto n = static_cast<std::size_t>(star.edge_begin[e + 1] - star.edge_begin[e]);
+        room += n * n;
+    }
     star.neighbour_begin.resize(d + 1);
-    star.neighbours.clear();
-    for (std::size_t i = 0; i < d; ++i) {
-        star.neighbour_begin[i] = static_cast<int>(star.neighbours.size());
-        for (int e : star.tet_edges[i]) {
-            if (e < 0) continue;
-            for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
-                if (star.edge_tets[k] != static_cast<int>(i)) star.neighbours.push_back(star.edge_tets[k]);
+    star.neighbours.resize(room);
+    {
+        int* out = star.neighbours.data();
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < d; ++i) {
+            star.neighbour_begin[i] = static_cast<int>(n);
+            for (int e : star.tet_edges[i]) {
+                if (e < 0) continue;
+                for (int k = star.edge_begin[e]; k < star.edge_begin[e + 1]; ++k) {
+                    const int j = star.edge_tets[k];
+                    out[n] = j;
+                    n += j != static_cast<int>(i);
+                }
             }
         }
+        star.neighbour_begin[d] = static_cast<int>(n);
+        star.neighbours.resize(n);
     }
-    star.neighbour_begin[d] = static_cast<int>(star.neighbours.size());
 
     // Breadth-first order over faces through u; unreached tets start new searches in order.
     // Each tet is queued once, so the queue is the order; a tet is written at the tail always

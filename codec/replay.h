@@ -100,6 +100,7 @@ struct Star {
     std::vector<int> scratch_radix;
     std::vector<int> scratch_count;
     std::vector<char> scratch_seen;
+    std::vector<std::uint16_t> scratch_edge_at;
     // Link vertex -> its index in link_vertices: open addressing, a slot valid when it carries
     // the current generation; link_slot: the slot of each link corner.
     struct Slot {
