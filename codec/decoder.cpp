@@ -383,8 +383,13 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         const auto tet_begin = static_cast<TetId>(state.tet_count());
         const auto bad_split = [&](const char* message) -> void { bad("split " + std::to_string(k) + ": " + message); };
 
-        // The next split starts from its split vertex's values: start loading them.
-        if (first_split + j + 1 < stop) prefetch_vertex(state, parent[j + 1]);
+        // The next split starts from its split vertex's values and star: start loading them,
+        // and the incidence list of the one after.
+        if (first_split + j + 1 < stop) {
+            prefetch_vertex(state, parent[j + 1]);
+            if (state.topology) prefetch_star(state, parent[j + 1]);
+            if (first_split + j + 2 < stop) prefetch_vertex(state, parent[j + 2]);
+        }
 
         // Values: v's row, predicted from u's; midpoint, then u's new row, predicted from its
         // own (the split's coarse value of u).

@@ -192,6 +192,7 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
     for (std::size_t i = 0; i < d; ++i) __builtin_prefetch(&state.tets[star.tets[i]]);
     // The corners other than u of each corner position of u.
     static constexpr int kOthers[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+    unsigned repeated = 0;  // a tet repeats a link corner (only in a damaged mesh)
     for (std::size_t i = 0; i < d; ++i) {
         const Tet& t = state.tets[star.tets[i]];
         VertexId other[3] = {0, 0, 0};
@@ -213,9 +214,11 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
             }
         }
         const VertexId lo = std::min(other[0], other[1]), hi = std::max(other[0], other[1]);
-        star.link[3 * i] = std::min(lo, other[2]);
-        star.link[3 * i + 1] = std::max(lo, std::min(hi, other[2]));
-        star.link[3 * i + 2] = std::max(hi, other[2]);
+        const VertexId l0 = std::min(lo, other[2]), l1 = std::max(lo, std::min(hi, other[2])), l2 = std::max(hi, other[2]);
+        star.link[3 * i] = l0;
+        star.link[3 * i + 1] = l1;
+        star.link[3 * i + 2] = l2;
+        repeated |= static_cast<unsigned>(l0 == l1) | static_cast<unsigned>(l1 == l2);
     }
     // Distinct link vertices through a small hash table of the star's own (it stays in the
     // cache, unlike a mark per vertex of the mesh), then sorted.
@@ -243,19 +246,24 @@ void analyse_star(const ReplayState& state, VertexId u, Star& star) {
         }
         star.link_slot[q] = static_cast<std::uint32_t>(h);
     }
-    std::sort(found.begin(), found.end());
+    // A few dozen at most in a valid mesh: insertion sort, unless many.
+    if (found.size() <= 64) {
+        for (std::size_t i = 1; i < found.size(); ++i) {
+            const std::uint64_t key = found[i];
+            std::size_t j = i;
+            for (; j > 0 && found[j - 1] > key; --j) found[j] = found[j - 1];
+            found[j] = key;
+        }
+    } else {
+        std::sort(found.begin(), found.end());
+    }
     star.link_vertices.resize(found.size());
     for (std::size_t i = 0; i < found.size(); ++i) {
         star.link_vertices[i] = static_cast<VertexId>(found[i] >> 32);
         star.table[found[i] & 0xFFFFFFFFu].local = static_cast<int>(i);
     }
 
-    const auto local = [&](std::size_t q) { return static_cast<std::uint64_t>(star.table[star.link_slot[q]].local); };
-    // The local indices keep the order of the vertex ids, and each tet's link corners are
-    // sorted: they increase strictly unless a corner repeats (a damaged mesh).
-    bool distinct = star.link_vertices.size() <= kRowEdgesMaxLink;
-    for (std::size_t i = 0; i < d && distinct; ++i) distinct = local(3 * i) < local(3 * i + 1) && local(3 * i + 1) < local(3 * i + 2);
-    if (distinct) {
+    if (!repeated && star.link_vertices.size() <= kRowEdgesMaxLink) {
         link_edges_by_rows(star);
     } else {
         link_edges_by_sort(star);

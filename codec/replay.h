@@ -157,6 +157,13 @@ inline void prefetch_vertex(const ReplayState& state, VertexId x) {
     __builtin_prefetch(state.incident.header(x));
 }
 
+// The tets around x, for a split a little ahead: its list is loaded (prefetch_vertex asked for
+// its header a split before) and its tets asked for. Only a hint: the split in between may
+// still change the star.
+inline void prefetch_star(const ReplayState& state, VertexId x) {
+    for (const TetId* t = state.incident.begin(x); t != state.incident.end(x); ++t) __builtin_prefetch(state.tets.data() + *t);
+}
+
 // The four corners of a re-created tet in canonical order: by input vertex id (ties, possible
 // only in a damaged stream, by vertex id).
 Tet canonical_corners(const ReplayState& state, VertexId u, VertexId v, VertexId a, VertexId b);
