@@ -5,5 +5,6 @@ add_library(ptet_codec STATIC
   replay.cpp
   encoder.cpp
   decoder.cpp
+  prefix_code.cpp  # static prefix codes and raw bits (checkpoint 3)
 )
 target_link_libraries(ptet_codec PUBLIC ptet_progressive ptet_mesh PRIVATE ZLIB::ZLIB)

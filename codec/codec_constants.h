@@ -19,14 +19,23 @@ constexpr std::uint8_t kFirstStreamMajor = 1;
 
 // A checkpoint (the tets of one level) starts with these four bytes, then its version.
 constexpr std::uint8_t kCheckpointMagic[4] = {'P', 'T', 'C', 'P'};
-// The writer writes checkpoint 2 (corners may name the tet's origin); the reader reads 1 and 2.
-constexpr std::uint8_t kCheckpointMajor = 2;
+// The writer writes checkpoint 3 (as 2, in static prefix codes and raw bits, to decode fast);
+// the reader reads 1 (repeats and vertex ids), 2 (corners may name the tet's origin) and 3.
+constexpr std::uint8_t kCheckpointMajor = 3;
 constexpr std::uint8_t kCheckpointMinor = 0;
 constexpr std::uint8_t kFirstCheckpointMajor = 1;
 // A checkpoint corner names one of the corners of the two tets before it (0..7), a new vertex
 // (8), or, checkpoint 2 only, one of the tet's two origin vertices (9, 10).
 constexpr int kCheckpointRepeats = 8;
 constexpr int kCheckpointOrigin = 9;
+// Checkpoint 3: symbols 0..8 as above; 9 + 4 o + d names origin o (0, 1) and a path d steps
+// down the split forest (d = 3: 3 or more, the rest through the depth code). The depth and child
+// codes take 0..30 as they are; 31 is followed by the value in 32 raw bits.
+constexpr int kCheckpoint3Symbols = 17;
+constexpr int kCheckpoint3Depths = 3;       // depths coded in the corner symbol itself
+constexpr int kCheckpoint3Counts = 32;      // alphabet of the depth and child codes
+constexpr int kCheckpoint3Escape = 31;
+constexpr int kCheckpoint3CornerCodes = 8;  // base tets' four corner positions, then the others'
 
 // Sections of a chunk, in stream order. Each is a varint byte length and that many bytes.
 enum class Section : int {

@@ -2,6 +2,7 @@
 
 #include "codec/bytes.h"
 #include "codec/models.h"
+#include "codec/prefix_code.h"
 #include "common/error.h"
 
 #include <algorithm>
@@ -563,6 +564,76 @@ void decode_input_order(const ChunkOrder& order, std::vector<TetId>& input_tet, 
     if (!rc.consistent(order.whole)) throw Error(what + ": input order: section length does not match its content");
 }
 
+namespace {
+
+// Checkpoint 3's bit stream (spec/FORMAT.md 4.10): the code tables, then each tet's corners as
+// in checkpoint 2, in prefix codes and raw bits. Decodes out.size() tets (all of them, or a
+// cut's), each corner taken to the level of `level_vertices` (cut) or as it is.
+void decode_checkpoint3_body(const std::uint8_t* data, std::size_t size, std::size_t base_tets, std::uint64_t tets,
+                             VertexId vertices, int id_bits, const CheckpointOrigins& origins, const SplitForest* forest,
+                             VertexId level_vertices, const CheckpointCut* cut, bool exact, std::vector<Tet>& out, const ByteReader& in) {
+    BitReader bits(data, size);
+    PrefixDecoder corner_codes[kCheckpoint3CornerCodes], depth_code, child_code;
+    for (auto& code : corner_codes) {
+        if (!code.read(bits, kCheckpoint3Symbols)) in.fail("bad corner code table");
+    }
+    if (!depth_code.read(bits, kCheckpoint3Counts) || !child_code.read(bits, kCheckpoint3Counts)) in.fail("bad depth or child code table");
+    const auto bad = [&](std::size_t t, const char* message) { in.fail("tet " + std::to_string(t) + ": " + message); };
+    const auto get_value = [&](const PrefixDecoder& code, std::size_t t) -> std::uint32_t {
+        const int v = code.get(bits);
+        if (v < 0) bad(t, "bits that are no code");
+        return v == kCheckpoint3Escape ? bits.bits(32) : static_cast<std::uint32_t>(v);
+    };
+    const auto at_level = [&](VertexId x) {
+        while (x >= level_vertices) x = (*cut->split_parent)[static_cast<std::size_t>(x - cut->base_vertices)];
+        return x;
+    };
+    std::size_t split = 0;
+    for (std::size_t t = 0; t < out.size(); ++t) {
+        const PrefixDecoder* codes = corner_codes + (t < base_tets ? 0 : 4);
+        for (int c = 0; c < 4; ++c) {
+            const int symbol = codes[c].get(bits);
+            VertexId x = 0;
+            if (symbol < 0) {
+                bad(t, "bits that are no corner code");
+            } else if (symbol < kCheckpointRepeats) {
+                const std::size_t back = static_cast<std::size_t>(symbol / 4 + 1);
+                if (t < back) bad(t, "repeats a corner of a tet before the first");
+                out[t][c] = out[t - back][symbol % 4];  // already at the cut's level
+                continue;
+            } else if (symbol == kCheckpointRepeats) {
+                x = static_cast<VertexId>(bits.bits(id_bits));
+                if (x >= vertices) bad(t, "vertex id out of range");
+            } else {
+                const int o = (symbol - kCheckpointOrigin) / 4;
+                std::uint64_t depth = static_cast<std::uint64_t>((symbol - kCheckpointOrigin) % 4);
+                if (depth == kCheckpoint3Depths) depth += get_value(depth_code, t);
+                VertexId origin[2];
+                checkpoint_origins(origins, t, c, split, origin);
+                x = origin[o];
+                if (!forest || x < 0 || x >= vertices) bad(t, "names an origin it does not have");
+                // Down the split forest: every step needs a child (ids grow, so the walk ends).
+                // The last vertex below the level is the corner's ancestor there.
+                VertexId below = x;
+                for (std::uint64_t d = 0; d < depth; ++d) {
+                    const std::size_t count = forest->child_count(x);
+                    if (count == 0) bad(t, "a path below a vertex with no children");
+                    std::uint32_t i = 0;
+                    if (count > 1 && (i = get_value(child_code, t)) >= count) bad(t, "child index out of range");
+                    x = forest->child(x, i);
+                    if (x < level_vertices) below = x;
+                }
+                x = below;
+            }
+            out[t][c] = cut ? at_level(x) : x;
+        }
+        if (bits.overran()) in.fail("checkpoint stream ends early");
+    }
+    if (exact && out.size() == tets && !bits.consumed_exactly()) in.fail("checkpoint stream length does not match its content");
+}
+
+}  // namespace
+
 std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
                                    const CheckpointOrigins& origins, const std::string& what, const CheckpointCut* cut) {
     ByteReader in(data, size, what);
@@ -581,9 +652,10 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
                 std::to_string(tets) + " tets over " + std::to_string(vertices));
     }
     if (tets > static_cast<std::uint64_t>(kMaxElements)) in.fail("too many tets");
+    const std::uint64_t base_tets = major >= 3 ? in.varint() : 0;
+    if (base_tets > tets) in.fail("more base tets (" + std::to_string(base_tets) + ") than tets");
     const std::size_t body = in.remaining();
-    RangeDecoder rc(in.take(body), body);
-    CheckpointModels models;
+    const std::uint8_t* body_bytes = in.take(body);
     const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
     if (cut && (cut->tets > tets || cut->vertices > vertices || cut->vertices < cut->base_vertices || !cut->split_parent ||
                 cut->split_parent->size() < static_cast<std::size_t>(vertices - cut->base_vertices))) {
@@ -604,6 +676,13 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
                              forest_known ? static_cast<std::size_t>(vertices - origins.base_vertices) : 0,
                              forest_known ? origins.base_vertices : 0);
     std::size_t split = 0;
+    if (major >= 3) {
+        decode_checkpoint3_body(body_bytes, body, static_cast<std::size_t>(base_tets), tets, vertices, id_bits, origins,
+                                forest_known ? &forest : nullptr, level_vertices, cut, minor <= kCheckpointMinor, out, in);
+        return out;
+    }
+    RangeDecoder rc(body_bytes, body);
+    CheckpointModels models;
     for (std::size_t t = 0; t < out.size(); ++t) {
         for (int c = 0; c < 4; ++c) {
             const std::uint32_t symbol = models.corner[c].decode(rc);

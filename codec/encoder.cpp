@@ -2,6 +2,7 @@
 
 #include "codec/bytes.h"
 #include "codec/models.h"
+#include "codec/prefix_code.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -453,8 +454,10 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     out.push_back(kCheckpointMinor);
     put_varint(out, tets.size());
     put_varint(out, static_cast<std::uint64_t>(vertices));
-    RangeEncoder rc;
-    CheckpointModels models;
+    // The base tets' corners are mostly repeats and ids, the re-created tets' mostly origins:
+    // each kind has codes of its own.
+    const std::size_t base_tets = std::min(tets.size(), origins.level0 ? origins.level0->size() : std::size_t(0));
+    put_varint(out, base_tets);
     const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
     const std::size_t splits = static_cast<std::size_t>(vertices - origins.base_vertices);
     if (origins.split_parent && (vertices < origins.base_vertices || origins.split_parent->size() < splits)) {
@@ -463,7 +466,22 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     const std::vector<VertexId> none;
     const SplitForest forest(origins.split_parent ? *origins.split_parent : none, origins.split_parent ? splits : 0,
                              origins.base_vertices);
-    std::vector<std::uint32_t> steps, best;
+
+    // First what each corner is (its symbol, path or id), counted per code; then the codes.
+    struct Corner {
+        std::uint8_t symbol;
+        std::uint32_t value;  // the vertex id (symbol 8), the path's depth (origins)
+        std::size_t steps;    // origins: where its child indices start in `children`
+    };
+    std::vector<Corner> corners;
+    corners.reserve(4 * tets.size());
+    std::vector<std::uint32_t> children;
+    std::vector<std::vector<std::uint64_t>> corner_counts(kCheckpoint3CornerCodes, std::vector<std::uint64_t>(kCheckpoint3Symbols, 0));
+    std::vector<std::uint64_t> depth_counts(kCheckpoint3Counts, 0), child_counts(kCheckpoint3Counts, 0);
+    const auto count_value = [](std::vector<std::uint64_t>& counts, std::uint32_t v) {
+        ++counts[std::min<std::uint32_t>(v, kCheckpoint3Escape)];
+    };
+    std::vector<std::uint32_t> steps;
     std::size_t split = 0;
     for (std::size_t t = 0; t < tets.size(); ++t) {
         for (int c = 0; c < 4; ++c) {
@@ -471,35 +489,64 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
             if (x < 0 || x >= vertices) contract("checkpoint corner outside the level");
             VertexId origin[2];
             checkpoint_origins(origins, t, c, split, origin);
-            int symbol = kCheckpointRepeats;
+            Corner corner{static_cast<std::uint8_t>(kCheckpointRepeats), static_cast<std::uint32_t>(x), children.size()};
             // The origins first: a corner is always in its origin's subtree when it has one,
             // mostly near its top. v (origin 1) is a child of u (origin 0): try it first.
-            for (int o = 1; o >= 0 && symbol == kCheckpointRepeats; --o) {
+            bool found = false;
+            for (int o = 1; o >= 0 && !found; --o) {
                 if (origin[o] >= 0 && forest.path(origin[o], x, steps)) {
-                    symbol = kCheckpointOrigin + o;
-                    best = steps;
+                    found = true;
+                    const std::size_t depth = steps.size();
+                    corner.symbol = static_cast<std::uint8_t>(kCheckpointOrigin + 4 * o + static_cast<int>(std::min<std::size_t>(depth, kCheckpoint3Depths)));
+                    corner.value = static_cast<std::uint32_t>(depth);
+                    if (depth >= kCheckpoint3Depths) count_value(depth_counts, static_cast<std::uint32_t>(depth - kCheckpoint3Depths));
+                    VertexId at = origin[o];
+                    for (std::uint32_t i : steps) {
+                        if (forest.child_count(at) > 1) {
+                            children.push_back(i);
+                            count_value(child_counts, i);
+                        }
+                        at = forest.child(at, i);
+                    }
                 }
             }
-            for (int r = 0; r < kCheckpointRepeats && symbol == kCheckpointRepeats; ++r) {
+            for (int r = 0; r < kCheckpointRepeats && !found; ++r) {
                 const std::size_t back = static_cast<std::size_t>(r / 4 + 1);
-                if (t >= back && tets[t - back][r % 4] == x) symbol = r;
-            }
-            models.corner[c].encode(rc, static_cast<std::uint32_t>(symbol));
-            if (symbol == kCheckpointRepeats) rc.direct(static_cast<std::uint32_t>(x), id_bits);
-            if (symbol >= kCheckpointOrigin) {
-                VertexId at = origin[symbol - kCheckpointOrigin];
-                for (std::size_t d = 0; d <= best.size(); ++d) {
-                    const std::size_t count = forest.child_count(at);
-                    if (count == 0) break;  // a leaf: the path ends here
-                    rc.bit(models.deeper[std::min<std::size_t>(d, 3)], d < best.size() ? 1u : 0u);
-                    if (d == best.size()) break;
-                    if (count > 1) models.child.encode(rc, best[d]);
-                    at = forest.child(at, best[d]);
+                if (t >= back && tets[t - back][r % 4] == x) {
+                    corner.symbol = static_cast<std::uint8_t>(r);
+                    found = true;
                 }
             }
+            ++corner_counts[(t < base_tets ? 0 : 4) + c][corner.symbol];
+            corners.push_back(corner);
         }
     }
-    const std::vector<std::uint8_t> body = rc.finish();
+    BitWriter bits;
+    std::vector<PrefixEncoder> corner_codes;
+    for (const auto& counts : corner_counts) {
+        corner_codes.emplace_back(code_lengths(counts));
+        corner_codes.back().write_lengths(bits);
+    }
+    const PrefixEncoder depth_code(code_lengths(depth_counts)), child_code(code_lengths(child_counts));
+    depth_code.write_lengths(bits);
+    child_code.write_lengths(bits);
+    const auto put_value = [&](const PrefixEncoder& code, std::uint32_t v) {
+        code.put(bits, std::min<std::uint32_t>(v, kCheckpoint3Escape));
+        if (v >= static_cast<std::uint32_t>(kCheckpoint3Escape)) bits.put(v, 32);
+    };
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+        const Corner& corner = corners[k];
+        const std::size_t t = k / 4;
+        corner_codes[(t < base_tets ? 0 : 4) + k % 4].put(bits, corner.symbol);
+        if (corner.symbol == kCheckpointRepeats) {
+            bits.put(corner.value, id_bits);
+        } else if (corner.symbol >= kCheckpointOrigin) {
+            if (corner.value >= static_cast<std::uint32_t>(kCheckpoint3Depths)) put_value(depth_code, corner.value - kCheckpoint3Depths);
+            const std::size_t end = k + 1 < corners.size() ? corners[k + 1].steps : children.size();
+            for (std::size_t i = corner.steps; i < end; ++i) put_value(child_code, children[i]);
+        }
+    }
+    const std::vector<std::uint8_t> body = bits.finish();
     out.insert(out.end(), body.begin(), body.end());
     return out;
 }

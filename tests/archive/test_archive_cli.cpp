@@ -90,7 +90,7 @@ TEST_CASE("ptet info summarises an archive in text and JSON", "[archive][cli]") 
     Fixture f;
     auto r = test::run_ptet({"info", f.archive});
     REQUIRE(r.exit_code == 0);
-    CHECK(r.out.find("ptet archive, format 4.0") != std::string::npos);
+    CHECK(r.out.find("ptet archive, format 5.0") != std::string::npos);
     CHECK(r.out.find("vsplits") != std::string::npos);
     r = test::run_ptet({"info", f.archive, "--json"});
     REQUIRE(r.exit_code == 0);

@@ -273,9 +273,9 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
                 H5Gclose(g);
             };
         };
-        const std::string major = modify("v5.ptet.h5", set_version(5, 0));
-        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 5.0"));
-        const std::string minor = modify("v4_9.ptet.h5", set_version(4, 9));
+        const std::string major = modify("v6.ptet.h5", set_version(6, 0));
+        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 6.0"));
+        const std::string minor = modify("v5_9.ptet.h5", set_version(5, 9));
         const Archive a = open_archive(minor);
         CHECK(identical(a.extract(a.finest_level()), restore_input(p)));
         // Format n names stream-n chunks (and format 1 an i32 /base/tets): a file relabelled
@@ -319,7 +319,7 @@ TEST_CASE("every truncation of a checkpoint stream is refused, flips never crash
     }
 }
 
-TEST_CASE("checkpoint 2 corners coded from their origins: truncations refused and flips never crash", "[archive][damage]") {
+TEST_CASE("checkpoint corners coded from their origins: truncations refused and flips never crash", "[archive][damage]") {
     const Progressive p = test::random_progressive(3, 40, 9, Placement::midpoint);
     const codec::ChunkEncoder encoder(p, codec::lossless_layout(p));
     codec::ReplayState s = encoder.initial_state();
@@ -328,7 +328,7 @@ TEST_CASE("checkpoint 2 corners coded from their origins: truncations refused an
     const codec::CheckpointOrigins origins = codec::origins_at(level0, s, p.base_vertices);
     const VertexId vertices = s.vertex_count();
     const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(s.tets, vertices, origins);
-    CHECK(bytes[4] == 2);
+    CHECK(bytes[4] == codec::kCheckpointMajor);
     CHECK(codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), vertices, origins, "cp") == s.tets);
     // The origins pay: without them every changed corner is a vertex id.
     CHECK(bytes.size() < codec::encode_checkpoint(s.tets, vertices).size());

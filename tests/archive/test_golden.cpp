@@ -90,6 +90,10 @@ TEST_CASE("golden archives of format 4.0 still decode to their meshes", "[archiv
     check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 4);
 }
 
+TEST_CASE("golden archives of format 5.0 still decode to their meshes", "[archive][golden]") {
+    check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 5);
+}
+
 TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]") {
     for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
         const TetMesh input = test::fielded_cube(2);
