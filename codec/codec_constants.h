@@ -7,13 +7,14 @@ namespace ptet::codec {
 
 // A chunk starts with these four bytes, then the stream version.
 constexpr std::uint8_t kChunkMagic[4] = {'P', 'T', 'V', 'S'};
-// The writer writes stream 4; the reader reads 1 (values as deflated byte planes, input ids as
+// The writer writes stream 5; the reader reads 1 (values as deflated byte planes, input ids as
 // differences), 2 (values range coded, input ids as ranks among the free ones), 3 (as 2, the
-// value differences shifted right by the trailing zero bits they share) and 4 (as 3, split
-// vertices coded in batches, and what only keeps the input's order in sections of its own), and
-// refuses any other major version. A reader of minor m reads every minor <= m of its majors the
+// value differences shifted right by the trailing zero bits they share), 4 (as 3, split
+// vertices coded in batches, and what only keeps the input's order in sections of its own) and
+// 5 (as 4, the low bits of the values and ranks raw, after the range-coded part of their
+// sections), and refuses any other major version. A reader of minor m reads every minor <= m of its majors the
 // same way.
-constexpr std::uint8_t kStreamMajor = 4;
+constexpr std::uint8_t kStreamMajor = 5;
 constexpr std::uint8_t kStreamMinor = 0;
 constexpr std::uint8_t kFirstStreamMajor = 1;
 
@@ -47,11 +48,14 @@ enum class Section : int {
     vertex_order = 5,   // stream 4, range coded: v's input id
     tet_order = 6,      // stream 4, range coded: the order and corner order of the re-created tets
 };
-constexpr int kSectionCount = 7;  // stream 4; streams 1 to 3 have the first five
+constexpr int kSectionCount = 7;  // streams 4 and 5; streams 1 to 3 have the first five
 constexpr int section_count(int stream_major) { return stream_major >= 4 ? 7 : 5; }
 // Sections 0 and 2 of stream 4 are the connectivity alone; in streams 1 to 3 they also hold
 // what sections 5 and 6 hold in stream 4.
 constexpr int kBatchedStreamMajor = 4;
+// Stream 5: sections 1, 3, 4 and 5 are a varint length, that many range-coded bytes, then the raw
+// bits of their UInt values (spec/FORMAT.md 4.1).
+constexpr int kTwoPartStreamMajor = 5;
 
 // Value columns are coded either as float64 bit patterns or as integers on a uniform grid.
 enum class ValueCoding : std::uint8_t {

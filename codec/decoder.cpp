@@ -17,41 +17,69 @@ std::int64_t add_residual(std::int64_t predicted, std::uint64_t residual) {
     return static_cast<std::int64_t>(static_cast<std::uint64_t>(predicted) + static_cast<std::uint64_t>(unzigzag(residual)));
 }
 
+// A range-coded section and, in stream 5 (sections 1, 3, 4 and 5), the raw bits after it: a
+// varint length, that many range-coded bytes, then the raw bits to the section's end.
+class TwoPartSection {
+public:
+    TwoPartSection(const std::uint8_t* data, std::size_t size, bool two_part, const std::string& what)
+        : two_part_(two_part), rc_(data, size), raw_(nullptr, 0) {
+        if (!two_part) return;
+        ByteReader in(data, size, what);
+        const std::uint64_t coded = in.varint();
+        const std::uint8_t* at = in.take(coded);
+        rc_ = RangeDecoder(at, static_cast<std::size_t>(coded));
+        raw_ = BitReader(at + coded, in.remaining());
+    }
+    RangeDecoder& rc() { return rc_; }
+    BitReader* raw() { return two_part_ ? &raw_ : nullptr; }
+    // Both parts hold what was decoded, exactly if the whole section was.
+    bool consistent(bool whole) const {
+        if (!rc_.consistent(whole)) return false;
+        return !two_part_ || (!raw_.overran() && (!whole || raw_.consumed_exactly()));
+    }
+
+private:
+    bool two_part_;
+    RangeDecoder rc_;
+    BitReader raw_;
+};
+
 // The value residuals of one section in coding order: stream 1 inflates its byte planes at
-// once, streams 2 and 3 decode each residual when it is asked for, through the model of its
-// column (stream 3 after the shift of each model).
+// once, streams 2 to 5 decode each residual when it is asked for, through the model of its
+// column (streams 3 to 5 after the shift of each model; stream 5 with its low bits raw).
 class Residuals {
 public:
     Residuals(int major, const std::uint8_t* data, std::size_t size, std::size_t rows, std::size_t width,
               std::size_t models, const std::string& what)
-        : v2_(major >= 2), rc_(data, size), models_(v2_ ? models : 0), what_(what) {
+        : v2_(major >= 2), empty_(rows * width == 0),
+          section_(data, v2_ && !empty_ ? size : 0, major >= kTwoPartStreamMajor && v2_ && !empty_, what),
+          models_(v2_ ? models : 0), what_(what) {
         const bool shifted = major >= 3;
-        empty_ = rows * width == 0;
         if (!v2_) {
             planes_ = unpack_planes(data, size, rows, width, what);
         } else if (empty_ && size != 0) {
             throw Error(what + ": expected an empty section, found " + std::to_string(size) + " bytes");
         } else if (!empty_) {
-            for (std::size_t m = 0; m < models; ++m) shift_.push_back(shifted ? static_cast<int>(rc_.direct(kValueShiftBits)) : 0);
+            for (std::size_t m = 0; m < models; ++m) shift_.push_back(shifted ? static_cast<int>(section_.rc().direct(kValueShiftBits)) : 0);
         }
     }
     // The zigzagged difference of the next key from its prediction.
     std::uint64_t next(std::size_t model) {
         if (!v2_) return planes_[at_++];
         std::uint64_t z = 0;
-        if (!models_.column[model].decode(rc_, z)) throw Error(what_ + ": residual longer than 64 bits");
+        if (!models_.column[model].decode(section_.rc(), z, section_.raw())) throw Error(what_ + ": residual longer than 64 bits");
         return zigzag(static_cast<std::int64_t>(static_cast<std::uint64_t>(unzigzag(z)) << shift_[model]));
     }
-    // Stream 2: the section holds exactly what was decoded (stream 1 is checked on inflating).
+    // Streams 2 to 5: the section holds exactly what was decoded (stream 1 is checked on inflating).
     bool consistent(bool whole) const {
         if (!v2_ || empty_) return true;
-        return rc_.consistent(whole);
+        return section_.consistent(whole);
     }
 
 private:
     bool v2_;
-    bool empty_ = false;
-    RangeDecoder rc_;
+    bool empty_;
+    TwoPartSection section_;
     ValueModels models_;
     std::vector<int> shift_;  // per model (0 in stream 2)
     std::vector<std::uint64_t> planes_;
@@ -63,17 +91,17 @@ private:
 // input id of tet `reference` (-1: predicted 0), each later one from the one before (streams 2
 // to 4: as ranks among the free ids). `bad` throws, naming the split.
 template <class Bad>
-void decode_split_order(RangeDecoder& rc, OrderModels& models, bool ranks, std::int64_t reference, std::uint32_t m,
+void decode_split_order(RangeDecoder& rc, BitReader* raw, OrderModels& models, bool ranks, std::int64_t reference, std::uint32_t m,
                         std::uint64_t input_tets, std::vector<TetId>& input_tet, FreeIds& free, const Bad& bad) {
     for (std::uint32_t i = 0; i < m; ++i) {
         std::uint64_t z;
         std::int64_t predicted;
         if (i == 0) {
             predicted = reference >= 0 ? input_tet[static_cast<std::size_t>(reference)] : 0;
-            if (!models.first_tet.decode(rc, z)) bad("bad input tet id");
+            if (!models.first_tet.decode(rc, z, raw)) bad("bad input tet id");
         } else {
             predicted = input_tet.back();
-            if (!models.next_tet.decode(rc, z)) bad("bad input tet id");
+            if (!models.next_tet.decode(rc, z, raw)) bad("bad input tet id");
         }
         std::int64_t it;
         if (ranks) {
@@ -285,15 +313,17 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     if (!given) {
         RangeDecoder rc(section[0], section_size[0]);
         // Stream 4 codes v's input id in a section of its own, streams 1 to 3 in the heads.
-        RangeDecoder vertex_order_rc(section[5], section_size[5]);
-        RangeDecoder& ids_rc = batched ? vertex_order_rc : rc;
+        // Stream 5 in two parts, read only where the ids are wanted.
+        TwoPartSection vertex_order(section[5], section_size[5], ids && major >= kTwoPartStreamMajor, what + ": vertex order");
+        RangeDecoder& ids_rc = batched ? vertex_order.rc() : rc;
+        BitReader* ids_raw = batched ? vertex_order.raw() : nullptr;
         HeadModels models;
         const VertexId vertices_before = state.vertex_count();
         decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(vertices_before), used, own_parent.data(), own_created.data(), what,
                             [&](std::uint64_t j, const auto& at) {
             std::uint64_t z = 0;
             if (!ids && batched) return;  // section 5 is not read at all
-            if (!models.input_vertex.decode(ids_rc, z)) bad((batched ? "vertex order: " : "heads: ") + at() + ": bad input vertex id");
+            if (!models.input_vertex.decode(ids_rc, z, ids_raw)) bad((batched ? "vertex order: " : "heads: ") + at() + ": bad input vertex id");
             if (!ids) return;  // decoded to stay in step with the heads, not kept
             std::int64_t iv;
             if (v2) {
@@ -313,7 +343,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             }
             state.input_vertex.push_back(static_cast<VertexId>(iv));
         });
-        if (ids && batched && !vertex_order_rc.consistent(whole)) bad("vertex order: section length does not match its content");
+        if (ids && batched && !vertex_order.consistent(whole)) bad("vertex order: section length does not match its content");
         if (record) {
             record->parent = own_parent;
             record->created = own_created;
@@ -352,6 +382,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     if (defer) {
         defer_order->section.assign(section[4], section[4] + section_size[4]);
         defer_order->ranks = v2;
+        defer_order->two_part = major >= kTwoPartStreamMajor;
         defer_order->whole = whole;
         defer_order->input_tets = expect.input_tets;
         defer_order->first_split = first_split;
@@ -365,7 +396,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     }
 
     RangeDecoder topo_rc(section[2], section_size[2]);
-    RangeDecoder order_rc(section[4], section_size[4]);
+    TwoPartSection order_section(section[4], section_size[4], want_order && major >= kTwoPartStreamMajor, what + ": input order");
     RangeDecoder tet_order_rc(section[6], section_size[6]);
     RangeDecoder& arrange_rc = batched ? tet_order_rc : topo_rc;  // the tets' order and corner order
     TopologyModels topo;
@@ -500,7 +531,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                 if (defer) {
                     defer_order->reference.push_back(reference);
                 } else {
-                    decode_split_order(order_rc, order, v2, reference, static_cast<std::uint32_t>(m), expect.input_tets,
+                    decode_split_order(order_section.rc(), order_section.raw(), order, v2, reference, static_cast<std::uint32_t>(m), expect.input_tets,
                                        state.input_tet, state.free_tet_ids, bad_split);
                 }
             }
@@ -537,7 +568,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     if (batched && state.topology && !tet_order_rc.consistent(whole)) {
         bad("tet order: section length does not match its content");
     }
-    if (want_order && !order_rc.consistent(whole)) {
+    if (want_order && !order_section.consistent(whole)) {
         bad("input order: section length does not match its content");
     }
 }
@@ -549,7 +580,7 @@ void decode_input_order(const ChunkOrder& order, std::vector<TetId>& input_tet, 
     if (order.ranks && !prepare_free_ids(free, static_cast<std::size_t>(order.input_tets), input_tet)) {
         throw Error(what + ": the input tet ids before the chunk are no part of a permutation");
     }
-    RangeDecoder rc(order.section.data(), order.section.size());
+    TwoPartSection section(order.section.data(), order.section.size(), order.two_part, what + ": input order");
     OrderModels models;
     std::uint64_t total = 0;
     for (std::uint32_t m : order.created) total += m;
@@ -559,9 +590,10 @@ void decode_input_order(const ChunkOrder& order, std::vector<TetId>& input_tet, 
             throw Error(what + ": input order: split " + std::to_string(order.first_split + j) + ": " + message);
         };
         if (order.reference[j] >= static_cast<std::int64_t>(input_tet.size())) bad("reference tet not yet known");
-        decode_split_order(rc, models, order.ranks, order.reference[j], order.created[j], order.input_tets, input_tet, free, bad);
+        decode_split_order(section.rc(), section.raw(), models, order.ranks, order.reference[j], order.created[j], order.input_tets,
+                           input_tet, free, bad);
     }
-    if (!rc.consistent(order.whole)) throw Error(what + ": input order: section length does not match its content");
+    if (!section.consistent(order.whole)) throw Error(what + ": input order: section length does not match its content");
 }
 
 namespace {

@@ -37,7 +37,8 @@ struct ChunkValues {
 // decoding to decode_input_order, on another thread.
 struct ChunkOrder {
     std::vector<std::uint8_t> section;      // section 4's bytes
-    bool ranks = true;                      // streams 2 to 4: ids coded as ranks among the free ones
+    bool ranks = true;                      // streams 2 to 5: ids coded as ranks among the free ones
+    bool two_part = false;                  // stream 5: the section's raw bits follow its range-coded part
     bool whole = true;                      // the whole chunk was replayed: the section must be consumed exactly
     std::uint64_t input_tets = 0;           // the input's tet count
     std::uint64_t first_split = 0;          // the chunk's first split

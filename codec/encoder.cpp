@@ -20,9 +20,20 @@ std::size_t cell_width_of(const TetMesh& mesh) {
 
 [[noreturn]] void contract(const std::string& what) { throw std::logic_error("vsplit encoder: " + what); }
 
-// A stream 3 (and 4) value section: the differences are gathered, then coded after one shift per model,
-// the trailing zero bits all of the chunk's differences of that model share (29 for values
-// that were float32, whose low mantissa bits are zero).
+// A stream 5 section in two parts (spec/FORMAT.md 4.1): the range-coded bits, then the raw bits
+// of the UInt values (the ones below each value's adaptive bits).
+std::vector<std::uint8_t> two_part_section(RangeEncoder& rc, BitWriter& raw) {
+    const std::vector<std::uint8_t> coded = rc.finish(), bits = raw.finish();
+    std::vector<std::uint8_t> out;
+    put_varint(out, coded.size());
+    out.insert(out.end(), coded.begin(), coded.end());
+    out.insert(out.end(), bits.begin(), bits.end());
+    return out;
+}
+
+// A value section: the differences are gathered, then coded after one shift per model, the
+// trailing zero bits all of the chunk's differences of that model share (29 for values that
+// were float32, whose low mantissa bits are zero).
 class ValueSectionWriter {
 public:
     explicit ValueSectionWriter(std::size_t models) : models_(models) {}
@@ -36,13 +47,14 @@ public:
             if (d != 0) shift[m] = std::min(shift[m], __builtin_ctzll(d));
         }
         RangeEncoder rc;
+        BitWriter raw;
         for (int& s : shift) {
             if (s == 64) s = 0;  // every difference 0
             rc.direct(static_cast<std::uint32_t>(s), kValueShiftBits);
         }
         // An arithmetic shift: exact, the bits shifted out are zero.
-        for (const auto& [m, d] : items_) models_.column[m].encode(rc, zigzag(static_cast<std::int64_t>(d) >> shift[m]));
-        return rc.finish();
+        for (const auto& [m, d] : items_) models_.column[m].encode(rc, zigzag(static_cast<std::int64_t>(d) >> shift[m]), &raw);
+        return two_part_section(rc, raw);
     }
 
 private:
@@ -176,6 +188,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
 
     // Sections 0, 2, 4, 5 and 6 (section 6: the tets' order and corner order).
     RangeEncoder heads_rc, topo_rc, order_rc, vertex_order_rc, arrange_rc;
+    BitWriter order_raw, vertex_order_raw;  // sections 4 and 5 are in two parts
     HeadModels heads;
     ValueSectionWriter values(W * (midpoint ? 2 : 1)), cells(Wc);
     TopologyModels topo;
@@ -216,7 +229,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         heads.gap.encode(heads_rc, static_cast<std::uint64_t>(u - previous_u - 1));
         previous_u = u;
         heads.created.encode(heads_rc, static_cast<std::uint64_t>(t_end - t_begin));
-        heads.input_vertex.encode(vertex_order_rc, rank_residual(state.free_vertex_ids, p_.input_vertex[v], state.input_vertex[u]));
+        heads.input_vertex.encode(vertex_order_rc, rank_residual(state.free_vertex_ids, p_.input_vertex[v], state.input_vertex[u]), &vertex_order_raw);
         state.free_vertex_ids.take(static_cast<std::size_t>(p_.input_vertex[v]));
         state.input_vertex.push_back(p_.input_vertex[v]);
 
@@ -369,9 +382,9 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
                 } else if (t_begin > 0) {
                     predicted = state.input_tet[t_begin - 1];
                 }
-                order.first_tet.encode(order_rc, rank_residual(state.free_tet_ids, id, predicted));
+                order.first_tet.encode(order_rc, rank_residual(state.free_tet_ids, id, predicted), &order_raw);
             } else {
-                order.next_tet.encode(order_rc, rank_residual(state.free_tet_ids, id, p_.input_tet[t_begin + j - 1]));
+                order.next_tet.encode(order_rc, rank_residual(state.free_tet_ids, id, p_.input_tet[t_begin + j - 1]), &order_raw);
             }
             state.free_tet_ids.take(static_cast<std::size_t>(id));
         }
@@ -409,8 +422,8 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     sections[static_cast<int>(Section::vertex_values)] = values.finish();
     sections[static_cast<int>(Section::topology)] = topo_rc.finish();
     sections[static_cast<int>(Section::cell_values)] = cells.finish();
-    sections[static_cast<int>(Section::input_order)] = order_rc.finish();
-    sections[static_cast<int>(Section::vertex_order)] = vertex_order_rc.finish();
+    sections[static_cast<int>(Section::input_order)] = two_part_section(order_rc, order_raw);
+    sections[static_cast<int>(Section::vertex_order)] = two_part_section(vertex_order_rc, vertex_order_raw);
     sections[static_cast<int>(Section::tet_order)] = arrange_rc.finish();
 
     std::vector<std::uint8_t> out(std::begin(kChunkMagic), std::end(kChunkMagic));

@@ -1,7 +1,7 @@
 #pragma once
 // Static prefix codes over a bit stream (spec/FORMAT.md 4.11), for what must decode fastest: a
-// symbol is one table lookup, and raw bits (noise, such as vertex ids) are read as they lie,
-// where a range coder takes a step per bit. Codes are canonical, at most kMaxCodeBits long,
+// symbol is one table lookup, and raw bits (noise, such as vertex ids or the low bits of a
+// value's difference) are read as they lie, where a range coder takes a step per bit. Codes are canonical, at most kMaxCodeBits long,
 // described by their lengths; bits are packed least significant first.
 #include <cstddef>
 #include <cstdint>
@@ -61,6 +61,15 @@ public:
         const auto v = static_cast<std::uint32_t>(peek() & ((std::uint64_t(1) << count) - 1));
         skip(count);
         return v;
+    }
+    std::uint64_t bits_long(int count) {  // count <= 64
+        if (count <= 57) {
+            const std::uint64_t v = count == 0 ? 0 : peek() & (~std::uint64_t(0) >> (64 - count));
+            skip(count);
+            return v;
+        }
+        const std::uint64_t low = bits(32);
+        return low | static_cast<std::uint64_t>(bits(count - 32)) << 32;
     }
     bool overran() const { return position_ > 8 * static_cast<std::uint64_t>(size_); }
     // Whole stream read: every byte used, and the padding of the last one zero.

@@ -5,6 +5,8 @@
 //
 // The decoder never reads outside its buffer: past the end it sees zero bytes and counts
 // them, so a caller checks consumed_exactly() once the section is decoded.
+#include "codec/prefix_code.h"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -160,7 +162,9 @@ struct UIntModel {
     BitTreeModel<7> length;
     std::array<BitTreeModel<2>, 65> high;
 
-    void encode(RangeEncoder& rc, std::uint64_t value) {
+    // With `raw` (stream 5), the bits below the adaptive ones go there as they are, least
+    // significant first, instead of as direct bits.
+    void encode(RangeEncoder& rc, std::uint64_t value, BitWriter* raw = nullptr) {
         int n = 0;
         while (n < 64 && (value >> n) != 0) ++n;
         length.encode(rc, static_cast<std::uint32_t>(n));
@@ -174,6 +178,11 @@ struct UIntModel {
             rc.bit(high[n].probs[1], top);
         }
         rest -= adaptive;
+        if (raw) {
+            raw->put(value, rest < 32 ? rest : 32);
+            if (rest > 32) raw->put(value >> 32, rest - 32);
+            return;
+        }
         while (rest > 0) {
             const int take = rest > 16 ? 16 : rest;
             rest -= take;
@@ -181,7 +190,7 @@ struct UIntModel {
         }
     }
     // Returns false on a length the format does not allow (> 64).
-    bool decode(RangeDecoder& rc, std::uint64_t& value) {
+    bool decode(RangeDecoder& rc, std::uint64_t& value, BitReader* raw = nullptr) {
         const std::uint32_t n = length.decode(rc);
         if (n > 64) return false;
         if (n <= 1) {
@@ -197,6 +206,10 @@ struct UIntModel {
             v = (v << 1) | rc.bit(high[n].probs[1]);
         }
         rest -= adaptive;
+        if (raw) {
+            value = (v << rest) | raw->bits_long(rest);
+            return true;
+        }
         while (rest > 0) {
             const int take = rest > 16 ? 16 : rest;
             rest -= take;

@@ -14,13 +14,11 @@
 
 namespace ptet {
 
-// The writer writes format 5.0 (vsplit stream 4, checkpoint 3); the reader reads majors 1 to 5
+// The writer writes format 5.0 (vsplit stream 5, checkpoint 3); the reader reads majors 1 to 5
 // and refuses any other. Newer minors are read for what this reader knows.
 constexpr int kArchiveFormatMajor = 5;
 constexpr int kArchiveFormatMinor = 0;
 constexpr int kFirstArchiveFormatMajor = 1;
-// Formats 1 to 4 hold chunks of the stream of their number, format 5 of stream 4.
-constexpr int stream_major_of_format(int format_major) { return format_major < 4 ? format_major : 4; }
 
 struct ArchiveOptions {
     std::string creator = "ptet 0.1.0";

@@ -384,7 +384,8 @@ codec::ChunkExpect Archive::Impl::expect(std::size_t c) const {
     e.tets = static_cast<std::uint64_t>(chunk(c, kTets));
     e.input_vertices = static_cast<std::uint64_t>(input_vertices);
     e.input_tets = static_cast<std::uint64_t>(input_tets);
-    e.stream_major = static_cast<std::uint8_t>(stream_major_of_format(major));
+    // A format n archive holds stream n chunks.
+    e.stream_major = static_cast<std::uint8_t>(major);
     return e;
 }
 

@@ -112,10 +112,10 @@ TEST_CASE("a chunk of another stream major version is refused", "[archive][damag
         CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, old, t, p.splits(), "chunk"),
                           Catch::Contains("archive of stream " + std::to_string(major) + ".x"));
     }
-    chunk[4] = 5;
+    chunk[4] = codec::kStreamMajor + 1;
     t = start;
     CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, codec::whole_stream_expect(p), t, p.splits(), "chunk"),
-                      Catch::Contains("version 5.0"));
+                      Catch::Contains("version " + std::to_string(codec::kStreamMajor + 1) + ".0"));
     chunk[4] = 0;
     t = start;
     CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, codec::whole_stream_expect(p), t, p.splits(), "chunk"),
@@ -229,8 +229,9 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
             H5Sget_simple_extent_dims(table_space, dims, nullptr);
             std::vector<std::int64_t> table(dims[0] * dims[1]);
             H5Dread(t, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, table.data());
-            // Chunk 2: the second byte of the section inverted (the range coder's first byte
-            // carries nothing), and the chunk's checksum made to match.
+            // Chunk 2: the second byte of the section's range coder inverted (its first byte
+            // carries nothing; stream 5's section 4 starts with the range-coded part's length),
+            // and the chunk's checksum made to match.
             const std::size_t row = 2 * dims[1];
             const auto offset = static_cast<std::size_t>(table[row]), size = static_cast<std::size_t>(table[row + 1]);
             codec::ByteReader in(data.data() + offset, size, "chunk 2");
@@ -238,6 +239,7 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
             for (int i = 0; i < 4; ++i) in.varint();
             for (int i = 0; i < section; ++i) in.take(in.varint());
             REQUIRE(in.varint() >= 2);  // the section's length
+            if (section == 4) REQUIRE(in.varint() >= 2);  // its range-coded part's
             data[offset + in.position() + 1] ^= 0xFF;
             table[row + 2] = static_cast<std::int64_t>(archive_layout::crc32_of(data.data() + offset, size));
             H5Dwrite(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
