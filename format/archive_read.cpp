@@ -65,8 +65,9 @@ struct Archive::Impl {
     LevelRoute route_to(std::size_t level) const;
     LevelRoute replay_route(std::size_t level) const;  // from below only
     ReplayState state_at(std::size_t level) const;
-    // Level `level` cut from checkpoint i above it (LevelRoute::cut).
-    ReplayState cut_state(std::size_t level, std::size_t i) const;
+    // Level `level` cut from checkpoint i at or above it (LevelRoute::cut; at it: the start of a
+    // replay, which needs the input vertex ids too). Room is made up to `room_level`.
+    ReplayState cut_state(std::size_t level, std::size_t i, bool vertex_ids, std::size_t room_level) const;
     // Checkpoint i's bytes, checksum checked, and the tets it holds (those before its level's chunk).
     std::vector<std::uint8_t> checkpoint_bytes(std::size_t i) const;
     std::int64_t checkpoint_tet_count(std::size_t i) const;
@@ -479,7 +480,7 @@ std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector
                                     static_cast<VertexId>(base_vertices + L), origins, path + ": " + checkpoint_name(i));
 }
 
-ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
+ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vertex_ids, std::size_t room_level) const {
     const auto L = static_cast<std::size_t>(checkpoint_levels[i]);
     const auto S = static_cast<std::size_t>(splits_per_chunk);
     // Every chunk up to the checkpoint and the checkpoint itself, read first (HDF5 stays on this
@@ -533,7 +534,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
     }
     ReplayState s;
     try {
-        s = base_state(false, false);  // no corner order to decode against input vertex ids
+        s = base_state(false, vertex_ids);  // a cut decodes no corner order against input vertex ids
     } catch (...) {
         base_read.set_exception(std::current_exception());
         throw;
@@ -543,7 +544,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i) const {
     base_read.set_value();
     if (!other_thread.valid()) cut_work();
     s.topology = false;
-    reserve_to(s, level);
+    reserve_to(s, room_level);
     // Meanwhile, this thread: the values up to the level.
     for (std::size_t c = 0; level > 0 && c <= (level - 1) / S; ++c) {
         codec::decode_chunk(bytes[c].data(), bytes[c].size(), layout, expect(c), s, level, chunk_place(c));
@@ -596,11 +597,12 @@ LevelRoute Archive::Impl::route_to(std::size_t level) const {
     const auto above = std::find_if(checkpoint_levels.begin(), checkpoint_levels.end(),
                                     [&](std::int64_t L) { return static_cast<std::size_t>(L) > level; });
     if (above == checkpoint_levels.end()) return replay;
-    // Work in units of one checkpoint tet decoded (about 0.1 us here): a split replayed costs about
-    // 50 of them (its star analysed), a head 1. The replay decodes its starting checkpoint too;
-    // the cut decodes the level's tets and the heads up to the checkpoint above. Both read the base
-    // and decode the values up to the level.
-    double replay_cost = 50.0 * static_cast<double>(level - replay.from);
+    // Work in units of one checkpoint 3 tet decoded (about 0.055 us here): a split replayed costs
+    // about 80 of them (its star analysed), a head 1. The replay decodes its starting checkpoint
+    // too; the cut decodes the level's tets and the heads up to the checkpoint above. Both read the
+    // base and decode the values up to the level. (A checkpoint 2 tet costs about twice as much:
+    // older archives take a cut a little more often than would pay.)
+    double replay_cost = 80.0 * static_cast<double>(level - replay.from);
     const std::size_t start = checkpoint_at(replay.from);
     if (start < checkpoint_levels.size()) replay_cost += static_cast<double>(checkpoint_tet_count(start));
     const double cut_cost = static_cast<double>(tets_at(level)) + static_cast<double>(*above);
@@ -612,7 +614,7 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
     LevelRoute route = route_to(level);
     if (route.kind == LevelRoute::cut) {
         try {
-            return cut_state(level, checkpoint_at(route.from));
+            return cut_state(level, checkpoint_at(route.from), false, level);
         } catch (const Error&) {
             // A damaged or missing checkpoint: the level is still a replay away. What is damaged
             // fails that replay too, or shows in verify.
@@ -620,9 +622,16 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
         }
     }
     const std::size_t cp = checkpoint_at(route.from);
+    if (cp < checkpoint_levels.size() && major >= 2) {
+        // The checkpoint's tets and the values up to it on two threads, as a cut at its own level.
+        ReplayState s = cut_state(route.from, cp, true, level);
+        reserve_to(s, level);
+        run_to(s, level);
+        return s;
+    }
     ReplayState s = base_state(false);
     if (cp < checkpoint_levels.size()) {
-        // Values (cheap) up to the checkpoint, then its tets, then the full replay.
+        // Format 1: values (cheap) up to the checkpoint, then its tets, then the full replay.
         s.topology = false;
         reserve_to(s, level);
         const std::vector<Tet> level0 = std::move(s.tets);
