@@ -6,6 +6,7 @@
 #include "common/error.h"
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -596,32 +597,137 @@ void decode_input_order(const ChunkOrder& order, std::vector<TetId>& input_tet, 
     if (!section.consistent(order.whole)) throw Error(what + ": input order: section length does not match its content");
 }
 
-namespace {
-
-// Checkpoint 3's bit stream (spec/FORMAT.md 4.10): the code tables, then each tet's corners as
-// in checkpoint 2, in prefix codes and raw bits. Decodes out.size() tets (all of them, or a
-// cut's), each corner taken to the level of `level_vertices` (cut) or as it is.
-void decode_checkpoint3_body(const std::uint8_t* data, std::size_t size, std::size_t base_tets, std::uint64_t tets,
-                             VertexId vertices, int id_bits, const CheckpointOrigins& origins, const SplitForest* forest,
-                             VertexId level_vertices, const CheckpointCut* cut, bool exact, std::vector<Tet>& out, const ByteReader& in) {
-    BitReader bits(data, size);
+struct CheckpointReader::Impl {
+    const std::uint8_t* data = nullptr;
+    std::string what;
+    std::uint8_t major = 0, minor = 0;
+    std::uint64_t tets = 0;        // the checkpoint's
+    std::size_t out_tets = 0;      // decoded: the cut's, or all
+    VertexId vertices = 0;
+    VertexId level_vertices = 0;   // corners are taken below this (the cut's level)
+    int id_bits = 0;
+    CheckpointOrigins origins;
+    const CheckpointCut* cut = nullptr;
+    std::optional<SplitForest> forest;  // checkpoints 2 and 3 with their origins
+    // Checkpoint 3.
+    std::size_t base_tets = 0, block_tets = 0;
+    std::vector<std::pair<std::size_t, std::size_t>> block_bytes;  // offset, size; checkpoints 1, 2: the body
     PrefixDecoder corner_codes[kCheckpoint3CornerCodes], depth_code, child_code;
-    for (auto& code : corner_codes) {
+
+    [[noreturn]] void fail(const std::string& message) const { throw Error(what + ": " + message); }
+    VertexId at_level(VertexId x) const {
+        while (x >= level_vertices) x = (*cut->split_parent)[static_cast<std::size_t>(x - cut->base_vertices)];
+        return x;
+    }
+    // The split that re-created tet t, to start checkpoint_origins' walk there.
+    std::size_t split_of(std::size_t t) const {
+        if (!origins.level_tets || origins.level_tets->empty()) return 0;
+        const auto& lt = *origins.level_tets;
+        const auto it = std::upper_bound(lt.begin(), lt.end(), static_cast<TetId>(std::min<std::size_t>(t, static_cast<std::size_t>(std::numeric_limits<TetId>::max()))));
+        return it == lt.begin() ? 0 : static_cast<std::size_t>(it - lt.begin()) - 1;
+    }
+    void decode_block3(std::size_t block, std::vector<Tet>& out) const;
+    void decode_range_coded(std::vector<Tet>& out) const;
+};
+
+CheckpointReader::CheckpointReader(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
+                                   const CheckpointOrigins& origins, std::string what, const CheckpointCut* cut)
+    : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.data = data;
+    m.what = std::move(what);
+    ByteReader in(data, size, m.what);
+    for (std::uint8_t magic : kCheckpointMagic) {
+        if (in.byte() != magic) in.fail("expected a checkpoint (magic PTCP), found other bytes");
+    }
+    m.major = in.byte();
+    m.minor = in.byte();
+    if (m.major < kFirstCheckpointMajor || m.major > kCheckpointMajor) {
+        in.fail("checkpoint version " + std::to_string(m.major) + "." + std::to_string(m.minor) + ", this reader knows " +
+                std::to_string(kFirstCheckpointMajor) + ".x to " + std::to_string(kCheckpointMajor) + ".x only");
+    }
+    const std::uint64_t count = in.varint(), nv = in.varint();
+    if (count != tets || nv != static_cast<std::uint64_t>(vertices)) {
+        in.fail("checkpoint of " + std::to_string(count) + " tets over " + std::to_string(nv) + " vertices; expected " +
+                std::to_string(tets) + " tets over " + std::to_string(vertices));
+    }
+    if (tets > static_cast<std::uint64_t>(kMaxElements)) in.fail("too many tets");
+    if (cut && (cut->tets > tets || cut->vertices > vertices || cut->vertices < cut->base_vertices || !cut->split_parent ||
+                cut->split_parent->size() < static_cast<std::size_t>(vertices - cut->base_vertices))) {
+        in.fail("a cut beyond the checkpoint, or without the splits before it");
+    }
+    m.tets = tets;
+    m.out_tets = static_cast<std::size_t>(cut ? cut->tets : tets);
+    m.vertices = vertices;
+    m.level_vertices = cut ? cut->vertices : vertices;
+    m.id_bits = bits_for(static_cast<std::uint64_t>(vertices));
+    m.origins = origins;
+    m.cut = cut;
+    if (m.major >= 2 && origins.split_parent && vertices >= origins.base_vertices &&
+        origins.split_parent->size() >= static_cast<std::size_t>(vertices - origins.base_vertices)) {
+        m.forest.emplace(*origins.split_parent, static_cast<std::size_t>(vertices - origins.base_vertices), origins.base_vertices);
+    }
+    if (m.major < 3) {
+        const std::size_t body = in.remaining();
+        m.block_bytes.push_back({in.position(), body});
+        return;
+    }
+    const std::uint64_t base_tets = in.varint(), block_tets = in.varint();
+    if (base_tets > tets) in.fail("more base tets (" + std::to_string(base_tets) + ") than tets");
+    if (block_tets == 0) in.fail("blocks of no tets");
+    m.base_tets = static_cast<std::size_t>(base_tets);
+    m.block_tets = static_cast<std::size_t>(std::min<std::uint64_t>(block_tets, kMaxElements));
+    const std::uint64_t table_size = in.varint();
+    const std::uint8_t* tables = in.take(table_size);
+    BitReader bits(tables, static_cast<std::size_t>(table_size));
+    for (auto& code : m.corner_codes) {
         if (!code.read(bits, kCheckpoint3Symbols)) in.fail("bad corner code table");
     }
-    if (!depth_code.read(bits, kCheckpoint3Counts) || !child_code.read(bits, kCheckpoint3Counts)) in.fail("bad depth or child code table");
-    const auto bad = [&](std::size_t t, const char* message) { in.fail("tet " + std::to_string(t) + ": " + message); };
+    if (!m.depth_code.read(bits, kCheckpoint3Counts) || !m.child_code.read(bits, kCheckpoint3Counts)) in.fail("bad depth or child code table");
+    // Every block's length is a byte at least: more blocks than bytes left are a lie.
+    const std::uint64_t blocks = (tets + m.block_tets - 1) / m.block_tets;
+    if (blocks > in.remaining()) in.fail(std::to_string(blocks) + " blocks in " + std::to_string(in.remaining()) + " bytes");
+    std::vector<std::uint64_t> lengths(static_cast<std::size_t>(blocks));
+    for (auto& n : lengths) n = in.varint();
+    for (std::uint64_t n : lengths) {
+        m.block_bytes.push_back({in.position(), static_cast<std::size_t>(n)});
+        in.take(n);
+    }
+    if (m.minor <= kCheckpointMinor && in.remaining() != 0) in.fail(std::to_string(in.remaining()) + " bytes after the last block");
+}
+
+CheckpointReader::~CheckpointReader() = default;
+
+std::size_t CheckpointReader::tets() const { return impl_->out_tets; }
+
+std::size_t CheckpointReader::blocks() const {
+    const Impl& m = *impl_;
+    if (m.major < 3) return 1;
+    return (m.out_tets + m.block_tets - 1) / m.block_tets;
+}
+
+void CheckpointReader::decode(std::size_t block, std::vector<Tet>& out) const {
+    const Impl& m = *impl_;
+    if (out.size() != m.out_tets || block >= blocks()) m.fail("a checkpoint block out of range");
+    if (m.major < 3) {
+        m.decode_range_coded(out);
+    } else {
+        m.decode_block3(block, out);
+    }
+}
+
+// Checkpoint 3, one block (spec/FORMAT.md 4.10): its tets' corners in the prefix codes and raw bits.
+void CheckpointReader::Impl::decode_block3(std::size_t block, std::vector<Tet>& out) const {
+    const std::size_t first = block * block_tets, last = std::min(out_tets, first + block_tets);
+    BitReader bits(data + block_bytes[block].first, block_bytes[block].second);
+    const auto bad = [&](std::size_t t, const char* message) { fail("tet " + std::to_string(t) + ": " + message); };
     const auto get_value = [&](const PrefixDecoder& code, std::size_t t) -> std::uint32_t {
         const int v = code.get(bits);
         if (v < 0) bad(t, "bits that are no code");
         return v == kCheckpoint3Escape ? bits.bits(32) : static_cast<std::uint32_t>(v);
     };
-    const auto at_level = [&](VertexId x) {
-        while (x >= level_vertices) x = (*cut->split_parent)[static_cast<std::size_t>(x - cut->base_vertices)];
-        return x;
-    };
-    std::size_t split = 0;
-    for (std::size_t t = 0; t < out.size(); ++t) {
+    std::size_t split = split_of(first);
+    for (std::size_t t = first; t < last; ++t) {
         const PrefixDecoder* codes = corner_codes + (t < base_tets ? 0 : 4);
         for (int c = 0; c < 4; ++c) {
             const int symbol = codes[c].get(bits);
@@ -630,7 +736,7 @@ void decode_checkpoint3_body(const std::uint8_t* data, std::size_t size, std::si
                 bad(t, "bits that are no corner code");
             } else if (symbol < kCheckpointRepeats) {
                 const std::size_t back = static_cast<std::size_t>(symbol / 4 + 1);
-                if (t < back) bad(t, "repeats a corner of a tet before the first");
+                if (t < first + back) bad(t, "repeats a corner of a tet before its block");
                 out[t][c] = out[t - back][symbol % 4];  // already at the cut's level
                 continue;
             } else if (symbol == kCheckpointRepeats) {
@@ -659,103 +765,65 @@ void decode_checkpoint3_body(const std::uint8_t* data, std::size_t size, std::si
             }
             out[t][c] = cut ? at_level(x) : x;
         }
-        if (bits.overran()) in.fail("checkpoint stream ends early");
+        if (bits.overran()) fail("checkpoint block " + std::to_string(block) + " ends early");
     }
-    if (exact && out.size() == tets && !bits.consumed_exactly()) in.fail("checkpoint stream length does not match its content");
+    const bool whole_block = last == std::min<std::size_t>(static_cast<std::size_t>(tets), first + block_tets);
+    if (minor <= kCheckpointMinor && whole_block && !bits.consumed_exactly()) {
+        fail("checkpoint block " + std::to_string(block) + ": length does not match its content");
+    }
 }
 
-}  // namespace
-
-std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
-                                   const CheckpointOrigins& origins, const std::string& what, const CheckpointCut* cut) {
-    ByteReader in(data, size, what);
-    for (std::uint8_t m : kCheckpointMagic) {
-        if (in.byte() != m) in.fail("expected a checkpoint (magic PTCP), found other bytes");
-    }
-    const std::uint8_t major = in.byte(), minor = in.byte();
-    if (major < kFirstCheckpointMajor || major > kCheckpointMajor) {
-        in.fail("checkpoint version " + std::to_string(major) + "." + std::to_string(minor) + ", this reader knows " +
-                std::to_string(kFirstCheckpointMajor) + ".x to " + std::to_string(kCheckpointMajor) + ".x only");
-    }
-    const int last_symbol = major >= 2 ? kCheckpointOrigin + 1 : kCheckpointRepeats;
-    const std::uint64_t count = in.varint(), nv = in.varint();
-    if (count != tets || nv != static_cast<std::uint64_t>(vertices)) {
-        in.fail("checkpoint of " + std::to_string(count) + " tets over " + std::to_string(nv) + " vertices; expected " +
-                std::to_string(tets) + " tets over " + std::to_string(vertices));
-    }
-    if (tets > static_cast<std::uint64_t>(kMaxElements)) in.fail("too many tets");
-    const std::uint64_t base_tets = major >= 3 ? in.varint() : 0;
-    if (base_tets > tets) in.fail("more base tets (" + std::to_string(base_tets) + ") than tets");
-    const std::size_t body = in.remaining();
-    const std::uint8_t* body_bytes = in.take(body);
-    const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
-    if (cut && (cut->tets > tets || cut->vertices > vertices || cut->vertices < cut->base_vertices || !cut->split_parent ||
-                cut->split_parent->size() < static_cast<std::size_t>(vertices - cut->base_vertices))) {
-        in.fail("a cut beyond the checkpoint, or without the splits before it");
-    }
-    // Corners at the cut's level: a vertex split off at or after it stands for its ancestor
-    // below it (parents have smaller ids, so the walk up ends).
-    const VertexId level_vertices = cut ? cut->vertices : vertices;
-    const auto at_level = [&](VertexId x) {
-        while (x >= level_vertices) x = (*cut->split_parent)[static_cast<std::size_t>(x - cut->base_vertices)];
-        return x;
-    };
-    std::vector<Tet> out(static_cast<std::size_t>(cut ? cut->tets : tets));
-    const bool forest_known = major >= 2 && origins.split_parent && vertices >= origins.base_vertices &&
-                              origins.split_parent->size() >= static_cast<std::size_t>(vertices - origins.base_vertices);
-    const std::vector<VertexId> none;
-    const SplitForest forest(forest_known ? *origins.split_parent : none,
-                             forest_known ? static_cast<std::size_t>(vertices - origins.base_vertices) : 0,
-                             forest_known ? origins.base_vertices : 0);
-    std::size_t split = 0;
-    if (major >= 3) {
-        decode_checkpoint3_body(body_bytes, body, static_cast<std::size_t>(base_tets), tets, vertices, id_bits, origins,
-                                forest_known ? &forest : nullptr, level_vertices, cut, minor <= kCheckpointMinor, out, in);
-        return out;
-    }
-    RangeDecoder rc(body_bytes, body);
+// Checkpoints 1 and 2: one range-coded stream.
+void CheckpointReader::Impl::decode_range_coded(std::vector<Tet>& out) const {
+    RangeDecoder rc(data + block_bytes[0].first, block_bytes[0].second);
     CheckpointModels models;
+    const int last_symbol = major >= 2 ? kCheckpointOrigin + 1 : kCheckpointRepeats;
+    const auto bad = [&](std::size_t t, const std::string& message) { fail("tet " + std::to_string(t) + ": " + message); };
+    std::size_t split = 0;
     for (std::size_t t = 0; t < out.size(); ++t) {
         for (int c = 0; c < 4; ++c) {
             const std::uint32_t symbol = models.corner[c].decode(rc);
             if (static_cast<int>(symbol) > last_symbol) {
-                in.fail("tet " + std::to_string(t) + ": unknown corner code " + std::to_string(symbol));
+                bad(t, "unknown corner code " + std::to_string(symbol));
             } else if (symbol >= static_cast<std::uint32_t>(kCheckpointOrigin)) {
                 VertexId origin[2];
                 checkpoint_origins(origins, t, c, split, origin);
                 VertexId x = origin[symbol - kCheckpointOrigin];
-                if (!forest_known || x < 0 || x >= vertices) in.fail("tet " + std::to_string(t) + ": names an origin it does not have");
+                if (!forest || x < 0 || x >= vertices) bad(t, "names an origin it does not have");
                 // Down the split forest from the origin; each step consumes stream bits, and
                 // the ids grow, so the walk ends. The last vertex below the level is the
                 // corner's ancestor there.
                 VertexId below = x;
                 for (std::size_t d = 0;; ++d) {
-                    const std::size_t count = forest.child_count(x);
+                    const std::size_t count = forest->child_count(x);
                     if (count == 0 || !rc.bit(models.deeper[std::min<std::size_t>(d, 3)])) break;
                     std::uint64_t i = 0;
-                    if (count > 1 && (!models.child.decode(rc, i) || i >= count)) {
-                        in.fail("tet " + std::to_string(t) + ": child index out of range");
-                    }
-                    x = forest.child(x, static_cast<std::size_t>(i));
+                    if (count > 1 && (!models.child.decode(rc, i) || i >= count)) bad(t, "child index out of range");
+                    x = forest->child(x, static_cast<std::size_t>(i));
                     if (x < level_vertices) below = x;
-                    if (rc.overran()) in.fail("checkpoint stream ends early");
+                    if (rc.overran()) fail("checkpoint stream ends early");
                 }
                 out[t][c] = cut ? at_level(below) : x;
             } else if (symbol < kCheckpointRepeats) {
                 const std::size_t back = symbol / 4 + 1;
-                if (t < back) in.fail("tet " + std::to_string(t) + " repeats a corner of a tet before the first");
+                if (t < back) bad(t, "repeats a corner of a tet before the first");
                 out[t][c] = out[t - back][symbol % 4];
-            } else if (symbol == kCheckpointRepeats) {
-                const std::uint32_t x = rc.direct(id_bits);
-                if (x >= static_cast<std::uint32_t>(vertices)) in.fail("tet " + std::to_string(t) + ": vertex id out of range");
-                out[t][c] = cut ? at_level(static_cast<VertexId>(x)) : static_cast<VertexId>(x);
             } else {
-                in.fail("tet " + std::to_string(t) + ": unknown corner code " + std::to_string(symbol));
+                const std::uint32_t x = rc.direct(id_bits);
+                if (x >= static_cast<std::uint32_t>(vertices)) bad(t, "vertex id out of range");
+                out[t][c] = cut ? at_level(static_cast<VertexId>(x)) : static_cast<VertexId>(x);
             }
         }
-        if (rc.overran()) in.fail("checkpoint stream ends early");
+        if (rc.overran()) fail("checkpoint stream ends early");
     }
-    if (minor <= kCheckpointMinor && !rc.consistent(out.size() == tets)) in.fail("checkpoint stream length does not match its content");
+    if (minor <= kCheckpointMinor && !rc.consistent(out.size() == tets)) fail("checkpoint stream length does not match its content");
+}
+
+std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
+                                   const CheckpointOrigins& origins, const std::string& what, const CheckpointCut* cut) {
+    const CheckpointReader reader(data, size, tets, vertices, origins, what, cut);
+    std::vector<Tet> out(reader.tets());
+    for (std::size_t b = 0; b < reader.blocks(); ++b) reader.decode(b, out);
     return out;
 }
 

@@ -6,6 +6,7 @@
 #include "codec/replay.h"
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace ptet::codec {
@@ -77,6 +78,25 @@ struct CheckpointCut {
     VertexId vertices = 0;    // of level k
     const std::vector<VertexId>* split_parent = nullptr;  // u of every split before the checkpoint
     VertexId base_vertices = 0;
+};
+
+// A checkpoint opened for decoding: its header checked against `tets` and `vertices` (and the
+// cut), checkpoint 3's code tables read. Checkpoint 3 comes in blocks of tets that decode on
+// their own, so distinct blocks may be decoded on different threads at once; checkpoints 1 and
+// 2 are one block. `data`, `origins` and `cut` must outlive the reader.
+class CheckpointReader {
+public:
+    CheckpointReader(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
+                     const CheckpointOrigins& origins, std::string what, const CheckpointCut* cut = nullptr);
+    ~CheckpointReader();
+    std::size_t tets() const;    // the tets decoded: the cut's, or all
+    std::size_t blocks() const;  // the blocks that hold them
+    // Decodes block `block`'s tets into `out` (sized tets()); throws ptet::Error on damage.
+    void decode(std::size_t block, std::vector<Tet>& out) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
 };
 
 // The inverse of encode_checkpoint; the stream must hold exactly `tets` tets with corners below

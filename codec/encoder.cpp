@@ -471,6 +471,8 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     // each kind has codes of its own.
     const std::size_t base_tets = std::min(tets.size(), origins.level0 ? origins.level0->size() : std::size_t(0));
     put_varint(out, base_tets);
+    const std::size_t block_tets = kCheckpoint3BlockTets;
+    put_varint(out, block_tets);
     const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
     const std::size_t splits = static_cast<std::size_t>(vertices - origins.base_vertices);
     if (origins.split_parent && (vertices < origins.base_vertices || origins.split_parent->size() < splits)) {
@@ -523,9 +525,11 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
                     }
                 }
             }
+            // Repeats only within the tet's block, which decodes on its own.
+            const std::size_t block_first = t - t % block_tets;
             for (int r = 0; r < kCheckpointRepeats && !found; ++r) {
                 const std::size_t back = static_cast<std::size_t>(r / 4 + 1);
-                if (t >= back && tets[t - back][r % 4] == x) {
+                if (t >= block_first + back && tets[t - back][r % 4] == x) {
                     corner.symbol = static_cast<std::uint8_t>(r);
                     found = true;
                 }
@@ -534,15 +538,20 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
             corners.push_back(corner);
         }
     }
-    BitWriter bits;
+    BitWriter table_bits;
     std::vector<PrefixEncoder> corner_codes;
     for (const auto& counts : corner_counts) {
         corner_codes.emplace_back(code_lengths(counts));
-        corner_codes.back().write_lengths(bits);
+        corner_codes.back().write_lengths(table_bits);
     }
     const PrefixEncoder depth_code(code_lengths(depth_counts)), child_code(code_lengths(child_counts));
-    depth_code.write_lengths(bits);
-    child_code.write_lengths(bits);
+    depth_code.write_lengths(table_bits);
+    child_code.write_lengths(table_bits);
+    const std::vector<std::uint8_t> tables = table_bits.finish();
+    put_varint(out, tables.size());
+    out.insert(out.end(), tables.begin(), tables.end());
+    std::vector<std::vector<std::uint8_t>> blocks;
+    BitWriter bits;
     const auto put_value = [&](const PrefixEncoder& code, std::uint32_t v) {
         code.put(bits, std::min<std::uint32_t>(v, kCheckpoint3Escape));
         if (v >= static_cast<std::uint32_t>(kCheckpoint3Escape)) bits.put(v, 32);
@@ -550,6 +559,7 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     for (std::size_t k = 0; k < corners.size(); ++k) {
         const Corner& corner = corners[k];
         const std::size_t t = k / 4;
+        if (k % 4 == 0 && t > 0 && t % block_tets == 0) blocks.push_back(bits.finish());
         corner_codes[(t < base_tets ? 0 : 4) + k % 4].put(bits, corner.symbol);
         if (corner.symbol == kCheckpointRepeats) {
             bits.put(corner.value, id_bits);
@@ -559,8 +569,9 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
             for (std::size_t i = corner.steps; i < end; ++i) put_value(child_code, children[i]);
         }
     }
-    const std::vector<std::uint8_t> body = bits.finish();
-    out.insert(out.end(), body.begin(), body.end());
+    if (!tets.empty()) blocks.push_back(bits.finish());
+    for (const auto& b : blocks) put_varint(out, b.size());
+    for (const auto& b : blocks) out.insert(out.end(), b.begin(), b.end());
     return out;
 }
 

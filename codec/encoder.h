@@ -52,7 +52,8 @@ StreamLayout lossless_layout(const Progressive& progressive);
 ChunkExpect whole_stream_expect(const Progressive& progressive);
 
 // A checkpoint: the tets of one level (corners < vertices) as a compact byte stream.
-// Corners may name their origins (checkpoint 2); the decoder must be given the same `origins`.
+// Checkpoint 3: corners may name their origins, in static prefix codes; the decoder must be
+// given the same `origins`.
 std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices,
                                             const CheckpointOrigins& origins = {});
 

@@ -26,12 +26,14 @@ public:
             fill_ -= 8;
         }
     }
-    // The bytes, the last one padded with zero bits.
+    // The bytes, the last one padded with zero bits; the writer is empty again.
     std::vector<std::uint8_t> finish() {
         if (fill_ > 0) out_.push_back(static_cast<std::uint8_t>(acc_));
         acc_ = 0;
         fill_ = 0;
-        return std::move(out_);
+        std::vector<std::uint8_t> done;
+        done.swap(out_);  // the writer starts again empty
+        return done;
     }
 
 private:

@@ -8,9 +8,11 @@
 #include "format/layout.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <future>
+#include <optional>
 #include <system_error>
 #include <thread>
 #include <sys/stat.h>
@@ -493,16 +495,26 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     std::promise<void> base_read;
     std::shared_future<void> base_ready = base_read.get_future().share();
     // The other thread: the heads of every split before the checkpoint (its corners are coded down
-    // their split forest), then the checkpoint's first tets, taken to this level.
+    // their split forest), then the checkpoint's first tets, taken to this level. Its blocks are
+    // shared out between both threads once this one has the values.
     std::vector<Tet> tets;
-    const auto cut_work = [&] {
+    std::vector<VertexId> parent;
+    std::vector<std::uint32_t> created;
+    std::vector<TetId> level_tets{static_cast<TetId>(base_tets)};
+    codec::CheckpointOrigins origins;
+    codec::CheckpointCut cut;
+    std::optional<codec::CheckpointReader> reader;
+    std::promise<void> reader_made;
+    std::shared_future<void> reader_ready = reader_made.get_future().share();
+    std::atomic<std::size_t> next_block{0};
+    const auto decode_blocks = [&] {
+        for (std::size_t b = next_block.fetch_add(1); b < reader->blocks(); b = next_block.fetch_add(1)) reader->decode(b, tets);
+    };
+    const auto open_checkpoint = [&] {
         // Room as reserve_to makes it: what the archive claims, up to 2^26 at once.
         const std::size_t room = std::min(L, std::size_t(1) << 26);
-        std::vector<VertexId> parent;
-        std::vector<std::uint32_t> created;
         parent.reserve(room);
         created.reserve(room);
-        std::vector<TetId> level_tets{static_cast<TetId>(base_tets)};
         level_tets.reserve(room + 1);
         for (std::size_t c = 0; c <= last; ++c) {
             codec::decode_heads(bytes[c].data(), bytes[c].size(), expect(c), parent, created,
@@ -513,18 +525,27 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
         }
         if (parent.size() < L) fail(path, checkpoint_name(i), "the chunks end before the checkpoint's level");
         base_ready.get();  // rethrows what the base's reading threw
-        codec::CheckpointOrigins origins;
         origins.level0 = &level0;
         origins.split_parent = &parent;
         origins.level_tets = &level_tets;
         origins.base_vertices = static_cast<VertexId>(base_vertices);
-        codec::CheckpointCut cut;
         cut.tets = static_cast<std::uint64_t>(level_tets[level]);
         cut.vertices = static_cast<VertexId>(base_vertices + static_cast<std::int64_t>(level));
         cut.split_parent = &parent;
         cut.base_vertices = static_cast<VertexId>(base_vertices);
-        tets = codec::decode_checkpoint(cp_bytes.data(), cp_bytes.size(), static_cast<std::uint64_t>(level_tets[L]),
-                                        static_cast<VertexId>(base_vertices + static_cast<std::int64_t>(L)), origins, path + ": " + checkpoint_name(i), &cut);
+        reader.emplace(cp_bytes.data(), cp_bytes.size(), static_cast<std::uint64_t>(level_tets[L]),
+                       static_cast<VertexId>(base_vertices + static_cast<std::int64_t>(L)), origins, path + ": " + checkpoint_name(i), &cut);
+        tets.resize(reader->tets());
+    };
+    const auto cut_work = [&] {
+        try {
+            open_checkpoint();
+        } catch (...) {
+            reader_made.set_exception(std::current_exception());
+            throw;
+        }
+        reader_made.set_value();
+        decode_blocks();
     };
     std::future<void> other_thread;  // waited for even when this thread throws
     try {
@@ -549,7 +570,16 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     for (std::size_t c = 0; level > 0 && c <= (level - 1) / S; ++c) {
         codec::decode_chunk(bytes[c].data(), bytes[c].size(), layout, expect(c), s, level, chunk_place(c));
     }
+    // Then this thread takes blocks of the checkpoint too.
+    std::exception_ptr failed;
+    try {
+        reader_ready.get();
+        decode_blocks();
+    } catch (...) {
+        failed = std::current_exception();
+    }
     if (other_thread.valid()) other_thread.get();
+    if (failed) std::rethrow_exception(failed);
     if (tets.size() != static_cast<std::size_t>(s.tet_count())) {
         fail(path, checkpoint_name(i), "the cut holds " + std::to_string(tets.size()) + " tets, the level " + std::to_string(s.tet_count()));
     }
