@@ -38,7 +38,7 @@ constexpr int kCheckpoint3Depths = 3;       // depths coded in the corner symbol
 constexpr int kCheckpoint3Counts = 32;      // alphabet of the depth and child codes
 constexpr int kCheckpoint3Escape = 31;
 constexpr int kCheckpoint3CornerCodes = 8;  // base tets' four corner positions, then the others'
-// The writer's checkpoint 3 blocks (of tets that decode on their own, so on several threads).
+// The writer's default checkpoint 3 blocks (of tets that decode on their own, so on several threads).
 constexpr std::size_t kCheckpoint3BlockTets = 4096;
 
 // Sections of a chunk, in stream order. Each is a varint byte length and that many bytes.

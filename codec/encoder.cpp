@@ -461,7 +461,9 @@ ChunkExpect whole_stream_expect(const Progressive& progressive) {
     return e;
 }
 
-std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices, const CheckpointOrigins& origins) {
+std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices, const CheckpointOrigins& origins,
+                                            std::size_t block_tets) {
+    if (block_tets == 0) contract("checkpoint blocks of no tets");
     std::vector<std::uint8_t> out(std::begin(kCheckpointMagic), std::end(kCheckpointMagic));
     out.push_back(kCheckpointMajor);
     out.push_back(kCheckpointMinor);
@@ -471,7 +473,6 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     // each kind has codes of its own.
     const std::size_t base_tets = std::min(tets.size(), origins.level0 ? origins.level0->size() : std::size_t(0));
     put_varint(out, base_tets);
-    const std::size_t block_tets = kCheckpoint3BlockTets;
     put_varint(out, block_tets);
     const int id_bits = bits_for(static_cast<std::uint64_t>(vertices));
     const std::size_t splits = static_cast<std::size_t>(vertices - origins.base_vertices);

@@ -54,7 +54,8 @@ ChunkExpect whole_stream_expect(const Progressive& progressive);
 // A checkpoint: the tets of one level (corners < vertices) as a compact byte stream.
 // Checkpoint 3: corners may name their origins, in static prefix codes; the decoder must be
 // given the same `origins`.
+// Checkpoint 3 comes in blocks of `block_tets` tets (> 0) that decode on their own.
 std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices,
-                                            const CheckpointOrigins& origins = {});
+                                            const CheckpointOrigins& origins = {}, std::size_t block_tets = kCheckpoint3BlockTets);
 
 }  // namespace ptet::codec

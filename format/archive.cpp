@@ -248,6 +248,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         throw Error(path + ": --quantize: expected 1 to 52 bits, found " + std::to_string(options.quantize_bits));
     }
     if (options.splits_per_chunk == 0) throw std::logic_error("write_archive: splits_per_chunk must be positive");
+    if (options.checkpoint_block_tets == 0) throw std::logic_error("write_archive: checkpoint_block_tets must be positive");
     Quantization q = plan_quantization(input, options.quantize_bits);
     const Progressive quantized = options.quantize_bits > 0 ? apply_quantization(input, q) : Progressive{};
     const Progressive& p = options.quantize_bits > 0 ? quantized : input;
@@ -389,7 +390,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         stream.insert(stream.end(), chunk.begin(), chunk.end());
         if (std::binary_search(cp_levels.begin(), cp_levels.end(), k1)) {
             const codec::CheckpointOrigins origins = codec::origins_at(level0, state, p.base_vertices);
-            checkpoints.push_back(codec::encode_checkpoint(state.tets, state.vertex_count(), origins));
+            checkpoints.push_back(codec::encode_checkpoint(state.tets, state.vertex_count(), origins, options.checkpoint_block_tets));
         }
     }
     // The replay must have rebuilt the hierarchy exactly.

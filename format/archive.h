@@ -34,6 +34,8 @@ struct ArchiveOptions {
     // bytes per tet it holds, so the default keeps one of about a tenth of the input (4 to 8 % of
     // the lossless archives in bench/); a higher one speeds up more levels at the price of its tets.
     std::vector<double> checkpoint_fractions = {0.1};
+    // Tets per checkpoint block, each decodable on its own (so on several threads).
+    std::size_t checkpoint_block_tets = 4096;
 };
 
 // Writes `progressive` to `path` through a temporary file renamed at the end. Throws

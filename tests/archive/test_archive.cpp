@@ -90,11 +90,15 @@ TEST_CASE("an archive of a bigger hierarchy, with checkpoints, decodes every lev
 
 TEST_CASE("levels below a checkpoint are cut from it, and equal the progressive mesh's", "[archive]") {
     const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    // One checkpoint block, and blocks of 50 tets shared out between the threads.
+    const std::size_t block_tets = GENERATE(std::size_t(4096), std::size_t(50));
+    INFO("checkpoint blocks of " << block_tets << " tets");
     const Progressive p = test::random_progressive(5, 190, 23, placement);
     test::ScratchDir dir("archive");
     const std::string path = dir.file("cube.ptet.h5");
     ArchiveOptions o = small_chunks(16);
     o.checkpoint_fractions = {0.9};
+    o.checkpoint_block_tets = block_tets;
     write_archive(path, p, o);
     const Archive archive = open_archive(path);
     REQUIRE(archive.summary().checkpoint_levels.size() == 1);

@@ -322,6 +322,9 @@ TEST_CASE("every truncation of a checkpoint stream is refused, flips never crash
 }
 
 TEST_CASE("checkpoint corners coded from their origins: truncations refused and flips never crash", "[archive][damage]") {
+    // One block, and blocks of 7 tets (each its own bit stream).
+    const std::size_t block_tets = GENERATE(codec::kCheckpoint3BlockTets, std::size_t(7));
+    INFO("blocks of " << block_tets << " tets");
     const Progressive p = test::random_progressive(3, 40, 9, Placement::midpoint);
     const codec::ChunkEncoder encoder(p, codec::lossless_layout(p));
     codec::ReplayState s = encoder.initial_state();
@@ -329,11 +332,11 @@ TEST_CASE("checkpoint corners coded from their origins: truncations refused and 
     encoder.encode(s, 25);
     const codec::CheckpointOrigins origins = codec::origins_at(level0, s, p.base_vertices);
     const VertexId vertices = s.vertex_count();
-    const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(s.tets, vertices, origins);
+    const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(s.tets, vertices, origins, block_tets);
     CHECK(bytes[4] == codec::kCheckpointMajor);
     CHECK(codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), vertices, origins, "cp") == s.tets);
     // The origins pay: without them every changed corner is a vertex id.
-    CHECK(bytes.size() < codec::encode_checkpoint(s.tets, vertices).size());
+    CHECK(bytes.size() < codec::encode_checkpoint(s.tets, vertices, {}, block_tets).size());
     // Without the origins the reader cannot follow them.
     CHECK_THROWS_AS(codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), vertices, {}, "cp"), Error);
     for (std::size_t n = 0; n < bytes.size(); ++n) {
@@ -377,7 +380,10 @@ TEST_CASE("a checkpoint cut for a coarser level gives that level's tets, as the 
     REQUIRE(parent == s.split_parent);
     for (std::size_t j = 0; j < L; ++j) CHECK(static_cast<TetId>(created[j]) == p.level_tets[j + 1] - p.level_tets[j]);
     const codec::CheckpointOrigins origins = codec::origins_at(level0, s, p.base_vertices);
-    const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(s.tets, s.vertex_count(), origins);
+    // One block, and blocks of 5 tets decoded in any order (as two threads may).
+    const std::size_t block_tets = GENERATE(codec::kCheckpoint3BlockTets, std::size_t(5));
+    INFO("blocks of " << block_tets << " tets");
+    const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(s.tets, s.vertex_count(), origins, block_tets);
     for (std::size_t k = 0; k <= L; ++k) {
         INFO("level " << k);
         codec::CheckpointCut cut;
@@ -387,6 +393,10 @@ TEST_CASE("a checkpoint cut for a coarser level gives that level's tets, as the 
         cut.base_vertices = p.base_vertices;
         const auto tets = codec::decode_checkpoint(bytes.data(), bytes.size(), s.tets.size(), s.vertex_count(), origins, "cp", &cut);
         CHECK(tets == extract_level(p, k).tets);
+        const codec::CheckpointReader reader(bytes.data(), bytes.size(), s.tets.size(), s.vertex_count(), origins, "cp", &cut);
+        std::vector<Tet> backwards(reader.tets());
+        for (std::size_t b = reader.blocks(); b-- > 0;) reader.decode(b, backwards);
+        CHECK(backwards == tets);
     }
     // The values a cut takes with them, decoded without the input vertex ids it has no use for,
     // are the values of a replay that keeps them.
