@@ -22,6 +22,7 @@ public:
         if (lists_.size() < vertices) lists_.resize(vertices);
     }
     void reserve_vertices(std::size_t vertices) { lists_.reserve(vertices); }
+    std::size_t vertices() const { return lists_.size(); }
 
     const TetId* begin(VertexId x) const { return pool_.data() + lists_[x].offset; }
     const TetId* end(VertexId x) const { return begin(x) + lists_[x].size; }
