@@ -653,8 +653,9 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
     }
     const std::size_t cp = checkpoint_at(route.from);
     if (cp < checkpoint_levels.size() && major >= 2) {
-        // The checkpoint's tets and the values up to it on two threads, as a cut at its own level.
-        ReplayState s = cut_state(route.from, cp, true, level);
+        // The checkpoint's tets and the values up to it on two threads, as a cut at its own level
+        // (with the input vertex ids if a replay follows: it codes corner orders against them).
+        ReplayState s = cut_state(route.from, cp, level > route.from, level);
         reserve_to(s, level);
         run_to(s, level);
         return s;
