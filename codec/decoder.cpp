@@ -684,6 +684,7 @@ CheckpointReader::CheckpointReader(const std::uint8_t* data, std::size_t size, s
         if (!code.read(bits, kCheckpoint3Symbols)) in.fail("bad corner code table");
     }
     if (!m.depth_code.read(bits, kCheckpoint3Counts) || !m.child_code.read(bits, kCheckpoint3Counts)) in.fail("bad depth or child code table");
+    if (m.minor <= kCheckpointMinor && !bits.consumed_exactly()) in.fail("code tables followed by other bytes");
     // Every block's length is a byte at least: more blocks than bytes left are a lie.
     const std::uint64_t blocks = (tets + m.block_tets - 1) / m.block_tets;
     if (blocks > in.remaining()) in.fail(std::to_string(blocks) + " blocks in " + std::to_string(in.remaining()) + " bytes");
