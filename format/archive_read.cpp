@@ -652,26 +652,9 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
         }
     }
     const std::size_t cp = checkpoint_at(route.from);
-    if (cp < checkpoint_levels.size() && major >= 2) {
-        // The checkpoint's tets and the values up to it on two threads, as a cut at its own level
-        // (with the input vertex ids if a replay follows: it codes corner orders against them).
-        ReplayState s = cut_state(route.from, cp, level > route.from, level);
-        reserve_to(s, level);
-        run_to(s, level);
-        return s;
-    }
-    ReplayState s = base_state(false);
-    if (cp < checkpoint_levels.size()) {
-        // Format 1: values (cheap) up to the checkpoint, then its tets, then the full replay.
-        s.topology = false;
-        reserve_to(s, level);
-        const std::vector<Tet> level0 = std::move(s.tets);
-        s.tets.clear();
-        s.incident.clear();
-        run_to(s, static_cast<std::size_t>(checkpoint_levels[cp]));
-        set_level_tets(s, checkpoint_tets(cp, level0, s));
-        s.topology = true;
-    }
+    // From a checkpoint: its tets and the values up to it on two threads, as a cut at its own
+    // level (with the input vertex ids if a replay follows: it codes corner orders against them).
+    ReplayState s = cp < checkpoint_levels.size() ? cut_state(route.from, cp, level > route.from, level) : base_state(false);
     reserve_to(s, level);
     run_to(s, level);
     return s;
