@@ -1,12 +1,12 @@
 #pragma once
 // Static prefix codes over a bit stream (spec/FORMAT.md 4.11), for what must decode fastest: a
 // symbol is one table lookup, and raw bits (noise, such as vertex ids or the low bits of a
-// value's difference) are read as they lie, where a range coder takes a step per bit. Codes are canonical, at most kMaxCodeBits long,
-// described by their lengths; bits are packed least significant first.
+// value's difference) are read as they lie, where a range coder takes a step per bit. Codes are
+// canonical, at most kMaxCodeBits long, described by their lengths; bits are packed least
+// significant first.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <string>
 #include <vector>
 
 namespace ptet::codec {
@@ -25,6 +25,11 @@ public:
             acc_ >>= 8;
             fill_ -= 8;
         }
+    }
+    // The low `count` bits of `value` (count <= 64), the low 32 first: what BitReader::bits_long reads.
+    void put_long(std::uint64_t value, int count) {
+        put(value, count < 32 ? count : 32);
+        if (count > 32) put(value >> 32, count - 32);
     }
     // The bytes, the last one padded with zero bits; the writer is empty again.
     std::vector<std::uint8_t> finish() {

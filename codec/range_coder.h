@@ -179,8 +179,7 @@ struct UIntModel {
         }
         rest -= adaptive;
         if (raw) {
-            raw->put(value, rest < 32 ? rest : 32);
-            if (rest > 32) raw->put(value >> 32, rest - 32);
+            raw->put_long(value, rest);
             return;
         }
         while (rest > 0) {

@@ -57,8 +57,7 @@ TEST_CASE("raw values of up to 64 bits read back whole", "[archive][prefix]") {
     for (int i = 0; i < 2000; ++i) {
         const int n = static_cast<int>(rng() % 65);
         const std::uint64_t v = n == 0 ? 0 : rng() >> (64 - n);
-        out.put(v, n < 32 ? n : 32);  // as a UInt's raw bits are written: the low 32 bits first
-        if (n > 32) out.put(v >> 32, n - 32);
+        out.put_long(v, n);
         written.emplace_back(n, v);
     }
     const std::vector<std::uint8_t> bytes = out.finish();
