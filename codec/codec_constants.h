@@ -41,6 +41,11 @@ constexpr int kCheckpoint3CornerCodes = 8;  // base tets' four corner positions,
 // The writer's default checkpoint 3 blocks (of tets that decode on their own, so on several threads).
 constexpr std::size_t kCheckpoint3BlockTets = 4096;
 
+// The input tet table (spec/FORMAT.md 4.12): every tet's input id, packed at a fixed width.
+constexpr std::uint8_t kInputTetTableMagic[4] = {'P', 'T', 'I', 'T'};
+constexpr std::uint8_t kInputTetTableMajor = 1;
+constexpr std::uint8_t kInputTetTableMinor = 0;
+
 // Sections of a chunk, in stream order. Each is a varint byte length and that many bytes.
 enum class Section : int {
     heads = 0,          // range coded: per split the parent u, the tets it re-creates (streams 1-3: v's input id)

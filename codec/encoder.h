@@ -58,4 +58,8 @@ ChunkExpect whole_stream_expect(const Progressive& progressive);
 std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices,
                                             const CheckpointOrigins& origins = {}, std::size_t block_tets = kCheckpoint3BlockTets);
 
+// The input tet table: input_tet[t] for every tet t of the finest level, packed at bits_for(T)
+// bits each, so that the finest level's input order needs no replay.
+std::vector<std::uint8_t> encode_input_tet_table(const std::vector<TetId>& input_tet);
+
 }  // namespace ptet::codec

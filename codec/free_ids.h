@@ -58,9 +58,7 @@ public:
             if (r < c) break;
             r -= c;
         }
-        std::uint64_t bits = words_[w];
-        for (; r > 0; --r) bits &= bits - 1;  // drop the r lowest free ids of the word
-        return w * 64 + static_cast<std::size_t>(lowest_bit(bits));
+        return w * 64 + select_in_word(words_[w], static_cast<std::uint32_t>(r));
     }
     // Marks free id x as taken (x < size(), is_free(x)).
     void take(std::size_t x) {
@@ -79,6 +77,20 @@ private:
         return static_cast<std::uint32_t>((v * 0x0101010101010101ull) >> 56);
     }
     static int lowest_bit(std::uint64_t v) { return __builtin_ctzll(v); }
+    // The position of set bit r (0: the lowest) of v, which has more than r: its byte found
+    // from the running byte counts, then at most 7 bits dropped within the byte.
+    static std::size_t select_in_word(std::uint64_t v, std::uint32_t r) {
+        std::uint64_t c = v - ((v >> 1) & 0x5555555555555555ull);
+        c = (c & 0x3333333333333333ull) + ((c >> 2) & 0x3333333333333333ull);
+        c = (c + (c >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+        const std::uint64_t running = c * 0x0101010101010101ull;  // byte i: set bits in bytes 0..i
+        int byte = 0;
+        while (((running >> (8 * byte)) & 0xFF) <= r) ++byte;
+        if (byte > 0) r -= static_cast<std::uint32_t>((running >> (8 * (byte - 1))) & 0xFF);
+        std::uint64_t bits = (v >> (8 * byte)) & 0xFF;
+        for (; r > 0; --r) bits &= bits - 1;
+        return static_cast<std::size_t>(8 * byte + lowest_bit(bits));
+    }
 
     std::size_t size_ = 0;
     std::size_t free_ = 0;

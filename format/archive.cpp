@@ -9,7 +9,7 @@
 #include "format/h5.h"
 #include "format/layout.h"
 
-#include <zlib.h>
+#include <libdeflate.h>
 
 #include <algorithm>
 #include <cmath>
@@ -397,6 +397,13 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     if (state.tets != p.mesh.tets || state.input_vertex != p.input_vertex || state.input_tet != p.input_tet) {
         throw std::logic_error("write_archive: the encoder's replay does not reproduce the hierarchy");
     }
+    // The finest level (in the archive's order) and the input tet order, read without a replay.
+    std::vector<std::uint8_t> finest, input_tets;
+    if (options.finest_checkpoint && p.splits() > 0) {
+        const codec::CheckpointOrigins origins = codec::origins_at(level0, state, p.base_vertices);
+        finest = codec::encode_checkpoint(state.tets, state.vertex_count(), origins, options.checkpoint_block_tets);
+        input_tets = codec::encode_input_tet_table(state.input_tet);
+    }
     {
         const h5::Group vs = top.create_group("vsplits");
         // Contiguous and unfiltered: the chunks are compressed already and carry their own CRC32,
@@ -417,6 +424,12 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
             crc.push_back(static_cast<std::int64_t>(crc32_of(checkpoints[i].data(), checkpoints[i].size())));
         }
         cp.write("crc32", crc);
+        if (!finest.empty()) {
+            cp.write("finest", finest, 0, h5::DatasetOptions{0, false, 0, false});
+            cp.write("input_tets", input_tets, 0, h5::DatasetOptions{0, false, 0, false});
+            cp.write("finest_crc32", std::vector<std::int64_t>{static_cast<std::int64_t>(crc32_of(finest.data(), finest.size())),
+                                                               static_cast<std::int64_t>(crc32_of(input_tets.data(), input_tets.size()))});
+        }
     }
 
     // Level index.
@@ -490,7 +503,8 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
 namespace archive_layout {
 
 std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
-    return static_cast<std::uint32_t>(crc32(crc32(0L, Z_NULL, 0), data, static_cast<uInt>(size)));
+    // libdeflate's CRC-32 is zlib's, several times as fast (carry-less multiplication).
+    return libdeflate_crc32(0, data, size);
 }
 
 namespace {

@@ -14,10 +14,11 @@
 
 namespace ptet {
 
-// The writer writes format 5.0 (vsplit stream 5, checkpoint 3); the reader reads majors 1 to 5
-// and refuses any other. Newer minors are read for what this reader knows.
+// The writer writes format 5.1 (vsplit stream 5, checkpoint 3, optionally the finest level as a
+// checkpoint); the reader reads majors 1 to 5 and refuses any other. Newer minors are read for
+// what this reader knows.
 constexpr int kArchiveFormatMajor = 5;
-constexpr int kArchiveFormatMinor = 0;
+constexpr int kArchiveFormatMinor = 1;
 constexpr int kFirstArchiveFormatMajor = 1;
 
 struct ArchiveOptions {
@@ -36,6 +37,9 @@ struct ArchiveOptions {
     std::vector<double> checkpoint_fractions = {0.1};
     // Tets per checkpoint block, each decodable on its own (so on several threads).
     std::size_t checkpoint_block_tets = 4096;
+    // The finest level as a checkpoint too, with the input tet order as a table: every level is
+    // then cut, never replayed, at about 3 bytes more per input tet (spec/FORMAT.md 4.12).
+    bool finest_checkpoint = false;
 };
 
 // Writes `progressive` to `path` through a temporary file renamed at the end. Throws
@@ -60,7 +64,9 @@ struct ArchiveSummary {
     std::int64_t input_vertices = 0, input_tets = 0;
     std::int64_t base_vertices = 0, base_tets = 0;
     std::int64_t levels = 0, chunks = 0, preview_level = 0, preview_tets = 0;
-    std::vector<std::int64_t> checkpoint_levels;
+    std::vector<std::int64_t> checkpoint_levels;  // the finest's last, if stored
+    bool finest_checkpoint = false;
+    std::uint64_t finest_checkpoint_bytes = 0;    // it and the input tet table (in checkpoint_bytes)
     int quantize_bits = 0;
     std::vector<double> error_bounds;  // per vertex column (x, y, z, point components), 0 if lossless
     struct FieldInfo {

@@ -33,7 +33,8 @@ struct Archive::Impl {
     std::vector<FieldShape> point_fields, cell_fields;
     std::vector<double> vertex_bounds;
     std::vector<std::int64_t> chunks;  // the chunk table, kChunkColumns per row
-    std::vector<std::int64_t> checkpoint_levels;
+    std::vector<std::int64_t> checkpoint_levels;  // the finest level last if it is stored (format 5.1)
+    std::size_t finest_index = static_cast<std::size_t>(-1);  // its index there, if so
     // The level index, read on first use: the tet counts alone (all that choosing a level by
     // tets and replaying need), or with the errors.
     mutable bool level_tets_loaded = false, levels_loaded = false;
@@ -73,7 +74,13 @@ struct Archive::Impl {
     // Checkpoint i's bytes, checksum checked, and the tets it holds (those before its level's chunk).
     std::vector<std::uint8_t> checkpoint_bytes(std::size_t i) const;
     std::int64_t checkpoint_tet_count(std::size_t i) const;
-    static std::string checkpoint_name(std::size_t i) { return "/ptet/checkpoints/tets_" + std::to_string(i); }
+    std::string checkpoint_name(std::size_t i) const {
+        return i == finest_index ? "/ptet/checkpoints/finest" : "/ptet/checkpoints/tets_" + std::to_string(i);
+    }
+    bool finest_stored() const { return finest_index < checkpoint_levels.size(); }
+    // The finest level from its checkpoint and the input tet table, in the archive's order with
+    // the input ids: what restore_input takes.
+    Progressive finest_from_checkpoint() const;
     // The index of the checkpoint at level L, or checkpoint_levels.size() if there is none.
     std::size_t checkpoint_at(std::size_t L) const {
         return static_cast<std::size_t>(std::find(checkpoint_levels.begin(), checkpoint_levels.end(), static_cast<std::int64_t>(L)) -
@@ -88,6 +95,18 @@ struct Archive::Impl {
 namespace {
 
 std::vector<std::int64_t> widen(const std::vector<std::int32_t>& v) { return {v.begin(), v.end()}; }
+
+// Input ids must be a permutation, or restoring the input order would be wrong.
+template <class Id>
+void check_permutation(const std::vector<Id>& ids, const std::string& file, const char* what) {
+    std::vector<char> seen(ids.size(), 0);
+    for (const Id x : ids) {
+        if (x < 0 || static_cast<std::size_t>(x) >= ids.size() || seen[static_cast<std::size_t>(x)]) {
+            fail(file, what, "input ids are not a permutation (id " + std::to_string(x) + " repeats or is out of range)");
+        }
+        seen[static_cast<std::size_t>(x)] = 1;
+    }
+}
 
 template <class T>
 std::vector<T> read_checked(const h5::Group& g, const std::string& name, std::uint64_t rows, std::uint64_t width,
@@ -239,6 +258,12 @@ Archive Archive::open(const std::string& path) {
         if (L <= 0 || L >= m.splits || L % m.splits_per_chunk != 0 || (i > 0 && L <= m.checkpoint_levels[i - 1])) {
             m.bad("/ptet/checkpoints/levels", "checkpoint level " + std::to_string(L) + " is not a chunk boundary in order");
         }
+    }
+    // Format 5.1: the finest level as a checkpoint, with the input tet table. Without all three
+    // datasets it is not used (verify says so), and the finest level is replayed.
+    if (m.splits > 0 && cp.exists("finest") && cp.exists("input_tets") && cp.exists("finest_crc32")) {
+        m.finest_index = m.checkpoint_levels.size();
+        m.checkpoint_levels.push_back(m.splits);
     }
     a.splits_ = m.splits;
     return a;
@@ -462,16 +487,39 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
 
 std::vector<std::uint8_t> Archive::Impl::checkpoint_bytes(std::size_t i) const {
     const h5::Group cp = top().open_group("checkpoints");
-    const auto crc = read_checked<std::int64_t>(cp, "crc32", checkpoint_levels.size(), 0, path);
-    auto bytes = cp.open_dataset("tets_" + std::to_string(i)).read<std::uint8_t>();
-    if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(crc[i]) || crc[i] < 0 || crc[i] > 0xFFFFFFFFll) {
+    const bool finest = i == finest_index;
+    const auto crc = finest ? read_checked<std::int64_t>(cp, "finest_crc32", 2, 0, path)
+                            : read_checked<std::int64_t>(cp, "crc32", checkpoint_levels.size() - (finest_stored() ? 1 : 0), 0, path);
+    const std::int64_t expected = crc[finest ? 0 : i];
+    auto bytes = cp.open_dataset(finest ? "finest" : "tets_" + std::to_string(i)).read<std::uint8_t>();
+    if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(expected) || expected < 0 || expected > 0xFFFFFFFFll) {
         fail(path, checkpoint_name(i), "CRC32 mismatch: the checkpoint is damaged");
     }
     return bytes;
 }
 
 std::int64_t Archive::Impl::checkpoint_tet_count(std::size_t i) const {
+    if (i == finest_index) return input_tets;
     return chunk(static_cast<std::size_t>(checkpoint_levels[i] / splits_per_chunk), kFirstTet);
+}
+
+Progressive Archive::Impl::finest_from_checkpoint() const {
+    const auto K = static_cast<std::size_t>(splits);
+    ReplayState s = cut_state(K, finest_index, true, K);
+    const h5::Group cp = top().open_group("checkpoints");
+    const auto crc = read_checked<std::int64_t>(cp, "finest_crc32", 2, 0, path);
+    const auto table = cp.open_dataset("input_tets").read<std::uint8_t>();
+    if (crc32_of(table.data(), table.size()) != static_cast<std::uint32_t>(crc[1]) || crc[1] < 0 || crc[1] > 0xFFFFFFFFll) {
+        fail(path, "/ptet/checkpoints/input_tets", "CRC32 mismatch: the input tet table is damaged");
+    }
+    Progressive p;
+    p.input_tet = codec::decode_input_tet_table(table.data(), table.size(), static_cast<std::uint64_t>(input_tets),
+                                                path + ": /ptet/checkpoints/input_tets");
+    check_permutation(s.input_vertex, path, "input vertex order");
+    p.input_vertex = std::move(s.input_vertex);
+    p.mesh = take_mesh_from_state(s, point_fields, cell_fields);
+    p.base_vertices = static_cast<VertexId>(base_vertices);
+    return p;
 }
 
 std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const {
@@ -733,26 +781,24 @@ Progressive Archive::read_progressive() const {
     p.level_tets = std::move(s.level_tets);
     p.placement = impl_->layout.placement;
     p.split_coarse_values = std::move(s.split_coarse_values);
-    // The input ids must be permutations, or restoring the input order would be wrong.
-    const auto check_permutation = [&](const auto& ids, const char* what) {
-        std::vector<char> seen(ids.size(), 0);
-        for (auto x : ids) {
-            if (x < 0 || static_cast<std::size_t>(x) >= ids.size() || seen[x]) {
-                fail(path_, what, "input ids are not a permutation (id " + std::to_string(x) + " repeats or is out of range)");
-            }
-            seen[x] = 1;
-        }
-    };
-    check_permutation(s.input_vertex, "input vertex order");
-    check_permutation(s.input_tet, "input tet order");
+    check_permutation(s.input_vertex, path_, "input vertex order");
+    check_permutation(s.input_tet, path_, "input tet order");
     p.input_vertex = std::move(s.input_vertex);
     p.input_tet = std::move(s.input_tet);
     return p;
 }
 
 TetMesh Archive::extract(std::size_t level) const {
-    if (level == finest_level()) return restore_input(read_progressive());
-    return extract_renumbered(level);
+    if (level != finest_level()) return extract_renumbered(level);
+    if (impl_->finest_stored()) {
+        try {
+            return restore_input(impl_->finest_from_checkpoint());
+        } catch (const Error&) {
+            // A damaged finest checkpoint or table: the replay still gives the level (or says
+            // what else is damaged).
+        }
+    }
+    return restore_input(read_progressive());
 }
 
 namespace {
@@ -827,7 +873,7 @@ VerifyReport Archive::verify(const TetMesh* original) const {
                 m.run_to(s, static_cast<std::size_t>(m.checkpoint_levels[i]));
                 const std::vector<Tet> cp = m.checkpoint_tets(i, level0, s);
                 if (cp != s.tets) {
-                    fail(m.path, Impl::checkpoint_name(i),
+                    fail(m.path, m.checkpoint_name(i),
                          "checkpoint of level " + std::to_string(m.checkpoint_levels[i]) + " differs from the replay");
                 }
             }
@@ -837,7 +883,23 @@ VerifyReport Archive::verify(const TetMesh* original) const {
             replayed = attempt("input order permutations", [&] { p = read_progressive(); });
         }
         if (replayed && !m.checkpoint_levels.empty()) {
-            r.checked.push_back(std::to_string(m.checkpoint_levels.size()) + " checkpoints equal the replay");
+            r.checked.push_back(std::to_string(m.checkpoint_levels.size()) + " checkpoints equal the replay" +
+                                (m.finest_stored() ? " (the finest level's among them)" : ""));
+        }
+        if (replayed && m.finest_stored()) {
+            attempt("input tet table equals the replay's input order", [&] {
+                const Progressive finest = m.finest_from_checkpoint();
+                if (finest.input_tet != p.input_tet) fail(m.path, "/ptet/checkpoints/input_tets", "differs from the replay's input order");
+                if (finest.input_vertex != p.input_vertex) fail(m.path, "/ptet/checkpoints/finest", "the cut's input vertex ids differ from the replay's");
+            });
+        }
+    }
+    {
+        const h5::Group cp = m.top().open_group("checkpoints");
+        const int present = int(cp.exists("finest")) + int(cp.exists("input_tets")) + int(cp.exists("finest_crc32"));
+        if (present > 0 && present < 3) {
+            r.problems.push_back(m.path + ": /ptet/checkpoints: the finest checkpoint, input_tets and finest_crc32 go together; " +
+                                 std::to_string(3 - present) + " of them missing, so the finest level is replayed");
         }
     }
     attempt("level index", [&] {
@@ -918,6 +980,7 @@ ArchiveSummary Archive::summary() const {
     m.load_levels();
     s.preview_tets = m.level_tets[static_cast<std::size_t>(m.preview_level)];
     s.checkpoint_levels = m.checkpoint_levels;
+    s.finest_checkpoint = m.finest_stored();
     s.quantize_bits = m.quantize_bits;
     s.error_bounds = m.vertex_bounds;
     for (const auto& f : m.point_fields) s.fields.push_back({f.name, f.components, false});
@@ -937,6 +1000,10 @@ ArchiveSummary Archive::summary() const {
     s.base_bytes = group_bytes(top.open_group("base"));
     s.vsplit_bytes = top.open_group("vsplits").open_dataset("bytes").storage_size();
     s.checkpoint_bytes = group_bytes(top.open_group("checkpoints"));
+    if (s.finest_checkpoint) {
+        const h5::Group cp = top.open_group("checkpoints");
+        s.finest_checkpoint_bytes = cp.open_dataset("finest").storage_size() + cp.open_dataset("input_tets").storage_size();
+    }
     s.index_bytes = group_bytes(top.open_group("levels")) + top.open_group("vsplits").open_dataset("chunks").storage_size();
     const h5::Group vtk = m.file.root().open_group("VTKHDF");
     s.preview_bytes = group_bytes(vtk, true) + group_bytes(vtk.open_group("PointData"), true) +

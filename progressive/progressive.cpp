@@ -48,6 +48,26 @@ std::vector<T> permute_tuples(const std::vector<T>& values, std::size_t width, c
     return out;
 }
 
+// The inverse of permute_tuples: tuple i of `values` goes to place[i].
+template <class T>
+std::vector<T> scatter_tuples(const std::vector<T>& values, std::size_t width, const std::vector<std::int32_t>& place) {
+    std::vector<T> out(place.size() * width);
+    for (std::size_t i = 0; i < place.size(); ++i) {
+        std::copy_n(values.begin() + static_cast<std::ptrdiff_t>(i * width), width,
+                    out.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(place[i]) * width));
+    }
+    return out;
+}
+
+std::vector<Field> scatter_fields(const std::vector<Field>& fields, const std::vector<std::int32_t>& place) {
+    std::vector<Field> out;
+    out.reserve(fields.size());
+    for (const auto& f : fields) {
+        out.push_back({f.name, f.components, scatter_tuples(f.values, static_cast<std::size_t>(f.components), place)});
+    }
+    return out;
+}
+
 std::vector<Field> permute_fields(const std::vector<Field>& fields, const std::vector<std::int32_t>& order) {
     std::vector<Field> out;
     out.reserve(fields.size());
@@ -333,22 +353,18 @@ TetMesh extract_level(const Progressive& p, std::size_t level) {
 }
 
 TetMesh restore_input(const Progressive& p) {
-    const std::size_t n = p.mesh.points.size();
-    std::vector<VertexId> vertex_order(n);  // input id -> renumbered id
-    for (std::size_t i = 0; i < n; ++i) vertex_order[p.input_vertex[i]] = static_cast<VertexId>(i);
-    std::vector<TetId> tet_order(p.input_tet.size());
-    for (std::size_t i = 0; i < p.input_tet.size(); ++i) tet_order[p.input_tet[i]] = static_cast<TetId>(i);
-
+    // Scattered from the archive's order: its arrays are read in sequence, and writes to the
+    // input's places do not stall as the same number of random reads would.
     TetMesh out;
-    out.points.resize(n);
-    for (std::size_t i = 0; i < n; ++i) out.points[i] = p.mesh.points[vertex_order[i]];
+    out.points.resize(p.mesh.points.size());
+    for (std::size_t i = 0; i < p.mesh.points.size(); ++i) out.points[static_cast<std::size_t>(p.input_vertex[i])] = p.mesh.points[i];
     out.tets.resize(p.mesh.tets.size());
-    for (std::size_t i = 0; i < tet_order.size(); ++i) {
-        const Tet& t = p.mesh.tets[tet_order[i]];
-        out.tets[i] = {p.input_vertex[t[0]], p.input_vertex[t[1]], p.input_vertex[t[2]], p.input_vertex[t[3]]};
+    for (std::size_t t = 0; t < p.mesh.tets.size(); ++t) {
+        const Tet& x = p.mesh.tets[t];
+        out.tets[static_cast<std::size_t>(p.input_tet[t])] = {p.input_vertex[x[0]], p.input_vertex[x[1]], p.input_vertex[x[2]], p.input_vertex[x[3]]};
     }
-    out.point_fields = permute_fields(p.mesh.point_fields, vertex_order);
-    out.cell_fields = permute_fields(p.mesh.cell_fields, tet_order);
+    out.point_fields = scatter_fields(p.mesh.point_fields, p.input_vertex);
+    out.cell_fields = scatter_fields(p.mesh.cell_fields, p.input_tet);
     return out;
 }
 

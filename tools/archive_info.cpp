@@ -56,7 +56,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
             << ", \"tets\": " << s.input_tets << "}, \"base\": {\"vertices\": " << s.base_vertices << ", \"tets\": " << s.base_tets
             << "}, \"levels\": " << s.levels << ", \"chunks\": " << s.chunks << ", \"checkpoint_levels\": [";
         for (std::size_t i = 0; i < s.checkpoint_levels.size(); ++i) out << (i ? ", " : "") << s.checkpoint_levels[i];
-        out << "], \"preview\": {\"level\": " << s.preview_level << ", \"tets\": " << s.preview_tets
+        out << "], \"finest_checkpoint\": " << (s.finest_checkpoint ? "true" : "false") << ", \"preview\": {\"level\": " << s.preview_level << ", \"tets\": " << s.preview_tets
             << "}, \"quantize_bits\": " << s.quantize_bits << ", \"fields\": [";
         for (std::size_t i = 0; i < s.fields.size(); ++i) {
             out << (i ? ", " : "") << "{\"name\": " << json_quoted(s.fields[i].name) << ", \"kind\": \""
@@ -67,7 +67,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
             out << (i ? ", " : "") << json_quoted(s.parameters[i].first) << ": " << json_quoted(s.parameters[i].second);
         }
         out << "}, \"bytes\": {\"file\": " << s.file_bytes << ", \"base\": " << s.base_bytes << ", \"vsplits\": " << s.vsplit_bytes
-            << ", \"checkpoints\": " << s.checkpoint_bytes << ", \"index\": " << s.index_bytes << ", \"preview\": " << s.preview_bytes
+            << ", \"checkpoints\": " << s.checkpoint_bytes << ", \"finest_checkpoint\": " << s.finest_checkpoint_bytes << ", \"index\": " << s.index_bytes << ", \"preview\": " << s.preview_bytes
             << ", \"hdf5_metadata\": " << s.metadata_bytes << ", \"vsplit_sections\": {";
         for (std::size_t i = 0; i < rows; ++i) out << (i ? ", " : "") << "\"" << kSectionKeys[i] << "\": " << section(i);
         out << "}}, \"bits_per_split\": {\"connectivity\": " << fixed(connectivity_bits) << ", \"input_order\": " << fixed(order_bits)
@@ -82,6 +82,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         << "checkpoints at levels:";
     if (s.checkpoint_levels.empty()) out << " none";
     for (auto l : s.checkpoint_levels) out << " " << l;
+    if (s.finest_checkpoint) out << " (the finest, with the input tet order: every level is cut, none replayed)";
     out << "\npreview (/VTKHDF): level " << s.preview_level << ", " << s.preview_tets << " tets\n";
     if (s.quantize_bits > 0) {
         out << "values: quantized to " << s.quantize_bits << " bits; coordinate error bound " << s.error_bounds[0] << ", "
@@ -106,7 +107,12 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     for (std::size_t i = 0; i < rows; ++i) {
         out << "    " << kSectionNames[i] << ": " << section(i) << " (" << percent(section(i), s.file_bytes) << ")\n";
     }
-    out << "  checkpoints  " << s.checkpoint_bytes << " (" << percent(s.checkpoint_bytes, s.file_bytes) << ")\n"
+    out << "  checkpoints  " << s.checkpoint_bytes << " (" << percent(s.checkpoint_bytes, s.file_bytes) << ")\n";
+    if (s.finest_checkpoint) {
+        out << "    finest level and input tet order: " << s.finest_checkpoint_bytes << " ("
+            << percent(s.finest_checkpoint_bytes, s.file_bytes) << ")\n";
+    }
+    out
         << "  level index  " << s.index_bytes << " (" << percent(s.index_bytes, s.file_bytes) << ")\n"
         << "  preview      " << s.preview_bytes << " (" << percent(s.preview_bytes, s.file_bytes) << ")\n"
         << "  HDF5 metadata " << s.metadata_bytes << " (" << percent(s.metadata_bytes, s.file_bytes) << ")\n"

@@ -40,6 +40,7 @@ struct SimplifyArgs {
     std::int64_t preview_tets = -1;  // archive output only
     int quantize_bits = 0;           // archive output only
     std::vector<double> checkpoints;  // archive output only; empty: the default
+    bool fast_levels = false;         // archive output only
     std::size_t splits_per_chunk = ArchiveOptions{}.splits_per_chunk;  // archive output only
     SimplifyOptions options;
 };
@@ -114,6 +115,7 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
     archive.preview_tets = args.preview_tets;
     archive.quantize_bits = args.quantize_bits;
     if (!args.checkpoints.empty()) archive.checkpoint_fractions = args.checkpoints;
+    archive.finest_checkpoint = args.fast_levels;
     archive.splits_per_chunk = args.splits_per_chunk;
     std::string fields;
     for (const auto& f : options.fields) fields += (fields.empty() ? "" : ",") + f;
@@ -232,6 +234,9 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "separated; every level below one is read from it without a replay (default 0.1; 0: none)")
         ->delimiter(',')
         ->check(CLI::Range(0.0, 1.0));
+    sub->add_flag("--fast-levels", args->fast_levels,
+                  "archive output: store the finest level as a checkpoint too, with the input tet order, so "
+                  "that every level (the input included) is read without a replay; about 3 bytes more per input tet");
     sub->add_option("--splits-per-chunk", args->splits_per_chunk,
                     "archive output: vertex splits per independently decodable chunk; checkpoints lie on chunk "
                     "boundaries (default 4096)")

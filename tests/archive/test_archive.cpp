@@ -124,6 +124,50 @@ TEST_CASE("levels below a checkpoint are cut from it, and equal the progressive 
     CHECK(cut > L / 2);
 }
 
+TEST_CASE("with the finest level stored, every level is cut and the input comes back without a replay", "[archive]") {
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const std::size_t block_tets = GENERATE(std::size_t(4096), std::size_t(50));
+    INFO("checkpoint blocks of " << block_tets << " tets");
+    const Progressive p = test::random_progressive(5, 190, 29, placement);
+    const TetMesh input = restore_input(p);
+    test::ScratchDir dir("archive");
+    const std::string plain = dir.file("plain.ptet.h5"), fast = dir.file("fast.ptet.h5");
+    ArchiveOptions o = small_chunks(16);
+    o.checkpoint_fractions = {0.3};
+    o.checkpoint_block_tets = block_tets;
+    write_archive(plain, p, o);
+    o.finest_checkpoint = true;
+    write_archive(fast, p, o);
+    const Archive archive = open_archive(fast);
+    const ArchiveSummary s = archive.summary();
+    REQUIRE(s.finest_checkpoint);
+    REQUIRE(s.checkpoint_levels.size() == 2);
+    const auto L = static_cast<std::size_t>(s.checkpoint_levels[0]);
+    const std::size_t K = archive.finest_level();
+    CHECK(s.checkpoint_levels[1] == static_cast<std::int64_t>(K));
+    CHECK(s.finest_checkpoint_bytes > 0);
+    CHECK(s.finest_checkpoint_bytes < s.checkpoint_bytes);
+    CHECK(s.file_bytes > open_archive(plain).summary().file_bytes);
+    std::size_t cut_from_finest = 0;
+    for (std::size_t level = 0; level <= K; ++level) {
+        INFO("level " << level);
+        const LevelRoute route = archive.route_to(level);
+        if (route.kind == LevelRoute::cut && route.from == K) ++cut_from_finest;
+        // Replays above the lower checkpoint are only ever of a few splits.
+        if (route.kind == LevelRoute::replay) CHECK(level - route.from < 40);
+        CHECK(first_difference(archive.extract_renumbered(level), extract_level(p, level)) == "");
+    }
+    CHECK(archive.route_to(K).kind == LevelRoute::stored);
+    CHECK(cut_from_finest > (K - L) / 2);
+    // The input's own order from the table, exactly.
+    CHECK(identical(archive.extract(K), input));
+    const VerifyReport report = archive.verify(&input);
+    INFO(report.problems.size() << " problems, first: " << (report.ok() ? "" : report.problems[0]));
+    CHECK(report.ok());
+    CHECK(std::any_of(report.checked.begin(), report.checked.end(),
+                      [](const std::string& c) { return c.find("input tet table") != std::string::npos; }));
+}
+
 TEST_CASE("a progressive mesh without splits or fields is an archive too", "[archive]") {
     const TetMesh input = test::single_tet();
     const Progressive p = build_progressive(input, {});

@@ -90,7 +90,7 @@ TEST_CASE("ptet info summarises an archive in text and JSON", "[archive][cli]") 
     Fixture f;
     auto r = test::run_ptet({"info", f.archive});
     REQUIRE(r.exit_code == 0);
-    CHECK(r.out.find("ptet archive, format 5.0") != std::string::npos);
+    CHECK(r.out.find("ptet archive, format 5.1") != std::string::npos);
     CHECK(r.out.find("vsplits") != std::string::npos);
     r = test::run_ptet({"info", f.archive, "--json"});
     REQUIRE(r.exit_code == 0);
@@ -136,6 +136,19 @@ TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against
                         "--splits-per-chunk", "256"});
     REQUIRE(r.exit_code == 0);
     CHECK(open_archive(dir.file("none.ptet.h5")).summary().checkpoint_levels.empty());
+    // --fast-levels: the finest level stored too; the input comes back from it.
+    r = test::run_ptet({"simplify", input, "-o", dir.file("fast.ptet.h5"), "--ratio", "0.1", "--quiet", "--fast-levels"});
+    REQUIRE(r.exit_code == 0);
+    r = test::run_ptet({"info", dir.file("fast.ptet.h5")});
+    CHECK(r.out.find("(the finest, with the input tet order") != std::string::npos);
+    CHECK(r.out.find("finest level and input tet order: ") != std::string::npos);
+    CHECK(test::run_ptet({"info", dir.file("fast.ptet.h5"), "--json"}).out.find("\"finest_checkpoint\": true") != std::string::npos);
+    r = test::run_ptet({"verify", dir.file("fast.ptet.h5"), "--against", input});
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find("input tet table") != std::string::npos);
+    CHECK(test::run_ptet({"extract", dir.file("fast.ptet.h5"), "-o", dir.file("fast.vtu"), "--ratio", "1"}).exit_code == 0);
+    CHECK(first_difference(read_mesh(dir.file("fast.vtu")), read_mesh(input)) == "");
     CHECK(test::run_ptet({"simplify", input, "-o", dir.file("bad.ptet.h5"), "--checkpoints", "2"}).exit_code == 2);
     CHECK(test::run_ptet({"simplify", input, "-o", dir.file("bad.ptet.h5"), "--splits-per-chunk", "0"}).exit_code == 2);
     // Fitted placement (coarse levels carry refitted values) and quadric placement (kept vertices

@@ -124,11 +124,14 @@ TEST_CASE("a chunk of another stream major version is refused", "[archive][damag
 
 TEST_CASE("flipped bytes anywhere in an archive give an error or the right mesh", "[archive][damage]") {
     const Progressive p = test::random_progressive(3, 40, 77, Placement::midpoint);
+    const bool finest = GENERATE(false, true);  // with the finest level stored and its input tet table
+    INFO("finest level stored: " << finest);
     test::ScratchDir dir("damage");
     const std::string good = dir.file("good.ptet.h5");
     ArchiveOptions o;
     o.splits_per_chunk = 8;
     o.checkpoint_fractions = {0.3, 0.6};
+    o.finest_checkpoint = finest;
     write_archive(good, p, o);
     const std::string bytes = test::read_text(good);
     const std::size_t stream = find_bytes(bytes, "PTVS");
@@ -138,9 +141,16 @@ TEST_CASE("flipped bytes anywhere in an archive give an error or the right mesh"
         const char* name;
         std::size_t begin, end;
     };
-    const Region regions[] = {{"superblock", 0, 96},
-                              {"vsplit stream", stream, std::min(bytes.size(), stream + 400)},
-                              {"whole file", 0, bytes.size()}};
+    std::vector<Region> regions = {{"superblock", 0, 96},
+                                   {"vsplit stream", stream, std::min(bytes.size(), stream + 400)},
+                                   {"whole file", 0, bytes.size()}};
+    if (finest) {
+        const std::size_t table = find_bytes(bytes, "PTIT"), checkpoint = bytes.rfind("PTCP");
+        REQUIRE(table != std::string::npos);
+        REQUIRE(checkpoint != std::string::npos);
+        regions.push_back({"finest checkpoint", checkpoint, std::min(bytes.size(), checkpoint + 200)});
+        regions.push_back({"input tet table", table, std::min(bytes.size(), table + 100)});
+    }
     std::mt19937 rng(99);
     const std::string bad = dir.file("bad.ptet.h5");
     for (const Region& r : regions) {
@@ -294,6 +304,94 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         CHECK_THROWS_AS(open_archive(dir.file("text.ptet.h5")), Error);
         CHECK_THROWS_AS(open_archive(dir.file("missing.ptet.h5")), Error);
     }
+}
+
+TEST_CASE("a damaged or missing finest checkpoint or input tet table: the finest level is replayed", "[archive][damage]") {
+    const Progressive p = test::random_progressive(3, 40, 37);
+    const TetMesh input = restore_input(p);
+    test::ScratchDir dir("damage");
+    const std::string path = dir.file("a.ptet.h5");
+    ArchiveOptions o;
+    o.splits_per_chunk = 8;
+    o.finest_checkpoint = true;
+    write_archive(path, p, o);
+    REQUIRE(open_archive(path).summary().finest_checkpoint);
+    const auto modify = [&](const std::string& name, const auto& f) {
+        const std::string copy = dir.file(name);
+        test::write_text(copy, test::read_text(path));
+        const hid_t file = H5Fopen(copy.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        REQUIRE(file >= 0);
+        f(file);
+        H5Fclose(file);
+        return copy;
+    };
+    const auto flip = [](const char* name) {
+        return [name](hid_t file) {
+            const hid_t d = H5Dopen2(file, name, H5P_DEFAULT);
+            const hid_t space = H5Dget_space(d);
+            hsize_t n = 0;
+            H5Sget_simple_extent_dims(space, &n, nullptr);
+            std::vector<unsigned char> data(n);
+            H5Dread(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+            data[n / 2] ^= 0x10;
+            H5Dwrite(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+            H5Sclose(space);
+            H5Dclose(d);
+        };
+    };
+    const auto problems = [](const VerifyReport& r) {
+        std::string all;
+        for (const auto& x : r.problems) all += x + "\n";
+        return all;
+    };
+    SECTION("a flipped byte in the finest checkpoint") {
+        const Archive a = open_archive(modify("cp.ptet.h5", flip("/ptet/checkpoints/finest")));
+        CHECK(identical(a.extract(a.finest_level()), input));
+        CHECK(identical(a.extract_renumbered(a.finest_level() - 1), extract_level(p, a.finest_level() - 1)));
+        const VerifyReport r = a.verify();
+        CHECK(!r.ok());
+        CHECK_THAT(problems(r), Catch::Contains("/ptet/checkpoints/finest"));
+    }
+    SECTION("a flipped byte in the input tet table") {
+        const Archive a = open_archive(modify("table.ptet.h5", flip("/ptet/checkpoints/input_tets")));
+        CHECK(identical(a.extract(a.finest_level()), input));
+        const VerifyReport r = a.verify();
+        CHECK(!r.ok());
+        CHECK_THAT(problems(r), Catch::Contains("input_tets"));
+    }
+    SECTION("the input tet table is gone") {
+        const Archive a = open_archive(
+            modify("notable.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/checkpoints/input_tets", H5P_DEFAULT); }));
+        CHECK(!a.summary().finest_checkpoint);
+        CHECK(a.route_to(a.finest_level() - 1).from != a.finest_level());
+        CHECK(identical(a.extract(a.finest_level()), input));
+        const VerifyReport r = a.verify();
+        CHECK(!r.ok());
+        CHECK_THAT(problems(r), Catch::Contains("missing"));
+    }
+}
+
+TEST_CASE("the input tet table: every truncation and a repeated id are refused", "[archive][damage]") {
+    std::vector<TetId> ids(300);
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<TetId>((i * 7) % ids.size());
+    const std::vector<std::uint8_t> table = codec::encode_input_tet_table(ids);
+    CHECK(codec::decode_input_tet_table(table.data(), table.size(), ids.size(), "table") == ids);
+    for (std::size_t n = 0; n < table.size(); ++n) {
+        INFO("truncated to " << n << " bytes");
+        CHECK_THROWS_AS(codec::decode_input_tet_table(table.data(), n, ids.size(), "table"), Error);
+    }
+    std::vector<std::uint8_t> longer = table;
+    longer.push_back(0);
+    CHECK_THROWS_WITH(codec::decode_input_tet_table(longer.data(), longer.size(), ids.size(), "table"), Catch::Contains("bytes"));
+    CHECK_THROWS_WITH(codec::decode_input_tet_table(table.data(), table.size(), ids.size() + 1, "table"), Catch::Contains("holds 300"));
+    std::vector<TetId> repeated = ids;
+    repeated[5] = repeated[4];
+    const std::vector<std::uint8_t> bad = codec::encode_input_tet_table(repeated);
+    CHECK_THROWS_WITH(codec::decode_input_tet_table(bad.data(), bad.size(), ids.size(), "table"), Catch::Contains("repeats"));
+    // A table that claims a billion tets is refused by its count, before anything is allocated.
+    std::vector<std::uint8_t> huge(table.begin(), table.begin() + 6);
+    codec::put_varint(huge, 1000000000);
+    CHECK_THROWS_WITH(codec::decode_input_tet_table(huge.data(), huge.size(), 1000000000, "table"), Catch::Contains("bytes"));
 }
 
 TEST_CASE("every truncation of a checkpoint stream is refused, flips never crash", "[archive][damage]") {
