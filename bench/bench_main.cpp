@@ -1,7 +1,7 @@
 // ptet_bench: ptet against VTK on one mesh, side by side in one run.
 //
 //   ptet_bench MESH [--field NAME] [--reductions 0.5,0.9,0.97] [--levels 0.03,0.1,0.3,1]
-//              [--out PREFIX] [--work DIR] [--repeat N] [--time-repeat N] [--fitted] [--quadric]
+//              [--out PREFIX] [--work DIR] [--repeat N] [--time-repeat N] [--fitted] [--quadric] [--fast-levels]
 //
 // For each reduction, in forked children (each method's memory peak is its own):
 //   VTK   vtkUnstructuredGridQuadricDecimation (VTK 9.1) towards (1 - reduction) * tets,
@@ -184,6 +184,7 @@ struct Config {
     int curve_points = 6;
     std::size_t input_tets = 0, input_verts = 0;
     bool skip_vtk = false, skip_ptet = false;
+    bool fast_levels = false;  // the archive stores the finest level too (ArchiveOptions::finest_checkpoint)
     bool fitted = false;   // also run ptet with fitted placement
     bool quadric = false;  // also run ptet with quadric placement
 };
@@ -286,6 +287,7 @@ MethodRun run_ptet(const Config& config, double reduction, long long target, con
                 ArchiveOptions archive;
                 archive.input_name = std::filesystem::path(config.mesh_path).filename().string();
                 archive.parameters = {{"target_tets", std::to_string(target)}, {"field", config.field}};
+                archive.finest_checkpoint = config.fast_levels;
                 const Stopwatch write_clock;
                 write_archive(archive_path, progressive, archive);
                 r.archive_ms = write_clock.ms();
@@ -502,7 +504,8 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
         if (r.method == static_cast<int>(Method::ptet) && r.ok && r.archive_bytes > 0) deepest = &r;
     if (deepest) {
         table << "ptet archive (all " << (extractions && extractions->ok ? cell(extractions->levels_total, "%.0f") : "?")
-              << " levels, base of " << cell(deepest->tets, "%.0f") << " tets): " << cell(deepest->archive_bytes, "%.0f")
+              << " levels, base of " << cell(deepest->tets, "%.0f") << " tets"
+              << (config.fast_levels ? ", finest level stored" : "") << "): " << cell(deepest->archive_bytes, "%.0f")
               << " bytes, written in " << cell(deepest->archive_ms, "%.0f") << " ms; size ratio archive / VTU "
               << cell(vtu.ok ? deepest->archive_bytes / vtu.bytes : NAN, "%.3f") << "\n";
     } else {
@@ -563,7 +566,8 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
     j << "],\n \"input_vtu\": {\"ok\": " << (vtu.ok ? "true" : "false") << ", \"bytes\": " << num(vtu.bytes, 12)
       << ", \"write_ms\": " << num(vtu.write_ms) << ", \"read_ms\": " << num(vtu.read_ms) << "}";
     if (extractions && extractions->ok) {
-        j << ",\n \"levels_total\": " << num(extractions->levels_total, 12) << ", \"extraction\": [";
+        j << ",\n \"fast_levels\": " << (config.fast_levels ? "true" : "false")
+          << ", \"levels_total\": " << num(extractions->levels_total, 12) << ", \"extraction\": [";
         for (int i = 0; i < extractions->count; ++i) {
             const auto& e = extractions->level[i];
             j << (i ? ", " : "") << "{\"fraction\": " << num(e.fraction) << ", \"level\": " << num(e.level, 12)
@@ -662,6 +666,8 @@ int run(int argc, char** argv) {
                    "intermediate levels of ptet's deepest hierarchy measured for the plot (at most 16)")
         ->capture_default_str();
     app.add_flag("--skip-vtk", config.skip_vtk, "do not run VTK's decimator");
+    app.add_flag("--fast-levels", config.fast_levels,
+                 "write the archive with the finest level stored too (ptet simplify --fast-levels): every level cut");
     app.add_flag("--skip-ptet", config.skip_ptet, "do not run ptet's simplifier");
     app.add_flag("--fitted", config.fitted, "also run ptet with fitted placement (quality figures, no archive)");
     app.add_flag("--quadric", config.quadric, "also run ptet with quadric placement (quality figures, no archive)");

@@ -261,9 +261,29 @@ void decode_heads(const std::uint8_t* data, std::size_t size, const ChunkExpect&
                         });
 }
 
+std::vector<std::uint64_t> decode_vertex_residuals(const std::uint8_t* data, std::size_t size, const StreamLayout& layout,
+                                                   const ChunkExpect& expect, std::size_t stop_split, const std::string& what) {
+    const ChunkView chunk = parse_chunk(data, size, expect, expect.first_split, expect.first_tet,
+                                        static_cast<std::uint64_t>(layout.base_vertices) + expect.first_split, what);
+    const std::size_t W = layout.vertex_columns.size();
+    const std::size_t rows_per_split = kept_vertex_changes(layout.placement) ? 2 : 1;
+    const std::uint64_t stop = std::min<std::uint64_t>(stop_split, chunk.first_split + chunk.splits);
+    const std::size_t used = stop > chunk.first_split ? static_cast<std::size_t>(stop - chunk.first_split) : 0;
+    Residuals res(chunk.major, chunk.section[1], chunk.section_size[1], chunk.splits * rows_per_split, W, W * rows_per_split,
+                  what + ": vertex values");
+    // Row r of a split (v's, then midpoint u's) takes models r W .. r W + W - 1.
+    std::vector<std::uint64_t> out(used * rows_per_split * W);
+    std::size_t at = 0;
+    for (std::size_t j = 0; j < used; ++j) {
+        for (std::size_t m = 0; m < rows_per_split * W; ++m) out[at++] = res.next(m);
+    }
+    if (!res.consistent(used == chunk.splits)) throw Error(what + ": vertex values: section length does not match its content");
+    return out;
+}
+
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
                   ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record,
-                  const ChunkValues* given, ChunkOrder* defer_order) {
+                  const ChunkValues* given, ChunkOrder* defer_order, const std::vector<std::uint64_t>* vertex_residuals) {
     const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
     const ChunkView chunk = parse_chunk(data, size, expect, state.level, static_cast<std::uint64_t>(state.tet_count()),
                                         static_cast<std::uint64_t>(state.vertex_count()), what);
@@ -356,9 +376,14 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     // Values come from their sections, or as they were decoded ahead.
     std::optional<Residuals> vertex_res, cell_res;
     if (!given) {
-        vertex_res.emplace(major, section[1], section_size[1], splits * rows_per_split, W, W * rows_per_split, what + ": vertex values");
+        if (!vertex_residuals) {
+            vertex_res.emplace(major, section[1], section_size[1], splits * rows_per_split, W, W * rows_per_split, what + ": vertex values");
+        } else if (vertex_residuals->size() != used * rows_per_split * W) {
+            bad("the vertex residuals decoded ahead do not fit the chunk");
+        }
         cell_res.emplace(major, section[3], section_size[3], Wc ? tets : 0, Wc, Wc, what + ": cell values");
     }
+    const std::uint64_t* ahead_residual = vertex_residuals ? vertex_residuals->data() : nullptr;
     const double* given_vertex_rows = given ? given->vertex_rows.data() : nullptr;
     const double* given_cell_rows = given ? given->cell_rows.data() : nullptr;
     std::size_t given_cell_values = given ? given->cell_rows.size() : 0;
@@ -434,8 +459,8 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             } else {
                 for (std::size_t c = 0; c < W; ++c) {
                     const auto& col = layout.vertex_columns[c];
-                    state.vertex_values[to + c] =
-                        key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), vertex_res->next(first_model + c)));
+                    const std::uint64_t r = ahead_residual ? *ahead_residual++ : vertex_res->next(first_model + c);
+                    state.vertex_values[to + c] = key_value(col, add_residual(value_key(col, state.vertex_values[u_at + c]), r));
                 }
             }
             if (record) {

@@ -54,10 +54,18 @@ struct ChunkOrder {
 // `record`: also keeps what sections 0, 1, 3 and 5 gave. `given`: takes that from a record of
 // the same chunk and stop instead of decoding those sections again. `defer_order` (with
 // state.input_order): section 4 is not decoded but noted there; state.input_tet and
-// state.free_tet_ids are then left alone, for decode_input_order to fill.
+// state.free_tet_ids are then left alone, for decode_input_order to fill. `vertex_residuals`:
+// section 1 as decode_vertex_residuals gave it for the same chunk and stop.
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
                   ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record = nullptr,
-                  const ChunkValues* given = nullptr, ChunkOrder* defer_order = nullptr);
+                  const ChunkValues* given = nullptr, ChunkOrder* defer_order = nullptr,
+                  const std::vector<std::uint64_t>* vertex_residuals = nullptr);
+
+// Section 1 of a chunk alone, up to `stop_split`: the residuals of its vertex rows in order, as
+// the rows take them. They depend on no value decoded before, so the chunks of a level may be
+// decoded so on several threads at once, and their rows then rebuilt in order by decode_chunk.
+std::vector<std::uint64_t> decode_vertex_residuals(const std::uint8_t* data, std::size_t size, const StreamLayout& layout,
+                                                   const ChunkExpect& expect, std::size_t stop_split, const std::string& what);
 
 // Section 0 alone of a chunk, whole: every split's parent u and re-created tet count, appended to
 // `parent` (which holds those of every split before the chunk) and `created`; `tets_before` is

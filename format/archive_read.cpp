@@ -1,5 +1,5 @@
-// Reading a ptet archive (format versions 1 to 4, spec/FORMAT.md): open, level queries, extraction
-// by replay from the nearest checkpoint, verification and the summary.
+// Reading a ptet archive (format versions 1 to 5, spec/FORMAT.md): open, level queries, extraction
+// by replay from the nearest checkpoint below or cut from one above, verification and the summary.
 #include "codec/decoder.h"
 #include "common/error.h"
 #include "common/huge_pages.h"
@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <future>
+#include <memory>
 #include <optional>
 #include <system_error>
 #include <thread>
@@ -558,6 +559,24 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     const auto decode_blocks = [&] {
         for (std::size_t b = next_block.fetch_add(1); b < reader->blocks(); b = next_block.fetch_add(1)) reader->decode(b, tets);
     };
+    // The vertex residuals of the chunks up to the level, taken chunk by chunk by both threads
+    // (they depend on no value); this one then rebuilds the rows from them in order.
+    const std::size_t value_chunks = level > 0 ? (level - 1) / S + 1 : 0;
+    std::vector<std::vector<std::uint64_t>> residuals(value_chunks);
+    std::vector<std::exception_ptr> residual_error(value_chunks);
+    std::unique_ptr<std::atomic<bool>[]> residuals_done(new std::atomic<bool>[value_chunks]);
+    for (std::size_t c = 0; c < value_chunks; ++c) residuals_done[c].store(false);
+    std::atomic<std::size_t> next_residuals{0};
+    const auto decode_residuals = [&] {
+        for (std::size_t c = next_residuals.fetch_add(1); c < value_chunks; c = next_residuals.fetch_add(1)) {
+            try {
+                residuals[c] = codec::decode_vertex_residuals(bytes[c].data(), bytes[c].size(), layout, expect(c), level, chunk_place(c));
+            } catch (...) {
+                residual_error[c] = std::current_exception();
+            }
+            residuals_done[c].store(true, std::memory_order_release);
+        }
+    };
     const auto open_checkpoint = [&] {
         // Room as reserve_to makes it: what the archive claims, up to 2^26 at once.
         const std::size_t room = std::min(L, std::size_t(1) << 26);
@@ -593,6 +612,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
             throw;
         }
         reader_made.set_value();
+        decode_residuals();
         decode_blocks();
     };
     std::future<void> other_thread;  // waited for even when this thread throws
@@ -615,8 +635,13 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     s.topology = false;
     reserve_to(s, room_level);
     // Meanwhile, this thread: the values up to the level.
-    for (std::size_t c = 0; level > 0 && c <= (level - 1) / S; ++c) {
-        codec::decode_chunk(bytes[c].data(), bytes[c].size(), layout, expect(c), s, level, chunk_place(c));
+    decode_residuals();
+    for (std::size_t c = 0; c < value_chunks; ++c) {
+        while (!residuals_done[c].load(std::memory_order_acquire)) std::this_thread::yield();  // a chunk the other thread took
+        if (residual_error[c]) std::rethrow_exception(residual_error[c]);
+        codec::decode_chunk(bytes[c].data(), bytes[c].size(), layout, expect(c), s, level, chunk_place(c), nullptr, nullptr, nullptr,
+                            &residuals[c]);
+        std::vector<std::uint64_t>().swap(residuals[c]);
     }
     // Then this thread takes blocks of the checkpoint too.
     std::exception_ptr failed;
