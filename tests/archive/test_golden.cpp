@@ -1,7 +1,8 @@
 // Golden archives, kept forever (STYLE.md 9): each format version's file must still decode
 // to its mesh. tests/data/golden/cube2-{endpoint,midpoint}-vN.ptet.h5 are format N.0 archives
-// (N = 1, 2, 3, 4) of fielded_cube(2) after the collapses below; the hidden test case "[.golden-writer]" made them once, each with the writer
-// of its version. Never regenerate a frozen file: add new ones instead.
+// (N = 1 to 5) of fielded_cube(2) after the collapses below, and -v5_1 format 5.1 ones with the
+// finest level stored; the hidden test case "[.golden-writer]" made them once, each with the
+// writer of its version. Never regenerate a frozen file: add new ones instead.
 #include "format/archive.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
@@ -44,20 +45,23 @@ std::uint64_t fingerprint(const TetMesh& m) {
     return h;
 }
 
-std::string golden_path(Placement placement, int version) {
+std::string golden_path(Placement placement, int version, int minor = 0) {
     return test::data_path(std::string("golden/cube2-") + (placement == Placement::midpoint ? "midpoint" : "endpoint") +
-                           "-v" + std::to_string(version) + ".ptet.h5");
+                           "-v" + std::to_string(version) + (minor > 0 ? "_" + std::to_string(minor) : "") + ".ptet.h5");
 }
 
 // Every format's golden files hold the same meshes, with the same frozen fingerprints,
 // independent of today's code.
-void check_golden(Placement placement, int version) {
+void check_golden(Placement placement, int version, int minor = 0) {
     const TetMesh input = test::fielded_cube(2);
     const Progressive p = build_progressive(input, golden_sequence(input, placement));
-    const Archive archive = open_archive(golden_path(placement, version));
+    const Archive archive = open_archive(golden_path(placement, version, minor));
     const ArchiveSummary s = archive.summary();
     CHECK(s.version_major == version);
-    CHECK(s.version_minor == 0);
+    CHECK(s.version_minor == minor);
+    // Format 5.1's golden files store the finest level: it is read, not replayed.
+    CHECK(s.finest_checkpoint == (minor > 0));
+    if (minor > 0) CHECK(archive.route_to(archive.finest_level()).kind == LevelRoute::stored);
     if (version >= 2) CHECK(!s.checkpoint_levels.empty());  // checkpoint 2 is covered too
     REQUIRE(archive.levels() == p.finest_level() + 1);
     for (std::size_t level = 0; level <= p.finest_level(); ++level) {
@@ -94,6 +98,10 @@ TEST_CASE("golden archives of format 5.0 still decode to their meshes", "[archiv
     check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 5);
 }
 
+TEST_CASE("golden archives of format 5.1 still decode to their meshes", "[archive][golden]") {
+    check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 5, 1);
+}
+
 TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]") {
     for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
         const TetMesh input = test::fielded_cube(2);
@@ -104,6 +112,7 @@ TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]
         o.splits_per_chunk = 5;
         o.checkpoint_fractions = {0.5};
         o.preview_tets = 10;
-        write_archive(golden_path(placement, kArchiveFormatMajor), p, o);
+        o.finest_checkpoint = kArchiveFormatMinor > 0;
+        write_archive(golden_path(placement, kArchiveFormatMajor, kArchiveFormatMinor), p, o);
     }
 }
