@@ -33,6 +33,7 @@ public:
     }
     RangeDecoder& rc() { return rc_; }
     BitReader* raw() { return two_part_ ? &raw_ : nullptr; }
+    bool overran() const { return rc_.overran() || (two_part_ && raw_.overran()); }
     // Both parts hold what was decoded, exactly if the whole section was.
     bool consistent(bool whole) const {
         if (!rc_.consistent(whole)) return false;
@@ -71,6 +72,8 @@ public:
         if (!models_.column[model].decode(section_.rc(), z, section_.raw())) throw Error(what_ + ": residual longer than 64 bits");
         return zigzag(static_cast<std::int64_t>(static_cast<std::uint64_t>(unzigzag(z)) << shift_[model]));
     }
+    // Read past the end of its bytes: what follows is no residual (streams 2 to 5).
+    bool overran() const { return v2_ && !empty_ && section_.overran(); }
     // Streams 2 to 5: the section holds exactly what was decoded (stream 1 is checked on inflating).
     bool consistent(bool whole) const {
         if (!v2_ || empty_) return true;
@@ -271,11 +274,14 @@ std::vector<std::uint64_t> decode_vertex_residuals(const std::uint8_t* data, std
     const std::size_t used = stop > chunk.first_split ? static_cast<std::size_t>(stop - chunk.first_split) : 0;
     Residuals res(chunk.major, chunk.section[1], chunk.section_size[1], chunk.splits * rows_per_split, W, W * rows_per_split,
                   what + ": vertex values");
-    // Row r of a split (v's, then midpoint u's) takes models r W .. r W + W - 1.
-    std::vector<std::uint64_t> out(used * rows_per_split * W);
-    std::size_t at = 0;
+    // Row r of a split (v's, then midpoint u's) takes models r W .. r W + W - 1. The count is
+    // what the header claims: room grows with the residuals read, and reading stops where the
+    // bytes end.
+    std::vector<std::uint64_t> out;
+    out.reserve(std::min<std::size_t>(used, std::size_t(1) << 16) * rows_per_split * W);
     for (std::size_t j = 0; j < used; ++j) {
-        for (std::size_t m = 0; m < rows_per_split * W; ++m) out[at++] = res.next(m);
+        for (std::size_t m = 0; m < rows_per_split * W; ++m) out.push_back(res.next(m));
+        if (j % 4096 == 4095 && res.overran()) throw Error(what + ": vertex values: section ends early");
     }
     if (!res.consistent(used == chunk.splits)) throw Error(what + ": vertex values: section length does not match its content");
     return out;

@@ -38,9 +38,14 @@ struct ArchiveOptions {
     // Tets per checkpoint block, each decodable on its own (so on several threads).
     std::size_t checkpoint_block_tets = 4096;
     // The finest level as a checkpoint too, with the input tet order as a table: every level is
-    // then cut, never replayed, at about 3 bytes more per input tet (spec/FORMAT.md 4.12).
+    // then cut, never replayed, at 7 to 9 bytes more per input tet (spec/FORMAT.md 4.12).
     bool finest_checkpoint = false;
 };
+
+// The checkpoint fractions that go with ArchiveOptions::finest_checkpoint unless others are
+// asked for: a level cut from the finest level decodes the heads of every split, so a
+// checkpoint at about 30 % keeps that for the levels above it.
+inline std::vector<double> fast_levels_checkpoint_fractions() { return {0.1, 0.3}; }
 
 // Writes `progressive` to `path` through a temporary file renamed at the end. Throws
 // ptet::Error on I/O failure, std::logic_error if `progressive` is inconsistent.

@@ -114,8 +114,9 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
     archive.input_name = args.input;
     archive.preview_tets = args.preview_tets;
     archive.quantize_bits = args.quantize_bits;
-    if (!args.checkpoints.empty()) archive.checkpoint_fractions = args.checkpoints;
     archive.finest_checkpoint = args.fast_levels;
+    if (args.fast_levels) archive.checkpoint_fractions = fast_levels_checkpoint_fractions();
+    if (!args.checkpoints.empty()) archive.checkpoint_fractions = args.checkpoints;
     archive.splits_per_chunk = args.splits_per_chunk;
     std::string fields;
     for (const auto& f : options.fields) fields += (fields.empty() ? "" : ",") + f;
@@ -236,7 +237,8 @@ Subcommand add_simplify_command(CLI::App& app) {
         ->check(CLI::Range(0.0, 1.0));
     sub->add_flag("--fast-levels", args->fast_levels,
                   "archive output: store the finest level as a checkpoint too, with the input tet order, so "
-                  "that every level (the input included) is read without a replay; about 3 bytes more per input tet");
+                  "that every level (the input included) is read without a replay; checkpoints default to 0.1,0.3 "
+                  "with it; 7 to 9 bytes more per input tet");
     sub->add_option("--splits-per-chunk", args->splits_per_chunk,
                     "archive output: vertex splits per independently decodable chunk; checkpoints lie on chunk "
                     "boundaries (default 4096)")
