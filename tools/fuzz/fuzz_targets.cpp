@@ -83,6 +83,7 @@ struct Hierarchy {
     codec::ReplayState at_checkpoint;  // at the middle level: the state the checkpoint is decoded against
     std::vector<Tet> level0;
     Bytes checkpoint;
+    Bytes input_tet_table;  // the finest level's input tet ids
 };
 
 Hierarchy make_hierarchy(Placement placement) {
@@ -104,6 +105,7 @@ Hierarchy make_hierarchy(Placement placement) {
     (void)encoder.encode(h.at_checkpoint, h.p.splits() / 2);
     h.checkpoint = codec::encode_checkpoint(h.at_checkpoint.tets, h.at_checkpoint.vertex_count(),
                                             codec::origins_at(h.level0, h.at_checkpoint, h.p.base_vertices));
+    h.input_tet_table = codec::encode_input_tet_table(h.p.input_tet);
     return h;
 }
 
@@ -146,6 +148,10 @@ std::vector<Bytes> checkpoint_seeds() {
     return {with_selector(0, hierarchy(0).checkpoint), with_selector(1, hierarchy(1).checkpoint)};
 }
 
+std::vector<Bytes> input_tet_table_seeds() {
+    return {with_selector(0, hierarchy(0).input_tet_table), with_selector(1, hierarchy(1).input_tet_table)};
+}
+
 }  // namespace
 
 void read_tetgen(const std::uint8_t* data, std::size_t size) {
@@ -180,6 +186,11 @@ void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size) {
         codec::decode_chunk(data + 1, size - 1, h.layout, codec::whole_stream_expect(h.p), state, h.p.splits(), "fuzz chunk");
     } catch (const Error&) {
     }
+    // Its vertex residuals alone, as a cut decodes them on either thread.
+    try {
+        (void)codec::decode_vertex_residuals(data + 1, size - 1, h.layout, codec::whole_stream_expect(h.p), h.p.splits(), "fuzz chunk");
+    } catch (const Error&) {
+    }
 }
 
 void decode_checkpoint(const std::uint8_t* data, std::size_t size) {
@@ -193,6 +204,15 @@ void decode_checkpoint(const std::uint8_t* data, std::size_t size) {
     }
 }
 
+void decode_input_tet_table(const std::uint8_t* data, std::size_t size) {
+    if (size == 0) return;
+    const Hierarchy& h = hierarchy(data[0]);
+    try {
+        (void)codec::decode_input_tet_table(data + 1, size - 1, h.p.mesh.tets.size(), "fuzz input tet table");
+    } catch (const Error&) {
+    }
+}
+
 const std::vector<Target>& targets() {
     static const std::vector<Target> all = {
         {"tetgen", read_tetgen, tetgen_seeds},
@@ -200,6 +220,7 @@ const std::vector<Target>& targets() {
         {"vtu", read_vtu, vtu_seeds},
         {"vsplit_chunk", decode_vsplit_chunk, chunk_seeds},
         {"checkpoint", decode_checkpoint, checkpoint_seeds},
+        {"input_tet_table", decode_input_tet_table, input_tet_table_seeds},
     };
     return all;
 }

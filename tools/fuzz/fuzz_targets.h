@@ -21,7 +21,7 @@ struct Target {
     std::vector<Bytes> (*seeds)();                     // valid inputs to start from
 };
 
-// Every target: tetgen, off, vtu, vsplit_chunk, checkpoint.
+// Every target: tetgen, off, vtu, vsplit_chunk, checkpoint, input_tet_table.
 const std::vector<Target>& targets();
 const Target& target(const std::string& name);
 
@@ -30,10 +30,13 @@ constexpr const char* kTetgenSeparator = "\n#ptet-fuzz: ele\n";
 void read_tetgen(const std::uint8_t* data, std::size_t size);
 void read_off(const std::uint8_t* data, std::size_t size);
 void read_vtu(const std::uint8_t* data, std::size_t size);
-// A vsplit chunk decoded onto the base of a small hierarchy. The first byte picks the hierarchy
-// (even: endpoint placement, odd: midpoint with a cell field); the rest is the chunk.
+// A vsplit chunk decoded onto the base of a small hierarchy, and its vertex residuals alone. The
+// first byte picks the hierarchy (even: endpoint placement, odd: midpoint with a cell field);
+// the rest is the chunk.
 void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size);
-// A checkpoint-2 stream decoded against the same hierarchies (first byte as above).
+// A checkpoint stream decoded against the same hierarchies (first byte as above).
 void decode_checkpoint(const std::uint8_t* data, std::size_t size);
+// An input tet table (format 5.1) for the same hierarchies' finest level (first byte as above).
+void decode_input_tet_table(const std::uint8_t* data, std::size_t size);
 
 }  // namespace ptet::fuzz
