@@ -383,7 +383,8 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     std::optional<Residuals> vertex_res, cell_res;
     if (!given) {
         if (!vertex_residuals) {
-            vertex_res.emplace(major, section[1], section_size[1], splits * rows_per_split, W, W * rows_per_split, what + ": vertex values");
+            vertex_res.emplace(major, section[1], section_size[1], splits * rows_per_split, W, W * rows_per_split,
+                               what + ": vertex values");
         } else if (vertex_residuals->size() != used * rows_per_split * W) {
             bad("the vertex residuals decoded ahead do not fit the chunk");
         }
@@ -882,7 +883,9 @@ std::vector<TetId> decode_input_tet_table(const std::uint8_t* data, std::size_t 
     std::vector<char> seen(static_cast<std::size_t>(n), 0);
     for (std::size_t t = 0; t < ids.size(); ++t) {
         const std::uint32_t id = bits.bits(width);
-        if (id >= n || seen[id]) in.fail("tet " + std::to_string(t) + ": input id " + std::to_string(id) + " repeats or is out of range");
+        if (id >= n || seen[id]) {
+            in.fail("tet " + std::to_string(t) + ": input id " + std::to_string(id) + " repeats or is out of range");
+        }
         seen[id] = 1;
         ids[t] = static_cast<TetId>(id);
     }

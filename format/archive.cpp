@@ -427,8 +427,9 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         if (!finest.empty()) {
             cp.write("finest", finest, 0, h5::DatasetOptions{0, false, 0, false});
             cp.write("input_tets", input_tets, 0, h5::DatasetOptions{0, false, 0, false});
-            cp.write("finest_crc32", std::vector<std::int64_t>{static_cast<std::int64_t>(crc32_of(finest.data(), finest.size())),
-                                                               static_cast<std::int64_t>(crc32_of(input_tets.data(), input_tets.size()))});
+            const std::vector<std::int64_t> crc{static_cast<std::int64_t>(crc32_of(finest.data(), finest.size())),
+                                                static_cast<std::int64_t>(crc32_of(input_tets.data(), input_tets.size()))};
+            cp.write("finest_crc32", crc);
         }
     }
 

@@ -489,8 +489,9 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
 std::vector<std::uint8_t> Archive::Impl::checkpoint_bytes(std::size_t i) const {
     const h5::Group cp = top().open_group("checkpoints");
     const bool finest = i == finest_index;
+    const std::size_t listed = checkpoint_levels.size() - (finest_stored() ? 1 : 0);  // in /ptet/checkpoints/levels
     const auto crc = finest ? read_checked<std::int64_t>(cp, "finest_crc32", 2, 0, path)
-                            : read_checked<std::int64_t>(cp, "crc32", checkpoint_levels.size() - (finest_stored() ? 1 : 0), 0, path);
+                            : read_checked<std::int64_t>(cp, "crc32", listed, 0, path);
     const std::int64_t expected = crc[finest ? 0 : i];
     auto bytes = cp.open_dataset(finest ? "finest" : "tets_" + std::to_string(i)).read<std::uint8_t>();
     if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(expected) || expected < 0 || expected > 0xFFFFFFFFll) {
@@ -570,7 +571,8 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     const auto decode_residuals = [&] {
         for (std::size_t c = next_residuals.fetch_add(1); c < value_chunks; c = next_residuals.fetch_add(1)) {
             try {
-                residuals[c] = codec::decode_vertex_residuals(bytes[c].data(), bytes[c].size(), layout, expect(c), level, chunk_place(c));
+                residuals[c] =
+                    codec::decode_vertex_residuals(bytes[c].data(), bytes[c].size(), layout, expect(c), level, chunk_place(c));
             } catch (...) {
                 residual_error[c] = std::current_exception();
             }
@@ -639,8 +641,8 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     for (std::size_t c = 0; c < value_chunks; ++c) {
         while (!residuals_done[c].load(std::memory_order_acquire)) std::this_thread::yield();  // a chunk the other thread took
         if (residual_error[c]) std::rethrow_exception(residual_error[c]);
-        codec::decode_chunk(bytes[c].data(), bytes[c].size(), layout, expect(c), s, level, chunk_place(c), nullptr, nullptr, nullptr,
-                            &residuals[c]);
+        codec::decode_chunk(bytes[c].data(), bytes[c].size(), layout, expect(c), s, level, chunk_place(c), nullptr, nullptr,
+                            nullptr, &residuals[c]);
         std::vector<std::uint64_t>().swap(residuals[c]);
     }
     // Then this thread takes blocks of the checkpoint too.
@@ -914,8 +916,12 @@ VerifyReport Archive::verify(const TetMesh* original) const {
         if (replayed && m.finest_stored()) {
             attempt("input tet table equals the replay's input order", [&] {
                 const Progressive finest = m.finest_from_checkpoint();
-                if (finest.input_tet != p.input_tet) fail(m.path, "/ptet/checkpoints/input_tets", "differs from the replay's input order");
-                if (finest.input_vertex != p.input_vertex) fail(m.path, "/ptet/checkpoints/finest", "the cut's input vertex ids differ from the replay's");
+                if (finest.input_tet != p.input_tet) {
+                    fail(m.path, "/ptet/checkpoints/input_tets", "differs from the replay's input order");
+                }
+                if (finest.input_vertex != p.input_vertex) {
+                    fail(m.path, "/ptet/checkpoints/finest", "the cut's input vertex ids differ from the replay's");
+                }
             });
         }
     }
@@ -923,8 +929,8 @@ VerifyReport Archive::verify(const TetMesh* original) const {
         const h5::Group cp = m.top().open_group("checkpoints");
         const int present = int(cp.exists("finest")) + int(cp.exists("input_tets")) + int(cp.exists("finest_crc32"));
         if (present > 0 && present < 3) {
-            r.problems.push_back(m.path + ": /ptet/checkpoints: the finest checkpoint, input_tets and finest_crc32 go together; " +
-                                 std::to_string(3 - present) + " of them missing, so the finest level is replayed");
+            r.problems.push_back(m.path + ": /ptet/checkpoints: the finest checkpoint, input_tets and finest_crc32 go " +
+                                 "together; " + std::to_string(3 - present) + " of them missing, so the finest level is replayed");
         }
     }
     attempt("level index", [&] {

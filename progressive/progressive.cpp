@@ -357,11 +357,14 @@ TetMesh restore_input(const Progressive& p) {
     // input's places do not stall as the same number of random reads would.
     TetMesh out;
     out.points.resize(p.mesh.points.size());
-    for (std::size_t i = 0; i < p.mesh.points.size(); ++i) out.points[static_cast<std::size_t>(p.input_vertex[i])] = p.mesh.points[i];
+    for (std::size_t i = 0; i < p.mesh.points.size(); ++i) {
+        out.points[static_cast<std::size_t>(p.input_vertex[i])] = p.mesh.points[i];
+    }
     out.tets.resize(p.mesh.tets.size());
+    const auto& iv = p.input_vertex;
     for (std::size_t t = 0; t < p.mesh.tets.size(); ++t) {
         const Tet& x = p.mesh.tets[t];
-        out.tets[static_cast<std::size_t>(p.input_tet[t])] = {p.input_vertex[x[0]], p.input_vertex[x[1]], p.input_vertex[x[2]], p.input_vertex[x[3]]};
+        out.tets[static_cast<std::size_t>(p.input_tet[t])] = {iv[x[0]], iv[x[1]], iv[x[2]], iv[x[3]]};
     }
     out.point_fields = scatter_fields(p.mesh.point_fields, p.input_vertex);
     out.cell_fields = scatter_fields(p.mesh.cell_fields, p.input_tet);

@@ -56,8 +56,8 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
             << ", \"tets\": " << s.input_tets << "}, \"base\": {\"vertices\": " << s.base_vertices << ", \"tets\": " << s.base_tets
             << "}, \"levels\": " << s.levels << ", \"chunks\": " << s.chunks << ", \"checkpoint_levels\": [";
         for (std::size_t i = 0; i < s.checkpoint_levels.size(); ++i) out << (i ? ", " : "") << s.checkpoint_levels[i];
-        out << "], \"finest_checkpoint\": " << (s.finest_checkpoint ? "true" : "false") << ", \"preview\": {\"level\": " << s.preview_level << ", \"tets\": " << s.preview_tets
-            << "}, \"quantize_bits\": " << s.quantize_bits << ", \"fields\": [";
+        out << "], \"finest_checkpoint\": " << (s.finest_checkpoint ? "true" : "false") << ", \"preview\": {\"level\": "
+            << s.preview_level << ", \"tets\": " << s.preview_tets << "}, \"quantize_bits\": " << s.quantize_bits << ", \"fields\": [";
         for (std::size_t i = 0; i < s.fields.size(); ++i) {
             out << (i ? ", " : "") << "{\"name\": " << json_quoted(s.fields[i].name) << ", \"kind\": \""
                 << (s.fields[i].cell ? "cell" : "point") << "\", \"components\": " << s.fields[i].components << "}";
@@ -67,7 +67,8 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
             out << (i ? ", " : "") << json_quoted(s.parameters[i].first) << ": " << json_quoted(s.parameters[i].second);
         }
         out << "}, \"bytes\": {\"file\": " << s.file_bytes << ", \"base\": " << s.base_bytes << ", \"vsplits\": " << s.vsplit_bytes
-            << ", \"checkpoints\": " << s.checkpoint_bytes << ", \"finest_checkpoint\": " << s.finest_checkpoint_bytes << ", \"index\": " << s.index_bytes << ", \"preview\": " << s.preview_bytes
+            << ", \"checkpoints\": " << s.checkpoint_bytes << ", \"finest_checkpoint\": " << s.finest_checkpoint_bytes
+            << ", \"index\": " << s.index_bytes << ", \"preview\": " << s.preview_bytes
             << ", \"hdf5_metadata\": " << s.metadata_bytes << ", \"vsplit_sections\": {";
         for (std::size_t i = 0; i < rows; ++i) out << (i ? ", " : "") << "\"" << kSectionKeys[i] << "\": " << section(i);
         out << "}}, \"bits_per_split\": {\"connectivity\": " << fixed(connectivity_bits) << ", \"input_order\": " << fixed(order_bits)
@@ -112,8 +113,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         out << "    finest level and input tet order: " << s.finest_checkpoint_bytes << " ("
             << percent(s.finest_checkpoint_bytes, s.file_bytes) << ")\n";
     }
-    out
-        << "  level index  " << s.index_bytes << " (" << percent(s.index_bytes, s.file_bytes) << ")\n"
+    out << "  level index  " << s.index_bytes << " (" << percent(s.index_bytes, s.file_bytes) << ")\n"
         << "  preview      " << s.preview_bytes << " (" << percent(s.preview_bytes, s.file_bytes) << ")\n"
         << "  HDF5 metadata " << s.metadata_bytes << " (" << percent(s.metadata_bytes, s.file_bytes) << ")\n"
         << "connectivity: " << fixed(connectivity_bits) << " bits per split (heads + topology"
