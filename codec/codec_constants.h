@@ -41,10 +41,13 @@ constexpr int kCheckpoint3CornerCodes = 8;  // base tets' four corner positions,
 // The writer's default checkpoint 3 blocks (of tets that decode on their own, so on several threads).
 constexpr std::size_t kCheckpoint3BlockTets = 4096;
 
-// The input tet table (spec/FORMAT.md 4.12): every tet's input id, packed at a fixed width.
+// The input id tables (spec/FORMAT.md 4.12): every tet's or vertex's input id, packed at a
+// fixed width.
+enum class InputIdTable { tets, vertices };
 constexpr std::uint8_t kInputTetTableMagic[4] = {'P', 'T', 'I', 'T'};
-constexpr std::uint8_t kInputTetTableMajor = 1;
-constexpr std::uint8_t kInputTetTableMinor = 0;
+constexpr std::uint8_t kInputVertexTableMagic[4] = {'P', 'T', 'I', 'V'};
+constexpr std::uint8_t kInputIdTableMajor = 1;
+constexpr std::uint8_t kInputIdTableMinor = 0;
 
 // Sections of a chunk, in stream order. Each is a varint byte length and that many bytes.
 enum class Section : int {

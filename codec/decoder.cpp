@@ -860,18 +860,22 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
     return out;
 }
 
-std::vector<TetId> decode_input_tet_table(const std::uint8_t* data, std::size_t size, std::uint64_t tets,
-                                          const std::string& what) {
+std::vector<std::int32_t> decode_input_id_table(InputIdTable kind, const std::uint8_t* data, std::size_t size,
+                                                std::uint64_t count, const std::string& what) {
     ByteReader in(data, size, what);
-    for (const std::uint8_t m : kInputTetTableMagic) {
-        if (in.byte() != m) in.fail("expected an input tet table (\"PTIT\")");
+    const bool tets = kind == InputIdTable::tets;
+    const std::uint8_t* magic = tets ? kInputTetTableMagic : kInputVertexTableMagic;
+    for (int i = 0; i < 4; ++i) {
+        if (in.byte() != magic[i]) in.fail(tets ? "expected an input tet table (\"PTIT\")" : "expected an input vertex table (\"PTIV\")");
     }
     const std::uint8_t major = in.byte(), minor = in.byte();
-    if (major != kInputTetTableMajor) {
-        in.fail("input tet table version " + std::to_string(major) + "." + std::to_string(minor) + "; this reader reads 1.x");
+    if (major != kInputIdTableMajor) {
+        in.fail("input id table version " + std::to_string(major) + "." + std::to_string(minor) + "; this reader reads 1.x");
     }
     const std::uint64_t n = in.varint();
-    if (n != tets) in.fail("the table holds " + std::to_string(n) + " tets, the finest level " + std::to_string(tets));
+    if (n != count) {
+        in.fail("the table holds " + std::to_string(n) + (tets ? " tets" : " vertices") + ", the finest level " + std::to_string(count));
+    }
     const int width = bits_for(n);
     // Checked before anything is allocated for the ids: the bytes must hold them, exactly.
     const std::uint64_t bytes = (n * static_cast<std::uint64_t>(width) + 7) / 8;
@@ -879,15 +883,15 @@ std::vector<TetId> decode_input_tet_table(const std::uint8_t* data, std::size_t 
         in.fail("expected " + std::to_string(bytes) + " bytes of packed ids, found " + std::to_string(in.remaining()));
     }
     BitReader bits(in.take(bytes), static_cast<std::size_t>(bytes));
-    std::vector<TetId> ids(static_cast<std::size_t>(n));
+    std::vector<std::int32_t> ids(static_cast<std::size_t>(n));
     std::vector<char> seen(static_cast<std::size_t>(n), 0);
     for (std::size_t t = 0; t < ids.size(); ++t) {
         const std::uint32_t id = bits.bits(width);
         if (id >= n || seen[id]) {
-            in.fail("tet " + std::to_string(t) + ": input id " + std::to_string(id) + " repeats or is out of range");
+            in.fail((tets ? "tet " : "vertex ") + std::to_string(t) + ": input id " + std::to_string(id) + " repeats or is out of range");
         }
         seen[id] = 1;
-        ids[t] = static_cast<TetId>(id);
+        ids[t] = static_cast<std::int32_t>(id);
     }
     if (!bits.consumed_exactly()) in.fail("nonzero bits after the last id");
     return ids;

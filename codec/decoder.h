@@ -114,9 +114,9 @@ private:
 std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, std::uint64_t tets, VertexId vertices,
                                    const CheckpointOrigins& origins, const std::string& what, const CheckpointCut* cut = nullptr);
 
-// The inverse of encode_input_tet_table: exactly `tets` ids, a permutation of [0, tets), and
+// The inverse of encode_input_id_table: exactly `count` ids, a permutation of [0, count), and
 // nothing after them; throws ptet::Error naming `what` otherwise.
-std::vector<TetId> decode_input_tet_table(const std::uint8_t* data, std::size_t size, std::uint64_t tets,
-                                          const std::string& what);
+std::vector<std::int32_t> decode_input_id_table(InputIdTable kind, const std::uint8_t* data, std::size_t size,
+                                                std::uint64_t count, const std::string& what);
 
 }  // namespace ptet::codec

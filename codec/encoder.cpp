@@ -576,16 +576,17 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     return out;
 }
 
-std::vector<std::uint8_t> encode_input_tet_table(const std::vector<TetId>& input_tet) {
-    std::vector<std::uint8_t> out(std::begin(kInputTetTableMagic), std::end(kInputTetTableMagic));
-    out.push_back(kInputTetTableMajor);
-    out.push_back(kInputTetTableMinor);
-    put_varint(out, input_tet.size());
-    const int width = bits_for(input_tet.size());
+std::vector<std::uint8_t> encode_input_id_table(InputIdTable kind, const std::vector<std::int32_t>& ids) {
+    const std::uint8_t* magic = kind == InputIdTable::tets ? kInputTetTableMagic : kInputVertexTableMagic;
+    std::vector<std::uint8_t> out(magic, magic + 4);
+    out.push_back(kInputIdTableMajor);
+    out.push_back(kInputIdTableMinor);
+    put_varint(out, ids.size());
+    const int width = bits_for(ids.size());
     BitWriter bits;
-    for (const TetId t : input_tet) {
-        if (t < 0 || static_cast<std::size_t>(t) >= input_tet.size()) contract("an input tet id outside the tets");
-        bits.put(static_cast<std::uint64_t>(t), width);
+    for (const std::int32_t id : ids) {
+        if (id < 0 || static_cast<std::size_t>(id) >= ids.size()) contract("an input id outside the table");
+        bits.put(static_cast<std::uint64_t>(id), width);
     }
     const std::vector<std::uint8_t> packed = bits.finish();
     out.insert(out.end(), packed.begin(), packed.end());

@@ -58,8 +58,9 @@ ChunkExpect whole_stream_expect(const Progressive& progressive);
 std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices,
                                             const CheckpointOrigins& origins = {}, std::size_t block_tets = kCheckpoint3BlockTets);
 
-// The input tet table: input_tet[t] for every tet t of the finest level, packed at bits_for(T)
-// bits each, so that the finest level's input order needs no replay.
-std::vector<std::uint8_t> encode_input_tet_table(const std::vector<TetId>& input_tet);
+// An input id table: input_tet[t] for every tet t of the finest level (or input_vertex[x] for
+// every vertex x), packed at bits_for(count) bits each, so that the finest level's input order
+// needs no replay.
+std::vector<std::uint8_t> encode_input_id_table(InputIdTable kind, const std::vector<std::int32_t>& ids);
 
 }  // namespace ptet::codec

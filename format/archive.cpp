@@ -397,12 +397,13 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     if (state.tets != p.mesh.tets || state.input_vertex != p.input_vertex || state.input_tet != p.input_tet) {
         throw std::logic_error("write_archive: the encoder's replay does not reproduce the hierarchy");
     }
-    // The finest level (in the archive's order) and the input tet order, read without a replay.
-    std::vector<std::uint8_t> finest, input_tets;
+    // The finest level (in the archive's order) and the input's order, read without a replay.
+    std::vector<std::uint8_t> finest, input_tets, input_vertices;
     if (options.finest_checkpoint && p.splits() > 0) {
         const codec::CheckpointOrigins origins = codec::origins_at(level0, state, p.base_vertices);
         finest = codec::encode_checkpoint(state.tets, state.vertex_count(), origins, options.checkpoint_block_tets);
-        input_tets = codec::encode_input_tet_table(state.input_tet);
+        input_tets = codec::encode_input_id_table(codec::InputIdTable::tets, state.input_tet);
+        input_vertices = codec::encode_input_id_table(codec::InputIdTable::vertices, state.input_vertex);
     }
     {
         const h5::Group vs = top.create_group("vsplits");
@@ -427,8 +428,11 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         if (!finest.empty()) {
             cp.write("finest", finest, 0, h5::DatasetOptions{0, false, 0, false});
             cp.write("input_tets", input_tets, 0, h5::DatasetOptions{0, false, 0, false});
-            const std::vector<std::int64_t> crc{static_cast<std::int64_t>(crc32_of(finest.data(), finest.size())),
-                                                static_cast<std::int64_t>(crc32_of(input_tets.data(), input_tets.size()))};
+            cp.write("input_vertices", input_vertices, 0, h5::DatasetOptions{0, false, 0, false});
+            std::vector<std::int64_t> crc;
+            for (const auto* d : {&finest, &input_tets, &input_vertices}) {
+                crc.push_back(static_cast<std::int64_t>(crc32_of(d->data(), d->size())));
+            }
             cp.write("finest_crc32", crc);
         }
     }

@@ -37,7 +37,7 @@ struct ArchiveOptions {
     std::vector<double> checkpoint_fractions = {0.1};
     // Tets per checkpoint block, each decodable on its own (so on several threads).
     std::size_t checkpoint_block_tets = 4096;
-    // The finest level as a checkpoint too, with the input tet order as a table: every level is
+    // The finest level as a checkpoint too, with the input order as tables: every level is
     // then cut, never replayed, at 7 to 9 bytes more per input tet (spec/FORMAT.md 4.12).
     bool finest_checkpoint = false;
 };
@@ -71,7 +71,7 @@ struct ArchiveSummary {
     std::int64_t levels = 0, chunks = 0, preview_level = 0, preview_tets = 0;
     std::vector<std::int64_t> checkpoint_levels;  // the finest's last, if stored
     bool finest_checkpoint = false;
-    std::uint64_t finest_checkpoint_bytes = 0;    // it and the input tet table (in checkpoint_bytes)
+    std::uint64_t finest_checkpoint_bytes = 0;    // it and the input id tables (in checkpoint_bytes)
     int quantize_bits = 0;
     std::vector<double> error_bounds;  // per vertex column (x, y, z, point components), 0 if lossless
     struct FieldInfo {

@@ -79,7 +79,7 @@ struct Archive::Impl {
         return i == finest_index ? "/ptet/checkpoints/finest" : "/ptet/checkpoints/tets_" + std::to_string(i);
     }
     bool finest_stored() const { return finest_index < checkpoint_levels.size(); }
-    // The finest level from its checkpoint and the input tet table, in the archive's order with
+    // The finest level from its checkpoint and the input id tables, in the archive's order with
     // the input ids: what restore_input takes.
     Progressive finest_from_checkpoint() const;
     // The index of the checkpoint at level L, or checkpoint_levels.size() if there is none.
@@ -96,6 +96,9 @@ struct Archive::Impl {
 namespace {
 
 std::vector<std::int64_t> widen(const std::vector<std::int32_t>& v) { return {v.begin(), v.end()}; }
+
+// /ptet/checkpoints/finest_crc32: of finest, input_tets and input_vertices.
+constexpr std::uint64_t kFinestDatasets = 3;
 
 // Input ids must be a permutation, or restoring the input order would be wrong.
 template <class Id>
@@ -260,9 +263,9 @@ Archive Archive::open(const std::string& path) {
             m.bad("/ptet/checkpoints/levels", "checkpoint level " + std::to_string(L) + " is not a chunk boundary in order");
         }
     }
-    // Format 5.1: the finest level as a checkpoint, with the input tet table. Without all three
+    // Format 5.1: the finest level as a checkpoint, with the input id tables. Without all four
     // datasets it is not used (verify says so), and the finest level is replayed.
-    if (m.splits > 0 && cp.exists("finest") && cp.exists("input_tets") && cp.exists("finest_crc32")) {
+    if (m.splits > 0 && cp.exists("finest") && cp.exists("input_tets") && cp.exists("input_vertices") && cp.exists("finest_crc32")) {
         m.finest_index = m.checkpoint_levels.size();
         m.checkpoint_levels.push_back(m.splits);
     }
@@ -490,7 +493,7 @@ std::vector<std::uint8_t> Archive::Impl::checkpoint_bytes(std::size_t i) const {
     const h5::Group cp = top().open_group("checkpoints");
     const bool finest = i == finest_index;
     const std::size_t listed = checkpoint_levels.size() - (finest_stored() ? 1 : 0);  // in /ptet/checkpoints/levels
-    const auto crc = finest ? read_checked<std::int64_t>(cp, "finest_crc32", 2, 0, path)
+    const auto crc = finest ? read_checked<std::int64_t>(cp, "finest_crc32", kFinestDatasets, 0, path)
                             : read_checked<std::int64_t>(cp, "crc32", listed, 0, path);
     const std::int64_t expected = crc[finest ? 0 : i];
     auto bytes = cp.open_dataset(finest ? "finest" : "tets_" + std::to_string(i)).read<std::uint8_t>();
@@ -507,18 +510,22 @@ std::int64_t Archive::Impl::checkpoint_tet_count(std::size_t i) const {
 
 Progressive Archive::Impl::finest_from_checkpoint() const {
     const auto K = static_cast<std::size_t>(splits);
-    ReplayState s = cut_state(K, finest_index, true, K);
+    // The input vertex ids come from their table, not from section 5's ranks.
+    ReplayState s = cut_state(K, finest_index, false, K);
     const h5::Group cp = top().open_group("checkpoints");
-    const auto crc = read_checked<std::int64_t>(cp, "finest_crc32", 2, 0, path);
-    const auto table = cp.open_dataset("input_tets").read<std::uint8_t>();
-    if (crc32_of(table.data(), table.size()) != static_cast<std::uint32_t>(crc[1]) || crc[1] < 0 || crc[1] > 0xFFFFFFFFll) {
-        fail(path, "/ptet/checkpoints/input_tets", "CRC32 mismatch: the input tet table is damaged");
-    }
+    const auto crc = read_checked<std::int64_t>(cp, "finest_crc32", kFinestDatasets, 0, path);
+    const auto table = [&](const char* name, codec::InputIdTable kind, std::int64_t expected_crc, std::int64_t count) {
+        const auto bytes = cp.open_dataset(name).read<std::uint8_t>();
+        const std::string place = std::string("/ptet/checkpoints/") + name;
+        if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(expected_crc) || expected_crc < 0 ||
+            expected_crc > 0xFFFFFFFFll) {
+            fail(path, place, "CRC32 mismatch: the table is damaged");
+        }
+        return codec::decode_input_id_table(kind, bytes.data(), bytes.size(), static_cast<std::uint64_t>(count), path + ": " + place);
+    };
     Progressive p;
-    p.input_tet = codec::decode_input_tet_table(table.data(), table.size(), static_cast<std::uint64_t>(input_tets),
-                                                path + ": /ptet/checkpoints/input_tets");
-    check_permutation(s.input_vertex, path, "input vertex order");
-    p.input_vertex = std::move(s.input_vertex);
+    p.input_tet = table("input_tets", codec::InputIdTable::tets, crc[1], input_tets);
+    p.input_vertex = table("input_vertices", codec::InputIdTable::vertices, crc[2], input_vertices);
     p.mesh = take_mesh_from_state(s, point_fields, cell_fields);
     p.base_vertices = static_cast<VertexId>(base_vertices);
     return p;
@@ -914,23 +921,24 @@ VerifyReport Archive::verify(const TetMesh* original) const {
                                 (m.finest_stored() ? " (the finest level's among them)" : ""));
         }
         if (replayed && m.finest_stored()) {
-            attempt("input tet table equals the replay's input order", [&] {
+            attempt("input id tables equal the replay's input order", [&] {
                 const Progressive finest = m.finest_from_checkpoint();
                 if (finest.input_tet != p.input_tet) {
                     fail(m.path, "/ptet/checkpoints/input_tets", "differs from the replay's input order");
                 }
                 if (finest.input_vertex != p.input_vertex) {
-                    fail(m.path, "/ptet/checkpoints/finest", "the cut's input vertex ids differ from the replay's");
+                    fail(m.path, "/ptet/checkpoints/input_vertices", "differs from the replay's input vertex order");
                 }
             });
         }
     }
     {
         const h5::Group cp = m.top().open_group("checkpoints");
-        const int present = int(cp.exists("finest")) + int(cp.exists("input_tets")) + int(cp.exists("finest_crc32"));
-        if (present > 0 && present < 3) {
-            r.problems.push_back(m.path + ": /ptet/checkpoints: the finest checkpoint, input_tets and finest_crc32 go " +
-                                 "together; " + std::to_string(3 - present) + " of them missing, so the finest level is replayed");
+        int present = 0;
+        for (const char* name : {"finest", "input_tets", "input_vertices", "finest_crc32"}) present += cp.exists(name) ? 1 : 0;
+        if (present > 0 && present < 4) {
+            r.problems.push_back(m.path + ": /ptet/checkpoints: finest, input_tets, input_vertices and finest_crc32 go " +
+                                 "together; " + std::to_string(4 - present) + " of them missing, so the finest level is replayed");
         }
     }
     attempt("level index", [&] {
@@ -1033,7 +1041,7 @@ ArchiveSummary Archive::summary() const {
     s.checkpoint_bytes = group_bytes(top.open_group("checkpoints"));
     if (s.finest_checkpoint) {
         const h5::Group cp = top.open_group("checkpoints");
-        s.finest_checkpoint_bytes = cp.open_dataset("finest").storage_size() + cp.open_dataset("input_tets").storage_size();
+        for (const char* name : {"finest", "input_tets", "input_vertices"}) s.finest_checkpoint_bytes += cp.open_dataset(name).storage_size();
     }
     s.index_bytes = group_bytes(top.open_group("levels")) + top.open_group("vsplits").open_dataset("chunks").storage_size();
     const h5::Group vtk = m.file.root().open_group("VTKHDF");

@@ -83,7 +83,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         << "checkpoints at levels:";
     if (s.checkpoint_levels.empty()) out << " none";
     for (auto l : s.checkpoint_levels) out << " " << l;
-    if (s.finest_checkpoint) out << " (the finest, with the input tet order: every level is cut, none replayed)";
+    if (s.finest_checkpoint) out << " (the finest, with the input order: every level is cut, none replayed)";
     out << "\npreview (/VTKHDF): level " << s.preview_level << ", " << s.preview_tets << " tets\n";
     if (s.quantize_bits > 0) {
         out << "values: quantized to " << s.quantize_bits << " bits; coordinate error bound " << s.error_bounds[0] << ", "
@@ -110,7 +110,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     }
     out << "  checkpoints  " << s.checkpoint_bytes << " (" << percent(s.checkpoint_bytes, s.file_bytes) << ")\n";
     if (s.finest_checkpoint) {
-        out << "    finest level and input tet order: " << s.finest_checkpoint_bytes << " ("
+        out << "    finest level and input order: " << s.finest_checkpoint_bytes << " ("
             << percent(s.finest_checkpoint_bytes, s.file_bytes) << ")\n";
     }
     out << "  level index  " << s.index_bytes << " (" << percent(s.index_bytes, s.file_bytes) << ")\n"

@@ -236,7 +236,7 @@ Subcommand add_simplify_command(CLI::App& app) {
         ->delimiter(',')
         ->check(CLI::Range(0.0, 1.0));
     sub->add_flag("--fast-levels", args->fast_levels,
-                  "archive output: store the finest level as a checkpoint too, with the input tet order, so "
+                  "archive output: store the finest level as a checkpoint too, with the input order, so "
                   "that every level (the input included) is read without a replay; checkpoints default to 0.1,0.3 "
                   "with it; 7 to 9 bytes more per input tet");
     sub->add_option("--splits-per-chunk", args->splits_per_chunk,

@@ -165,7 +165,7 @@ TEST_CASE("with the finest level stored, every level is cut and the input comes 
     INFO(report.problems.size() << " problems, first: " << (report.ok() ? "" : report.problems[0]));
     CHECK(report.ok());
     CHECK(std::any_of(report.checked.begin(), report.checked.end(),
-                      [](const std::string& c) { return c.find("input tet table") != std::string::npos; }));
+                      [](const std::string& c) { return c.find("input id tables") != std::string::npos; }));
 }
 
 TEST_CASE("a progressive mesh without splits or fields is an archive too", "[archive]") {

@@ -140,13 +140,13 @@ TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against
     r = test::run_ptet({"simplify", input, "-o", dir.file("fast.ptet.h5"), "--ratio", "0.1", "--quiet", "--fast-levels"});
     REQUIRE(r.exit_code == 0);
     r = test::run_ptet({"info", dir.file("fast.ptet.h5")});
-    CHECK(r.out.find("(the finest, with the input tet order") != std::string::npos);
-    CHECK(r.out.find("finest level and input tet order: ") != std::string::npos);
+    CHECK(r.out.find("(the finest, with the input order") != std::string::npos);
+    CHECK(r.out.find("finest level and input order: ") != std::string::npos);
     CHECK(test::run_ptet({"info", dir.file("fast.ptet.h5"), "--json"}).out.find("\"finest_checkpoint\": true") != std::string::npos);
     r = test::run_ptet({"verify", dir.file("fast.ptet.h5"), "--against", input});
     INFO(r.out << r.err);
     CHECK(r.exit_code == 0);
-    CHECK(r.out.find("input tet table") != std::string::npos);
+    CHECK(r.out.find("input id tables") != std::string::npos);
     CHECK(test::run_ptet({"extract", dir.file("fast.ptet.h5"), "-o", dir.file("fast.vtu"), "--ratio", "1"}).exit_code == 0);
     CHECK(first_difference(read_mesh(dir.file("fast.vtu")), read_mesh(input)) == "");
     CHECK(test::run_ptet({"simplify", input, "-o", dir.file("bad.ptet.h5"), "--checkpoints", "2"}).exit_code == 2);

@@ -306,7 +306,7 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
     }
 }
 
-TEST_CASE("a damaged or missing finest checkpoint or input tet table: the finest level is replayed", "[archive][damage]") {
+TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest level is replayed", "[archive][damage]") {
     const Progressive p = test::random_progressive(3, 40, 37);
     const TetMesh input = restore_input(p);
     test::ScratchDir dir("damage");
@@ -352,12 +352,14 @@ TEST_CASE("a damaged or missing finest checkpoint or input tet table: the finest
         CHECK(!r.ok());
         CHECK_THAT(problems(r), Catch::Contains("/ptet/checkpoints/finest"));
     }
-    SECTION("a flipped byte in the input tet table") {
-        const Archive a = open_archive(modify("table.ptet.h5", flip("/ptet/checkpoints/input_tets")));
+    SECTION("a flipped byte in an input id table") {
+        const std::string name = GENERATE(std::string("input_tets"), std::string("input_vertices"));
+        const std::string dataset = "/ptet/checkpoints/" + name;
+        const Archive a = open_archive(modify("table.ptet.h5", flip(dataset.c_str())));
         CHECK(identical(a.extract(a.finest_level()), input));
         const VerifyReport r = a.verify();
         CHECK(!r.ok());
-        CHECK_THAT(problems(r), Catch::Contains("input_tets"));
+        CHECK_THAT(problems(r), Catch::Contains(name));
     }
     SECTION("the input tet table is gone") {
         const Archive a = open_archive(
@@ -371,27 +373,32 @@ TEST_CASE("a damaged or missing finest checkpoint or input tet table: the finest
     }
 }
 
-TEST_CASE("the input tet table: every truncation and a repeated id are refused", "[archive][damage]") {
-    std::vector<TetId> ids(300);
-    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<TetId>((i * 7) % ids.size());
-    const std::vector<std::uint8_t> table = codec::encode_input_tet_table(ids);
-    CHECK(codec::decode_input_tet_table(table.data(), table.size(), ids.size(), "table") == ids);
+TEST_CASE("the input id tables: every truncation, a repeated id and the other kind are refused", "[archive][damage]") {
+    using codec::InputIdTable;
+    const InputIdTable kind = GENERATE(InputIdTable::tets, InputIdTable::vertices);
+    const InputIdTable other = kind == InputIdTable::tets ? InputIdTable::vertices : InputIdTable::tets;
+    std::vector<std::int32_t> ids(300);
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int32_t>((i * 7) % ids.size());
+    const std::vector<std::uint8_t> table = codec::encode_input_id_table(kind, ids);
+    CHECK(codec::decode_input_id_table(kind, table.data(), table.size(), ids.size(), "table") == ids);
+    CHECK_THROWS_WITH(codec::decode_input_id_table(other, table.data(), table.size(), ids.size(), "table"), Catch::Contains("expected"));
     for (std::size_t n = 0; n < table.size(); ++n) {
         INFO("truncated to " << n << " bytes");
-        CHECK_THROWS_AS(codec::decode_input_tet_table(table.data(), n, ids.size(), "table"), Error);
+        CHECK_THROWS_AS(codec::decode_input_id_table(kind, table.data(), n, ids.size(), "table"), Error);
     }
     std::vector<std::uint8_t> longer = table;
     longer.push_back(0);
-    CHECK_THROWS_WITH(codec::decode_input_tet_table(longer.data(), longer.size(), ids.size(), "table"), Catch::Contains("bytes"));
-    CHECK_THROWS_WITH(codec::decode_input_tet_table(table.data(), table.size(), ids.size() + 1, "table"), Catch::Contains("holds 300"));
-    std::vector<TetId> repeated = ids;
+    CHECK_THROWS_WITH(codec::decode_input_id_table(kind, longer.data(), longer.size(), ids.size(), "table"), Catch::Contains("bytes"));
+    CHECK_THROWS_WITH(codec::decode_input_id_table(kind, table.data(), table.size(), ids.size() + 1, "table"),
+                      Catch::Contains("holds 300"));
+    std::vector<std::int32_t> repeated = ids;
     repeated[5] = repeated[4];
-    const std::vector<std::uint8_t> bad = codec::encode_input_tet_table(repeated);
-    CHECK_THROWS_WITH(codec::decode_input_tet_table(bad.data(), bad.size(), ids.size(), "table"), Catch::Contains("repeats"));
-    // A table that claims a billion tets is refused by its count, before anything is allocated.
+    const std::vector<std::uint8_t> bad = codec::encode_input_id_table(kind, repeated);
+    CHECK_THROWS_WITH(codec::decode_input_id_table(kind, bad.data(), bad.size(), ids.size(), "table"), Catch::Contains("repeats"));
+    // A table that claims a billion ids is refused by its count, before anything is allocated.
     std::vector<std::uint8_t> huge(table.begin(), table.begin() + 6);
     codec::put_varint(huge, 1000000000);
-    CHECK_THROWS_WITH(codec::decode_input_tet_table(huge.data(), huge.size(), 1000000000, "table"), Catch::Contains("bytes"));
+    CHECK_THROWS_WITH(codec::decode_input_id_table(kind, huge.data(), huge.size(), 1000000000, "table"), Catch::Contains("bytes"));
 }
 
 TEST_CASE("every truncation of a checkpoint stream is refused, flips never crash", "[archive][damage]") {

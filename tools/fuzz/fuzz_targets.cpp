@@ -83,7 +83,7 @@ struct Hierarchy {
     codec::ReplayState at_checkpoint;  // at the middle level: the state the checkpoint is decoded against
     std::vector<Tet> level0;
     Bytes checkpoint;
-    Bytes input_tet_table;  // the finest level's input tet ids
+    Bytes input_tet_table, input_vertex_table;  // the finest level's input ids
 };
 
 Hierarchy make_hierarchy(Placement placement) {
@@ -105,7 +105,8 @@ Hierarchy make_hierarchy(Placement placement) {
     (void)encoder.encode(h.at_checkpoint, h.p.splits() / 2);
     h.checkpoint = codec::encode_checkpoint(h.at_checkpoint.tets, h.at_checkpoint.vertex_count(),
                                             codec::origins_at(h.level0, h.at_checkpoint, h.p.base_vertices));
-    h.input_tet_table = codec::encode_input_tet_table(h.p.input_tet);
+    h.input_tet_table = codec::encode_input_id_table(codec::InputIdTable::tets, h.p.input_tet);
+    h.input_vertex_table = codec::encode_input_id_table(codec::InputIdTable::vertices, h.p.input_vertex);
     return h;
 }
 
@@ -148,8 +149,9 @@ std::vector<Bytes> checkpoint_seeds() {
     return {with_selector(0, hierarchy(0).checkpoint), with_selector(1, hierarchy(1).checkpoint)};
 }
 
-std::vector<Bytes> input_tet_table_seeds() {
-    return {with_selector(0, hierarchy(0).input_tet_table), with_selector(1, hierarchy(1).input_tet_table)};
+std::vector<Bytes> input_id_table_seeds() {
+    return {with_selector(0, hierarchy(0).input_tet_table), with_selector(1, hierarchy(1).input_tet_table),
+            with_selector(2, hierarchy(2).input_vertex_table), with_selector(3, hierarchy(3).input_vertex_table)};
 }
 
 }  // namespace
@@ -204,11 +206,13 @@ void decode_checkpoint(const std::uint8_t* data, std::size_t size) {
     }
 }
 
-void decode_input_tet_table(const std::uint8_t* data, std::size_t size) {
+void decode_input_id_table(const std::uint8_t* data, std::size_t size) {
     if (size == 0) return;
     const Hierarchy& h = hierarchy(data[0]);
+    const bool tets = (data[0] & 2) == 0;
     try {
-        (void)codec::decode_input_tet_table(data + 1, size - 1, h.p.mesh.tets.size(), "fuzz input tet table");
+        (void)codec::decode_input_id_table(tets ? codec::InputIdTable::tets : codec::InputIdTable::vertices, data + 1, size - 1,
+                                           tets ? h.p.mesh.tets.size() : h.p.mesh.points.size(), "fuzz input id table");
     } catch (const Error&) {
     }
 }
@@ -220,7 +224,7 @@ const std::vector<Target>& targets() {
         {"vtu", read_vtu, vtu_seeds},
         {"vsplit_chunk", decode_vsplit_chunk, chunk_seeds},
         {"checkpoint", decode_checkpoint, checkpoint_seeds},
-        {"input_tet_table", decode_input_tet_table, input_tet_table_seeds},
+        {"input_id_table", decode_input_id_table, input_id_table_seeds},
     };
     return all;
 }

@@ -21,7 +21,7 @@ struct Target {
     std::vector<Bytes> (*seeds)();                     // valid inputs to start from
 };
 
-// Every target: tetgen, off, vtu, vsplit_chunk, checkpoint, input_tet_table.
+// Every target: tetgen, off, vtu, vsplit_chunk, checkpoint, input_id_table.
 const std::vector<Target>& targets();
 const Target& target(const std::string& name);
 
@@ -36,7 +36,8 @@ void read_vtu(const std::uint8_t* data, std::size_t size);
 void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size);
 // A checkpoint stream decoded against the same hierarchies (first byte as above).
 void decode_checkpoint(const std::uint8_t* data, std::size_t size);
-// An input tet table (format 5.1) for the same hierarchies' finest level (first byte as above).
-void decode_input_tet_table(const std::uint8_t* data, std::size_t size);
+// An input id table (format 5.1) for the same hierarchies' finest level (first byte as above;
+// its bit 1 clear: the tet table, set: the vertex table).
+void decode_input_id_table(const std::uint8_t* data, std::size_t size);
 
 }  // namespace ptet::fuzz
