@@ -38,7 +38,7 @@ struct ArchiveOptions {
     // Tets per checkpoint block, each decodable on its own (so on several threads).
     std::size_t checkpoint_block_tets = 4096;
     // The finest level as a checkpoint too, with the input order as tables: every level is
-    // then cut, never replayed, at 7 to 9 bytes more per input tet (spec/FORMAT.md 4.12).
+    // then cut, never replayed, at 8 to 9 bytes more per input tet (spec/FORMAT.md 4.12).
     bool finest_checkpoint = false;
 };
 
