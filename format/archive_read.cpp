@@ -265,7 +265,8 @@ Archive Archive::open(const std::string& path) {
     }
     // Format 5.1: the finest level as a checkpoint, with the input id tables. Without all four
     // datasets it is not used (verify says so), and the finest level is replayed.
-    if (m.splits > 0 && cp.exists("finest") && cp.exists("input_tets") && cp.exists("input_vertices") && cp.exists("finest_crc32")) {
+    if (m.splits > 0 && cp.exists("finest") && cp.exists("input_tets") && cp.exists("input_vertices") &&
+        cp.exists("finest_crc32")) {
         m.finest_index = m.checkpoint_levels.size();
         m.checkpoint_levels.push_back(m.splits);
     }
@@ -521,7 +522,8 @@ Progressive Archive::Impl::finest_from_checkpoint() const {
             expected_crc > 0xFFFFFFFFll) {
             fail(path, place, "CRC32 mismatch: the table is damaged");
         }
-        return codec::decode_input_id_table(kind, bytes.data(), bytes.size(), static_cast<std::uint64_t>(count), path + ": " + place);
+        return codec::decode_input_id_table(kind, bytes.data(), bytes.size(), static_cast<std::uint64_t>(count),
+                                            path + ": " + place);
     };
     Progressive p;
     p.input_tet = table("input_tets", codec::InputIdTable::tets, crc[1], input_tets);
@@ -1041,7 +1043,9 @@ ArchiveSummary Archive::summary() const {
     s.checkpoint_bytes = group_bytes(top.open_group("checkpoints"));
     if (s.finest_checkpoint) {
         const h5::Group cp = top.open_group("checkpoints");
-        for (const char* name : {"finest", "input_tets", "input_vertices"}) s.finest_checkpoint_bytes += cp.open_dataset(name).storage_size();
+        for (const char* name : {"finest", "input_tets", "input_vertices"}) {
+            s.finest_checkpoint_bytes += cp.open_dataset(name).storage_size();
+        }
     }
     s.index_bytes = group_bytes(top.open_group("levels")) + top.open_group("vsplits").open_dataset("chunks").storage_size();
     const h5::Group vtk = m.file.root().open_group("VTKHDF");

@@ -46,6 +46,17 @@ Outcome read_back(const std::string& path, const Progressive& p, std::string& me
 
 std::size_t find_bytes(const std::string& haystack, const std::string& needle) { return haystack.find(needle); }
 
+// A copy of the archive at `path`, written to `copy` and changed through HDF5 by f(file).
+template <class F>
+std::string modified_copy(const std::string& path, const std::string& copy, const F& f) {
+    test::write_text(copy, test::read_text(path));
+    const hid_t file = H5Fopen(copy.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    f(file);
+    H5Fclose(file);
+    return copy;
+}
+
 }  // namespace
 
 TEST_CASE("every truncation of a vsplit chunk is refused by the decoder", "[archive][damage]") {
@@ -185,15 +196,7 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
     write_archive(path, p, o);
     const Archive intact = open_archive(path);
     REQUIRE(intact.summary().checkpoint_levels.size() == 1);
-    const auto modify = [&](const std::string& name, const auto& f) {
-        const std::string copy = dir.file(name);
-        test::write_text(copy, test::read_text(path));
-        const hid_t file = H5Fopen(copy.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-        REQUIRE(file >= 0);
-        f(file);
-        H5Fclose(file);
-        return copy;
-    };
+    const auto modify = [&](const std::string& name, const auto& f) { return modified_copy(path, dir.file(name), f); };
     SECTION("the last chunk's bytes are gone") {
         const std::string copy = modify("short.ptet.h5", [](hid_t file) {
             const hid_t d = H5Dopen2(file, "/ptet/vsplits/bytes", H5P_DEFAULT);
@@ -316,15 +319,7 @@ TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest 
     o.finest_checkpoint = true;
     write_archive(path, p, o);
     REQUIRE(open_archive(path).summary().finest_checkpoint);
-    const auto modify = [&](const std::string& name, const auto& f) {
-        const std::string copy = dir.file(name);
-        test::write_text(copy, test::read_text(path));
-        const hid_t file = H5Fopen(copy.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-        REQUIRE(file >= 0);
-        f(file);
-        H5Fclose(file);
-        return copy;
-    };
+    const auto modify = [&](const std::string& name, const auto& f) { return modified_copy(path, dir.file(name), f); };
     const auto flip = [](const char* name) {
         return [name](hid_t file) {
             const hid_t d = H5Dopen2(file, name, H5P_DEFAULT);
