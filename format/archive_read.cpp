@@ -25,6 +25,9 @@ using codec::ReplayState;
 
 struct Archive::Impl {
     h5::File file;
+    // Opened once: every read goes through them (HDF5 opens cost microseconds each).
+    std::optional<h5::Group> top_group;       // /ptet
+    std::optional<h5::Dataset> vsplit_bytes;  // /ptet/vsplits/bytes
     std::string path;
     int major = 0, minor = 0;
     std::int64_t input_vertices = 0, input_tets = 0, base_vertices = 0, base_tets = 0, splits = 0;
@@ -32,7 +35,8 @@ struct Archive::Impl {
     int quantize_bits = 0;
     codec::StreamLayout layout;
     std::vector<FieldShape> point_fields, cell_fields;
-    std::vector<double> vertex_bounds;
+    mutable std::vector<double> vertex_bounds;  // read on first use (summary, verify)
+    const std::vector<double>& load_vertex_bounds() const;
     std::vector<std::int64_t> chunks;  // the chunk table, kChunkColumns per row
     std::vector<std::int64_t> checkpoint_levels;  // the finest level last if it is stored (format 5.1)
     std::size_t finest_index = static_cast<std::size_t>(-1);  // its index there, if so
@@ -44,7 +48,7 @@ struct Archive::Impl {
 
     explicit Impl(h5::File f) : file(std::move(f)) {}
 
-    h5::Group top() const { return file.root().open_group("ptet"); }
+    const h5::Group& top() const { return *top_group; }
     [[noreturn]] void bad(const std::string& place, const std::string& what) const { fail(path, place, what); }
     std::size_t chunk_count() const { return chunks.size() / kChunkColumns; }
     std::int64_t chunk(std::size_t c, ChunkColumn col) const { return chunks[c * kChunkColumns + col]; }
@@ -135,6 +139,13 @@ std::int64_t scalar_int(const h5::Group& g, const std::string& name) {
 
 }  // namespace
 
+const std::vector<double>& Archive::Impl::load_vertex_bounds() const {
+    if (vertex_bounds.empty()) {
+        vertex_bounds = read_checked<double>(top().open_group("columns"), "vertex_error_bound", layout.vertex_columns.size(), 0, path);
+    }
+    return vertex_bounds;
+}
+
 Archive::Archive() = default;
 Archive::Archive(Archive&&) noexcept = default;
 Archive::~Archive() = default;
@@ -154,7 +165,8 @@ Archive Archive::open(const std::string& path) {
     m.path = path;
     const h5::Group root = m.file.root();
     if (!root.exists("ptet")) m.bad("/ptet", "expected a ptet archive (group /ptet), found none");
-    const h5::Group top = root.open_group("ptet");
+    m.top_group.emplace(root.open_group("ptet"));
+    const h5::Group& top = *m.top_group;
     const auto version = top.attribute<std::int32_t>("format_version");
     if (version.size() != 2) m.bad("/ptet@format_version", "expected two integers (major, minor)");
     m.major = version[0];
@@ -206,12 +218,17 @@ Archive Archive::open(const std::string& path) {
     for (const auto& f : m.point_fields) W += static_cast<std::size_t>(f.components);
     for (const auto& f : m.cell_fields) Wc += static_cast<std::size_t>(f.components);
     const h5::Group cols = top.open_group("columns");
-    const auto read_columns = [&](const std::string& prefix, std::size_t width, std::vector<codec::ColumnCoding>& out,
-                                  std::vector<double>* bounds) {
+    // Only what decoding needs: no column, nothing to read; lossless columns, their codings
+    // alone (origin and step are a quantized column's; the error bounds are read on first use).
+    const auto read_columns = [&](const std::string& prefix, std::size_t width, std::vector<codec::ColumnCoding>& out) {
+        if (width == 0) return;
         const auto coding = read_checked<std::uint8_t>(cols, prefix + "_coding", width, 0, path);
-        const auto origin = read_checked<double>(cols, prefix + "_origin", width, 0, path);
-        const auto step = read_checked<double>(cols, prefix + "_step", width, 0, path);
-        const auto bound = read_checked<double>(cols, prefix + "_error_bound", width, 0, path);
+        const bool quantized = std::any_of(coding.begin(), coding.end(), [](std::uint8_t c) { return c != 0; });
+        std::vector<double> origin(width, 0.0), step(width, 0.0);
+        if (quantized) {
+            origin = read_checked<double>(cols, prefix + "_origin", width, 0, path);
+            step = read_checked<double>(cols, prefix + "_step", width, 0, path);
+        }
         for (std::size_t c = 0; c < width; ++c) {
             codec::ColumnCoding col;
             if (coding[c] == static_cast<std::uint8_t>(codec::ValueCoding::quantized)) {
@@ -226,17 +243,17 @@ Archive Archive::open(const std::string& path) {
             }
             out.push_back(col);
         }
-        if (bounds) *bounds = bound;
     };
-    read_columns("vertex", W, m.layout.vertex_columns, &m.vertex_bounds);
-    read_columns("cell", Wc, m.layout.cell_columns, nullptr);
+    read_columns("vertex", W, m.layout.vertex_columns);
+    read_columns("cell", Wc, m.layout.cell_columns);
 
     // The chunk table must tile the splits, the re-created tets and the byte stream.
     const h5::Group vs = top.open_group("vsplits");
     const auto S = static_cast<std::uint64_t>(m.splits_per_chunk);
     const std::uint64_t nchunks = (static_cast<std::uint64_t>(m.splits) + S - 1) / S;
     m.chunks = read_checked<std::int64_t>(vs, "chunks", nchunks, kChunkColumns, path);
-    const auto stream_shape = vs.open_dataset("bytes").shape();
+    m.vsplit_bytes.emplace(vs.open_dataset("bytes"));
+    const auto stream_shape = m.vsplit_bytes->shape();
     if (stream_shape.size() != 1) m.bad("/ptet/vsplits/bytes", "expected a byte array");
     std::int64_t offset = 0, split = 0, tet = m.base_tets;
     for (std::size_t c = 0; c < nchunks; ++c) {
@@ -402,7 +419,7 @@ ReplayState Archive::Impl::base_state(bool input_order, bool vertex_ids) const {
 }
 
 void Archive::Impl::chunk_bytes(std::size_t c, std::vector<std::uint8_t>& bytes) const {
-    const h5::Dataset d = top().open_group("vsplits").open_dataset("bytes");
+    const h5::Dataset& d = *vsplit_bytes;
     d.read_rows_into(static_cast<std::uint64_t>(chunk(c, kByteOffset)), static_cast<std::uint64_t>(chunk(c, kByteSize)), bytes);
     if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(chunk(c, kCrc32))) {
         fail(path, "/ptet/vsplits chunk " + std::to_string(c), "CRC32 mismatch: the chunk is damaged");
@@ -993,7 +1010,7 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     if (original && replayed) {
         attempt("finest level equals " + std::string(m.quantize_bits ? "the original within the quantization bound" : "the original exactly"), [&] {
             const TetMesh finest = restore_input(p);
-            const std::string diff = m.quantize_bits ? within_bounds(finest, *original, m.vertex_bounds) : first_difference(finest, *original);
+            const std::string diff = m.quantize_bits ? within_bounds(finest, *original, m.load_vertex_bounds()) : first_difference(finest, *original);
             if (!diff.empty()) fail(m.path, "finest level", "differs from the original: " + diff);
         });
     }
@@ -1005,7 +1022,7 @@ ArchiveSummary Archive::summary() const {
     ArchiveSummary s;
     s.version_major = m.major;
     s.version_minor = m.minor;
-    const h5::Group top = m.top();
+    const h5::Group& top = m.top();
     s.creator = top.string_attribute("creator");
     s.input_name = top.string_attribute("input_name");
     s.placement = top.string_attribute("placement");
@@ -1023,7 +1040,7 @@ ArchiveSummary Archive::summary() const {
     s.checkpoint_levels = m.checkpoint_levels;
     s.finest_checkpoint = m.finest_stored();
     s.quantize_bits = m.quantize_bits;
-    s.error_bounds = m.vertex_bounds;
+    s.error_bounds = m.load_vertex_bounds();
     for (const auto& f : m.point_fields) s.fields.push_back({f.name, f.components, false});
     for (const auto& f : m.cell_fields) s.fields.push_back({f.name, f.components, true});
     // Datasets of the preview linked to /base (a level-0 preview) are counted with the base.
