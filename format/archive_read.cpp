@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <future>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <system_error>
@@ -101,8 +102,15 @@ namespace {
 
 std::vector<std::int64_t> widen(const std::vector<std::int32_t>& v) { return {v.begin(), v.end()}; }
 
-// /ptet/checkpoints/finest_crc32: of finest, input_tets and input_vertices.
+// Format 5.1's finest level in /ptet/checkpoints: the three datasets finest_crc32 covers, in its
+// order, then finest_crc32; all four or none.
+constexpr const char* kFinestDatasetNames[] = {"finest", "input_tets", "input_vertices", "finest_crc32"};
 constexpr std::uint64_t kFinestDatasets = 3;
+
+// A stored CRC-32 (a non-negative i64 below 2^32) that matches the bytes.
+bool crc_matches(const std::vector<std::uint8_t>& bytes, std::int64_t stored) {
+    return stored >= 0 && stored <= 0xFFFFFFFFll && crc32_of(bytes.data(), bytes.size()) == static_cast<std::uint32_t>(stored);
+}
 
 // Input ids must be a permutation, or restoring the input order would be wrong.
 template <class Id>
@@ -282,8 +290,8 @@ Archive Archive::open(const std::string& path) {
     }
     // Format 5.1: the finest level as a checkpoint, with the input id tables. Without all four
     // datasets it is not used (verify says so), and the finest level is replayed.
-    if (m.splits > 0 && cp.exists("finest") && cp.exists("input_tets") && cp.exists("input_vertices") &&
-        cp.exists("finest_crc32")) {
+    const auto stored = [&](const char* name) { return cp.exists(name); };
+    if (m.splits > 0 && std::all_of(std::begin(kFinestDatasetNames), std::end(kFinestDatasetNames), stored)) {
         m.finest_index = m.checkpoint_levels.size();
         m.checkpoint_levels.push_back(m.splits);
     }
@@ -421,7 +429,7 @@ ReplayState Archive::Impl::base_state(bool input_order, bool vertex_ids) const {
 void Archive::Impl::chunk_bytes(std::size_t c, std::vector<std::uint8_t>& bytes) const {
     const h5::Dataset& d = *vsplit_bytes;
     d.read_rows_into(static_cast<std::uint64_t>(chunk(c, kByteOffset)), static_cast<std::uint64_t>(chunk(c, kByteSize)), bytes);
-    if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(chunk(c, kCrc32))) {
+    if (!crc_matches(bytes, chunk(c, kCrc32))) {
         fail(path, "/ptet/vsplits chunk " + std::to_string(c), "CRC32 mismatch: the chunk is damaged");
     }
 }
@@ -515,7 +523,7 @@ std::vector<std::uint8_t> Archive::Impl::checkpoint_bytes(std::size_t i) const {
                             : read_checked<std::int64_t>(cp, "crc32", listed, 0, path);
     const std::int64_t expected = crc[finest ? 0 : i];
     auto bytes = cp.open_dataset(finest ? "finest" : "tets_" + std::to_string(i)).read<std::uint8_t>();
-    if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(expected) || expected < 0 || expected > 0xFFFFFFFFll) {
+    if (!crc_matches(bytes, expected)) {
         fail(path, checkpoint_name(i), "CRC32 mismatch: the checkpoint is damaged");
     }
     return bytes;
@@ -535,10 +543,7 @@ Progressive Archive::Impl::finest_from_checkpoint() const {
     const auto table = [&](const char* name, codec::InputIdTable kind, std::int64_t expected_crc, std::int64_t count) {
         const auto bytes = cp.open_dataset(name).read<std::uint8_t>();
         const std::string place = std::string("/ptet/checkpoints/") + name;
-        if (crc32_of(bytes.data(), bytes.size()) != static_cast<std::uint32_t>(expected_crc) || expected_crc < 0 ||
-            expected_crc > 0xFFFFFFFFll) {
-            fail(path, place, "CRC32 mismatch: the table is damaged");
-        }
+        if (!crc_matches(bytes, expected_crc)) fail(path, place, "CRC32 mismatch: the table is damaged");
         return codec::decode_input_id_table(kind, bytes.data(), bytes.size(), static_cast<std::uint64_t>(count),
                                             path + ": " + place);
     };
@@ -953,11 +958,12 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     }
     {
         const h5::Group cp = m.top().open_group("checkpoints");
-        int present = 0;
-        for (const char* name : {"finest", "input_tets", "input_vertices", "finest_crc32"}) present += cp.exists(name) ? 1 : 0;
-        if (present > 0 && present < 4) {
+        std::size_t present = 0;
+        for (const char* name : kFinestDatasetNames) present += cp.exists(name) ? 1 : 0;
+        const std::size_t all = std::size(kFinestDatasetNames);
+        if (present > 0 && present < all) {
             r.problems.push_back(m.path + ": /ptet/checkpoints: finest, input_tets, input_vertices and finest_crc32 go " +
-                                 "together; " + std::to_string(4 - present) + " of them missing, so the finest level is replayed");
+                                 "together; " + std::to_string(all - present) + " of them missing, so the finest level is replayed");
         }
     }
     attempt("level index", [&] {
@@ -1060,8 +1066,8 @@ ArchiveSummary Archive::summary() const {
     s.checkpoint_bytes = group_bytes(top.open_group("checkpoints"));
     if (s.finest_checkpoint) {
         const h5::Group cp = top.open_group("checkpoints");
-        for (const char* name : {"finest", "input_tets", "input_vertices"}) {
-            s.finest_checkpoint_bytes += cp.open_dataset(name).storage_size();
+        for (std::size_t i = 0; i < kFinestDatasets; ++i) {
+            s.finest_checkpoint_bytes += cp.open_dataset(kFinestDatasetNames[i]).storage_size();
         }
     }
     s.index_bytes = group_bytes(top.open_group("levels")) + top.open_group("vsplits").open_dataset("chunks").storage_size();
