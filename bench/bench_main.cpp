@@ -287,8 +287,7 @@ MethodRun run_ptet(const Config& config, double reduction, long long target, con
                 ArchiveOptions archive;
                 archive.input_name = std::filesystem::path(config.mesh_path).filename().string();
                 archive.parameters = {{"target_tets", std::to_string(target)}, {"field", config.field}};
-                archive.finest_checkpoint = config.fast_levels;
-                if (config.fast_levels) archive.checkpoint_fractions = fast_levels_checkpoint_fractions();
+                if (config.fast_levels) archive.use_fast_levels();
                 const Stopwatch write_clock;
                 write_archive(archive_path, progressive, archive);
                 r.archive_ms = write_clock.ms();

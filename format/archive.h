@@ -40,12 +40,15 @@ struct ArchiveOptions {
     // The finest level as a checkpoint too, with the input order as tables: every level is
     // then cut, never replayed, at 8 to 9 bytes more per input tet (spec/FORMAT.md 4.12).
     bool finest_checkpoint = false;
-};
 
-// The checkpoint fractions that go with ArchiveOptions::finest_checkpoint unless others are
-// asked for: a level cut from the finest level decodes the heads of every split, so a
-// checkpoint at about 30 % keeps that for the levels above it.
-inline std::vector<double> fast_levels_checkpoint_fractions() { return {0.1, 0.3}; }
+    // `ptet simplify --fast-levels`: the finest level stored, and checkpoints at about 10 % and
+    // 30 % (a level cut from the finest level decodes the heads of every split; the one at 30 %
+    // keeps that for the levels above it).
+    void use_fast_levels() {
+        finest_checkpoint = true;
+        checkpoint_fractions = {0.1, 0.3};
+    }
+};
 
 // Writes `progressive` to `path` through a temporary file renamed at the end. Throws
 // ptet::Error on I/O failure, std::logic_error if `progressive` is inconsistent.

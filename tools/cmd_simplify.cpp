@@ -114,8 +114,7 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
     archive.input_name = args.input;
     archive.preview_tets = args.preview_tets;
     archive.quantize_bits = args.quantize_bits;
-    archive.finest_checkpoint = args.fast_levels;
-    if (args.fast_levels) archive.checkpoint_fractions = fast_levels_checkpoint_fractions();
+    if (args.fast_levels) archive.use_fast_levels();
     if (!args.checkpoints.empty()) archive.checkpoint_fractions = args.checkpoints;
     archive.splits_per_chunk = args.splits_per_chunk;
     std::string fields;
