@@ -46,6 +46,17 @@ Outcome read_back(const std::string& path, const Progressive& p, std::string& me
 
 std::size_t find_bytes(const std::string& haystack, const std::string& needle) { return haystack.find(needle); }
 
+// The whole of an open one-dimensional u8 dataset.
+std::vector<std::uint8_t> read_bytes(hid_t dataset) {
+    const hid_t space = H5Dget_space(dataset);
+    hsize_t n = 0;
+    H5Sget_simple_extent_dims(space, &n, nullptr);
+    H5Sclose(space);
+    std::vector<std::uint8_t> data(n);
+    H5Dread(dataset, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+    return data;
+}
+
 // A copy of the archive at `path`, written to `copy` and changed through HDF5 by f(file).
 template <class F>
 std::string modified_copy(const std::string& path, const std::string& copy, const F& f) {
@@ -200,15 +211,10 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
     SECTION("the last chunk's bytes are gone") {
         const std::string copy = modify("short.ptet.h5", [](hid_t file) {
             const hid_t d = H5Dopen2(file, "/ptet/vsplits/bytes", H5P_DEFAULT);
-            hsize_t n = 0;
-            const hid_t space = H5Dget_space(d);
-            H5Sget_simple_extent_dims(space, &n, nullptr);
-            std::vector<unsigned char> data(n);
-            H5Dread(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-            H5Sclose(space);
+            const std::vector<std::uint8_t> data = read_bytes(d);
             H5Dclose(d);
             H5Ldelete(file, "/ptet/vsplits/bytes", H5P_DEFAULT);
-            const hsize_t m = n - 20;
+            const hsize_t m = data.size() - 20;
             const hid_t s2 = H5Screate_simple(1, &m, nullptr);
             const hid_t d2 = H5Dcreate2(file, "/ptet/vsplits/bytes", H5T_STD_U8LE, s2, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
             H5Dwrite(d2, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
@@ -231,11 +237,7 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         INFO("section " << section);
         const std::string copy = modify("section.ptet.h5", [section](hid_t file) {
             const hid_t d = H5Dopen2(file, "/ptet/vsplits/bytes", H5P_DEFAULT);
-            hsize_t n = 0;
-            const hid_t space = H5Dget_space(d);
-            H5Sget_simple_extent_dims(space, &n, nullptr);
-            std::vector<std::uint8_t> data(n);
-            H5Dread(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+            std::vector<std::uint8_t> data = read_bytes(d);
             const hid_t t = H5Dopen2(file, "/ptet/vsplits/chunks", H5P_DEFAULT);
             const hid_t table_space = H5Dget_space(t);
             hsize_t dims[2] = {0, 0};
@@ -259,7 +261,6 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
             H5Dwrite(t, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, table.data());
             H5Sclose(table_space);
             H5Dclose(t);
-            H5Sclose(space);
             H5Dclose(d);
         });
         const Archive a = open_archive(copy);
@@ -323,14 +324,9 @@ TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest 
     const auto flip = [](const char* name) {
         return [name](hid_t file) {
             const hid_t d = H5Dopen2(file, name, H5P_DEFAULT);
-            const hid_t space = H5Dget_space(d);
-            hsize_t n = 0;
-            H5Sget_simple_extent_dims(space, &n, nullptr);
-            std::vector<unsigned char> data(n);
-            H5Dread(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-            data[n / 2] ^= 0x10;
+            std::vector<std::uint8_t> data = read_bytes(d);
+            data[data.size() / 2] ^= 0x10;
             H5Dwrite(d, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
-            H5Sclose(space);
             H5Dclose(d);
         };
     };
