@@ -175,6 +175,10 @@ ChunkView parse_chunk(const std::uint8_t* data, std::size_t size, const ChunkExp
         c.section[s] = in.take(n);
         c.section_size[s] = static_cast<std::size_t>(n);
     }
+    if (expect.empty_input_order && c.section_size[static_cast<int>(Section::input_order)] != 0) {
+        bad("section 4 (input order) holds " + std::to_string(c.section_size[static_cast<int>(Section::input_order)]) +
+            " bytes in an archive that keeps the input tet order in its table");
+    }
     // Every split's head takes a dozen adaptive bits at least, each at least 1/45 bit (the
     // probabilities stop at 31/2048): more splits than 64 per byte of heads are a lie, refused
     // before anything is sized for them.

@@ -20,6 +20,7 @@ struct ChunkExpect {
     std::uint64_t input_vertices = 0;  // bounds for input ids
     std::uint64_t input_tets = 0;
     std::uint8_t stream_major = 0;  // the stream version the archive's chunks must have; 0: any this reader knows
+    bool empty_input_order = false; // format 6: section 4 must be empty (the input tet order is a table)
 };
 
 // What a chunk's heads and value sections give (sections 0, 1, 3 and 5): they need no

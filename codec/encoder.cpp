@@ -372,7 +372,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         }
 
         // Input order, before the mesh changes (reference tets are star tets of level k).
-        for (int j = 0; j < m; ++j) {
+        for (int j = 0; j < m && !input_order_in_table_; ++j) {
             const TetId id = p_.input_tet[t_begin + j];
             if (j == 0) {
                 const int e = find_edge(star, created[0].a, created[0].b);
@@ -422,7 +422,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     sections[static_cast<int>(Section::vertex_values)] = values.finish();
     sections[static_cast<int>(Section::topology)] = topo_rc.finish();
     sections[static_cast<int>(Section::cell_values)] = cells.finish();
-    sections[static_cast<int>(Section::input_order)] = two_part_section(order_rc, order_raw);
+    if (!input_order_in_table_) sections[static_cast<int>(Section::input_order)] = two_part_section(order_rc, order_raw);
     sections[static_cast<int>(Section::vertex_order)] = two_part_section(vertex_order_rc, vertex_order_raw);
     sections[static_cast<int>(Section::tet_order)] = arrange_rc.finish();
 

@@ -259,7 +259,10 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     layout.base_vertices = p.base_vertices;
     layout.vertex_columns = q.vertex;
     layout.cell_columns = q.cell;
-    const codec::ChunkEncoder encoder(p, layout);
+    // Format 6.0: with the finest level stored, its table alone holds the input's tet order.
+    const bool finest_stored = options.finest_checkpoint && p.splits() > 0;
+    codec::ChunkEncoder encoder(p, layout);
+    if (finest_stored) encoder.leave_input_order_to_table();
     ReplayState state = encoder.initial_state();
     const std::vector<Tet> level0 = state.tets;
 
@@ -267,7 +270,8 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     h5::File file = h5::File::create(out.temp_path());
     const h5::Group root = file.root();
     const h5::Group top = root.create_group("ptet");
-    top.set_attribute<std::int32_t>("format_version", std::vector<std::int32_t>{kArchiveFormatMajor, kArchiveFormatMinor});
+    top.set_attribute<std::int32_t>("format_version", finest_stored ? std::vector<std::int32_t>{kArchiveFormatMajor, kArchiveFormatMinor}
+                                                                    : std::vector<std::int32_t>{kReplayArchiveFormatMajor, kReplayArchiveFormatMinor});
     top.set_string_attribute("creator", options.creator);
     top.set_string_attribute("input_name", options.input_name);
     top.set_attribute<std::int64_t>("input_vertices", static_cast<std::int64_t>(p.mesh.points.size()));
@@ -399,7 +403,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     }
     // The finest level (in the archive's order) and the input's order, read without a replay.
     std::vector<std::uint8_t> finest, input_tets, input_vertices;
-    if (options.finest_checkpoint && p.splits() > 0) {
+    if (finest_stored) {
         const codec::CheckpointOrigins origins = codec::origins_at(level0, state, p.base_vertices);
         finest = codec::encode_checkpoint(state.tets, state.vertex_count(), origins, options.checkpoint_block_tets);
         input_tets = codec::encode_input_id_table(codec::InputIdTable::tets, state.input_tet);

@@ -14,11 +14,14 @@
 
 namespace ptet {
 
-// The writer writes format 5.1 (vsplit stream 5, checkpoint 3, optionally the finest level as a
-// checkpoint); the reader reads majors 1 to 5 and refuses any other. Newer minors are read for
-// what this reader knows.
-constexpr int kArchiveFormatMajor = 5;
-constexpr int kArchiveFormatMinor = 1;
+// The writer writes format 6.0 when it stores the finest level (vsplit stream 5, checkpoint 3,
+// the input's tet order in its table only), else 5.1 (the same, the input's tet order in the
+// vsplit stream, nothing of the finest level stored), which a 5.0 reader reads too. The reader
+// reads majors 1 to 6 and refuses any other. Newer minors are read for what this reader knows.
+constexpr int kArchiveFormatMajor = 6;
+constexpr int kArchiveFormatMinor = 0;
+constexpr int kReplayArchiveFormatMajor = 5;  // without the finest level stored
+constexpr int kReplayArchiveFormatMinor = 1;
 constexpr int kFirstArchiveFormatMajor = 1;
 
 struct ArchiveOptions {
@@ -37,8 +40,8 @@ struct ArchiveOptions {
     std::vector<double> checkpoint_fractions = {0.1};
     // Tets per checkpoint block, each decodable on its own (so on several threads).
     std::size_t checkpoint_block_tets = 4096;
-    // The finest level as a checkpoint too, with the input order as tables: every level is
-    // then cut, never replayed, at 8 to 9 bytes more per input tet (spec/FORMAT.md 4.12).
+    // The finest level as a checkpoint too, with the input order as tables (format 6.0): every
+    // level is then cut, never replayed, at 6 to 7 bytes more per input tet (spec/FORMAT.md 4.12).
     bool finest_checkpoint = false;
 
     // `ptet simplify --fast-levels`: the finest level stored, and checkpoints at about 10 % and

@@ -84,6 +84,10 @@ struct Archive::Impl {
         return i == finest_index ? "/ptet/checkpoints/finest" : "/ptet/checkpoints/tets_" + std::to_string(i);
     }
     bool finest_stored() const { return finest_index < checkpoint_levels.size(); }
+    // Format 6: section 4 is empty, the input tet order is /ptet/checkpoints/input_tets alone.
+    bool tet_order_in_table() const { return major >= 6; }
+    // An input id table of /ptet/checkpoints (input_tets or input_vertices), its CRC-32 checked.
+    std::vector<std::int32_t> input_id_table(codec::InputIdTable kind) const;
     // The finest level from its checkpoint and the input id tables, in the archive's order with
     // the input ids: what restore_input takes.
     Progressive finest_from_checkpoint() const;
@@ -102,8 +106,8 @@ namespace {
 
 std::vector<std::int64_t> widen(const std::vector<std::int32_t>& v) { return {v.begin(), v.end()}; }
 
-// Format 5.1's finest level in /ptet/checkpoints: the three datasets finest_crc32 covers, in its
-// order, then finest_crc32; all four or none.
+// The finest level stored in /ptet/checkpoints (formats 5.1 and 6): the three datasets
+// finest_crc32 covers, in its order, then finest_crc32; all four or none.
 constexpr const char* kFinestDatasetNames[] = {"finest", "input_tets", "input_vertices", "finest_crc32"};
 constexpr std::uint64_t kFinestDatasets = 3;
 
@@ -442,8 +446,9 @@ codec::ChunkExpect Archive::Impl::expect(std::size_t c) const {
     e.tets = static_cast<std::uint64_t>(chunk(c, kTets));
     e.input_vertices = static_cast<std::uint64_t>(input_vertices);
     e.input_tets = static_cast<std::uint64_t>(input_tets);
-    // A format n archive holds stream n chunks.
-    e.stream_major = static_cast<std::uint8_t>(major);
+    // A format n archive holds stream n chunks (format 6: stream 5, section 4 empty).
+    e.stream_major = static_cast<std::uint8_t>(std::min(major, 5));
+    e.empty_input_order = tet_order_in_table();
     return e;
 }
 
@@ -534,22 +539,29 @@ std::int64_t Archive::Impl::checkpoint_tet_count(std::size_t i) const {
     return chunk(static_cast<std::size_t>(checkpoint_levels[i] / splits_per_chunk), kFirstTet);
 }
 
+std::vector<std::int32_t> Archive::Impl::input_id_table(codec::InputIdTable kind) const {
+    const bool tets = kind == codec::InputIdTable::tets;
+    const char* name = tets ? "input_tets" : "input_vertices";
+    const std::string place = std::string("/ptet/checkpoints/") + name;
+    const h5::Group cp = top().open_group("checkpoints");
+    if (!cp.exists(name) || !cp.exists("finest_crc32")) {
+        fail(path, place, tets && tet_order_in_table() ? "missing, and a format 6 archive keeps the input's tet order nowhere else"
+                                                       : "missing (or finest_crc32 is)");
+    }
+    const auto crc = read_checked<std::int64_t>(cp, "finest_crc32", kFinestDatasets, 0, path);
+    const auto bytes = cp.open_dataset(name).read<std::uint8_t>();
+    if (!crc_matches(bytes, crc[tets ? 1 : 2])) fail(path, place, "CRC32 mismatch: the table is damaged");
+    return codec::decode_input_id_table(kind, bytes.data(), bytes.size(), static_cast<std::uint64_t>(tets ? input_tets : input_vertices),
+                                        path + ": " + place);
+}
+
 Progressive Archive::Impl::finest_from_checkpoint() const {
     const auto K = static_cast<std::size_t>(splits);
     // The input vertex ids come from their table, not from section 5's ranks.
     ReplayState s = cut_state(K, finest_index, false, K);
-    const h5::Group cp = top().open_group("checkpoints");
-    const auto crc = read_checked<std::int64_t>(cp, "finest_crc32", kFinestDatasets, 0, path);
-    const auto table = [&](const char* name, codec::InputIdTable kind, std::int64_t expected_crc, std::int64_t count) {
-        const auto bytes = cp.open_dataset(name).read<std::uint8_t>();
-        const std::string place = std::string("/ptet/checkpoints/") + name;
-        if (!crc_matches(bytes, expected_crc)) fail(path, place, "CRC32 mismatch: the table is damaged");
-        return codec::decode_input_id_table(kind, bytes.data(), bytes.size(), static_cast<std::uint64_t>(count),
-                                            path + ": " + place);
-    };
     Progressive p;
-    p.input_tet = table("input_tets", codec::InputIdTable::tets, crc[1], input_tets);
-    p.input_vertex = table("input_vertices", codec::InputIdTable::vertices, crc[2], input_vertices);
+    p.input_tet = input_id_table(codec::InputIdTable::tets);
+    p.input_vertex = input_id_table(codec::InputIdTable::vertices);
     p.mesh = take_mesh_from_state(s, point_fields, cell_fields);
     p.base_vertices = static_cast<VertexId>(base_vertices);
     return p;
@@ -830,8 +842,23 @@ TetMesh Archive::extract_renumbered(std::size_t level) const {
 
 Progressive Archive::read_progressive() const {
     ReplayState s = impl_->base_state(true);
+    // Format 6: the replay takes no input tet ids from the stream; the table holds them all, and
+    // its first ones must be the base's.
+    const bool table = impl_->tet_order_in_table();
+    std::vector<TetId> base_input_tets;
+    if (table) {
+        base_input_tets = std::move(s.input_tet);
+        s.input_tet.clear();
+        s.input_order = false;
+    }
     impl_->reserve_to(s, finest_level());
     impl_->run_to(s, finest_level());
+    if (table) {
+        s.input_tet = impl_->input_id_table(codec::InputIdTable::tets);
+        if (!std::equal(base_input_tets.begin(), base_input_tets.end(), s.input_tet.begin())) {
+            fail(path_, "/ptet/checkpoints/input_tets", "disagrees with /ptet/base/input_tet_delta on the base tets");
+        }
+    }
     Progressive p;
     p.mesh = take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
     p.base_vertices = static_cast<VertexId>(impl_->base_vertices);
@@ -925,7 +952,7 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     bool replayed = false;
     if (bad_chunks == 0) {
         replayed = attempt("decoding every chunk from the base", [&] {
-            ReplayState s = m.base_state(true);
+            ReplayState s = m.base_state(!m.tet_order_in_table());
             const std::vector<Tet> level0 = s.tets;
             for (std::size_t i = 0; i < m.checkpoint_levels.size(); ++i) {
                 m.run_to(s, static_cast<std::size_t>(m.checkpoint_levels[i]));
@@ -945,7 +972,10 @@ VerifyReport Archive::verify(const TetMesh* original) const {
                                 (m.finest_stored() ? " (the finest level's among them)" : ""));
         }
         if (replayed && m.finest_stored()) {
-            attempt("input id tables equal the replay's input order", [&] {
+            // Format 6: the replay's input tet order is the table's (checked against the base).
+            attempt(m.tet_order_in_table() ? "input id tables (the vertex table equals the replay's vertex order, the tet table "
+                                             "is a permutation that agrees with the base)"
+                                           : "input id tables equal the replay's input order", [&] {
                 const Progressive finest = m.finest_from_checkpoint();
                 if (finest.input_tet != p.input_tet) {
                     fail(m.path, "/ptet/checkpoints/input_tets", "differs from the replay's input order");
@@ -963,7 +993,8 @@ VerifyReport Archive::verify(const TetMesh* original) const {
         const std::size_t all = std::size(kFinestDatasetNames);
         if (present > 0 && present < all) {
             r.problems.push_back(m.path + ": /ptet/checkpoints: finest, input_tets, input_vertices and finest_crc32 go " +
-                                 "together; " + std::to_string(all - present) + " of them missing, so the finest level is replayed");
+                                 "together; " + std::to_string(all - present) + " of them missing, so the finest level is replayed" +
+                                 (m.tet_order_in_table() ? " (in the input's tet order only with input_tets and finest_crc32)" : ""));
         }
     }
     attempt("level index", [&] {

@@ -106,7 +106,8 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         << "  base mesh    " << s.base_bytes << " (" << percent(s.base_bytes, s.file_bytes) << ")\n"
         << "  vsplits      " << s.vsplit_bytes << " (" << percent(s.vsplit_bytes, s.file_bytes) << ")\n";
     for (std::size_t i = 0; i < rows; ++i) {
-        out << "    " << kSectionNames[i] << ": " << section(i) << " (" << percent(section(i), s.file_bytes) << ")\n";
+        out << "    " << kSectionNames[i] << ": " << section(i) << " (" << percent(section(i), s.file_bytes) << ")"
+            << (i == 5 && s.version_major >= 6 ? ", the table /ptet/checkpoints/input_tets instead" : "") << "\n";
     }
     out << "  checkpoints  " << s.checkpoint_bytes << " (" << percent(s.checkpoint_bytes, s.file_bytes) << ")\n";
     if (s.finest_checkpoint) {
@@ -118,7 +119,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         << "  HDF5 metadata " << s.metadata_bytes << " (" << percent(s.metadata_bytes, s.file_bytes) << ")\n"
         << "connectivity: " << fixed(connectivity_bits) << " bits per split (heads + topology"
         << (s.version_major < 4 ? ", with the vertex and tet order" : "") << "); input order " << fixed(order_bits)
-        << " bits per split\n";
+        << " bits per split" << (s.version_major >= 6 ? " besides the tet table" : "") << "\n";
     return kExitOk;
 }
 

@@ -1,5 +1,6 @@
 // Round trips through the archive: every level, the input order, determinism, quantization,
 // the VTK preview.
+#include "codec/codec_constants.h"
 #include "format/archive.h"
 #include "simplify/simplify.h"
 #include "tests/archive/archive_fixtures.h"
@@ -148,6 +149,20 @@ TEST_CASE("with the finest level stored, every level is cut and the input comes 
     CHECK(s.finest_checkpoint_bytes > 0);
     CHECK(s.finest_checkpoint_bytes < s.checkpoint_bytes);
     CHECK(s.file_bytes > open_archive(plain).summary().file_bytes);
+    // Format 6.0: the tet table is the input tet order, section 4 of every chunk is empty; the
+    // archive without the finest level stays format 5.1 and codes the order there.
+    const ArchiveSummary ps = open_archive(plain).summary();
+    CHECK(s.version_major == 6);
+    CHECK(s.version_minor == 0);
+    CHECK(ps.version_major == 5);
+    CHECK(ps.version_minor == 1);
+    REQUIRE(s.vsplit_section_bytes.size() == ps.vsplit_section_bytes.size());
+    const std::size_t input_order_row = 1 + static_cast<std::size_t>(codec::Section::input_order);  // after the headers
+    CHECK(s.vsplit_section_bytes[input_order_row] == 0);
+    CHECK(ps.vsplit_section_bytes[input_order_row] > 0);
+    for (std::size_t i = 0; i < s.vsplit_section_bytes.size(); ++i) {
+        if (i != input_order_row) CHECK(s.vsplit_section_bytes[i] == ps.vsplit_section_bytes[i]);
+    }
     std::size_t cut_from_finest = 0;
     for (std::size_t level = 0; level <= K; ++level) {
         INFO("level " << level);

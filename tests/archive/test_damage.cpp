@@ -289,8 +289,8 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
                 H5Gclose(g);
             };
         };
-        const std::string major = modify("v6.ptet.h5", set_version(6, 0));
-        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 6.0"));
+        const std::string major = modify("v7.ptet.h5", set_version(7, 0));
+        CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 7.0"));
         const std::string minor = modify("v5_9.ptet.h5", set_version(5, 9));
         const Archive a = open_archive(minor);
         CHECK(identical(a.extract(a.finest_level()), restore_input(p)));
@@ -310,7 +310,8 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
     }
 }
 
-TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest level is replayed", "[archive][damage]") {
+TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest level is replayed, or the error names the tet table",
+          "[archive][damage]") {
     const Progressive p = test::random_progressive(3, 40, 37);
     const TetMesh input = restore_input(p);
     test::ScratchDir dir("damage");
@@ -320,6 +321,7 @@ TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest 
     o.finest_checkpoint = true;
     write_archive(path, p, o);
     REQUIRE(open_archive(path).summary().finest_checkpoint);
+    REQUIRE(open_archive(path).summary().version_major == 6);  // the tet table is the only input tet order
     const auto modify = [&](const std::string& name, const auto& f) { return modified_copy(path, dir.file(name), f); };
     const auto flip = [](const char* name) {
         return [name](hid_t file) {
@@ -343,24 +345,48 @@ TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest 
         CHECK(!r.ok());
         CHECK_THAT(problems(r), Catch::Contains("/ptet/checkpoints/finest"));
     }
-    SECTION("a flipped byte in an input id table") {
-        const std::string name = GENERATE(std::string("input_tets"), std::string("input_vertices"));
-        const std::string dataset = "/ptet/checkpoints/" + name;
-        const Archive a = open_archive(modify("table.ptet.h5", flip(dataset.c_str())));
-        CHECK(identical(a.extract(a.finest_level()), input));
+    SECTION("a flipped byte in the input vertex table") {
+        const Archive a = open_archive(modify("table.ptet.h5", flip("/ptet/checkpoints/input_vertices")));
+        CHECK(identical(a.extract(a.finest_level()), input));  // section 5 gives the vertex order
         const VerifyReport r = a.verify();
         CHECK(!r.ok());
-        CHECK_THAT(problems(r), Catch::Contains(name));
+        CHECK_THAT(problems(r), Catch::Contains("input_vertices"));
+    }
+    SECTION("a flipped byte in the input tet table: the input's order is lost, every level of the hierarchy is not") {
+        const Archive a = open_archive(modify("table.ptet.h5", flip("/ptet/checkpoints/input_tets")));
+        CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains("/ptet/checkpoints/input_tets") && Catch::Contains("damaged"));
+        CHECK(identical(a.extract_renumbered(a.finest_level()), extract_level(p, a.finest_level())));
+        const VerifyReport r = a.verify(&input);
+        CHECK(!r.ok());
+        CHECK_THAT(problems(r), Catch::Contains("input_tets"));
     }
     SECTION("the input tet table is gone") {
         const Archive a = open_archive(
             modify("notable.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/checkpoints/input_tets", H5P_DEFAULT); }));
         CHECK(!a.summary().finest_checkpoint);
         CHECK(a.route_to(a.finest_level() - 1).from != a.finest_level());
-        CHECK(identical(a.extract(a.finest_level()), input));
+        CHECK(identical(a.extract_renumbered(a.finest_level() - 1), extract_level(p, a.finest_level() - 1)));
+        CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains("input_tets") && Catch::Contains("nowhere else"));
         const VerifyReport r = a.verify();
         CHECK(!r.ok());
         CHECK_THAT(problems(r), Catch::Contains("missing"));
+    }
+    SECTION("section 4 of a format 6 chunk is not empty") {
+        // The default archive of the same hierarchy has the input order there; relabelled 6.0 it is refused.
+        ArchiveOptions plain = o;
+        plain.finest_checkpoint = false;
+        const std::string replayed = dir.file("plain.ptet.h5");
+        write_archive(replayed, p, plain);
+        REQUIRE(open_archive(replayed).summary().version_major == 5);
+        const Archive a = open_archive(modified_copy(replayed, dir.file("relabelled.ptet.h5"), [](hid_t file) {
+            const hid_t g = H5Gopen2(file, "/ptet", H5P_DEFAULT);
+            const hid_t attr = H5Aopen(g, "format_version", H5P_DEFAULT);
+            const std::int32_t v[2] = {6, 0};
+            H5Awrite(attr, H5T_NATIVE_INT32, v);
+            H5Aclose(attr);
+            H5Gclose(g);
+        }));
+        CHECK_THROWS_WITH(a.extract_renumbered(a.finest_level()), Catch::Contains("section 4"));
     }
 }
 

@@ -1,8 +1,10 @@
 // Golden archives, kept forever (STYLE.md 9): each format version's file must still decode
 // to its mesh. tests/data/golden/cube2-{endpoint,midpoint}-vN.ptet.h5 are format N.0 archives
-// (N = 1 to 5) of fielded_cube(2) after the collapses below, and -v5_1 format 5.1 ones with the
-// finest level stored; the hidden test case "[.golden-writer]" made them once, each with the
-// writer of its version. Never regenerate a frozen file: add new ones instead.
+// (N = 1 to 6) of fielded_cube(2) after the collapses below, -v5_1 format 5.1 ones with the
+// finest level stored (and the input tet order in section 4 too), -v6 format 6.0 ones (the finest
+// level stored, the input tet order in its table only); the hidden test case "[.golden-writer]"
+// made them once, each with the writer of its version. Never regenerate a frozen file: add new
+// ones instead.
 #include "format/archive.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
@@ -59,9 +61,10 @@ void check_golden(Placement placement, int version, int minor = 0) {
     const ArchiveSummary s = archive.summary();
     CHECK(s.version_major == version);
     CHECK(s.version_minor == minor);
-    // Format 5.1's golden files store the finest level: it is read, not replayed.
-    CHECK(s.finest_checkpoint == (minor > 0));
-    if (minor > 0) CHECK(archive.route_to(archive.finest_level()).kind == LevelRoute::stored);
+    // Format 5.1's and 6.0's golden files store the finest level: it is read, not replayed.
+    const bool finest_stored = minor > 0 || version >= 6;
+    CHECK(s.finest_checkpoint == finest_stored);
+    if (finest_stored) CHECK(archive.route_to(archive.finest_level()).kind == LevelRoute::stored);
     if (version >= 2) CHECK(!s.checkpoint_levels.empty());  // checkpoint 2 is covered too
     REQUIRE(archive.levels() == p.finest_level() + 1);
     for (std::size_t level = 0; level <= p.finest_level(); ++level) {
@@ -102,6 +105,10 @@ TEST_CASE("golden archives of format 5.1 still decode to their meshes", "[archiv
     check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 5, 1);
 }
 
+TEST_CASE("golden archives of format 6.0 still decode to their meshes", "[archive][golden]") {
+    check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 6);
+}
+
 TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]") {
     for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
         const TetMesh input = test::fielded_cube(2);
@@ -112,7 +119,7 @@ TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]
         o.splits_per_chunk = 5;
         o.checkpoint_fractions = {0.5};
         o.preview_tets = 10;
-        o.finest_checkpoint = kArchiveFormatMinor > 0;
+        o.finest_checkpoint = true;  // format 6.0 is the writer's only with the finest level stored
         write_archive(golden_path(placement, kArchiveFormatMajor, kArchiveFormatMinor), p, o);
     }
 }
