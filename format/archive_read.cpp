@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <future>
 #include <iterator>
 #include <memory>
@@ -84,6 +85,13 @@ struct Archive::Impl {
         return i == finest_index ? "/ptet/checkpoints/finest" : "/ptet/checkpoints/tets_" + std::to_string(i);
     }
     bool finest_stored() const { return finest_index < checkpoint_levels.size(); }
+    // The replay from the base to the finest level, with the input order but for format 6's tet
+    // table; `at_checkpoint` (if set) is called at every checkpoint on the way with the base tets
+    // and the replay at its level. progressive_from makes the hierarchy of it (format 6: the tet
+    // order from the table).
+    using CheckpointCheck = std::function<void(std::size_t, const std::vector<Tet>&, const ReplayState&)>;
+    ReplayState replay_from_base(const CheckpointCheck& at_checkpoint) const;
+    Progressive progressive_from(ReplayState s) const;
     // Format 6: section 4 is empty, the input tet order is /ptet/checkpoints/input_tets alone.
     bool tet_order_in_table() const { return major >= 6; }
     // An input id table of /ptet/checkpoints (input_tets or input_vertices), its CRC-32 checked.
@@ -840,38 +848,44 @@ TetMesh Archive::extract_renumbered(std::size_t level) const {
     return take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
 }
 
-Progressive Archive::read_progressive() const {
-    ReplayState s = impl_->base_state(true);
-    // Format 6: the replay takes no input tet ids from the stream; the table holds them all, and
-    // its first ones must be the base's.
-    const bool table = impl_->tet_order_in_table();
-    std::vector<TetId> base_input_tets;
-    if (table) {
-        base_input_tets = std::move(s.input_tet);
-        s.input_tet.clear();
-        s.input_order = false;
+ReplayState Archive::Impl::replay_from_base(const CheckpointCheck& at_checkpoint) const {
+    ReplayState s = base_state(true);
+    // Format 6: the replay takes no input tet ids from the stream (progressive_from takes them
+    // from the table); the base's stay in input_tet, untouched, to be checked against it.
+    if (tet_order_in_table()) s.input_order = false;
+    reserve_to(s, static_cast<std::size_t>(splits));
+    const std::vector<Tet> level0 = at_checkpoint ? s.tets : std::vector<Tet>{};
+    for (std::size_t i = 0; at_checkpoint && i < checkpoint_levels.size(); ++i) {
+        run_to(s, static_cast<std::size_t>(checkpoint_levels[i]));
+        at_checkpoint(i, level0, s);
     }
-    impl_->reserve_to(s, finest_level());
-    impl_->run_to(s, finest_level());
-    if (table) {
-        s.input_tet = impl_->input_id_table(codec::InputIdTable::tets);
+    run_to(s, static_cast<std::size_t>(splits));
+    return s;
+}
+
+Progressive Archive::Impl::progressive_from(ReplayState s) const {
+    if (tet_order_in_table()) {
+        const std::vector<TetId> base_input_tets = std::move(s.input_tet);
+        s.input_tet = input_id_table(codec::InputIdTable::tets);
         if (!std::equal(base_input_tets.begin(), base_input_tets.end(), s.input_tet.begin())) {
-            fail(path_, "/ptet/checkpoints/input_tets", "disagrees with /ptet/base/input_tet_delta on the base tets");
+            fail(path, "/ptet/checkpoints/input_tets", "disagrees with /ptet/base/input_tet_delta on the base tets");
         }
     }
     Progressive p;
-    p.mesh = take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
-    p.base_vertices = static_cast<VertexId>(impl_->base_vertices);
+    p.mesh = take_mesh_from_state(s, point_fields, cell_fields);
+    p.base_vertices = static_cast<VertexId>(base_vertices);
     p.split_parent = std::move(s.split_parent);
     p.level_tets = std::move(s.level_tets);
-    p.placement = impl_->layout.placement;
+    p.placement = layout.placement;
     p.split_coarse_values = std::move(s.split_coarse_values);
-    check_permutation(s.input_vertex, path_, "input vertex order");
-    check_permutation(s.input_tet, path_, "input tet order");
+    check_permutation(s.input_vertex, path, "input vertex order");
+    check_permutation(s.input_tet, path, "input tet order");
     p.input_vertex = std::move(s.input_vertex);
     p.input_tet = std::move(s.input_tet);
     return p;
 }
+
+Progressive Archive::read_progressive() const { return impl_->progressive_from(impl_->replay_from_base({})); }
 
 TetMesh Archive::extract(std::size_t level) const {
     if (level != finest_level()) return extract_renumbered(level);
@@ -951,21 +965,18 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     Progressive p;
     bool replayed = false;
     if (bad_chunks == 0) {
+        // One replay serves the checkpoints, the input order and everything after.
+        ReplayState finest;
         replayed = attempt("decoding every chunk from the base", [&] {
-            ReplayState s = m.base_state(!m.tet_order_in_table());
-            const std::vector<Tet> level0 = s.tets;
-            for (std::size_t i = 0; i < m.checkpoint_levels.size(); ++i) {
-                m.run_to(s, static_cast<std::size_t>(m.checkpoint_levels[i]));
-                const std::vector<Tet> cp = m.checkpoint_tets(i, level0, s);
-                if (cp != s.tets) {
+            finest = m.replay_from_base([&](std::size_t i, const std::vector<Tet>& level0, const ReplayState& s) {
+                if (m.checkpoint_tets(i, level0, s) != s.tets) {
                     fail(m.path, m.checkpoint_name(i),
                          "checkpoint of level " + std::to_string(m.checkpoint_levels[i]) + " differs from the replay");
                 }
-            }
-            m.run_to(s, finest_level());
+            });
         });
         if (replayed) {
-            replayed = attempt("input order permutations", [&] { p = read_progressive(); });
+            replayed = attempt("input order permutations", [&] { p = m.progressive_from(std::move(finest)); });
         }
         if (replayed && !m.checkpoint_levels.empty()) {
             r.checked.push_back(std::to_string(m.checkpoint_levels.size()) + " checkpoints equal the replay" +
