@@ -40,7 +40,7 @@ struct Archive::Impl {
     mutable std::vector<double> vertex_bounds;  // read on first use (summary, verify)
     const std::vector<double>& load_vertex_bounds() const;
     std::vector<std::int64_t> chunks;  // the chunk table, kChunkColumns per row
-    std::vector<std::int64_t> checkpoint_levels;  // the finest level last if it is stored (format 5.1)
+    std::vector<std::int64_t> checkpoint_levels;  // the finest level last if it is stored (formats 5.1, 6)
     std::size_t finest_index = static_cast<std::size_t>(-1);  // its index there, if so
     // The level index, read on first use: the tet counts alone (all that choosing a level by
     // tets and replaying need), or with the errors.
@@ -300,8 +300,9 @@ Archive Archive::open(const std::string& path) {
             m.bad("/ptet/checkpoints/levels", "checkpoint level " + std::to_string(L) + " is not a chunk boundary in order");
         }
     }
-    // Format 5.1: the finest level as a checkpoint, with the input id tables. Without all four
-    // datasets it is not used (verify says so), and the finest level is replayed.
+    // Formats 5.1 and 6: the finest level as a checkpoint, with the input id tables. Without all
+    // four datasets it is not used (verify says so), and the finest level is replayed (format 6:
+    // in the input's tet order only with input_tets).
     const auto stored = [&](const char* name) { return cp.exists(name); };
     if (m.splits > 0 && std::all_of(std::begin(kFinestDatasetNames), std::end(kFinestDatasetNames), stored)) {
         m.finest_index = m.checkpoint_levels.size();

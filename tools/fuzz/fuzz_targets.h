@@ -36,7 +36,7 @@ void read_vtu(const std::uint8_t* data, std::size_t size);
 void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size);
 // A checkpoint stream decoded against the same hierarchies (first byte as above).
 void decode_checkpoint(const std::uint8_t* data, std::size_t size);
-// An input id table (format 5.1) for the same hierarchies' finest level (first byte as above;
+// An input id table (formats 5.1 and 6.0) for the same hierarchies' finest level (first byte as above;
 // its bit 1 clear: the tet table, set: the vertex table).
 void decode_input_id_table(const std::uint8_t* data, std::size_t size);
 
