@@ -132,9 +132,11 @@ public:
     // Level `level` in the archive's order, the finest included.
     TetMesh extract_renumbered(std::size_t level) const;
     // The route extract_renumbered takes (extract takes it too, but for the finest level, which
-    // is replayed from the base for the input's order).
+    // in the input's order comes from the finest checkpoint and the tables if they are stored,
+    // else from a replay from the base).
     LevelRoute route_to(std::size_t level) const;
-    // Everything: the Progressive the archive was written from (after quantization).
+    // Everything: the Progressive the archive was written from (after quantization), replayed
+    // from the base (format 6: with the input tet order from its table).
     Progressive read_progressive() const;
 
     // Every checksum, every chunk decoded, every checkpoint and the preview against the
