@@ -967,9 +967,9 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     bool replayed = false;
     if (bad_chunks == 0) {
         // One replay serves the checkpoints, the input order and everything after.
-        ReplayState finest;
+        ReplayState replay;
         replayed = attempt("decoding every chunk from the base", [&] {
-            finest = m.replay_from_base([&](std::size_t i, const std::vector<Tet>& level0, const ReplayState& s) {
+            replay = m.replay_from_base([&](std::size_t i, const std::vector<Tet>& level0, const ReplayState& s) {
                 if (m.checkpoint_tets(i, level0, s) != s.tets) {
                     fail(m.path, m.checkpoint_name(i),
                          "checkpoint of level " + std::to_string(m.checkpoint_levels[i]) + " differs from the replay");
@@ -977,7 +977,7 @@ VerifyReport Archive::verify(const TetMesh* original) const {
             });
         });
         if (replayed) {
-            replayed = attempt("input order permutations", [&] { p = m.progressive_from(std::move(finest)); });
+            replayed = attempt("input order permutations", [&] { p = m.progressive_from(std::move(replay)); });
         }
         if (replayed && !m.checkpoint_levels.empty()) {
             r.checked.push_back(std::to_string(m.checkpoint_levels.size()) + " checkpoints equal the replay" +

@@ -32,6 +32,7 @@ const char* const kSectionNames[] = {"headers", "heads (split vertex, counts)", 
 const char* const kSectionKeys[] = {"headers", "heads", "vertex_values", "topology", "cell_values", "input_order",
                                     "vertex_order", "tet_order"};
 constexpr std::size_t kSectionRows = sizeof kSectionKeys / sizeof kSectionKeys[0];
+constexpr std::size_t kInputOrderRow = 5;  // section 4, empty in format 6 (the tet table holds the order)
 
 }  // namespace
 
@@ -107,7 +108,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         << "  vsplits      " << s.vsplit_bytes << " (" << percent(s.vsplit_bytes, s.file_bytes) << ")\n";
     for (std::size_t i = 0; i < rows; ++i) {
         out << "    " << kSectionNames[i] << ": " << section(i) << " (" << percent(section(i), s.file_bytes) << ")"
-            << (i == 5 && s.version_major >= 6 ? ", the table /ptet/checkpoints/input_tets instead" : "") << "\n";
+            << (i == kInputOrderRow && s.version_major >= 6 ? ", the table /ptet/checkpoints/input_tets instead" : "") << "\n";
     }
     out << "  checkpoints  " << s.checkpoint_bytes << " (" << percent(s.checkpoint_bytes, s.file_bytes) << ")\n";
     if (s.finest_checkpoint) {
