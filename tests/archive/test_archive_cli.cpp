@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <fstream>
+
 using namespace ptet;
 
 namespace {
@@ -167,4 +169,34 @@ TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against
         CHECK(first_difference(read_mesh(level), read_mesh(input)) == "");
         CHECK(open_archive(archive_path).summary().placement == placement);
     }
+}
+
+TEST_CASE("ptet extract --ratio 1 from a --fast-levels archive whose tet table is damaged: exit 1, no output", "[archive][cli]") {
+    // Format 6.0 keeps the input tet order in that table alone: the input in its own order is
+    // lost, every level of the hierarchy is not.
+    Fixture f;
+    ArchiveOptions o;
+    o.splits_per_chunk = 8;
+    o.use_fast_levels();
+    const std::string fast = f.dir.file("fast.ptet.h5");
+    write_archive(fast, f.p, o);
+    std::string bytes = test::read_text(fast);
+    const std::size_t at = bytes.find("PTIT");
+    REQUIRE(at != std::string::npos);
+    bytes[at + 12] = static_cast<char>(bytes[at + 12] ^ 0x04);
+    const std::string bad = f.dir.file("bad-table.ptet.h5");
+    test::write_text(bad, bytes);
+    const std::string out = f.dir.file("lost.vtu");
+    auto r = test::run_ptet({"extract", bad, "-o", out, "--ratio", "1"});
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("/ptet/checkpoints/input_tets") != std::string::npos);
+    CHECK(!std::ifstream(out).good());  // no partial output
+    const std::string below = std::to_string(f.p.finest_level() - 1);
+    r = test::run_ptet({"extract", bad, "-o", f.dir.file("below.vtu"), "--level", below});
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(first_difference(read_mesh(f.dir.file("below.vtu")), extract_level(f.p, f.p.finest_level() - 1)) == "");
+    r = test::run_ptet({"verify", bad, "--against", f.original});
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("input_tets") != std::string::npos);
 }
