@@ -175,9 +175,14 @@ ChunkView parse_chunk(const std::uint8_t* data, std::size_t size, const ChunkExp
         c.section[s] = in.take(n);
         c.section_size[s] = static_cast<std::size_t>(n);
     }
-    if (expect.empty_input_order && c.section_size[static_cast<int>(Section::input_order)] != 0) {
-        bad("section 4 (input order) holds " + std::to_string(c.section_size[static_cast<int>(Section::input_order)]) +
-            " bytes in an archive that keeps the input tet order in its table");
+    if (expect.order_in_tables) {
+        for (const Section s : {Section::input_order, Section::vertex_order}) {
+            const std::size_t n = c.section_size[static_cast<int>(s)];
+            if (n != 0) {
+                bad("section " + std::to_string(static_cast<int>(s)) + " holds " + std::to_string(n) +
+                    " bytes in an archive that keeps the input order in its tables");
+            }
+        }
     }
     // Every split's head takes a dozen adaptive bits at least, each at least 1/45 bit (the
     // probabilities stop at 31/2048): more splits than 64 per byte of heads are a lie, refused
@@ -332,20 +337,24 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     const auto& parent = given ? given->parent : own_parent;
     const auto& created_count = given ? given->created : own_created;
     const bool ids = state.vertex_ids;
+    // Format 6: the ids from the archive's vertex table, section 5 being empty.
+    const std::vector<std::int32_t>* id_table = ids ? expect.input_vertex_table : nullptr;
+    if (ids && expect.order_in_tables && !id_table) bad("the input vertex ids are in a table the replay was not given");
     if (!ids && (state.topology || record)) bad("a replay without input vertex ids keeps no topology and records nothing");
     if (ids && state.input_vertex.size() != static_cast<std::size_t>(state.vertex_count())) bad("state lacks the input vertex ids");
     if (ids) room(state.input_vertex, used);
     if (given) {
         state.input_vertex.insert(state.input_vertex.end(), given->input_vertex.begin(), given->input_vertex.end());
         state.free_vertex_ids = FreeIds{};  // no longer follows the ids; set up again if ever needed
-    } else if (ids && v2 && !prepare_free_ids(state.free_vertex_ids, static_cast<std::size_t>(expect.input_vertices), state.input_vertex)) {
+    } else if (ids && v2 && !id_table &&
+               !prepare_free_ids(state.free_vertex_ids, static_cast<std::size_t>(expect.input_vertices), state.input_vertex)) {
         bad("the input vertex ids before the chunk are no part of a permutation");
     }
     if (!given) {
         RangeDecoder rc(section[0], section_size[0]);
         // Stream 4 codes v's input id in a section of its own, streams 1 to 3 in the heads.
         // Stream 5 in two parts, read only where the ids are wanted.
-        TwoPartSection vertex_order(section[5], section_size[5], ids && major >= kTwoPartStreamMajor, what + ": vertex order");
+        TwoPartSection vertex_order(section[5], section_size[5], ids && !id_table && major >= kTwoPartStreamMajor, what + ": vertex order");
         RangeDecoder& ids_rc = batched ? vertex_order.rc() : rc;
         BitReader* ids_raw = batched ? vertex_order.raw() : nullptr;
         HeadModels models;
@@ -354,6 +363,12 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                             [&](std::uint64_t j, const auto& at) {
             std::uint64_t z = 0;
             if (!ids && batched) return;  // section 5 is not read at all
+            if (id_table) {
+                const std::uint64_t x = static_cast<std::uint64_t>(vertices_before) + j;
+                if (x >= id_table->size()) bad("vertex order: " + at() + ": no entry in the input vertex table");
+                state.input_vertex.push_back(static_cast<VertexId>((*id_table)[static_cast<std::size_t>(x)]));
+                return;
+            }
             if (!models.input_vertex.decode(ids_rc, z, ids_raw)) bad((batched ? "vertex order: " : "heads: ") + at() + ": bad input vertex id");
             if (!ids) return;  // decoded to stay in step with the heads, not kept
             std::int64_t iv;
@@ -374,7 +389,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             }
             state.input_vertex.push_back(static_cast<VertexId>(iv));
         });
-        if (ids && batched && !vertex_order.consistent(whole)) bad("vertex order: section length does not match its content");
+        if (ids && batched && !id_table && !vertex_order.consistent(whole)) bad("vertex order: section length does not match its content");
         if (record) {
             record->parent = own_parent;
             record->created = own_created;

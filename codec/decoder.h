@@ -20,7 +20,10 @@ struct ChunkExpect {
     std::uint64_t input_vertices = 0;  // bounds for input ids
     std::uint64_t input_tets = 0;
     std::uint8_t stream_major = 0;  // the stream version the archive's chunks must have; 0: any this reader knows
-    bool empty_input_order = false; // format 6: section 4 must be empty (the input tet order is a table)
+    // Format 6: sections 4 and 5 must be empty, the input's tet and vertex order being tables;
+    // a decoder that wants input vertex ids takes them from `input_vertex_table` (every vertex's).
+    bool order_in_tables = false;
+    const std::vector<std::int32_t>* input_vertex_table = nullptr;
 };
 
 // What a chunk's heads and value sections give (sections 0, 1, 3 and 5): they need no

@@ -229,8 +229,11 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         heads.gap.encode(heads_rc, static_cast<std::uint64_t>(u - previous_u - 1));
         previous_u = u;
         heads.created.encode(heads_rc, static_cast<std::uint64_t>(t_end - t_begin));
-        heads.input_vertex.encode(vertex_order_rc, rank_residual(state.free_vertex_ids, p_.input_vertex[v], state.input_vertex[u]), &vertex_order_raw);
-        state.free_vertex_ids.take(static_cast<std::size_t>(p_.input_vertex[v]));
+        if (!input_order_in_tables_) {
+            heads.input_vertex.encode(vertex_order_rc, rank_residual(state.free_vertex_ids, p_.input_vertex[v], state.input_vertex[u]),
+                                      &vertex_order_raw);
+            state.free_vertex_ids.take(static_cast<std::size_t>(p_.input_vertex[v]));
+        }
         state.input_vertex.push_back(p_.input_vertex[v]);
 
         analyse_star(state, u, star);
@@ -372,7 +375,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         }
 
         // Input order, before the mesh changes (reference tets are star tets of level k).
-        for (int j = 0; j < m && !input_order_in_table_; ++j) {
+        for (int j = 0; j < m && !input_order_in_tables_; ++j) {
             const TetId id = p_.input_tet[t_begin + j];
             if (j == 0) {
                 const int e = find_edge(star, created[0].a, created[0].b);
@@ -422,8 +425,10 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     sections[static_cast<int>(Section::vertex_values)] = values.finish();
     sections[static_cast<int>(Section::topology)] = topo_rc.finish();
     sections[static_cast<int>(Section::cell_values)] = cells.finish();
-    if (!input_order_in_table_) sections[static_cast<int>(Section::input_order)] = two_part_section(order_rc, order_raw);
-    sections[static_cast<int>(Section::vertex_order)] = two_part_section(vertex_order_rc, vertex_order_raw);
+    if (!input_order_in_tables_) {
+        sections[static_cast<int>(Section::input_order)] = two_part_section(order_rc, order_raw);
+        sections[static_cast<int>(Section::vertex_order)] = two_part_section(vertex_order_rc, vertex_order_raw);
+    }
     sections[static_cast<int>(Section::tet_order)] = arrange_rc.finish();
 
     std::vector<std::uint8_t> out(std::begin(kChunkMagic), std::end(kChunkMagic));

@@ -22,9 +22,9 @@ public:
     // quantized column of `layout`.
     ChunkEncoder(const Progressive& progressive, StreamLayout layout);
 
-    // Format 6: section 4 left empty, the input tet order being the archive's table instead
-    // (spec/FORMAT.md 4.12).
-    void leave_input_order_to_table() { input_order_in_table_ = true; }
+    // Format 6: sections 4 and 5 left empty, the input's tet and vertex order being the
+    // archive's tables instead (spec/FORMAT.md 4.12).
+    void leave_input_order_to_tables() { input_order_in_tables_ = true; }
 
     // Level 0 as the decoder starts from it (input order tracked).
     ReplayState initial_state() const;
@@ -45,7 +45,7 @@ private:
     const Progressive& p_;
     StreamLayout layout_;
     std::size_t vertex_width_ = 0, cell_width_ = 0;
-    bool input_order_in_table_ = false;
+    bool input_order_in_tables_ = false;
     std::vector<int> tin_, tout_;                 // preorder interval of each vertex in the split forest
     std::vector<std::int64_t> parent_begin_;      // CSR: the splits each vertex is the parent of
     std::vector<std::int64_t> parent_splits_;

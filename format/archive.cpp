@@ -259,10 +259,10 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     layout.base_vertices = p.base_vertices;
     layout.vertex_columns = q.vertex;
     layout.cell_columns = q.cell;
-    // Format 6.0: with the finest level stored, its table alone holds the input's tet order.
+    // Format 6.0: with the finest level stored, its tables alone hold the input's order.
     const bool finest_stored = options.finest_checkpoint && p.splits() > 0;
     codec::ChunkEncoder encoder(p, layout);
-    if (finest_stored) encoder.leave_input_order_to_table();
+    if (finest_stored) encoder.leave_input_order_to_tables();
     ReplayState state = encoder.initial_state();
     const std::vector<Tet> level0 = state.tets;
 

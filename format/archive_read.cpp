@@ -92,8 +92,15 @@ struct Archive::Impl {
     using CheckpointCheck = std::function<void(std::size_t, const std::vector<Tet>&, const ReplayState&)>;
     ReplayState replay_from_base(const CheckpointCheck& at_checkpoint) const;
     Progressive progressive_from(ReplayState s) const;
-    // Format 6: section 4 is empty, the input tet order is /ptet/checkpoints/input_tets alone.
-    bool tet_order_in_table() const { return major >= 6; }
+    // Format 6: sections 4 and 5 are empty, the input's tet and vertex order are
+    // /ptet/checkpoints/input_tets and input_vertices alone.
+    bool order_in_tables() const { return major >= 6; }
+    // Format 6: the input vertex table, read (on this thread, before a replay's second thread
+    // starts) when a replay first needs input vertex ids; expect() then hands it to the decoder.
+    mutable std::optional<std::vector<std::int32_t>> vertex_table;
+    void load_vertex_table() const {
+        if (order_in_tables() && !vertex_table) vertex_table = input_id_table(codec::InputIdTable::vertices);
+    }
     // An input id table of /ptet/checkpoints (input_tets or input_vertices), its CRC-32 checked.
     std::vector<std::int32_t> input_id_table(codec::InputIdTable kind) const;
     // The finest level from its checkpoint and the input id tables, in the archive's order with
@@ -457,7 +464,8 @@ codec::ChunkExpect Archive::Impl::expect(std::size_t c) const {
     e.input_tets = static_cast<std::uint64_t>(input_tets);
     // A format n archive holds stream n chunks (format 6: stream 5, section 4 empty).
     e.stream_major = static_cast<std::uint8_t>(std::min(major, 5));
-    e.empty_input_order = tet_order_in_table();
+    e.order_in_tables = order_in_tables();
+    e.input_vertex_table = vertex_table ? &*vertex_table : nullptr;
     return e;
 }
 
@@ -465,6 +473,7 @@ std::string Archive::Impl::chunk_place(std::size_t c) const { return path + ": /
 
 void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
     if (state.level >= level) return;
+    if (state.vertex_ids) load_vertex_table();
     const auto S = static_cast<std::size_t>(splits_per_chunk);
     const std::size_t first = state.level / S, last = (level - 1) / S;
     // One buffer for every chunk, as large as the largest: no chunk allocates or faults it in again.
@@ -554,8 +563,9 @@ std::vector<std::int32_t> Archive::Impl::input_id_table(codec::InputIdTable kind
     const std::string place = std::string("/ptet/checkpoints/") + name;
     const h5::Group cp = top().open_group("checkpoints");
     if (!cp.exists(name) || !cp.exists("finest_crc32")) {
-        fail(path, place, tets && tet_order_in_table() ? "missing, and a format 6 archive keeps the input's tet order nowhere else"
-                                                       : "missing (or finest_crc32 is)");
+        fail(path, place, order_in_tables() ? std::string("missing, and a format 6 archive keeps the input's ") + (tets ? "tet" : "vertex") +
+                                                  " order nowhere else"
+                                            : std::string("missing (or finest_crc32 is)"));
     }
     const auto crc = read_checked<std::int64_t>(cp, "finest_crc32", kFinestDatasets, 0, path);
     const auto bytes = cp.open_dataset(name).read<std::uint8_t>();
@@ -590,6 +600,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     // Every chunk up to the checkpoint and the checkpoint itself, read first (HDF5 stays on this
     // thread): the other thread starts on the heads while this one reads the base.
     const std::size_t last = (L - 1) / S;
+    if (vertex_ids) load_vertex_table();
     std::vector<std::vector<std::uint8_t>> bytes(last + 1);
     for (std::size_t c = 0; c <= last; ++c) chunk_bytes(c, bytes[c]);
     const std::vector<std::uint8_t> cp_bytes = checkpoint_bytes(i);
@@ -781,10 +792,17 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
     const std::size_t cp = checkpoint_at(route.from);
     // From a checkpoint: its tets and the values up to it on two threads, as a cut at its own
     // level (with the input vertex ids if a replay follows: it codes corner orders against them).
-    ReplayState s = cp < checkpoint_levels.size() ? cut_state(route.from, cp, level > route.from, level) : base_state(false);
-    reserve_to(s, level);
-    run_to(s, level);
-    return s;
+    try {
+        ReplayState s = cp < checkpoint_levels.size() ? cut_state(route.from, cp, level > route.from, level) : base_state(false);
+        reserve_to(s, level);
+        run_to(s, level);
+        return s;
+    } catch (const Error&) {
+        // Format 6: a replay takes its input vertex ids from their table; without it, the level
+        // is still cut from the finest checkpoint.
+        if (!order_in_tables() || !finest_stored() || level >= static_cast<std::size_t>(splits)) throw;
+        return cut_state(level, finest_index, false, level);
+    }
 }
 
 LevelInfo Archive::level_info(std::size_t level) const {
@@ -853,7 +871,7 @@ ReplayState Archive::Impl::replay_from_base(const CheckpointCheck& at_checkpoint
     ReplayState s = base_state(true);
     // Format 6: the replay takes no input tet ids from the stream (progressive_from takes them
     // from the table); the base's stay in input_tet, untouched, to be checked against it.
-    if (tet_order_in_table()) s.input_order = false;
+    if (order_in_tables()) s.input_order = false;
     reserve_to(s, static_cast<std::size_t>(splits));
     const std::vector<Tet> level0 = at_checkpoint ? s.tets : std::vector<Tet>{};
     for (std::size_t i = 0; at_checkpoint && i < checkpoint_levels.size(); ++i) {
@@ -865,11 +883,16 @@ ReplayState Archive::Impl::replay_from_base(const CheckpointCheck& at_checkpoint
 }
 
 Progressive Archive::Impl::progressive_from(ReplayState s) const {
-    if (tet_order_in_table()) {
+    if (order_in_tables()) {
         const std::vector<TetId> base_input_tets = std::move(s.input_tet);
         s.input_tet = input_id_table(codec::InputIdTable::tets);
         if (!std::equal(base_input_tets.begin(), base_input_tets.end(), s.input_tet.begin())) {
             fail(path, "/ptet/checkpoints/input_tets", "disagrees with /ptet/base/input_tet_delta on the base tets");
+        }
+        // The replay took every later vertex's id from the table.
+        load_vertex_table();
+        if (!std::equal(s.input_vertex.begin(), s.input_vertex.end(), vertex_table->begin(), vertex_table->end())) {
+            fail(path, "/ptet/checkpoints/input_vertices", "disagrees with /ptet/base/input_vertex_delta on the base vertices");
         }
     }
     Progressive p;
@@ -984,10 +1007,9 @@ VerifyReport Archive::verify(const TetMesh* original) const {
                                 (m.finest_stored() ? " (the finest level's among them)" : ""));
         }
         if (replayed && m.finest_stored()) {
-            // Format 6: the replay's input tet order is the table's (checked against the base).
-            attempt(m.tet_order_in_table() ? "input id tables (the vertex table equals the replay's vertex order, the tet table "
-                                             "is a permutation that agrees with the base)"
-                                           : "input id tables equal the replay's input order", [&] {
+            // Format 6: the replay's input order is the tables' (permutations that agree with the base).
+            attempt(m.order_in_tables() ? "input id tables (permutations that agree with the base; the replay's input order)"
+                                        : "input id tables equal the replay's input order", [&] {
                 const Progressive finest = m.finest_from_checkpoint();
                 if (finest.input_tet != p.input_tet) {
                     fail(m.path, "/ptet/checkpoints/input_tets", "differs from the replay's input order");
@@ -1006,7 +1028,7 @@ VerifyReport Archive::verify(const TetMesh* original) const {
         if (present > 0 && present < all) {
             r.problems.push_back(m.path + ": /ptet/checkpoints: finest, input_tets, input_vertices and finest_crc32 go " +
                                  "together; " + std::to_string(all - present) + " of them missing, so the finest level is replayed" +
-                                 (m.tet_order_in_table() ? " (in the input's tet order only with input_tets and finest_crc32)" : ""));
+                                 (m.order_in_tables() ? " (in the input's tet order only with input_tets and finest_crc32)" : ""));
         }
     }
     attempt("level index", [&] {

@@ -32,7 +32,8 @@ const char* const kSectionNames[] = {"headers", "heads (split vertex, counts)", 
 const char* const kSectionKeys[] = {"headers", "heads", "vertex_values", "topology", "cell_values", "input_order",
                                     "vertex_order", "tet_order"};
 constexpr std::size_t kSectionRows = sizeof kSectionKeys / sizeof kSectionKeys[0];
-constexpr std::size_t kInputOrderRow = 5;  // section 4, empty in format 6 (the tet table holds the order)
+// Sections 4 and 5, empty in format 6 (its tables hold the input order).
+constexpr std::size_t kInputOrderRow = 5, kVertexOrderRow = 6;
 
 }  // namespace
 
@@ -108,7 +109,10 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         << "  vsplits      " << s.vsplit_bytes << " (" << percent(s.vsplit_bytes, s.file_bytes) << ")\n";
     for (std::size_t i = 0; i < rows; ++i) {
         out << "    " << kSectionNames[i] << ": " << section(i) << " (" << percent(section(i), s.file_bytes) << ")"
-            << (i == kInputOrderRow && s.version_major >= 6 ? ", the table /ptet/checkpoints/input_tets instead" : "") << "\n";
+            << (s.version_major >= 6 && i == kInputOrderRow ? ", the table /ptet/checkpoints/input_tets instead"
+                : s.version_major >= 6 && i == kVertexOrderRow ? ", the table /ptet/checkpoints/input_vertices instead"
+                                                               : "")
+            << "\n";
     }
     out << "  checkpoints  " << s.checkpoint_bytes << " (" << percent(s.checkpoint_bytes, s.file_bytes) << ")\n";
     if (s.finest_checkpoint) {
@@ -120,7 +124,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         << "  HDF5 metadata " << s.metadata_bytes << " (" << percent(s.metadata_bytes, s.file_bytes) << ")\n"
         << "connectivity: " << fixed(connectivity_bits) << " bits per split (heads + topology"
         << (s.version_major < 4 ? ", with the vertex and tet order" : "") << "); input order " << fixed(order_bits)
-        << " bits per split" << (s.version_major >= 6 ? " besides the tet table" : "") << "\n";
+        << " bits per split" << (s.version_major >= 6 ? " besides the tables" : "") << "\n";
     return kExitOk;
 }
 

@@ -149,7 +149,7 @@ TEST_CASE("with the finest level stored, every level is cut and the input comes 
     CHECK(s.finest_checkpoint_bytes > 0);
     CHECK(s.finest_checkpoint_bytes < s.checkpoint_bytes);
     CHECK(s.file_bytes > open_archive(plain).summary().file_bytes);
-    // Format 6.0: the tet table is the input tet order, section 4 of every chunk is empty; the
+    // Format 6.0: the tables are the input order, sections 4 and 5 of every chunk are empty; the
     // archive without the finest level stays format 5.1 and codes the order there.
     const ArchiveSummary ps = open_archive(plain).summary();
     CHECK(s.version_major == 6);
@@ -157,11 +157,15 @@ TEST_CASE("with the finest level stored, every level is cut and the input comes 
     CHECK(ps.version_major == 5);
     CHECK(ps.version_minor == 1);
     REQUIRE(s.vsplit_section_bytes.size() == ps.vsplit_section_bytes.size());
-    const std::size_t input_order_row = 1 + static_cast<std::size_t>(codec::Section::input_order);  // after the headers
-    CHECK(s.vsplit_section_bytes[input_order_row] == 0);
-    CHECK(ps.vsplit_section_bytes[input_order_row] > 0);
+    const auto row = [](codec::Section x) { return 1 + static_cast<std::size_t>(x); };  // after the headers
+    for (const auto x : {codec::Section::input_order, codec::Section::vertex_order}) {
+        CHECK(s.vsplit_section_bytes[row(x)] == 0);
+        CHECK(ps.vsplit_section_bytes[row(x)] > 0);
+    }
     for (std::size_t i = 0; i < s.vsplit_section_bytes.size(); ++i) {
-        if (i != input_order_row) CHECK(s.vsplit_section_bytes[i] == ps.vsplit_section_bytes[i]);
+        if (i != row(codec::Section::input_order) && i != row(codec::Section::vertex_order)) {
+            CHECK(s.vsplit_section_bytes[i] == ps.vsplit_section_bytes[i]);
+        }
     }
     std::size_t cut_from_finest = 0;
     for (std::size_t level = 0; level <= K; ++level) {

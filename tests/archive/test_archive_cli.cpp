@@ -145,6 +145,7 @@ TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against
     CHECK(r.out.find("(the finest, with the input order") != std::string::npos);
     CHECK(r.out.find("ptet archive, format 6.0") != std::string::npos);
     CHECK(r.out.find("the table /ptet/checkpoints/input_tets instead") != std::string::npos);
+    CHECK(r.out.find("the table /ptet/checkpoints/input_vertices instead") != std::string::npos);
     CHECK(r.out.find("finest level and input order: ") != std::string::npos);
     CHECK(test::run_ptet({"info", dir.file("fast.ptet.h5"), "--json"}).out.find("\"finest_checkpoint\": true") != std::string::npos);
     r = test::run_ptet({"verify", dir.file("fast.ptet.h5"), "--against", input});

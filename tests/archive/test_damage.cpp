@@ -118,7 +118,7 @@ TEST_CASE("random byte flips in a vsplit chunk never crash the decoder", "[archi
     CHECK(refused > 0);
 }
 
-TEST_CASE("a chunk of another stream major version is refused", "[archive][damage]") {
+TEST_CASE("a chunk of another stream major version, or with the sections a format 6 archive leaves empty, is refused", "[archive][damage]") {
     const Progressive p = test::random_progressive(2, 6, 3);
     const codec::StreamLayout layout = codec::lossless_layout(p);
     const codec::ChunkEncoder encoder(p, layout);
@@ -133,6 +133,35 @@ TEST_CASE("a chunk of another stream major version is refused", "[archive][damag
         t = start;
         CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, old, t, p.splits(), "chunk"),
                           Catch::Contains("archive of stream " + std::to_string(major) + ".x"));
+    }
+    // Format 6 keeps the input order in its tables: sections 4 and 5 must be empty, and a replay
+    // that wants input vertex ids must be given the vertex table.
+    codec::ChunkExpect tables = codec::whole_stream_expect(p);
+    tables.order_in_tables = true;
+    t = start;
+    CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, tables, t, p.splits(), "chunk"),
+                      Catch::Contains("section 4 holds"));
+    {
+        codec::ChunkEncoder table_encoder(p, layout);
+        table_encoder.leave_input_order_to_tables();
+        codec::ReplayState e = table_encoder.initial_state();
+        const std::vector<std::uint8_t> lean = table_encoder.encode(e, p.splits());
+        t = start;
+        CHECK_THROWS_WITH(codec::decode_chunk(lean.data(), lean.size(), layout, tables, t, p.splits(), "chunk"),
+                          Catch::Contains("not given"));
+        const std::vector<std::int32_t> ids(p.input_vertex.begin(), p.input_vertex.end());
+        tables.input_vertex_table = &ids;
+        t = start;
+        t.input_order = false;
+        codec::decode_chunk(lean.data(), lean.size(), layout, tables, t, p.splits(), "chunk");
+        CHECK(t.tets == p.mesh.tets);
+        CHECK(t.input_vertex == p.input_vertex);
+        const std::vector<std::int32_t> short_ids(ids.begin(), ids.end() - 1);
+        tables.input_vertex_table = &short_ids;
+        t = start;
+        t.input_order = false;
+        CHECK_THROWS_WITH(codec::decode_chunk(lean.data(), lean.size(), layout, tables, t, p.splits(), "chunk"),
+                          Catch::Contains("no entry in the input vertex table"));
     }
     chunk[4] = codec::kStreamMajor + 1;
     t = start;
@@ -310,7 +339,7 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
     }
 }
 
-TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest level is replayed, or the error names the tet table",
+TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest level is replayed, or the error names the table",
           "[archive][damage]") {
     const Progressive p = test::random_progressive(3, 40, 37);
     const TetMesh input = restore_input(p);
@@ -321,7 +350,7 @@ TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest 
     o.finest_checkpoint = true;
     write_archive(path, p, o);
     REQUIRE(open_archive(path).summary().finest_checkpoint);
-    REQUIRE(open_archive(path).summary().version_major == 6);  // the tet table is the only input tet order
+    REQUIRE(open_archive(path).summary().version_major == 6);  // the tables are the only input order
     const auto modify = [&](const std::string& name, const auto& f) { return modified_copy(path, dir.file(name), f); };
     const auto flip = [](const char* name) {
         return [name](hid_t file) {
@@ -345,20 +374,21 @@ TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest 
         CHECK(!r.ok());
         CHECK_THAT(problems(r), Catch::Contains("/ptet/checkpoints/finest"));
     }
-    SECTION("a flipped byte in the input vertex table") {
-        const Archive a = open_archive(modify("table.ptet.h5", flip("/ptet/checkpoints/input_vertices")));
-        CHECK(identical(a.extract(a.finest_level()), input));  // section 5 gives the vertex order
-        const VerifyReport r = a.verify();
-        CHECK(!r.ok());
-        CHECK_THAT(problems(r), Catch::Contains("input_vertices"));
-    }
-    SECTION("a flipped byte in the input tet table: the input's order is lost, every level of the hierarchy is not") {
-        const Archive a = open_archive(modify("table.ptet.h5", flip("/ptet/checkpoints/input_tets")));
-        CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains("/ptet/checkpoints/input_tets") && Catch::Contains("damaged"));
-        CHECK(identical(a.extract_renumbered(a.finest_level()), extract_level(p, a.finest_level())));
+    SECTION("a flipped byte in an input id table: the input's order is lost, every level of the hierarchy is not") {
+        const std::string name = GENERATE(std::string("input_tets"), std::string("input_vertices"));
+        const std::string dataset = "/ptet/checkpoints/" + name;
+        const Archive a = open_archive(modify("table.ptet.h5", flip(dataset.c_str())));
+        CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains(dataset) && Catch::Contains("damaged"));
+        // Every other level, those a replay reaches from a checkpoint too (without the vertex
+        // table they are cut from the finest checkpoint instead).
+        for (std::size_t level = 0; level < a.finest_level(); ++level) {
+            INFO("level " << level);
+            CHECK(identical(a.extract(level), extract_level(p, level)));
+        }
+        if (name == "input_tets") CHECK(identical(a.extract_renumbered(a.finest_level()), extract_level(p, a.finest_level())));
         const VerifyReport r = a.verify(&input);
         CHECK(!r.ok());
-        CHECK_THAT(problems(r), Catch::Contains("input_tets"));
+        CHECK_THAT(problems(r), Catch::Contains(name));
     }
     SECTION("the input tet table is gone") {
         const Archive a = open_archive(
@@ -371,7 +401,7 @@ TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest 
         CHECK(!r.ok());
         CHECK_THAT(problems(r), Catch::Contains("missing"));
     }
-    SECTION("section 4 of a format 6 chunk is not empty") {
+    SECTION("sections 4 and 5 of a format 6 chunk are not empty") {
         // The default archive of the same hierarchy has the input order there; relabelled 6.0 it is refused.
         ArchiveOptions plain = o;
         plain.finest_checkpoint = false;
@@ -386,7 +416,10 @@ TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest 
             H5Aclose(attr);
             H5Gclose(g);
         }));
-        CHECK_THROWS_WITH(a.extract_renumbered(a.finest_level()), Catch::Contains("section 4"));
+        // Refused, for want of the tables a format 6 archive must have (a chunk with sections 4
+        // and 5 is refused too: "a chunk of another stream major version, or with the sections...").
+        CHECK_THROWS_WITH(a.extract_renumbered(a.finest_level()), Catch::Contains("input_vertices"));
+        CHECK_THROWS_AS(a.extract(a.finest_level()), Error);
     }
 }
 
