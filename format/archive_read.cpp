@@ -462,7 +462,7 @@ codec::ChunkExpect Archive::Impl::expect(std::size_t c) const {
     e.tets = static_cast<std::uint64_t>(chunk(c, kTets));
     e.input_vertices = static_cast<std::uint64_t>(input_vertices);
     e.input_tets = static_cast<std::uint64_t>(input_tets);
-    // A format n archive holds stream n chunks (format 6: stream 5, section 4 empty).
+    // A format n archive holds stream n chunks (format 6: stream 5, sections 4 and 5 empty).
     e.stream_major = static_cast<std::uint8_t>(std::min(major, 5));
     e.order_in_tables = order_in_tables();
     e.input_vertex_table = vertex_table ? &*vertex_table : nullptr;
