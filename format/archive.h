@@ -41,7 +41,7 @@ struct ArchiveOptions {
     // Tets per checkpoint block, each decodable on its own (so on several threads).
     std::size_t checkpoint_block_tets = 4096;
     // The finest level as a checkpoint too, with the input order as tables (format 6.0): every
-    // level is then cut, never replayed, at 6 to 7 bytes more per input tet (spec/FORMAT.md 4.12).
+    // level is then cut, never replayed, at 6.0 to 6.5 bytes more per input tet (spec/FORMAT.md 4.12).
     bool finest_checkpoint = false;
 
     // `ptet simplify --fast-levels`: the finest level stored, and checkpoints at about 10 % and

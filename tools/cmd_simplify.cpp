@@ -237,7 +237,7 @@ Subcommand add_simplify_command(CLI::App& app) {
     sub->add_flag("--fast-levels", args->fast_levels,
                   "archive output: store the finest level as a checkpoint too, with the input order, so "
                   "that every level (the input included) is read without a replay; checkpoints default to 0.1,0.3 "
-                  "with it; 6 to 7 bytes more per input tet (archive format 6.0)");
+                  "with it; about 6 bytes more per input tet (archive format 6.0)");
     sub->add_option("--splits-per-chunk", args->splits_per_chunk,
                     "archive output: vertex splits per independently decodable chunk; checkpoints lie on chunk "
                     "boundaries (default 4096)")
