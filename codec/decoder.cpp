@@ -880,7 +880,7 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
 }
 
 std::vector<std::int32_t> decode_input_id_table(InputIdTable kind, const std::uint8_t* data, std::size_t size,
-                                                std::uint64_t count, const std::string& what) {
+                                                std::uint64_t count, const std::string& what, std::uint64_t prefix) {
     ByteReader in(data, size, what);
     const bool tets = kind == InputIdTable::tets;
     const std::uint8_t* magic = tets ? kInputTetTableMagic : kInputVertexTableMagic;
@@ -902,17 +902,18 @@ std::vector<std::int32_t> decode_input_id_table(InputIdTable kind, const std::ui
         in.fail("expected " + std::to_string(bytes) + " bytes of packed ids, found " + std::to_string(in.remaining()));
     }
     BitReader bits(in.take(bytes), static_cast<std::size_t>(bytes));
-    std::vector<std::int32_t> ids(static_cast<std::size_t>(n));
-    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+    const bool whole = prefix >= n;
+    std::vector<std::int32_t> ids(static_cast<std::size_t>(whole ? n : prefix));
+    std::vector<char> seen(whole ? static_cast<std::size_t>(n) : 0, 0);
     for (std::size_t t = 0; t < ids.size(); ++t) {
         const std::uint32_t id = bits.bits(width);
-        if (id >= n || seen[id]) {
+        if (id >= n || (whole && seen[id])) {
             in.fail((tets ? "tet " : "vertex ") + std::to_string(t) + ": input id " + std::to_string(id) + " repeats or is out of range");
         }
-        seen[id] = 1;
+        if (whole) seen[id] = 1;
         ids[t] = static_cast<std::int32_t>(id);
     }
-    if (!bits.consumed_exactly()) in.fail("nonzero bits after the last id");
+    if (whole && !bits.consumed_exactly()) in.fail("nonzero bits after the last id");
     return ids;
 }
 

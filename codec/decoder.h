@@ -6,6 +6,7 @@
 #include "codec/replay.h"
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -119,8 +120,11 @@ std::vector<Tet> decode_checkpoint(const std::uint8_t* data, std::size_t size, s
                                    const CheckpointOrigins& origins, const std::string& what, const CheckpointCut* cut = nullptr);
 
 // The inverse of encode_input_id_table: exactly `count` ids, a permutation of [0, count), and
-// nothing after them; throws ptet::Error naming `what` otherwise.
+// nothing after them; throws ptet::Error naming `what` otherwise. With `prefix` below `count`,
+// only the first `prefix` ids, each below `count` (what a replay to a coarse level needs; the
+// caller's check of the whole table's CRC-32 stands for the rest).
 std::vector<std::int32_t> decode_input_id_table(InputIdTable kind, const std::uint8_t* data, std::size_t size,
-                                                std::uint64_t count, const std::string& what);
+                                                std::uint64_t count, const std::string& what,
+                                                std::uint64_t prefix = std::numeric_limits<std::uint64_t>::max());
 
 }  // namespace ptet::codec

@@ -95,14 +95,18 @@ struct Archive::Impl {
     // Format 6: sections 4 and 5 are empty, the input's tet and vertex order are
     // /ptet/checkpoints/input_tets and input_vertices alone.
     bool order_in_tables() const { return major >= 6; }
-    // Format 6: the input vertex table, read (on this thread, before a replay's second thread
-    // starts) when a replay first needs input vertex ids; expect() then hands it to the decoder.
+    // Format 6: the first entries of the input vertex table, as many as a replay to its level
+    // needs, read (on this thread, before a replay's second thread starts) when a replay needs
+    // input vertex ids; expect() then hands them to the decoder.
     mutable std::optional<std::vector<std::int32_t>> vertex_table;
-    void load_vertex_table() const {
-        if (order_in_tables() && !vertex_table) vertex_table = input_id_table(codec::InputIdTable::vertices);
+    void load_vertex_table(std::size_t entries) const {
+        if (order_in_tables() && (!vertex_table || vertex_table->size() < entries)) {
+            vertex_table = input_id_table(codec::InputIdTable::vertices, entries);
+        }
     }
-    // An input id table of /ptet/checkpoints (input_tets or input_vertices), its CRC-32 checked.
-    std::vector<std::int32_t> input_id_table(codec::InputIdTable kind) const;
+    // An input id table of /ptet/checkpoints (input_tets or input_vertices), its CRC-32 checked:
+    // all of it, a permutation, or its first `entries` ids (each in range).
+    std::vector<std::int32_t> input_id_table(codec::InputIdTable kind, std::size_t entries = static_cast<std::size_t>(-1)) const;
     // The finest level from its checkpoint and the input id tables, in the archive's order with
     // the input ids: what restore_input takes.
     Progressive finest_from_checkpoint() const;
@@ -473,7 +477,7 @@ std::string Archive::Impl::chunk_place(std::size_t c) const { return path + ": /
 
 void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
     if (state.level >= level) return;
-    if (state.vertex_ids) load_vertex_table();
+    if (state.vertex_ids) load_vertex_table(static_cast<std::size_t>(base_vertices) + level);
     const auto S = static_cast<std::size_t>(splits_per_chunk);
     const std::size_t first = state.level / S, last = (level - 1) / S;
     // One buffer for every chunk, as large as the largest: no chunk allocates or faults it in again.
@@ -557,7 +561,7 @@ std::int64_t Archive::Impl::checkpoint_tet_count(std::size_t i) const {
     return chunk(static_cast<std::size_t>(checkpoint_levels[i] / splits_per_chunk), kFirstTet);
 }
 
-std::vector<std::int32_t> Archive::Impl::input_id_table(codec::InputIdTable kind) const {
+std::vector<std::int32_t> Archive::Impl::input_id_table(codec::InputIdTable kind, std::size_t entries) const {
     const bool tets = kind == codec::InputIdTable::tets;
     const char* name = tets ? "input_tets" : "input_vertices";
     const std::string place = std::string("/ptet/checkpoints/") + name;
@@ -571,7 +575,7 @@ std::vector<std::int32_t> Archive::Impl::input_id_table(codec::InputIdTable kind
     const auto bytes = cp.open_dataset(name).read<std::uint8_t>();
     if (!crc_matches(bytes, crc[tets ? 1 : 2])) fail(path, place, "CRC32 mismatch: the table is damaged");
     return codec::decode_input_id_table(kind, bytes.data(), bytes.size(), static_cast<std::uint64_t>(tets ? input_tets : input_vertices),
-                                        path + ": " + place);
+                                        path + ": " + place, entries);
 }
 
 Progressive Archive::Impl::finest_from_checkpoint() const {
@@ -600,7 +604,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     // Every chunk up to the checkpoint and the checkpoint itself, read first (HDF5 stays on this
     // thread): the other thread starts on the heads while this one reads the base.
     const std::size_t last = (L - 1) / S;
-    if (vertex_ids) load_vertex_table();
+    if (vertex_ids) load_vertex_table(static_cast<std::size_t>(base_vertices) + level);
     std::vector<std::vector<std::uint8_t>> bytes(last + 1);
     for (std::size_t c = 0; c <= last; ++c) chunk_bytes(c, bytes[c]);
     const std::vector<std::uint8_t> cp_bytes = checkpoint_bytes(i);
@@ -889,8 +893,8 @@ Progressive Archive::Impl::progressive_from(ReplayState s) const {
         if (!std::equal(base_input_tets.begin(), base_input_tets.end(), s.input_tet.begin())) {
             fail(path, "/ptet/checkpoints/input_tets", "disagrees with /ptet/base/input_tet_delta on the base tets");
         }
-        // The replay took every later vertex's id from the table.
-        load_vertex_table();
+        // The replay took every later vertex's id from the table (now whole: a permutation).
+        load_vertex_table(static_cast<std::size_t>(input_vertices));
         if (!std::equal(s.input_vertex.begin(), s.input_vertex.end(), vertex_table->begin(), vertex_table->end())) {
             fail(path, "/ptet/checkpoints/input_vertices", "disagrees with /ptet/base/input_vertex_delta on the base vertices");
         }

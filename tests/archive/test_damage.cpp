@@ -445,6 +445,12 @@ TEST_CASE("the input id tables: every truncation, a repeated id and the other ki
     repeated[5] = repeated[4];
     const std::vector<std::uint8_t> bad = codec::encode_input_id_table(kind, repeated);
     CHECK_THROWS_WITH(codec::decode_input_id_table(kind, bad.data(), bad.size(), ids.size(), "table"), Catch::Contains("repeats"));
+    // A prefix (what a replay to a coarse level takes): the first ids, the table's size still
+    // checked; every truncation is still refused.
+    const std::vector<std::int32_t> first(ids.begin(), ids.begin() + 40);
+    CHECK(codec::decode_input_id_table(kind, table.data(), table.size(), ids.size(), "table", 40) == first);
+    CHECK(codec::decode_input_id_table(kind, table.data(), table.size(), ids.size(), "table", ids.size() + 5) == ids);
+    CHECK_THROWS_AS(codec::decode_input_id_table(kind, table.data(), table.size() - 1, ids.size(), "table", 40), Error);
     // A table that claims a billion ids is refused by its count, before anything is allocated.
     std::vector<std::uint8_t> huge(table.begin(), table.begin() + 6);
     codec::put_varint(huge, 1000000000);
