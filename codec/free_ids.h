@@ -69,21 +69,19 @@ public:
 
 private:
     static constexpr std::size_t kBlockWords = 4;
-    // Bit counting without a library call (the baseline x86-64 target has no popcnt).
-    static std::uint32_t popcount(std::uint64_t v) {
+    // Bit counting without a library call (the baseline x86-64 target has no popcnt): the set
+    // bits of each byte of v, in that byte.
+    static std::uint64_t byte_counts(std::uint64_t v) {
         v = v - ((v >> 1) & 0x5555555555555555ull);
         v = (v & 0x3333333333333333ull) + ((v >> 2) & 0x3333333333333333ull);
-        v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0Full;
-        return static_cast<std::uint32_t>((v * 0x0101010101010101ull) >> 56);
+        return (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0Full;
     }
+    static std::uint32_t popcount(std::uint64_t v) { return static_cast<std::uint32_t>((byte_counts(v) * 0x0101010101010101ull) >> 56); }
     static int lowest_bit(std::uint64_t v) { return __builtin_ctzll(v); }
     // The position of set bit r (0: the lowest) of v, which has more than r: its byte found
     // from the running byte counts, then at most 7 bits dropped within the byte.
     static std::size_t select_in_word(std::uint64_t v, std::uint32_t r) {
-        std::uint64_t c = v - ((v >> 1) & 0x5555555555555555ull);
-        c = (c & 0x3333333333333333ull) + ((c >> 2) & 0x3333333333333333ull);
-        c = (c + (c >> 4)) & 0x0F0F0F0F0F0F0F0Full;
-        const std::uint64_t running = c * 0x0101010101010101ull;  // byte i: set bits in bytes 0..i
+        const std::uint64_t running = byte_counts(v) * 0x0101010101010101ull;  // byte i: set bits in bytes 0..i
         int byte = 0;
         while (((running >> (8 * byte)) & 0xFF) <= r) ++byte;
         if (byte > 0) r -= static_cast<std::uint32_t>((running >> (8 * (byte - 1))) & 0xFF);
