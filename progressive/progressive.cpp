@@ -59,22 +59,22 @@ std::vector<T> scatter_tuples(const std::vector<T>& values, std::size_t width, c
     return out;
 }
 
-std::vector<Field> scatter_fields(const std::vector<Field>& fields, const std::vector<std::int32_t>& place) {
+// Every field with its values reordered by `reorder` (permute_tuples or scatter_tuples, bound to
+// an order), tuple by tuple of the field's components.
+template <class Reorder>
+std::vector<Field> reorder_fields(const std::vector<Field>& fields, const Reorder& reorder) {
     std::vector<Field> out;
     out.reserve(fields.size());
-    for (const auto& f : fields) {
-        out.push_back({f.name, f.components, scatter_tuples(f.values, static_cast<std::size_t>(f.components), place)});
-    }
+    for (const auto& f : fields) out.push_back({f.name, f.components, reorder(f.values, static_cast<std::size_t>(f.components))});
     return out;
 }
 
+std::vector<Field> scatter_fields(const std::vector<Field>& fields, const std::vector<std::int32_t>& place) {
+    return reorder_fields(fields, [&](const std::vector<double>& v, std::size_t width) { return scatter_tuples(v, width, place); });
+}
+
 std::vector<Field> permute_fields(const std::vector<Field>& fields, const std::vector<std::int32_t>& order) {
-    std::vector<Field> out;
-    out.reserve(fields.size());
-    for (const auto& f : fields) {
-        out.push_back({f.name, f.components, permute_tuples(f.values, static_cast<std::size_t>(f.components), order)});
-    }
-    return out;
+    return reorder_fields(fields, [&](const std::vector<double>& v, std::size_t width) { return permute_tuples(v, width, order); });
 }
 
 // The vertex sets the collapses merge (the removed vertex's into the kept one's), as a
