@@ -1010,10 +1010,13 @@ VerifyReport Archive::verify(const TetMesh* original) const {
             r.checked.push_back(std::to_string(m.checkpoint_levels.size()) + " checkpoints equal the replay" +
                                 (m.finest_stored() ? " (the finest level's among them)" : ""));
         }
-        if (replayed && m.finest_stored()) {
-            // Format 6: the replay's input order is the tables' (permutations that agree with the base).
-            attempt(m.order_in_tables() ? "input id tables (permutations that agree with the base; the replay's input order)"
-                                        : "input id tables equal the replay's input order", [&] {
+        if (replayed && m.finest_stored() && m.order_in_tables()) {
+            // Format 6: the replay took its input order from the tables, and progressive_from checked
+            // them whole (permutations) and against the base; the finest checkpoint was compared
+            // with the replay above. Nothing else to compare them with.
+            r.checked.push_back("input id tables (permutations that agree with the base; the replay's input order)");
+        } else if (replayed && m.finest_stored()) {
+            attempt("input id tables equal the replay's input order", [&] {
                 const Progressive finest = m.finest_from_checkpoint();
                 if (finest.input_tet != p.input_tet) {
                     fail(m.path, "/ptet/checkpoints/input_tets", "differs from the replay's input order");
