@@ -110,6 +110,10 @@ struct Archive::Impl {
     // The finest level from its checkpoint and the input id tables, in the archive's order with
     // the input ids: what restore_input takes.
     Progressive finest_from_checkpoint() const;
+    // /ptet/checkpoints/finest_crc32, read on first use: the finest checkpoint and both tables
+    // are checked against it, often in one extraction.
+    mutable std::vector<std::int64_t> finest_crc;
+    const std::vector<std::int64_t>& load_finest_crc() const;
     // The index of the checkpoint at level L, or checkpoint_levels.size() if there is none.
     std::size_t checkpoint_at(std::size_t L) const {
         return static_cast<std::size_t>(std::find(checkpoint_levels.begin(), checkpoint_levels.end(), static_cast<std::int64_t>(L)) -
@@ -169,6 +173,11 @@ std::int64_t scalar_int(const h5::Group& g, const std::string& name) {
 }
 
 }  // namespace
+
+const std::vector<std::int64_t>& Archive::Impl::load_finest_crc() const {
+    if (finest_crc.empty()) finest_crc = read_checked<std::int64_t>(top().open_group("checkpoints"), "finest_crc32", kFinestDatasets, 0, path);
+    return finest_crc;
+}
 
 const std::vector<double>& Archive::Impl::load_vertex_bounds() const {
     if (vertex_bounds.empty()) {
@@ -546,9 +555,7 @@ std::vector<std::uint8_t> Archive::Impl::checkpoint_bytes(std::size_t i) const {
     const h5::Group cp = top().open_group("checkpoints");
     const bool finest = i == finest_index;
     const std::size_t listed = checkpoint_levels.size() - (finest_stored() ? 1 : 0);  // in /ptet/checkpoints/levels
-    const auto crc = finest ? read_checked<std::int64_t>(cp, "finest_crc32", kFinestDatasets, 0, path)
-                            : read_checked<std::int64_t>(cp, "crc32", listed, 0, path);
-    const std::int64_t expected = crc[finest ? 0 : i];
+    const std::int64_t expected = finest ? load_finest_crc()[0] : read_checked<std::int64_t>(cp, "crc32", listed, 0, path)[i];
     auto bytes = cp.open_dataset(finest ? "finest" : "tets_" + std::to_string(i)).read<std::uint8_t>();
     if (!crc_matches(bytes, expected)) {
         fail(path, checkpoint_name(i), "CRC32 mismatch: the checkpoint is damaged");
@@ -571,9 +578,9 @@ std::vector<std::int32_t> Archive::Impl::input_id_table(codec::InputIdTable kind
                                                   " order nowhere else"
                                             : std::string("missing (or finest_crc32 is)"));
     }
-    const auto crc = read_checked<std::int64_t>(cp, "finest_crc32", kFinestDatasets, 0, path);
+    const std::int64_t expected = load_finest_crc()[tets ? 1 : 2];
     const auto bytes = cp.open_dataset(name).read<std::uint8_t>();
-    if (!crc_matches(bytes, crc[tets ? 1 : 2])) fail(path, place, "CRC32 mismatch: the table is damaged");
+    if (!crc_matches(bytes, expected)) fail(path, place, "CRC32 mismatch: the table is damaged");
     return codec::decode_input_id_table(kind, bytes.data(), bytes.size(), static_cast<std::uint64_t>(tets ? input_tets : input_vertices),
                                         path + ": " + place, entries);
 }
