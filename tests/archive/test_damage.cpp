@@ -68,6 +68,18 @@ std::string modified_copy(const std::string& path, const std::string& copy, cons
     return copy;
 }
 
+// For modified_copy: /ptet@format_version set to {major, minor}.
+auto set_version(int major, int minor) {
+    return [major, minor](hid_t file) {
+        const hid_t g = H5Gopen2(file, "/ptet", H5P_DEFAULT);
+        const hid_t attr = H5Aopen(g, "format_version", H5P_DEFAULT);
+        const std::int32_t v[2] = {major, minor};
+        H5Awrite(attr, H5T_NATIVE_INT32, v);
+        H5Aclose(attr);
+        H5Gclose(g);
+    };
+}
+
 }  // namespace
 
 TEST_CASE("every truncation of a vsplit chunk is refused by the decoder", "[archive][damage]") {
@@ -308,16 +320,6 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         CHECK_THROWS_WITH(open_archive(copy), Catch::Contains("/ptet/vsplits"));
     }
     SECTION("a newer major version is refused, a newer minor version read") {
-        const auto set_version = [](int major, int minor) {
-            return [major, minor](hid_t file) {
-                const hid_t g = H5Gopen2(file, "/ptet", H5P_DEFAULT);
-                const hid_t attr = H5Aopen(g, "format_version", H5P_DEFAULT);
-                const std::int32_t v[2] = {major, minor};
-                H5Awrite(attr, H5T_NATIVE_INT32, v);
-                H5Aclose(attr);
-                H5Gclose(g);
-            };
-        };
         const std::string major = modify("v7.ptet.h5", set_version(7, 0));
         CHECK_THROWS_WITH(open_archive(major), Catch::Contains("format version 7.0"));
         const std::string minor = modify("v5_9.ptet.h5", set_version(5, 9));
@@ -408,14 +410,7 @@ TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest 
         const std::string replayed = dir.file("plain.ptet.h5");
         write_archive(replayed, p, plain);
         REQUIRE(open_archive(replayed).summary().version_major == 5);
-        const Archive a = open_archive(modified_copy(replayed, dir.file("relabelled.ptet.h5"), [](hid_t file) {
-            const hid_t g = H5Gopen2(file, "/ptet", H5P_DEFAULT);
-            const hid_t attr = H5Aopen(g, "format_version", H5P_DEFAULT);
-            const std::int32_t v[2] = {6, 0};
-            H5Awrite(attr, H5T_NATIVE_INT32, v);
-            H5Aclose(attr);
-            H5Gclose(g);
-        }));
+        const Archive a = open_archive(modified_copy(replayed, dir.file("relabelled.ptet.h5"), set_version(6, 0)));
         // Refused, for want of the tables a format 6 archive must have (a chunk with sections 4
         // and 5 is refused too: "a chunk of another stream major version, or with the sections...").
         CHECK_THROWS_WITH(a.extract_renumbered(a.finest_level()), Catch::Contains("input_vertices"));
