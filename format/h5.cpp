@@ -55,6 +55,16 @@ void fail(const std::string& file, const std::string& place, const std::string& 
     throw Error(message);
 }
 
+// Whether the failure just seen was of a missing object, asked without losing its error stack
+// (the message shows it). `lookup` is H5Lexists or H5Aexists, called on failure only.
+template <class Lookup>
+bool found_after_failure(Lookup lookup) {
+    const hid_t stack = H5Eget_current_stack();
+    const bool found = lookup() > 0;
+    if (stack >= 0) H5Eset_current_stack(stack);
+    return found;
+}
+
 Handle& Handle::operator=(Handle&& other) noexcept {
     if (this != &other) {
         reset();
@@ -85,10 +95,13 @@ File File::create(const std::string& path) {
 
 File File::open_read(const std::string& path) {
     silence_library();
-    const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
-    if (is_hdf5 <= 0) fail(path, "", "expected an HDF5 file, found none (missing, unreadable or damaged superblock)");
+    // Opened first and asked what it is only on failure: a second open (of the superblock) on
+    // every read would cost as much as a tenth of reading a small level.
     const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (id < 0) fail(path, "", "cannot open the HDF5 file");
+    if (id < 0) {
+        if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "", "expected an HDF5 file, found none (missing, unreadable or damaged superblock)");
+        fail(path, "", "cannot open the HDF5 file");
+    }
     return File(Handle(id, H5Fclose), path);
 }
 
@@ -117,10 +130,14 @@ Group Group::create_group(const std::string& name) const {
     return Group(Handle(id, H5Gclose), file_, child(name));
 }
 
+// Opens first and looks up the link only on failure, to say which failure: one lookup less per
+// object on every read.
 Group Group::open_group(const std::string& name) const {
-    if (!exists(name)) fail(file_, child(name), "expected a group, found nothing");
     const hid_t id = H5Gopen2(handle_.id(), name.c_str(), H5P_DEFAULT);
-    if (id < 0) fail(file_, child(name), "cannot open the group");
+    if (id < 0) {
+        const bool found = found_after_failure([&] { return H5Lexists(handle_.id(), name.c_str(), H5P_DEFAULT); });
+        fail(file_, child(name), found ? "cannot open the group" : "expected a group, found nothing");
+    }
     return Group(Handle(id, H5Gclose), file_, child(name));
 }
 
@@ -184,9 +201,11 @@ void Group::link(const std::string& name, const Group& from, const std::string& 
 }
 
 Dataset Group::open_dataset(const std::string& name) const {
-    if (!exists(name)) fail(file_, child(name), "expected a dataset, found nothing");
     const hid_t id = H5Dopen2(handle_.id(), name.c_str(), H5P_DEFAULT);
-    if (id < 0) fail(file_, child(name), "cannot open the dataset");
+    if (id < 0) {
+        const bool found = found_after_failure([&] { return H5Lexists(handle_.id(), name.c_str(), H5P_DEFAULT); });
+        fail(file_, child(name), found ? "cannot open the dataset" : "expected a dataset, found nothing");
+    }
     return Dataset(Handle(id, H5Dclose), file_, child(name));
 }
 
@@ -220,32 +239,32 @@ bool Group::has_attribute(const std::string& name) const {
     return rc > 0;
 }
 
-std::size_t Group::attribute_size(const std::string& name) const {
-    const std::string place = path_ + "@" + name;
-    if (!has_attribute(name)) fail(file_, place, "expected an attribute, found none");
+Handle Group::open_attribute(const std::string& name) const {
     Handle attr(H5Aopen(handle_.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
-    if (!attr.valid()) fail(file_, place, "cannot open the attribute");
+    if (!attr.valid()) {
+        const bool found = found_after_failure([&] { return H5Aexists(handle_.id(), name.c_str()); });
+        fail(file_, path_ + "@" + name, found ? "cannot open the attribute" : "expected an attribute, found none");
+    }
+    return attr;
+}
+
+void Group::read_attribute_raw(const std::string& name, hid_t memory_type,
+                               const std::function<void*(std::size_t)>& room) const {
+    const std::string place = path_ + "@" + name;
+    const Handle attr = open_attribute(name);
     Handle space(check(H5Aget_space(attr.id()), file_, place, "cannot read the dataspace"), H5Sclose);
     const hssize_t n = H5Sget_simple_extent_npoints(space.id());
     if (n < 0 || n > (1 << 20)) fail(file_, place, "attribute size out of range");
-    return static_cast<std::size_t>(n);
-}
-
-void Group::read_attribute_raw(const std::string& name, hid_t memory_type, void* out) const {
-    const std::string place = path_ + "@" + name;
-    Handle attr(H5Aopen(handle_.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
-    if (!attr.valid()) fail(file_, place, "cannot open the attribute");
     Handle type(check(H5Aget_type(attr.id()), file_, place, "cannot read the type"), H5Tclose);
     const H5T_class_t cls = H5Tget_class(type.id());
     if (cls != H5Tget_class(memory_type)) fail(file_, place, "attribute has an unexpected type class");
-    check(H5Aread(attr.id(), memory_type, out), file_, place, "cannot read the attribute");
+    void* out = room(static_cast<std::size_t>(n));
+    if (n > 0) check(H5Aread(attr.id(), memory_type, out), file_, place, "cannot read the attribute");
 }
 
 std::string Group::string_attribute(const std::string& name) const {
     const std::string place = path_ + "@" + name;
-    if (!has_attribute(name)) fail(file_, place, "expected an attribute, found none");
-    Handle attr(H5Aopen(handle_.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
-    if (!attr.valid()) fail(file_, place, "cannot open the attribute");
+    const Handle attr = open_attribute(name);
     Handle type(check(H5Aget_type(attr.id()), file_, place, "cannot read the type"), H5Tclose);
     if (H5Tget_class(type.id()) != H5T_STRING || H5Tis_variable_str(type.id()) != 0) {
         fail(file_, place, "expected a fixed-length string attribute");

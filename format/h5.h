@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -146,8 +147,11 @@ public:
     bool has_attribute(const std::string& name) const;
     template <class T>
     std::vector<T> attribute(const std::string& name) const {
-        std::vector<T> out(attribute_size(name));
-        read_attribute_raw(name, Type<T>::memory(), out.data());
+        std::vector<T> out;
+        read_attribute_raw(name, Type<T>::memory(), [&](std::size_t n) {
+            out.resize(n);
+            return static_cast<void*>(out.data());
+        });
         return out;
     }
     std::string string_attribute(const std::string& name) const;
@@ -163,8 +167,9 @@ private:
                    std::uint64_t width, const DatasetOptions& options) const;
     void set_attribute_raw(const std::string& name, hid_t file_type, hid_t memory_type, const void* data,
                            std::size_t count) const;
-    std::size_t attribute_size(const std::string& name) const;
-    void read_attribute_raw(const std::string& name, hid_t memory_type, void* out) const;
+    Handle open_attribute(const std::string& name) const;
+    // Reads the attribute as `memory_type` into room(its element count), with one open of it.
+    void read_attribute_raw(const std::string& name, hid_t memory_type, const std::function<void*(std::size_t)>& room) const;
 
     Handle handle_;
     std::string file_, path_;
