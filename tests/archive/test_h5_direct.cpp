@@ -142,3 +142,108 @@ TEST_CASE("a damaged chunk is not read directly, and HDF5 reports it", "[archive
         CHECK_THROWS_AS(d.read<std::int64_t>(), Error);
     }
 }
+
+namespace {
+
+// Whether an open file reads through a page buffer, and (if so) how many metadata page
+// accesses it served (HDF5 keeps the statistics only with one).
+bool page_buffered(const h5::File& f, unsigned& metadata_accesses) {
+    const hid_t file = H5Iget_file_id(f.root().id());
+    unsigned accesses[2] = {0, 0}, hits[2] = {0, 0}, misses[2] = {0, 0}, evictions[2] = {0, 0}, bypasses[2] = {0, 0};
+    const bool buffered = H5Fget_page_buffering_stats(file, accesses, hits, misses, evictions, bypasses) >= 0;
+    H5Eclear2(H5E_DEFAULT);
+    H5Fclose(file);
+    metadata_accesses = accesses[0];
+    return buffered;
+}
+
+void write_with_raw_hdf5(const std::string& path, hid_t fcpl, hid_t fapl, const std::vector<std::int64_t>& values) {
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+    REQUIRE(file >= 0);
+    const hsize_t n = values.size();
+    const hid_t space = H5Screate_simple(1, &n, nullptr);
+    const hid_t set = H5Dcreate2(file, "v", H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(set, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+    H5Dclose(set);
+    H5Sclose(space);
+    H5Fclose(file);
+}
+
+}  // namespace
+
+TEST_CASE("files are written paged and read through a page buffer; unpaged files still open", "[archive][h5]") {
+    const ScratchDir dir("h5_paged");
+    const auto values = ramp<std::int64_t>(5000, 6);
+    const std::string paged = dir.file("paged.h5");
+    {
+        h5::File f = h5::File::create(paged);
+        f.root().write("v", values, 0, h5::DatasetOptions{1000, true, 6, true});
+        f.root().set_attribute<std::int64_t>("n", 5000);
+        f.close();
+    }
+    {
+        const h5::File f = h5::File::open_read(paged);
+        const hid_t file = H5Iget_file_id(f.root().id());
+        const hid_t fcpl = H5Fget_create_plist(file);
+        H5F_fspace_strategy_t strategy{};
+        hbool_t persist = true;
+        hsize_t threshold = 0, page = 0;
+        REQUIRE(H5Pget_file_space_strategy(fcpl, &strategy, &persist, &threshold) >= 0);
+        REQUIRE(H5Pget_file_space_page_size(fcpl, &page) >= 0);
+        H5Pclose(fcpl);
+        H5Fclose(file);
+        CHECK(strategy == H5F_FSPACE_STRATEGY_PAGE);
+        CHECK_FALSE(persist);
+        CHECK(page == 4096);
+        CHECK(f.root().open_dataset("v").read<std::int64_t>() == values);
+        CHECK(f.root().attribute<std::int64_t>("n") == std::vector<std::int64_t>{5000});
+        unsigned accesses = 0;
+        CHECK(page_buffered(f, accesses));
+        CHECK(accesses > 0);
+    }
+    // Unpaged, as earlier writers wrote them: with no superblock extension, and with one (kept
+    // free space) that the superblock check takes for a possibly paged file.
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110);
+    const hid_t kept = H5Pcreate(H5P_FILE_CREATE);
+    H5Pset_file_space_strategy(kept, H5F_FSPACE_STRATEGY_FSM_AGGR, true, 1);
+    for (const hid_t fcpl : {static_cast<hid_t>(H5P_DEFAULT), kept}) {
+        const std::string plain = dir.file(fcpl == kept ? "extension.h5" : "plain.h5");
+        write_with_raw_hdf5(plain, fcpl, fapl, values);
+        INFO(plain);
+        const h5::File f = h5::File::open_read(plain);
+        CHECK(f.root().open_dataset("v").read<std::int64_t>() == values);
+        unsigned accesses = 0;
+        CHECK_FALSE(page_buffered(f, accesses));
+    }
+    H5Pclose(kept);
+    H5Pclose(fapl);
+}
+
+TEST_CASE("a missing object is named as missing, one that does not open as such", "[archive][h5][damage]") {
+    const ScratchDir dir("h5_missing");
+    const std::string path = dir.file("m.h5");
+    {
+        h5::File f = h5::File::create(path);
+        f.root().create_group("g").set_attribute<std::int32_t>("a", 1);
+        f.root().write("d", std::vector<std::int64_t>{1, 2, 3}, 0, h5::DatasetOptions{});
+        f.close();
+    }
+    const h5::File f = h5::File::open_read(path);
+    const h5::Group root = f.root();
+    const auto message = [](const auto& call) {
+        try {
+            call();
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    CHECK_THAT(message([&] { root.open_group("none"); }), Catch::Contains("/none: expected a group, found nothing"));
+    CHECK_THAT(message([&] { root.open_dataset("none"); }), Catch::Contains("/none: expected a dataset, found nothing"));
+    CHECK_THAT(message([&] { root.open_group("d"); }), Catch::Contains("/d: cannot open the group"));
+    CHECK_THAT(message([&] { root.open_dataset("g"); }), Catch::Contains("/g: cannot open the dataset"));
+    CHECK_THAT(message([&] { root.open_group("g").attribute<std::int32_t>("b"); }), Catch::Contains("/g@b: expected an attribute, found none"));
+    CHECK(root.open_group("g").attribute<std::int32_t>("a") == std::vector<std::int32_t>{1});
+    CHECK_THAT(message([&] { h5::File::open_read(dir.file("absent.h5")); }), Catch::Contains("expected an HDF5 file, found none"));
+}
