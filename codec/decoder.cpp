@@ -298,7 +298,7 @@ std::vector<std::uint64_t> decode_vertex_residuals(const std::uint8_t* data, std
 
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
                   ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record,
-                  const ChunkValues* given, ChunkOrder* defer_order, const std::vector<std::uint64_t>* vertex_residuals) {
+                  const ChunkValues* given, ChunkOrder* defer_order, const DecodedSections* decoded) {
     const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
     const ChunkView chunk = parse_chunk(data, size, expect, state.level, static_cast<std::uint64_t>(state.tet_count()),
                                         static_cast<std::uint64_t>(state.vertex_count()), what);
@@ -340,6 +340,11 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     // Format 6: the ids from the archive's vertex table, section 5 being empty.
     const std::vector<std::int32_t>* id_table = ids ? expect.input_vertex_table : nullptr;
     if (ids && expect.order_in_tables && !id_table) bad("the input vertex ids are in a table the replay was not given");
+    const std::vector<std::uint64_t>* vertex_residuals = decoded ? decoded->vertex_residuals : nullptr;
+    const bool heads_ahead = !given && decoded && (decoded->parent || decoded->created);
+    if (heads_ahead && (decoded->heads < used || !decoded->parent || !decoded->created || (ids && !id_table))) {
+        bad("the heads decoded ahead do not fit the chunk");
+    }
     if (!ids && (state.topology || record)) bad("a replay without input vertex ids keeps no topology and records nothing");
     if (ids && state.input_vertex.size() != static_cast<std::size_t>(state.vertex_count())) bad("state lacks the input vertex ids");
     if (ids) room(state.input_vertex, used);
@@ -350,7 +355,20 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                !prepare_free_ids(state.free_vertex_ids, static_cast<std::size_t>(expect.input_vertices), state.input_vertex)) {
         bad("the input vertex ids before the chunk are no part of a permutation");
     }
-    if (!given) {
+    const VertexId vertices_before = state.vertex_count();
+    const auto take_table_id = [&](std::uint64_t j, const auto& at) {
+        const std::uint64_t x = static_cast<std::uint64_t>(vertices_before) + j;
+        if (x >= id_table->size()) bad("vertex order: " + at() + ": no entry in the input vertex table");
+        state.input_vertex.push_back(static_cast<VertexId>((*id_table)[static_cast<std::size_t>(x)]));
+    };
+    if (heads_ahead) {
+        // The parents and counts another thread decoded from this section 0 (and checked there).
+        std::copy(decoded->parent, decoded->parent + used, own_parent.begin());
+        std::copy(decoded->created, decoded->created + used, own_created.begin());
+        for (std::uint64_t j = 0; ids && j < used; ++j) {
+            take_table_id(j, [&] { return "split " + std::to_string(first_split + j); });
+        }
+    } else if (!given) {
         RangeDecoder rc(section[0], section_size[0]);
         // Stream 4 codes v's input id in a section of its own, streams 1 to 3 in the heads.
         // Stream 5 in two parts, read only where the ids are wanted.
@@ -358,15 +376,12 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         RangeDecoder& ids_rc = batched ? vertex_order.rc() : rc;
         BitReader* ids_raw = batched ? vertex_order.raw() : nullptr;
         HeadModels models;
-        const VertexId vertices_before = state.vertex_count();
         decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(vertices_before), used, own_parent.data(), own_created.data(), what,
                             [&](std::uint64_t j, const auto& at) {
             std::uint64_t z = 0;
             if (!ids && batched) return;  // section 5 is not read at all
             if (id_table) {
-                const std::uint64_t x = static_cast<std::uint64_t>(vertices_before) + j;
-                if (x >= id_table->size()) bad("vertex order: " + at() + ": no entry in the input vertex table");
-                state.input_vertex.push_back(static_cast<VertexId>((*id_table)[static_cast<std::size_t>(x)]));
+                take_table_id(j, at);
                 return;
             }
             if (!models.input_vertex.decode(ids_rc, z, ids_raw)) bad((batched ? "vertex order: " : "heads: ") + at() + ": bad input vertex id");
@@ -390,13 +405,13 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             state.input_vertex.push_back(static_cast<VertexId>(iv));
         });
         if (ids && batched && !id_table && !vertex_order.consistent(whole)) bad("vertex order: section length does not match its content");
-        if (record) {
-            record->parent = own_parent;
-            record->created = own_created;
-            record->input_vertex.assign(state.input_vertex.end() - static_cast<std::ptrdiff_t>(used), state.input_vertex.end());
-            record->vertex_rows.clear();
-            record->cell_rows.clear();
-        }
+    }
+    if (!given && record) {
+        record->parent = own_parent;
+        record->created = own_created;
+        record->input_vertex.assign(state.input_vertex.end() - static_cast<std::ptrdiff_t>(used), state.input_vertex.end());
+        record->vertex_rows.clear();
+        record->cell_rows.clear();
     }
     // Values come from their sections, or as they were decoded ahead.
     std::optional<Residuals> vertex_res, cell_res;

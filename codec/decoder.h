@@ -53,18 +53,29 @@ struct ChunkOrder {
     std::vector<std::int64_t> reference;    // per split replayed, the tet predicting its first one (-1: none)
 };
 
+// What other threads have decoded of a chunk already, for decode_chunk to take instead of
+// decoding it again: section 1 as decode_vertex_residuals gave it for the same chunk and stop,
+// and section 0 as decode_heads gave it (the parents and counts of the chunk's splits from its
+// first, at least up to the stop; not with input vertex ids coded in the stream).
+struct DecodedSections {
+    const std::vector<std::uint64_t>* vertex_residuals = nullptr;
+    const VertexId* parent = nullptr;  // both null: section 0 is decoded here
+    const std::uint32_t* created = nullptr;
+    std::size_t heads = 0;  // splits parent and created hold
+};
+
 // Decodes splits up to `stop_split` (at most the chunk's end) into `state`. With
 // state.topology false only heads and values are decoded; with state.input_order the input
 // ids too. When the whole chunk is decoded every section must be consumed exactly.
 // `record`: also keeps what sections 0, 1, 3 and 5 gave. `given`: takes that from a record of
 // the same chunk and stop instead of decoding those sections again. `defer_order` (with
 // state.input_order): section 4 is not decoded but noted there; state.input_tet and
-// state.free_tet_ids are then left alone, for decode_input_order to fill. `vertex_residuals`:
-// section 1 as decode_vertex_residuals gave it for the same chunk and stop.
+// state.free_tet_ids are then left alone, for decode_input_order to fill. `decoded`: sections
+// decoded ahead (above).
 void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout& layout, const ChunkExpect& expect,
                   ReplayState& state, std::size_t stop_split, const std::string& what, ChunkValues* record = nullptr,
                   const ChunkValues* given = nullptr, ChunkOrder* defer_order = nullptr,
-                  const std::vector<std::uint64_t>* vertex_residuals = nullptr);
+                  const DecodedSections* decoded = nullptr);
 
 // Section 1 of a chunk alone, up to `stop_split`: the residuals of its vertex rows in order, as
 // the rows take them. They depend on no value decoded before, so the chunks of a level may be

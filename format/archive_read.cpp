@@ -710,13 +710,25 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     if (!other_thread.valid()) cut_work();
     s.topology = false;
     reserve_to(s, room_level);
-    // Meanwhile, this thread: the values up to the level.
+    // Meanwhile, this thread: the values up to the level, from their residuals and the heads the
+    // other thread decoded for the split forest (not twice; the heads carry the input vertex ids
+    // only in formats before 6, so those decode their own when the ids are wanted).
     decode_residuals();
+    const bool heads_shared = !vertex_ids || order_in_tables();
+    if (heads_shared) reader_ready.get();
     for (std::size_t c = 0; c < value_chunks; ++c) {
         while (!residuals_done[c].load(std::memory_order_acquire)) std::this_thread::yield();  // a chunk the other thread took
         if (residual_error[c]) std::rethrow_exception(residual_error[c]);
+        codec::DecodedSections decoded;
+        decoded.vertex_residuals = &residuals[c];
+        if (heads_shared) {
+            const std::size_t from = c * S;
+            decoded.parent = parent.data() + from;
+            decoded.created = created.data() + from;
+            decoded.heads = parent.size() - from;
+        }
         codec::decode_chunk(bytes[c].data(), bytes[c].size(), layout, expect(c), s, level, chunk_place(c), nullptr, nullptr,
-                            nullptr, &residuals[c]);
+                            nullptr, &decoded);
         std::vector<std::uint64_t>().swap(residuals[c]);
     }
     // Then this thread takes blocks of the checkpoint too.

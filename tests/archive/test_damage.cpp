@@ -681,6 +681,58 @@ TEST_CASE("a chunk's topology replayed from values decoded ahead equals one pass
     }
 }
 
+TEST_CASE("a chunk's values rebuilt from heads and residuals decoded ahead equal one pass", "[archive]") {
+    // What a cut does: the other thread's heads (for the split forest) and residuals serve the
+    // values, which are rebuilt without decoding sections 0 and 1 again.
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const Progressive p = test::random_progressive(3, 40, 6, placement);
+    const codec::StreamLayout layout = codec::lossless_layout(p);
+    const codec::ChunkEncoder encoder(p, layout);
+    codec::ReplayState s = encoder.initial_state();
+    const codec::ReplayState start = s;
+    const std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
+    const auto expect = codec::whole_stream_expect(p);
+    std::vector<VertexId> parent;
+    std::vector<std::uint32_t> created;
+    codec::decode_heads(chunk.data(), chunk.size(), expect, parent, created, static_cast<std::uint64_t>(start.tet_count()),
+                        p.base_vertices, "chunk");
+    REQUIRE(parent.size() == p.splits());
+    for (const std::size_t stop : {p.splits(), p.splits() / 2, std::size_t(1)}) {
+        INFO("stop " << stop);
+        codec::ReplayState one = codec::values_only(start);
+        one.vertex_ids = false;
+        one.input_vertex.clear();
+        codec::ReplayState two = one;
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, one, stop, "chunk");
+        const auto residuals = codec::decode_vertex_residuals(chunk.data(), chunk.size(), layout, expect, stop, "chunk");
+        codec::DecodedSections decoded;
+        decoded.vertex_residuals = &residuals;
+        decoded.parent = parent.data();
+        decoded.created = created.data();
+        decoded.heads = parent.size();
+        codec::ReplayState three = two;
+        codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, two, stop, "chunk", nullptr, nullptr, nullptr, &decoded);
+        CHECK(two.level == stop);
+        CHECK(two.vertex_values == one.vertex_values);
+        CHECK(two.cell_values == one.cell_values);
+        CHECK(two.split_parent == one.split_parent);
+        CHECK(two.level_tets == one.level_tets);
+        CHECK(two.split_coarse_values == one.split_coarse_values);
+        // Fewer heads than the stop needs, or input vertex ids wanted with no table to take them
+        // from, do not fit.
+        decoded.heads = stop - 1;
+        CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, three, stop, "chunk", nullptr, nullptr, nullptr,
+                                              &decoded),
+                          Catch::Contains("heads decoded ahead do not fit"));
+        decoded.heads = parent.size();
+        codec::ReplayState with_ids = codec::values_only(start);
+        REQUIRE(with_ids.vertex_ids);
+        CHECK_THROWS_WITH(codec::decode_chunk(chunk.data(), chunk.size(), layout, expect, with_ids, stop, "chunk", nullptr, nullptr, nullptr,
+                                              &decoded),
+                          Catch::Contains("heads decoded ahead do not fit"));
+    }
+}
+
 TEST_CASE("a chunk decoded part way leaves the ids of the later splits free", "[archive][damage]") {
     const Progressive p = test::random_progressive(2, 14, 3);
     const codec::StreamLayout layout = codec::lossless_layout(p);
