@@ -185,6 +185,7 @@ struct Config {
     std::size_t input_tets = 0, input_verts = 0;
     bool skip_vtk = false, skip_ptet = false;
     bool fast_levels = false;  // the archive stores the finest level too (ArchiveOptions::finest_checkpoint)
+    std::size_t splits_per_chunk = 0;  // 0: the writer's choice
     bool fitted = false;   // also run ptet with fitted placement
     bool quadric = false;  // also run ptet with quadric placement
 };
@@ -288,6 +289,7 @@ MethodRun run_ptet(const Config& config, double reduction, long long target, con
                 archive.input_name = std::filesystem::path(config.mesh_path).filename().string();
                 archive.parameters = {{"target_tets", std::to_string(target)}, {"field", config.field}};
                 if (config.fast_levels) archive.use_fast_levels();
+                if (config.splits_per_chunk > 0) archive.splits_per_chunk = config.splits_per_chunk;
                 const Stopwatch write_clock;
                 write_archive(archive_path, progressive, archive);
                 r.archive_ms = write_clock.ms();
@@ -668,6 +670,8 @@ int run(int argc, char** argv) {
     app.add_flag("--skip-vtk", config.skip_vtk, "do not run VTK's decimator");
     app.add_flag("--fast-levels", config.fast_levels,
                  "write the archive with the finest level stored too (ptet simplify --fast-levels): every level cut");
+    app.add_option("--splits-per-chunk", config.splits_per_chunk,
+                   "the archive's vertex splits per chunk (ptet simplify --splits-per-chunk; default: the writer's)");
     app.add_flag("--skip-ptet", config.skip_ptet, "do not run ptet's simplifier");
     app.add_flag("--fitted", config.fitted, "also run ptet with fitted placement (quality figures, no archive)");
     app.add_flag("--quadric", config.quadric, "also run ptet with quadric placement (quality figures, no archive)");
