@@ -4,6 +4,10 @@
 
 #include <libdeflate.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -71,15 +75,6 @@ bool may_be_paged(const std::string& path) {
     return false;
 }
 
-}  // namespace
-
-void fail(const std::string& file, const std::string& place, const std::string& what) {
-    const std::string stack = error_stack();
-    std::string message = describe_location(file, place, what);
-    if (!stack.empty()) message += " (HDF5: " + stack + ")";
-    throw Error(message);
-}
-
 // Whether the failure just seen was of a missing object, asked without losing its error stack
 // (the message shows it). `lookup` is H5Lexists or H5Aexists, called on failure only.
 template <class Lookup>
@@ -88,6 +83,15 @@ bool found_after_failure(Lookup lookup) {
     const bool found = lookup() > 0;
     if (stack >= 0) H5Eset_current_stack(stack);
     return found;
+}
+
+}  // namespace
+
+void fail(const std::string& file, const std::string& place, const std::string& what) {
+    const std::string stack = error_stack();
+    std::string message = describe_location(file, place, what);
+    if (!stack.empty()) message += " (HDF5: " + stack + ")";
+    throw Error(message);
 }
 
 Handle& Handle::operator=(Handle&& other) noexcept {
@@ -387,7 +391,36 @@ std::uint32_t hdf5_fletcher32(const std::uint8_t* data, std::size_t size) {
 // are gathered back from planes of `plane` bytes each.
 void unshuffle(const std::uint8_t* planes, std::size_t plane, std::size_t width, std::size_t count, std::uint8_t* out) {
     if (width == 8) {
-        for (std::size_t i = 0; i < count; ++i) {
+        std::size_t i = 0;
+#if defined(__SSE2__)
+        // 16 elements at a time: the eight planes' 16 bytes interleaved by bytes, then pairs, then
+        // quads (a transpose in three rounds of unpacks), as the ids and values of a base or an
+        // index are 8 bytes wide and read on every extraction.
+        for (; i + 16 <= count; i += 16) {
+            __m128i p[8];
+            for (std::size_t b = 0; b < 8; ++b) p[b] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(planes + b * plane + i));
+            __m128i pairs[8], quads[8];
+            for (int k = 0; k < 4; ++k) {
+                pairs[2 * k] = _mm_unpacklo_epi8(p[2 * k], p[2 * k + 1]);      // elements 0-7, bytes 2k, 2k+1
+                pairs[2 * k + 1] = _mm_unpackhi_epi8(p[2 * k], p[2 * k + 1]);  // elements 8-15
+            }
+            for (int h = 0; h < 2; ++h) {  // h: elements 0-7 or 8-15
+                quads[4 * h] = _mm_unpacklo_epi16(pairs[h], pairs[2 + h]);          // bytes 0-3 of elements 8h + 0..3
+                quads[4 * h + 1] = _mm_unpackhi_epi16(pairs[h], pairs[2 + h]);      // of 8h + 4..7
+                quads[4 * h + 2] = _mm_unpacklo_epi16(pairs[4 + h], pairs[6 + h]);  // bytes 4-7 of 8h + 0..3
+                quads[4 * h + 3] = _mm_unpackhi_epi16(pairs[4 + h], pairs[6 + h]);  // of 8h + 4..7
+            }
+            auto* to = reinterpret_cast<__m128i*>(out + 8 * i);
+            for (int h = 0; h < 2; ++h) {
+                for (int q = 0; q < 2; ++q) {  // q: the first or second four elements of the eight
+                    const __m128i low = quads[4 * h + q], high = quads[4 * h + 2 + q];
+                    _mm_storeu_si128(to + 4 * h + 2 * q, _mm_unpacklo_epi32(low, high));
+                    _mm_storeu_si128(to + 4 * h + 2 * q + 1, _mm_unpackhi_epi32(low, high));
+                }
+            }
+        }
+#endif
+        for (; i < count; ++i) {
             std::uint64_t word = 0;
             for (std::size_t b = 0; b < 8; ++b) word |= static_cast<std::uint64_t>(planes[b * plane + i]) << (8 * b);
             std::memcpy(out + 8 * i, &word, 8);  // little-endian host: byte b is bits 8b
