@@ -186,6 +186,7 @@ struct Config {
     bool skip_vtk = false, skip_ptet = false;
     bool fast_levels = false;  // the archive stores the finest level too (ArchiveOptions::finest_checkpoint)
     std::size_t splits_per_chunk = 0;  // 0: the writer's choice
+    std::vector<double> checkpoints;   // empty: the writer's choice
     bool fitted = false;   // also run ptet with fitted placement
     bool quadric = false;  // also run ptet with quadric placement
 };
@@ -290,6 +291,7 @@ MethodRun run_ptet(const Config& config, double reduction, long long target, con
                 archive.parameters = {{"target_tets", std::to_string(target)}, {"field", config.field}};
                 if (config.fast_levels) archive.use_fast_levels();
                 if (config.splits_per_chunk > 0) archive.splits_per_chunk = config.splits_per_chunk;
+                if (!config.checkpoints.empty()) archive.checkpoint_fractions = config.checkpoints;
                 const Stopwatch write_clock;
                 write_archive(archive_path, progressive, archive);
                 r.archive_ms = write_clock.ms();
@@ -672,6 +674,9 @@ int run(int argc, char** argv) {
                  "write the archive with the finest level stored too (ptet simplify --fast-levels): every level cut");
     app.add_option("--splits-per-chunk", config.splits_per_chunk,
                    "the archive's vertex splits per chunk (ptet simplify --splits-per-chunk; default: the writer's)");
+    app.add_option("--checkpoints", config.checkpoints,
+                   "the archive's checkpoints as fractions of the input's tets (ptet simplify --checkpoints; default: the writer's)")
+        ->delimiter(',');
     app.add_flag("--skip-ptet", config.skip_ptet, "do not run ptet's simplifier");
     app.add_flag("--fitted", config.fitted, "also run ptet with fitted placement (quality figures, no archive)");
     app.add_flag("--quadric", config.quadric, "also run ptet with quadric placement (quality figures, no archive)");
