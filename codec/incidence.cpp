@@ -24,6 +24,34 @@ void Incidence::reset(std::size_t vertices, std::size_t entries) {
     free_blocks_.clear();
 }
 
+void Incidence::assign(const std::vector<Tet>& tets, std::size_t vertices, std::size_t entries) {
+    // Counted, laid out in vertex order, then filled in tet order: one pass each, no block moved.
+    lists_.assign(vertices, List{});
+    free_blocks_.clear();
+    for (const Tet& t : tets) {
+        for (VertexId w : t) ++lists_[static_cast<std::size_t>(w)].size;
+    }
+    std::size_t total = 0;
+    for (List& l : lists_) {
+        if (l.size > 0) {
+            l.size_class = class_for(l.size);
+            l.offset = total;
+            total += std::size_t(1) << l.size_class;
+        }
+        l.size = 0;
+    }
+    pool_.clear();
+    pool_.reserve(std::max(entries, total));
+    advise_huge_pages(pool_);
+    pool_.resize(total);
+    for (std::size_t t = 0; t < tets.size(); ++t) {
+        for (VertexId w : tets[t]) {
+            List& l = lists_[static_cast<std::size_t>(w)];
+            pool_[l.offset + l.size++] = static_cast<TetId>(t);
+        }
+    }
+}
+
 void Incidence::move_to_larger(VertexId x, std::size_t needed) {
     const std::uint32_t c = class_for(needed);
     std::size_t offset;

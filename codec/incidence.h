@@ -17,6 +17,9 @@ public:
     // `vertices` empty lists, room for about `entries` tets over all of them.
     void reset(std::size_t vertices, std::size_t entries);
     void clear() { reset(0, 0); }
+    // The lists of `vertices` vertices as the tets of `tets` give them (each in increasing order,
+    // in the block push would have grown it to), room for about `entries` tets over all of them.
+    void assign(const std::vector<Tet>& tets, std::size_t vertices, std::size_t entries);
     // Adds empty lists up to `vertices`.
     void grow_to(std::size_t vertices) {
         if (lists_.size() < vertices) lists_.resize(vertices);

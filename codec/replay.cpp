@@ -35,21 +35,10 @@ void set_level_tets(ReplayState& state, std::vector<Tet> tets) {
 
 void ensure_incidence(ReplayState& state) {
     if (state.incidence_built) return;
-    // Each list sized for its tets at once, then filled in tet order (so increasing).
-    const auto n = static_cast<std::size_t>(state.vertex_count());
-    std::vector<std::uint32_t> degree(n, 0);
-    for (const Tet& t : state.tets) {
-        for (VertexId w : t) ++degree[w];
-    }
     // Room for the lists of every tet the replay is to reach (tets is reserved for them), with
     // the slack of blocks twice as large as their lists: the pool then never moves.
-    state.incident.reset(n, 10 * state.tets.capacity() + 8 * n);
-    for (std::size_t x = 0; x < n; ++x) {
-        if (degree[x] > 0) state.incident.reserve(static_cast<VertexId>(x), degree[x]);
-    }
-    for (std::size_t t = 0; t < state.tets.size(); ++t) {
-        for (VertexId w : state.tets[t]) state.incident.push(w, static_cast<TetId>(t));
-    }
+    const auto n = static_cast<std::size_t>(state.vertex_count());
+    state.incident.assign(state.tets, n, 10 * state.tets.capacity() + 8 * n);
     state.incidence_built = true;
 }
 
