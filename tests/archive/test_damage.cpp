@@ -627,17 +627,31 @@ TEST_CASE("free input ids: rank and select agree with a sorted list", "[archive]
     }
 }
 
+namespace {
+
+// A random hierarchy's splits as one chunk, with the replay state it starts from.
+struct OneChunk {
+    Progressive p;
+    codec::StreamLayout layout;
+    codec::ReplayState start;
+    std::vector<std::uint8_t> chunk;
+    explicit OneChunk(Placement placement)
+        : p(test::random_progressive(3, 40, 6, placement)), layout(codec::lossless_layout(p)) {
+        const codec::ChunkEncoder encoder(p, layout);
+        codec::ReplayState s = encoder.initial_state();
+        start = s;
+        chunk = encoder.encode(s, p.splits());
+    }
+};
+
+}  // namespace
+
 TEST_CASE("a chunk's topology replayed from values decoded ahead equals one pass", "[archive]") {
     // What the archive's two threads do: one replay of the values alone records them, the
     // topology replay takes them instead of decoding sections 0, 1, 3 and 5 itself and notes the
     // reference tets of section 4, which is decoded from those afterwards.
-    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
-    const Progressive p = test::random_progressive(3, 40, 6, placement);
-    const codec::StreamLayout layout = codec::lossless_layout(p);
-    const codec::ChunkEncoder encoder(p, layout);
-    codec::ReplayState s = encoder.initial_state();
-    const codec::ReplayState start = s;
-    const std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
+    const OneChunk one_chunk(GENERATE(Placement::endpoint, Placement::midpoint));
+    const auto& [p, layout, start, chunk] = one_chunk;
     for (const std::size_t stop : {p.splits(), p.splits() / 2, std::size_t(1)}) {
         INFO("stop " << stop);
         codec::ReplayState one = start, ahead = codec::values_only(start), two = start;
@@ -684,13 +698,8 @@ TEST_CASE("a chunk's topology replayed from values decoded ahead equals one pass
 TEST_CASE("a chunk's values rebuilt from heads and residuals decoded ahead equal one pass", "[archive]") {
     // What a cut does: the other thread's heads (for the split forest) and residuals serve the
     // values, which are rebuilt without decoding sections 0 and 1 again.
-    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
-    const Progressive p = test::random_progressive(3, 40, 6, placement);
-    const codec::StreamLayout layout = codec::lossless_layout(p);
-    const codec::ChunkEncoder encoder(p, layout);
-    codec::ReplayState s = encoder.initial_state();
-    const codec::ReplayState start = s;
-    const std::vector<std::uint8_t> chunk = encoder.encode(s, p.splits());
+    const OneChunk one_chunk(GENERATE(Placement::endpoint, Placement::midpoint));
+    const auto& [p, layout, start, chunk] = one_chunk;
     const auto expect = codec::whole_stream_expect(p);
     std::vector<VertexId> parent;
     std::vector<std::uint32_t> created;
