@@ -9,7 +9,6 @@
 #endif
 
 #include <algorithm>
-#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -51,30 +50,6 @@ Handle property_list(hid_t cls, const std::string& file) {
     return Handle(check(H5Pcreate(cls), file, "", "cannot create a property list"), H5Pclose);
 }
 
-// Paged aggregation (File::create): metadata and small raw data are packed into pages of this
-// size, so that a reader with a page buffer takes an archive's object headers, attributes and
-// chunk indexes in a few reads instead of one each.
-constexpr hsize_t kPageBytes = 4096;
-constexpr std::size_t kPageBufferBytes = std::size_t(1) << 20;
-
-// Whether the file may have been written paged: its superblock (version 2 or 3, at offset 0 as
-// File::create writes it) has an extension, where HDF5 keeps the file space strategy. HDF5
-// refuses to open a file that is not paged with a page buffer, and asking it costs an open.
-bool may_be_paged(const std::string& path) {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), std::fclose);
-    if (!f) return false;
-    // Signature 8, version, offset and length sizes, flags, then the base, extension, end-of-file
-    // and root addresses (8 bytes each here).
-    unsigned char head[28];
-    if (std::fread(head, 1, sizeof head, f.get()) != sizeof head) return false;
-    static const unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
-    if (std::memcmp(head, kSignature, 8) != 0 || (head[8] != 2 && head[8] != 3) || head[9] != 8) return false;
-    for (int i = 20; i < 28; ++i) {
-        if (head[i] != 0xff) return true;  // an extension address, not the undefined one
-    }
-    return false;
-}
-
 // Whether the failure just seen was of a missing object, asked without losing its error stack
 // (the message shows it). `lookup` is H5Lexists or H5Aexists, called on failure only.
 template <class Lookup>
@@ -111,12 +86,12 @@ void Handle::reset() {
 
 // --- File ------------------------------------------------------------------------
 
+// Not paged (H5F_FSPACE_STRATEGY_PAGE): read through a page buffer, HDF5 1.10 copies past the
+// end of a page when it reads an object header speculatively (AddressSanitizer, in H5PB_read).
 File File::create(const std::string& path) {
     silence_library();
     Handle fcpl = property_list(H5P_FILE_CREATE, path);
     check(H5Pset_obj_track_times(fcpl.id(), false), path, "", "cannot switch off time tracking");
-    check(H5Pset_file_space_strategy(fcpl.id(), H5F_FSPACE_STRATEGY_PAGE, false, 1), path, "", "cannot choose paged aggregation");
-    check(H5Pset_file_space_page_size(fcpl.id(), kPageBytes), path, "", "cannot set the page size");
     Handle fapl = property_list(H5P_FILE_ACCESS, path);
     check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_V110), path, "", "cannot set the format bounds");
     const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
@@ -127,14 +102,8 @@ File File::create(const std::string& path) {
 File File::open_read(const std::string& path) {
     silence_library();
     // Opened first and asked what it is only on failure: a second open (of the superblock) on
-    // every read would cost as much as a tenth of reading a small level. A paged file is read
-    // through a page buffer; if it is not paged after all, it opens as any other.
-    hid_t id = -1;
-    if (may_be_paged(path)) {
-        const Handle fapl = property_list(H5P_FILE_ACCESS, path);
-        if (H5Pset_page_buffer_size(fapl.id(), kPageBufferBytes, 0, 0) >= 0) id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id());
-    }
-    if (id < 0) id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    // every read would cost as much as a tenth of reading a small level.
+    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (id < 0) {
         if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "", "expected an HDF5 file, found none (missing, unreadable or damaged superblock)");
         fail(path, "", "cannot open the HDF5 file");

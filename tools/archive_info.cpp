@@ -121,7 +121,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     }
     out << "  level index  " << s.index_bytes << " (" << percent(s.index_bytes, s.file_bytes) << ")\n"
         << "  preview      " << s.preview_bytes << " (" << percent(s.preview_bytes, s.file_bytes) << ")\n"
-        << "  HDF5 metadata, page padding " << s.metadata_bytes << " (" << percent(s.metadata_bytes, s.file_bytes) << ")\n"
+        << "  HDF5 metadata " << s.metadata_bytes << " (" << percent(s.metadata_bytes, s.file_bytes) << ")\n"
         << "connectivity: " << fixed(connectivity_bits) << " bits per split (heads + topology"
         << (s.version_major < 4 ? ", with the vertex and tet order" : "") << "); input order " << fixed(order_bits)
         << " bits per split" << (s.version_major >= 6 ? " besides the tables" : "") << "\n";
