@@ -328,14 +328,6 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
                   given->vertex_rows.size() < used * rows_per_split * W)) {
         bad("the values decoded ahead do not fit the chunk");
     }
-    std::vector<VertexId> own_parent;
-    std::vector<std::uint32_t> own_created;
-    if (!given) {
-        own_parent.resize(used);
-        own_created.resize(used);
-    }
-    const auto& parent = given ? given->parent : own_parent;
-    const auto& created_count = given ? given->created : own_created;
     const bool ids = state.vertex_ids;
     // Format 6: the ids from the archive's vertex table, section 5 being empty.
     const std::vector<std::int32_t>* id_table = ids ? expect.input_vertex_table : nullptr;
@@ -345,6 +337,15 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
     if (heads_ahead && (decoded->heads < used || !decoded->parent || !decoded->created || (ids && !id_table))) {
         bad("the heads decoded ahead do not fit the chunk");
     }
+    // The parents and counts: decoded here into own_*, or taken as they were decoded ahead.
+    std::vector<VertexId> own_parent;
+    std::vector<std::uint32_t> own_created;
+    if (!given && !heads_ahead) {
+        own_parent.resize(used);
+        own_created.resize(used);
+    }
+    const VertexId* parent = given ? given->parent.data() : heads_ahead ? decoded->parent : own_parent.data();
+    const std::uint32_t* created_count = given ? given->created.data() : heads_ahead ? decoded->created : own_created.data();
     if (!ids && (state.topology || record)) bad("a replay without input vertex ids keeps no topology and records nothing");
     if (ids && state.input_vertex.size() != static_cast<std::size_t>(state.vertex_count())) bad("state lacks the input vertex ids");
     if (ids) room(state.input_vertex, used);
@@ -362,9 +363,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         state.input_vertex.push_back(static_cast<VertexId>((*id_table)[static_cast<std::size_t>(x)]));
     };
     if (heads_ahead) {
-        // The parents and counts another thread decoded from this section 0 (and checked there).
-        std::copy(decoded->parent, decoded->parent + used, own_parent.begin());
-        std::copy(decoded->created, decoded->created + used, own_created.begin());
+        // Section 0 another thread decoded (and checked there): only the ids are left to take.
         for (std::uint64_t j = 0; ids && j < used; ++j) {
             take_table_id(j, [&] { return "split " + std::to_string(first_split + j); });
         }
@@ -407,8 +406,8 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         if (ids && batched && !id_table && !vertex_order.consistent(whole)) bad("vertex order: section length does not match its content");
     }
     if (!given && record) {
-        record->parent = own_parent;
-        record->created = own_created;
+        record->parent.assign(parent, parent + used);
+        record->created.assign(created_count, created_count + used);
         record->input_vertex.assign(state.input_vertex.end() - static_cast<std::ptrdiff_t>(used), state.input_vertex.end());
         record->vertex_rows.clear();
         record->cell_rows.clear();
@@ -454,7 +453,7 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
         defer_order->input_tets = expect.input_tets;
         defer_order->first_split = first_split;
         defer_order->first_tet = static_cast<std::uint64_t>(state.tet_count());
-        defer_order->created.assign(created_count.begin(), created_count.begin() + static_cast<std::ptrdiff_t>(used));
+        defer_order->created.assign(created_count, created_count + used);
         defer_order->reference.clear();
         defer_order->reference.reserve(used);
     }
