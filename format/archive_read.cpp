@@ -611,7 +611,8 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     // Every chunk up to the checkpoint and the checkpoint itself, read first (HDF5 stays on this
     // thread): the other thread starts on the heads while this one reads the base.
     const std::size_t last = (L - 1) / S;
-    if (vertex_ids) load_vertex_table(static_cast<std::size_t>(base_vertices) + level);
+    // Up to the replay's level that follows (room_level), so that its run_to reads the table no more.
+    if (vertex_ids) load_vertex_table(static_cast<std::size_t>(base_vertices) + std::max(level, room_level));
     std::vector<std::vector<std::uint8_t>> bytes(last + 1);
     for (std::size_t c = 0; c <= last; ++c) chunk_bytes(c, bytes[c]);
     const std::vector<std::uint8_t> cp_bytes = checkpoint_bytes(i);
@@ -893,8 +894,10 @@ TetMesh Archive::extract_renumbered(std::size_t level) const {
 ReplayState Archive::Impl::replay_from_base(const CheckpointCheck& at_checkpoint) const {
     ReplayState s = base_state(true);
     // Format 6: the replay takes no input tet ids from the stream (progressive_from takes them
-    // from the table); the base's stay in input_tet, untouched, to be checked against it.
+    // from the table); the base's stay in input_tet, untouched, to be checked against it. The
+    // vertex table is read whole at once, not again at every checkpoint's prefix.
     if (order_in_tables()) s.input_order = false;
+    load_vertex_table(static_cast<std::size_t>(input_vertices));
     reserve_to(s, static_cast<std::size_t>(splits));
     const std::vector<Tet> level0 = at_checkpoint ? s.tets : std::vector<Tet>{};
     for (std::size_t i = 0; at_checkpoint && i < checkpoint_levels.size(); ++i) {
