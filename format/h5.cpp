@@ -1,6 +1,7 @@
 #include "format/h5.h"
 
 #include "common/error.h"
+#include "format/h5_read_driver.h"
 
 #include <libdeflate.h>
 
@@ -103,7 +104,9 @@ File File::open_read(const std::string& path) {
     silence_library();
     // Opened first and asked what it is only on failure: a second open (of the superblock) on
     // every read would cost as much as a tenth of reading a small level.
-    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t cached = cached_read_access();
+    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, cached >= 0 ? cached : H5P_DEFAULT);
+    if (cached >= 0) H5Pclose(cached);
     if (id < 0) {
         if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "", "expected an HDF5 file, found none (missing, unreadable or damaged superblock)");
         fail(path, "", "cannot open the HDF5 file");

@@ -1,8 +1,9 @@
 // Reading filtered datasets chunk by chunk past HDF5's pipeline (h5::Dataset::read_chunks_directly):
 // the same values as written for every layout the archive writer uses, HDF5's own path for any
-// other, and damage still reported.
+// other, and damage still reported; and the cached read driver reading what HDF5's own reads.
 #include "common/error.h"
 #include "format/h5.h"
+#include "format/h5_read_driver.h"
 #include "tests/support/test_support.h"
 
 #include <catch2/catch.hpp>
@@ -169,4 +170,85 @@ TEST_CASE("a missing object is named as missing, one that does not open as such"
     CHECK_THAT(message([&] { root.open_group("g").attribute<std::int32_t>("b"); }), Catch::Contains("/g@b: expected an attribute, found none"));
     CHECK(root.open_group("g").attribute<std::int32_t>("a") == std::vector<std::int32_t>{1});
     CHECK_THAT(message([&] { h5::File::open_read(dir.file("absent.h5")); }), Catch::Contains("expected an HDF5 file, found none"));
+}
+
+namespace {
+
+// Every dataset and attribute of the file's groups g0..g9 and the root, as bytes, or "error"
+// at the first read that fails: what a reader sees of the file.
+std::string contents_seen(const std::string& path, hid_t fapl) {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl);
+    if (file < 0) return "no file";
+    std::string seen;
+    const auto read_object = [&](hid_t group, const std::string& name) {
+        const hid_t d = H5Dopen2(group, name.c_str(), H5P_DEFAULT);
+        if (d < 0) return false;
+        const hid_t space = H5Dget_space(d);
+        const hssize_t n = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
+        const hid_t type = H5Dget_type(d);
+        const std::size_t element = type >= 0 ? H5Tget_size(type) : 0;
+        std::string bytes(n > 0 ? static_cast<std::size_t>(n) * element : 0, '\0');
+        const bool ok = n >= 0 && element > 0 && (n == 0 || H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) >= 0);
+        if (type >= 0) H5Tclose(type);
+        if (space >= 0) H5Sclose(space);
+        H5Dclose(d);
+        seen += name + "=" + bytes + ";";
+        return ok;
+    };
+    bool ok = true;
+    for (int i = 0; i <= 10 && ok; ++i) {
+        const hid_t g = i < 10 ? H5Gopen2(file, ("g" + std::to_string(i)).c_str(), H5P_DEFAULT) : H5Gopen2(file, "/", H5P_DEFAULT);
+        if (g < 0) {
+            ok = false;
+            break;
+        }
+        std::int64_t value = 0;
+        const hid_t a = H5Aopen(g, "counter", H5P_DEFAULT);
+        ok = a >= 0 && H5Aread(a, H5T_NATIVE_INT64, &value) >= 0;
+        if (a >= 0) H5Aclose(a);
+        seen += "counter=" + std::to_string(value) + ";";
+        for (const char* name : {"small", "chunked", "contiguous"}) ok = ok && read_object(g, name);
+        H5Gclose(g);
+    }
+    H5Fclose(file);
+    H5Eclear2(H5E_DEFAULT);
+    return ok ? seen : "error";
+}
+
+}  // namespace
+
+TEST_CASE("the cached read driver reads what HDF5's own driver reads, whole or truncated", "[archive][h5][damage]") {
+    // Metadata spread over many blocks (ten groups, each with an attribute and three datasets),
+    // raw data small, chunked and filtered, and contiguous across block boundaries.
+    const ScratchDir dir("h5_driver");
+    const std::string path = dir.file("d.h5");
+    {
+        h5::File f = h5::File::create(path);
+        for (int i = 0; i <= 10; ++i) {
+            const h5::Group g = i < 10 ? f.root().create_group("g" + std::to_string(i)) : f.root();
+            g.set_attribute<std::int64_t>("counter", i * 1000 + 7);
+            g.write("small", ramp<std::int32_t>(5 + static_cast<std::size_t>(i), 10 + i), 0, h5::DatasetOptions{});
+            g.write("chunked", ramp<double>(3 * 700, 20 + i), 3, h5::DatasetOptions{256, true, 6, true});
+            g.write("contiguous", ramp<std::uint8_t>(20000 + 3001 * static_cast<std::size_t>(i), 30 + i), 0,
+                    h5::DatasetOptions{0, false, 0, false});
+        }
+        f.close();
+    }
+    const hid_t cached = h5::cached_read_access();
+    REQUIRE(cached >= 0);
+    const std::string whole = contents_seen(path, H5P_DEFAULT);
+    REQUIRE(whole != "error");
+    CHECK(contents_seen(path, cached) == whole);
+    // Through the wrappers too: File::open_read takes the driver.
+    CHECK(h5::File::open_read(path).root().open_group("g3").open_dataset("contiguous").read<std::uint8_t>() ==
+          ramp<std::uint8_t>(20000 + 3001 * 3, 33));
+    // Cut anywhere, the file reads the same through both: refused alike, never other values.
+    const std::vector<char> bytes = file_bytes(path);
+    const std::string cut = dir.file("cut.h5");
+    for (std::size_t size = 0; size < bytes.size(); size += bytes.size() / 53 + 1) {
+        INFO("first " << size << " of " << bytes.size() << " bytes");
+        std::ofstream(cut, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(size));
+        CHECK(contents_seen(cut, cached) == contents_seen(cut, H5P_DEFAULT));
+    }
+    H5Pclose(cached);
 }
