@@ -249,6 +249,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     }
     if (options.splits_per_chunk == 0) throw std::logic_error("write_archive: splits_per_chunk must be positive");
     if (options.checkpoint_block_tets == 0) throw std::logic_error("write_archive: checkpoint_block_tets must be positive");
+    if (options.level_index_block == 0) throw std::logic_error("write_archive: level_index_block must be positive");
     Quantization q = plan_quantization(input, options.quantize_bits);
     const Progressive quantized = options.quantize_bits > 0 ? apply_quantization(input, q) : Progressive{};
     const Progressive& p = options.quantize_bits > 0 ? quantized : input;
@@ -486,10 +487,11 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         }
         const h5::Group lv = top.create_group("levels");
         lv.write("vertices", vertices);
-        // One HDF5 chunk per vsplit chunk: a level is chosen by reading its own chunk's counts.
-        h5::DatasetOptions per_chunk;
-        per_chunk.chunk_rows = S;
-        lv.write("tets", tets, 0, per_chunk);
+        // Small HDF5 chunks: a level is chosen, and its route planned, from the block of counts
+        // near it (a small level's 4096-row chunk took a tenth of its extraction).
+        h5::DatasetOptions blocks;
+        blocks.chunk_rows = options.level_index_block;
+        lv.write("tets", tets, 0, blocks);
         lv.write("chunk", chunk);
         lv.write("split_in_chunk", split_in_chunk);
         lv.write("byte_offset", offset);

@@ -40,6 +40,9 @@ struct ArchiveOptions {
     std::vector<double> checkpoint_fractions = {0.1};
     // Tets per checkpoint block, each decodable on its own (so on several threads).
     std::size_t checkpoint_block_tets = 4096;
+    // Levels per HDF5 chunk of the level index's tet counts: choosing a level by its tets, and
+    // planning its extraction, decodes the chunk or two near it (4 KiB each by default).
+    std::size_t level_index_block = 512;
     // The finest level as a checkpoint too, with the input order as tables (format 6.0): every
     // level is then cut, never replayed, at 6.0 to 6.5 bytes more per input tet (spec/FORMAT.md 4.12).
     bool finest_checkpoint = false;

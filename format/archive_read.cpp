@@ -57,14 +57,19 @@ struct Archive::Impl {
 
     void load_level_tets() const;
     void load_levels() const;
-    // The tet counts of chunk c's levels, c S .. c S + its splits, read alone: choosing and
-    // extracting a level reads the level index near it only, not all of it. The last chunk's
-    // are kept (choosing a level, then reserving for it, ask for the same chunk), so the
-    // reference holds until the next call.
-    const std::vector<std::int64_t>& chunk_level_tets(std::size_t c) const;
-    mutable std::size_t counts_chunk = static_cast<std::size_t>(-1);
-    mutable std::vector<std::int64_t> counts;
+    // The tet counts of the block of levels holding `level`: one HDF5 chunk of /ptet/levels/tets
+    // (the writer's: 512 levels), read alone, so that choosing and extracting a level reads the
+    // level index near it only. The last block is kept (choosing a level, then extracting it,
+    // ask for the same block); the reference holds until the next call. `first`: its first level.
+    const std::vector<std::int64_t>& level_tets_block(std::size_t level, std::size_t& first) const;
+    mutable std::optional<h5::Dataset> level_tets_set;
+    mutable std::uint64_t block_levels = 0;
+    mutable std::size_t block_first = static_cast<std::size_t>(-1);
+    mutable std::vector<std::int64_t> block_tets;
     std::int64_t tets_at(std::size_t level) const;
+    // The first level of chunk c with at least `tets` tets, the chunk's first having fewer and its
+    // last at least as many.
+    std::size_t first_level_with_tets(std::size_t c, std::int64_t tets) const;
     // The base: values, tets, input vertex ids (unless !vertex_ids) and input tet ids (input_order).
     ReplayState base_state(bool input_order, bool vertex_ids = true) const;
     // Chunk c's bytes, checksum checked, into `bytes` (its storage reused from chunk to chunk).
@@ -346,31 +351,37 @@ void Archive::Impl::load_level_tets() const {
     level_tets_loaded = true;
 }
 
-const std::vector<std::int64_t>& Archive::Impl::chunk_level_tets(std::size_t c) const {
-    if (c == counts_chunk) return counts;
-    const auto first = static_cast<std::uint64_t>(chunk(c, kFirstSplit)), count = static_cast<std::uint64_t>(chunk(c, kSplits)) + 1;
-    if (level_tets_loaded) {
-        counts.assign(level_tets.begin() + static_cast<std::ptrdiff_t>(first), level_tets.begin() + static_cast<std::ptrdiff_t>(first + count));
-        counts_chunk = c;
-        return counts;
+const std::vector<std::int64_t>& Archive::Impl::level_tets_block(std::size_t level, std::size_t& first) const {
+    const auto L = static_cast<std::uint64_t>(splits + 1);
+    if (!level_tets_set) {
+        level_tets_set.emplace(top().open_group("levels").open_dataset("tets"));
+        const auto shape = level_tets_set->shape();
+        if (shape.size() != 1 || shape[0] != L) fail(path, "/ptet/levels/tets", "expected " + std::to_string(L) + " tet counts");
+        // Whole HDF5 chunks are decoded anyway; a contiguous index is read a vsplit chunk at a time.
+        const std::uint64_t rows = level_tets_set->chunk_rows();
+        block_levels = rows > 0 && rows <= (std::uint64_t(1) << 20) ? rows : static_cast<std::uint64_t>(splits_per_chunk);
     }
-    const h5::Dataset d = top().open_group("levels").open_dataset("tets");
-    const auto shape = d.shape();
-    if (shape.size() != 1 || shape[0] != static_cast<std::uint64_t>(splits + 1)) {
-        fail(path, "/ptet/levels/tets", "expected " + std::to_string(splits + 1) + " tet counts");
-    }
-    auto tets = d.read_rows<std::int64_t>(first, count);
-    // The same rule as the whole index's, within the chunk, and its ends as the chunk table says.
-    const std::int64_t begin = chunk(c, kFirstTet), end = begin + chunk(c, kTets);
+    first = static_cast<std::size_t>(level / block_levels * block_levels);
+    if (first == block_first) return block_tets;
+    const std::uint64_t count = std::min<std::uint64_t>(block_levels, L - first);
+    auto tets = level_tets_set->read_rows<std::int64_t>(first, count);
+    // The whole index's rule, within the block: counts grow, and each lies within its chunk's
+    // tets as the chunk table has them (a chunk's first level: exactly its first tet).
+    const auto S = static_cast<std::size_t>(splits_per_chunk);
     for (std::size_t i = 0; i < tets.size(); ++i) {
-        if ((i == 0 && tets[i] != begin) || (i > 0 && tets[i] < tets[i - 1]) || tets[i] > end ||
-            (i + 1 == tets.size() && tets[i] != end)) {
-            fail(path, "/ptet/levels/tets", "tet counts must grow from the base to the input (level " + std::to_string(first + i) + ")");
+        const std::size_t k = first + i;
+        bool ok = i == 0 || tets[i] >= tets[i - 1];
+        if (k == static_cast<std::size_t>(splits)) {
+            ok = ok && tets[i] == input_tets;
+        } else {
+            const std::int64_t lo = chunk(k / S, kFirstTet), hi = lo + chunk(k / S, kTets);
+            ok = ok && tets[i] >= lo && tets[i] <= hi && (k % S != 0 || tets[i] == lo);
         }
+        if (!ok) fail(path, "/ptet/levels/tets", "tet counts must grow from the base to the input (level " + std::to_string(k) + ")");
     }
-    counts = std::move(tets);
-    counts_chunk = c;
-    return counts;
+    block_tets = std::move(tets);
+    block_first = first;
+    return block_tets;
 }
 
 std::int64_t Archive::Impl::tets_at(std::size_t level) const {
@@ -378,7 +389,43 @@ std::int64_t Archive::Impl::tets_at(std::size_t level) const {
     const std::size_t c = level / static_cast<std::size_t>(splits_per_chunk);
     // A chunk's first level (the base among them) is in the chunk table.
     if (level % static_cast<std::size_t>(splits_per_chunk) == 0 && c < chunk_count()) return chunk(c, kFirstTet);
-    return chunk_level_tets(c)[level - static_cast<std::size_t>(chunk(c, kFirstSplit))];
+    if (level_tets_loaded) return level_tets[level];
+    std::size_t first = 0;
+    const auto& block = level_tets_block(level, first);
+    return block[level - first];
+}
+
+std::size_t Archive::Impl::first_level_with_tets(std::size_t c, std::int64_t tets) const {
+    // The answer lies in (lo, hi]. Each block read is guessed by interpolation (counts grow about
+    // evenly within a chunk) and rules itself out or holds the answer: a block or two, not all
+    // of the chunk's.
+    auto lo = static_cast<std::size_t>(chunk(c, kFirstSplit));
+    std::size_t hi = lo + static_cast<std::size_t>(chunk(c, kSplits));
+    std::int64_t lo_tets = chunk(c, kFirstTet), hi_tets = lo_tets + chunk(c, kTets);
+    if (level_tets_loaded) {
+        const auto from = level_tets.begin() + static_cast<std::ptrdiff_t>(lo + 1);
+        return lo + 1 + static_cast<std::size_t>(std::lower_bound(from, level_tets.begin() + static_cast<std::ptrdiff_t>(hi), tets) - from);
+    }
+    while (hi - lo > 1) {
+        const double f = static_cast<double>(tets - lo_tets) / static_cast<double>(hi_tets - lo_tets);
+        const auto step = static_cast<std::size_t>(std::llround(f * static_cast<double>(hi - lo)));
+        const std::size_t guess = lo + std::min(std::max<std::size_t>(step, 1), hi - lo - 1);
+        std::size_t first = 0;
+        const auto& block = level_tets_block(guess, first);
+        // The block's levels within (lo, hi), in order: [begin, end) of the block's rows.
+        const std::size_t begin = std::max(first, lo + 1) - first, end = std::min(first + block.size(), hi) - first;
+        if (block[end - 1] < tets) {
+            lo = first + end - 1;
+            lo_tets = block[end - 1];
+        } else if (block[begin] >= tets) {
+            hi = first + begin;
+            hi_tets = block[begin];
+        } else {
+            const auto row = std::lower_bound(block.begin() + static_cast<std::ptrdiff_t>(begin), block.begin() + static_cast<std::ptrdiff_t>(end), tets);
+            return first + static_cast<std::size_t>(row - block.begin());
+        }
+    }
+    return hi;
 }
 
 void Archive::Impl::load_levels() const {
@@ -855,8 +902,7 @@ std::size_t Archive::level_with_tets(std::int64_t tets) const {
         }
     }
     if (lo == m.chunk_count()) return finest_level();
-    const auto& lt = m.chunk_level_tets(lo);
-    return static_cast<std::size_t>(m.chunk(lo, kFirstSplit)) + static_cast<std::size_t>(std::lower_bound(lt.begin(), lt.end(), tets) - lt.begin());
+    return m.first_level_with_tets(lo, tets);
 }
 
 std::size_t Archive::level_for_ratio(double ratio) const {

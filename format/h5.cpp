@@ -324,6 +324,13 @@ std::uint64_t Dataset::element_count() const {
 
 std::uint64_t Dataset::storage_size() const { return H5Dget_storage_size(handle_.id()); }
 
+std::uint64_t Dataset::chunk_rows() const {
+    Handle dcpl(check(H5Dget_create_plist(handle_.id()), file_, path_, "cannot read the creation properties"), H5Pclose);
+    if (H5Pget_layout(dcpl.id()) != H5D_CHUNKED) return 0;
+    hsize_t chunk[2] = {0, 0};
+    return H5Pget_chunk(dcpl.id(), 2, chunk) >= 1 ? chunk[0] : 0;
+}
+
 bool Dataset::element_is(H5T_class_t cls, std::size_t bytes, bool is_signed) const {
     Handle type(check(H5Dget_type(handle_.id()), file_, path_, "cannot read the type"), H5Tclose);
     if (H5Tget_class(type.id()) != cls || H5Tget_size(type.id()) != bytes) return false;

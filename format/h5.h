@@ -69,6 +69,8 @@ public:
     std::vector<std::uint64_t> shape() const;
     // Bytes the dataset takes in the file (after filters).
     std::uint64_t storage_size() const;
+    // Rows per HDF5 chunk (0: not chunked): a reader of a few rows decodes whole chunks.
+    std::uint64_t chunk_rows() const;
     // Whether the stored element type is a float / signed / unsigned integer of `bytes` bytes.
     bool element_is(H5T_class_t cls, std::size_t bytes, bool is_signed = true) const;
 

@@ -248,12 +248,23 @@ TEST_CASE("level queries pick levels by tets, ratio and field error", "[archive]
     }
     CHECK(archive.level_info(archive.finest_level()).volume_change == 0);
     CHECK_THROWS_AS(archive.extract(archive.finest_level() + 1), Error);
-    // Choosing by tets or ratio reads one chunk's counts only; it must choose as a search of
-    // all the counts would (5 chunks here).
+    // Choosing by tets or ratio reads the counts near the level only, a block or two of one
+    // chunk's (5 chunks here, of 8 splits; blocks of 1, 3 or 8 levels, or all in one); it must
+    // choose as a search of all the counts would, and so must an index read whole.
     REQUIRE(archive.summary().chunks >= 4);
+    const std::size_t block = GENERATE(1, 3, 8, 512);
+    ArchiveOptions o = small_chunks(8);
+    o.level_index_block = block;
+    write_archive(dir.file("b.ptet.h5"), p, o);
+    const Archive blocked = open_archive(dir.file("b.ptet.h5"));
+    const Archive whole = open_archive(dir.file("b.ptet.h5"));
+    whole.level_info(0);  // reads the whole index
+    INFO("levels per block " << block);
     for (std::int64_t tets = 0; tets <= p.level_tets.back() + 1; ++tets) {
         INFO("tets " << tets);
         CHECK(archive.level_with_tets(tets) == level_with_tets(p, tets));
+        CHECK(blocked.level_with_tets(tets) == level_with_tets(p, tets));
+        CHECK(whole.level_with_tets(tets) == level_with_tets(p, tets));
     }
     for (int i = 1; i <= 200; ++i) {
         const double ratio = i / 200.0;
@@ -266,6 +277,7 @@ TEST_CASE("level queries pick levels by tets, ratio and field error", "[archive]
         }
         INFO("ratio " << ratio);
         CHECK(archive.level_info(archive.level_for_ratio(ratio)).tets == p.level_tets[nearest]);
+        CHECK(p.level_tets[blocked.level_for_ratio(ratio)] == p.level_tets[nearest]);
     }
 }
 

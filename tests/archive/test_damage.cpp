@@ -315,6 +315,21 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         CHECK(identical(a.extract(2 * 8), extract_level(p, 2 * 8)));  // levels before it are still there
         CHECK(!a.verify().ok());
     }
+    SECTION("the level index's tet counts disagree with the chunk table") {
+        // Rewritten, so that HDF5's checksums hold: only the counts' own rule can tell.
+        const std::size_t level = GENERATE(5, 8, 17);  // within a chunk, a chunk's first, the last chunk's
+        INFO("level " << level);
+        const std::string copy = modify("counts.ptet.h5", [&](hid_t file) {
+            const hid_t d = H5Dopen2(file, "/ptet/levels/tets", H5P_DEFAULT);
+            std::vector<std::int64_t> tets(p.level_tets.begin(), p.level_tets.end());
+            tets[level] = tets.back() + 1;
+            H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, tets.data());
+            H5Dclose(d);
+        });
+        const Archive a = open_archive(copy);
+        CHECK_THROWS_WITH(a.level_with_tets(p.level_tets[level]), Catch::Contains("/ptet/levels/tets"));
+        CHECK_THROWS_WITH(open_archive(copy).level_info(0), Catch::Contains("/ptet/levels/tets"));
+    }
     SECTION("the vsplit group is gone") {
         const std::string copy = modify("novs.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/vsplits", H5P_DEFAULT); });
         CHECK_THROWS_WITH(open_archive(copy), Catch::Contains("/ptet/vsplits"));
