@@ -3,6 +3,7 @@
 #include "codec/decoder.h"
 #include "common/error.h"
 #include "common/huge_pages.h"
+#include "common/reused_thread.h"
 #include "format/archive.h"
 #include "format/h5.h"
 #include "format/layout.h"
@@ -568,7 +569,7 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
     chunk_bytes(first, bytes);
     codec::decode_chunk(bytes.data(), bytes.size(), layout, expect(first), ahead, level, chunk_place(first), &values);
     for (std::size_t c = first; c <= last; ++c) {
-        std::future<void> other_thread;  // waited for even when this chunk throws
+        OtherThreadTask other_thread;  // waited for even when this chunk throws
         const bool more = c < last;
         if (more) chunk_bytes(c + 1, next_bytes);
         if (more || before) {
@@ -580,7 +581,7 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
                 if (before) codec::decode_input_order(noted_before, input_tet, free_tet_ids, chunk_place(c - 1));
             };
             try {
-                other_thread = std::async(std::launch::async, work);
+                other_thread = run_on_other_thread(work);
             } catch (const std::system_error&) {
                 work();  // no thread to be had (a process limit): the same work, in turn
             }
@@ -739,9 +740,9 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
         decode_residuals();
         decode_blocks();
     };
-    std::future<void> other_thread;  // waited for even when this thread throws
+    OtherThreadTask other_thread;  // waited for even when this thread throws
     try {
-        other_thread = std::async(std::launch::async, cut_work);
+        other_thread = run_on_other_thread(cut_work);
     } catch (const std::system_error&) {
         // No thread to be had: the same work, in turn, once the base is read.
     }

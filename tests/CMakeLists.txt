@@ -58,7 +58,7 @@ vtk_module_autoinit(TARGETS test_cli MODULES ${VTK_LIBRARIES})
 # --- the archive: codec and HDF5 format ------------------------------------------------
 ptet_add_test(test_archive
   SOURCES archive/test_archive.cpp archive/test_damage.cpp archive/test_golden.cpp archive/test_archive_cli.cpp
-          archive/test_h5_direct.cpp archive/test_star.cpp archive/test_prefix_code.cpp
+          archive/test_h5_direct.cpp archive/test_star.cpp archive/test_prefix_code.cpp archive/test_reused_thread.cpp
           archive/archive_fixtures.cpp support/random_collapses.cpp
   LIBS ptet_format ptet_converters ptet_simplify ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS test_archive MODULES ${VTK_LIBRARIES})

@@ -1,0 +1,87 @@
+#include "common/reused_thread.h"
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+namespace ptet {
+
+namespace {
+
+struct Task {
+    std::function<void()> work;
+    std::promise<void> done;
+};
+
+struct ThreadPool {
+    std::mutex mutex;
+    std::condition_variable work_ready;
+    std::deque<Task> queued;
+    // Threads waiting for work that no queued task has been promised to: each call takes one,
+    // or starts a thread, so that the queue never holds more tasks than threads wait for it.
+    std::size_t idle = 0;
+    std::size_t started = 0;
+};
+
+// Never destroyed: its threads wait on it until the process ends.
+ThreadPool& pool() {
+    static ThreadPool* p = new ThreadPool;
+    return *p;
+}
+
+void serve(ThreadPool& p) {
+    std::unique_lock<std::mutex> lock(p.mutex);
+    for (;;) {
+        p.work_ready.wait(lock, [&] { return !p.queued.empty(); });
+        Task task = std::move(p.queued.front());
+        p.queued.pop_front();
+        lock.unlock();
+        std::exception_ptr failed;
+        try {
+            task.work();
+        } catch (...) {
+            failed = std::current_exception();
+        }
+        task.work = nullptr;  // its captures go before the caller hears the work is done
+        // Idle again before the caller hears it: work handed out after this one's end finds
+        // this thread.
+        lock.lock();
+        ++p.idle;
+        lock.unlock();
+        if (failed) {
+            task.done.set_exception(failed);
+        } else {
+            task.done.set_value();
+        }
+        lock.lock();
+    }
+}
+
+}  // namespace
+
+OtherThreadTask run_on_other_thread(std::function<void()> work) {
+    Task task{std::move(work), {}};
+    std::future<void> done = task.done.get_future();
+    ThreadPool& p = pool();
+    {
+        const std::lock_guard<std::mutex> lock(p.mutex);
+        if (p.idle > 0) {
+            --p.idle;
+        } else {
+            std::thread(serve, std::ref(p)).detach();  // throws before anything is queued
+            ++p.started;
+        }
+        p.queued.push_back(std::move(task));
+    }
+    p.work_ready.notify_one();
+    return OtherThreadTask(std::move(done));
+}
+
+std::size_t other_threads_started() {
+    ThreadPool& p = pool();
+    const std::lock_guard<std::mutex> lock(p.mutex);
+    return p.started;
+}
+
+}  // namespace ptet
