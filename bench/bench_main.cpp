@@ -369,29 +369,39 @@ Extractions run_extractions(const Config& config, const std::string& archive_pat
                 if (r.count >= kMaxLevels) break;
                 LevelExtraction& e = r.level[r.count++];
                 e.fraction = fraction;
-                std::vector<double> times;
-                TetMesh level;
-                for (int i = -1; i < config.repeat; ++i) {  // run -1: untimed
+                const auto ptet_run = [&] {
                     const Stopwatch clock;
                     const Archive archive = open_archive(archive_path);
                     const auto tets = static_cast<std::int64_t>(std::llround(fraction * static_cast<double>(config.input_tets)));
                     const std::size_t index = archive.level_with_tets(tets);
-                    level = archive.extract(index);
-                    if (i >= 0) times.push_back(clock.ms());
+                    TetMesh level = archive.extract(index);
+                    const double ms = clock.ms();
                     e.level = static_cast<double>(index);
-                }
-                e.ptet_ms = median(times);
-                e.tets = static_cast<double>(level.tet_count());
-                e.verts = static_cast<double>(level.vertex_count());
+                    return std::make_pair(ms, std::move(level));
+                };
                 const std::string vtu = config.work_dir + "/level_" + num(fraction, 4) + ".vtu";
-                e.vtu_bytes = static_cast<double>(write_zlib_vtu(to_vtk(level), vtu));
-                times.clear();
-                for (int i = -1; i < config.repeat; ++i) {  // run -1: untimed
+                const auto vtk_run = [&] {
                     const Stopwatch clock;
                     auto grid = read_vtu(vtu);
-                    if (i >= 0) times.push_back(clock.ms());
+                    return clock.ms();
+                };
+                {
+                    // Untimed: the level, and VTK's VTU of it.
+                    const TetMesh level = ptet_run().second;
+                    e.tets = static_cast<double>(level.tet_count());
+                    e.verts = static_cast<double>(level.vertex_count());
+                    e.vtu_bytes = static_cast<double>(write_zlib_vtu(to_vtk(level), vtu));
                 }
-                e.vtk_ms = median(times);
+                vtk_run();  // untimed
+                // The two in turn, run after run: a machine whose speed drifts (this VM's moves by
+                // a third at times) weighs on both alike.
+                std::vector<double> ptet_times, vtk_times;
+                for (int i = 0; i < config.repeat; ++i) {
+                    ptet_times.push_back(ptet_run().first);
+                    vtk_times.push_back(vtk_run());
+                }
+                e.ptet_ms = median(ptet_times);
+                e.vtk_ms = median(vtk_times);
                 std::filesystem::remove(vtu);
             }
             r.ok = true;
