@@ -104,11 +104,19 @@ File File::open_read(const std::string& path) {
     silence_library();
     // Opened first and asked what it is only on failure: a second open (of the superblock) on
     // every read would cost as much as a tenth of reading a small level.
-    const hid_t cached = cached_read_access();
-    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, cached >= 0 ? cached : H5P_DEFAULT);
-    if (cached >= 0) H5Pclose(cached);
+    // Closed once the open's error stack is read (any HDF5 call clears it).
+    const Handle access(cached_read_access(), H5Pclose);
+    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.valid() ? access.id() : H5P_DEFAULT);
     if (id < 0) {
-        if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "", "expected an HDF5 file, found none (missing, unreadable or damaged superblock)");
+        // The open's own error stack says why (a truncated file, say); asking what the file is
+        // would replace it.
+        const hid_t stack = H5Eget_current_stack();
+        const bool hdf5 = H5Fis_hdf5(path.c_str()) > 0;
+        if (!hdf5) {
+            if (stack >= 0) H5Eclose_stack(stack);
+            fail(path, "", "expected an HDF5 file, found none (missing, unreadable or damaged superblock)");
+        }
+        if (stack >= 0) H5Eset_current_stack(stack);
         fail(path, "", "cannot open the HDF5 file");
     }
     return File(Handle(id, H5Fclose), path);

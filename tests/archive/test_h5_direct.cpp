@@ -170,6 +170,11 @@ TEST_CASE("a missing object is named as missing, one that does not open as such"
     CHECK_THAT(message([&] { root.open_group("g").attribute<std::int32_t>("b"); }), Catch::Contains("/g@b: expected an attribute, found none"));
     CHECK(root.open_group("g").attribute<std::int32_t>("a") == std::vector<std::int32_t>{1});
     CHECK_THAT(message([&] { h5::File::open_read(dir.file("absent.h5")); }), Catch::Contains("expected an HDF5 file, found none"));
+    // A file cut short says so: HDF5's reason is kept, not lost to the question what it is.
+    const std::vector<char> bytes = file_bytes(path);
+    std::ofstream(dir.file("cut.h5"), std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+    CHECK_THAT(message([&] { h5::File::open_read(dir.file("cut.h5")); }),
+               Catch::Contains("cannot open the HDF5 file") && Catch::Contains("truncated file"));
 }
 
 namespace {
