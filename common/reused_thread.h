@@ -28,9 +28,6 @@ public:
 
 private:
     friend OtherThreadTask run_on_other_thread(std::function<void()> work);
-
-// How many threads run_on_other_thread has started so far (for tests and diagnostics).
-std::size_t other_threads_started();
     explicit OtherThreadTask(std::future<void> future) : future_(std::move(future)) {}
     void wait() noexcept {
         if (future_.valid()) future_.wait();
