@@ -109,7 +109,8 @@ File File::open_read(const std::string& path) {
     const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.valid() ? access.id() : H5P_DEFAULT);
     if (id < 0) {
         // The open's own error stack says why (a truncated file, say); asking what the file is
-        // would replace it.
+        // would replace it. Not for a file that is no HDF5 at all: there the stack adds only
+        // HDF5's open record (with its time, over two lines) to what the message says.
         const hid_t stack = H5Eget_current_stack();
         const bool hdf5 = H5Fis_hdf5(path.c_str()) > 0;
         if (!hdf5) {
