@@ -16,7 +16,8 @@
 // method runs N times per reduction, the methods taking turns, and the time is the median of
 // the N (the other figures are the first run's; both methods are deterministic).
 // Then the archive: ptet's whole archive (every level, from the deepest reduction's run)
-// against VTK's zlib VTU of the input, in bytes and write time; and extraction of several
+// against VTK's zlib VTU of the input, in bytes and write time (and ptet's own VTU writer on
+// the same input, the two writers taking turns, --repeat runs each); and extraction of several
 // levels (fractions of the input's tets, --levels): ptet opening the archive and extracting
 // the level, against VTK's reader reading that same level from a zlib VTU file written by
 // VTK (median of --repeat runs each, after one untimed run of each: the first run in a process
@@ -121,6 +122,7 @@ struct InputVtu {
     bool ok = false;
     FixedText<240> error;
     double bytes = 0, write_ms = 0, read_ms = 0;
+    double ptet_bytes = 0, ptet_write_ms = 0;  // ptet's VTU writer on the same input
 };
 
 constexpr int kMaxLevels = 12;
@@ -330,9 +332,22 @@ InputVtu run_input_vtu(const Config& config, const std::string& path) {
     const bool ok = run_in_child<InputVtu>(
         [&](InputVtu& r) {
             auto grid = load_input_vtk(config);
-            const Stopwatch clock;
-            r.bytes = static_cast<double>(write_zlib_vtu(grid, path));
-            r.write_ms = clock.ms();
+            const TetMesh mesh = load_input(config);
+            // VTK's writer and ptet's, taking turns (the last VTK file stays for the reads).
+            const std::string ptet_path = path + ".ptet.vtu";
+            std::vector<double> vtk_writes, ptet_writes;
+            for (int i = 0; i < config.repeat; ++i) {
+                const Stopwatch ptet_clock;
+                write_mesh(ptet_path, mesh);
+                ptet_writes.push_back(ptet_clock.ms());
+                const Stopwatch clock;
+                r.bytes = static_cast<double>(write_zlib_vtu(grid, path));
+                vtk_writes.push_back(clock.ms());
+            }
+            r.write_ms = median(vtk_writes);
+            r.ptet_write_ms = median(ptet_writes);
+            r.ptet_bytes = static_cast<double>(std::filesystem::file_size(ptet_path));
+            std::filesystem::remove(ptet_path);
             std::vector<double> reads;
             for (int i = 0; i < config.repeat; ++i) {
                 const Stopwatch read_clock;
@@ -510,7 +525,9 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
     table << "\nVTK zlib VTU of the input: ";
     if (vtu.ok)
         table << cell(vtu.bytes, "%.0f") << " bytes, written in " << cell(vtu.write_ms, "%.0f") << " ms, read in "
-              << cell(vtu.read_ms, "%.0f") << " ms\n";
+              << cell(vtu.read_ms, "%.0f") << " ms\nptet's zlib VTU of the input: " << cell(vtu.ptet_bytes, "%.0f")
+              << " bytes, written in " << cell(vtu.ptet_write_ms, "%.0f") << " ms (median of " << config.repeat
+              << " runs each, taking turns with VTK's writer)\n";
     else
         table << "failed: " << vtu.error.str() << "\n";
     const MethodRun* deepest = nullptr;
@@ -578,7 +595,8 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
         j << "}";
     }
     j << "],\n \"input_vtu\": {\"ok\": " << (vtu.ok ? "true" : "false") << ", \"bytes\": " << num(vtu.bytes, 12)
-      << ", \"write_ms\": " << num(vtu.write_ms) << ", \"read_ms\": " << num(vtu.read_ms) << "}";
+      << ", \"write_ms\": " << num(vtu.write_ms) << ", \"read_ms\": " << num(vtu.read_ms)
+      << ", \"ptet_bytes\": " << num(vtu.ptet_bytes, 12) << ", \"ptet_write_ms\": " << num(vtu.ptet_write_ms) << "}";
     if (extractions && extractions->ok) {
         j << ",\n \"fast_levels\": " << (config.fast_levels ? "true" : "false")
           << ", \"levels_total\": " << num(extractions->levels_total, 12) << ", \"extraction\": [";

@@ -10,4 +10,4 @@ add_library(ptet_converters STATIC
   off/off_reader.cpp
   off/off_writer.cpp
 )
-target_link_libraries(ptet_converters PUBLIC ptet_mesh ${VTK_LIBRARIES})
+target_link_libraries(ptet_converters PUBLIC ptet_mesh ${VTK_LIBRARIES} PRIVATE ptet_common PkgConfig::LIBDEFLATE)

@@ -1,5 +1,6 @@
 #pragma once
-// VTK XML UnstructuredGrid (.vtu) through VTK's own XML reader and writer.
+// VTK XML UnstructuredGrid (.vtu): read through VTK's own XML reader, written by ptet in the
+// layout VTK's XML writer gives (vtu_writer.cpp).
 #include "converters/converters.h"
 
 namespace ptet::vtu {

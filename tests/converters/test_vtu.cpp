@@ -18,9 +18,11 @@
 #include <vtkPoints.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 using namespace ptet;
@@ -220,4 +222,78 @@ TEST_CASE("VTU with an Inf coordinate is refused", "[converters][vtu][bad]") {
     points[3][0] = -std::numeric_limits<double>::infinity();
     write_grid(grid_of(points, {{VTK_TETRA, {0, 1, 2, 3}}}), dir.file("inf.vtu"));
     CHECK_THROWS_WITH(read_mesh(dir.file("inf.vtu")), Catch::Contains("found Inf at point 3"));
+}
+
+namespace {
+
+// The n-th UInt64 of an appended array's header: block count, block size, last block size, then
+// the deflated size of each block.
+std::uint64_t header_word(const std::string& file, const std::string& array, std::size_t n) {
+    const std::size_t element = file.find("Name=\"" + array + "\"");
+    const std::size_t at = file.find("offset=\"", element) + 8;
+    const std::uint64_t offset = std::stoull(file.substr(at, file.find('"', at) - at));
+    const std::size_t data = file.find("<AppendedData encoding=\"raw\">");
+    const std::size_t underscore = file.find('_', data) + 1;
+    std::uint64_t word = 0;
+    std::memcpy(&word, file.data() + underscore + offset + 8 * n, 8);
+    return word;
+}
+
+// The first `tets` tets of a cube of tets, a field of `values` doubles on the vertices.
+TetMesh mesh_of(std::size_t tets, std::size_t field_values) {
+    TetMesh mesh = test::cube_of_tets(6);  // 1296 tets, 343 vertices
+    while (mesh.tets.size() < tets) mesh.tets.insert(mesh.tets.end(), mesh.tets.begin(), mesh.tets.begin() + std::min(mesh.tets.size(), tets - mesh.tets.size()));
+    mesh.tets.resize(tets);
+    Field wide{"wide", static_cast<int>(field_values / mesh.points.size()), {}};
+    for (std::size_t i = 0; i < mesh.points.size() * static_cast<std::size_t>(wide.components); ++i) wide.values.push_back(std::sin(0.37 * i));
+    mesh.point_fields.push_back(wide);
+    return mesh;
+}
+
+}  // namespace
+
+TEST_CASE("ptet's VTU arrays over several blocks, and blocks exactly full, read back the same", "[converters][vtu]") {
+    ScratchDir dir("vtu-blocks");
+    // 1024 tets: connectivity is exactly one 32 KiB block; 4096: four, and offsets exactly one;
+    // 5000: partial last blocks everywhere. The field: 343 x 9 doubles, a partial block.
+    for (const std::size_t tets : {std::size_t(1024), std::size_t(4096), std::size_t(5000)}) {
+        INFO(tets << " tets");
+        const TetMesh mesh = mesh_of(tets, 343 * 9);
+        const std::string path = dir.file("m" + std::to_string(tets) + ".vtu");
+        write_mesh(path, mesh);
+        CHECK(first_difference(mesh, read_mesh(path)) == "");
+        const std::string file = test::read_text(path);
+        const std::uint64_t bytes = 32 * tets;
+        CHECK(header_word(file, "connectivity", 0) == (bytes + 32767) / 32768);
+        CHECK(header_word(file, "connectivity", 1) == 32768);
+        CHECK(header_word(file, "connectivity", 2) == bytes % 32768);  // 0: the last block is full
+        CHECK(header_word(file, "offsets", 0) == (8 * tets + 32767) / 32768);
+    }
+}
+
+TEST_CASE("ptet's VTU keeps field names that XML must escape", "[converters][vtu]") {
+    ScratchDir dir("vtu-names");
+    TetMesh mesh = test::single_tet();
+    mesh.point_fields = {Field{"p<1> & \"q\"", 1, {1, 2, 3, 4}}};
+    mesh.cell_fields = {Field{"a&b\tc\nd", 1, {5}}};
+    write_mesh(dir.file("n.vtu"), mesh);
+    CHECK(first_difference(mesh, read_mesh(dir.file("n.vtu"))) == "");
+}
+
+TEST_CASE("VTK reads ptet's VTU of vertices and no tets", "[converters][vtu]") {
+    ScratchDir dir("vtu-empty");
+    TetMesh mesh = test::single_tet();
+    mesh.tets.clear();
+    mesh.point_fields = {Field{"f", 1, {1, 2, 3, std::numeric_limits<double>::quiet_NaN()}}};
+    write_mesh(dir.file("e.vtu"), mesh);
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    reader->SetFileName(dir.file("e.vtu").c_str());
+    reader->Update();
+    CHECK(reader->GetErrorCode() == 0);
+    CHECK(reader->GetOutput()->GetNumberOfPoints() == 4);
+    CHECK(reader->GetOutput()->GetNumberOfCells() == 0);
+    vtkDataArray* f = reader->GetOutput()->GetPointData()->GetArray("f");
+    REQUIRE(f != nullptr);
+    CHECK(f->GetTuple1(2) == 3);
+    CHECK(std::isnan(f->GetTuple1(3)));
 }
