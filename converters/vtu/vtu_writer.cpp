@@ -32,8 +32,9 @@ namespace {
 
 constexpr std::size_t kBlockBytes = 32768;  // VTK's block size
 constexpr int kVtkTetra = 10;
-// libdeflate's level 6: about zlib's default ratio, at several times its speed.
-constexpr int kCompressionLevel = 6;
+// libdeflate's level 4: files within 0.1 % of the size VTK's zlib gives them (level 6: 0.5 to 1 %
+// smaller, level 1 1 to 2 % larger), deflated at about 130 MB/s a thread here, level 6 at 85.
+constexpr int kCompressionLevel = 4;
 
 // One DataArray of the appended section: its XML attributes (all but its offset), its size,
 // and how to produce any range of its raw bytes, so that no array is built whole.
