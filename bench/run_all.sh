@@ -10,12 +10,8 @@ build=${1:-$here/../build}
 [ $# -gt 0 ] && shift
 names=${*:-blade_100k blade_1m combustor blade_3m}
 mkdir -p "$here/results" "$here/plots"
-{
-    echo "date: $(date -u '+%Y-%m-%d %H:%M UTC')"
-    echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(nproc) cores"
-    echo "memory: $(free -g | awk '/Mem:/ {print $2}') GB"
-    echo "commit: $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo "${PTET_COMMIT:-unknown}")"
-} > "$here/results/machine.txt"
+. "$here/machine_txt.sh"
+write_machine_txt "$here/results/machine.txt"
 for name in $names; do
     input=$here/inputs/$name.vtu
     if [ ! -s "$input" ]; then

@@ -9,12 +9,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 out=${1:?usage: bench/run_vtu_writers.sh OUT [BUILD_DIR]}
 build=${2:-$here/../build}
 mkdir -p "$out"
-{
-    echo "date: $(date -u '+%Y-%m-%d %H:%M UTC')"
-    echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(nproc) cores"
-    echo "memory: $(free -g | awk '/Mem:/ {print $2}') GB"
-    echo "commit: $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo "${PTET_COMMIT:-unknown}")"
-} > "$out/machine.txt"
+. "$here/machine_txt.sh"
+write_machine_txt "$out/machine.txt"
 for name in blade_100k combustor blade_1m blade_3m; do
     input=$here/inputs/$name.vtu
     if [ ! -s "$input" ]; then
