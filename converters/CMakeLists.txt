@@ -3,6 +3,7 @@ add_library(ptet_converters STATIC
   converters.cpp
   text_io.cpp
   vtu/vtk_messages.cpp
+  vtu/vtu_appended.cpp
   vtu/vtu_reader.cpp
   vtu/vtu_writer.cpp
   tetgen/tetgen_reader.cpp

@@ -1,6 +1,6 @@
-// VTU reader: VTK's vtkXMLUnstructuredGridReader does the decoding, so every encoding VTK
-// reads is accepted (ascii, binary, appended raw or base64, zlib / lz4 / lzma, UInt32 and
-// UInt64 headers). Format: "VTK File Formats", XML section (VTK User's Guide, chapter 19;
+// VTU reader: the files VTK and ptet write by default are read without VTK (vtu_appended.h);
+// every other one through VTK's vtkXMLUnstructuredGridReader, so every encoding VTK reads is
+// accepted (ascii, binary, appended raw or base64, zlib / lz4 / lzma, UInt32 and UInt64 headers). Format: "VTK File Formats", XML section (VTK User's Guide, chapter 19;
 // https://docs.vtk.org/en/latest/design_documents/VTKFileFormats.html).
 // Before VTK sees the file, ptet checks that it is an XML UnstructuredGrid, that the
 // NumberOfPoints / NumberOfCells it declares could fit in its size and that every
@@ -15,6 +15,7 @@
 
 #include "common/error.h"
 #include "converters/vtu/vtk_messages.h"
+#include "converters/vtu/vtu_appended.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -404,6 +405,19 @@ std::vector<vtkIdType> read_cells(const std::string& path, vtkUnstructuredGrid* 
 }  // namespace
 
 TetMesh read(const std::string& path, const ReadOptions& options) {
+    if (!std::filesystem::is_regular_file(path)) fail(path, "", "cannot open the file: no such file");
+    if (std::optional<TetMesh> mesh = read_appended(path)) {
+        try {
+            check_field_shapes(*mesh, path);
+            return std::move(*mesh);
+        } catch (const Error&) {
+            // Repeated names, say: VTK keeps one array of a name, and its path says what it keeps.
+        }
+    }
+    return read_with_vtk(path, options);
+}
+
+TetMesh read_with_vtk(const std::string& path, const ReadOptions& options) {
     if (!std::filesystem::is_regular_file(path)) fail(path, "", "cannot open the file: no such file");
     check_counts_fit(path);
     check_compressed_blocks(path);

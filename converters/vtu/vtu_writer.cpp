@@ -27,6 +27,7 @@
 namespace ptet::vtu {
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the arrays are copied as they lie in memory, little-endian");
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "the points are copied as one array of doubles");
 
 namespace {
 

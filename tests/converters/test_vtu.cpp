@@ -1,7 +1,10 @@
 // VTU specifics: every encoding VTK writes is read back with the same values, non-float arrays
 // become float64, cell types other than linear tets are refused (or linearized), and VTK's own
 // complaints come back as one ptet::Error naming the file, with nothing printed.
+#include "common/error.h"
 #include "converters/converters.h"
+#include "converters/vtu/vtu.h"
+#include "converters/vtu/vtu_appended.h"
 #include "tests/converters/converter_test_helpers.h"
 
 #include <catch2/catch.hpp>
@@ -24,6 +27,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
+#include <random>
 
 using namespace ptet;
 using ptet::test::ScratchDir;
@@ -296,4 +301,167 @@ TEST_CASE("VTK reads ptet's VTU of vertices and no tets", "[converters][vtu]") {
     REQUIRE(f != nullptr);
     CHECK(f->GetTuple1(2) == 3);
     CHECK(std::isnan(f->GetTuple1(3)));
+}
+
+namespace {
+
+// A grid of the mesh's tets with a Float32 or Float64 copy of its points and fields of several
+// numeric types, as VTK would write it from another program.
+vtkNew<vtkUnstructuredGrid> typed_grid(const TetMesh& mesh, bool float_points) {
+    vtkNew<vtkUnstructuredGrid> grid;
+    vtkNew<vtkPoints> points;
+    if (float_points) points->SetDataTypeToFloat(); else points->SetDataTypeToDouble();
+    for (const auto& p : mesh.points) points->InsertNextPoint(p.data());
+    grid->SetPoints(points);
+    grid->Allocate(static_cast<vtkIdType>(mesh.tets.size()));
+    for (const auto& t : mesh.tets) {
+        const vtkIdType ids[4] = {t[0], t[1], t[2], t[3]};
+        grid->InsertNextCell(VTK_TETRA, 4, ids);
+    }
+    vtkNew<vtkIntArray> label;
+    label->SetName("label");
+    vtkNew<vtkFloatArray> velocity;
+    velocity->SetName("velocity");
+    velocity->SetNumberOfComponents(3);
+    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+        label->InsertNextValue(static_cast<int>(i * 7) - 40);
+        velocity->InsertNextTuple3(0.5 * i, -1.0 / (i + 1.0), 3.25);
+    }
+    grid->GetPointData()->AddArray(label);
+    grid->GetPointData()->AddArray(velocity);
+    vtkNew<vtkUnsignedCharArray> material;
+    material->SetName("material kind");  // VTK 9.1 writes names unescaped: none of & < > " here
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) material->InsertNextValue(static_cast<unsigned char>(t % 5));
+    grid->GetCellData()->AddArray(material);
+    return grid;
+}
+
+void write_vtk(vtkUnstructuredGrid* grid, const std::string& path, int compressor, int header, int id_type, bool base64 = false) {
+    vtkNew<vtkXMLUnstructuredGridWriter> writer;
+    writer->SetFileName(path.c_str());
+    writer->SetInputData(grid);
+    writer->SetDataModeToAppended();
+    writer->SetEncodeAppendedData(base64);
+    writer->SetCompressorType(compressor);
+    writer->SetHeaderType(header);
+    writer->SetIdType(id_type);
+    REQUIRE(writer->Write() == 1);
+}
+
+}  // namespace
+
+TEST_CASE("VTU files of appended raw data are read without VTK as VTK reads them", "[converters][vtu]") {
+    ScratchDir dir("vtu-appended");
+    std::vector<std::string> files;
+    write_mesh(dir.file("ptet.vtu"), test::mesh_with_all_kinds_of_fields(3));
+    files.push_back(dir.file("ptet.vtu"));
+    const TetMesh mesh = test::cube_of_tets(3);
+    int k = 0;
+    for (const int compressor : {vtkXMLWriter::ZLIB, vtkXMLWriter::NONE}) {
+        for (const int header : {vtkXMLWriter::UInt32, vtkXMLWriter::UInt64}) {
+            for (const int id_type : {vtkXMLWriter::Int32, vtkXMLWriter::Int64}) {
+                const std::string path = dir.file("vtk" + std::to_string(k) + ".vtu");
+                write_vtk(typed_grid(mesh, k % 2 == 0), path, compressor, header, id_type);
+                files.push_back(path);
+                ++k;
+            }
+        }
+    }
+    for (const std::string& path : files) {
+        INFO(path);
+        const std::optional<TetMesh> fast = vtu::read_appended(path);
+        REQUIRE(fast.has_value());
+        CHECK(first_difference(vtu::read_with_vtk(path, {}), *fast) == "");
+        CHECK(first_difference(*fast, read_mesh(path)) == "");
+    }
+    // Other encodings are VTK's to read.
+    write_vtk(typed_grid(mesh, false), dir.file("base64.vtu"), vtkXMLWriter::ZLIB, vtkXMLWriter::UInt64, vtkXMLWriter::Int64, true);
+    CHECK_FALSE(vtu::read_appended(dir.file("base64.vtu")).has_value());
+    CHECK_FALSE(vtu::read_appended(test::data_path("dinosaur.vtu")).has_value());  // inline binary
+    CHECK_FALSE(vtu::read_appended(test::data_path("cylinder.vtu")).has_value());  // appended base64
+    CHECK_FALSE(vtu::read_appended(test::data_path("cube.vtu")).has_value());      // InformationKey, triangles
+    // A cached norm range: VTK writes it as InformationKey elements, and checks them.
+    auto ranged = typed_grid(mesh, false);
+    double range[2];
+    ranged->GetPoints()->GetData()->GetRange(range, -1);
+    write_vtk(ranged, dir.file("ranged.vtu"), vtkXMLWriter::ZLIB, vtkXMLWriter::UInt64, vtkXMLWriter::Int64);
+    CHECK(test::read_text(dir.file("ranged.vtu")).find("<InformationKey") != std::string::npos);
+    CHECK_FALSE(vtu::read_appended(dir.file("ranged.vtu")).has_value());
+    CHECK(first_difference(vtu::read_with_vtk(dir.file("ranged.vtu"), {}), read_mesh(dir.file("ranged.vtu"))) == "");
+    // Two arrays of one name: VTK keeps one of them, and so does the file read either way.
+    TetMesh twice = test::cube_of_tets(2);
+    twice.point_fields.push_back(Field{"g", 1, std::vector<double>(twice.points.size(), 2.0)});
+    write_mesh(dir.file("twice.vtu"), twice);
+    std::string text = test::read_text(dir.file("twice.vtu"));
+    text.replace(text.find("Name=\"g\""), 8, "Name=\"f\"");
+    test::write_text(dir.file("twice.vtu"), text);
+    CHECK(first_difference(vtu::read_with_vtk(dir.file("twice.vtu"), {}), read_mesh(dir.file("twice.vtu"))) == "");
+    CHECK(first_difference(vtu::read_with_vtk(dir.file("base64.vtu"), {}), read_mesh(dir.file("base64.vtu"))) == "");
+}
+
+TEST_CASE("a damaged VTU is read without VTK only where VTK reads it the same", "[converters][vtu]") {
+    // Seeded damage to a ptet file and a VTK file: bits flipped in the XML head or the data, a
+    // digit changed, the file cut. Whatever the reader without VTK takes, VTK must read alike;
+    // whatever it leaves, VTK reads or refuses as before. One leniency: libdeflate checks every
+    // block's Adler-32 but not every code zlib refuses, so a block whose damage leaves its data
+    // whole may be read here where VTK refuses it; then the mesh is the undamaged file's.
+    ScratchDir dir("vtu-damaged");
+    write_mesh(dir.file("ptet.vtu"), test::mesh_with_all_kinds_of_fields(2));
+    write_vtk(typed_grid(test::cube_of_tets(2), true), dir.file("vtk.vtu"), vtkXMLWriter::ZLIB, vtkXMLWriter::UInt32, vtkXMLWriter::Int64);
+    std::mt19937 rng(20261218);
+    int taken = 0;
+    int lenient = 0;
+    for (const char* name : {"ptet.vtu", "vtk.vtu"}) {
+        const std::string original = test::read_text(dir.file(name));
+        const TetMesh undamaged = vtu::read_with_vtk(dir.file(name), {});
+        const std::size_t head = original.find("<AppendedData");
+        for (int i = 0; i < 300; ++i) {
+            std::string damaged = original;
+            switch (i % 4) {
+                case 0: damaged[rng() % head] ^= static_cast<char>(1 << (rng() % 8)); break;
+                case 1: damaged[head + rng() % (damaged.size() - head)] ^= static_cast<char>(1 << (rng() % 8)); break;
+                case 2: {
+                    std::size_t at = rng() % head;
+                    while (at < head && !(damaged[at] >= '0' && damaged[at] <= '9')) ++at;
+                    if (at < head) damaged[at] = static_cast<char>('0' + rng() % 10);
+                    break;
+                }
+                default: damaged.resize(rng() % damaged.size()); break;
+            }
+            const std::string path = dir.file("d.vtu");
+            test::write_text(path, damaged);
+            INFO(name << ", damage " << i);
+            const std::optional<TetMesh> fast = vtu::read_appended(path);
+            if (!fast) continue;
+            ++taken;
+            std::optional<TetMesh> by_vtk;
+            std::string refusal;
+            try {
+                by_vtk = vtu::read_with_vtk(path, {});
+            } catch (const ptet::Error& e) {
+                refusal = e.what();
+            }
+            if (by_vtk) {
+                CHECK(first_difference(*by_vtk, *fast) == "");
+            } else {
+                INFO(refusal);
+                CHECK(refusal.find("Zlib error") != std::string::npos);
+                CHECK(first_difference(undamaged, *fast) == "");
+                ++lenient;
+            }
+        }
+    }
+    CHECK(taken > 50);  // the damage that leaves the layout whole (names, ranges, values)
+    CHECK(lenient < taken / 10);
+}
+
+TEST_CASE("a VTU of appended data claiming a billion points is refused before anything is allocated", "[converters][vtu][bad]") {
+    ScratchDir dir("vtu-billion");
+    write_mesh(dir.file("m.vtu"), test::cube_of_tets(2));
+    std::string text = test::read_text(dir.file("m.vtu"));
+    const std::size_t at = text.find("NumberOfPoints=\"") + 16;
+    text.replace(at, text.find('"', at) - at, "1000000000");
+    test::write_text(dir.file("m.vtu"), text);
+    CHECK_FALSE(vtu::read_appended(dir.file("m.vtu")).has_value());
+    CHECK_THROWS_WITH(read_mesh(dir.file("m.vtu")), Catch::Contains("expected a NumberOfPoints the file can hold"));
 }

@@ -1,0 +1,18 @@
+#pragma once
+// The VTU files VTK's XML writer and ptet write by default (one Piece, every DataArray appended
+// raw, zlib-compressed or not, little-endian, UInt32 or UInt64 headers), read without VTK: the
+// blocks inflated by libdeflate on two threads straight into the mesh's arrays. Anything else
+// in the file, and anything wrong with it, is left to VTK's reader (vtu_reader.cpp), which
+// reads every encoding and words every refusal; both give the same mesh.
+#include "converters/converters.h"
+
+#include <optional>
+
+namespace ptet::vtu {
+
+// The mesh, or nothing when the file is not of that layout or not exactly well-formed. Only
+// linear tets are read here (no ReadOptions apply): any other cell is VTK's path's to skip,
+// linearize or refuse.
+std::optional<TetMesh> read_appended(const std::string& path);
+
+}  // namespace ptet::vtu
