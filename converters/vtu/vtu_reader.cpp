@@ -232,7 +232,13 @@ void check_compressed_blocks(const std::string& path) {
         const std::string array_name = attribute(tag, "Name");
         const std::string name = "array " + (array_name.empty() ? std::string("(unnamed)") : array_name);
         const std::string offset_text = attribute(tag, "offset");
-        if (offset_text.empty() || offset_text.find_first_not_of("0123456789 ") != std::string::npos) continue;  // VTK's to refuse
+        if (offset_text.empty()) continue;  // VTK's to refuse
+        // VTK reads the leading digits of what it is given ("1.5" as 1): a header there would be
+        // one these checks never saw.
+        const std::size_t first = offset_text.find_first_not_of(' '), last = offset_text.find_last_not_of(' ');
+        if (first == std::string::npos || offset_text.find_first_not_of("0123456789", first) <= last) {
+            fail(path, name, "expected a whole number as the offset, found '" + offset_text.substr(0, 24) + "'");
+        }
         std::uint64_t offset = 0;
         for (char c : offset_text) {
             if (c == ' ') continue;

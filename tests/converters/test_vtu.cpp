@@ -465,3 +465,13 @@ TEST_CASE("a VTU of appended data claiming a billion points is refused before an
     CHECK_FALSE(vtu::read_appended(dir.file("m.vtu")).has_value());
     CHECK_THROWS_WITH(read_mesh(dir.file("m.vtu")), Catch::Contains("expected a NumberOfPoints the file can hold"));
 }
+
+TEST_CASE("a VTU whose appended offset is no whole number is refused, not read at a header no check saw", "[converters][vtu][bad]") {
+    // VTK reads the leading digits ("1.5" as 1): its compressed-data header would be read there.
+    ScratchDir dir("vtu-offset");
+    write_mesh(dir.file("m.vtu"), test::cube_of_tets(2));
+    std::string text = test::read_text(dir.file("m.vtu"));
+    text.replace(text.find("offset=\"0\""), 10, "offset=\"0.5\"");
+    test::write_text(dir.file("m.vtu"), text);
+    CHECK_THROWS_WITH(read_mesh(dir.file("m.vtu")), Catch::Contains("expected a whole number as the offset, found '0.5'"));
+}
