@@ -17,8 +17,7 @@
 // the N (the other figures are the first run's; both methods are deterministic).
 // Then the archive: ptet's whole archive (every level, from the deepest reduction's run)
 // against VTK's zlib VTU of the input, in bytes and write time (and ptet's own VTU writer on
-// the same input, and ptet's reader on VTK's file, each taking turns with VTK's, --repeat runs
-// each); and extraction of several
+// the same input, the two writers taking turns, --repeat runs each); and extraction of several
 // levels (fractions of the input's tets, --levels): ptet opening the archive and extracting
 // the level, against VTK's reader reading that same level from a zlib VTU file written by
 // VTK (median of --repeat runs each, after one untimed run of each: the first run in a process
@@ -124,7 +123,6 @@ struct InputVtu {
     FixedText<240> error;
     double bytes = 0, write_ms = 0, read_ms = 0;
     double ptet_bytes = 0, ptet_write_ms = 0;  // ptet's VTU writer on the same input
-    double ptet_read_ms = 0;                   // ptet reading VTK's file
 };
 
 constexpr int kMaxLevels = 12;
@@ -350,17 +348,13 @@ InputVtu run_input_vtu(const Config& config, const std::string& path) {
             r.ptet_write_ms = median(ptet_writes);
             r.ptet_bytes = static_cast<double>(std::filesystem::file_size(ptet_path));
             std::filesystem::remove(ptet_path);
-            std::vector<double> reads, ptet_reads;
+            std::vector<double> reads;
             for (int i = 0; i < config.repeat; ++i) {
                 const Stopwatch read_clock;
                 auto back = read_vtu(path);
                 reads.push_back(read_clock.ms());
-                const Stopwatch ptet_clock;
-                const TetMesh read_back = read_mesh(path);
-                ptet_reads.push_back(ptet_clock.ms());
             }
             r.read_ms = median(reads);
-            r.ptet_read_ms = median(ptet_reads);
             r.ok = true;
         },
         out, error, maxrss);
@@ -533,8 +527,7 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
         table << cell(vtu.bytes, "%.0f") << " bytes, written in " << cell(vtu.write_ms, "%.0f") << " ms, read in "
               << cell(vtu.read_ms, "%.0f") << " ms\nptet's zlib VTU of the input: " << cell(vtu.ptet_bytes, "%.0f")
               << " bytes, written in " << cell(vtu.ptet_write_ms, "%.0f") << " ms (median of " << config.repeat
-              << " runs each, taking turns with VTK's writer); ptet read VTK's in " << cell(vtu.ptet_read_ms, "%.0f")
-              << " ms (taking turns with VTK's reader)\n";
+              << " runs each, taking turns with VTK's writer)\n";
     else
         table << "failed: " << vtu.error.str() << "\n";
     const MethodRun* deepest = nullptr;
@@ -603,8 +596,7 @@ void write_outputs(const Config& config, double read_ms, const std::vector<Metho
     }
     j << "],\n \"input_vtu\": {\"ok\": " << (vtu.ok ? "true" : "false") << ", \"bytes\": " << num(vtu.bytes, 12)
       << ", \"write_ms\": " << num(vtu.write_ms) << ", \"read_ms\": " << num(vtu.read_ms)
-      << ", \"ptet_bytes\": " << num(vtu.ptet_bytes, 12) << ", \"ptet_write_ms\": " << num(vtu.ptet_write_ms)
-      << ", \"ptet_read_ms\": " << num(vtu.ptet_read_ms) << "}";
+      << ", \"ptet_bytes\": " << num(vtu.ptet_bytes, 12) << ", \"ptet_write_ms\": " << num(vtu.ptet_write_ms) << "}";
     if (extractions && extractions->ok) {
         j << ",\n \"fast_levels\": " << (config.fast_levels ? "true" : "false")
           << ", \"levels_total\": " << num(extractions->levels_total, 12) << ", \"extraction\": [";

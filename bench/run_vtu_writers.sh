@@ -1,7 +1,6 @@
 #!/bin/sh
 # ptet's VTU writer against VTK's on every input: file size and write time, the two writers
-# taking turns on the same loaded mesh; and ptet's reader against VTK's on VTK's file
-# (ptet_bench --skip-vtk --skip-ptet: no simplification).
+# taking turns on the same loaded mesh (ptet_bench --skip-vtk --skip-ptet: no simplification).
 # Outputs: OUT/vtu_NAME.{txt,log,json,csv}, OUT/machine.txt.
 #
 # usage: bench/run_vtu_writers.sh OUT [BUILD_DIR]      (default build dir: build)
