@@ -29,6 +29,8 @@ namespace ptet::vtu {
 namespace {
 
 constexpr std::uint64_t kDeflateRatio = 1032;
+// The XML head must lie in the file's first bytes (a VTK head is a few KiB for any mesh size).
+constexpr std::streamoff kMaxHeadBytes = 1 << 20;
 constexpr int kVtkTetra = 10;  // vtkCellType.h
 
 // Bytes left uninitialized (every one is written before it is read), in transparent huge pages
@@ -383,18 +385,16 @@ bool load(std::vector<Block>& pieces, const Buffer& file) {
 }  // namespace
 
 std::optional<TetMesh> read_appended(const std::string& path) {
-    Buffer file;
-    {
-        std::ifstream in(path, std::ios::binary | std::ios::ate);
-        if (!in) return std::nullopt;
-        const std::streamoff size = in.tellg();
-        if (size <= 0) return std::nullopt;
-        file.allocate(static_cast<std::size_t>(size));
-        in.seekg(0);
-        if (!in.read(reinterpret_cast<char*>(file.data()), size)) return std::nullopt;
-    }
-    const char* begin = reinterpret_cast<const char*>(file.data());
-    const char* end = begin + file.size;
+    // The XML head first, from the file's first bytes: only a file of this layout is read whole.
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) return std::nullopt;
+    const std::streamoff file_size = in.tellg();
+    if (file_size <= 0) return std::nullopt;
+    std::vector<char> head_bytes(static_cast<std::size_t>(std::min<std::streamoff>(file_size, kMaxHeadBytes)));
+    in.seekg(0);
+    if (!in.read(head_bytes.data(), static_cast<std::streamsize>(head_bytes.size()))) return std::nullopt;
+    const char* begin = head_bytes.data();
+    const char* end = begin + head_bytes.size();
     static const char kAppended[] = "<AppendedData";
     const char* head_end = std::search(begin, end, kAppended, kAppended + sizeof kAppended - 1);
     if (head_end == end) return std::nullopt;
@@ -483,6 +483,12 @@ std::optional<TetMesh> read_appended(const std::string& path) {
     if (cells > 0 && (!connectivity || !offsets || !types)) return std::nullopt;
     if (offsets) offsets->tuples = cells;
     if (types) types->tuples = cells;
+    Buffer file;
+    file.allocate(static_cast<std::size_t>(file_size));
+    in.clear();
+    in.seekg(0);
+    if (!in.read(reinterpret_cast<char*>(file.data()), file_size)) return std::nullopt;
+
     // First the cell types and offsets: only tets, each four ids after the last (else VTK's
     // path, which skips or refuses other cells). Then every other array, straight into the mesh.
     std::vector<Array*> cell_layout;

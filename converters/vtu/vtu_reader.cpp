@@ -412,13 +412,14 @@ std::vector<vtkIdType> read_cells(const std::string& path, vtkUnstructuredGrid* 
 
 TetMesh read(const std::string& path, const ReadOptions& options) {
     if (!std::filesystem::is_regular_file(path)) fail(path, "", "cannot open the file: no such file");
-    if (std::optional<TetMesh> mesh = read_appended(path)) {
-        try {
+    try {
+        if (std::optional<TetMesh> mesh = read_appended(path)) {
             check_field_shapes(*mesh, path);
             return std::move(*mesh);
-        } catch (const Error&) {
-            // Repeated names, say: VTK keeps one array of a name, and its path says what it keeps.
         }
+    } catch (const std::exception&) {
+        // Repeated names, say (VTK keeps one array of a name, and its path says which), or no
+        // memory for what the file claims: VTK's path words it.
     }
     return read_with_vtk(path, options);
 }
