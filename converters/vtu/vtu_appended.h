@@ -3,7 +3,8 @@
 // raw, zlib-compressed or not, little-endian, UInt32 or UInt64 headers), read without VTK: the
 // blocks inflated by libdeflate on two threads straight into the mesh's arrays. Anything else
 // in the file, and anything wrong with it, is left to VTK's reader (vtu_reader.cpp), which
-// reads every encoding and words every refusal; both give the same mesh.
+// reads every encoding and words every refusal; both give the same mesh (converters/FORMATS.md
+// names the one leniency: a block zlib refuses whose Adler-32 and data hold).
 #include "converters/converters.h"
 
 #include <optional>

@@ -1,6 +1,7 @@
 // VTU reader: the files VTK and ptet write by default are read without VTK (vtu_appended.h);
 // every other one through VTK's vtkXMLUnstructuredGridReader, so every encoding VTK reads is
-// accepted (ascii, binary, appended raw or base64, zlib / lz4 / lzma, UInt32 and UInt64 headers). Format: "VTK File Formats", XML section (VTK User's Guide, chapter 19;
+// accepted (ascii, binary, appended raw or base64, zlib / lz4 / lzma, UInt32 and UInt64
+// headers). Format: "VTK File Formats", XML section (VTK User's Guide, chapter 19;
 // https://docs.vtk.org/en/latest/design_documents/VTKFileFormats.html).
 // Before VTK sees the file, ptet checks that it is an XML UnstructuredGrid, that the
 // NumberOfPoints / NumberOfCells it declares could fit in its size and that every
