@@ -28,7 +28,6 @@ namespace ptet::vtu {
 
 namespace {
 
-constexpr std::uint64_t kDeflateRatio = 1032;
 // The XML head must lie in the file's first bytes (a VTK head is a few KiB for any mesh size).
 constexpr std::streamoff kMaxHeadBytes = 1 << 20;
 constexpr int kVtkTetra = 10;  // vtkCellType.h
@@ -47,10 +46,6 @@ struct Buffer {
     }
     std::uint8_t* data() { return bytes.get(); }
     const std::uint8_t* data() const { return bytes.get(); }
-    void release() {
-        bytes.reset();
-        size = 0;
-    }
 };
 
 struct Tag {
@@ -318,7 +313,7 @@ bool plan(std::vector<Array*>& arrays, const Buffer& file, std::uint64_t data, b
             std::uint64_t deflated = 0;
             if (!read_word(at + (3 + b) * word, deflated) || deflated > size - from) return false;
             const std::uint64_t out = b + 1 < blocks || last == 0 ? block : last;
-            if (out > kDeflateRatio * deflated + 1024) return false;
+            if (out > kDeflateMaxRatio * deflated + 1024) return false;
             pieces.push_back({a, from, deflated, to, out, true});
             from += deflated;
             to += out;

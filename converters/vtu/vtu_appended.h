@@ -7,9 +7,14 @@
 // names the one leniency: a block zlib refuses whose Adler-32 and data hold).
 #include "converters/converters.h"
 
+#include <cstdint>
 #include <optional>
 
 namespace ptet::vtu {
+
+// The most bytes a deflate stream can give per byte of it (RFC 1951: a 258-byte match takes two
+// bits at the least): a block claiming more is damaged. Both VTU readers bound claims by it.
+constexpr std::uint64_t kDeflateMaxRatio = 1032;
 
 // The mesh, or nothing when the file is not of that layout or not exactly well-formed. Only
 // linear tets are read here (no ReadOptions apply): any other cell is VTK's path's to skip,

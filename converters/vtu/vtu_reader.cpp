@@ -191,7 +191,7 @@ void check_compressed_blocks(const std::string& path) {
     if (attribute(head.substr(appended, appended_end - appended), "encoding") != "raw") return;
     const std::uint64_t word = attribute(vtk_file, "header_type") == "UInt64" ? 8 : 4;
     const bool big_endian = attribute(vtk_file, "byte_order") == "BigEndian";
-    const std::uint64_t ratio = compressor.find("LZMA") != std::string::npos ? 100000 : 1032;
+    const std::uint64_t ratio = compressor.find("LZMA") != std::string::npos ? 100000 : kDeflateMaxRatio;
 
     std::error_code ec;
     const std::uint64_t file_size = std::filesystem::file_size(path, ec);
@@ -412,7 +412,6 @@ std::vector<vtkIdType> read_cells(const std::string& path, vtkUnstructuredGrid* 
 }  // namespace
 
 TetMesh read(const std::string& path, const ReadOptions& options) {
-    if (!std::filesystem::is_regular_file(path)) fail(path, "", "cannot open the file: no such file");
     try {
         if (std::optional<TetMesh> mesh = read_appended(path)) {
             check_field_shapes(*mesh, path);

@@ -54,8 +54,9 @@ vtkNew<vtkUnstructuredGrid> grid_of(const TetMesh& mesh) {
     return grid_of(mesh.points, cells);
 }
 
+// `id_type`: VTK's default with 64-bit ids (vtkOptions.h), unless given.
 void write_grid(vtkUnstructuredGrid* grid, const std::string& path, int mode, bool base64, int compressor,
-                int header) {
+                int header, int id_type = vtkXMLWriter::Int64) {
     vtkNew<vtkXMLUnstructuredGridWriter> writer;
     writer->SetFileName(path.c_str());
     writer->SetInputData(grid);
@@ -63,6 +64,7 @@ void write_grid(vtkUnstructuredGrid* grid, const std::string& path, int mode, bo
     writer->SetEncodeAppendedData(base64);
     writer->SetCompressorType(compressor);
     writer->SetHeaderType(header);
+    writer->SetIdType(id_type);
     REQUIRE(writer->Write() == 1);
 }
 
@@ -308,15 +310,12 @@ namespace {
 // A grid of the mesh's tets with a Float32 or Float64 copy of its points and fields of several
 // numeric types, as VTK would write it from another program.
 vtkNew<vtkUnstructuredGrid> typed_grid(const TetMesh& mesh, bool float_points) {
-    vtkNew<vtkUnstructuredGrid> grid;
-    vtkNew<vtkPoints> points;
-    if (float_points) points->SetDataTypeToFloat(); else points->SetDataTypeToDouble();
-    for (const auto& p : mesh.points) points->InsertNextPoint(p.data());
-    grid->SetPoints(points);
-    grid->Allocate(static_cast<vtkIdType>(mesh.tets.size()));
-    for (const auto& t : mesh.tets) {
-        const vtkIdType ids[4] = {t[0], t[1], t[2], t[3]};
-        grid->InsertNextCell(VTK_TETRA, 4, ids);
+    vtkNew<vtkUnstructuredGrid> grid = grid_of(mesh);
+    if (float_points) {
+        vtkNew<vtkPoints> points;
+        points->SetDataTypeToFloat();
+        for (const auto& p : mesh.points) points->InsertNextPoint(p.data());
+        grid->SetPoints(points);
     }
     vtkNew<vtkIntArray> label;
     label->SetName("label");
@@ -336,18 +335,6 @@ vtkNew<vtkUnstructuredGrid> typed_grid(const TetMesh& mesh, bool float_points) {
     return grid;
 }
 
-void write_vtk(vtkUnstructuredGrid* grid, const std::string& path, int compressor, int header, int id_type, bool base64 = false) {
-    vtkNew<vtkXMLUnstructuredGridWriter> writer;
-    writer->SetFileName(path.c_str());
-    writer->SetInputData(grid);
-    writer->SetDataModeToAppended();
-    writer->SetEncodeAppendedData(base64);
-    writer->SetCompressorType(compressor);
-    writer->SetHeaderType(header);
-    writer->SetIdType(id_type);
-    REQUIRE(writer->Write() == 1);
-}
-
 }  // namespace
 
 TEST_CASE("VTU files of appended raw data are read without VTK as VTK reads them", "[converters][vtu]") {
@@ -361,7 +348,7 @@ TEST_CASE("VTU files of appended raw data are read without VTK as VTK reads them
         for (const int header : {vtkXMLWriter::UInt32, vtkXMLWriter::UInt64}) {
             for (const int id_type : {vtkXMLWriter::Int32, vtkXMLWriter::Int64}) {
                 const std::string path = dir.file("vtk" + std::to_string(k) + ".vtu");
-                write_vtk(typed_grid(mesh, k % 2 == 0), path, compressor, header, id_type);
+                write_grid(typed_grid(mesh, k % 2 == 0), path, vtkXMLWriter::Appended, false, compressor, header, id_type);
                 files.push_back(path);
                 ++k;
             }
@@ -375,7 +362,7 @@ TEST_CASE("VTU files of appended raw data are read without VTK as VTK reads them
         CHECK(first_difference(*fast, read_mesh(path)) == "");
     }
     // Other encodings are VTK's to read.
-    write_vtk(typed_grid(mesh, false), dir.file("base64.vtu"), vtkXMLWriter::ZLIB, vtkXMLWriter::UInt64, vtkXMLWriter::Int64, true);
+    write_grid(typed_grid(mesh, false), dir.file("base64.vtu"), vtkXMLWriter::Appended, true, vtkXMLWriter::ZLIB, vtkXMLWriter::UInt64);
     CHECK_FALSE(vtu::read_appended(dir.file("base64.vtu")).has_value());
     CHECK_FALSE(vtu::read_appended(test::data_path("dinosaur.vtu")).has_value());  // inline binary
     CHECK_FALSE(vtu::read_appended(test::data_path("cylinder.vtu")).has_value());  // appended base64
@@ -384,7 +371,7 @@ TEST_CASE("VTU files of appended raw data are read without VTK as VTK reads them
     auto ranged = typed_grid(mesh, false);
     double range[2];
     ranged->GetPoints()->GetData()->GetRange(range, -1);
-    write_vtk(ranged, dir.file("ranged.vtu"), vtkXMLWriter::ZLIB, vtkXMLWriter::UInt64, vtkXMLWriter::Int64);
+    write_grid(ranged, dir.file("ranged.vtu"));
     CHECK(test::read_text(dir.file("ranged.vtu")).find("<InformationKey") != std::string::npos);
     CHECK_FALSE(vtu::read_appended(dir.file("ranged.vtu")).has_value());
     CHECK(first_difference(vtu::read_with_vtk(dir.file("ranged.vtu"), {}), read_mesh(dir.file("ranged.vtu"))) == "");
@@ -407,7 +394,7 @@ TEST_CASE("a damaged VTU is read without VTK only where VTK reads it the same", 
     // whole may be read here where VTK refuses it; then the mesh is the undamaged file's.
     ScratchDir dir("vtu-damaged");
     write_mesh(dir.file("ptet.vtu"), test::mesh_with_all_kinds_of_fields(2));
-    write_vtk(typed_grid(test::cube_of_tets(2), true), dir.file("vtk.vtu"), vtkXMLWriter::ZLIB, vtkXMLWriter::UInt32, vtkXMLWriter::Int64);
+    write_grid(typed_grid(test::cube_of_tets(2), true), dir.file("vtk.vtu"), vtkXMLWriter::Appended, false, vtkXMLWriter::ZLIB, vtkXMLWriter::UInt32);
     std::mt19937 rng(20261218);
     int taken = 0;
     int lenient = 0;
