@@ -1,5 +1,7 @@
 #include "common/reused_thread.h"
 
+#include <system_error>
+
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -76,6 +78,29 @@ OtherThreadTask run_on_other_thread(std::function<void()> work) {
     }
     p.work_ready.notify_one();
     return OtherThreadTask(std::move(done));
+}
+
+void run_on_both_threads(const std::function<void()>& work) {
+    OtherThreadTask other;
+    try {
+        other = run_on_other_thread(work);
+    } catch (const std::system_error&) {
+        // No thread to be had: this one does all of it.
+    }
+    std::exception_ptr failed;
+    try {
+        work();
+    } catch (...) {
+        failed = std::current_exception();
+    }
+    if (other.valid()) {
+        try {
+            other.get();
+        } catch (...) {
+            if (!failed) failed = std::current_exception();
+        }
+    }
+    if (failed) std::rethrow_exception(failed);
 }
 
 std::size_t other_threads_started() {

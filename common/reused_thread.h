@@ -39,6 +39,11 @@ private:
 // the work has then not started.
 OtherThreadTask run_on_other_thread(std::function<void()> work);
 
+// `work` on this thread and at once on another (work that shares its pieces out through a
+// counter both take from), or on this thread alone when no other is to be had; returns when
+// both are done, rethrowing an exception of either (this thread's first).
+void run_on_both_threads(const std::function<void()>& work);
+
 // How many threads run_on_other_thread has started so far (for tests and diagnostics).
 std::size_t other_threads_started();
 

@@ -22,7 +22,6 @@
 #include <functional>
 #include <map>
 #include <memory>
-#include <system_error>
 
 namespace ptet::vtu {
 
@@ -366,14 +365,7 @@ bool load(std::vector<Block>& pieces, const Buffer& file) {
             }
         }
     };
-    OtherThreadTask other;
-    try {
-        other = run_on_other_thread(work);
-    } catch (const std::system_error&) {
-        // No thread to be had: this one takes every piece.
-    }
-    work();
-    if (other.valid()) other.get();
+    run_on_both_threads(work);
     return ok;
 }
 

@@ -22,7 +22,6 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <system_error>
 
 namespace ptet::vtu {
 
@@ -102,7 +101,7 @@ void deflate_blocks(std::vector<AppendedArray>& arrays, const std::string& path)
         for (std::size_t b = 0; b < arrays[a].block_count(); ++b) jobs.emplace_back(a, b);
     }
     std::atomic<std::size_t> next{0};
-    const auto work = [&] {
+    const auto deflate = [&] {
         const std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor(libdeflate_alloc_compressor(kCompressionLevel));
         if (!compressor) throw Error(path + ": out of memory for the deflate compressor");
         std::vector<std::uint8_t> raw(kBlockBytes);
@@ -117,21 +116,14 @@ void deflate_blocks(std::vector<AppendedArray>& arrays, const std::string& path)
             out.resize(size);
         }
     };
-    OtherThreadTask other;
-    try {
-        other = run_on_other_thread(work);
-    } catch (const std::system_error&) {
-        // No thread to be had: this one deflates every block.
-    }
-    std::exception_ptr failed;
-    try {
-        work();
-    } catch (...) {
-        failed = std::current_exception();
-        next.store(jobs.size());  // the other thread stops after its block
-    }
-    if (other.valid()) other.get();
-    if (failed) std::rethrow_exception(failed);
+    run_on_both_threads([&] {
+        try {
+            deflate();
+        } catch (...) {
+            next.store(jobs.size());  // the other thread stops after its block
+            throw;
+        }
+    });
 }
 
 void append_u64(std::string& out, std::uint64_t v) {

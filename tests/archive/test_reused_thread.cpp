@@ -1,9 +1,11 @@
 // run_on_other_thread (common/reused_thread.h): work runs on another thread, its exceptions come
 // back, it is waited for on destruction, never waits behind other work, and threads are reused.
+// run_on_both_threads: both threads share the pieces, and either one's exception comes back.
 #include "common/reused_thread.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -61,4 +63,32 @@ TEST_CASE("work on reused threads never waits for other work, and idle threads a
     for (int i = 0; i < 20; ++i) run_on_other_thread([&] { ids.insert(std::this_thread::get_id()); }).get();
     CHECK(other_threads_started() == before);
     CHECK(!ids.empty());
+}
+
+TEST_CASE("work on both threads shares its pieces, and either thread's exception comes back", "[common][threads]") {
+    std::atomic<int> next{0};
+    std::vector<int> done(200, 0);
+    std::mutex m;
+    std::set<std::thread::id> threads;
+    run_on_both_threads([&] {
+        for (int i = next.fetch_add(1); i < 200; i = next.fetch_add(1)) {
+            done[static_cast<std::size_t>(i)] += 1;
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+            const std::lock_guard<std::mutex> lock(m);
+            threads.insert(std::this_thread::get_id());
+        }
+    });
+    CHECK(std::count(done.begin(), done.end(), 1) == 200);
+    CHECK(threads.size() == 2);
+    CHECK(threads.count(std::this_thread::get_id()) == 1);
+
+    const std::thread::id caller = std::this_thread::get_id();
+    CHECK_THROWS_WITH(run_on_both_threads([&] {
+                          if (std::this_thread::get_id() != caller) throw std::runtime_error("from the other thread");
+                      }),
+                      "from the other thread");
+    CHECK_THROWS_WITH(run_on_both_threads([&] {
+                          if (std::this_thread::get_id() == caller) throw std::runtime_error("from this thread");
+                      }),
+                      "from this thread");
 }
