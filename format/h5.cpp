@@ -1,5 +1,6 @@
 #include "format/h5.h"
 
+#include "common/deflate_handles.h"
 #include "common/error.h"
 #include "format/h5_read_driver.h"
 
@@ -424,10 +425,7 @@ void unshuffle(const std::uint8_t* planes, std::size_t plane, std::size_t width,
 // zlib's speed; one decompressor per thread, kept). Under a Fletcher-32 that held, the stream's
 // own Adler-32 checks nothing more: the raw deflate data is inflated alone.
 bool inflate_chunk(const std::uint8_t* data, std::size_t size, bool checked, std::vector<std::uint8_t>& out) {
-    struct Free {
-        void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
-    };
-    thread_local std::unique_ptr<libdeflate_decompressor, Free> decompressor(libdeflate_alloc_decompressor());
+    thread_local DeflateDecompressor decompressor(libdeflate_alloc_decompressor());
     if (!decompressor) return false;
     std::size_t produced = 0;
     if (!checked) {

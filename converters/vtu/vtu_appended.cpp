@@ -9,6 +9,7 @@
 // and every byte must lie within the file.
 #include "converters/vtu/vtu_appended.h"
 
+#include "common/deflate_handles.h"
 #include "common/huge_pages.h"
 #include "common/reused_thread.h"
 
@@ -321,10 +322,6 @@ bool plan(std::vector<Array*>& arrays, const Buffer& file, std::uint64_t data, b
     return true;
 }
 
-struct DecompressorDeleter {
-    void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
-};
-
 // Every piece into its array, on this thread and one other; false if any block fails to inflate
 // to exactly its size.
 bool load(std::vector<Block>& pieces, const Buffer& file) {
@@ -334,7 +331,7 @@ bool load(std::vector<Block>& pieces, const Buffer& file) {
     std::atomic<std::size_t> next{0};
     std::atomic<bool> ok{true};
     const auto work = [&] {
-        const std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> d(libdeflate_alloc_decompressor());
+        const DeflateDecompressor d(libdeflate_alloc_decompressor());
         if (!d) {
             ok = false;
             return;

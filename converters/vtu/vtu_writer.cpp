@@ -9,6 +9,7 @@
 #include "converters/vtu/vtu.h"
 
 #include "common/atomic_file.h"
+#include "common/deflate_handles.h"
 #include "common/error.h"
 #include "common/reused_thread.h"
 #include "converters/text_io.h"
@@ -89,10 +90,6 @@ AppendedArray float64_array(const std::string& name, int components, const doubl
     return a;
 }
 
-struct CompressorDeleter {
-    void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
-};
-
 // Deflates every block of every array: this thread and one other take blocks in turn.
 void deflate_blocks(std::vector<AppendedArray>& arrays, const std::string& path) {
     std::vector<std::pair<std::size_t, std::size_t>> jobs;  // array, block
@@ -102,7 +99,7 @@ void deflate_blocks(std::vector<AppendedArray>& arrays, const std::string& path)
     }
     std::atomic<std::size_t> next{0};
     const auto deflate = [&] {
-        const std::unique_ptr<libdeflate_compressor, CompressorDeleter> compressor(libdeflate_alloc_compressor(kCompressionLevel));
+        const DeflateCompressor compressor(libdeflate_alloc_compressor(kCompressionLevel));
         if (!compressor) throw Error(path + ": out of memory for the deflate compressor");
         std::vector<std::uint8_t> raw(kBlockBytes);
         for (std::size_t j = next.fetch_add(1); j < jobs.size(); j = next.fetch_add(1)) {
