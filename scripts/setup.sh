@@ -12,6 +12,7 @@ packages=(
   libcli11-dev             # the command-line parser
   catch2                   # tests
   tetgen python3-meshio    # independent clients in the interop tests
+  python3-h5py             # spec/reader/: the reader written from spec/FORMAT.md alone
 )
 
 missing=()

@@ -9,6 +9,7 @@ add_library(ptet_test_support STATIC
 target_link_libraries(ptet_test_support PUBLIC Catch2::Catch2 ptet_mesh)
 target_compile_definitions(ptet_test_support PUBLIC
   PTET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  PTET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PTET_EXECUTABLE="$<TARGET_FILE:ptet>")
 
 function(ptet_add_test name)
@@ -59,6 +60,7 @@ vtk_module_autoinit(TARGETS test_cli MODULES ${VTK_LIBRARIES})
 ptet_add_test(test_archive
   SOURCES archive/test_archive.cpp archive/test_damage.cpp archive/test_golden.cpp archive/test_archive_cli.cpp
           archive/test_h5_direct.cpp archive/test_star.cpp archive/test_prefix_code.cpp archive/test_reused_thread.cpp
+          archive/test_spec_reader.cpp
           archive/archive_fixtures.cpp support/random_collapses.cpp
   LIBS ptet_format ptet_converters ptet_simplify ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS test_archive MODULES ${VTK_LIBRARIES})
