@@ -250,6 +250,69 @@ TEST_CASE("the spec reader keeps NaN payloads, infinities and signed zeros as pt
     }
 }
 
+// Collapses that make the split forest wide and deep: `fan` neighbours collapsed one after the
+// other onto vertex `hub` (one vertex with that many children), then a chain of `chain`
+// collapses, each vertex onto a neighbour of it that the next collapse removes (a path that
+// deep). The archive must store any hierarchy, whatever its geometry.
+CollapseSequence fan_and_chain(const TetMesh& mesh, VertexId hub, std::size_t fan, std::size_t chain) {
+    std::vector<Tet> tets = mesh.tets;
+    CollapseSequence seq;
+    const auto neighbour_of = [&](VertexId x) {
+        for (const Tet& t : tets) {
+            if (std::find(t.begin(), t.end(), x) == t.end()) continue;
+            for (VertexId w : t) {
+                if (w != x) return w;
+            }
+        }
+        return VertexId{-1};
+    };
+    const auto collapse = [&](VertexId removed, VertexId kept) {
+        seq.collapses.push_back({removed, kept});
+        tets = test::collapse_naively(tets, removed, kept);
+    };
+    for (std::size_t i = 0; i < fan; ++i) {
+        const VertexId w = neighbour_of(hub);
+        if (w < 0) break;
+        collapse(w, hub);
+    }
+    VertexId current = neighbour_of(hub);
+    for (std::size_t i = 0; i < chain && current >= 0; ++i) {
+        VertexId next = -1;
+        for (const Tet& t : tets) {  // a neighbour other than the hub, so the chain walks away
+            if (std::find(t.begin(), t.end(), current) == t.end()) continue;
+            for (VertexId w : t) {
+                if (w != current && w != hub) next = w;
+            }
+            if (next >= 0) break;
+        }
+        if (next < 0) break;
+        collapse(current, next);
+        current = next;
+    }
+    return seq;
+}
+
+TEST_CASE("the spec reader decodes a forest 40 children wide and 40 splits deep, and non-finite coordinates", "[spec_reader]") {
+    // Checkpoint 3 codes child indices and path lengths of 31 or more with an escape and 32 raw
+    // bits; a tet with a non-finite coordinate orders its corners without an orientation.
+    TetMesh input = test::fielded_cube(5);
+    input.points[7][1] = std::numeric_limits<double>::quiet_NaN();
+    input.points[100][2] = std::numeric_limits<double>::infinity();
+    const CollapseSequence seq = fan_and_chain(input, 108, 40, 40);
+    REQUIRE(seq.collapses.size() == 80);
+    const Progressive p = build_progressive(input, seq);
+    test::ScratchDir dir("spec_reader_forest");
+    for (const bool fast : {false, true}) {
+        ArchiveOptions options;
+        options.splits_per_chunk = 16;
+        options.checkpoint_fractions = {0.5};
+        options.finest_checkpoint = fast;
+        const std::string out = dir.file(fast ? "fast.ptet.h5" : "default.ptet.h5");
+        write_archive(out, p, options);
+        check_archive(out);
+    }
+}
+
 TEST_CASE("the spec reader refuses a damaged chunk by name", "[spec_reader]") {
     test::ScratchDir dir("spec_reader_damage");
     const std::string path = dir.file("a.ptet.h5");
