@@ -313,6 +313,38 @@ TEST_CASE("the spec reader decodes a forest 40 children wide and 40 splits deep,
     }
 }
 
+TEST_CASE("the spec reader reads a newer minor version of its major, and refuses a newer major", "[spec_reader]") {
+    test::ScratchDir dir("spec_reader_versions");
+    ArchiveOptions options;
+    options.splits_per_chunk = 8;
+    options.finest_checkpoint = true;
+    const auto relabelled = [&](const std::string& name, int major, int minor) {
+        const std::string path = dir.file(name);
+        write_archive(path, test::random_progressive(3, 40, 5), options);
+        const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        REQUIRE(file >= 0);
+        const hid_t group = H5Gopen2(file, "/ptet", H5P_DEFAULT);
+        const hid_t attribute = H5Aopen(group, "format_version", H5P_DEFAULT);
+        const std::int32_t version[2] = {major, minor};
+        const herr_t written = H5Awrite(attribute, H5T_NATIVE_INT32, version);
+        H5Aclose(attribute);
+        H5Gclose(group);
+        H5Fclose(file);
+        REQUIRE(written >= 0);
+        return path;
+    };
+    check_archive(relabelled("minor.ptet.h5", kArchiveFormatMajor, 9));
+
+    const std::string major = relabelled("major.ptet.h5", kArchiveFormatMajor + 1, 0);
+    REQUIRE_THROWS(open_archive(major));
+    test::RunResult run;
+    if (!run_reader(major, {{"finest", "auto"}}, dir, run)) return;
+    INFO(run.err);
+    CHECK(run.exit_code == 1);
+    CHECK_THAT(run.err, Catch::Contains(std::to_string(kArchiveFormatMajor + 1)));
+    CHECK(run.err.find("Traceback") == std::string::npos);
+}
+
 TEST_CASE("the spec reader refuses a damaged chunk by name", "[spec_reader]") {
     test::ScratchDir dir("spec_reader_damage");
     const std::string path = dir.file("a.ptet.h5");
