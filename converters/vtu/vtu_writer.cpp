@@ -101,16 +101,17 @@ void deflate_blocks(std::vector<AppendedArray>& arrays, const std::string& path)
     const auto deflate = [&] {
         const DeflateCompressor compressor(libdeflate_alloc_compressor(kCompressionLevel));
         if (!compressor) throw Error(path + ": out of memory for the deflate compressor");
+        // Each block is deflated into one buffer of the bound's size, reused, and kept at its own
+        // size: a block sized to the bound would be zeroed first and hold thrice its bytes.
         std::vector<std::uint8_t> raw(kBlockBytes);
+        std::vector<std::uint8_t> packed(libdeflate_zlib_compress_bound(compressor.get(), kBlockBytes));
         for (std::size_t j = next.fetch_add(1); j < jobs.size(); j = next.fetch_add(1)) {
             AppendedArray& array = arrays[jobs[j].first];
             const std::size_t begin = jobs[j].second * kBlockBytes, end = std::min(array.bytes, begin + kBlockBytes);
             array.fill(begin, end, raw.data());
-            std::vector<std::uint8_t>& out = array.blocks[jobs[j].second];
-            out.resize(libdeflate_zlib_compress_bound(compressor.get(), end - begin));
-            const std::size_t size = libdeflate_zlib_compress(compressor.get(), raw.data(), end - begin, out.data(), out.size());
+            const std::size_t size = libdeflate_zlib_compress(compressor.get(), raw.data(), end - begin, packed.data(), packed.size());
             if (size == 0) throw Error(path + ": deflate failed on a block of " + std::to_string(end - begin) + " bytes");
-            out.resize(size);
+            array.blocks[jobs[j].second].assign(packed.begin(), packed.begin() + static_cast<std::ptrdiff_t>(size));
         }
     };
     run_on_both_threads([&] {
