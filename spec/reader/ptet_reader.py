@@ -317,6 +317,14 @@ class PrefixCode:
 # ---------------------------------------------------------------------------
 
 class FreeIds:
+    @classmethod
+    def without(cls, n, used, where):
+        """[0, n) less the ids of `used` (4.2 ranks: the ids no vertex or tet has yet)."""
+        free = cls(n, where)
+        for x in used:
+            free.take(x)
+        return free
+
     def __init__(self, n, where):
         self.n = n
         self.where = where
@@ -446,6 +454,15 @@ def orient_class(p):
 # Residual streams of sections 1 and 3 (4.4, 4.6)
 # ---------------------------------------------------------------------------
 
+def open_two_part(data, where):
+    """4.1 two-part section: varint R, R bytes of range coder, then the raw bit stream."""
+    rlen, pos = read_varint(data, 0, where)
+    if pos + rlen > len(data):
+        raise PtetError(f"{where}: range-coded part longer than the section")
+    return (RangeDecoder(data[pos:pos + rlen], where + " (range-coded part)"),
+            BitReader(data[pos + rlen:], where + " (raw bits)"))
+
+
 class ResidualStream:
     """Yields, per row, the differences d (key = predicted + d, wrapping) for each column.
 
@@ -483,12 +500,7 @@ class ResidualStream:
             self.matrix = [[unzigzag(int(z[c, r])) for c in range(w)] for r in range(nrows)]
             return
         if stream == 5:
-            # 4.1 two-part section: varint R, R bytes of range coder, then the raw bit stream
-            rlen, pos = read_varint(data, 0, where)
-            if pos + rlen > len(data):
-                raise PtetError(f"{where}: range-coded part longer than the section")
-            self.rc = RangeDecoder(data[pos:pos + rlen], where + " (range-coded part)")
-            self.br = BitReader(data[pos + rlen:], where + " (raw bits)")
+            self.rc, self.br = open_two_part(data, where)
         else:
             self.rc = RangeDecoder(data, where)
         self.models = [UIntModel() for _ in range(nmodels)]
@@ -532,11 +544,7 @@ class UIntSection:
         self.br = None
         self.where = where
         if stream == 5 and len(data):  # two-part (4.1), unless empty
-            rlen, pos = read_varint(data, 0, where)
-            if pos + rlen > len(data):
-                raise PtetError(f"{where}: range-coded part longer than the section")
-            self.rc = RangeDecoder(data[pos:pos + rlen], where + " (range-coded part)")
-            self.br = BitReader(data[pos + rlen:], where + " (raw bits)")
+            self.rc, self.br = open_two_part(data, where)
         else:
             self.rc = RangeDecoder(data, where)
         self.models = [UIntModel() for _ in range(nmodels)]
@@ -785,9 +793,7 @@ class Archive:
     def _init_input_vertex(self):
         self.input_vertex = list(self.base_input_vertex)
         if self.stream_major >= 2:
-            self.free_vertex = FreeIds(self.N, "input vertex ids")
-            for x in self.input_vertex:
-                self.free_vertex.take(x)
+            self.free_vertex = FreeIds.without(self.N, self.input_vertex, "input vertex ids")
         else:
             self.free_vertex = None
 
@@ -1347,9 +1353,7 @@ class Replayer:
                 else:
                     self.input_tet = list(a.base_input_tet)
                     if a.stream_major >= 2:
-                        self.free_tet = FreeIds(a.T, "input tet ids")
-                        for x in self.input_tet:
-                            self.free_tet.take(x)
+                        self.free_tet = FreeIds.without(a.T, self.input_tet, "input tet ids")
                     else:
                         self.free_tet = None
             self.inc = [[] for _ in range(a.N)]
