@@ -38,7 +38,7 @@ Dump read_dump(const std::string& path) {
     std::size_t at = 0;
     const auto take = [&](void* out, std::size_t n) {
         if (at + n > bytes.size()) throw std::runtime_error(path + ": the dump ends early");
-        std::memcpy(out, bytes.data() + at, n);
+        if (n > 0) std::memcpy(out, bytes.data() + at, n);  // an empty array's data() may be null
         at += n;
     };
     char magic[8];
