@@ -45,6 +45,9 @@ endif()
 add_library(ptet_build_flags INTERFACE)
 target_link_libraries(ptet_build_flags INTERFACE ptet_warnings ptet_sanitizers)
 target_include_directories(ptet_build_flags INTERFACE ${PROJECT_SOURCE_DIR})
+# Archive values are decoded bit for bit (spec/FORMAT.md 3.2: a quantized value is a rounded
+# product, then a rounded sum): no multiply-add may be fused, whatever -march a build adds.
+target_compile_options(ptet_build_flags INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>)
 
 # --- Libraries, lowest layer first (dependencies point down this list) ------
 add_subdirectory(common)        # error type, atomic output files, checked text parsing
