@@ -134,8 +134,9 @@ bool run_reader(const std::string& archive, const std::vector<Reading>& readings
 }
 
 // The readings of `archive` that cover it: the base, the first split, the middle, every
-// checkpoint and its neighbours, the finest in the archive's order and in the input's, each by
-// the reader's own route choice, and the replay from the base and the cut from above as well.
+// checkpoint and its neighbours and the finest level, in the archive's order, each by the
+// reader's own route choice, by the replay from the base and by the cut from above where there
+// is one; and the finest level in the input's order.
 std::vector<Reading> readings_of(const Archive& archive) {
     const ArchiveSummary s = archive.summary();
     const std::int64_t K = s.levels - 1;
@@ -154,7 +155,10 @@ std::vector<Reading> readings_of(const Archive& archive) {
         const bool above = std::any_of(s.checkpoint_levels.begin(), s.checkpoint_levels.end(), [&](std::int64_t L) { return L > k; });
         if (above) readings.push_back({std::to_string(k), "cut"});
     }
+    // The input's order: from the finest checkpoint and the tables when stored, else replayed
+    // with section 4; by a replay from the base in either case.
     readings.push_back({"finest", "auto"});
+    readings.push_back({"finest", "replay"});
     return readings;
 }
 
