@@ -33,4 +33,12 @@ void advise_huge_pages(const std::vector<T>& v) {
     advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
 
+// `v` resized to n elements in storage advised so before it is first written.
+template <class T>
+void resize_in_huge_pages(std::vector<T>& v, std::size_t n) {
+    v.reserve(n);
+    advise_huge_pages(v);
+    v.resize(n);
+}
+
 }  // namespace ptet

@@ -179,18 +179,6 @@ bool parse_tags(const char* p, const char* end, bool at_start, std::vector<Tag>&
     return true;
 }
 
-// A whole number with spaces around it (VTK pads its numbers), or false.
-bool parse_count(const std::string& text, std::uint64_t& out) {
-    const std::size_t first = text.find_first_not_of(' '), last = text.find_last_not_of(' ');
-    if (first == std::string::npos) return false;
-    out = 0;
-    for (std::size_t i = first; i <= last; ++i) {
-        if (text[i] < '0' || text[i] > '9' || out > (UINT64_MAX - 9) / 10) return false;
-        out = out * 10 + static_cast<std::uint64_t>(text[i] - '0');
-    }
-    return true;
-}
-
 enum class Type { i8, u8, i16, u16, i32, u32, i64, u64, f32, f64 };
 
 bool type_named(const std::string& name, Type& type) {
@@ -257,9 +245,9 @@ void store_doubles(Type type, const std::uint8_t* bytes, std::size_t n, double* 
 
 bool array_of(const Tag& tag, std::uint64_t tuples, Array& a) {
     if (tag.name != "DataArray" || tag.attribute("format") != "appended" || !type_named(tag.attribute("type"), a.type)) return false;
-    if (!parse_count(tag.attribute("offset"), a.offset)) return false;
+    if (!parse_whole_number(tag.attribute("offset"), a.offset)) return false;
     const std::string components = tag.attribute("NumberOfComponents");
-    if (!components.empty() && !parse_count(components, a.components)) return false;
+    if (!components.empty() && !parse_whole_number(components, a.components)) return false;
     if (a.components < 1 || a.components > static_cast<std::uint64_t>(kMaxFieldComponents)) return false;
     a.name = tag.attribute("Name");
     if (a.name.empty()) return false;  // VTK's path names unnamed arrays
@@ -368,6 +356,18 @@ bool load(std::vector<Block>& pieces, const Buffer& file) {
 
 }  // namespace
 
+bool parse_whole_number(const std::string& text, std::uint64_t& out) {
+    const std::size_t first = text.find_first_not_of(' '), last = text.find_last_not_of(' ');
+    if (first == std::string::npos) return false;
+    out = 0;
+    for (std::size_t i = first; i <= last; ++i) {
+        if (text[i] < '0' || text[i] > '9') return false;
+        const auto digit = static_cast<std::uint64_t>(text[i] - '0');
+        out = out > (UINT64_MAX - digit) / 10 ? UINT64_MAX : out * 10 + digit;
+    }
+    return true;
+}
+
 std::optional<TetMesh> read_appended(const std::string& path) {
     // The XML head first, from the file's first bytes: only a file of this layout is read whole.
     std::ifstream in(path, std::ios::binary | std::ios::ate);
@@ -416,7 +416,7 @@ std::optional<TetMesh> read_appended(const std::string& path) {
     ++i;
     if (!next_is("Piece", Tag::open)) return std::nullopt;
     std::uint64_t points = 0, cells = 0;
-    if (!parse_count(tags[i].attribute("NumberOfPoints"), points) || !parse_count(tags[i].attribute("NumberOfCells"), cells) ||
+    if (!parse_whole_number(tags[i].attribute("NumberOfPoints"), points) || !parse_whole_number(tags[i].attribute("NumberOfCells"), cells) ||
         points > static_cast<std::uint64_t>(kMaxElements) || cells > static_cast<std::uint64_t>(kMaxElements)) {
         return std::nullopt;
     }
@@ -506,12 +506,8 @@ std::optional<TetMesh> read_appended(const std::string& path) {
     }
 
     TetMesh mesh;
-    mesh.points.reserve(static_cast<std::size_t>(points));
-    advise_huge_pages(mesh.points);
-    mesh.points.resize(static_cast<std::size_t>(points));
-    mesh.tets.reserve(static_cast<std::size_t>(cells));
-    advise_huge_pages(mesh.tets);
-    mesh.tets.resize(static_cast<std::size_t>(cells));
+    resize_in_huge_pages(mesh.points, static_cast<std::size_t>(points));
+    resize_in_huge_pages(mesh.tets, static_cast<std::size_t>(cells));
     if (coordinates) {
         double* out = mesh.points.empty() ? nullptr : mesh.points[0].data();
         const Type type = coordinates->type;
@@ -542,9 +538,7 @@ std::optional<TetMesh> read_appended(const std::string& path) {
         std::vector<Field> fields;
         for (Array& array : arrays) {
             Field f{array.name, static_cast<int>(array.components), {}};
-            f.values.reserve(static_cast<std::size_t>(array.tuples * array.components));
-            advise_huge_pages(f.values);
-            f.values.resize(static_cast<std::size_t>(array.tuples * array.components));
+            resize_in_huge_pages(f.values, static_cast<std::size_t>(array.tuples * array.components));
             double* out = f.values.data();
             const Type type = array.type;
             array.store = [out, type](std::uint64_t at, const std::uint8_t* bytes, std::size_t n) {

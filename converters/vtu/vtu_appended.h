@@ -16,6 +16,10 @@ namespace ptet::vtu {
 // bits at the least): a block claiming more is damaged. Both VTU readers bound claims by it.
 constexpr std::uint64_t kDeflateMaxRatio = 1032;
 
+// A whole number with spaces around it (VTK pads its numbers), or false; one too large for 64
+// bits gives UINT64_MAX, which every caller's bound refuses.
+bool parse_whole_number(const std::string& text, std::uint64_t& out);
+
 // The mesh, or nothing when the file is not of that layout or not exactly well-formed. Only
 // linear tets are read here (no ReadOptions apply): any other cell is VTK's path's to skip,
 // linearize or refuse.

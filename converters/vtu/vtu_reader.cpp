@@ -236,15 +236,9 @@ void check_compressed_blocks(const std::string& path) {
         if (offset_text.empty()) continue;  // VTK's to refuse
         // VTK reads the leading digits of what it is given ("1.5" as 1): a header there would be
         // one these checks never saw.
-        const std::size_t first = offset_text.find_first_not_of(' '), last = offset_text.find_last_not_of(' ');
-        if (first == std::string::npos || offset_text.find_first_not_of("0123456789", first) <= last) {
-            fail(path, name, "expected a whole number as the offset, found '" + offset_text.substr(0, 24) + "'");
-        }
         std::uint64_t offset = 0;
-        for (char c : offset_text) {
-            if (c == ' ') continue;
-            if (offset > file_size) break;  // beyond the file already: no overflow below
-            offset = offset * 10 + static_cast<std::uint64_t>(c - '0');
+        if (!parse_whole_number(offset_text, offset)) {
+            fail(path, name, "expected a whole number as the offset, found '" + offset_text.substr(0, 24) + "'");
         }
         if (offset > file_size || !read_words(data_start + offset, 3, words)) {
             fail(path, name, "expected a compressed-data header within the file, found offset " + offset_text);
