@@ -16,3 +16,10 @@ if(TARGET ptet_format)
   target_compile_definitions(ptet_bench PRIVATE PTET_BENCH_HAVE_ARCHIVE)
 endif()
 vtk_module_autoinit(TARGETS ptet_bench MODULES ${VTK_LIBRARIES})
+
+# ptet_traversal_probe: bytes and decoding time of a face-traversal code of a level's tets
+# (bench/RESULTS.md, the budget both goals would share).
+if(TARGET ptet_format)
+  add_executable(ptet_traversal_probe traversal_probe.cpp)
+  target_link_libraries(ptet_traversal_probe PRIVATE ptet_format ptet_codec)
+endif()

@@ -1,0 +1,477 @@
+// ptet_traversal_probe: what a face-traversal code of a level's tets would cost in an archive,
+// in bytes and in decoding time, and whether the archive's tet order survives it.
+//
+// bench/RESULTS.md ("The budget both goals would share") needs these two figures. The archive
+// keeps its tets in the order the splits re-create them, so that every level is a prefix; a
+// compact code of a mesh (a traversal over shared faces, as the cut-border machine of Gumhold,
+// Guthe and Straßer, Vis 1999) visits them in an order of its own. The probe shows that the
+// archive's order is not lost on the way: a tet's creation split follows from its finest
+// corners and the split forest alone (the split at which two of its corners first share an
+// ancestor), so a reader can sort the traversal's tets back into levels. What the traversal does
+// not give for free is the archive's vertex ids: a vertex the traversal meets first is coded by
+// its id.
+//
+// The code: a FIFO of open faces (faces of decoded tets whose other side is not decoded yet). For
+// each open face popped, one symbol: no tet beyond (boundary), a tet whose fourth vertex is new
+// (then its id), one of the face's border neighbours' third vertices (a candidate index), or any
+// other vertex (its id). Both sides keep the same border through the same functions. This is a
+// probe, not an archive format: no corner order, no values, no damage checks.
+//
+// usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--lifo]
+//   codes the finest level and the levels with at least TETS tets; prints bytes, bits a tet and
+//   the median decoding time of R runs (default 7). --lifo pops the newest open face first.
+#include "codec/range_coder.h"
+#include "format/archive.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace {
+
+using namespace ptet;
+using Clock = std::chrono::steady_clock;
+
+double milliseconds(Clock::time_point from, Clock::time_point to) {
+    return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+int bits_for(std::size_t n) {  // bits needed for values below n
+    int b = 0;
+    while ((std::size_t{1} << b) < n) ++b;
+    return b;
+}
+
+constexpr int kMaxCandidates = 8;
+enum Kind : unsigned { boundary = 0, new_vertex = 1, candidate = 2, far_vertex = 3 };
+
+struct Models {
+    codec::BitTreeModel<2> kind[kMaxCandidates + 1];
+    codec::BitTreeModel<3> rank[kMaxCandidates + 1];
+};
+
+// The border of the decoded part: its open faces in FIFO (or LIFO) order, and for every vertex
+// on it the open faces through it with their two other corners, in a block of slots (more in an
+// overflow list). Blocks are taken when a vertex comes onto the border and given back when it
+// leaves, so the few thousand in use stay in cache however the vertices are numbered.
+struct Border {
+    struct Face {
+        VertexId v[3];
+        bool open;
+    };
+    struct Slot {
+        std::int32_t face;
+        VertexId p, q;  // the face's corners after this vertex, in its order
+    };
+    static constexpr int kSlots = 10;
+    std::vector<Face> faces;
+    std::vector<std::int32_t> block;    // per vertex, its block of kSlots slots, -1: not on the border
+    std::vector<std::uint8_t> used;     // per vertex, slots in use (kSlots + 1: its overflow list instead)
+    std::vector<Slot> slots;            // the blocks
+    std::vector<std::int32_t> free_blocks;
+    std::unordered_map<VertexId, std::vector<Slot>> overflow;
+    std::vector<std::int32_t> stack;    // LIFO: faces still to pop
+    std::size_t queue = 0;              // FIFO: the next face to pop
+    bool lifo = false;
+    std::size_t open_faces = 0, peak_open_faces = 0;
+
+    Border(std::size_t vertices, bool lifo) : block(vertices, -1), used(vertices, 0), lifo(lifo) {}
+    bool empty() const { return lifo ? stack.empty() : queue == faces.size(); }
+    std::int32_t pop() {
+        if (!lifo) return static_cast<std::int32_t>(queue++);
+        const std::int32_t f = stack.back();
+        stack.pop_back();
+        return f;
+    }
+
+    Slot* own(VertexId x) { return slots.data() + static_cast<std::size_t>(block[x]) * kSlots; }
+    // The open faces through x: a pointer and a count.
+    std::pair<const Slot*, int> around(VertexId x) const {
+        if (used[x] == 0) return {nullptr, 0};
+        if (used[x] <= kSlots) return {slots.data() + static_cast<std::size_t>(block[x]) * kSlots, used[x]};
+        const auto& list = overflow.at(x);
+        return {list.data(), static_cast<int>(list.size())};
+    }
+    void add(VertexId x, Slot slot) {
+        if (block[x] < 0) {  // onto the border
+            if (free_blocks.empty()) {
+                free_blocks.push_back(static_cast<std::int32_t>(slots.size() / kSlots));
+                slots.resize(slots.size() + kSlots);
+            }
+            block[x] = free_blocks.back();
+            free_blocks.pop_back();
+        }
+        if (used[x] < kSlots) {
+            own(x)[used[x]++] = slot;
+            return;
+        }
+        auto& list = overflow[x];
+        if (used[x] == kSlots) {  // spill
+            list.assign(own(x), own(x) + kSlots);
+            used[x] = kSlots + 1;
+        }
+        list.push_back(slot);
+    }
+    void remove(VertexId x, std::int32_t face) {
+        if (used[x] <= kSlots) {
+            Slot* slot = own(x);
+            int i = 0;
+            while (slot[i].face != face) ++i;
+            slot[i] = slot[--used[x]];
+            if (used[x] == 0) {  // off the border
+                free_blocks.push_back(block[x]);
+                block[x] = -1;
+            }
+            return;
+        }
+        auto& list = overflow.at(x);
+        auto it = std::find_if(list.begin(), list.end(), [&](const Slot& s) { return s.face == face; });
+        *it = list.back();
+        list.pop_back();
+        if (list.size() < kSlots) {  // back to its block
+            std::copy(list.begin(), list.end(), own(x));
+            used[x] = static_cast<std::uint8_t>(list.size());
+            overflow.erase(x);
+        }
+    }
+    void open_face(VertexId a, VertexId b, VertexId c) {
+        const auto f = static_cast<std::int32_t>(faces.size());
+        faces.push_back({{a, b, c}, true});
+        peak_open_faces = std::max(peak_open_faces, ++open_faces);
+        add(a, {f, b, c});
+        add(b, {f, c, a});
+        add(c, {f, a, b});
+        if (lifo) stack.push_back(f);
+    }
+    void close_face(std::int32_t f) {
+        Face& face = faces[f];
+        face.open = false;
+        --open_faces;
+        for (VertexId x : face.v) remove(x, f);
+    }
+
+    // Third vertices of the open faces beyond each edge of face f, edge by edge ((v0, v1),
+    // (v1, v2), (v2, v0)), distinct: v0's faces give its two edges, v1's the third.
+    int candidates(std::int32_t f, VertexId out[kMaxCandidates]) const {
+        const VertexId v0 = faces[f].v[0], v1 = faces[f].v[1], v2 = faces[f].v[2];
+        VertexId edge[3][kMaxCandidates];
+        int count[3] = {0, 0, 0};
+        auto note = [&](int e, VertexId w) {
+            if (count[e] < kMaxCandidates) edge[e][count[e]++] = w;
+        };
+        {
+            const auto [list, n] = around(v0);
+            for (int i = 0; i < n; ++i) {
+                const Slot& s = list[i];
+                if (s.face == f) continue;
+                if (s.p == v1) note(0, s.q);
+                else if (s.q == v1) note(0, s.p);
+                if (s.p == v2) note(2, s.q);
+                else if (s.q == v2) note(2, s.p);
+            }
+        }
+        {
+            const auto [list, n] = around(v1);
+            for (int i = 0; i < n; ++i) {
+                const Slot& s = list[i];
+                if (s.face == f) continue;
+                if (s.p == v2) note(1, s.q);
+                else if (s.q == v2) note(1, s.p);
+            }
+        }
+        int n = 0;
+        const VertexId opposite[3] = {v2, v0, v1};
+        for (int e = 0; e < 3; ++e)
+            for (int i = 0; i < count[e] && n < kMaxCandidates; ++i) {
+                const VertexId w = edge[e][i];
+                if (w == opposite[e] || std::find(out, out + n, w) != out + n) continue;
+                out[n++] = w;
+            }
+        return n;
+    }
+    // Tet (face f, d) is decoded: f closes, and each of its other faces closes the open face it
+    // meets or opens. d's faces tell which it meets.
+    void attach(std::int32_t f, VertexId d) {
+        const VertexId v[3] = {faces[f].v[0], faces[f].v[1], faces[f].v[2]};
+        std::int32_t met[3] = {-1, -1, -1};  // the open face (d, v[e], v[e + 1])
+        {
+            const auto [list, n] = around(d);
+            for (int i = 0; i < n; ++i) {
+                const Slot& s = list[i];
+                for (int e = 0; e < 3; ++e) {
+                    const VertexId x = v[e], y = v[(e + 1) % 3];
+                    if (met[e] < 0 && ((s.p == x && s.q == y) || (s.p == y && s.q == x))) met[e] = s.face;
+                }
+            }
+        }
+        close_face(f);
+        for (int e = 0; e < 3; ++e) {
+            if (met[e] >= 0)
+                close_face(met[e]);
+            else
+                open_face(v[(e + 1) % 3], v[e], d);  // seen from the new tet's other side
+        }
+    }
+    void start(const Tet& t) {
+        open_face(t[1], t[2], t[3]);
+        open_face(t[0], t[3], t[2]);
+        open_face(t[0], t[1], t[3]);
+        open_face(t[0], t[2], t[1]);
+    }
+};
+
+std::uint64_t face_key(VertexId a, VertexId b, VertexId c) {
+    if (a > b) std::swap(a, b);
+    if (b > c) std::swap(b, c);
+    if (a > b) std::swap(a, b);
+    return (std::uint64_t(a) << 42) ^ (std::uint64_t(b) << 21) ^ std::uint64_t(c);
+}
+
+struct Options {
+    bool lifo = false;   // pop the newest open face first
+    bool sweep = false;  // start at the tet furthest along the mesh's longest extent, not tet 0
+};
+
+// Where the first component starts: tet 0, or with `sweep` the tet holding the vertex least
+// along the bounding box's longest side, so that the open faces sweep along it as a thin front.
+std::size_t first_tet(const TetMesh& mesh, bool sweep) {
+    if (!sweep || mesh.tets.empty()) return 0;
+    Vec3 low = mesh.points[0], high = low;
+    for (const Vec3& p : mesh.points)
+        for (int a = 0; a < 3; ++a) low[a] = std::min(low[a], p[a]), high[a] = std::max(high[a], p[a]);
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+        if (high[a] - low[a] > high[axis] - low[axis]) axis = a;
+    std::size_t best = 0;
+    double least = high[axis];
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+        for (VertexId x : mesh.tets[t])
+            if (mesh.points[x][axis] < least) least = mesh.points[x][axis], best = t;
+    return best;
+}
+
+std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options) {
+    const std::vector<Tet>& tets = mesh.tets;
+    const std::size_t vertices = mesh.vertex_count();
+    if (vertices >= (std::size_t{1} << 21)) throw std::runtime_error("the probe's face keys take at most 2^21 vertices");
+    const bool lifo = options.lifo;
+    std::unordered_map<std::uint64_t, std::array<std::int32_t, 2>> face_tets;
+    face_tets.reserve(tets.size() * 2 + 16);
+    static const int kFaces[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+    for (std::size_t t = 0; t < tets.size(); ++t)
+        for (const auto& f : kFaces) {
+            auto& e = face_tets.try_emplace(face_key(tets[t][f[0]], tets[t][f[1]], tets[t][f[2]]), std::array<std::int32_t, 2>{-1, -1}).first->second;
+            (e[0] < 0 ? e[0] : e[1]) = static_cast<std::int32_t>(t);
+        }
+    codec::RangeEncoder rc;
+    Models models;
+    Border border(vertices, lifo);
+    std::vector<char> done(tets.size(), 0), seen(vertices, 0);
+    std::vector<std::int32_t> face_tet;  // the decoded tet each border face belongs to
+    const int id_bits = bits_for(vertices);
+    std::size_t decoded = 0, next_start = 0, start = first_tet(mesh, options.sweep);
+    auto take = [&](std::int32_t t) {
+        done[t] = 1;
+        ++decoded;
+    };
+    while (decoded < tets.size()) {
+        if (border.empty()) {  // a new component (the first included)
+            if (decoded > 0 || done[start]) {
+                while (done[next_start]) ++next_start;
+                start = next_start;
+            }
+            const Tet& t = tets[start];
+            for (VertexId x : t) rc.direct(static_cast<std::uint32_t>(x), id_bits), seen[x] = 1;
+            border.start(t);
+            face_tet.resize(border.faces.size(), static_cast<std::int32_t>(start));
+            take(static_cast<std::int32_t>(start));
+            continue;
+        }
+        const std::int32_t f = border.pop();
+        if (!border.faces[f].open) continue;
+        VertexId cand[kMaxCandidates];
+        const int n = border.candidates(f, cand);
+        const auto& face = border.faces[f];
+        const auto& holders = face_tets.at(face_key(face.v[0], face.v[1], face.v[2]));
+        const std::int32_t other = holders[0] == face_tet[f] ? holders[1] : holders[0];
+        if (other < 0) {
+            models.kind[n].encode(rc, boundary);
+            border.close_face(f);
+            continue;
+        }
+        VertexId d = -1;
+        for (VertexId x : tets[other])
+            if (x != face.v[0] && x != face.v[1] && x != face.v[2]) d = x;
+        if (!seen[d]) {
+            models.kind[n].encode(rc, new_vertex);
+            rc.direct(static_cast<std::uint32_t>(d), id_bits);
+            seen[d] = 1;
+        } else {
+            const int at = static_cast<int>(std::find(cand, cand + n, d) - cand);
+            if (at < n) {
+                models.kind[n].encode(rc, candidate);
+                models.rank[n].encode(rc, static_cast<std::uint32_t>(at));
+            } else {
+                models.kind[n].encode(rc, far_vertex);
+                rc.direct(static_cast<std::uint32_t>(d), id_bits);
+            }
+        }
+        border.attach(f, d);
+        face_tet.resize(border.faces.size(), other);
+        take(other);
+    }
+    return rc.finish();
+}
+
+// Decodes `count` tets: corners as the traversal gives them (a tet is its face, then d).
+std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t count, std::size_t vertices, bool lifo,
+                        std::size_t& peak_open_faces) {
+    codec::RangeDecoder rc(bytes.data(), bytes.size());
+    Models models;
+    Border border(vertices, lifo);
+    border.faces.reserve(count * 2 + 8);
+    std::vector<Tet> tets;
+    tets.reserve(count);
+    const int id_bits = bits_for(vertices);
+    auto vertex = [&](std::uint32_t id) {
+        if (id >= vertices) throw std::runtime_error("vertex id " + std::to_string(id) + " out of range");
+        return static_cast<VertexId>(id);
+    };
+    while (tets.size() < count) {
+        if (border.empty()) {
+            Tet t;
+            for (VertexId& x : t) x = vertex(rc.direct(id_bits));
+            border.start(t);
+            tets.push_back(t);
+            continue;
+        }
+        const std::int32_t f = border.pop();
+        if (!border.faces[f].open) continue;
+        VertexId cand[kMaxCandidates];
+        const int n = border.candidates(f, cand);
+        const unsigned kind = models.kind[n].decode(rc);
+        if (kind == boundary) {
+            border.close_face(f);
+            continue;
+        }
+        VertexId d;
+        if (kind == candidate)
+            d = cand[std::min<unsigned>(models.rank[n].decode(rc), static_cast<unsigned>(std::max(n - 1, 0)))];
+        else
+            d = vertex(rc.direct(id_bits));
+        const auto& face = border.faces[f];
+        tets.push_back({face.v[0], face.v[1], face.v[2], d});
+        border.attach(f, d);
+    }
+    peak_open_faces = border.peak_open_faces;
+    return tets;
+}
+
+// The split at which two of tet t's corners first share an ancestor (-1: a base tet): coarsen
+// the newest corner until it meets another.
+std::int32_t creation_split(Tet x, VertexId base_vertices, const std::vector<VertexId>& parent) {
+    for (;;) {
+        int m = 0;
+        for (int i = 1; i < 4; ++i)
+            if (x[i] > x[m]) m = i;
+        if (x[m] < base_vertices) return -1;
+        const VertexId up = parent[x[m] - base_vertices];
+        if (up == x[(m + 1) & 3] || up == x[(m + 2) & 3] || up == x[(m + 3) & 3]) return x[m] - base_vertices;
+        x[m] = up;
+    }
+}
+
+bool same_tets(std::vector<Tet> a, std::vector<Tet> b) {
+    auto canonical = [](std::vector<Tet>& tets) {
+        for (Tet& t : tets) std::sort(t.begin(), t.end());
+        std::sort(tets.begin(), tets.end());
+    };
+    canonical(a);
+    canonical(b);
+    return a == b;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+void probe_level(const TetMesh& mesh, const char* label, int repeat, const Options& options) {
+    const std::vector<std::uint8_t> bytes = encode(mesh, options);
+    const bool lifo = options.lifo;
+    std::vector<double> times;
+    std::vector<Tet> back;
+    std::size_t peak = 0;
+    for (int r = 0; r < repeat; ++r) {
+        const auto t0 = Clock::now();
+        back = decode(bytes, mesh.tet_count(), mesh.vertex_count(), lifo, peak);
+        times.push_back(milliseconds(t0, Clock::now()));
+    }
+    std::printf("%s: %zu vertices, %zu tets: %zu bytes, %.2f bits a tet; decoded in %.1f ms (median of %d), at most %zu open faces, %s\n",
+                label, mesh.vertex_count(), mesh.tet_count(), bytes.size(), 8.0 * double(bytes.size()) / double(mesh.tet_count()),
+                median(times), repeat, peak, same_tets(mesh.tets, back) ? "the same tets" : "DIFFERENT TETS");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<long> levels;
+    std::string path;
+    int repeat = 7;
+    Options options;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--lifo"))
+            options.lifo = true;
+        else if (!std::strcmp(argv[i], "--sweep"))
+            options.sweep = true;
+        else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
+            repeat = std::max(1, std::atoi(argv[++i]));
+        else if (path.empty())
+            path = argv[i];
+        else
+            levels.push_back(std::atol(argv[i]));
+    }
+    if (path.empty()) {
+        std::fprintf(stderr, "usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R]\n");
+        return 2;
+    }
+    try {
+        const Archive archive = open_archive(path);
+        const Progressive progressive = archive.read_progressive();
+        const auto& tets = progressive.mesh.tets;
+
+        std::vector<double> times;
+        std::size_t wrong = 0;
+        for (int r = 0; r < repeat; ++r) {
+            wrong = 0;
+            const auto t0 = Clock::now();
+            std::vector<std::int32_t> split(tets.size());
+            for (std::size_t t = 0; t < tets.size(); ++t) split[t] = creation_split(tets[t], progressive.base_vertices, progressive.split_parent);
+            times.push_back(milliseconds(t0, Clock::now()));
+            for (std::size_t t = 0; t < tets.size(); ++t) {
+                const std::int32_t s = split[t];
+                const auto first = static_cast<std::size_t>(s < 0 ? 0 : progressive.level_tets[s]);
+                const auto end = static_cast<std::size_t>(progressive.level_tets[s + 1]);
+                wrong += !(first <= t && t < end);
+            }
+        }
+        std::printf("creation split from the finest corners and the forest: %zu of %zu tets off their level, %.1f ms (median of %d)\n",
+                    wrong, tets.size(), median(times), repeat);
+
+        probe_level(progressive.mesh, "finest", repeat, options);
+        for (long n : levels) {
+            const std::size_t level = archive.level_with_tets(n);
+            const std::string label = "level " + std::to_string(level);
+            probe_level(archive.extract_renumbered(level), label.c_str(), repeat, options);
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ptet_traversal_probe: %s\n", e.what());
+        return 1;
+    }
+}
