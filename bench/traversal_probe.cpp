@@ -14,10 +14,12 @@
 // The code: a FIFO of open faces (faces of decoded tets whose other side is not decoded yet). For
 // each open face popped, one symbol: no tet beyond (boundary), a tet whose fourth vertex is new
 // (then its id), one of the face's border neighbours' third vertices (a candidate index), or any
-// other vertex (its id). Both sides keep the same border through the same functions. This is a
-// probe, not an archive format: no corner order, no values, no damage checks.
+// other vertex (its id). Both sides keep the same border through the same functions: by default
+// TwinBorder, which pairs every open face's edges with the faces across them; with --lists
+// ListBorder, which finds them in per-vertex lists of open faces. This is a probe, not an
+// archive format: no corner order, no values, no damage checks.
 //
-// usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--lifo]
+// usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--lifo] [--lists]
 //   codes the finest level and the levels with at least TETS tets; prints bytes, bits a tet and
 //   the median decoding time of R runs (default 7). --lifo pops the newest open face first.
 #include "codec/range_coder.h"
@@ -57,103 +59,87 @@ struct Models {
 };
 
 // The border of the decoded part: its open faces in FIFO (or LIFO) order, and for every vertex
-// on it the open faces through it with their two other corners, in a block of slots (more in an
-// overflow list). Blocks are taken when a vertex comes onto the border and given back when it
-// leaves, so the few thousand in use stay in cache however the vertices are numbered.
-struct Border {
+// on it the open faces through it with their two other corners, in a list of its own. Lists are
+// taken from a pool when a vertex comes onto the border and given back when it leaves, so the
+// few thousand in use stay in cache however the vertices are numbered; a face knows where it is
+// in its corners' lists, so closing it takes no search.
+struct ListBorder {
     struct Face {
         VertexId v[3];
+        std::uint32_t at[3];  // its place in the list of v[i]
         bool open;
     };
     struct Slot {
         std::int32_t face;
-        VertexId p, q;  // the face's corners after this vertex, in its order
+        VertexId p, q;       // the face's corners after this vertex, in its order
+        std::int32_t corner;  // this vertex is corner `corner` of the face
     };
-    static constexpr int kSlots = 10;
     std::vector<Face> faces;
-    std::vector<std::int32_t> block;    // per vertex, its block of kSlots slots, -1: not on the border
-    std::vector<std::uint8_t> used;     // per vertex, slots in use (kSlots + 1: its overflow list instead)
-    std::vector<Slot> slots;            // the blocks
-    std::vector<std::int32_t> free_blocks;
-    std::unordered_map<VertexId, std::vector<Slot>> overflow;
+    std::vector<std::int32_t> list_of;  // per vertex, its list in `lists`, -1: not on the border
+    std::vector<std::vector<Slot>> lists;
+    std::vector<std::int32_t> free_lists;
     std::vector<std::int32_t> stack;    // LIFO: faces still to pop
     std::size_t queue = 0;              // FIFO: the next face to pop
     bool lifo = false;
     std::size_t open_faces = 0, peak_open_faces = 0;
 
-    Border(std::size_t vertices, bool lifo) : block(vertices, -1), used(vertices, 0), lifo(lifo) {}
+    ListBorder(std::size_t vertices, bool lifo) : list_of(vertices, -1), lifo(lifo) {}
     bool empty() const { return lifo ? stack.empty() : queue == faces.size(); }
+    // The next face to code, or -1 if it closed since it was opened.
     std::int32_t pop() {
-        if (!lifo) return static_cast<std::int32_t>(queue++);
-        const std::int32_t f = stack.back();
-        stack.pop_back();
-        return f;
+        std::int32_t f;
+        if (lifo) {
+            f = stack.back();
+            stack.pop_back();
+        } else {
+            f = static_cast<std::int32_t>(queue++);
+        }
+        return faces[f].open ? f : -1;
     }
 
-    Slot* own(VertexId x) { return slots.data() + static_cast<std::size_t>(block[x]) * kSlots; }
     // The open faces through x: a pointer and a count.
     std::pair<const Slot*, int> around(VertexId x) const {
-        if (used[x] == 0) return {nullptr, 0};
-        if (used[x] <= kSlots) return {slots.data() + static_cast<std::size_t>(block[x]) * kSlots, used[x]};
-        const auto& list = overflow.at(x);
+        if (list_of[x] < 0) return {nullptr, 0};
+        const auto& list = lists[list_of[x]];
         return {list.data(), static_cast<int>(list.size())};
     }
     void add(VertexId x, Slot slot) {
-        if (block[x] < 0) {  // onto the border
-            if (free_blocks.empty()) {
-                free_blocks.push_back(static_cast<std::int32_t>(slots.size() / kSlots));
-                slots.resize(slots.size() + kSlots);
+        if (list_of[x] < 0) {  // onto the border
+            if (free_lists.empty()) {
+                free_lists.push_back(static_cast<std::int32_t>(lists.size()));
+                lists.emplace_back();
             }
-            block[x] = free_blocks.back();
-            free_blocks.pop_back();
+            list_of[x] = free_lists.back();
+            free_lists.pop_back();
         }
-        if (used[x] < kSlots) {
-            own(x)[used[x]++] = slot;
-            return;
-        }
-        auto& list = overflow[x];
-        if (used[x] == kSlots) {  // spill
-            list.assign(own(x), own(x) + kSlots);
-            used[x] = kSlots + 1;
-        }
+        auto& list = lists[list_of[x]];
+        faces[slot.face].at[slot.corner] = static_cast<std::uint32_t>(list.size());
         list.push_back(slot);
     }
-    void remove(VertexId x, std::int32_t face) {
-        if (used[x] <= kSlots) {
-            Slot* slot = own(x);
-            int i = 0;
-            while (slot[i].face != face) ++i;
-            slot[i] = slot[--used[x]];
-            if (used[x] == 0) {  // off the border
-                free_blocks.push_back(block[x]);
-                block[x] = -1;
-            }
-            return;
-        }
-        auto& list = overflow.at(x);
-        auto it = std::find_if(list.begin(), list.end(), [&](const Slot& s) { return s.face == face; });
-        *it = list.back();
+    void remove(VertexId x, std::int32_t face, int corner) {
+        auto& list = lists[list_of[x]];
+        const std::uint32_t i = faces[face].at[corner];
+        list[i] = list.back();
+        faces[list[i].face].at[list[i].corner] = i;
         list.pop_back();
-        if (list.size() < kSlots) {  // back to its block
-            std::copy(list.begin(), list.end(), own(x));
-            used[x] = static_cast<std::uint8_t>(list.size());
-            overflow.erase(x);
+        if (list.empty()) {  // off the border
+            free_lists.push_back(list_of[x]);
+            list_of[x] = -1;
         }
     }
     void open_face(VertexId a, VertexId b, VertexId c) {
         const auto f = static_cast<std::int32_t>(faces.size());
-        faces.push_back({{a, b, c}, true});
+        faces.push_back({{a, b, c}, {0, 0, 0}, true});
         peak_open_faces = std::max(peak_open_faces, ++open_faces);
-        add(a, {f, b, c});
-        add(b, {f, c, a});
-        add(c, {f, a, b});
+        add(a, {f, b, c, 0});
+        add(b, {f, c, a, 1});
+        add(c, {f, a, b, 2});
         if (lifo) stack.push_back(f);
     }
     void close_face(std::int32_t f) {
-        Face& face = faces[f];
-        face.open = false;
+        faces[f].open = false;
         --open_faces;
-        for (VertexId x : face.v) remove(x, f);
+        for (int c = 0; c < 3; ++c) remove(faces[f].v[c], f, c);
     }
 
     // Third vertices of the open faces beyond each edge of face f, edge by edge ((v0, v1),
@@ -233,29 +219,197 @@ std::uint64_t face_key(VertexId a, VertexId b, VertexId c) {
     return (std::uint64_t(a) << 42) ^ (std::uint64_t(b) << 21) ^ std::uint64_t(c);
 }
 
-struct Options {
-    bool lifo = false;   // pop the newest open face first
-    bool sweep = false;  // start at the tet furthest along the mesh's longest extent, not tet 0
+// The same border with the faces beyond each edge known: every open face's three edges are
+// half-edges paired with the open face across that edge on the border (none where the border
+// itself has a rim, after a boundary face). Candidates are then the three faces across, with no
+// search; whether a new tet's face meets an open one is asked of a hash table of open faces.
+struct TwinBorder {
+    struct Face {
+        VertexId v[3];
+        bool open;
+    };
+    // Faces are recycled once closed, so the few thousand open ones stay in cache; an entry of the
+    // order to pop them in carries the face's generation, to tell a recycled face from the one pushed.
+    std::vector<Face> faces;
+    std::vector<std::uint32_t> generation;
+    std::vector<std::int32_t> free_faces;
+    std::vector<std::int32_t> twin;  // per half-edge 3 f + e (v[e] -> v[e + 1]): its pair, -1: none
+    struct Entry {
+        std::int32_t face;
+        std::uint32_t generation;
+    };
+    std::vector<Entry> order;  // FIFO from `queue`, or LIFO from the back
+    std::size_t queue = 0;
+    bool lifo = false;
+    std::size_t open_faces = 0, peak_open_faces = 0;
+    // Open faces by face_key: linear probing, deleted by shifting back.
+    std::vector<std::uint64_t> keys;
+    std::vector<std::int32_t> values;
+    std::size_t mask = 0, stored = 0;
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+
+    TwinBorder(std::size_t, bool lifo) : lifo(lifo) { rehash(1u << 14); }
+    bool empty() const { return lifo ? order.empty() : queue == order.size(); }
+    std::int32_t pop() {
+        Entry entry;
+        if (lifo) {
+            entry = order.back();
+            order.pop_back();
+        } else {
+            entry = order[queue++];
+        }
+        return generation[entry.face] == entry.generation && faces[entry.face].open ? entry.face : -1;
+    }
+
+    static std::size_t slot_hash(std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20); }
+    void rehash(std::size_t capacity) {
+        std::vector<std::uint64_t> old_keys = std::move(keys);
+        std::vector<std::int32_t> old_values = std::move(values);
+        keys.assign(capacity, kEmpty);
+        values.assign(capacity, -1);
+        mask = capacity - 1;
+        stored = 0;
+        for (std::size_t i = 0; i < old_keys.size(); ++i)
+            if (old_keys[i] != kEmpty) insert(old_keys[i], old_values[i]);
+    }
+    void insert(std::uint64_t key, std::int32_t face) {
+        if (2 * (stored + 1) > keys.size()) rehash(keys.size() * 2);
+        std::size_t i = slot_hash(key) & mask;
+        while (keys[i] != kEmpty) i = (i + 1) & mask;
+        keys[i] = key;
+        values[i] = face;
+        ++stored;
+    }
+    std::int32_t lookup(std::uint64_t key) const {
+        for (std::size_t i = slot_hash(key) & mask; keys[i] != kEmpty; i = (i + 1) & mask)
+            if (keys[i] == key) return values[i];
+        return -1;
+    }
+    void erase(std::uint64_t key) {
+        std::size_t i = slot_hash(key) & mask;
+        while (keys[i] != key) i = (i + 1) & mask;
+        for (std::size_t j = (i + 1) & mask; keys[j] != kEmpty; j = (j + 1) & mask) {
+            const std::size_t home = slot_hash(keys[j]) & mask;
+            // Move j back into the hole at i unless its home lies cyclically in (i, j].
+            if (((j - home) & mask) >= ((j - i) & mask)) {
+                keys[i] = keys[j];
+                values[i] = values[j];
+                i = j;
+            }
+        }
+        keys[i] = kEmpty;
+        --stored;
+    }
+
+    std::int32_t new_face(VertexId a, VertexId b, VertexId c) {
+        std::int32_t f;
+        if (free_faces.empty()) {
+            f = static_cast<std::int32_t>(faces.size());
+            faces.emplace_back();
+            generation.push_back(0);
+            twin.insert(twin.end(), {-1, -1, -1});
+        } else {
+            f = free_faces.back();
+            free_faces.pop_back();
+            ++generation[f];
+        }
+        faces[f] = {{a, b, c}, true};
+        twin[3 * f] = twin[3 * f + 1] = twin[3 * f + 2] = -1;
+        insert(face_key(a, b, c), f);
+        peak_open_faces = std::max(peak_open_faces, ++open_faces);
+        order.push_back({f, generation[f]});
+        return f;
+    }
+    void remove_face(std::int32_t f) {
+        faces[f].open = false;
+        --open_faces;
+        erase(face_key(faces[f].v[0], faces[f].v[1], faces[f].v[2]));
+    }
+    // Gives closed faces back once nothing refers to them any more (after a repair).
+    void recycle(const std::int32_t* gone, int count) { free_faces.insert(free_faces.end(), gone, gone + count); }
+    std::uint64_t edge_of(std::int32_t half) const {
+        const Face& face = faces[half / 3];
+        VertexId a = face.v[half % 3], b = face.v[(half % 3 + 1) % 3];
+        if (a > b) std::swap(a, b);
+        return (std::uint64_t(a) << 32) | std::uint32_t(b);
+    }
+    // After faces `gone` closed and `made` opened: the half-edges left without a pair (the pairs
+    // of closed ones, and the new ones) are paired edge by edge, in the order met.
+    void repair(const std::int32_t* gone, int gone_count, const std::int32_t* made, int made_count) {
+        std::int32_t loose[24];
+        std::uint64_t edge[24];
+        int n = 0;
+        for (int i = 0; i < gone_count; ++i)
+            for (int e = 0; e < 3; ++e) {
+                const std::int32_t t = twin[3 * gone[i] + e];
+                if (t >= 0 && faces[t / 3].open) loose[n++] = t;
+            }
+        for (int i = 0; i < made_count; ++i)
+            for (int e = 0; e < 3; ++e) loose[n++] = 3 * made[i] + e;
+        for (int i = 0; i < n; ++i) edge[i] = edge_of(loose[i]);
+        for (int i = 0; i < n; ++i) {
+            if (loose[i] < 0) continue;
+            const std::int32_t a = loose[i];
+            twin[a] = -1;
+            for (int j = i + 1; j < n; ++j)
+                if (loose[j] >= 0 && edge[j] == edge[i]) {
+                    twin[a] = loose[j];
+                    twin[loose[j]] = a;
+                    loose[j] = -1;
+                    break;
+                }
+        }
+    }
+    void close_face(std::int32_t f) {  // boundary: nothing beyond
+        remove_face(f);
+        repair(&f, 1, nullptr, 0);
+        recycle(&f, 1);
+    }
+
+    // The third vertices of the faces across f's edges, distinct, none of f's.
+    int candidates(std::int32_t f, VertexId out[kMaxCandidates]) const {
+        int n = 0;
+        const Face& face = faces[f];
+        for (int e = 0; e < 3; ++e) {
+            const std::int32_t t = twin[3 * f + e];
+            if (t < 0) continue;
+            const Face& other = faces[t / 3];
+            const VertexId w = other.v[(t % 3 + 2) % 3];
+            if (w == face.v[(e + 2) % 3] || std::find(out, out + n, w) != out + n) continue;
+            out[n++] = w;
+        }
+        return n;
+    }
+    void attach(std::int32_t f, VertexId d) {
+        const VertexId v[3] = {faces[f].v[0], faces[f].v[1], faces[f].v[2]};
+        std::int32_t gone[4] = {f}, made[3];
+        int gone_count = 1, made_count = 0;
+        remove_face(f);
+        for (int e = 0; e < 3; ++e) {
+            const std::int32_t met = lookup(face_key(d, v[e], v[(e + 1) % 3]));
+            if (met >= 0) {
+                remove_face(met);
+                gone[gone_count++] = met;
+            } else {
+                made[made_count++] = new_face(v[(e + 1) % 3], v[e], d);
+            }
+        }
+        repair(gone, gone_count, made, made_count);
+        recycle(gone, gone_count);
+    }
+    void start(const Tet& t) {
+        const std::int32_t made[4] = {new_face(t[1], t[2], t[3]), new_face(t[0], t[3], t[2]), new_face(t[0], t[1], t[3]),
+                                      new_face(t[0], t[2], t[1])};
+        repair(nullptr, 0, made, 4);
+    }
 };
 
-// Where the first component starts: tet 0, or with `sweep` the tet holding the vertex least
-// along the bounding box's longest side, so that the open faces sweep along it as a thin front.
-std::size_t first_tet(const TetMesh& mesh, bool sweep) {
-    if (!sweep || mesh.tets.empty()) return 0;
-    Vec3 low = mesh.points[0], high = low;
-    for (const Vec3& p : mesh.points)
-        for (int a = 0; a < 3; ++a) low[a] = std::min(low[a], p[a]), high[a] = std::max(high[a], p[a]);
-    int axis = 0;
-    for (int a = 1; a < 3; ++a)
-        if (high[a] - low[a] > high[axis] - low[axis]) axis = a;
-    std::size_t best = 0;
-    double least = high[axis];
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-        for (VertexId x : mesh.tets[t])
-            if (mesh.points[x][axis] < least) least = mesh.points[x][axis], best = t;
-    return best;
-}
+struct Options {
+    bool lifo = false;   // pop the newest open face first
+    bool lists = false;  // ListBorder instead of TwinBorder
+};
 
+template <class BorderType>
 std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options) {
     const std::vector<Tet>& tets = mesh.tets;
     const std::size_t vertices = mesh.vertex_count();
@@ -271,35 +425,32 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options) {
         }
     codec::RangeEncoder rc;
     Models models;
-    Border border(vertices, lifo);
+    BorderType border(vertices, lifo);
     std::vector<char> done(tets.size(), 0), seen(vertices, 0);
-    std::vector<std::int32_t> face_tet;  // the decoded tet each border face belongs to
     const int id_bits = bits_for(vertices);
-    std::size_t decoded = 0, next_start = 0, start = first_tet(mesh, options.sweep);
+    std::size_t decoded = 0, next_start = 0;
     auto take = [&](std::int32_t t) {
         done[t] = 1;
         ++decoded;
     };
     while (decoded < tets.size()) {
         if (border.empty()) {  // a new component (the first included)
-            if (decoded > 0 || done[start]) {
-                while (done[next_start]) ++next_start;
-                start = next_start;
-            }
+            while (done[next_start]) ++next_start;
+            const std::size_t start = next_start;
             const Tet& t = tets[start];
             for (VertexId x : t) rc.direct(static_cast<std::uint32_t>(x), id_bits), seen[x] = 1;
             border.start(t);
-            face_tet.resize(border.faces.size(), static_cast<std::int32_t>(start));
             take(static_cast<std::int32_t>(start));
             continue;
         }
         const std::int32_t f = border.pop();
-        if (!border.faces[f].open) continue;
+        if (f < 0) continue;  // closed since it was opened
         VertexId cand[kMaxCandidates];
         const int n = border.candidates(f, cand);
         const auto& face = border.faces[f];
+        // An open face has its decoded tet on one side: the other side is the tet to code.
         const auto& holders = face_tets.at(face_key(face.v[0], face.v[1], face.v[2]));
-        const std::int32_t other = holders[0] == face_tet[f] ? holders[1] : holders[0];
+        const std::int32_t other = holders[0] >= 0 && !done[holders[0]] ? holders[0] : holders[1];
         if (other < 0) {
             models.kind[n].encode(rc, boundary);
             border.close_face(f);
@@ -323,19 +474,18 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options) {
             }
         }
         border.attach(f, d);
-        face_tet.resize(border.faces.size(), other);
         take(other);
     }
     return rc.finish();
 }
 
 // Decodes `count` tets: corners as the traversal gives them (a tet is its face, then d).
+template <class BorderType>
 std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t count, std::size_t vertices, bool lifo,
                         std::size_t& peak_open_faces) {
     codec::RangeDecoder rc(bytes.data(), bytes.size());
     Models models;
-    Border border(vertices, lifo);
-    border.faces.reserve(count * 2 + 8);
+    BorderType border(vertices, lifo);
     std::vector<Tet> tets;
     tets.reserve(count);
     const int id_bits = bits_for(vertices);
@@ -352,7 +502,7 @@ std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t coun
             continue;
         }
         const std::int32_t f = border.pop();
-        if (!border.faces[f].open) continue;
+        if (f < 0) continue;
         VertexId cand[kMaxCandidates];
         const int n = border.candidates(f, cand);
         const unsigned kind = models.kind[n].decode(rc);
@@ -403,14 +553,15 @@ double median(std::vector<double> v) {
 }
 
 void probe_level(const TetMesh& mesh, const char* label, int repeat, const Options& options) {
-    const std::vector<std::uint8_t> bytes = encode(mesh, options);
+    const std::vector<std::uint8_t> bytes = options.lists ? encode<ListBorder>(mesh, options) : encode<TwinBorder>(mesh, options);
     const bool lifo = options.lifo;
     std::vector<double> times;
     std::vector<Tet> back;
     std::size_t peak = 0;
     for (int r = 0; r < repeat; ++r) {
         const auto t0 = Clock::now();
-        back = decode(bytes, mesh.tet_count(), mesh.vertex_count(), lifo, peak);
+        back = options.lists ? decode<ListBorder>(bytes, mesh.tet_count(), mesh.vertex_count(), lifo, peak)
+                             : decode<TwinBorder>(bytes, mesh.tet_count(), mesh.vertex_count(), lifo, peak);
         times.push_back(milliseconds(t0, Clock::now()));
     }
     std::printf("%s: %zu vertices, %zu tets: %zu bytes, %.2f bits a tet; decoded in %.1f ms (median of %d), at most %zu open faces, %s\n",
@@ -428,8 +579,8 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--lifo"))
             options.lifo = true;
-        else if (!std::strcmp(argv[i], "--sweep"))
-            options.sweep = true;
+        else if (!std::strcmp(argv[i], "--lists"))
+            options.lists = true;
         else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
             repeat = std::max(1, std::atoi(argv[++i]));
         else if (path.empty())
