@@ -19,10 +19,14 @@
 // ListBorder, which finds them in per-vertex lists of open faces. This is a probe, not an
 // archive format: no corner order, no values, no damage checks.
 //
-// usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--lifo] [--lists]
+// usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--parts P] [--lifo] [--lists]
+//                             [--whole FAST_ARCHIVE]
 //   codes the finest level and the levels with at least TETS tets; prints bytes, bits a tet and
-//   the median decoding time of R runs (default 7). --lifo pops the newest open face first.
+//   the median decoding time of R runs (default 7). --parts P codes P slabs of the mesh apart and
+//   decodes them on P threads; --lifo pops the newest open face first; --whole also times
+//   today's reader on a whole finest level (best a --fast-levels archive), wall and CPU.
 #include "codec/range_coder.h"
+#include "common/huge_pages.h"
 #include "format/archive.h"
 
 #include <algorithm>
@@ -32,7 +36,9 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <unordered_map>
+#include <sys/resource.h>
 #include <vector>
 
 namespace {
@@ -56,6 +62,8 @@ enum Kind : unsigned { boundary = 0, new_vertex = 1, candidate = 2, far_vertex =
 struct Models {
     codec::BitTreeModel<2> kind[kMaxCandidates + 1];
     codec::BitTreeModel<3> rank[kMaxCandidates + 1];
+    std::uint16_t missed = codec::kProbInit;  // the border's guess of the faces met misses one
+    std::uint16_t glued = codec::kProbInit;   // then, per face it guessed open: it meets one
 };
 
 // The border of the decoded part: its open faces in FIFO (or LIFO) order, and for every vertex
@@ -83,7 +91,7 @@ struct ListBorder {
     bool lifo = false;
     std::size_t open_faces = 0, peak_open_faces = 0;
 
-    ListBorder(std::size_t vertices, bool lifo) : list_of(vertices, -1), lifo(lifo) {}
+    ListBorder(std::size_t vertices, bool lifo, bool) : list_of(vertices, -1), lifo(lifo) {}
     bool empty() const { return lifo ? stack.empty() : queue == faces.size(); }
     // The next face to code, or -1 if it closed since it was opened.
     std::int32_t pop() {
@@ -181,21 +189,30 @@ struct ListBorder {
             }
         return n;
     }
-    // Tet (face f, d) is decoded: f closes, and each of its other faces closes the open face it
-    // meets or opens. d's faces tell which it meets.
-    void attach(std::int32_t f, VertexId d) {
+    // The open faces (d, v[e], v[e + 1]) a tet on face f meets, from d's list: exact.
+    void guess_met(std::int32_t f, VertexId d, std::int32_t met[3]) const {
         const VertexId v[3] = {faces[f].v[0], faces[f].v[1], faces[f].v[2]};
-        std::int32_t met[3] = {-1, -1, -1};  // the open face (d, v[e], v[e + 1])
-        {
-            const auto [list, n] = around(d);
-            for (int i = 0; i < n; ++i) {
-                const Slot& s = list[i];
-                for (int e = 0; e < 3; ++e) {
-                    const VertexId x = v[e], y = v[(e + 1) % 3];
-                    if (met[e] < 0 && ((s.p == x && s.q == y) || (s.p == y && s.q == x))) met[e] = s.face;
-                }
+        met[0] = met[1] = met[2] = -1;
+        const auto [list, n] = around(d);
+        for (int i = 0; i < n; ++i) {
+            const Slot& s = list[i];
+            for (int e = 0; e < 3; ++e) {
+                const VertexId x = v[e], y = v[(e + 1) % 3];
+                if (met[e] < 0 && ((s.p == x && s.q == y) || (s.p == y && s.q == x))) met[e] = s.face;
             }
         }
+    }
+    std::int32_t find_open(VertexId a, VertexId b, VertexId c) const {
+        const auto [list, n] = around(a);
+        for (int i = 0; i < n; ++i)
+            if ((list[i].p == b && list[i].q == c) || (list[i].p == c && list[i].q == b)) return list[i].face;
+        return -1;
+    }
+    std::size_t face_slots() const { return faces.size(); }
+    // Tet (face f, d) is decoded: f closes, and each of its other faces closes the open face it
+    // meets (met[e], -1: none) or opens.
+    void attach(std::int32_t f, VertexId d, const std::int32_t met[3]) {
+        const VertexId v[3] = {faces[f].v[0], faces[f].v[1], faces[f].v[2]};
         close_face(f);
         for (int e = 0; e < 3; ++e) {
             if (met[e] >= 0)
@@ -222,7 +239,9 @@ std::uint64_t face_key(VertexId a, VertexId b, VertexId c) {
 // The same border with the faces beyond each edge known: every open face's three edges are
 // half-edges paired with the open face across that edge on the border (none where the border
 // itself has a rim, after a boundary face). Candidates are then the three faces across, with no
-// search; whether a new tet's face meets an open one is asked of a hash table of open faces.
+// search. A new tet's face meets an open face, as a rule, across the edge it shares with the
+// popped face; the encoder, which keeps all open faces in a hash table (`indexed`), codes the
+// rare exceptions, so the decoder keeps no table.
 struct TwinBorder {
     struct Face {
         VertexId v[3];
@@ -248,7 +267,11 @@ struct TwinBorder {
     std::size_t mask = 0, stored = 0;
     static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 
-    TwinBorder(std::size_t, bool lifo) : lifo(lifo) { rehash(1u << 14); }
+    bool indexed = false;
+
+    TwinBorder(std::size_t, bool lifo, bool indexed) : lifo(lifo), indexed(indexed) {
+        if (indexed) rehash(1u << 14);
+    }
     bool empty() const { return lifo ? order.empty() : queue == order.size(); }
     std::int32_t pop() {
         Entry entry;
@@ -257,6 +280,10 @@ struct TwinBorder {
             order.pop_back();
         } else {
             entry = order[queue++];
+            if (queue >= 4096 && 2 * queue >= order.size()) {  // drop the popped entries: the FIFO stays small
+                order.erase(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(queue));
+                queue = 0;
+            }
         }
         return generation[entry.face] == entry.generation && faces[entry.face].open ? entry.face : -1;
     }
@@ -315,7 +342,7 @@ struct TwinBorder {
         }
         faces[f] = {{a, b, c}, true};
         twin[3 * f] = twin[3 * f + 1] = twin[3 * f + 2] = -1;
-        insert(face_key(a, b, c), f);
+        if (indexed) insert(face_key(a, b, c), f);
         peak_open_faces = std::max(peak_open_faces, ++open_faces);
         order.push_back({f, generation[f]});
         return f;
@@ -323,7 +350,7 @@ struct TwinBorder {
     void remove_face(std::int32_t f) {
         faces[f].open = false;
         --open_faces;
-        erase(face_key(faces[f].v[0], faces[f].v[1], faces[f].v[2]));
+        if (indexed) erase(face_key(faces[f].v[0], faces[f].v[1], faces[f].v[2]));
     }
     // Gives closed faces back once nothing refers to them any more (after a repair).
     void recycle(const std::int32_t* gone, int count) { free_faces.insert(free_faces.end(), gone, gone + count); }
@@ -360,9 +387,10 @@ struct TwinBorder {
                 }
         }
     }
-    void close_face(std::int32_t f) {  // boundary: nothing beyond
+    void close_face(std::int32_t f) {  // boundary: nothing beyond; its edges become the border's rim
         remove_face(f);
-        repair(&f, 1, nullptr, 0);
+        for (int e = 0; e < 3; ++e)
+            if (twin[3 * f + e] >= 0) twin[twin[3 * f + e]] = -1;
         recycle(&f, 1);
     }
 
@@ -380,16 +408,80 @@ struct TwinBorder {
         }
         return n;
     }
-    void attach(std::int32_t f, VertexId d) {
+    // The open faces (d, v[e], v[e + 1]) a tet on face f meets, as far as the faces across f's
+    // edges tell: no face it names is wrong, but one not across may be missed.
+    void guess_met(std::int32_t f, VertexId d, std::int32_t met[3]) const {
+        for (int e = 0; e < 3; ++e) {
+            const std::int32_t t = twin[3 * f + e];
+            met[e] = t >= 0 && faces[t / 3].v[(t % 3 + 2) % 3] == d ? t / 3 : -1;
+        }
+    }
+    std::int32_t find_open(VertexId a, VertexId b, VertexId c) const { return lookup(face_key(a, b, c)); }
+    std::size_t face_slots() const { return faces.size(); }
+    // The half-edge of face g from x to y, or -1 if g has none.
+    std::int32_t half_edge(std::int32_t g, VertexId x, VertexId y) const {
+        for (int k = 0; k < 3; ++k)
+            if (faces[g].v[k] == x && faces[g].v[(k + 1) % 3] == y) return 3 * g + k;
+        return -1;
+    }
+    void pair(std::int32_t a, std::int32_t b) {
+        if (a >= 0) twin[a] = b;
+        if (b >= 0) twin[b] = a;
+    }
+    // Tet (face f, d) is decoded: f closes, and each of its other faces closes the open face it
+    // meets (met[e]) or opens as (v[e + 1], v[e], d). The pairs change only on the new tet's six
+    // edges, each held by two of its faces: f's three edges, and the three through d.
+    void attach(std::int32_t f, VertexId d, const std::int32_t met[3]) {
+        const VertexId v[3] = {faces[f].v[0], faces[f].v[1], faces[f].v[2]};
+        // A met face is the same triangle seen from the other side: v[e] -> v[e + 1] -> d.
+        std::int32_t on_f[3], on_d[3], at_d[3];  // met[e]'s half-edges v[e]->v[e+1], d->v[e], v[e+1]->d
+        for (int e = 0; e < 3; ++e) {
+            if (met[e] < 0) continue;
+            on_f[e] = half_edge(met[e], v[e], v[(e + 1) % 3]);
+            on_d[e] = half_edge(met[e], d, v[e]);
+            at_d[e] = half_edge(met[e], v[(e + 1) % 3], d);
+            if (on_f[e] < 0 || on_d[e] < 0 || at_d[e] < 0) return attach_in_general(f, d, met);
+        }
+        std::int32_t across[3];  // what was across f's edges
+        for (int e = 0; e < 3; ++e) across[e] = twin[3 * f + e];
+        remove_face(f);
+        std::int32_t made[3] = {-1, -1, -1};
+        for (int e = 0; e < 3; ++e) {
+            if (met[e] >= 0)
+                remove_face(met[e]);
+            else
+                made[e] = new_face(v[(e + 1) % 3], v[e], d);
+        }
+        for (int e = 0; e < 3; ++e) {
+            // f's edge e: the new face takes f's place, or the met face leaves two others to pair.
+            if (made[e] >= 0)
+                pair(3 * made[e], across[e]);
+            else if (across[e] != on_f[e])
+                pair(across[e], twin[on_f[e]]);
+            // The edge (v[e], d), between the faces of edges e - 1 and e.
+            const int before = (e + 2) % 3;
+            const std::int32_t mine = made[e] >= 0 ? 3 * made[e] + 1 : twin[on_d[e]];
+            const std::int32_t theirs = made[before] >= 0 ? 3 * made[before] + 2 : twin[at_d[before]];
+            if (made[e] < 0 && made[before] < 0 && twin[on_d[e]] == at_d[before]) continue;  // both met each other
+            pair(mine, theirs);
+        }
+        std::int32_t gone[4] = {f};
+        int gone_count = 1;
+        for (int e = 0; e < 3; ++e)
+            if (met[e] >= 0) gone[gone_count++] = met[e];
+        recycle(gone, gone_count);
+    }
+    // The same for a met face not oriented against the new tet's (not in a consistently oriented
+    // border): the pairs are found again among all half-edges left loose.
+    void attach_in_general(std::int32_t f, VertexId d, const std::int32_t met[3]) {
         const VertexId v[3] = {faces[f].v[0], faces[f].v[1], faces[f].v[2]};
         std::int32_t gone[4] = {f}, made[3];
         int gone_count = 1, made_count = 0;
         remove_face(f);
         for (int e = 0; e < 3; ++e) {
-            const std::int32_t met = lookup(face_key(d, v[e], v[(e + 1) % 3]));
-            if (met >= 0) {
-                remove_face(met);
-                gone[gone_count++] = met;
+            if (met[e] >= 0) {
+                remove_face(met[e]);
+                gone[gone_count++] = met[e];
             } else {
                 made[made_count++] = new_face(v[(e + 1) % 3], v[e], d);
             }
@@ -407,10 +499,12 @@ struct TwinBorder {
 struct Options {
     bool lifo = false;   // pop the newest open face first
     bool lists = false;  // ListBorder instead of TwinBorder
+    int parts = 1;       // slabs coded apart, decoded on as many threads
 };
 
 template <class BorderType>
-std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options) {
+// Codes the tets t with part_of[t] == part; a face towards another part counts as boundary.
+std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options, const std::vector<int>& part_of, int part) {
     const std::vector<Tet>& tets = mesh.tets;
     const std::size_t vertices = mesh.vertex_count();
     if (vertices >= (std::size_t{1} << 21)) throw std::runtime_error("the probe's face keys take at most 2^21 vertices");
@@ -425,10 +519,12 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options) {
         }
     codec::RangeEncoder rc;
     Models models;
-    BorderType border(vertices, lifo);
+    BorderType border(vertices, lifo, true);
     std::vector<char> done(tets.size(), 0), seen(vertices, 0);
     const int id_bits = bits_for(vertices);
     std::size_t decoded = 0, next_start = 0;
+    for (std::size_t t = 0; t < tets.size(); ++t)
+        if (part_of[t] != part) done[t] = 1, ++decoded;  // not this part's: never coded
     auto take = [&](std::int32_t t) {
         done[t] = 1;
         ++decoded;
@@ -450,7 +546,7 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options) {
         const auto& face = border.faces[f];
         // An open face has its decoded tet on one side: the other side is the tet to code.
         const auto& holders = face_tets.at(face_key(face.v[0], face.v[1], face.v[2]));
-        const std::int32_t other = holders[0] >= 0 && !done[holders[0]] ? holders[0] : holders[1];
+        const std::int32_t other = holders[0] >= 0 && !done[holders[0]] ? holders[0] : holders[1] >= 0 && !done[holders[1]] ? holders[1] : -1;
         if (other < 0) {
             models.kind[n].encode(rc, boundary);
             border.close_face(f);
@@ -473,7 +569,25 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options) {
                 rc.direct(static_cast<std::uint32_t>(d), id_bits);
             }
         }
-        border.attach(f, d);
+        // The faces the new tet meets: the border's guess, and where it misses one, the face's slot.
+        std::int32_t met[3], truth[3];
+        border.guess_met(f, d, met);
+        const VertexId v[3] = {face.v[0], face.v[1], face.v[2]};
+        bool missed = false;
+        for (int e = 0; e < 3; ++e) {
+            truth[e] = border.find_open(d, v[e], v[(e + 1) % 3]);
+            missed |= truth[e] != met[e];
+        }
+        rc.bit(models.missed, missed);
+        if (missed) {
+            const int slot_bits = bits_for(border.face_slots());
+            for (int e = 0; e < 3; ++e) {
+                if (met[e] >= 0) continue;
+                rc.bit(models.glued, truth[e] >= 0);
+                if (truth[e] >= 0) rc.direct(static_cast<std::uint32_t>(truth[e]), slot_bits);
+            }
+        }
+        border.attach(f, d, truth);
         take(other);
     }
     return rc.finish();
@@ -485,9 +599,10 @@ std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t coun
                         std::size_t& peak_open_faces) {
     codec::RangeDecoder rc(bytes.data(), bytes.size());
     Models models;
-    BorderType border(vertices, lifo);
+    BorderType border(vertices, lifo, false);
     std::vector<Tet> tets;
     tets.reserve(count);
+    advise_huge_pages(tets);  // as the archive's reader does for the arrays it fills
     const int id_bits = bits_for(vertices);
     auto vertex = [&](std::uint32_t id) {
         if (id >= vertices) throw std::runtime_error("vertex id " + std::to_string(id) + " out of range");
@@ -517,7 +632,19 @@ std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t coun
             d = vertex(rc.direct(id_bits));
         const auto& face = border.faces[f];
         tets.push_back({face.v[0], face.v[1], face.v[2], d});
-        border.attach(f, d);
+        std::int32_t met[3];
+        border.guess_met(f, d, met);
+        if (rc.bit(models.missed)) {
+            const std::size_t slots = border.face_slots();
+            const int slot_bits = bits_for(slots);
+            for (int e = 0; e < 3; ++e) {
+                if (met[e] >= 0 || !rc.bit(models.glued)) continue;
+                const std::uint32_t g = rc.direct(slot_bits);
+                if (g >= slots || !border.faces[g].open) throw std::runtime_error("met face " + std::to_string(g) + " is not open");
+                met[e] = static_cast<std::int32_t>(g);
+            }
+        }
+        border.attach(f, d, met);
     }
     peak_open_faces = border.peak_open_faces;
     return tets;
@@ -552,28 +679,85 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
+// Which of `parts` slabs along the bounding box's longest side each tet's first corner falls in,
+// with as many tets in each.
+std::vector<int> slabs(const TetMesh& mesh, int parts) {
+    std::vector<int> part_of(mesh.tet_count(), 0);
+    if (parts <= 1 || mesh.tets.empty()) return part_of;
+    Vec3 low = mesh.points[0], high = low;
+    for (const Vec3& p : mesh.points)
+        for (int a = 0; a < 3; ++a) low[a] = std::min(low[a], p[a]), high[a] = std::max(high[a], p[a]);
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+        if (high[a] - low[a] > high[axis] - low[axis]) axis = a;
+    std::vector<std::int32_t> by_position(mesh.tet_count());
+    for (std::size_t t = 0; t < by_position.size(); ++t) by_position[t] = static_cast<std::int32_t>(t);
+    auto position = [&](std::int32_t t) { return std::make_pair(mesh.points[mesh.tets[t][0]][axis], t); };
+    std::sort(by_position.begin(), by_position.end(), [&](std::int32_t a, std::int32_t b) { return position(a) < position(b); });
+    for (std::size_t i = 0; i < by_position.size(); ++i) part_of[by_position[i]] = static_cast<int>(i * parts / by_position.size());
+    return part_of;
+}
+
 void probe_level(const TetMesh& mesh, const char* label, int repeat, const Options& options) {
-    const std::vector<std::uint8_t> bytes = options.lists ? encode<ListBorder>(mesh, options) : encode<TwinBorder>(mesh, options);
+    const std::vector<int> part_of = slabs(mesh, options.parts);
+    std::vector<std::vector<std::uint8_t>> bytes(options.parts);
+    std::vector<std::size_t> counts(options.parts, 0);
+    for (int part : part_of) ++counts[part];
+    std::size_t total_bytes = 0;
+    for (int p = 0; p < options.parts; ++p) {
+        bytes[p] = options.lists ? encode<ListBorder>(mesh, options, part_of, p) : encode<TwinBorder>(mesh, options, part_of, p);
+        total_bytes += bytes[p].size();
+    }
     const bool lifo = options.lifo;
     std::vector<double> times;
-    std::vector<Tet> back;
-    std::size_t peak = 0;
+    std::vector<std::vector<Tet>> back(options.parts);
+    std::vector<std::size_t> peak(options.parts, 0);
+    auto decode_part = [&](int p) {
+        back[p] = options.lists ? decode<ListBorder>(bytes[p], counts[p], mesh.vertex_count(), lifo, peak[p])
+                                : decode<TwinBorder>(bytes[p], counts[p], mesh.vertex_count(), lifo, peak[p]);
+    };
     for (int r = 0; r < repeat; ++r) {
         const auto t0 = Clock::now();
-        back = options.lists ? decode<ListBorder>(bytes, mesh.tet_count(), mesh.vertex_count(), lifo, peak)
-                             : decode<TwinBorder>(bytes, mesh.tet_count(), mesh.vertex_count(), lifo, peak);
+        std::vector<std::thread> threads;
+        for (int p = 1; p < options.parts; ++p) threads.emplace_back(decode_part, p);
+        decode_part(0);
+        for (auto& thread : threads) thread.join();
         times.push_back(milliseconds(t0, Clock::now()));
     }
-    std::printf("%s: %zu vertices, %zu tets: %zu bytes, %.2f bits a tet; decoded in %.1f ms (median of %d), at most %zu open faces, %s\n",
-                label, mesh.vertex_count(), mesh.tet_count(), bytes.size(), 8.0 * double(bytes.size()) / double(mesh.tet_count()),
-                median(times), repeat, peak, same_tets(mesh.tets, back) ? "the same tets" : "DIFFERENT TETS");
+    std::vector<Tet> all;
+    for (const auto& part : back) all.insert(all.end(), part.begin(), part.end());
+    std::printf("%s: %zu vertices, %zu tets: %zu bytes, %.2f bits a tet; decoded in %.1f ms (median of %d, %d part%s), at most %zu open faces, %s\n",
+                label, mesh.vertex_count(), mesh.tet_count(), total_bytes, 8.0 * double(total_bytes) / double(mesh.tet_count()),
+                median(times), repeat, options.parts, options.parts == 1 ? "" : "s on as many threads",
+                *std::max_element(peak.begin(), peak.end()), same_tets(mesh.tets, all) ? "the same tets" : "DIFFERENT TETS");
 }
 
 }  // namespace
 
+// What today's reader spends on a whole finest level, for the share of it a traversal code would
+// leave alone: the wall time and the CPU time (both threads) of open_archive + extract.
+void time_whole_extraction(const std::string& path, int repeat) {
+    auto cpu_seconds = [] {
+        rusage usage{};
+        getrusage(RUSAGE_SELF, &usage);
+        return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+    };
+    std::vector<double> wall, cpu;
+    for (int r = 0; r < repeat; ++r) {
+        const double cpu0 = cpu_seconds();
+        const auto t0 = Clock::now();
+        const Archive archive = open_archive(path);
+        const TetMesh mesh = archive.extract(archive.finest_level());
+        wall.push_back(milliseconds(t0, Clock::now()));
+        cpu.push_back(1e3 * (cpu_seconds() - cpu0));
+    }
+    std::printf("%s: the finest level by open_archive + extract in %.1f ms, %.1f ms of CPU (medians of %d)\n", path.c_str(), median(wall),
+                median(cpu), repeat);
+}
+
 int main(int argc, char** argv) {
     std::vector<long> levels;
-    std::string path;
+    std::string path, whole;
     int repeat = 7;
     Options options;
     for (int i = 1; i < argc; ++i) {
@@ -581,15 +765,19 @@ int main(int argc, char** argv) {
             options.lifo = true;
         else if (!std::strcmp(argv[i], "--lists"))
             options.lists = true;
+        else if (!std::strcmp(argv[i], "--parts") && i + 1 < argc)
+            options.parts = std::max(1, std::atoi(argv[++i]));
         else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
             repeat = std::max(1, std::atoi(argv[++i]));
+        else if (!std::strcmp(argv[i], "--whole") && i + 1 < argc)
+            whole = argv[++i];
         else if (path.empty())
             path = argv[i];
         else
             levels.push_back(std::atol(argv[i]));
     }
     if (path.empty()) {
-        std::fprintf(stderr, "usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R]\n");
+        std::fprintf(stderr, "usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--parts P] [--lifo] [--lists] [--whole ARCHIVE]\n");
         return 2;
     }
     try {
@@ -621,6 +809,7 @@ int main(int argc, char** argv) {
             const std::string label = "level " + std::to_string(level);
             probe_level(archive.extract_renumbered(level), label.c_str(), repeat, options);
         }
+        if (!whole.empty()) time_whole_extraction(whole, repeat);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ptet_traversal_probe: %s\n", e.what());
         return 1;
