@@ -22,4 +22,7 @@ vtk_module_autoinit(TARGETS ptet_bench MODULES ${VTK_LIBRARIES})
 if(TARGET ptet_format)
   add_executable(ptet_traversal_probe traversal_probe.cpp)
   target_link_libraries(ptet_traversal_probe PRIVATE ptet_format ptet_codec)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    target_compile_options(ptet_traversal_probe PRIVATE -mpopcnt)  # the free-id set counts bits
+  endif()
 endif()

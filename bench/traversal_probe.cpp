@@ -25,12 +25,14 @@
 //   the median decoding time of R runs (default 7). --parts P codes P slabs of the mesh apart and
 //   decodes them on P threads; --lifo pops the newest open face first; --whole also times
 //   today's reader on a whole finest level (best a --fast-levels archive), wall and CPU.
+#include "codec/prefix_code.h"
 #include "codec/range_coder.h"
 #include "common/huge_pages.h"
 #include "format/archive.h"
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -50,10 +52,11 @@ double milliseconds(Clock::time_point from, Clock::time_point to) {
     return std::chrono::duration<double, std::milli>(to - from).count();
 }
 
-int bits_for(std::size_t n) {  // bits needed for values below n
-    int b = 0;
-    while ((std::size_t{1} << b) < n) ++b;
-    return b;
+using codec::bits_for;
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
 }
 
 constexpr int kMaxCandidates = 8;
@@ -650,6 +653,165 @@ std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t coun
     return tets;
 }
 
+// The input's tet order with no star to predict it: each level's new tets (the base's, then each
+// split's) hold input ids in increasing order, so only the set of ids each group takes is coded,
+// as gaps among the ids no earlier group took: about log2(T! / (m_0! m_1! ...)) bits. A set of
+// free ids, as bits with a Fenwick tree of counts over blocks of 512, gives the rank of an id to
+// the encoder and the id of a rank to the decoder.
+class FreeIdSet {
+public:
+    explicit FreeIdSet(std::size_t n) : words_((n + 63) / 64, ~std::uint64_t{0}), tree_((words_.size() + 7) / 8 + 1, 0), n_(n) {
+        if (n % 64) words_.back() = (std::uint64_t{1} << (n % 64)) - 1;
+        for (std::size_t b = 0; b + 1 < tree_.size(); ++b) {
+            std::int32_t count = 0;
+            for (std::size_t w = 8 * b; w < std::min(words_.size(), 8 * b + 8); ++w) count += __builtin_popcountll(words_[w]);
+            add(b, count);
+        }
+        while (2 * top_ < tree_.size()) top_ *= 2;
+    }
+    // Free ids below x.
+    std::size_t rank(std::size_t x) const {
+        const std::size_t block = x / 512;
+        std::size_t r = 0;
+        for (std::size_t i = block; i > 0; i -= i & (~i + 1)) r += static_cast<std::size_t>(tree_[i]);
+        for (std::size_t w = 8 * block; w < x / 64; ++w) r += static_cast<std::size_t>(__builtin_popcountll(words_[w]));
+        if (x % 64) r += static_cast<std::size_t>(__builtin_popcountll(words_[x / 64] & ((std::uint64_t{1} << (x % 64)) - 1)));
+        return r;
+    }
+    // The free id of rank k, or n if there is none.
+    std::size_t select(std::size_t k) const {
+        std::size_t block = 0;
+        for (std::size_t step = top_; step > 0; step >>= 1)
+            if (block + step < tree_.size() && static_cast<std::size_t>(tree_[block + step]) <= k) {
+                block += step;
+                k -= static_cast<std::size_t>(tree_[block]);
+            }
+        for (std::size_t w = 8 * block; w < std::min(words_.size(), 8 * block + 8); ++w) {
+            const auto count = static_cast<std::size_t>(__builtin_popcountll(words_[w]));
+            if (k >= count) {
+                k -= count;
+                continue;
+            }
+            std::uint64_t bits = words_[w];
+            std::size_t base = 64 * w;
+            for (;;) {  // a byte at a time, then a bit at a time
+                const auto in_byte = static_cast<std::size_t>(__builtin_popcountll(bits & 0xFF));
+                if (k < in_byte) break;
+                k -= in_byte;
+                bits >>= 8;
+                base += 8;
+            }
+            for (; k > 0; --k) bits &= bits - 1;
+            return base + static_cast<std::size_t>(__builtin_ctzll(bits));
+        }
+        return n_;
+    }
+    void take(std::size_t x) {
+        words_[x / 64] &= ~(std::uint64_t{1} << (x % 64));
+        add(x / 512, -1);
+    }
+
+private:
+    void add(std::size_t block, std::int32_t delta) {
+        for (std::size_t i = block + 1; i < tree_.size(); i += i & (~i + 1)) tree_[i] += delta;
+    }
+    std::vector<std::uint64_t> words_;
+    std::vector<std::int32_t> tree_;  // Fenwick tree over blocks, 1-based
+    std::size_t n_;
+    std::size_t top_ = 1;  // the greatest power of two below the tree's size
+};
+
+// A gap's bit length (0 .. 32) through one of two static prefix codes (a group's first rank,
+// the gaps after it), then the bits below its leading one, raw: a table look-up and a shift each.
+constexpr std::size_t kLengthSymbols = 33;
+
+int bit_length(std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); }
+
+std::vector<std::uint8_t> encode_input_order(const std::vector<TetId>& input_tet, const std::vector<TetId>& level_tets) {
+    std::vector<std::uint64_t> values;  // per tet: its rank, or its gap after the one before in its group
+    std::vector<char> first;
+    values.reserve(input_tet.size());
+    FreeIdSet free(input_tet.size());
+    std::size_t begin = 0;
+    for (TetId end_id : level_tets) {
+        const auto end = static_cast<std::size_t>(end_id);
+        std::size_t previous = 0;
+        for (std::size_t t = begin; t < end; ++t) {
+            const std::size_t r = free.rank(static_cast<std::size_t>(input_tet[t]));
+            values.push_back(t == begin ? r : r - previous - 1);
+            first.push_back(t == begin);
+            previous = r;
+        }
+        for (std::size_t t = begin; t < end; ++t) free.take(static_cast<std::size_t>(input_tet[t]));
+        begin = end;
+    }
+    std::vector<std::uint64_t> counts[2] = {std::vector<std::uint64_t>(kLengthSymbols), std::vector<std::uint64_t>(kLengthSymbols)};
+    for (std::size_t i = 0; i < values.size(); ++i) ++counts[first[i] ? 0 : 1][bit_length(values[i])];
+    const codec::PrefixEncoder codes[2] = {codec::PrefixEncoder(codec::code_lengths(counts[0])),
+                                           codec::PrefixEncoder(codec::code_lengths(counts[1]))};
+    codec::BitWriter out;
+    codes[0].write_lengths(out);
+    codes[1].write_lengths(out);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const int n = bit_length(values[i]);
+        codes[first[i] ? 0 : 1].put(out, static_cast<std::uint32_t>(n));
+        if (n > 1) out.put_long(values[i], n - 1);
+    }
+    return out.finish();
+}
+
+std::vector<TetId> decode_input_order(const std::vector<std::uint8_t>& bytes, const std::vector<TetId>& level_tets) {
+    codec::BitReader in(bytes.data(), bytes.size());
+    codec::PrefixDecoder codes[2];
+    if (!codes[0].read(in, kLengthSymbols) || !codes[1].read(in, kLengthSymbols)) throw std::runtime_error("input order: bad code tables");
+    const auto count = static_cast<std::size_t>(level_tets.back());
+    FreeIdSet free(count);
+    std::vector<TetId> input_tet(count);
+    std::size_t begin = 0;
+    for (TetId end_id : level_tets) {
+        const auto end = static_cast<std::size_t>(end_id);
+        std::uint64_t rank = 0;
+        for (std::size_t t = begin; t < end; ++t) {
+            const int n = codes[t == begin ? 0 : 1].get(in);
+            if (n < 0) throw std::runtime_error("input order: bits that start no code");
+            const std::uint64_t r = n <= 1 ? static_cast<std::uint64_t>(n) : (std::uint64_t{1} << (n - 1)) | in.bits_long(n - 1);
+            rank = t == begin ? r : rank + 1 + r;
+            const std::size_t id = free.select(static_cast<std::size_t>(rank));
+            if (id >= count) throw std::runtime_error("input order: rank beyond the free ids");
+            input_tet[t] = static_cast<TetId>(id);
+        }
+        for (std::size_t t = begin; t < end; ++t) free.take(static_cast<std::size_t>(input_tet[t]));
+        begin = end;
+    }
+    return input_tet;
+}
+
+void probe_input_order(const Progressive& progressive, int repeat) {
+    const auto& input_tet = progressive.input_tet;
+    const auto& level_tets = progressive.level_tets;
+    bool increasing = true;
+    double floor_bits = std::lgamma(double(input_tet.size()) + 1);
+    std::size_t begin = 0;
+    for (TetId end : level_tets) {
+        for (std::size_t t = begin + 1; t < static_cast<std::size_t>(end); ++t) increasing &= input_tet[t - 1] < input_tet[t];
+        floor_bits -= std::lgamma(double(static_cast<std::size_t>(end) - begin) + 1);
+        begin = static_cast<std::size_t>(end);
+    }
+    floor_bits /= std::log(2.0);
+    const std::vector<std::uint8_t> bytes = encode_input_order(input_tet, level_tets);
+    std::vector<double> times;
+    std::vector<TetId> back;
+    for (int r = 0; r < repeat; ++r) {
+        const auto t0 = Clock::now();
+        back = decode_input_order(bytes, level_tets);
+        times.push_back(milliseconds(t0, Clock::now()));
+    }
+    std::printf("input tet order as each level's set of ids: %zu bytes (floor %.0f), decoded in %.1f ms (median of %d), %s%s\n",
+                bytes.size(),
+                floor_bits / 8, median(times), repeat, back == input_tet ? "the same order" : "A DIFFERENT ORDER",
+                increasing ? "" : " (NOT increasing within each group: the code does not apply)");
+}
+
 // The split at which two of tet t's corners first share an ancestor (-1: a base tet): coarsen
 // the newest corner until it meets another.
 std::int32_t creation_split(Tet x, VertexId base_vertices, const std::vector<VertexId>& parent) {
@@ -674,10 +836,6 @@ bool same_tets(std::vector<Tet> a, std::vector<Tet> b) {
     return a == b;
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
 
 // Which of `parts` slabs along the bounding box's longest side each tet's first corner falls in,
 // with as many tets in each.
@@ -803,6 +961,7 @@ int main(int argc, char** argv) {
         std::printf("creation split from the finest corners and the forest: %zu of %zu tets off their level, %.1f ms (median of %d)\n",
                     wrong, tets.size(), median(times), repeat);
 
+        probe_input_order(progressive, repeat);
         probe_level(progressive.mesh, "finest", repeat, options);
         for (long n : levels) {
             const std::size_t level = archive.level_with_tets(n);
