@@ -1,7 +1,7 @@
 // ptet_traversal_probe: what a face-traversal code of a level's tets would cost in an archive,
 // in bytes and in decoding time, and whether the archive's tet order survives it.
 //
-// bench/RESULTS.md ("The budget both goals would share") needs these two figures. The archive
+// bench/RESULTS.md ("The budget both goals would share") gives its figures. The archive
 // keeps its tets in the order the splits re-create them, so that every level is a prefix; a
 // compact code of a mesh (a traversal over shared faces, as the cut-border machine of Gumhold,
 // Guthe and Straßer, Vis 1999) visits them in an order of its own. The probe shows that the
@@ -16,7 +16,10 @@
 // (then its id), one of the face's border neighbours' third vertices (a candidate index), or any
 // other vertex (its id). Both sides keep the same border through the same functions: by default
 // TwinBorder, which pairs every open face's edges with the faces across them; with --lists
-// ListBorder, which finds them in per-vertex lists of open faces. This is a probe, not an
+// ListBorder, which finds them in per-vertex lists of open faces. TwinBorder's decoder keeps no
+// table of faces: the encoder codes the open faces its pairs would not tell a new tet meets.
+// It also codes the input's tet order as it would be without the star to predict it (each
+// level's new tets take a set of input ids; encode_input_order). This is a probe, not an
 // archive format: no corner order, no values, no damage checks.
 //
 // usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--parts P] [--lifo] [--lists]
