@@ -508,8 +508,8 @@ struct Options {
     int parts = 1;       // slabs coded apart, decoded on as many threads
 };
 
-template <class BorderType>
 // Codes the tets t with part_of[t] == part; a face towards another part counts as boundary.
+template <class BorderType>
 std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options, const std::vector<int>& part_of, int part) {
     const std::vector<Tet>& tets = mesh.tets;
     const std::size_t vertices = mesh.vertex_count();
@@ -632,9 +632,11 @@ std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t coun
             continue;
         }
         VertexId d;
-        if (kind == candidate)
-            d = cand[std::min<unsigned>(models.rank[n].decode(rc), static_cast<unsigned>(std::max(n - 1, 0)))];
-        else
+        if (kind == candidate) {
+            const unsigned at = models.rank[n].decode(rc);
+            if (at >= static_cast<unsigned>(n)) throw std::runtime_error("candidate " + std::to_string(at) + " of " + std::to_string(n));
+            d = cand[at];
+        } else
             d = vertex(rc.direct(id_bits));
         const auto& face = border.faces[f];
         tets.push_back({face.v[0], face.v[1], face.v[2], d});
