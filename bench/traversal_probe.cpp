@@ -32,6 +32,8 @@
 #include "codec/range_coder.h"
 #include "common/huge_pages.h"
 #include "format/archive.h"
+#include "mesh/geometry.h"
+#include "mesh/topology.h"
 
 #include <algorithm>
 #include <chrono>
@@ -228,10 +230,7 @@ struct ListBorder {
         }
     }
     void start(const Tet& t) {
-        open_face(t[1], t[2], t[3]);
-        open_face(t[0], t[3], t[2]);
-        open_face(t[0], t[1], t[3]);
-        open_face(t[0], t[2], t[1]);
+        for (const auto& c : kTetFaceCorners) open_face(t[c[0]], t[c[1]], t[c[2]]);
     }
 };
 
@@ -496,8 +495,8 @@ struct TwinBorder {
         recycle(gone, gone_count);
     }
     void start(const Tet& t) {
-        const std::int32_t made[4] = {new_face(t[1], t[2], t[3]), new_face(t[0], t[3], t[2]), new_face(t[0], t[1], t[3]),
-                                      new_face(t[0], t[2], t[1])};
+        std::int32_t made[4];
+        for (int i = 0; i < 4; ++i) made[i] = new_face(t[kTetFaceCorners[i][0]], t[kTetFaceCorners[i][1]], t[kTetFaceCorners[i][2]]);
         repair(nullptr, 0, made, 4);
     }
 };
@@ -517,9 +516,8 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options, co
     const bool lifo = options.lifo;
     std::unordered_map<std::uint64_t, std::array<std::int32_t, 2>> face_tets;
     face_tets.reserve(tets.size() * 2 + 16);
-    static const int kFaces[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
     for (std::size_t t = 0; t < tets.size(); ++t)
-        for (const auto& f : kFaces) {
+        for (const auto& f : kTetFaceCorners) {
             auto& e = face_tets.try_emplace(face_key(tets[t][f[0]], tets[t][f[1]], tets[t][f[2]]), std::array<std::int32_t, 2>{-1, -1}).first->second;
             (e[0] < 0 ? e[0] : e[1]) = static_cast<std::int32_t>(t);
         }
@@ -847,12 +845,10 @@ bool same_tets(std::vector<Tet> a, std::vector<Tet> b) {
 std::vector<int> slabs(const TetMesh& mesh, int parts) {
     std::vector<int> part_of(mesh.tet_count(), 0);
     if (parts <= 1 || mesh.tets.empty()) return part_of;
-    Vec3 low = mesh.points[0], high = low;
-    for (const Vec3& p : mesh.points)
-        for (int a = 0; a < 3; ++a) low[a] = std::min(low[a], p[a]), high[a] = std::max(high[a], p[a]);
+    const Box box = bounding_box(mesh.points);
     int axis = 0;
     for (int a = 1; a < 3; ++a)
-        if (high[a] - low[a] > high[axis] - low[axis]) axis = a;
+        if (box.hi[a] - box.lo[a] > box.hi[axis] - box.lo[axis]) axis = a;
     std::vector<std::int32_t> by_position(mesh.tet_count());
     for (std::size_t t = 0; t < by_position.size(); ++t) by_position[t] = static_cast<std::int32_t>(t);
     auto position = [&](std::int32_t t) { return std::make_pair(mesh.points[mesh.tets[t][0]][axis], t); };
