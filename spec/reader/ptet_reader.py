@@ -1031,6 +1031,26 @@ class Archive:
                 x = parent[x - B]
             return x
 
+        def repeat(t, s, lowest, what):
+            # s < 8: corner s % 4 of tet t - 1 - s // 4, which must be at least `lowest`
+            src = t - 1 - s // 4
+            if src < lowest:
+                raise PtetError(f"{name}: {what} (tet {t})")
+            return out[src][s % 4]
+
+        def vertex_id(x, t):
+            if x >= B + L:
+                raise PtetError(f"{name}: vertex id out of range (tet {t})")
+            return lift(x)
+
+        def down(x, t, read_index):
+            # one step of a walk down the split forest: the child index only if there is a choice
+            ch = children[x]
+            i = read_index() if len(ch) > 1 else 0
+            if i >= len(ch):
+                raise PtetError(f"{name}: child index out of range (tet {t})")
+            return ch[i]
+
         out = []
         nbits = bits_needed(B + L)
         if major in (1, 2):
@@ -1044,26 +1064,16 @@ class Archive:
                     s = bittree(rc, corner[c], 4)
                     STATS[f"cp{major} symbol {'repeat' if s < 8 else 'id' if s == 8 else 'origin'}"] += 1
                     if s < 8:
-                        src = t - 1 - s // 4
-                        if src < 0:
-                            raise PtetError(f"{name}: repeat of a tet that does not exist (tet {t})")
-                        x = out[src][s % 4]
+                        x = repeat(t, s, 0, "repeat of a tet that does not exist")
                     elif s == 8:
-                        x = rc.direct(nbits)
-                        if x >= B + L:
-                            raise PtetError(f"{name}: vertex id out of range (tet {t})")
-                        x = lift(x)
+                        x = vertex_id(rc.direct(nbits), t)
                     elif major == 2 and s in (9, 10):
                         x = origin(t, c, s - 9, name)
                         d = 0
                         while children[x]:
                             if not rc.bit(deeper, min(d, 3)):
                                 break
-                            ch = children[x]
-                            i = child.decode(rc) if len(ch) > 1 else 0
-                            if i >= len(ch):
-                                raise PtetError(f"{name}: child index out of range (tet {t})")
-                            x = ch[i]
+                            x = down(x, t, lambda: child.decode(rc))
                             d += 1
                         x = lift(x)
                     else:
@@ -1121,28 +1131,18 @@ class Archive:
                     s = code.decode(br)
                     STATS[f"cp3 symbol {'repeat' if s < 8 else 'id' if s == 8 else 'origin%d d%d' % ((s - 9) // 4, (s - 9) % 4)}"] += 1
                     if s < 8:
-                        src = t - 1 - s // 4
-                        if src < t0:
-                            raise PtetError(f"{name}: repeat outside the block (tet {t})")
-                        x = out[src][s % 4]
+                        x = repeat(t, s, t0, "repeat outside the block")
                     elif s == 8:
-                        x = br.raw(nbits)
-                        if x >= B + L:
-                            raise PtetError(f"{name}: vertex id out of range (tet {t})")
-                        x = lift(x)
+                        x = vertex_id(br.raw(nbits), t)
                     else:  # 9 <= s <= 16
                         o, d = (s - 9) // 4, (s - 9) % 4
                         x = origin(t, c, o, name)
                         if d == 3:
                             d = 3 + value(br, depth_code)
                         for _ in range(d):
-                            ch = children[x]
-                            if not ch:
+                            if not children[x]:
                                 raise PtetError(f"{name}: path below a leaf (tet {t})")
-                            i = value(br, child_code) if len(ch) > 1 else 0
-                            if i >= len(ch):
-                                raise PtetError(f"{name}: child index out of range (tet {t})")
-                            x = ch[i]
+                            x = down(x, t, lambda: value(br, child_code))
                         x = lift(x)
                     row.append(x)
                 out.append(row)
