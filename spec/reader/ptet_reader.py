@@ -814,23 +814,30 @@ class Archive:
         rc = RangeDecoder(ch.sections[0], where)
         B = self.B
         total = 0
+        m_created = UIntModel()
+
+        def split_of(k, u):
+            # split k's parent u, then its count of re-created tets
+            nonlocal total
+            m = m_created.decode(rc)
+            if m > 1 << 20:
+                raise PtetError(f"{where}: split {k} re-creates more than 2^20 tets")
+            self.parent.append(u)
+            self.created.append(m)
+            total += m
+
         if self.stream_major <= 3:
-            m_parent, m_created, m_iv = UIntModel(), UIntModel(), UIntModel()
+            m_parent, m_iv = UIntModel(), UIntModel()
             for k in range(ch.first_split, ch.first_split + ch.splits):
                 n = B + k
                 back = m_parent.decode(rc)
                 if back > n - 1:
                     raise PtetError(f"{where}: parent out of range at split {k}")
                 u = n - 1 - back
-                m = m_created.decode(rc)
-                if m > 1 << 20:
-                    raise PtetError(f"{where}: split {k} re-creates more than 2^20 tets")
-                self.parent.append(u)
-                self.created.append(m)
-                total += m
+                split_of(k, u)
                 self._new_input_vertex(u, m_iv.decode(rc), where)
         else:
-            m_batch, m_gap, m_created = UIntModel(), UIntModel(), UIntModel()
+            m_batch, m_gap = UIntModel(), UIntModel()
             k = ch.first_split
             end = ch.first_split + ch.splits
             while k < end:
@@ -844,12 +851,7 @@ class Archive:
                     if u >= ng:
                         raise PtetError(f"{where}: parent out of range at split {k}")
                     uprev = u
-                    m = m_created.decode(rc)
-                    if m > 1 << 20:
-                        raise PtetError(f"{where}: split {k} re-creates more than 2^20 tets")
-                    self.parent.append(u)
-                    self.created.append(m)
-                    total += m
+                    split_of(k, u)
                     k += 1
         rc.finish()
         if total != ch.tets:
