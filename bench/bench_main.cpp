@@ -138,12 +138,6 @@ struct Extractions {
     LevelExtraction level[kMaxLevels];
 };
 
-double median(std::vector<double> v) {
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 std::vector<double> parse_list(const std::string& text) {
     std::vector<double> out;
     std::stringstream s(text);

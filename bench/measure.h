@@ -1,12 +1,15 @@
 #pragma once
 // Measuring one method of the benchmark: wall time, and memory in a forked child so that
 // every method's peak is its own (no allocator state or high-water mark left by another).
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <functional>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace ptet::bench {
 
@@ -20,6 +23,13 @@ public:
 private:
     std::chrono::steady_clock::time_point start_;
 };
+
+// The median of a set of timings (the mean of the middle two for an even count; NaN for none).
+inline double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
 
 // This process's resident set now and its high-water mark, in bytes (/proc/self/status).
 std::uint64_t current_rss_bytes();

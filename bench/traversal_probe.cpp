@@ -28,6 +28,7 @@
 //   the median decoding time of R runs (default 7). --parts P codes P slabs of the mesh apart and
 //   decodes them on P threads; --lifo pops the newest open face first; --whole also times
 //   today's reader on a whole finest level (best a --fast-levels archive), wall and CPU.
+#include "bench/measure.h"
 #include "codec/prefix_code.h"
 #include "codec/range_coder.h"
 #include "common/huge_pages.h"
@@ -36,7 +37,6 @@
 #include "mesh/topology.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -51,18 +51,11 @@
 namespace {
 
 using namespace ptet;
-using Clock = std::chrono::steady_clock;
-
-double milliseconds(Clock::time_point from, Clock::time_point to) {
-    return std::chrono::duration<double, std::milli>(to - from).count();
-}
+using bench::median;
+using bench::Stopwatch;
 
 using codec::bits_for;
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
 
 constexpr int kMaxCandidates = 8;
 enum Kind : unsigned { boundary = 0, new_vertex = 1, candidate = 2, far_vertex = 3 };
@@ -805,9 +798,9 @@ void probe_input_order(const Progressive& progressive, int repeat) {
     std::vector<double> times;
     std::vector<TetId> back;
     for (int r = 0; r < repeat; ++r) {
-        const auto t0 = Clock::now();
+        const Stopwatch watch;
         back = decode_input_order(bytes, level_tets);
-        times.push_back(milliseconds(t0, Clock::now()));
+        times.push_back(watch.ms());
     }
     std::printf("input tet order as each level's set of ids: %zu bytes (floor %.0f), decoded in %.1f ms (median of %d), %s%s\n",
                 bytes.size(),
@@ -876,12 +869,12 @@ void probe_level(const TetMesh& mesh, const char* label, int repeat, const Optio
                                 : decode<TwinBorder>(bytes[p], counts[p], mesh.vertex_count(), lifo, peak[p]);
     };
     for (int r = 0; r < repeat; ++r) {
-        const auto t0 = Clock::now();
+        const Stopwatch watch;
         std::vector<std::thread> threads;
         for (int p = 1; p < options.parts; ++p) threads.emplace_back(decode_part, p);
         decode_part(0);
         for (auto& thread : threads) thread.join();
-        times.push_back(milliseconds(t0, Clock::now()));
+        times.push_back(watch.ms());
     }
     std::vector<Tet> all;
     for (const auto& part : back) all.insert(all.end(), part.begin(), part.end());
@@ -904,10 +897,10 @@ void time_whole_extraction(const std::string& path, int repeat) {
     std::vector<double> wall, cpu;
     for (int r = 0; r < repeat; ++r) {
         const double cpu0 = cpu_seconds();
-        const auto t0 = Clock::now();
+        const Stopwatch watch;
         const Archive archive = open_archive(path);
         const TetMesh mesh = archive.extract(archive.finest_level());
-        wall.push_back(milliseconds(t0, Clock::now()));
+        wall.push_back(watch.ms());
         cpu.push_back(1e3 * (cpu_seconds() - cpu0));
     }
     std::printf("%s: the finest level by open_archive + extract in %.1f ms, %.1f ms of CPU (medians of %d)\n", path.c_str(), median(wall),
@@ -948,10 +941,10 @@ int main(int argc, char** argv) {
         std::size_t wrong = 0;
         for (int r = 0; r < repeat; ++r) {
             wrong = 0;
-            const auto t0 = Clock::now();
+            const Stopwatch watch;
             std::vector<std::int32_t> split(tets.size());
             for (std::size_t t = 0; t < tets.size(); ++t) split[t] = creation_split(tets[t], progressive.base_vertices, progressive.split_parent);
-            times.push_back(milliseconds(t0, Clock::now()));
+            times.push_back(watch.ms());
             for (std::size_t t = 0; t < tets.size(); ++t) {
                 const std::int32_t s = split[t];
                 const auto first = static_cast<std::size_t>(s < 0 ? 0 : progressive.level_tets[s]);
