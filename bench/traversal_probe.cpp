@@ -18,9 +18,12 @@
 // TwinBorder, which pairs every open face's edges with the faces across them; with --lists
 // ListBorder, which finds them in per-vertex lists of open faces. TwinBorder's decoder keeps no
 // table of faces: the encoder codes the open faces its pairs would not tell a new tet meets.
-// It also codes the input's tet order as it would be without the star to predict it (each
-// level's new tets take a set of input ids; encode_input_order). This is a probe, not an
-// archive format: no corner order, no values, no damage checks.
+// It also codes the input's tet order as it would be without the star to predict it: each
+// level's new tets take a set of input ids (encode_input_order), which still needs the archive's
+// order within a split; or, for a reader that never replays, a permutation of no structure
+// (encode_permutation). And it gives the entropy of the input's corner order given each tet's
+// orientation (probe_corner_order). This is a probe, not an archive format: no values, no damage
+// checks.
 //
 // usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--parts P] [--lifo] [--lists]
 //                             [--whole FAST_ARCHIVE]
@@ -41,6 +44,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -651,11 +656,14 @@ std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t coun
 
 // The input's tet order with no star to predict it: each level's new tets (the base's, then each
 // split's) hold input ids in increasing order, so only the set of ids each group takes is coded,
-// as gaps among the ids no earlier group took: about log2(T! / (m_0! m_1! ...)) bits. A set of
-// free ids, as bits with a Fenwick tree of counts over blocks of 512, gives the rank of an id to
-// the encoder and the id of a rank to the decoder.
+// as gaps among the ids no earlier group took: about log2(T! / (m_0! m_1! ...)) bits. Two sets of
+// free ids give the encoder an id's rank and the decoder a rank's id: FreeIdSet exactly, EpochIds
+// for a few more bits and one load a rank.
+
+// The free ids exactly, as bits with a Fenwick tree of counts over blocks of 512.
 class FreeIdSet {
 public:
+    static constexpr const char* kName = "exact free ids (bits + Fenwick tree)";
     explicit FreeIdSet(std::size_t n) : words_((n + 63) / 64, ~std::uint64_t{0}), tree_((words_.size() + 7) / 8 + 1, 0), n_(n) {
         if (n % 64) words_.back() = (std::uint64_t{1} << (n % 64)) - 1;
         for (std::size_t b = 0; b + 1 < tree_.size(); ++b) {
@@ -665,6 +673,7 @@ public:
         }
         while (2 * top_ < tree_.size()) top_ *= 2;
     }
+    std::size_t size() const { return n_; }
     // Free ids below x.
     std::size_t rank(std::size_t x) const {
         const std::size_t block = x / 512;
@@ -674,7 +683,7 @@ public:
         if (x % 64) r += static_cast<std::size_t>(__builtin_popcountll(words_[x / 64] & ((std::uint64_t{1} << (x % 64)) - 1)));
         return r;
     }
-    // The free id of rank k, or n if there is none.
+    // The free id of rank k, or size() if there is none.
     std::size_t select(std::size_t k) const {
         std::size_t block = 0;
         for (std::size_t step = top_; step > 0; step >>= 1)
@@ -702,10 +711,11 @@ public:
         }
         return n_;
     }
-    void take(std::size_t x) {
+    void take(std::size_t x, std::size_t /*rank*/) {
         words_[x / 64] &= ~(std::uint64_t{1} << (x % 64));
         add(x / 512, -1);
     }
+    void end_group() {}
 
 private:
     void add(std::size_t block, std::int32_t delta) {
@@ -717,28 +727,74 @@ private:
     std::size_t top_ = 1;  // the greatest power of two below the tree's size
 };
 
+// The ids that were free when the epoch began, in increasing order: a rank's id is one load. The
+// ranks still count the ids taken since, which costs about log2(1 / kKept) / 2 bits a tet; an
+// epoch ends (between groups) when a tenth of its ids are taken, and the array is compacted
+// without branches, about n / (1 - kKept) moves in all. The taken ranks are bits, so that they
+// stay in cache.
+class EpochIds {
+public:
+    static constexpr const char* kName = "ids free at the epoch's start (an array)";
+    static constexpr double kKept = 0.9;
+    explicit EpochIds(std::size_t n) : ids_(n), taken_((n + 63) / 64, 0) {
+        for (std::size_t i = 0; i < n; ++i) ids_[i] = static_cast<TetId>(i);
+    }
+    std::size_t size() const { return ids_.size(); }
+    std::size_t rank(std::size_t x) const {
+        return static_cast<std::size_t>(std::lower_bound(ids_.begin(), ids_.end(), static_cast<TetId>(x)) - ids_.begin());
+    }
+    // The id of rank k if it is still free, or the greatest size_t if not.
+    std::size_t select(std::size_t k) const {
+        return k < ids_.size() && !is_taken(k) ? static_cast<std::size_t>(ids_[k]) : std::numeric_limits<std::size_t>::max();
+    }
+    void take(std::size_t /*x*/, std::size_t rank) {
+        taken_[rank / 64] |= std::uint64_t{1} << (rank % 64);
+        ++taken_count_;
+    }
+    void end_group() {
+        if (static_cast<double>(taken_count_) <= (1 - kKept) * static_cast<double>(ids_.size())) return;
+        std::size_t kept = 0;
+        for (std::size_t i = 0; i < ids_.size(); ++i) {
+            ids_[kept] = ids_[i];
+            kept += !is_taken(i);
+        }
+        ids_.resize(kept);
+        taken_.assign((kept + 63) / 64, 0);
+        taken_count_ = 0;
+    }
+
+private:
+    bool is_taken(std::size_t rank) const { return (taken_[rank / 64] >> (rank % 64)) & 1; }
+    std::vector<TetId> ids_;
+    std::vector<std::uint64_t> taken_;  // by rank
+    std::size_t taken_count_ = 0;
+};
+
 // A gap's bit length (0 .. 32) through one of two static prefix codes (a group's first rank,
 // the gaps after it), then the bits below its leading one, raw: a table look-up and a shift each.
 constexpr std::size_t kLengthSymbols = 33;
 
 int bit_length(std::uint64_t v) { return v == 0 ? 0 : 64 - __builtin_clzll(v); }
 
+template <class IdSet>
 std::vector<std::uint8_t> encode_input_order(const std::vector<TetId>& input_tet, const std::vector<TetId>& level_tets) {
     std::vector<std::uint64_t> values;  // per tet: its rank, or its gap after the one before in its group
     std::vector<char> first;
     values.reserve(input_tet.size());
-    FreeIdSet free(input_tet.size());
+    IdSet free(input_tet.size());
+    std::vector<std::size_t> ranks;
     std::size_t begin = 0;
     for (TetId end_id : level_tets) {
         const auto end = static_cast<std::size_t>(end_id);
-        std::size_t previous = 0;
+        ranks.clear();
         for (std::size_t t = begin; t < end; ++t) {
             const std::size_t r = free.rank(static_cast<std::size_t>(input_tet[t]));
-            values.push_back(t == begin ? r : r - previous - 1);
+            values.push_back(t == begin ? r : r - ranks.back() - 1);
             first.push_back(t == begin);
-            previous = r;
+            ranks.push_back(r);
         }
-        for (std::size_t t = begin; t < end; ++t) free.take(static_cast<std::size_t>(input_tet[t]));
+        for (std::size_t t = begin; t < end; ++t) free.take(static_cast<std::size_t>(input_tet[t]), ranks[t - begin]);
+        free.end_group();
         begin = end;
     }
     std::vector<std::uint64_t> counts[2] = {std::vector<std::uint64_t>(kLengthSymbols), std::vector<std::uint64_t>(kLengthSymbols)};
@@ -756,16 +812,19 @@ std::vector<std::uint8_t> encode_input_order(const std::vector<TetId>& input_tet
     return out.finish();
 }
 
+template <class IdSet>
 std::vector<TetId> decode_input_order(const std::vector<std::uint8_t>& bytes, const std::vector<TetId>& level_tets) {
     codec::BitReader in(bytes.data(), bytes.size());
     codec::PrefixDecoder codes[2];
     if (!codes[0].read(in, kLengthSymbols) || !codes[1].read(in, kLengthSymbols)) throw std::runtime_error("input order: bad code tables");
     const auto count = static_cast<std::size_t>(level_tets.back());
-    FreeIdSet free(count);
+    IdSet free(count);
     std::vector<TetId> input_tet(count);
+    std::vector<std::size_t> ranks;
     std::size_t begin = 0;
     for (TetId end_id : level_tets) {
         const auto end = static_cast<std::size_t>(end_id);
+        ranks.clear();
         std::uint64_t rank = 0;
         for (std::size_t t = begin; t < end; ++t) {
             const int n = codes[t == begin ? 0 : 1].get(in);
@@ -775,13 +834,16 @@ std::vector<TetId> decode_input_order(const std::vector<std::uint8_t>& bytes, co
             const std::size_t id = free.select(static_cast<std::size_t>(rank));
             if (id >= count) throw std::runtime_error("input order: rank beyond the free ids");
             input_tet[t] = static_cast<TetId>(id);
+            ranks.push_back(static_cast<std::size_t>(rank));
         }
-        for (std::size_t t = begin; t < end; ++t) free.take(static_cast<std::size_t>(input_tet[t]));
+        for (std::size_t t = begin; t < end; ++t) free.take(static_cast<std::size_t>(input_tet[t]), ranks[t - begin]);
+        free.end_group();
         begin = end;
     }
     return input_tet;
 }
 
+template <class IdSet>
 void probe_input_order(const Progressive& progressive, int repeat) {
     const auto& input_tet = progressive.input_tet;
     const auto& level_tets = progressive.level_tets;
@@ -794,18 +856,124 @@ void probe_input_order(const Progressive& progressive, int repeat) {
         begin = static_cast<std::size_t>(end);
     }
     floor_bits /= std::log(2.0);
-    const std::vector<std::uint8_t> bytes = encode_input_order(input_tet, level_tets);
+    const std::vector<std::uint8_t> bytes = encode_input_order<IdSet>(input_tet, level_tets);
     std::vector<double> times;
     std::vector<TetId> back;
     for (int r = 0; r < repeat; ++r) {
         const Stopwatch watch;
-        back = decode_input_order(bytes, level_tets);
+        back = decode_input_order<IdSet>(bytes, level_tets);
         times.push_back(watch.ms());
     }
-    std::printf("input tet order as each level's set of ids: %zu bytes (floor %.0f), decoded in %.1f ms (median of %d), %s%s\n",
-                bytes.size(),
-                floor_bits / 8, median(times), repeat, back == input_tet ? "the same order" : "A DIFFERENT ORDER",
+    std::printf("input tet order as each level's set of ids, ranks among %s: %zu bytes (floor %.0f), decoded in %.1f ms (median of %d), %s%s\n",
+                IdSet::kName, bytes.size(), floor_bits / 8, median(times), repeat, back == input_tet ? "the same order" : "A DIFFERENT ORDER",
                 increasing ? "" : " (NOT increasing within each group: the code does not apply)");
+}
+
+// What a reader that never replays pays for the finest level in the input's order. The split
+// that re-creates a tet follows from its corners, but which of a split's re-created tets is which
+// (section 6's Lehmer digits, predicted from the star) does not: with the tets in an order of the
+// code's own, the input ids are a permutation of no known structure, log2(T!) bits. Coded here as
+// each tet's rank among the ids free at the epoch's start, in a truncated binary code of the
+// epoch's size (an epoch per tet, compacted as EpochIds says), in the archive's tet order, which
+// the input's order is as unrelated to as a traversal's.
+std::vector<std::uint8_t> encode_permutation(const std::vector<TetId>& input_tet) {
+    EpochIds free(input_tet.size());
+    codec::BitWriter out;
+    for (TetId id : input_tet) {
+        const std::size_t size = free.size(), rank = free.rank(static_cast<std::size_t>(id));
+        const int k = bit_length(size) - 1;  // size >= 1
+        const std::uint64_t short_codes = (std::uint64_t{2} << k) - size;
+        if (rank < short_codes) {
+            out.put_long(rank, k);
+        } else {
+            const std::uint64_t y = rank + short_codes;
+            out.put_long(y >> 1, k);
+            out.put(y & 1, 1);
+        }
+        free.take(static_cast<std::size_t>(id), rank);
+        free.end_group();
+    }
+    return out.finish();
+}
+
+std::vector<TetId> decode_permutation(const std::vector<std::uint8_t>& bytes, std::size_t count) {
+    codec::BitReader in(bytes.data(), bytes.size());
+    EpochIds free(count);
+    std::vector<TetId> input_tet(count);
+    for (std::size_t t = 0; t < count; ++t) {
+        const std::size_t size = free.size();
+        const int k = bit_length(size) - 1;
+        const std::uint64_t short_codes = (std::uint64_t{2} << k) - size;
+        std::uint64_t rank = in.bits_long(k);
+        if (rank >= short_codes) rank = ((rank << 1) | in.bits(1)) - short_codes;
+        const std::size_t id = free.select(static_cast<std::size_t>(rank));
+        if (id >= count) throw std::runtime_error("input permutation: rank " + std::to_string(rank) + " is taken or beyond the ids");
+        input_tet[t] = static_cast<TetId>(id);
+        free.take(id, static_cast<std::size_t>(rank));
+        free.end_group();
+    }
+    return input_tet;
+}
+
+// The input's corner order of each tet: which of the 24 permutations of its corners sorted by
+// input vertex id (section 4.5's canonical corners) it is, given that sorted tet's orientation
+// (section 6's context, -1, 0, +1). Printed as the static entropy of the symbol alone and given
+// the orientation.
+void probe_corner_order(const Progressive& progressive) {
+    const TetMesh& mesh = progressive.mesh;
+    std::array<std::array<double, 24>, 3> count{};
+    for (const Tet& tet : mesh.tets) {
+        std::array<int, 4> by_id = {0, 1, 2, 3};  // corner positions, by input vertex id
+        std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return progressive.input_vertex[tet[a]] < progressive.input_vertex[tet[b]]; });
+        // The tet is c[P[0..3]] with c the sorted corners: P[i] = the sorted rank of corner i.
+        std::array<int, 4> perm{};
+        for (int r = 0; r < 4; ++r) perm[by_id[r]] = r;
+        int symbol = 0;  // lexicographic index of perm
+        for (int i = 0; i < 4; ++i) {
+            int smaller = 0;
+            for (int j = i + 1; j < 4; ++j) smaller += perm[j] < perm[i];
+            static constexpr int kFactorial[4] = {6, 2, 1, 1};
+            symbol += smaller * kFactorial[i];
+        }
+        const double volume = signed_volume(mesh.points[tet[by_id[0]]], mesh.points[tet[by_id[1]]], mesh.points[tet[by_id[2]]], mesh.points[tet[by_id[3]]]);
+        ++count[volume < 0 ? 0 : volume == 0 ? 1 : 2][symbol];
+    }
+    auto entropy_bits = [](const std::array<double, 24>& c) {
+        double total = 0, bits = 0;
+        for (double x : c) total += x;
+        for (double x : c)
+            if (x > 0) bits -= x * std::log2(x / total);
+        return bits;
+    };
+    std::array<double, 24> all{};
+    for (const auto& c : count)
+        for (int s = 0; s < 24; ++s) all[s] += c[s];
+    const double given = entropy_bits(count[0]) + entropy_bits(count[1]) + entropy_bits(count[2]);
+    std::printf("corner order: %.0f bytes alone, %.0f bytes given the orientation (%.2f bits a tet; negative %.0f, flat %.0f, positive %.0f tets)\n",
+                entropy_bits(all) / 8, given / 8, given / double(mesh.tet_count()), std::accumulate(count[0].begin(), count[0].end(), 0.0),
+                std::accumulate(count[1].begin(), count[1].end(), 0.0), std::accumulate(count[2].begin(), count[2].end(), 0.0));
+}
+
+void probe_permutation(const Progressive& progressive, int repeat) {
+    const auto& input_tet = progressive.input_tet;
+    double within_groups = 0;  // log2 of the product of the groups' m! (the order within each split's tets)
+    std::size_t begin = 0;
+    for (TetId end : progressive.level_tets) {
+        within_groups += std::lgamma(double(static_cast<std::size_t>(end) - begin) + 1);
+        begin = static_cast<std::size_t>(end);
+    }
+    const double floor_bits = std::lgamma(double(input_tet.size()) + 1) / std::log(2.0);
+    const std::vector<std::uint8_t> bytes = encode_permutation(input_tet);
+    std::vector<double> times;
+    std::vector<TetId> back;
+    for (int r = 0; r < repeat; ++r) {
+        const Stopwatch watch;
+        back = decode_permutation(bytes, input_tet.size());
+        times.push_back(watch.ms());
+    }
+    std::printf("input tet order as a permutation of no structure: %zu bytes (floor log2(T!) %.0f, of which the order within each split's tets %.0f), decoded in %.1f ms (median of %d), %s\n",
+                bytes.size(), floor_bits / 8, within_groups / std::log(2.0) / 8, median(times), repeat,
+                back == input_tet ? "the same order" : "A DIFFERENT ORDER");
 }
 
 // The split at which two of tet t's corners first share an ancestor (-1: a base tet): coarsen
@@ -955,7 +1123,10 @@ int main(int argc, char** argv) {
         std::printf("creation split from the finest corners and the forest: %zu of %zu tets off their level, %.1f ms (median of %d)\n",
                     wrong, tets.size(), median(times), repeat);
 
-        probe_input_order(progressive, repeat);
+        probe_input_order<FreeIdSet>(progressive, repeat);
+        probe_input_order<EpochIds>(progressive, repeat);
+        probe_permutation(progressive, repeat);
+        probe_corner_order(progressive);
         probe_level(progressive.mesh, "finest", repeat, options);
         for (long n : levels) {
             const std::size_t level = archive.level_with_tets(n);
