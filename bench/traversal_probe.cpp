@@ -25,11 +25,12 @@
 // orientation (probe_corner_order). This is a probe, not an archive format: no values, no damage
 // checks.
 //
-// usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--parts P] [--lifo] [--lists]
+// usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--parts P] [--lifo] [--lists] [--prefix]
 //                             [--whole FAST_ARCHIVE]
 //   codes the finest level and the levels with at least TETS tets; prints bytes, bits a tet and
 //   the median decoding time of R runs (default 7). --parts P codes P slabs of the mesh apart and
-//   decodes them on P threads; --lifo pops the newest open face first; --whole also times
+//   decodes them on P threads; --lifo pops the newest open face first; --prefix codes each popped
+//   face in one static prefix code (PrefixSink) instead of the adaptive range coder; --whole also times
 //   today's reader on a whole finest level (best a --fast-levels archive), wall and CPU.
 #include "bench/measure.h"
 #include "codec/prefix_code.h"
@@ -246,6 +247,8 @@ std::uint64_t face_key(VertexId a, VertexId b, VertexId c) {
 // popped face; the encoder, which keeps all open faces in a hash table (`indexed`), codes the
 // rare exceptions, so the decoder keeps no table.
 struct TwinBorder {
+    // Edge e of a face's corners reversed, (v0, v2, v1), is the face's own edge kReversedEdge[e].
+    static constexpr int kReversedEdge[3] = {2, 1, 0};
     struct Face {
         VertexId v[3];
         bool open;
@@ -434,8 +437,13 @@ struct TwinBorder {
     // Tet (face f, d) is decoded: f closes, and each of its other faces closes the open face it
     // meets (met[e]) or opens as (v[e + 1], v[e], d). The pairs change only on the new tet's six
     // edges, each held by two of its faces: f's three edges, and the three through d.
-    void attach(std::int32_t f, VertexId d, const std::int32_t met[3]) {
-        const VertexId v[3] = {faces[f].v[0], faces[f].v[1], faces[f].v[2]};
+    void attach(std::int32_t f, VertexId d, const std::int32_t met_by_f[3]) {
+        // The new tet's corners taken as f's reversed, v = (f0, f2, f1), so that its new faces,
+        // (v[e + 1], v[e], d), point the way f does: from the decoded side to the undecoded one
+        // (or all the other way, as the component's first tet set them). Every met face is then
+        // oriented against the new tet's, and the pairs follow without a search.
+        const VertexId v[3] = {faces[f].v[0], faces[f].v[2], faces[f].v[1]};
+        const std::int32_t met[3] = {met_by_f[kReversedEdge[0]], met_by_f[kReversedEdge[1]], met_by_f[kReversedEdge[2]]};
         // A met face is the same triangle seen from the other side: v[e] -> v[e + 1] -> d.
         std::int32_t on_f[3], on_d[3], at_d[3];  // met[e]'s half-edges v[e]->v[e+1], d->v[e], v[e+1]->d
         for (int e = 0; e < 3; ++e) {
@@ -443,13 +451,13 @@ struct TwinBorder {
             on_f[e] = half_edge(met[e], v[e], v[(e + 1) % 3]);
             on_d[e] = half_edge(met[e], d, v[e]);
             at_d[e] = half_edge(met[e], v[(e + 1) % 3], d);
-            if (on_f[e] < 0 || on_d[e] < 0 || at_d[e] < 0) return attach_in_general(f, d, met);
+            if (on_f[e] < 0 || on_d[e] < 0 || at_d[e] < 0) return attach_in_general(f, d, v, met);
         }
         std::int32_t across[3];  // what was across f's edges
-        for (int e = 0; e < 3; ++e) across[e] = twin[3 * f + e];
+        for (int e = 0; e < 3; ++e) across[e] = twin[3 * f + kReversedEdge[e]];
         remove_face(f);
         std::int32_t made[3] = {-1, -1, -1};
-        for (int e = 0; e < 3; ++e) {
+        for (int e = 2; e >= 0; --e) {  // in the order of f's own edges, which the FIFO keeps
             if (met[e] >= 0)
                 remove_face(met[e]);
             else
@@ -476,8 +484,7 @@ struct TwinBorder {
     }
     // The same for a met face not oriented against the new tet's (not in a consistently oriented
     // border): the pairs are found again among all half-edges left loose.
-    void attach_in_general(std::int32_t f, VertexId d, const std::int32_t met[3]) {
-        const VertexId v[3] = {faces[f].v[0], faces[f].v[1], faces[f].v[2]};
+    void attach_in_general(std::int32_t f, VertexId d, const VertexId v[3], const std::int32_t met[3]) {
         std::int32_t gone[4] = {f}, made[3];
         int gone_count = 1, made_count = 0;
         remove_face(f);
@@ -503,10 +510,137 @@ struct Options {
     bool lifo = false;   // pop the newest open face first
     bool lists = false;  // ListBorder instead of TwinBorder
     int parts = 1;       // slabs coded apart, decoded on as many threads
+    bool prefix = false; // static prefix codes instead of the range coder
+};
+
+// Where the traversal's symbols go, and where the decoder reads them from, in the same order: a
+// vertex id (a component's first tet, a new or far vertex), each popped face's kind (with its
+// candidate index, and whether the border's guess of the faces met misses one), then per missed
+// face whether it meets one and that face's slot.
+//
+// RangeSink / RangeSource: adaptive binary range coding, the ids and slots as direct bits.
+class RangeSink {
+public:
+    explicit RangeSink(int id_bits) : id_bits_(id_bits) {}
+    void vertex(VertexId x) { rc_.direct(static_cast<std::uint32_t>(x), id_bits_); }
+    void face(int n, Kind kind, int at, bool /*missed: coded after the vertex*/) {
+        models_.kind[n].encode(rc_, kind);
+        if (kind == candidate) models_.rank[n].encode(rc_, static_cast<std::uint32_t>(at));
+    }
+    void missed(bool missed) { rc_.bit(models_.missed, missed); }
+    void glued(bool glued) { rc_.bit(models_.glued, glued); }
+    void slot(std::uint32_t g, int bits) { rc_.direct(g, bits); }
+    std::vector<std::uint8_t> finish() { return rc_.finish(); }
+
+private:
+    codec::RangeEncoder rc_;
+    Models models_;
+    int id_bits_;
+};
+
+class RangeSource {
+public:
+    RangeSource(const std::vector<std::uint8_t>& bytes, int id_bits) : rc_(bytes.data(), bytes.size()), id_bits_(id_bits) {}
+    std::uint32_t vertex() { return rc_.direct(id_bits_); }
+    Kind face(int n, unsigned& at) {
+        const auto kind = static_cast<Kind>(models_.kind[n].decode(rc_));
+        if (kind == candidate) at = models_.rank[n].decode(rc_);
+        return kind;
+    }
+    bool missed() { return rc_.bit(models_.missed); }
+    bool glued() { return rc_.bit(models_.glued); }
+    std::uint32_t slot(int bits) { return rc_.direct(bits); }
+
+private:
+    codec::RangeDecoder rc_;
+    Models models_;
+    int id_bits_;
+};
+
+// PrefixSink / PrefixSource (--prefix): one symbol a popped face, through a static prefix code per
+// candidate count n: boundary, or (new vertex, far vertex, candidate 0 .. n - 1) twice, without
+// and with a missed face; ids, glue bits and slots raw in the same bit stream. A face is one
+// table look-up, where the range coder takes two to six adaptive steps.
+int face_symbol(Kind kind, int at, bool missed, int n) {
+    if (kind == boundary) return 0;
+    const int base = kind == new_vertex ? 0 : kind == far_vertex ? 1 : 2 + at;
+    return 1 + base + (missed ? n + 2 : 0);
+}
+constexpr std::size_t kFaceSymbols = 1 + 2 * (kMaxCandidates + 2);
+
+class PrefixSink {
+public:
+    explicit PrefixSink(int id_bits) : id_bits_(id_bits) {}
+    void vertex(VertexId x) { items_.push_back({-1, static_cast<std::uint32_t>(x), static_cast<std::int8_t>(id_bits_)}); }
+    void face(int n, Kind kind, int at, bool missed) {
+        items_.push_back({static_cast<std::int16_t>(n), static_cast<std::uint32_t>(face_symbol(kind, at, missed, n)), 0});
+    }
+    void missed(bool) {}  // in the face's symbol
+    void glued(bool glued) { items_.push_back({-1, glued ? 1u : 0u, 1}); }
+    void slot(std::uint32_t g, int bits) { items_.push_back({-1, g, static_cast<std::int8_t>(bits)}); }
+    std::vector<std::uint8_t> finish() {
+        std::vector<std::vector<std::uint64_t>> counts(kMaxCandidates + 1, std::vector<std::uint64_t>(kFaceSymbols, 0));
+        for (const Item& item : items_)
+            if (item.context >= 0) ++counts[item.context][item.value];
+        std::vector<codec::PrefixEncoder> codes;
+        codec::BitWriter out;
+        for (auto& c : counts) {
+            if (std::count_if(c.begin(), c.end(), [](std::uint64_t x) { return x > 0; }) < 2)
+                c[0] = std::max<std::uint64_t>(c[0], 1), c[1] = std::max<std::uint64_t>(c[1], 1);  // a code needs two symbols
+            codes.emplace_back(codec::code_lengths(c));
+            codes.back().write_lengths(out);
+        }
+        for (const Item& item : items_) {
+            if (item.context >= 0)
+                codes[item.context].put(out, item.value);
+            else
+                out.put(item.value, item.bits);
+        }
+        return out.finish();
+    }
+
+private:
+    struct Item {
+        std::int16_t context;  // the candidate count, -1: raw bits
+        std::uint32_t value;
+        std::int8_t bits;
+    };
+    std::vector<Item> items_;
+    int id_bits_;
+};
+
+class PrefixSource {
+public:
+    PrefixSource(const std::vector<std::uint8_t>& bytes, int id_bits) : in_(bytes.data(), bytes.size()), id_bits_(id_bits) {
+        for (auto& code : codes_)
+            if (!code.read(in_, kFaceSymbols)) throw std::runtime_error("bad face code table");
+    }
+    std::uint32_t vertex() { return in_.bits(id_bits_); }
+    Kind face(int n, unsigned& at) {
+        int symbol = codes_[n].get(in_);
+        if (symbol < 0) throw std::runtime_error("bits that start no face code");
+        if (symbol == 0) return boundary;
+        --symbol;
+        missed_ = symbol >= n + 2;
+        if (missed_) symbol -= n + 2;
+        if (symbol == 0) return new_vertex;
+        if (symbol == 1) return far_vertex;
+        at = static_cast<unsigned>(symbol - 2);
+        return candidate;
+    }
+    bool missed() const { return missed_; }
+    bool glued() { return in_.bits(1) != 0; }
+    std::uint32_t slot(int bits) { return in_.bits(bits); }
+
+private:
+    codec::BitReader in_;
+    codec::PrefixDecoder codes_[kMaxCandidates + 1];
+    int id_bits_;
+    bool missed_ = false;
 };
 
 // Codes the tets t with part_of[t] == part; a face towards another part counts as boundary.
-template <class BorderType>
+template <class BorderType, class Sink>
 std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options, const std::vector<int>& part_of, int part) {
     const std::vector<Tet>& tets = mesh.tets;
     const std::size_t vertices = mesh.vertex_count();
@@ -519,11 +653,9 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options, co
             auto& e = face_tets.try_emplace(face_key(tets[t][f[0]], tets[t][f[1]], tets[t][f[2]]), std::array<std::int32_t, 2>{-1, -1}).first->second;
             (e[0] < 0 ? e[0] : e[1]) = static_cast<std::int32_t>(t);
         }
-    codec::RangeEncoder rc;
-    Models models;
     BorderType border(vertices, lifo, true);
     std::vector<char> done(tets.size(), 0), seen(vertices, 0);
-    const int id_bits = bits_for(vertices);
+    Sink sink(bits_for(vertices));
     std::size_t decoded = 0, next_start = 0;
     for (std::size_t t = 0; t < tets.size(); ++t)
         if (part_of[t] != part) done[t] = 1, ++decoded;  // not this part's: never coded
@@ -536,7 +668,7 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options, co
             while (done[next_start]) ++next_start;
             const std::size_t start = next_start;
             const Tet& t = tets[start];
-            for (VertexId x : t) rc.direct(static_cast<std::uint32_t>(x), id_bits), seen[x] = 1;
+            for (VertexId x : t) sink.vertex(x), seen[x] = 1;
             border.start(t);
             take(static_cast<std::int32_t>(start));
             continue;
@@ -550,27 +682,16 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options, co
         const auto& holders = face_tets.at(face_key(face.v[0], face.v[1], face.v[2]));
         const std::int32_t other = holders[0] >= 0 && !done[holders[0]] ? holders[0] : holders[1] >= 0 && !done[holders[1]] ? holders[1] : -1;
         if (other < 0) {
-            models.kind[n].encode(rc, boundary);
+            sink.face(n, boundary, 0, false);
             border.close_face(f);
             continue;
         }
         VertexId d = -1;
         for (VertexId x : tets[other])
             if (x != face.v[0] && x != face.v[1] && x != face.v[2]) d = x;
-        if (!seen[d]) {
-            models.kind[n].encode(rc, new_vertex);
-            rc.direct(static_cast<std::uint32_t>(d), id_bits);
-            seen[d] = 1;
-        } else {
-            const int at = static_cast<int>(std::find(cand, cand + n, d) - cand);
-            if (at < n) {
-                models.kind[n].encode(rc, candidate);
-                models.rank[n].encode(rc, static_cast<std::uint32_t>(at));
-            } else {
-                models.kind[n].encode(rc, far_vertex);
-                rc.direct(static_cast<std::uint32_t>(d), id_bits);
-            }
-        }
+        const int at = static_cast<int>(std::find(cand, cand + n, d) - cand);
+        const Kind kind = !seen[d] ? new_vertex : at < n ? candidate : far_vertex;
+        seen[d] = 1;
         // The faces the new tet meets: the border's guess, and where it misses one, the face's slot.
         std::int32_t met[3], truth[3];
         border.guess_met(f, d, met);
@@ -580,32 +701,32 @@ std::vector<std::uint8_t> encode(const TetMesh& mesh, const Options& options, co
             truth[e] = border.find_open(d, v[e], v[(e + 1) % 3]);
             missed |= truth[e] != met[e];
         }
-        rc.bit(models.missed, missed);
+        sink.face(n, kind, at, missed);
+        if (kind != candidate) sink.vertex(d);
+        sink.missed(missed);
         if (missed) {
             const int slot_bits = bits_for(border.face_slots());
             for (int e = 0; e < 3; ++e) {
                 if (met[e] >= 0) continue;
-                rc.bit(models.glued, truth[e] >= 0);
-                if (truth[e] >= 0) rc.direct(static_cast<std::uint32_t>(truth[e]), slot_bits);
+                sink.glued(truth[e] >= 0);
+                if (truth[e] >= 0) sink.slot(static_cast<std::uint32_t>(truth[e]), slot_bits);
             }
         }
         border.attach(f, d, truth);
         take(other);
     }
-    return rc.finish();
+    return sink.finish();
 }
 
 // Decodes `count` tets: corners as the traversal gives them (a tet is its face, then d).
-template <class BorderType>
+template <class BorderType, class Source>
 std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t count, std::size_t vertices, bool lifo,
                         std::size_t& peak_open_faces) {
-    codec::RangeDecoder rc(bytes.data(), bytes.size());
-    Models models;
+    Source source(bytes, bits_for(vertices));
     BorderType border(vertices, lifo, false);
     std::vector<Tet> tets;
     tets.reserve(count);
     advise_huge_pages(tets);  // as the archive's reader does for the arrays it fills
-    const int id_bits = bits_for(vertices);
     auto vertex = [&](std::uint32_t id) {
         if (id >= vertices) throw std::runtime_error("vertex id " + std::to_string(id) + " out of range");
         return static_cast<VertexId>(id);
@@ -613,7 +734,7 @@ std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t coun
     while (tets.size() < count) {
         if (border.empty()) {
             Tet t;
-            for (VertexId& x : t) x = vertex(rc.direct(id_bits));
+            for (VertexId& x : t) x = vertex(source.vertex());
             border.start(t);
             tets.push_back(t);
             continue;
@@ -622,28 +743,28 @@ std::vector<Tet> decode(const std::vector<std::uint8_t>& bytes, std::size_t coun
         if (f < 0) continue;
         VertexId cand[kMaxCandidates];
         const int n = border.candidates(f, cand);
-        const unsigned kind = models.kind[n].decode(rc);
+        unsigned at = 0;
+        const Kind kind = source.face(n, at);
         if (kind == boundary) {
             border.close_face(f);
             continue;
         }
         VertexId d;
         if (kind == candidate) {
-            const unsigned at = models.rank[n].decode(rc);
             if (at >= static_cast<unsigned>(n)) throw std::runtime_error("candidate " + std::to_string(at) + " of " + std::to_string(n));
             d = cand[at];
         } else
-            d = vertex(rc.direct(id_bits));
+            d = vertex(source.vertex());
         const auto& face = border.faces[f];
         tets.push_back({face.v[0], face.v[1], face.v[2], d});
         std::int32_t met[3];
         border.guess_met(f, d, met);
-        if (rc.bit(models.missed)) {
+        if (source.missed()) {
             const std::size_t slots = border.face_slots();
             const int slot_bits = bits_for(slots);
             for (int e = 0; e < 3; ++e) {
-                if (met[e] >= 0 || !rc.bit(models.glued)) continue;
-                const std::uint32_t g = rc.direct(slot_bits);
+                if (met[e] >= 0 || !source.glued()) continue;
+                const std::uint32_t g = source.slot(slot_bits);
                 if (g >= slots || !border.faces[g].open) throw std::runtime_error("met face " + std::to_string(g) + " is not open");
                 met[e] = static_cast<std::int32_t>(g);
             }
@@ -1025,7 +1146,10 @@ void probe_level(const TetMesh& mesh, const char* label, int repeat, const Optio
     for (int part : part_of) ++counts[part];
     std::size_t total_bytes = 0;
     for (int p = 0; p < options.parts; ++p) {
-        bytes[p] = options.lists ? encode<ListBorder>(mesh, options, part_of, p) : encode<TwinBorder>(mesh, options, part_of, p);
+        if (options.prefix)
+            bytes[p] = options.lists ? encode<ListBorder, PrefixSink>(mesh, options, part_of, p) : encode<TwinBorder, PrefixSink>(mesh, options, part_of, p);
+        else
+            bytes[p] = options.lists ? encode<ListBorder, RangeSink>(mesh, options, part_of, p) : encode<TwinBorder, RangeSink>(mesh, options, part_of, p);
         total_bytes += bytes[p].size();
     }
     const bool lifo = options.lifo;
@@ -1033,8 +1157,13 @@ void probe_level(const TetMesh& mesh, const char* label, int repeat, const Optio
     std::vector<std::vector<Tet>> back(options.parts);
     std::vector<std::size_t> peak(options.parts, 0);
     auto decode_part = [&](int p) {
-        back[p] = options.lists ? decode<ListBorder>(bytes[p], counts[p], mesh.vertex_count(), lifo, peak[p])
-                                : decode<TwinBorder>(bytes[p], counts[p], mesh.vertex_count(), lifo, peak[p]);
+        const std::size_t n = mesh.vertex_count();
+        if (options.prefix)
+            back[p] = options.lists ? decode<ListBorder, PrefixSource>(bytes[p], counts[p], n, lifo, peak[p])
+                                    : decode<TwinBorder, PrefixSource>(bytes[p], counts[p], n, lifo, peak[p]);
+        else
+            back[p] = options.lists ? decode<ListBorder, RangeSource>(bytes[p], counts[p], n, lifo, peak[p])
+                                    : decode<TwinBorder, RangeSource>(bytes[p], counts[p], n, lifo, peak[p]);
     };
     for (int r = 0; r < repeat; ++r) {
         const Stopwatch watch;
@@ -1085,6 +1214,8 @@ int main(int argc, char** argv) {
             options.lifo = true;
         else if (!std::strcmp(argv[i], "--lists"))
             options.lists = true;
+        else if (!std::strcmp(argv[i], "--prefix"))
+            options.prefix = true;
         else if (!std::strcmp(argv[i], "--parts") && i + 1 < argc)
             options.parts = std::max(1, std::atoi(argv[++i]));
         else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc)
@@ -1097,7 +1228,7 @@ int main(int argc, char** argv) {
             levels.push_back(std::atol(argv[i]));
     }
     if (path.empty()) {
-        std::fprintf(stderr, "usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--parts P] [--lifo] [--lists] [--whole ARCHIVE]\n");
+        std::fprintf(stderr, "usage: ptet_traversal_probe ARCHIVE [TETS ...] [--repeat R] [--parts P] [--lifo] [--lists] [--prefix] [--whole ARCHIVE]\n");
         return 2;
     }
     try {
