@@ -46,7 +46,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -1038,41 +1037,99 @@ std::vector<TetId> decode_permutation(const std::vector<std::uint8_t>& bytes, st
 
 // The input's corner order of each tet: which of the 24 permutations of its corners sorted by
 // input vertex id (section 4.5's canonical corners) it is, given that sorted tet's orientation
-// (section 6's context, -1, 0, +1). Printed as the static entropy of the symbol alone and given
-// the orientation.
-void probe_corner_order(const Progressive& progressive) {
-    const TetMesh& mesh = progressive.mesh;
-    std::array<std::array<double, 24>, 3> count{};
-    for (const Tet& tet : mesh.tets) {
-        std::array<int, 4> by_id = {0, 1, 2, 3};  // corner positions, by input vertex id
-        std::sort(by_id.begin(), by_id.end(), [&](int a, int b) { return progressive.input_vertex[tet[a]] < progressive.input_vertex[tet[b]]; });
-        // The tet is c[P[0..3]] with c the sorted corners: P[i] = the sorted rank of corner i.
-        std::array<int, 4> perm{};
-        for (int r = 0; r < 4; ++r) perm[by_id[r]] = r;
-        int symbol = 0;  // lexicographic index of perm
-        for (int i = 0; i < 4; ++i) {
-            int smaller = 0;
-            for (int j = i + 1; j < 4; ++j) smaller += perm[j] < perm[i];
-            static constexpr int kFactorial[4] = {6, 2, 1, 1};
-            symbol += smaller * kFactorial[i];
-        }
-        const double volume = signed_volume(mesh.points[tet[by_id[0]]], mesh.points[tet[by_id[1]]], mesh.points[tet[by_id[2]]], mesh.points[tet[by_id[3]]]);
-        ++count[volume < 0 ? 0 : volume == 0 ? 1 : 2][symbol];
+// (section 6's context, -1, 0, +1; here in floating point). Coded in one static prefix code per
+// orientation, in the order of the finest level's traversal; the decoder is given each tet's
+// corners as the traversal gives them, sorts them by input id, takes the orientation and reads
+// the symbol.
+struct CornerContext {
+    std::array<VertexId, 4> canonical;
+    int orientation;  // 0, 1, 2: negative, flat, positive
+};
+CornerContext corner_context(std::array<VertexId, 4> corners, const std::vector<VertexId>& input_vertex, const TetMesh& mesh) {
+    std::sort(corners.begin(), corners.end(), [&](VertexId a, VertexId b) { return input_vertex[a] < input_vertex[b]; });
+    const double volume = signed_volume(mesh.points[corners[0]], mesh.points[corners[1]], mesh.points[corners[2]], mesh.points[corners[3]]);
+    return {corners, volume < 0 ? 0 : volume == 0 ? 1 : 2};
+}
+
+// P_0 .. P_23, the permutations of (0, 1, 2, 3) in lexicographic order.
+std::array<std::array<int, 4>, 24> permutations() {
+    std::array<std::array<int, 4>, 24> all{};
+    std::array<int, 4> p = {0, 1, 2, 3};
+    for (auto& out : all) {
+        out = p;
+        std::next_permutation(p.begin(), p.end());
     }
-    auto entropy_bits = [](const std::array<double, 24>& c) {
+    return all;
+}
+
+void probe_corner_order(const Progressive& progressive, const std::vector<Tet>& traversed, int repeat) {
+    const TetMesh& mesh = progressive.mesh;
+    const auto perms = permutations();
+    std::unordered_map<std::uint64_t, TetId> tet_of;  // by its corners sorted
+    tet_of.reserve(mesh.tet_count());
+    auto key = [](Tet t) {
+        std::sort(t.begin(), t.end());
+        return face_key(t[0], t[1], t[2]) * 0x9E3779B97F4A7C15ull ^ std::uint64_t(t[3]);
+    };
+    for (std::size_t t = 0; t < mesh.tet_count(); ++t) tet_of.emplace(key(mesh.tets[t]), static_cast<TetId>(t));
+    std::vector<std::uint64_t> counts[3] = {std::vector<std::uint64_t>(24), std::vector<std::uint64_t>(24), std::vector<std::uint64_t>(24)};
+    std::vector<std::uint8_t> symbol(traversed.size()), context(traversed.size());
+    const std::vector<Tet>& given = traversed;  // the decoder's corners, in the traversal's order
+    std::vector<Tet> wanted(traversed.size());
+    for (std::size_t t = 0; t < traversed.size(); ++t) {
+        const Tet& tet = mesh.tets[tet_of.at(key(traversed[t]))];
+        wanted[t] = tet;
+        const CornerContext c = corner_context(tet, progressive.input_vertex, mesh);
+        int s = 0;
+        while (!std::equal(tet.begin(), tet.end(), perms[s].begin(), [&](VertexId x, int i) { return x == c.canonical[i]; })) ++s;
+        symbol[t] = static_cast<std::uint8_t>(s);
+        context[t] = static_cast<std::uint8_t>(c.orientation);
+        ++counts[c.orientation][s];
+    }
+    auto entropy_bits = [](const std::vector<std::uint64_t>& c) {
         double total = 0, bits = 0;
-        for (double x : c) total += x;
-        for (double x : c)
-            if (x > 0) bits -= x * std::log2(x / total);
+        for (auto x : c) total += double(x);
+        for (auto x : c)
+            if (x > 0) bits -= double(x) * std::log2(double(x) / total);
         return bits;
     };
-    std::array<double, 24> all{};
-    for (const auto& c : count)
-        for (int s = 0; s < 24; ++s) all[s] += c[s];
-    const double given = entropy_bits(count[0]) + entropy_bits(count[1]) + entropy_bits(count[2]);
-    std::printf("corner order: %.0f bytes alone, %.0f bytes given the orientation (%.2f bits a tet; negative %.0f, flat %.0f, positive %.0f tets)\n",
-                entropy_bits(all) / 8, given / 8, given / double(mesh.tet_count()), std::accumulate(count[0].begin(), count[0].end(), 0.0),
-                std::accumulate(count[1].begin(), count[1].end(), 0.0), std::accumulate(count[2].begin(), count[2].end(), 0.0));
+    const double given_orientation = entropy_bits(counts[0]) + entropy_bits(counts[1]) + entropy_bits(counts[2]);
+    std::vector<std::uint64_t> all(24);
+    std::size_t tally[3] = {0, 0, 0};
+    for (int o = 0; o < 3; ++o)
+        for (int s = 0; s < 24; ++s) all[s] += counts[o][s], tally[o] += counts[o][s];
+    codec::BitWriter out;
+    std::vector<codec::PrefixEncoder> codes;
+    for (auto& c : counts) {
+        if (std::count_if(c.begin(), c.end(), [](std::uint64_t x) { return x > 0; }) < 2)
+            c[0] = std::max<std::uint64_t>(c[0], 1), c[1] = std::max<std::uint64_t>(c[1], 1);  // a code needs two symbols
+        codes.emplace_back(codec::code_lengths(c));
+        codes.back().write_lengths(out);
+    }
+    for (std::size_t t = 0; t < traversed.size(); ++t) codes[context[t]].put(out, symbol[t]);
+    const std::vector<std::uint8_t> bytes = out.finish();
+
+    std::vector<double> times;
+    std::vector<Tet> back;
+    for (int r = 0; r < repeat; ++r) {
+        const Stopwatch watch;
+        codec::BitReader in(bytes.data(), bytes.size());
+        codec::PrefixDecoder decoders[3];
+        for (auto& d : decoders)
+            if (!d.read(in, 24)) throw std::runtime_error("corner order: bad code table");
+        back.assign(given.size(), Tet{});
+        for (std::size_t t = 0; t < given.size(); ++t) {
+            const CornerContext c = corner_context(given[t], progressive.input_vertex, mesh);
+            const int s = decoders[c.orientation].get(in);
+            if (s < 0) throw std::runtime_error("corner order: bits that start no code");
+            for (int i = 0; i < 4; ++i) back[t][i] = c.canonical[perms[s][i]];
+        }
+        times.push_back(watch.ms());
+    }
+    std::printf("corner order: entropy %.0f bytes alone, %.0f given the orientation (%.2f bits a tet; %zu, %zu, %zu tets negative, flat, positive); "
+                "in prefix codes %zu bytes, decoded with the orientations in %.1f ms (median of %d), %s\n",
+                entropy_bits(all) / 8, given_orientation / 8, given_orientation / double(mesh.tet_count()), tally[0], tally[1], tally[2], bytes.size(),
+                median(times), repeat, back == wanted ? "the same corners" : "DIFFERENT CORNERS");
 }
 
 void probe_permutation(const Progressive& progressive, int repeat) {
@@ -1139,7 +1196,8 @@ std::vector<int> slabs(const TetMesh& mesh, int parts) {
     return part_of;
 }
 
-void probe_level(const TetMesh& mesh, const char* label, int repeat, const Options& options) {
+// Returns the decoded tets, part after part, each in its traversal's order.
+std::vector<Tet> probe_level(const TetMesh& mesh, const char* label, int repeat, const Options& options) {
     const std::vector<int> part_of = slabs(mesh, options.parts);
     std::vector<std::vector<std::uint8_t>> bytes(options.parts);
     std::vector<std::size_t> counts(options.parts, 0);
@@ -1179,6 +1237,7 @@ void probe_level(const TetMesh& mesh, const char* label, int repeat, const Optio
                 label, mesh.vertex_count(), mesh.tet_count(), total_bytes, 8.0 * double(total_bytes) / double(mesh.tet_count()),
                 median(times), repeat, options.parts, options.parts == 1 ? "" : "s on as many threads",
                 *std::max_element(peak.begin(), peak.end()), same_tets(mesh.tets, all) ? "the same tets" : "DIFFERENT TETS");
+    return all;
 }
 
 }  // namespace
@@ -1257,8 +1316,8 @@ int main(int argc, char** argv) {
         probe_input_order<FreeIdSet>(progressive, repeat);
         probe_input_order<EpochIds>(progressive, repeat);
         probe_permutation(progressive, repeat);
-        probe_corner_order(progressive);
-        probe_level(progressive.mesh, "finest", repeat, options);
+        const std::vector<Tet> traversed = probe_level(progressive.mesh, "finest", repeat, options);
+        probe_corner_order(progressive, traversed, repeat);
         for (long n : levels) {
             const std::size_t level = archive.level_with_tets(n);
             const std::string label = "level " + std::to_string(level);
