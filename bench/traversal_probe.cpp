@@ -556,6 +556,14 @@ private:
     int id_bits_;
 };
 
+// A static prefix code for symbols seen `counts` times; one with fewer than two symbols seen
+// gets two (a code needs two).
+codec::PrefixEncoder prefix_code(std::vector<std::uint64_t> counts) {
+    if (std::count_if(counts.begin(), counts.end(), [](std::uint64_t x) { return x > 0; }) < 2)
+        counts[0] = std::max<std::uint64_t>(counts[0], 1), counts[1] = std::max<std::uint64_t>(counts[1], 1);
+    return codec::PrefixEncoder(codec::code_lengths(counts));
+}
+
 // PrefixSink / PrefixSource (--prefix): one symbol a popped face, through a static prefix code per
 // candidate count n: boundary, or (new vertex, far vertex, candidate 0 .. n - 1) twice, without
 // and with a missed face; ids, glue bits and slots raw in the same bit stream. A face is one
@@ -583,10 +591,8 @@ public:
             if (item.context >= 0) ++counts[item.context][item.value];
         std::vector<codec::PrefixEncoder> codes;
         codec::BitWriter out;
-        for (auto& c : counts) {
-            if (std::count_if(c.begin(), c.end(), [](std::uint64_t x) { return x > 0; }) < 2)
-                c[0] = std::max<std::uint64_t>(c[0], 1), c[1] = std::max<std::uint64_t>(c[1], 1);  // a code needs two symbols
-            codes.emplace_back(codec::code_lengths(c));
+        for (const auto& c : counts) {
+            codes.push_back(prefix_code(c));
             codes.back().write_lengths(out);
         }
         for (const Item& item : items_) {
@@ -1065,19 +1071,20 @@ std::array<std::array<int, 4>, 24> permutations() {
 void probe_corner_order(const Progressive& progressive, const std::vector<Tet>& traversed, int repeat) {
     const TetMesh& mesh = progressive.mesh;
     const auto perms = permutations();
-    std::unordered_map<std::uint64_t, TetId> tet_of;  // by its corners sorted
-    tet_of.reserve(mesh.tet_count());
-    auto key = [](Tet t) {
+    auto sorted = [](Tet t) {
         std::sort(t.begin(), t.end());
-        return face_key(t[0], t[1], t[2]) * 0x9E3779B97F4A7C15ull ^ std::uint64_t(t[3]);
+        return t;
     };
-    for (std::size_t t = 0; t < mesh.tet_count(); ++t) tet_of.emplace(key(mesh.tets[t]), static_cast<TetId>(t));
+    std::vector<std::pair<Tet, TetId>> by_corners(mesh.tet_count());  // the mesh's tets by their sorted corners
+    for (std::size_t t = 0; t < mesh.tet_count(); ++t) by_corners[t] = {sorted(mesh.tets[t]), static_cast<TetId>(t)};
+    std::sort(by_corners.begin(), by_corners.end());
     std::vector<std::uint64_t> counts[3] = {std::vector<std::uint64_t>(24), std::vector<std::uint64_t>(24), std::vector<std::uint64_t>(24)};
     std::vector<std::uint8_t> symbol(traversed.size()), context(traversed.size());
-    const std::vector<Tet>& given = traversed;  // the decoder's corners, in the traversal's order
     std::vector<Tet> wanted(traversed.size());
     for (std::size_t t = 0; t < traversed.size(); ++t) {
-        const Tet& tet = mesh.tets[tet_of.at(key(traversed[t]))];
+        const auto at = std::lower_bound(by_corners.begin(), by_corners.end(), std::make_pair(sorted(traversed[t]), TetId{-1}));
+        if (at == by_corners.end() || at->first != sorted(traversed[t])) throw std::runtime_error("corner order: a traversed tet is not the mesh's");
+        const Tet& tet = mesh.tets[at->second];
         wanted[t] = tet;
         const CornerContext c = corner_context(tet, progressive.input_vertex, mesh);
         int s = 0;
@@ -1100,10 +1107,8 @@ void probe_corner_order(const Progressive& progressive, const std::vector<Tet>& 
         for (int s = 0; s < 24; ++s) all[s] += counts[o][s], tally[o] += counts[o][s];
     codec::BitWriter out;
     std::vector<codec::PrefixEncoder> codes;
-    for (auto& c : counts) {
-        if (std::count_if(c.begin(), c.end(), [](std::uint64_t x) { return x > 0; }) < 2)
-            c[0] = std::max<std::uint64_t>(c[0], 1), c[1] = std::max<std::uint64_t>(c[1], 1);  // a code needs two symbols
-        codes.emplace_back(codec::code_lengths(c));
+    for (const auto& c : counts) {
+        codes.push_back(prefix_code(c));
         codes.back().write_lengths(out);
     }
     for (std::size_t t = 0; t < traversed.size(); ++t) codes[context[t]].put(out, symbol[t]);
@@ -1117,9 +1122,9 @@ void probe_corner_order(const Progressive& progressive, const std::vector<Tet>& 
         codec::PrefixDecoder decoders[3];
         for (auto& d : decoders)
             if (!d.read(in, 24)) throw std::runtime_error("corner order: bad code table");
-        back.assign(given.size(), Tet{});
-        for (std::size_t t = 0; t < given.size(); ++t) {
-            const CornerContext c = corner_context(given[t], progressive.input_vertex, mesh);
+        back.assign(traversed.size(), Tet{});
+        for (std::size_t t = 0; t < traversed.size(); ++t) {
+            const CornerContext c = corner_context(traversed[t], progressive.input_vertex, mesh);
             const int s = decoders[c.orientation].get(in);
             if (s < 0) throw std::runtime_error("corner order: bits that start no code");
             for (int i = 0; i < 4; ++i) back[t][i] = c.canonical[perms[s][i]];
