@@ -1068,6 +1068,34 @@ std::array<std::array<int, 4>, 24> permutations() {
     return all;
 }
 
+double entropy_bits(const std::vector<std::uint64_t>& counts) {
+    double total = 0, bits = 0;
+    for (auto x : counts) total += double(x);
+    for (auto x : counts)
+        if (x > 0) bits -= double(x) * std::log2(double(x) / total);
+    return bits;
+}
+
+// Symbols of 24 in one static prefix code per context (3 contexts): the code tables, then the
+// symbols in order.
+std::vector<std::uint8_t> code_by_context(const std::vector<std::uint64_t> (&counts)[3], const std::vector<std::uint8_t>& context,
+                                          const std::vector<std::uint8_t>& symbol) {
+    codec::BitWriter out;
+    std::vector<codec::PrefixEncoder> codes;
+    for (const auto& c : counts) {
+        codes.push_back(prefix_code(c));
+        codes.back().write_lengths(out);
+    }
+    for (std::size_t t = 0; t < symbol.size(); ++t) codes[context[t]].put(out, symbol[t]);
+    return out.finish();
+}
+
+// The input's corner order of the traversed tets, coded two ways. (1) Against the canonical
+// corners (above), given their orientation: the decoder sorts and takes a determinant per tet.
+// (2) Against the corners as the traversal gives them, given the traversal tet's orientation:
+// the border keeps one orientation per component (TwinBorder::attach), so the decoder knows it
+// from the component's first tet; the probe counts the changes along the traversal to show it,
+// and the decoder is handed the orientations.
 void probe_corner_order(const Progressive& progressive, const std::vector<Tet>& traversed, int repeat) {
     const TetMesh& mesh = progressive.mesh;
     const auto perms = permutations();
@@ -1075,66 +1103,84 @@ void probe_corner_order(const Progressive& progressive, const std::vector<Tet>& 
         std::sort(t.begin(), t.end());
         return t;
     };
+    auto symbol_of = [&](const Tet& tet, const std::array<VertexId, 4>& from) {  // tet = from[P_s]
+        int s = 0;
+        while (!std::equal(tet.begin(), tet.end(), perms[s].begin(), [&](VertexId x, int i) { return x == from[i]; })) ++s;
+        return static_cast<std::uint8_t>(s);
+    };
+    auto orientation = [&](const Tet& t) {
+        const double volume = signed_volume(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
+        return static_cast<std::uint8_t>(volume < 0 ? 0 : volume == 0 ? 1 : 2);
+    };
     std::vector<std::pair<Tet, TetId>> by_corners(mesh.tet_count());  // the mesh's tets by their sorted corners
     for (std::size_t t = 0; t < mesh.tet_count(); ++t) by_corners[t] = {sorted(mesh.tets[t]), static_cast<TetId>(t)};
     std::sort(by_corners.begin(), by_corners.end());
+    const std::size_t n = traversed.size();
     std::vector<std::uint64_t> counts[3] = {std::vector<std::uint64_t>(24), std::vector<std::uint64_t>(24), std::vector<std::uint64_t>(24)};
-    std::vector<std::uint8_t> symbol(traversed.size()), context(traversed.size());
-    std::vector<Tet> wanted(traversed.size());
-    for (std::size_t t = 0; t < traversed.size(); ++t) {
+    std::vector<std::uint64_t> counts_traversal[3] = {std::vector<std::uint64_t>(24), std::vector<std::uint64_t>(24), std::vector<std::uint64_t>(24)};
+    std::vector<std::uint8_t> symbol(n), context(n), symbol_traversal(n), context_traversal(n);
+    std::vector<Tet> wanted(n);
+    std::size_t changes = 0;  // of the traversal tet's orientation, from one traversed tet to the next
+    for (std::size_t t = 0; t < n; ++t) {
         const auto at = std::lower_bound(by_corners.begin(), by_corners.end(), std::make_pair(sorted(traversed[t]), TetId{-1}));
         if (at == by_corners.end() || at->first != sorted(traversed[t])) throw std::runtime_error("corner order: a traversed tet is not the mesh's");
         const Tet& tet = mesh.tets[at->second];
         wanted[t] = tet;
         const CornerContext c = corner_context(tet, progressive.input_vertex, mesh);
-        int s = 0;
-        while (!std::equal(tet.begin(), tet.end(), perms[s].begin(), [&](VertexId x, int i) { return x == c.canonical[i]; })) ++s;
-        symbol[t] = static_cast<std::uint8_t>(s);
+        symbol[t] = symbol_of(tet, c.canonical);
         context[t] = static_cast<std::uint8_t>(c.orientation);
-        ++counts[c.orientation][s];
+        ++counts[context[t]][symbol[t]];
+        symbol_traversal[t] = symbol_of(tet, traversed[t]);
+        context_traversal[t] = orientation(traversed[t]);
+        ++counts_traversal[context_traversal[t]][symbol_traversal[t]];
+        changes += t > 0 && context_traversal[t] != context_traversal[t - 1];
     }
-    auto entropy_bits = [](const std::vector<std::uint64_t>& c) {
-        double total = 0, bits = 0;
-        for (auto x : c) total += double(x);
-        for (auto x : c)
-            if (x > 0) bits -= double(x) * std::log2(double(x) / total);
-        return bits;
-    };
-    const double given_orientation = entropy_bits(counts[0]) + entropy_bits(counts[1]) + entropy_bits(counts[2]);
-    std::vector<std::uint64_t> all(24);
     std::size_t tally[3] = {0, 0, 0};
+    std::vector<std::uint64_t> all(24);
     for (int o = 0; o < 3; ++o)
         for (int s = 0; s < 24; ++s) all[s] += counts[o][s], tally[o] += counts[o][s];
-    codec::BitWriter out;
-    std::vector<codec::PrefixEncoder> codes;
-    for (const auto& c : counts) {
-        codes.push_back(prefix_code(c));
-        codes.back().write_lengths(out);
-    }
-    for (std::size_t t = 0; t < traversed.size(); ++t) codes[context[t]].put(out, symbol[t]);
-    const std::vector<std::uint8_t> bytes = out.finish();
+    const double given_orientation = entropy_bits(counts[0]) + entropy_bits(counts[1]) + entropy_bits(counts[2]);
+    const double given_traversal =
+        entropy_bits(counts_traversal[0]) + entropy_bits(counts_traversal[1]) + entropy_bits(counts_traversal[2]);
+    const std::vector<std::uint8_t> bytes = code_by_context(counts, context, symbol);
+    const std::vector<std::uint8_t> bytes_traversal = code_by_context(counts_traversal, context_traversal, symbol_traversal);
 
-    std::vector<double> times;
-    std::vector<Tet> back;
-    for (int r = 0; r < repeat; ++r) {
-        const Stopwatch watch;
-        codec::BitReader in(bytes.data(), bytes.size());
-        codec::PrefixDecoder decoders[3];
-        for (auto& d : decoders)
-            if (!d.read(in, 24)) throw std::runtime_error("corner order: bad code table");
-        back.assign(traversed.size(), Tet{});
-        for (std::size_t t = 0; t < traversed.size(); ++t) {
-            const CornerContext c = corner_context(traversed[t], progressive.input_vertex, mesh);
-            const int s = decoders[c.orientation].get(in);
-            if (s < 0) throw std::runtime_error("corner order: bits that start no code");
-            for (int i = 0; i < 4; ++i) back[t][i] = c.canonical[perms[s][i]];
+    // Decodes `coded`: each tet's symbol through the code of its context, applied to its corners
+    // as `start` gives them.
+    auto timed_decode = [&](const std::vector<std::uint8_t>& coded, auto start) {
+        std::vector<double> times;
+        std::vector<Tet> back;
+        for (int r = 0; r < repeat; ++r) {
+            const Stopwatch watch;
+            codec::BitReader in(coded.data(), coded.size());
+            codec::PrefixDecoder decoders[3];
+            for (auto& d : decoders)
+                if (!d.read(in, 24)) throw std::runtime_error("corner order: bad code table");
+            back.assign(n, Tet{});
+            for (std::size_t t = 0; t < n; ++t) {
+                const auto [corners, o] = start(t);
+                const int s = decoders[o].get(in);
+                if (s < 0) throw std::runtime_error("corner order: bits that start no code");
+                for (int i = 0; i < 4; ++i) back[t][i] = corners[perms[s][i]];
+            }
+            times.push_back(watch.ms());
         }
-        times.push_back(watch.ms());
-    }
-    std::printf("corner order: entropy %.0f bytes alone, %.0f given the orientation (%.2f bits a tet; %zu, %zu, %zu tets negative, flat, positive); "
+        return std::make_pair(median(times), back == wanted);
+    };
+    const auto [canonical_ms, canonical_same] = timed_decode(bytes, [&](std::size_t t) {
+        const CornerContext c = corner_context(traversed[t], progressive.input_vertex, mesh);
+        return std::make_pair(c.canonical, c.orientation);
+    });
+    const auto [traversal_ms, traversal_same] =
+        timed_decode(bytes_traversal, [&](std::size_t t) { return std::make_pair(traversed[t], int(context_traversal[t])); });
+    std::printf("corner order against the canonical corners: entropy %.0f bytes alone, %.0f given the orientation (%.2f bits a tet; %zu, %zu, %zu tets negative, flat, positive); "
                 "in prefix codes %zu bytes, decoded with the orientations in %.1f ms (median of %d), %s\n",
-                entropy_bits(all) / 8, given_orientation / 8, given_orientation / double(mesh.tet_count()), tally[0], tally[1], tally[2], bytes.size(),
-                median(times), repeat, back == wanted ? "the same corners" : "DIFFERENT CORNERS");
+                entropy_bits(all) / 8, given_orientation / 8, given_orientation / double(n), tally[0], tally[1], tally[2], bytes.size(), canonical_ms,
+                repeat, canonical_same ? "the same corners" : "DIFFERENT CORNERS");
+    std::printf("corner order against the traversal's corners: entropy %.0f bytes given the traversal tet's orientation (%.2f bits a tet; "
+                "%zu changes of orientation along the traversal); in prefix codes %zu bytes, decoded in %.1f ms (median of %d), %s\n",
+                given_traversal / 8, given_traversal / double(n), changes, bytes_traversal.size(), traversal_ms, repeat,
+                traversal_same ? "the same corners" : "DIFFERENT CORNERS");
 }
 
 void probe_permutation(const Progressive& progressive, int repeat) {
