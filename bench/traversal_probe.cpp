@@ -1051,10 +1051,14 @@ struct CornerContext {
     std::array<VertexId, 4> canonical;
     int orientation;  // 0, 1, 2: negative, flat, positive
 };
+// 0, 1, 2: the tet's corners, in their order, are negatively oriented, flat, positive.
+int orientation_class(const TetMesh& mesh, const std::array<VertexId, 4>& t) {
+    const double volume = signed_volume(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
+    return volume < 0 ? 0 : volume == 0 ? 1 : 2;
+}
 CornerContext corner_context(std::array<VertexId, 4> corners, const std::vector<VertexId>& input_vertex, const TetMesh& mesh) {
     std::sort(corners.begin(), corners.end(), [&](VertexId a, VertexId b) { return input_vertex[a] < input_vertex[b]; });
-    const double volume = signed_volume(mesh.points[corners[0]], mesh.points[corners[1]], mesh.points[corners[2]], mesh.points[corners[3]]);
-    return {corners, volume < 0 ? 0 : volume == 0 ? 1 : 2};
+    return {corners, orientation_class(mesh, corners)};
 }
 
 // P_0 .. P_23, the permutations of (0, 1, 2, 3) in lexicographic order.
@@ -1108,10 +1112,6 @@ void probe_corner_order(const Progressive& progressive, const std::vector<Tet>& 
         while (!std::equal(tet.begin(), tet.end(), perms[s].begin(), [&](VertexId x, int i) { return x == from[i]; })) ++s;
         return static_cast<std::uint8_t>(s);
     };
-    auto orientation = [&](const Tet& t) {
-        const double volume = signed_volume(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]);
-        return static_cast<std::uint8_t>(volume < 0 ? 0 : volume == 0 ? 1 : 2);
-    };
     std::vector<std::pair<Tet, TetId>> by_corners(mesh.tet_count());  // the mesh's tets by their sorted corners
     for (std::size_t t = 0; t < mesh.tet_count(); ++t) by_corners[t] = {sorted(mesh.tets[t]), static_cast<TetId>(t)};
     std::sort(by_corners.begin(), by_corners.end());
@@ -1131,7 +1131,7 @@ void probe_corner_order(const Progressive& progressive, const std::vector<Tet>& 
         context[t] = static_cast<std::uint8_t>(c.orientation);
         ++counts[context[t]][symbol[t]];
         symbol_traversal[t] = symbol_of(tet, traversed[t]);
-        context_traversal[t] = orientation(traversed[t]);
+        context_traversal[t] = static_cast<std::uint8_t>(orientation_class(mesh, traversed[t]));
         ++counts_traversal[context_traversal[t]][symbol_traversal[t]];
         changes += t > 0 && context_traversal[t] != context_traversal[t - 1];
     }
