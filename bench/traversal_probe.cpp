@@ -45,6 +45,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -165,26 +166,21 @@ struct ListBorder {
         auto note = [&](int e, VertexId w) {
             if (count[e] < kMaxCandidates) edge[e][count[e]++] = w;
         };
-        {
-            const auto [list, n] = around(v0);
+        // The open faces through x other than f: for each (y, e) wanted, the third vertex of
+        // those that also hold y goes to edge e.
+        auto scan = [&](VertexId x, std::initializer_list<std::pair<VertexId, int>> wanted) {
+            const auto [list, n] = around(x);
             for (int i = 0; i < n; ++i) {
                 const Slot& s = list[i];
                 if (s.face == f) continue;
-                if (s.p == v1) note(0, s.q);
-                else if (s.q == v1) note(0, s.p);
-                if (s.p == v2) note(2, s.q);
-                else if (s.q == v2) note(2, s.p);
+                for (const auto& [y, e] : wanted) {
+                    if (s.p == y) note(e, s.q);
+                    else if (s.q == y) note(e, s.p);
+                }
             }
-        }
-        {
-            const auto [list, n] = around(v1);
-            for (int i = 0; i < n; ++i) {
-                const Slot& s = list[i];
-                if (s.face == f) continue;
-                if (s.p == v2) note(1, s.q);
-                else if (s.q == v2) note(1, s.p);
-            }
-        }
+        };
+        scan(v0, {{v1, 0}, {v2, 2}});
+        scan(v1, {{v2, 1}});
         int n = 0;
         const VertexId opposite[3] = {v2, v0, v1};
         for (int e = 0; e < 3; ++e)
