@@ -1,0 +1,531 @@
+// ptet_prefix_probe: what a code of the finest level's tets in the archive's order would cost if
+// its decoder kept, instead of the mesh's incidence, a short list of neighbours per vertex; in
+// bytes, and in decoding time.
+//
+// bench/RESULTS.md ("A prefix code without the incidence") gives its figures. Every level is a
+// prefix of the archive's tets (progressive/progressive.h), so such a code gives any level by
+// decoding its first T_k tets, with no replay and no traversal. ptet's checkpoint code (spec/
+// FORMAT.md 4.10) is one, at 25 to 38 bits a tet: a re-created tet's corners that were the split's
+// u_j and v_j are walks down the split forest, but its other two (the ring around the split's
+// edge) are, as a rule, vertex ids. Here:
+//   - a split's re-created tets come in fan order around the new edge (u, v), corners as
+//     (u, v, a, b) with the tet positively oriented, so each tet's a is the one before's b (the
+//     input's tet and corner order are then coded apart, as permutations: bench/traversal_probe);
+//   - the ring's first vertex is an index in u's neighbour list (else u's parent's, else an id);
+//     each next one an index among the previous ring vertex's neighbours that are off the ring
+//     and on the positive side of (u, v, previous), else coded as the first;
+//   - each corner's finest form is that of the fan's previous tet (a flag), or a walk down the
+//     split forest from its form at the split (a depth, then child indices among the children
+//     made after the split, so that a reader of a coarser level needs no later splits);
+//   - neighbour lists hold, most recent first, the vertices each vertex shared a tet with in the
+//     forms the tets had when they were made (no moved tet is ever seen: there is no incidence).
+// This is a probe, not an archive format: no values, no damage checks, one thread.
+//
+// usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side]
+//   codes the finest level; prints its bytes and the median time of R runs (default 5) to decode
+//   it, and to decode the first tets of the levels with at least TETS tets.
+//   --cache C keeps C neighbours a vertex (default and at most 32); --any-side leaves the side
+//   test out of the ring's candidates (no point is read).
+#include "bench/measure.h"
+#include "codec/range_coder.h"
+#include "format/archive.h"
+#include "mesh/geometry.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace ptet;
+using bench::median;
+using bench::Stopwatch;
+
+constexpr int kMaxList = 32;
+constexpr int kBuckets = 6;
+enum Role { role_u = 0, role_v = 1, role_ring = 2 };
+
+// Per vertex, up to `capacity` vertices it shared a tet with, most recent first.
+class NeighbourLists {
+public:
+    NeighbourLists(std::size_t vertices, int capacity)
+        : capacity_(capacity), size_(vertices, 0), items_(vertices * kMaxList) {}
+    const VertexId* begin(VertexId a) const { return &items_[std::size_t(a) * kMaxList]; }
+    int size(VertexId a) const { return size_[a]; }
+    // b to the front of a's list.
+    void meet(VertexId a, VertexId b) {
+        VertexId* list = &items_[std::size_t(a) * kMaxList];
+        int at = 0;
+        const int n = size_[a];
+        while (at < n && list[at] != b) ++at;
+        if (at == n) {
+            if (n < capacity_) ++size_[a];
+            else at = n - 1;
+        }
+        std::memmove(list + 1, list, sizeof(VertexId) * std::size_t(at));
+        list[0] = b;
+    }
+    void meet_all(const Tet& c) {
+        for (int i = 0; i < 4; ++i)
+            for (int k = 0; k < 4; ++k)
+                if (i != k) meet(c[i], c[k]);
+    }
+    // A split's fan, once decoded: the edges it made or showed, each once (u v, u and v with every
+    // ring vertex, the ring's own edges), in both directions.
+    void meet_fan(VertexId u, VertexId v, const std::vector<VertexId>& ring, bool closed) {
+        meet(u, v);
+        meet(v, u);
+        for (std::size_t i = 0; i < ring.size(); ++i) {
+            const VertexId a = ring[i];
+            meet(u, a), meet(a, u), meet(v, a), meet(a, v);
+            if (i + 1 < ring.size() || (closed && ring.size() > 2)) {
+                const VertexId b = ring[(i + 1) % ring.size()];
+                meet(a, b), meet(b, a);
+            }
+        }
+    }
+    // The position of b in a's list, or -1.
+    int find(VertexId a, VertexId b) const {
+        const VertexId* list = begin(a);
+        for (int i = 0; i < size_[a]; ++i)
+            if (list[i] == b) return i;
+        return -1;
+    }
+
+private:
+    int capacity_;
+    std::vector<std::uint8_t> size_;
+    std::vector<VertexId> items_;
+};
+
+// What both sides share: the split forest (children in increasing id) and the points.
+struct Forest {
+    VertexId base = 0, vertices = 0;
+    const std::vector<VertexId>* split_parent = nullptr;
+    std::vector<std::uint32_t> child_begin;
+    std::vector<VertexId> children;
+    const std::vector<Vec3>* points = nullptr;
+    bool use_side = true;  // candidates on the positive side of (u, v, previous) only
+
+    VertexId parent(VertexId x) const { return x < base ? -1 : (*split_parent)[std::size_t(x - base)]; }
+    // x's children made at or after vertex `above`.
+    const VertexId* first_child(VertexId x, VertexId above) const {
+        return std::lower_bound(children.data() + child_begin[x], children.data() + child_begin[x + 1], above);
+    }
+    const VertexId* end_child(VertexId x) const { return children.data() + child_begin[x + 1]; }
+    bool positive(VertexId a, VertexId b, VertexId c, VertexId d) const {
+        const auto& p = *points;
+        return signed_volume(p[a], p[b], p[c], p[d]) > 0;
+    }
+    int bucket(VertexId level_vertices) const {
+        return std::min(kBuckets - 1, int(2 * std::log2(double(vertices) / double(level_vertices))));
+    }
+};
+
+struct Models {
+    std::uint16_t closed = codec::kProbInit;
+    codec::BitTreeModel<2> fresh_kind[2];  // first ring vertex; an escaped next one
+    codec::BitTreeModel<5> list_index, parent_index;
+    std::uint16_t escape = codec::kProbInit;
+    codec::BitTreeModel<5> next_index;
+    std::uint16_t same[3 * kBuckets];
+    codec::BitTreeModel<3> depth[3 * kBuckets];
+    codec::BitTreeModel<3> step[3];
+    codec::UIntModel long_value;
+    Models() { std::fill(std::begin(same), std::end(same), codec::kProbInit); }
+};
+
+// The ring's next vertex candidates: prev's neighbours, in its list's order, but u, v, the ring
+// so far, and those on the non-positive side of (u, v, prev). visit(y, index) returns true to stop.
+template <class Visit>
+void scan_candidates(const Forest& forest, const NeighbourLists& lists, VertexId u, VertexId v, VertexId prev,
+                     const std::vector<VertexId>& ring, Visit&& visit) {
+    const VertexId* list = lists.begin(prev);
+    int index = 0;
+    for (int i = 0; i < lists.size(prev); ++i) {
+        const VertexId y = list[i];
+        if (y == u || y == v || std::find(ring.begin(), ring.end(), y) != ring.end()) continue;
+        if (forest.use_side && !forest.positive(u, v, prev, y)) continue;
+        if (visit(y, index++)) return;
+    }
+}
+
+// The finest form of corner i of fan tet s (of `count`, from `fan`) as the fan's previous tet had it
+// (u, v, and a as that tet's b; a closed ring's last b as its first a), or null.
+const VertexId* shared_before(const Tet* fan, std::size_t count, std::size_t s, int i, bool closed) {
+    if (s > 0 && i < 3) return &fan[s - 1][i == 2 ? 3 : i];
+    if (closed && i == 3 && s + 1 == count && s > 0) return &fan[0][2];
+    return nullptr;
+}
+
+struct Bytes {
+    std::vector<std::uint8_t> data;
+    std::uint64_t splits_in_fans = 0, closed = 0, fresh_ids = 0, escapes = 0, walks = 0, same = 0;
+};
+
+class Encoder {
+public:
+    Encoder(const Forest& forest, int capacity, int id_bits)
+        : forest_(forest), lists_(std::size_t(forest.vertices), capacity), id_bits_(id_bits) {}
+
+    void walk(VertexId x, VertexId d, VertexId limit, int role, int bucket) {
+        path_.clear();
+        for (VertexId y = d; y != x; y = forest_.parent(y)) path_.push_back(y);
+        const auto depth = static_cast<std::uint32_t>(path_.size());
+        models_.depth[role * kBuckets + bucket].encode(rc_, std::min(depth, 7u));
+        if (depth >= 7) models_.long_value.encode(rc_, depth - 7);
+        VertexId at = x, above = limit;
+        for (std::size_t s = path_.size(); s-- > 0;) {
+            const VertexId* first = forest_.first_child(at, above);
+            const auto index = static_cast<std::uint32_t>(std::find(first, forest_.end_child(at), path_[s]) - first);
+            models_.step[std::min<std::size_t>(path_.size() - 1 - s, 2)].encode(rc_, std::min(index, 7u));
+            if (index >= 7) models_.long_value.encode(rc_, index - 7);
+            at = path_[s];
+            above = at + 1;
+        }
+        ++out_.walks;
+    }
+    void base_tet(const Tet& corners, const Tet& finest, int bucket) {
+        for (int i = 0; i < 4; ++i) walk(corners[i], finest[i], forest_.base, role_u, bucket);
+        lists_.meet_all(corners);
+    }
+    void fresh(VertexId a, VertexId u, int context) {
+        int at = lists_.find(u, a);
+        if (at >= 0) {
+            models_.fresh_kind[context].encode(rc_, 0);
+            models_.list_index.encode(rc_, std::uint32_t(at));
+            return;
+        }
+        const VertexId pu = forest_.parent(u);
+        if (pu >= 0 && (at = lists_.find(pu, a)) >= 0) {
+            models_.fresh_kind[context].encode(rc_, 1);
+            models_.parent_index.encode(rc_, std::uint32_t(at));
+            return;
+        }
+        models_.fresh_kind[context].encode(rc_, 2);
+        rc_.direct(std::uint32_t(a), id_bits_);
+        ++out_.fresh_ids;
+    }
+    // One split's fan: tets (u, v, a, b), each a the one before's b; finest forms alongside.
+    void fan(VertexId u, VertexId v, bool closed, const std::vector<Tet>& creation, const std::vector<Tet>& finest,
+             int bucket) {
+        const VertexId limit = v + 1;
+        rc_.bit(models_.closed, closed);
+        ++out_.splits_in_fans;
+        out_.closed += closed;
+        ring_.assign(1, creation[0][2]);
+        fresh(ring_[0], u, 0);
+        for (std::size_t s = 0; s < creation.size(); ++s) {
+            const VertexId prev = creation[s][2], next = creation[s][3];
+            if (!(closed && s + 1 == creation.size())) {
+                int found = -1;
+                scan_candidates(forest_, lists_, u, v, prev, ring_, [&](VertexId y, int index) {
+                    if (y != next) return false;
+                    found = index;
+                    return true;
+                });
+                rc_.bit(models_.escape, found < 0);
+                if (found >= 0) {
+                    models_.next_index.encode(rc_, std::uint32_t(found));
+                } else {
+                    fresh(next, u, 1);
+                    ++out_.escapes;
+                }
+                ring_.push_back(next);
+            }
+            for (int i = 0; i < 4; ++i) {
+                const VertexId* before = shared_before(finest.data(), finest.size(), s, i, closed);
+                const int role = std::min(i, 2);
+                if (before) {
+                    const bool equal = *before == finest[s][i];
+                    rc_.bit(models_.same[role * kBuckets + bucket], equal);
+                    out_.same += equal;
+                    if (equal) continue;
+                }
+                walk(creation[s][i], finest[s][i], limit, role, bucket);
+            }
+        }
+        lists_.meet_fan(u, v, ring_, closed);
+    }
+    int list_position(VertexId a, VertexId b) const { return lists_.find(a, b); }
+    Bytes finish() {
+        out_.data = rc_.finish();
+        return out_;
+    }
+
+private:
+    const Forest& forest_;
+    NeighbourLists lists_;
+    int id_bits_;
+    codec::RangeEncoder rc_;
+    Models models_;
+    Bytes out_;
+    std::vector<VertexId> path_, ring_;
+};
+
+// The decoder: the finest tets in the probe's order, from the bytes, the forest, the created
+// counts and the base tets.
+// With `level` below the finest, only the splits up to it: the level's tets in their finest
+// forms (a reader of that level would stop each walk at its last vertex below B + level).
+std::vector<Tet> decode(const Forest& forest, const Progressive& p, const std::vector<Tet>& base_tets,
+                        const std::vector<std::uint8_t>& bytes, int capacity, int id_bits, std::size_t level) {
+    NeighbourLists lists(std::size_t(forest.base) + level, capacity);  // the level's vertices
+    codec::RangeDecoder rc(bytes.data(), bytes.size());
+    Models models;
+    std::vector<Tet> out;
+    out.reserve(p.mesh.tets.size());
+    auto walk = [&](VertexId x, VertexId limit, int role, int bucket) {
+        std::uint32_t depth = models.depth[role * kBuckets + bucket].decode(rc);
+        if (depth == 7) {
+            std::uint64_t more = 0;
+            models.long_value.decode(rc, more);
+            depth += std::uint32_t(more);
+        }
+        VertexId above = limit;
+        for (std::uint32_t s = 0; s < depth; ++s) {
+            std::uint32_t index = models.step[std::min(s, 2u)].decode(rc);
+            if (index == 7) {
+                std::uint64_t more = 0;
+                models.long_value.decode(rc, more);
+                index += std::uint32_t(more);
+            }
+            const VertexId* first = forest.first_child(x, above);
+            if (index >= std::uint32_t(forest.end_child(x) - first)) throw std::runtime_error("walk past the forest");
+            x = first[index];
+            above = x + 1;
+        }
+        return x;
+    };
+    auto fresh = [&](VertexId u, int context) -> VertexId {
+        const std::uint32_t kind = models.fresh_kind[context].decode(rc);
+        if (kind == 0) return lists.begin(u)[models.list_index.decode(rc)];
+        if (kind == 1) return lists.begin(forest.parent(u))[models.parent_index.decode(rc)];
+        return VertexId(rc.direct(id_bits));
+    };
+    const int base_bucket = forest.bucket(forest.base);
+    for (const Tet& corners : base_tets) {
+        Tet finest;
+        for (int i = 0; i < 4; ++i) finest[i] = walk(corners[i], forest.base, role_u, base_bucket);
+        out.push_back(finest);
+        lists.meet_all(corners);
+    }
+    std::vector<VertexId> ring;
+    std::vector<Tet> creation;
+    for (std::size_t j = 0; j < level; ++j) {
+        const std::size_t count = std::size_t(p.level_tets[j + 1] - p.level_tets[j]);
+        if (count == 0) continue;
+        const VertexId u = p.split_parent[j], v = forest.base + VertexId(j), limit = v + 1;
+        const int bucket = forest.bucket(limit);
+        const bool closed = rc.bit(models.closed);
+        ring.assign(1, fresh(u, 0));
+        const std::size_t first_out = out.size();
+        for (std::size_t s = 0; s < count; ++s) {
+            const VertexId prev = ring.back();
+            VertexId next;
+            if (closed && s + 1 == count) {
+                next = ring[0];
+            } else {
+                if (!rc.bit(models.escape)) {
+                    const std::uint32_t want = models.next_index.decode(rc);
+                    next = -1;
+                    scan_candidates(forest, lists, u, v, prev, ring, [&](VertexId y, int index) {
+                        if (std::uint32_t(index) != want) return false;
+                        next = y;
+                        return true;
+                    });
+                    if (next < 0) throw std::runtime_error("a candidate index past the candidates");
+                } else {
+                    next = fresh(u, 1);
+                }
+                ring.push_back(next);
+            }
+            const Tet c = {u, v, prev, next};
+            Tet finest;
+            for (int i = 0; i < 4; ++i) {
+                const VertexId* before = shared_before(out.data() + first_out, count, s, i, closed);
+                const int role = std::min(i, 2);
+                if (before && rc.bit(models.same[role * kBuckets + bucket])) {
+                    finest[i] = *before;
+                    continue;
+                }
+                finest[i] = walk(c[i], limit, role, bucket);
+            }
+            out.push_back(finest);
+        }
+        lists.meet_fan(u, v, ring, closed);
+    }
+    if (!rc.consistent(level == p.splits())) throw std::runtime_error("the stream overran or was left over");
+    return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 2) {
+        std::fprintf(stderr, "usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side]\n");
+        return 2;
+    }
+    int capacity = 32, repeat = 5;
+    bool any_side = false;
+    std::vector<long> level_tets;
+    for (int i = 2; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--cache" && i + 1 < argc) capacity = std::clamp(std::atoi(argv[++i]), 1, kMaxList);
+        else if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+        else if (arg == "--any-side") any_side = true;
+        else if (arg[0] != '-') level_tets.push_back(std::atol(arg.c_str()));
+    }
+    try {
+        const Archive archive = open_archive(argv[1]);
+        const Progressive p = archive.read_progressive();
+        const VertexId B = p.base_vertices;
+        const auto N = static_cast<VertexId>(p.mesh.vertex_count());
+        const auto& tets = p.mesh.tets;
+        const std::size_t T = tets.size(), T0 = std::size_t(p.level_tets[0]);
+
+        Forest forest;
+        forest.base = B;
+        forest.vertices = N;
+        forest.split_parent = &p.split_parent;
+        forest.points = &p.mesh.points;
+        forest.use_side = !any_side;
+        forest.child_begin.assign(std::size_t(N) + 1, 0);
+        for (VertexId x = B; x < N; ++x) ++forest.child_begin[std::size_t(forest.parent(x)) + 1];
+        for (VertexId x = 0; x < N; ++x) forest.child_begin[std::size_t(x) + 1] += forest.child_begin[std::size_t(x)];
+        forest.children.resize(std::size_t(N - B));
+        {
+            std::vector<std::uint32_t> fill(forest.child_begin.begin(), forest.child_begin.end() - 1);
+            for (VertexId x = B; x < N; ++x) forest.children[fill[std::size_t(forest.parent(x))]++] = x;
+        }
+        auto rep = [&](VertexId x, VertexId limit) {
+            while (x >= limit) x = forest.parent(x);
+            return x;
+        };
+        const int id_bits = codec::bits_for(std::uint64_t(N));
+
+        // Encode: the base tets as they are (their level-0 corners are the base's), then every
+        // split's fan. `expected` is the finest level in the probe's order.
+        Encoder encoder(forest, capacity, id_bits);
+        std::vector<Tet> expected, base_tets;
+        expected.reserve(T);
+        for (std::size_t t = 0; t < T0; ++t) {
+            Tet c;
+            for (int i = 0; i < 4; ++i) c[i] = rep(tets[t][i], B);
+            base_tets.push_back(c);
+            encoder.base_tet(c, tets[t], forest.bucket(B));
+            expected.push_back(tets[t]);
+        }
+        std::vector<Tet> creation, finest, fan_creation, fan_finest;
+        std::uint64_t irregular = 0;
+        for (std::size_t j = 0; j < p.splits(); ++j) {
+            const VertexId u = p.split_parent[j], v = B + VertexId(j), limit = v + 1;
+            creation.clear();
+            finest.clear();
+            for (std::size_t t = std::size_t(p.level_tets[j]); t < std::size_t(p.level_tets[j + 1]); ++t) {
+                Tet c, f;
+                int slot_of[4];
+                VertexId others[2];
+                int n = 0;
+                for (int i = 0; i < 4; ++i) {
+                    const VertexId r = rep(tets[t][i], limit);
+                    c[i] = r;
+                    if (r != u && r != v) others[n++ & 1] = r;
+                }
+                if (n != 2) throw std::runtime_error("a re-created tet without its split's edge");
+                if (!forest.positive(u, v, others[0], others[1])) std::swap(others[0], others[1]);
+                const Tet canonical = {u, v, others[0], others[1]};
+                for (int i = 0; i < 4; ++i) slot_of[i] = int(std::find(canonical.begin(), canonical.end(), c[i]) - canonical.begin());
+                for (int i = 0; i < 4; ++i) f[slot_of[i]] = tets[t][i];
+                creation.push_back(canonical);
+                finest.push_back(f);
+            }
+            if (creation.empty()) continue;
+            // Chain the fan: start where no tet's b is its a (an open fan's end), else anywhere.
+            std::size_t start = 0;
+            for (std::size_t s = 0; s < creation.size(); ++s) {
+                bool has_before = false;
+                for (const Tet& g : creation) has_before |= g[3] == creation[s][2];
+                if (!has_before) {
+                    start = s;
+                    break;
+                }
+            }
+            fan_creation.clear();
+            fan_finest.clear();
+            std::vector<bool> used(creation.size(), false);
+            for (std::size_t at = start; at < creation.size();) {
+                used[at] = true;
+                fan_creation.push_back(creation[at]);
+                fan_finest.push_back(finest[at]);
+                std::size_t next = creation.size();
+                for (std::size_t s = 0; s < creation.size(); ++s)
+                    if (!used[s] && creation[s][2] == creation[at][3]) next = s;
+                at = next;
+            }
+            if (fan_creation.size() != creation.size()) {
+                ++irregular;
+                continue;
+            }
+            const bool closed = fan_creation.back()[3] == fan_creation.front()[2];
+            if (closed) {  // a closed ring starts where u's list holds it first
+                std::size_t best = 0;
+                int best_at = kMaxList;
+                for (std::size_t s = 0; s < fan_creation.size(); ++s) {
+                    const int at = encoder.list_position(u, fan_creation[s][2]);
+                    if (at >= 0 && at < best_at) best_at = at, best = s;
+                }
+                std::rotate(fan_creation.begin(), fan_creation.begin() + std::ptrdiff_t(best), fan_creation.end());
+                std::rotate(fan_finest.begin(), fan_finest.begin() + std::ptrdiff_t(best), fan_finest.end());
+            }
+            encoder.fan(u, v, closed, fan_creation, fan_finest, forest.bucket(limit));
+            expected.insert(expected.end(), fan_finest.begin(), fan_finest.end());
+        }
+        if (irregular) {
+            std::printf("%llu splits whose re-created tets are no fan: not coded, nothing timed\n",
+                        (unsigned long long)irregular);
+            return 1;
+        }
+        const Bytes bytes = encoder.finish();
+
+        std::printf("%s: %zu tets, %d vertices (%d in the base), %llu splits, neighbour lists of %d%s\n", argv[1], T,
+                    N, B, (unsigned long long)p.splits(), capacity, any_side ? ", candidates on any side" : "");
+        std::printf("  fans: %llu closed, %llu open; ring vertices as ids %llu, escaped %llu; walks %llu, corners "
+                    "as the previous tet's %llu\n",
+                    (unsigned long long)bytes.closed, (unsigned long long)(bytes.splits_in_fans - bytes.closed),
+                    (unsigned long long)bytes.fresh_ids, (unsigned long long)bytes.escapes,
+                    (unsigned long long)bytes.walks, (unsigned long long)bytes.same);
+        std::printf("  finest level: %zu B, %.2f bits a tet\n", bytes.data.size(),
+                    8.0 * double(bytes.data.size()) / double(T));
+        // The finest level, then each asked-for level as a prefix of the same bytes.
+        std::vector<std::size_t> levels = {p.splits()};
+        for (long n : level_tets) levels.push_back(archive.level_with_tets(n));
+        std::size_t wrong_total = 0;
+        for (std::size_t level : levels) {
+            std::vector<double> times;
+            std::size_t wrong = 0, decoded_tets = 0;
+            for (int r = 0; r < repeat; ++r) {
+                const Stopwatch watch;
+                const std::vector<Tet> decoded = decode(forest, p, base_tets, bytes.data, capacity, id_bits, level);
+                times.push_back(watch.ms());
+                decoded_tets = decoded.size();
+                wrong = decoded.size() == std::size_t(p.level_tets[level]) ? 0 : T;
+                for (std::size_t t = 0; t < std::min(decoded.size(), expected.size()); ++t)
+                    wrong += decoded[t] != expected[t];
+            }
+            std::printf("  level %zu (%zu tets): decoded in %.1f ms (median of %d, one thread), %.0f ns a tet, %zu tets wrong\n",
+                        level, decoded_tets, median(times), repeat, 1e6 * median(times) / double(decoded_tets), wrong);
+            wrong_total += wrong;
+        }
+        const std::size_t wrong = wrong_total;
+        return wrong ? 1 : 0;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ptet_prefix_probe: %s\n", e.what());
+        return 1;
+    }
+}
