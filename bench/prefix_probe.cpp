@@ -19,9 +19,11 @@
 //     made after the split, so that a reader of a coarser level needs no later splits);
 //   - neighbour lists hold, most recent first, the vertices each vertex shared a tet with in the
 //     forms the tets had when they were made (no moved tet is ever seen: there is no incidence).
-// This is a probe, not an archive format: no values, no damage checks, one thread.
+// With --parts P the splits are coded in P slabs apart (Parts), so that a decoder's working set
+// stays small, and decoded on --threads K threads. This is a probe, not an archive format: no
+// values, no damage checks.
 //
-// usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side]
+// usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] [--threads K]
 //   codes the finest level; prints its bytes and the median time of R runs (default 5) to decode
 //   it, and to decode the first tets of the levels with at least TETS tets.
 //   --cache C keeps C neighbours a vertex (default and at most 32); --any-side leaves the side
@@ -37,8 +39,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -55,9 +59,10 @@ enum Role { role_u = 0, role_v = 1, role_ring = 2 };
 class NeighbourLists {
 public:
     NeighbourLists(std::size_t vertices, int capacity)
-        : capacity_(capacity), size_(vertices, 0), items_(vertices * kMaxList) {}
+        : capacity_(capacity), size_(vertices, 0), items_(new VertexId[vertices * kMaxList]) {}  // only sizes zeroed
     const VertexId* begin(VertexId a) const { return &items_[std::size_t(a) * kMaxList]; }
     int size(VertexId a) const { return size_[a]; }
+    void clear() { std::fill(size_.begin(), size_.end(), std::uint8_t(0)); }
     // b to the front of a's list.
     void meet(VertexId a, VertexId b) {
         VertexId* list = &items_[std::size_t(a) * kMaxList];
@@ -101,7 +106,7 @@ public:
 private:
     int capacity_;
     std::vector<std::uint8_t> size_;
-    std::vector<VertexId> items_;
+    std::unique_ptr<VertexId[]> items_;
 };
 
 // What both sides share: the split forest (children in increasing id) and the points.
@@ -119,13 +124,35 @@ struct Forest {
         return std::lower_bound(children.data() + child_begin[x], children.data() + child_begin[x + 1], above);
     }
     const VertexId* end_child(VertexId x) const { return children.data() + child_begin[x + 1]; }
+    // The sign of det[b - a, c - a, d - a] in floating point (both sides compute it alike).
     bool positive(VertexId a, VertexId b, VertexId c, VertexId d) const {
         const auto& p = *points;
-        return signed_volume(p[a], p[b], p[c], p[d]) > 0;
+        const Vec3 e = p[b] - p[a], f = p[c] - p[a], g = p[d] - p[a];
+        return dot(cross(e, f), g) > 0;  // signed_volume's sign, inlined
     }
     int bucket(VertexId level_vertices) const {
         return std::min(kBuckets - 1, int(2 * std::log2(double(vertices) / double(level_vertices))));
     }
+};
+
+// Slabs of about as many vertices along the bounding box's longest side. A split belongs to the
+// slab holding its u at its level, a base tet to the slab holding its first corner; each slab's
+// tets are coded in a stream of their own (a reader would take the P - 1 bounds from the
+// archive), so a decoder's lists and points of one slab stay in cache, and slabs decode on
+// threads of their own.
+struct Parts {
+    int count = 1, axis = 0;
+    std::vector<double> bounds;  // count - 1 upper bounds along `axis`
+    Parts(const std::vector<Vec3>& points, int parts) : count(parts) {
+        const Box box = bounding_box(points);
+        for (int a = 1; a < 3; ++a)
+            if (box.hi[a] - box.lo[a] > box.hi[axis] - box.lo[axis]) axis = a;
+        std::vector<double> along(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) along[i] = points[i][axis];
+        std::sort(along.begin(), along.end());
+        for (int k = 1; k < count; ++k) bounds.push_back(along[along.size() * std::size_t(k) / std::size_t(count)]);
+    }
+    int of(const Vec3& x) const { return int(std::upper_bound(bounds.begin(), bounds.end(), x[axis]) - bounds.begin()); }
 };
 
 struct Models {
@@ -271,15 +298,16 @@ private:
 
 // The decoder: the finest tets in the probe's order, from the bytes, the forest, the created
 // counts and the base tets.
-// With `level` below the finest, only the splits up to it: the level's tets in their finest
-// forms (a reader of that level would stop each walk at its last vertex below B + level).
-std::vector<Tet> decode(const Forest& forest, const Progressive& p, const std::vector<Tet>& base_tets,
-                        const std::vector<std::uint8_t>& bytes, int capacity, int id_bits, std::size_t level) {
-    NeighbourLists lists(std::size_t(forest.base) + level, capacity);  // the level's vertices
+// One part's stream: its base tets and its splits up to `level` (below the finest, the level's
+// tets in their finest forms: a reader of that level would stop each walk at its last vertex
+// below B + level), each written at its place in the archive's order in `out`.
+void decode_part(const Forest& forest, const Progressive& p, const std::vector<Tet>& base_tets,
+                 const std::vector<std::uint32_t>& base_of_part, const std::vector<std::uint32_t>& splits_of_part,
+                 const std::vector<std::uint8_t>& bytes, int id_bits, std::size_t level, NeighbourLists& lists,
+                 Tet* out) {
+    lists.clear();
     codec::RangeDecoder rc(bytes.data(), bytes.size());
     Models models;
-    std::vector<Tet> out;
-    out.reserve(p.mesh.tets.size());
     auto walk = [&](VertexId x, VertexId limit, int role, int bucket) {
         std::uint32_t depth = models.depth[role * kBuckets + bucket].decode(rc);
         if (depth == 7) {
@@ -309,22 +337,21 @@ std::vector<Tet> decode(const Forest& forest, const Progressive& p, const std::v
         return VertexId(rc.direct(id_bits));
     };
     const int base_bucket = forest.bucket(forest.base);
-    for (const Tet& corners : base_tets) {
-        Tet finest;
-        for (int i = 0; i < 4; ++i) finest[i] = walk(corners[i], forest.base, role_u, base_bucket);
-        out.push_back(finest);
+    for (std::uint32_t t : base_of_part) {
+        const Tet& corners = base_tets[t];
+        for (int i = 0; i < 4; ++i) out[t][i] = walk(corners[i], forest.base, role_u, base_bucket);
         lists.meet_all(corners);
     }
     std::vector<VertexId> ring;
     std::vector<Tet> creation;
-    for (std::size_t j = 0; j < level; ++j) {
+    for (std::uint32_t j : splits_of_part) {
+        if (j >= level) break;
         const std::size_t count = std::size_t(p.level_tets[j + 1] - p.level_tets[j]);
-        if (count == 0) continue;
         const VertexId u = p.split_parent[j], v = forest.base + VertexId(j), limit = v + 1;
         const int bucket = forest.bucket(limit);
         const bool closed = rc.bit(models.closed);
         ring.assign(1, fresh(u, 0));
-        const std::size_t first_out = out.size();
+        Tet* fan = out + p.level_tets[j];
         for (std::size_t s = 0; s < count; ++s) {
             const VertexId prev = ring.back();
             VertexId next;
@@ -348,7 +375,7 @@ std::vector<Tet> decode(const Forest& forest, const Progressive& p, const std::v
             const Tet c = {u, v, prev, next};
             Tet finest;
             for (int i = 0; i < 4; ++i) {
-                const VertexId* before = shared_before(out.data() + first_out, count, s, i, closed);
+                const VertexId* before = shared_before(fan, count, s, i, closed);
                 const int role = std::min(i, 2);
                 if (before && rc.bit(models.same[role * kBuckets + bucket])) {
                     finest[i] = *before;
@@ -356,11 +383,37 @@ std::vector<Tet> decode(const Forest& forest, const Progressive& p, const std::v
                 }
                 finest[i] = walk(c[i], limit, role, bucket);
             }
-            out.push_back(finest);
+            fan[s] = finest;
         }
         lists.meet_fan(u, v, ring, closed);
     }
     if (!rc.consistent(level == p.splits())) throw std::runtime_error("the stream overran or was left over");
+}
+
+// Level `level`'s tets in the archive's order (the probe's fan and corner order), its parts on
+// `threads` threads, each with lists of its own.
+std::vector<Tet> decode(const Forest& forest, const Progressive& p, const Parts& parts, const std::vector<Tet>& base_tets,
+                        const std::vector<std::vector<std::uint8_t>>& streams, int capacity, int id_bits,
+                        std::size_t level, int threads) {
+    // Which part each base tet and split is in, from the points alone.
+    std::vector<std::vector<std::uint32_t>> base_of_part(std::size_t(parts.count)), splits_of_part(std::size_t(parts.count));
+    const auto& points = *forest.points;
+    for (std::size_t t = 0; t < base_tets.size(); ++t)
+        base_of_part[std::size_t(parts.of(points[base_tets[t][0]]))].push_back(std::uint32_t(t));
+    for (std::size_t j = 0; j < level; ++j)
+        if (p.level_tets[j + 1] > p.level_tets[j])
+            splits_of_part[std::size_t(parts.of(points[p.split_parent[j]]))].push_back(std::uint32_t(j));
+    std::vector<Tet> out(std::size_t(p.level_tets[level]));
+    auto work = [&](int first) {
+        NeighbourLists lists(std::size_t(forest.base) + level, capacity);  // the level's vertices
+        for (int part = first; part < parts.count; part += threads)
+            decode_part(forest, p, base_tets, base_of_part[std::size_t(part)], splits_of_part[std::size_t(part)],
+                        streams[std::size_t(part)], id_bits, level, lists, out.data());
+    };
+    std::vector<std::thread> others;
+    for (int k = 1; k < threads; ++k) others.emplace_back(work, k);
+    work(0);
+    for (auto& t : others) t.join();
     return out;
 }
 
@@ -368,10 +421,10 @@ std::vector<Tet> decode(const Forest& forest, const Progressive& p, const std::v
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side]\n");
+        std::fprintf(stderr, "usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] [--threads K]\n");
         return 2;
     }
-    int capacity = 32, repeat = 5;
+    int capacity = 32, repeat = 5, part_count = 1, threads = 1;
     bool any_side = false;
     std::vector<long> level_tets;
     for (int i = 2; i < argc; ++i) {
@@ -379,6 +432,8 @@ int main(int argc, char** argv) {
         if (arg == "--cache" && i + 1 < argc) capacity = std::clamp(std::atoi(argv[++i]), 1, kMaxList);
         else if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else if (arg == "--any-side") any_side = true;
+        else if (arg == "--parts" && i + 1 < argc) part_count = std::clamp(std::atoi(argv[++i]), 1, 4096);
+        else if (arg == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, 64);
         else if (arg[0] != '-') level_tets.push_back(std::atol(arg.c_str()));
     }
     try {
@@ -411,14 +466,18 @@ int main(int argc, char** argv) {
 
         // Encode: the base tets as they are (their level-0 corners are the base's), then every
         // split's fan. `expected` is the finest level in the probe's order.
-        Encoder encoder(forest, capacity, id_bits);
+        const Parts parts(p.mesh.points, part_count);
+        std::vector<Encoder> encoders;
+        encoders.reserve(std::size_t(part_count));
+        for (int k = 0; k < part_count; ++k) encoders.emplace_back(forest, capacity, id_bits);
+        auto encoder_of = [&](VertexId x) -> Encoder& { return encoders[std::size_t(parts.of(p.mesh.points[x]))]; };
         std::vector<Tet> expected, base_tets;
         expected.reserve(T);
         for (std::size_t t = 0; t < T0; ++t) {
             Tet c;
             for (int i = 0; i < 4; ++i) c[i] = rep(tets[t][i], B);
             base_tets.push_back(c);
-            encoder.base_tet(c, tets[t], forest.bucket(B));
+            encoder_of(c[0]).base_tet(c, tets[t], forest.bucket(B));
             expected.push_back(tets[t]);
         }
         std::vector<Tet> creation, finest, fan_creation, fan_finest;
@@ -473,6 +532,7 @@ int main(int argc, char** argv) {
                 continue;
             }
             const bool closed = fan_creation.back()[3] == fan_creation.front()[2];
+            Encoder& encoder = encoder_of(u);
             if (closed) {  // a closed ring starts where u's list holds it first
                 std::size_t best = 0;
                 int best_at = kMaxList;
@@ -491,10 +551,20 @@ int main(int argc, char** argv) {
                         (unsigned long long)irregular);
             return 1;
         }
-        const Bytes bytes = encoder.finish();
+        Bytes bytes;
+        std::vector<std::vector<std::uint8_t>> streams;
+        for (Encoder& e : encoders) {
+            Bytes part = e.finish();
+            bytes.splits_in_fans += part.splits_in_fans, bytes.closed += part.closed, bytes.fresh_ids += part.fresh_ids;
+            bytes.escapes += part.escapes, bytes.walks += part.walks, bytes.same += part.same;
+            bytes.data.insert(bytes.data.end(), part.data.begin(), part.data.end());
+            streams.push_back(std::move(part.data));
+        }
 
-        std::printf("%s: %zu tets, %d vertices (%d in the base), %llu splits, neighbour lists of %d%s\n", argv[1], T,
-                    N, B, (unsigned long long)p.splits(), capacity, any_side ? ", candidates on any side" : "");
+        std::printf("%s: %zu tets, %d vertices (%d in the base), %llu splits, neighbour lists of %d%s; %d parts, "
+                    "%d threads\n",
+                    argv[1], T, N, B, (unsigned long long)p.splits(), capacity,
+                    any_side ? ", candidates on any side" : "", part_count, threads);
         std::printf("  fans: %llu closed, %llu open; ring vertices as ids %llu, escaped %llu; walks %llu, corners "
                     "as the previous tet's %llu\n",
                     (unsigned long long)bytes.closed, (unsigned long long)(bytes.splits_in_fans - bytes.closed),
@@ -511,14 +581,15 @@ int main(int argc, char** argv) {
             std::size_t wrong = 0, decoded_tets = 0;
             for (int r = 0; r < repeat; ++r) {
                 const Stopwatch watch;
-                const std::vector<Tet> decoded = decode(forest, p, base_tets, bytes.data, capacity, id_bits, level);
+                const std::vector<Tet> decoded =
+                    decode(forest, p, parts, base_tets, streams, capacity, id_bits, level, threads);
                 times.push_back(watch.ms());
                 decoded_tets = decoded.size();
                 wrong = decoded.size() == std::size_t(p.level_tets[level]) ? 0 : T;
                 for (std::size_t t = 0; t < std::min(decoded.size(), expected.size()); ++t)
                     wrong += decoded[t] != expected[t];
             }
-            std::printf("  level %zu (%zu tets): decoded in %.1f ms (median of %d, one thread), %.0f ns a tet, %zu tets wrong\n",
+            std::printf("  level %zu (%zu tets): decoded in %.1f ms (median of %d), %.0f ns a tet, %zu tets wrong\n",
                         level, decoded_tets, median(times), repeat, 1e6 * median(times) / double(decoded_tets), wrong);
             wrong_total += wrong;
         }
