@@ -20,10 +20,13 @@
 //   - neighbour lists hold, most recent first, the vertices each vertex shared a tet with in the
 //     forms the tets had when they were made (no moved tet is ever seen: there is no incidence).
 // With --parts P the splits are coded in P slabs apart (Parts), so that a decoder's working set
-// stays small, and decoded on --threads K threads. This is a probe, not an archive format: no
-// values, no damage checks.
+// stays small, and decoded on --threads K threads. With --spatial the splits of each batch come
+// in the order of their split vertices along a Morton curve (spatial_order), so that splits
+// next to each other in the archive are close in space. This is a probe, not an archive format:
+// no values, no damage checks, and the heads' cost in another order is not measured.
 //
 // usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] [--threads K]
+//                          [--spatial]
 //   codes the finest level; prints its bytes and the median time of R runs (default 5) to decode
 //   it, and to decode the first tets of the levels with at least TETS tets.
 //   --cache C keeps C neighbours a vertex (default and at most 32); --any-side leaves the side
@@ -66,10 +69,10 @@ public:
     // b to the front of a's list.
     void meet(VertexId a, VertexId b) {
         VertexId* list = &items_[std::size_t(a) * kMaxList];
-        int at = 0;
         const int n = size_[a];
-        while (at < n && list[at] != b) ++at;
-        if (at == n) {
+        int at = find(a, b);
+        if (at < 0) {
+            at = n;
             if (n < capacity_) ++size_[a];
             else at = n - 1;
         }
@@ -417,28 +420,99 @@ std::vector<Tet> decode(const Forest& forest, const Progressive& p, const Parts&
     return out;
 }
 
+
+// 21 bits per axis of a point's place in `box`, interleaved (a Morton key): points close in
+// space get keys close in value, as a rule.
+std::uint64_t morton_key(const Vec3& x, const Box& box) {
+    std::uint64_t key = 0;
+    std::uint32_t cell[3];
+    for (int a = 0; a < 3; ++a) {
+        const double extent = box.hi[a] > box.lo[a] ? box.hi[a] - box.lo[a] : 1.0;
+        cell[a] = std::uint32_t(std::clamp((x[a] - box.lo[a]) / extent, 0.0, 1.0) * double((1u << 21) - 1));
+    }
+    for (int bit = 20; bit >= 0; --bit)
+        for (int a = 0; a < 3; ++a) key = (key << 1) | ((cell[a] >> bit) & 1u);
+    return key;
+}
+
+// The same hierarchy with its splits in another order (--spatial): within each batch (the
+// longest run of splits whose parents increase and all exist at its start, as the archive's
+// heads code them, spec/FORMAT.md 4.3), by the Morton key of the split vertex; the base vertices
+// and base tets by theirs too. Vertices and tets are renumbered to match. Only what this probe
+// reads is kept: points, tets, parents and tet counts.
+Progressive spatial_order(const Progressive& p) {
+    const VertexId B = p.base_vertices;
+    const auto N = static_cast<VertexId>(p.mesh.vertex_count());
+    const Box box = bounding_box(p.mesh.points);
+    std::vector<std::uint64_t> key(static_cast<std::size_t>(N));
+    for (VertexId x = 0; x < N; ++x) key[std::size_t(x)] = morton_key(p.mesh.points[std::size_t(x)], box);
+    std::vector<VertexId> new_id(static_cast<std::size_t>(N));
+    std::vector<VertexId> base(static_cast<std::size_t>(B));
+    for (VertexId x = 0; x < B; ++x) base[std::size_t(x)] = x;
+    std::sort(base.begin(), base.end(), [&](VertexId a, VertexId b) { return key[std::size_t(a)] < key[std::size_t(b)]; });
+    for (VertexId i = 0; i < B; ++i) new_id[std::size_t(base[std::size_t(i)])] = i;
+    std::vector<std::uint32_t> order;  // new split -> old split
+    order.reserve(p.splits());
+    for (std::size_t g = 0; g < p.splits();) {
+        std::size_t end = g + 1;
+        while (end < p.splits() && p.split_parent[end] > p.split_parent[end - 1] && p.split_parent[end] < B + VertexId(g)) ++end;
+        const std::size_t first = order.size();
+        for (std::size_t j = g; j < end; ++j) order.push_back(std::uint32_t(j));
+        std::sort(order.begin() + std::ptrdiff_t(first), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+            return key[std::size_t(p.split_parent[a])] < key[std::size_t(p.split_parent[b])];
+        });
+        g = end;
+    }
+    for (std::size_t k = 0; k < order.size(); ++k) new_id[std::size_t(B) + order[k]] = B + VertexId(k);
+    Progressive q;
+    q.base_vertices = B;
+    q.mesh.points.resize(std::size_t(N));
+    for (VertexId x = 0; x < N; ++x) q.mesh.points[std::size_t(new_id[std::size_t(x)])] = p.mesh.points[std::size_t(x)];
+    auto renamed = [&](const Tet& t) {
+        return Tet{new_id[std::size_t(t[0])], new_id[std::size_t(t[1])], new_id[std::size_t(t[2])], new_id[std::size_t(t[3])]};
+    };
+    std::vector<Tet> base_tets(p.mesh.tets.begin(), p.mesh.tets.begin() + p.level_tets[0]);
+    for (Tet& t : base_tets) t = renamed(t);
+    std::vector<std::uint64_t> base_key(base_tets.size());
+    std::vector<std::uint32_t> base_order(base_tets.size());
+    for (std::size_t t = 0; t < base_tets.size(); ++t) {
+        base_order[t] = std::uint32_t(t);
+        base_key[t] = key[std::size_t(p.mesh.tets[t][0])];
+    }
+    std::stable_sort(base_order.begin(), base_order.end(), [&](std::uint32_t a, std::uint32_t b) { return base_key[a] < base_key[b]; });
+    for (std::uint32_t t : base_order) q.mesh.tets.push_back(base_tets[t]);
+    q.level_tets.push_back(p.level_tets[0]);
+    for (std::uint32_t j : order) {
+        q.split_parent.push_back(new_id[std::size_t(p.split_parent[j])]);
+        for (TetId t = p.level_tets[j]; t < p.level_tets[j + 1]; ++t) q.mesh.tets.push_back(renamed(p.mesh.tets[std::size_t(t)]));
+        q.level_tets.push_back(TetId(q.mesh.tets.size()));
+    }
+    return q;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] [--threads K]\n");
+        std::fprintf(stderr, "usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] [--threads K] [--spatial]\n");
         return 2;
     }
     int capacity = 32, repeat = 5, part_count = 1, threads = 1;
-    bool any_side = false;
+    bool any_side = false, spatial = false;
     std::vector<long> level_tets;
     for (int i = 2; i < argc; ++i) {
         const std::string arg = argv[i];
         if (arg == "--cache" && i + 1 < argc) capacity = std::clamp(std::atoi(argv[++i]), 1, kMaxList);
         else if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else if (arg == "--any-side") any_side = true;
+        else if (arg == "--spatial") spatial = true;
         else if (arg == "--parts" && i + 1 < argc) part_count = std::clamp(std::atoi(argv[++i]), 1, 4096);
         else if (arg == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, 64);
         else if (arg[0] != '-') level_tets.push_back(std::atol(arg.c_str()));
     }
     try {
         const Archive archive = open_archive(argv[1]);
-        const Progressive p = archive.read_progressive();
+        const Progressive p = spatial ? spatial_order(archive.read_progressive()) : archive.read_progressive();
         const VertexId B = p.base_vertices;
         const auto N = static_cast<VertexId>(p.mesh.vertex_count());
         const auto& tets = p.mesh.tets;
@@ -561,10 +635,11 @@ int main(int argc, char** argv) {
             streams.push_back(std::move(part.data));
         }
 
-        std::printf("%s: %zu tets, %d vertices (%d in the base), %llu splits, neighbour lists of %d%s; %d parts, "
+        std::printf("%s: %zu tets, %d vertices (%d in the base), %llu splits, neighbour lists of %d%s%s; %d parts, "
                     "%d threads\n",
                     argv[1], T, N, B, (unsigned long long)p.splits(), capacity,
-                    any_side ? ", candidates on any side" : "", part_count, threads);
+                    any_side ? ", candidates on any side" : "", spatial ? ", splits in space order" : "", part_count,
+                    threads);
         std::printf("  fans: %llu closed, %llu open; ring vertices as ids %llu, escaped %llu; walks %llu, corners "
                     "as the previous tet's %llu\n",
                     (unsigned long long)bytes.closed, (unsigned long long)(bytes.splits_in_fans - bytes.closed),
@@ -574,7 +649,7 @@ int main(int argc, char** argv) {
                     8.0 * double(bytes.data.size()) / double(T));
         // The finest level, then each asked-for level as a prefix of the same bytes.
         std::vector<std::size_t> levels = {p.splits()};
-        for (long n : level_tets) levels.push_back(archive.level_with_tets(n));
+        for (long n : level_tets) levels.push_back(ptet::level_with_tets(p, n));
         std::size_t wrong_total = 0;
         for (std::size_t level : levels) {
             std::vector<double> times;
