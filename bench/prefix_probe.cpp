@@ -335,9 +335,15 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
     };
     auto fresh = [&](VertexId u, int context) -> VertexId {
         const std::uint32_t kind = models.fresh_kind[context].decode(rc);
-        if (kind == 0) return lists.begin(u)[models.list_index.decode(rc)];
-        if (kind == 1) return lists.begin(forest.parent(u))[models.parent_index.decode(rc)];
-        return VertexId(rc.direct(id_bits));
+        if (kind <= 1) {
+            const VertexId owner = kind == 0 ? u : forest.parent(u);
+            const std::uint32_t at = (kind == 0 ? models.list_index : models.parent_index).decode(rc);
+            if (owner < 0 || at >= std::uint32_t(lists.size(owner))) throw std::runtime_error("a list index past the list");
+            return lists.begin(owner)[at];
+        }
+        const auto id = VertexId(rc.direct(id_bits));
+        if (id >= forest.base + VertexId(level)) throw std::runtime_error("a vertex id past the level");
+        return id;
     };
     const int base_bucket = forest.bucket(forest.base);
     for (std::uint32_t t : base_of_part) {
