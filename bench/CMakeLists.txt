@@ -27,8 +27,8 @@ if(TARGET ptet_format)
   endif()
 endif()
 
-# ptet_prefix_probe: bytes of a code of the finest level in the archive's order whose decoder keeps
-# per-vertex neighbour lists instead of the incidence (bench/RESULTS.md).
+# ptet_prefix_probe: bytes and decoding time of a code of the finest level in the archive's order
+# whose decoder keeps per-vertex neighbour lists instead of the incidence (bench/RESULTS.md).
 if(TARGET ptet_format)
   add_executable(ptet_prefix_probe prefix_probe.cpp)
   target_link_libraries(ptet_prefix_probe PRIVATE ptet_format ptet_codec)
