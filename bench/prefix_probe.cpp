@@ -33,6 +33,7 @@
 //   test out of the ring's candidates (no point is read).
 #include "bench/measure.h"
 #include "codec/range_coder.h"
+#include "codec/replay.h"
 #include "format/archive.h"
 #include "mesh/geometry.h"
 
@@ -112,21 +113,23 @@ private:
     std::unique_ptr<VertexId[]> items_;
 };
 
-// What both sides share: the split forest (children in increasing id) and the points.
+// What both sides share: the split forest (the codec's, children in increasing id) and the points.
 struct Forest {
     VertexId base = 0, vertices = 0;
     const std::vector<VertexId>* split_parent = nullptr;
-    std::vector<std::uint32_t> child_begin;
-    std::vector<VertexId> children;
+    codec::SplitForest tree;
     const std::vector<Vec3>* points = nullptr;
     bool use_side = true;  // candidates on the positive side of (u, v, previous) only
 
+    Forest(const Progressive& p, bool side)
+        : base(p.base_vertices), vertices(p.base_vertices + VertexId(p.splits())), split_parent(&p.split_parent),
+          tree(p.split_parent, p.splits(), p.base_vertices), points(&p.mesh.points), use_side(side) {}
     VertexId parent(VertexId x) const { return x < base ? -1 : (*split_parent)[std::size_t(x - base)]; }
     // x's children made at or after vertex `above`.
     const VertexId* first_child(VertexId x, VertexId above) const {
-        return std::lower_bound(children.data() + child_begin[x], children.data() + child_begin[x + 1], above);
+        return std::lower_bound(tree.children.data() + tree.begin[x], end_child(x), above);
     }
-    const VertexId* end_child(VertexId x) const { return children.data() + child_begin[x + 1]; }
+    const VertexId* end_child(VertexId x) const { return tree.children.data() + tree.begin[x + 1]; }
     // The sign of det[b - a, c - a, d - a] in floating point (both sides compute it alike).
     bool positive(VertexId a, VertexId b, VertexId c, VertexId d) const {
         const auto& p = *points;
@@ -157,6 +160,22 @@ struct Parts {
     }
     int of(const Vec3& x) const { return int(std::upper_bound(bounds.begin(), bounds.end(), x[axis]) - bounds.begin()); }
 };
+
+// A value through a 3-bit tree, 7 meaning 7 or more, the rest through `long_value`.
+void encode_capped(codec::RangeEncoder& rc, codec::BitTreeModel<3>& model, codec::UIntModel& long_value,
+                   std::uint32_t value) {
+    model.encode(rc, std::min(value, 7u));
+    if (value >= 7) long_value.encode(rc, value - 7);
+}
+std::uint32_t decode_capped(codec::RangeDecoder& rc, codec::BitTreeModel<3>& model, codec::UIntModel& long_value) {
+    std::uint32_t value = model.decode(rc);
+    if (value == 7) {
+        std::uint64_t more = 0;
+        long_value.decode(rc, more);
+        value += std::uint32_t(more);
+    }
+    return value;
+}
 
 struct Models {
     std::uint16_t closed = codec::kProbInit;
@@ -208,14 +227,12 @@ public:
         path_.clear();
         for (VertexId y = d; y != x; y = forest_.parent(y)) path_.push_back(y);
         const auto depth = static_cast<std::uint32_t>(path_.size());
-        models_.depth[role * kBuckets + bucket].encode(rc_, std::min(depth, 7u));
-        if (depth >= 7) models_.long_value.encode(rc_, depth - 7);
+        encode_capped(rc_, models_.depth[role * kBuckets + bucket], models_.long_value, depth);
         VertexId at = x, above = limit;
         for (std::size_t s = path_.size(); s-- > 0;) {
             const VertexId* first = forest_.first_child(at, above);
             const auto index = static_cast<std::uint32_t>(std::find(first, forest_.end_child(at), path_[s]) - first);
-            models_.step[std::min<std::size_t>(path_.size() - 1 - s, 2)].encode(rc_, std::min(index, 7u));
-            if (index >= 7) models_.long_value.encode(rc_, index - 7);
+            encode_capped(rc_, models_.step[std::min<std::size_t>(path_.size() - 1 - s, 2)], models_.long_value, index);
             at = path_[s];
             above = at + 1;
         }
@@ -299,8 +316,6 @@ private:
     std::vector<VertexId> path_, ring_;
 };
 
-// The decoder: the finest tets in the probe's order, from the bytes, the forest, the created
-// counts and the base tets.
 // One part's stream: its base tets and its splits up to `level` (below the finest, the level's
 // tets in their finest forms: a reader of that level would stop each walk at its last vertex
 // below B + level), each written at its place in the archive's order in `out`.
@@ -312,20 +327,10 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
     codec::RangeDecoder rc(bytes.data(), bytes.size());
     Models models;
     auto walk = [&](VertexId x, VertexId limit, int role, int bucket) {
-        std::uint32_t depth = models.depth[role * kBuckets + bucket].decode(rc);
-        if (depth == 7) {
-            std::uint64_t more = 0;
-            models.long_value.decode(rc, more);
-            depth += std::uint32_t(more);
-        }
+        const std::uint32_t depth = decode_capped(rc, models.depth[role * kBuckets + bucket], models.long_value);
         VertexId above = limit;
         for (std::uint32_t s = 0; s < depth; ++s) {
-            std::uint32_t index = models.step[std::min(s, 2u)].decode(rc);
-            if (index == 7) {
-                std::uint64_t more = 0;
-                models.long_value.decode(rc, more);
-                index += std::uint32_t(more);
-            }
+            const std::uint32_t index = decode_capped(rc, models.step[std::min(s, 2u)], models.long_value);
             const VertexId* first = forest.first_child(x, above);
             if (index >= std::uint32_t(forest.end_child(x) - first)) throw std::runtime_error("walk past the forest");
             x = first[index];
@@ -352,7 +357,6 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
         lists.meet_all(corners);
     }
     std::vector<VertexId> ring;
-    std::vector<Tet> creation;
     for (std::uint32_t j : splits_of_part) {
         if (j >= level) break;
         const std::size_t count = std::size_t(p.level_tets[j + 1] - p.level_tets[j]);
@@ -524,20 +528,7 @@ int main(int argc, char** argv) {
         const auto& tets = p.mesh.tets;
         const std::size_t T = tets.size(), T0 = std::size_t(p.level_tets[0]);
 
-        Forest forest;
-        forest.base = B;
-        forest.vertices = N;
-        forest.split_parent = &p.split_parent;
-        forest.points = &p.mesh.points;
-        forest.use_side = !any_side;
-        forest.child_begin.assign(std::size_t(N) + 1, 0);
-        for (VertexId x = B; x < N; ++x) ++forest.child_begin[std::size_t(forest.parent(x)) + 1];
-        for (VertexId x = 0; x < N; ++x) forest.child_begin[std::size_t(x) + 1] += forest.child_begin[std::size_t(x)];
-        forest.children.resize(std::size_t(N - B));
-        {
-            std::vector<std::uint32_t> fill(forest.child_begin.begin(), forest.child_begin.end() - 1);
-            for (VertexId x = B; x < N; ++x) forest.children[fill[std::size_t(forest.parent(x))]++] = x;
-        }
+        const Forest forest(p, !any_side);
         auto rep = [&](VertexId x, VertexId limit) {
             while (x >= limit) x = forest.parent(x);
             return x;
