@@ -31,5 +31,5 @@ endif()
 # whose decoder keeps per-vertex neighbour lists instead of the incidence (bench/RESULTS.md).
 if(TARGET ptet_format)
   add_executable(ptet_prefix_probe prefix_probe.cpp)
-  target_link_libraries(ptet_prefix_probe PRIVATE ptet_format ptet_codec)
+  target_link_libraries(ptet_prefix_probe PRIVATE ptet_format ptet_codec ptet_simplify)
 endif()

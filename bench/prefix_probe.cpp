@@ -21,7 +21,7 @@
 //     forms the tets had when they were made (no moved tet is ever seen: there is no incidence).
 // With --parts P the splits are coded in P slabs apart (Parts), so that a decoder's working set
 // stays small, and decoded on --threads K threads. With --spatial the splits of each batch come
-// in the order of their split vertices along a Morton curve (spatial_order), so that splits
+// in the order of their split vertices along a Morton curve (splits_in_space_order), so that splits
 // next to each other in the archive are close in space. This is a probe, not an archive format:
 // no values, no damage checks, and the heads' cost in another order is not measured.
 //
@@ -36,6 +36,7 @@
 #include "codec/replay.h"
 #include "format/archive.h"
 #include "mesh/geometry.h"
+#include "simplify/spatial_order.h"
 
 #include <algorithm>
 #include <array>
@@ -431,31 +432,15 @@ std::vector<Tet> decode(const Forest& forest, const Progressive& p, const Parts&
 }
 
 
-// 21 bits per axis of a point's place in `box`, interleaved (a Morton key): points close in
-// space get keys close in value, as a rule.
-std::uint64_t morton_key(const Vec3& x, const Box& box) {
-    std::uint64_t key = 0;
-    std::uint32_t cell[3];
-    for (int a = 0; a < 3; ++a) {
-        const double extent = box.hi[a] > box.lo[a] ? box.hi[a] - box.lo[a] : 1.0;
-        cell[a] = std::uint32_t(std::clamp((x[a] - box.lo[a]) / extent, 0.0, 1.0) * double((1u << 21) - 1));
-    }
-    for (int bit = 20; bit >= 0; --bit)
-        for (int a = 0; a < 3; ++a) key = (key << 1) | ((cell[a] >> bit) & 1u);
-    return key;
-}
-
 // The same hierarchy with its splits in another order (--spatial): within each batch (the
 // longest run of splits whose parents increase and all exist at its start, as the archive's
-// heads code them, spec/FORMAT.md 4.3), by the Morton key of the split vertex; the base vertices
+// heads code them, spec/FORMAT.md 4.3), by the Morton code of the split vertex (morton_codes); the base vertices
 // and base tets by theirs too. Vertices and tets are renumbered to match. Only what this probe
 // reads is kept: points, tets, parents and tet counts.
-Progressive spatial_order(const Progressive& p) {
+Progressive splits_in_space_order(const Progressive& p) {
     const VertexId B = p.base_vertices;
     const auto N = static_cast<VertexId>(p.mesh.vertex_count());
-    const Box box = bounding_box(p.mesh.points);
-    std::vector<std::uint64_t> key(static_cast<std::size_t>(N));
-    for (VertexId x = 0; x < N; ++x) key[std::size_t(x)] = morton_key(p.mesh.points[std::size_t(x)], box);
+    const std::vector<std::uint64_t> key = morton_codes(p.mesh.points);
     std::vector<VertexId> new_id(static_cast<std::size_t>(N));
     std::vector<VertexId> base(static_cast<std::size_t>(B));
     for (VertexId x = 0; x < B; ++x) base[std::size_t(x)] = x;
@@ -522,7 +507,7 @@ int main(int argc, char** argv) {
     }
     try {
         const Archive archive = open_archive(argv[1]);
-        const Progressive p = spatial ? spatial_order(archive.read_progressive()) : archive.read_progressive();
+        const Progressive p = spatial ? splits_in_space_order(archive.read_progressive()) : archive.read_progressive();
         const VertexId B = p.base_vertices;
         const auto N = static_cast<VertexId>(p.mesh.vertex_count());
         const auto& tets = p.mesh.tets;

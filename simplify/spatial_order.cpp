@@ -24,23 +24,28 @@ std::uint64_t spread_bits(std::uint64_t x) {
 
 }  // namespace
 
-SpatialOrder spatial_order(const TetMesh& mesh) {
-    SpatialOrder order;
-    const std::size_t n = mesh.points.size();
-    const Box box = bounding_box(mesh.points);
+std::vector<std::uint64_t> morton_codes(const std::vector<Vec3>& points) {
+    const Box box = bounding_box(points);
     double extent = 0;
     for (int k = 0; k < 3; ++k) extent = std::max(extent, box.hi[k] - box.lo[k]);
     const double scale = extent > 0 ? static_cast<double>((1 << 21) - 1) / extent : 0.0;
-    std::vector<std::uint64_t> code(n);
-    for (std::size_t v = 0; v < n; ++v) {
+    std::vector<std::uint64_t> code(points.size());
+    for (std::size_t v = 0; v < points.size(); ++v) {
         std::uint64_t c = 0;
         for (int k = 0; k < 3; ++k) {
-            const double q = std::floor((mesh.points[v][k] - box.lo[k]) * scale);
+            const double q = std::floor((points[v][k] - box.lo[k]) * scale);
             const auto cell = static_cast<std::uint64_t>(std::clamp(q, 0.0, static_cast<double>((1 << 21) - 1)));
             c |= spread_bits(cell) << k;
         }
         code[v] = c;
     }
+    return code;
+}
+
+SpatialOrder spatial_order(const TetMesh& mesh) {
+    SpatialOrder order;
+    const std::size_t n = mesh.points.size();
+    const std::vector<std::uint64_t> code = morton_codes(mesh.points);
     order.input_vertex.resize(n);
     std::iota(order.input_vertex.begin(), order.input_vertex.end(), 0);
     std::sort(order.input_vertex.begin(), order.input_vertex.end(), [&](VertexId a, VertexId b) {

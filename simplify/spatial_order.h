@@ -6,6 +6,7 @@
 // about a third less time on a million tets, and results expressed in input ids as before.
 #include "mesh/tet_mesh.h"
 
+#include <cstdint>
 #include <vector>
 
 namespace ptet {
@@ -14,6 +15,10 @@ struct SpatialOrder {
     std::vector<VertexId> input_vertex;  // new id -> input id
     std::vector<TetId> input_tet;        // new id -> input id
 };
+
+// Each point's place along the Morton curve over the points' bounding cube, 21 bits an axis:
+// the key spatial_order sorts the vertices by.
+std::vector<std::uint64_t> morton_codes(const std::vector<Vec3>& points);
 
 // Deterministic: ties are broken by input id.
 SpatialOrder spatial_order(const TetMesh& mesh);
