@@ -434,8 +434,8 @@ std::vector<Tet> decode(const Forest& forest, const Progressive& p, const Parts&
 
 // The same hierarchy with its splits in another order (--spatial): within each batch (the
 // longest run of splits whose parents increase and all exist at its start, as the archive's
-// heads code them, spec/FORMAT.md 4.3), by the Morton code of the split vertex (morton_codes); the base vertices
-// and base tets by theirs too. Vertices and tets are renumbered to match. Only what this probe
+// heads code them, spec/FORMAT.md 4.3), by the Morton code of the split vertex (morton_codes);
+// the base vertices and base tets by theirs too. Vertices and tets are renumbered to match. Only what this probe
 // reads is kept: points, tets, parents and tet counts.
 Progressive splits_in_space_order(const Progressive& p) {
     const VertexId B = p.base_vertices;
