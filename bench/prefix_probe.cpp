@@ -32,6 +32,7 @@
 //   --cache C keeps C neighbours a vertex (default and at most 32); --any-side leaves the side
 //   test out of the ring's candidates (no point is read).
 #include "bench/measure.h"
+#include "codec/encoder.h"
 #include "codec/range_coder.h"
 #include "codec/replay.h"
 #include "format/archive.h"
@@ -150,10 +151,7 @@ struct Forest {
 struct Parts {
     int count = 1, axis = 0;
     std::vector<double> bounds;  // count - 1 upper bounds along `axis`
-    Parts(const std::vector<Vec3>& points, int parts) : count(parts) {
-        const Box box = bounding_box(points);
-        for (int a = 1; a < 3; ++a)
-            if (box.hi[a] - box.lo[a] > box.hi[axis] - box.lo[axis]) axis = a;
+    Parts(const std::vector<Vec3>& points, int parts) : count(parts), axis(bounding_box(points).longest_axis()) {
         std::vector<double> along(points.size());
         for (std::size_t i = 0; i < points.size(); ++i) along[i] = points[i][axis];
         std::sort(along.begin(), along.end());
@@ -449,8 +447,7 @@ Progressive splits_in_space_order(const Progressive& p) {
     std::vector<std::uint32_t> order;  // new split -> old split
     order.reserve(p.splits());
     for (std::size_t g = 0; g < p.splits();) {
-        std::size_t end = g + 1;
-        while (end < p.splits() && p.split_parent[end] > p.split_parent[end - 1] && p.split_parent[end] < B + VertexId(g)) ++end;
+        const std::size_t end = codec::batch_end(p.split_parent, B, g, p.splits());
         const std::size_t first = order.size();
         for (std::size_t j = g; j < end; ++j) order.push_back(std::uint32_t(j));
         std::sort(order.begin() + std::ptrdiff_t(first), order.end(), [&](std::uint32_t a, std::uint32_t b) {

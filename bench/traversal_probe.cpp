@@ -1231,10 +1231,7 @@ bool same_tets(std::vector<Tet> a, std::vector<Tet> b) {
 std::vector<int> slabs(const TetMesh& mesh, int parts) {
     std::vector<int> part_of(mesh.tet_count(), 0);
     if (parts <= 1 || mesh.tets.empty()) return part_of;
-    const Box box = bounding_box(mesh.points);
-    int axis = 0;
-    for (int a = 1; a < 3; ++a)
-        if (box.hi[a] - box.lo[a] > box.hi[axis] - box.lo[axis]) axis = a;
+    const int axis = bounding_box(mesh.points).longest_axis();
     std::vector<std::int32_t> by_position(mesh.tet_count());
     for (std::size_t t = 0; t < by_position.size(); ++t) by_position[t] = static_cast<std::int32_t>(t);
     auto position = [&](std::int32_t t) { return std::make_pair(mesh.points[mesh.tets[t][0]][axis], t); };

@@ -38,6 +38,13 @@ inline Vec3 triangle_normal(const Vec3& a, const Vec3& b, const Vec3& c) { retur
 struct Box {
     Vec3 lo{0, 0, 0}, hi{0, 0, 0};
     double diagonal() const;
+    // 0, 1 or 2: the axis of the longest side (the first of equal ones).
+    int longest_axis() const {
+        int axis = 0;
+        for (int a = 1; a < 3; ++a)
+            if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+        return axis;
+    }
     // Grows to hold p.
     void include(const Vec3& p) {
         for (int k = 0; k < 3; ++k) {
