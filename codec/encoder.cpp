@@ -207,7 +207,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     std::vector<char> moved, coded;
     std::vector<double> row(W), u_row(W);
 
-    std::size_t batch_end = k0;  // the batch of the split being coded ends before this split
+    std::size_t current_batch_end = k0;  // the batch of the split being coded ends before this split
     VertexId previous_u = -1;
     for (std::size_t k = k0; k < end_split; ++k) {
         const VertexId nv = p_.base_vertices + static_cast<VertexId>(k);
@@ -215,15 +215,9 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         const VertexId u = p_.split_parent[k];
         const TetId t_begin = p_.level_tets[k], t_end = p_.level_tets[k + 1];
         if (u < 0 || u >= nv || t_end < t_begin) contract("split " + std::to_string(k) + " is malformed");
-        if (k == batch_end) {
-            // A batch: the longest run of splits from here whose parents increase and all exist
-            // at its first split (batch_collapses() orders each layer so).
-            batch_end = k + 1;
-            while (batch_end < end_split && p_.split_parent[batch_end] > p_.split_parent[batch_end - 1] &&
-                   p_.split_parent[batch_end] < nv) {
-                ++batch_end;
-            }
-            heads.batch.encode(heads_rc, static_cast<std::uint64_t>(batch_end - k - 1));
+        if (k == current_batch_end) {
+            current_batch_end = batch_end(p_.split_parent, p_.base_vertices, k, end_split);
+            heads.batch.encode(heads_rc, static_cast<std::uint64_t>(current_batch_end - k - 1));
             previous_u = -1;
         }
         heads.gap.encode(heads_rc, static_cast<std::uint64_t>(u - previous_u - 1));
@@ -464,6 +458,14 @@ ChunkExpect whole_stream_expect(const Progressive& progressive) {
     e.input_vertices = progressive.mesh.points.size();
     e.input_tets = progressive.mesh.tets.size();
     return e;
+}
+
+std::size_t batch_end(const std::vector<VertexId>& split_parent, VertexId base_vertices, std::size_t first,
+                      std::size_t end) {
+    const VertexId existing = base_vertices + static_cast<VertexId>(first);
+    std::size_t k = first + 1;
+    while (k < end && split_parent[k] > split_parent[k - 1] && split_parent[k] < existing) ++k;
+    return k;
 }
 
 std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices, const CheckpointOrigins& origins,

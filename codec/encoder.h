@@ -56,6 +56,12 @@ private:
 StreamLayout lossless_layout(const Progressive& progressive);
 ChunkExpect whole_stream_expect(const Progressive& progressive);
 
+// The end of the batch that starts at split `first` (spec/FORMAT.md 4.3): the longest run of
+// splits from it, before `end`, whose parents increase and all exist at its first split
+// (batch_collapses() orders each layer so).
+std::size_t batch_end(const std::vector<VertexId>& split_parent, VertexId base_vertices, std::size_t first,
+                      std::size_t end);
+
 // A checkpoint: the tets of one level (corners < vertices) as a compact byte stream.
 // Checkpoint 3: corners may name their origins, in static prefix codes; the decoder must be
 // given the same `origins`.
