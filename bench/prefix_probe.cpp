@@ -23,10 +23,14 @@
 // stays small, and decoded on --threads K threads. With --spatial the splits of each batch come
 // in the order of their split vertices along a Morton curve (splits_in_space_order), so that splits
 // next to each other in the archive are close in space. This is a probe, not an archive format:
-// no values, no damage checks, and the heads' cost in another order is not measured.
+// no values, no damage checks, and the heads' cost in another order is not measured. With
+// --prefetch D the decoder asks for a split's memory D splits ahead (the split vertex's list and
+// point), then D / 2 ahead for its first W neighbours' (--fetch-width W, default 12), D / 4
+// ahead for their children in the forest: the split vertices are known from the heads before
+// any tet is decoded.
 //
 // usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] [--threads K]
-//                          [--spatial]
+//                          [--spatial] [--prefetch D] [--fetch-width W]
 //   codes the finest level; prints its bytes and the median time of R runs (default 5) to decode
 //   it, and to decode the first tets of the levels with at least TETS tets.
 //   --cache C keeps C neighbours a vertex (default and at most 32); --any-side leaves the side
@@ -44,7 +48,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -69,18 +72,19 @@ public:
     const VertexId* begin(VertexId a) const { return &items_[std::size_t(a) * kMaxList]; }
     int size(VertexId a) const { return size_[a]; }
     void clear() { std::fill(size_.begin(), size_.end(), std::uint8_t(0)); }
-    // b to the front of a's list.
+    void fetch_size(VertexId a) const { __builtin_prefetch(&size_[std::size_t(a)]); }
+    // b to the front of a's list: one pass that finds b and shifts what was before it.
     void meet(VertexId a, VertexId b) {
         VertexId* list = &items_[std::size_t(a) * kMaxList];
         const int n = size_[a];
-        int at = find(a, b);
-        if (at < 0) {
-            at = n;
-            if (n < capacity_) ++size_[a];
-            else at = n - 1;
+        VertexId carry = b;
+        for (int i = 0; i < n; ++i) {
+            const VertexId was = list[i];
+            list[i] = carry;
+            if (was == b) return;
+            carry = was;
         }
-        std::memmove(list + 1, list, sizeof(VertexId) * std::size_t(at));
-        list[0] = b;
+        if (n < capacity_) list[n] = carry, ++size_[a];  // else the last one falls off
     }
     void meet_all(const Tet& c) {
         for (int i = 0; i < 4; ++i)
@@ -315,23 +319,32 @@ private:
     std::vector<VertexId> path_, ring_;
 };
 
-// One part's stream: its base tets and its splits up to `level` (below the finest, the level's
-// tets in their finest forms: a reader of that level would stop each walk at its last vertex
-// below B + level), each written at its place in the archive's order in `out`.
+// One part's stream: its base tets and its splits up to `level`, the tets in their forms at that
+// level (each walk stopped at its last vertex below B + level), each written at its place in the
+// archive's order in `out`.
 void decode_part(const Forest& forest, const Progressive& p, const std::vector<Tet>& base_tets,
                  const std::vector<std::uint32_t>& base_of_part, const std::vector<std::uint32_t>& splits_of_part,
                  const std::vector<std::uint8_t>& bytes, int id_bits, std::size_t level, NeighbourLists& lists,
-                 Tet* out) {
+                 Tet* out, int prefetch, int fetch_width) {
     lists.clear();
     codec::RangeDecoder rc(bytes.data(), bytes.size());
     Models models;
+    const VertexId top = forest.base + VertexId(level);
     auto walk = [&](VertexId x, VertexId limit, int role, int bucket) {
         const std::uint32_t depth = decode_capped(rc, models.depth[role * kBuckets + bucket], models.long_value);
+        // Children come after their parents, so the walk leaves the level at its first step to a
+        // vertex of B + level or above; its other steps are read, not followed.
         VertexId above = limit;
+        bool inside = true;
         for (std::uint32_t s = 0; s < depth; ++s) {
             const std::uint32_t index = decode_capped(rc, models.step[std::min(s, 2u)], models.long_value);
+            if (!inside) continue;
             const VertexId* first = forest.first_child(x, above);
             if (index >= std::uint32_t(forest.end_child(x) - first)) throw std::runtime_error("walk past the forest");
+            if (first[index] >= top) {
+                inside = false;
+                continue;
+            }
             x = first[index];
             above = x + 1;
         }
@@ -356,8 +369,38 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
         lists.meet_all(corners);
     }
     std::vector<VertexId> ring;
-    for (std::uint32_t j : splits_of_part) {
+    // What a split reads lies all over memory: ask for it ahead. The far stage fetches the
+    // split vertex's list and point; the near one, whose list has arrived by then, its neighbours'
+    // lists, points and forest entries (the ring is among them, as a rule).
+    auto fetch_vertex = [&](VertexId x) {
+        __builtin_prefetch(lists.begin(x));
+        __builtin_prefetch(lists.begin(x) + 16);
+        __builtin_prefetch(&(*forest.points)[std::size_t(x)]);
+        __builtin_prefetch(&forest.tree.begin[std::size_t(x)]);
+    };
+    const std::size_t far = std::size_t(prefetch), near = far / 2, nearest = far / 4;
+    for (std::size_t k = 0; k < splits_of_part.size(); ++k) {
+        const std::uint32_t j = splits_of_part[k];
         if (j >= level) break;
+        if (prefetch > 0) {
+            if (k + far < splits_of_part.size()) {
+                const VertexId w = p.split_parent[splits_of_part[k + far]];
+                fetch_vertex(w);
+                lists.fetch_size(w);
+            }
+            if (k + near < splits_of_part.size()) {
+                const VertexId w = p.split_parent[splits_of_part[k + near]];
+                const VertexId* list = lists.begin(w);
+                for (int i = 0, n = std::min(lists.size(w), fetch_width); i < n; ++i) fetch_vertex(list[i]);
+            }
+            if (k + nearest < splits_of_part.size()) {  // the forest's children, now that `begin` is in
+                const VertexId w = p.split_parent[splits_of_part[k + nearest]];
+                const VertexId* list = lists.begin(w);
+                __builtin_prefetch(forest.tree.children.data() + forest.tree.begin[std::size_t(w)]);
+                for (int i = 0, n = std::min(lists.size(w), fetch_width); i < n; ++i)
+                    __builtin_prefetch(forest.tree.children.data() + forest.tree.begin[std::size_t(list[i])]);
+            }
+        }
         const std::size_t count = std::size_t(p.level_tets[j + 1] - p.level_tets[j]);
         const VertexId u = p.split_parent[j], v = forest.base + VertexId(j), limit = v + 1;
         const int bucket = forest.bucket(limit);
@@ -406,7 +449,7 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
 // `threads` threads, each with lists of its own.
 std::vector<Tet> decode(const Forest& forest, const Progressive& p, const Parts& parts, const std::vector<Tet>& base_tets,
                         const std::vector<std::vector<std::uint8_t>>& streams, int capacity, int id_bits,
-                        std::size_t level, int threads) {
+                        std::size_t level, int threads, int prefetch, int fetch_width) {
     // Which part each base tet and split is in, from the points alone.
     std::vector<std::vector<std::uint32_t>> base_of_part(std::size_t(parts.count)), splits_of_part(std::size_t(parts.count));
     const auto& points = *forest.points;
@@ -420,7 +463,7 @@ std::vector<Tet> decode(const Forest& forest, const Progressive& p, const Parts&
         NeighbourLists lists(std::size_t(forest.base) + level, capacity);  // the level's vertices
         for (int part = first; part < parts.count; part += threads)
             decode_part(forest, p, base_tets, base_of_part[std::size_t(part)], splits_of_part[std::size_t(part)],
-                        streams[std::size_t(part)], id_bits, level, lists, out.data());
+                        streams[std::size_t(part)], id_bits, level, lists, out.data(), prefetch, fetch_width);
     };
     std::vector<std::thread> others;
     for (int k = 1; k < threads; ++k) others.emplace_back(work, k);
@@ -486,10 +529,11 @@ Progressive splits_in_space_order(const Progressive& p) {
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] [--threads K] [--spatial]\n");
+        std::fprintf(stderr, "usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] "
+                             "[--threads K] [--spatial] [--prefetch D] [--fetch-width W]\n");
         return 2;
     }
-    int capacity = 32, repeat = 5, part_count = 1, threads = 1;
+    int capacity = 32, repeat = 5, part_count = 1, threads = 1, prefetch = 0, fetch_width = 12;
     bool any_side = false, spatial = false;
     std::vector<long> level_tets;
     for (int i = 2; i < argc; ++i) {
@@ -497,6 +541,8 @@ int main(int argc, char** argv) {
         if (arg == "--cache" && i + 1 < argc) capacity = std::clamp(std::atoi(argv[++i]), 1, kMaxList);
         else if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else if (arg == "--any-side") any_side = true;
+        else if (arg == "--prefetch" && i + 1 < argc) prefetch = std::clamp(std::atoi(argv[++i]), 0, 1024);
+        else if (arg == "--fetch-width" && i + 1 < argc) fetch_width = std::clamp(std::atoi(argv[++i]), 0, kMaxList);
         else if (arg == "--spatial") spatial = true;
         else if (arg == "--parts" && i + 1 < argc) part_count = std::clamp(std::atoi(argv[++i]), 1, 4096);
         else if (arg == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, 64);
@@ -636,12 +682,15 @@ int main(int argc, char** argv) {
             for (int r = 0; r < repeat; ++r) {
                 const Stopwatch watch;
                 const std::vector<Tet> decoded =
-                    decode(forest, p, parts, base_tets, streams, capacity, id_bits, level, threads);
+                    decode(forest, p, parts, base_tets, streams, capacity, id_bits, level, threads, prefetch, fetch_width);
                 times.push_back(watch.ms());
                 decoded_tets = decoded.size();
                 wrong = decoded.size() == std::size_t(p.level_tets[level]) ? 0 : T;
-                for (std::size_t t = 0; t < std::min(decoded.size(), expected.size()); ++t)
-                    wrong += decoded[t] != expected[t];
+                const VertexId top = B + VertexId(level);
+                for (std::size_t t = 0; t < std::min(decoded.size(), expected.size()); ++t) {
+                    const Tet& f = expected[t];
+                    wrong += decoded[t] != Tet{rep(f[0], top), rep(f[1], top), rep(f[2], top), rep(f[3], top)};
+                }
             }
             std::printf("  level %zu (%zu tets): decoded in %.1f ms (median of %d), %.0f ns a tet, %zu tets wrong\n",
                         level, decoded_tets, median(times), repeat, 1e6 * median(times) / double(decoded_tets), wrong);
