@@ -216,8 +216,15 @@ const VertexId* shared_before(const Tet* fan, std::size_t count, std::size_t s, 
     return nullptr;
 }
 
+// A coded walk: the tet it is for (its place in the archive's order), from x down to d.
+struct Walk {
+    std::uint32_t tet;
+    VertexId x, d;
+};
+
 struct Bytes {
     std::vector<std::uint8_t> data;
+    std::vector<Walk> walks_coded;
     std::uint64_t splits_in_fans = 0, closed = 0, fresh_ids = 0, escapes = 0, walks = 0, same = 0;
 };
 
@@ -240,8 +247,11 @@ public:
             above = at + 1;
         }
         ++out_.walks;
+        out_.walks_coded.push_back({tet_, x, d});
     }
-    void base_tet(const Tet& corners, const Tet& finest, int bucket) {
+    // `tet`: the place of the (first) tet coded next in the archive's order.
+    void base_tet(std::uint32_t tet, const Tet& corners, const Tet& finest, int bucket) {
+        tet_ = tet;
         for (int i = 0; i < 4; ++i) walk(corners[i], finest[i], forest_.base, role_u, bucket);
         lists_.meet_all(corners);
     }
@@ -263,8 +273,8 @@ public:
         ++out_.fresh_ids;
     }
     // One split's fan: tets (u, v, a, b), each a the one before's b; finest forms alongside.
-    void fan(VertexId u, VertexId v, bool closed, const std::vector<Tet>& creation, const std::vector<Tet>& finest,
-             int bucket) {
+    void fan(std::uint32_t tet, VertexId u, VertexId v, bool closed, const std::vector<Tet>& creation,
+             const std::vector<Tet>& finest, int bucket) {
         const VertexId limit = v + 1;
         rc_.bit(models_.closed, closed);
         ++out_.splits_in_fans;
@@ -298,6 +308,7 @@ public:
                     out_.same += equal;
                     if (equal) continue;
                 }
+                tet_ = tet + std::uint32_t(s);
                 walk(creation[s][i], finest[s][i], limit, role, bucket);
             }
         }
@@ -317,6 +328,7 @@ private:
     Models models_;
     Bytes out_;
     std::vector<VertexId> path_, ring_;
+    std::uint32_t tet_ = 0;
 };
 
 // One part's stream: its base tets and its splits up to `level`, the tets in their forms at that
@@ -576,7 +588,7 @@ int main(int argc, char** argv) {
             Tet c;
             for (int i = 0; i < 4; ++i) c[i] = rep(tets[t][i], B);
             base_tets.push_back(c);
-            encoder_of(c[0]).base_tet(c, tets[t], forest.bucket(B));
+            encoder_of(c[0]).base_tet(std::uint32_t(expected.size()), c, tets[t], forest.bucket(B));
             expected.push_back(tets[t]);
         }
         std::vector<Tet> creation, finest, fan_creation, fan_finest;
@@ -642,7 +654,7 @@ int main(int argc, char** argv) {
                 std::rotate(fan_creation.begin(), fan_creation.begin() + std::ptrdiff_t(best), fan_creation.end());
                 std::rotate(fan_finest.begin(), fan_finest.begin() + std::ptrdiff_t(best), fan_finest.end());
             }
-            encoder.fan(u, v, closed, fan_creation, fan_finest, forest.bucket(limit));
+            encoder.fan(std::uint32_t(expected.size()), u, v, closed, fan_creation, fan_finest, forest.bucket(limit));
             expected.insert(expected.end(), fan_finest.begin(), fan_finest.end());
         }
         if (irregular) {
@@ -657,6 +669,7 @@ int main(int argc, char** argv) {
             bytes.splits_in_fans += part.splits_in_fans, bytes.closed += part.closed, bytes.fresh_ids += part.fresh_ids;
             bytes.escapes += part.escapes, bytes.walks += part.walks, bytes.same += part.same;
             bytes.data.insert(bytes.data.end(), part.data.begin(), part.data.end());
+            bytes.walks_coded.insert(bytes.walks_coded.end(), part.walks_coded.begin(), part.walks_coded.end());
             streams.push_back(std::move(part.data));
         }
 
@@ -692,8 +705,17 @@ int main(int argc, char** argv) {
                     wrong += decoded[t] != Tet{rep(f[0], top), rep(f[1], top), rep(f[2], top), rep(f[3], top)};
                 }
             }
-            std::printf("  level %zu (%zu tets): decoded in %.1f ms (median of %d), %.0f ns a tet, %zu tets wrong\n",
-                        level, decoded_tets, median(times), repeat, 1e6 * median(times) / double(decoded_tets), wrong);
+            // The walks' steps a reader of this level reads, and those it follows (inside the level).
+            std::uint64_t read = 0, followed = 0;
+            const VertexId top = B + VertexId(level);
+            for (const Walk& w : bytes.walks_coded) {
+                if (w.tet >= decoded_tets) continue;
+                for (VertexId y = w.d; y != w.x; y = forest.parent(y)) ++read, followed += y < top;
+            }
+            std::printf("  level %zu (%zu tets): decoded in %.1f ms (median of %d), %.0f ns a tet, %zu tets wrong; "
+                        "walk steps a tet %.2f read, %.2f followed\n",
+                        level, decoded_tets, median(times), repeat, 1e6 * median(times) / double(decoded_tets), wrong,
+                        double(read) / double(decoded_tets), double(followed) / double(decoded_tets));
             wrong_total += wrong;
         }
         const std::size_t wrong = wrong_total;
