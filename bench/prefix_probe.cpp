@@ -63,6 +63,10 @@ using bench::Stopwatch;
 constexpr int kMaxList = 32;
 constexpr int kBuckets = 6;
 enum Role { role_u = 0, role_v = 1, role_ring = 2 };
+// A walk's stop flag's context: the corner's role, the level's bucket and the steps so far (3 or more as one).
+int stop_context(int role, int bucket, std::size_t steps) {
+    return (role * kBuckets + bucket) * 4 + int(std::min<std::size_t>(steps, 3));
+}
 
 // Per vertex, up to `capacity` vertices it shared a tet with, most recent first.
 class NeighbourLists {
@@ -164,6 +168,32 @@ struct Parts {
     int of(const Vec3& x) const { return int(std::upper_bound(bounds.begin(), bounds.end(), x[axis]) - bounds.begin()); }
 };
 
+// Bands of splits (--bands F): band k holds the splits made while the level has T_0 F^k to
+// T_0 F^(k+1) tets, and the base vertices are in band 0. Each band has a stream of its own: its
+// splits' symbols, and the steps of every walk that lead to its vertices. A reader of a level
+// then reads the streams of its band and the bands below, and no step that leads past its band.
+// One band (F = 0, the default) is the plain code.
+struct Bands {
+    VertexId base = 0;
+    std::vector<std::size_t> first_split;  // of bands 1, 2, ...
+    Bands(const Progressive& p, double factor) : base(p.base_vertices) {
+        if (factor <= 1) return;
+        for (double t = double(p.level_tets[0]) * factor;; t *= factor) {
+            const auto j = std::size_t(std::lower_bound(p.level_tets.begin(), p.level_tets.end(), TetId(std::ceil(t))) -
+                                       p.level_tets.begin());
+            if (j >= p.splits()) break;
+            if (first_split.empty() || j > first_split.back()) first_split.push_back(j);
+        }
+    }
+    int count() const { return int(first_split.size()) + 1; }
+    int of_split(std::size_t j) const {
+        return int(std::upper_bound(first_split.begin(), first_split.end(), j) - first_split.begin());
+    }
+    int of_vertex(VertexId y) const { return y < base ? 0 : of_split(std::size_t(y - base)); }
+    // The band of the last split a level of `level` splits holds (band 0 for the base).
+    int of_level(std::size_t level) const { return level == 0 ? 0 : of_split(level - 1); }
+};
+
 // A value through a 3-bit tree, 7 meaning 7 or more, the rest through `long_value`.
 void encode_capped(codec::RangeEncoder& rc, codec::BitTreeModel<3>& model, codec::UIntModel& long_value,
                    std::uint32_t value) {
@@ -187,10 +217,13 @@ struct Models {
     std::uint16_t escape = codec::kProbInit;
     codec::BitTreeModel<5> next_index;
     std::uint16_t same[3 * kBuckets];
-    codec::BitTreeModel<3> depth[3 * kBuckets];
     codec::BitTreeModel<3> step[3];
+    std::uint16_t stop[3 * kBuckets * 4];  // a walk ends here: by role, bucket and steps so far
     codec::UIntModel long_value;
-    Models() { std::fill(std::begin(same), std::end(same), codec::kProbInit); }
+    Models() {
+        std::fill(std::begin(same), std::end(same), codec::kProbInit);
+        std::fill(std::begin(stop), std::end(stop), codec::kProbInit);
+    }
 };
 
 // The ring's next vertex candidates: prev's neighbours, in its list's order, but u, v, the ring
@@ -230,21 +263,32 @@ struct Bytes {
 
 class Encoder {
 public:
-    Encoder(const Forest& forest, int capacity, int id_bits)
-        : forest_(forest), lists_(std::size_t(forest.vertices), capacity), id_bits_(id_bits) {}
+    Encoder(const Forest& forest, const Bands& bands, int capacity, int id_bits)
+        : forest_(forest), bands_(bands), lists_(std::size_t(forest.vertices), capacity), id_bits_(id_bits),
+          band_rc_(std::size_t(bands.count())), band_models_(std::size_t(bands.count())) {}
 
+    // From x down to d, one decision at each vertex of the way: stop there, or the index of the
+    // child to go to among those made after the split. The decision at x goes in the stream of
+    // the tet's band (that of the split that made it, `limit` - 1), each later one in the stream
+    // of the band of the vertex it is made at: a reader whose level lies below a vertex's band
+    // never gets there.
     void walk(VertexId x, VertexId d, VertexId limit, int role, int bucket) {
         path_.clear();
-        for (VertexId y = d; y != x; y = forest_.parent(y)) path_.push_back(y);
-        const auto depth = static_cast<std::uint32_t>(path_.size());
-        encode_capped(rc_, models_.depth[role * kBuckets + bucket], models_.long_value, depth);
+        for (VertexId y = d; y != x; y = forest_.parent(y)) path_.push_back(y);  // deepest first
         VertexId at = x, above = limit;
-        for (std::size_t s = path_.size(); s-- > 0;) {
+        int k = bands_.of_vertex(limit - 1);
+        for (std::size_t left = path_.size(), step = 0;; ++step) {
+            codec::RangeEncoder& rc = band_rc_[std::size_t(k)];
+            Models& m = band_models_[std::size_t(k)];
+            rc.bit(m.stop[stop_context(role, bucket, step)], left == 0);
+            if (left == 0) break;
+            const VertexId target = path_[--left];
             const VertexId* first = forest_.first_child(at, above);
-            const auto index = static_cast<std::uint32_t>(std::find(first, forest_.end_child(at), path_[s]) - first);
-            encode_capped(rc_, models_.step[std::min<std::size_t>(path_.size() - 1 - s, 2)], models_.long_value, index);
-            at = path_[s];
+            const auto index = static_cast<std::uint32_t>(std::find(first, forest_.end_child(at), target) - first);
+            encode_capped(rc, m.step[std::min<std::size_t>(step, 2)], m.long_value, index);
+            at = target;
             above = at + 1;
+            k = bands_.of_vertex(at);
         }
         ++out_.walks;
         out_.walks_coded.push_back({tet_, x, d});
@@ -252,31 +296,33 @@ public:
     // `tet`: the place of the (first) tet coded next in the archive's order.
     void base_tet(std::uint32_t tet, const Tet& corners, const Tet& finest, int bucket) {
         tet_ = tet;
+        band_ = 0;
         for (int i = 0; i < 4; ++i) walk(corners[i], finest[i], forest_.base, role_u, bucket);
         lists_.meet_all(corners);
     }
     void fresh(VertexId a, VertexId u, int context) {
         int at = lists_.find(u, a);
         if (at >= 0) {
-            models_.fresh_kind[context].encode(rc_, 0);
-            models_.list_index.encode(rc_, std::uint32_t(at));
+            models().fresh_kind[context].encode(stream(), 0);
+            models().list_index.encode(stream(), std::uint32_t(at));
             return;
         }
         const VertexId pu = forest_.parent(u);
         if (pu >= 0 && (at = lists_.find(pu, a)) >= 0) {
-            models_.fresh_kind[context].encode(rc_, 1);
-            models_.parent_index.encode(rc_, std::uint32_t(at));
+            models().fresh_kind[context].encode(stream(), 1);
+            models().parent_index.encode(stream(), std::uint32_t(at));
             return;
         }
-        models_.fresh_kind[context].encode(rc_, 2);
-        rc_.direct(std::uint32_t(a), id_bits_);
+        models().fresh_kind[context].encode(stream(), 2);
+        stream().direct(std::uint32_t(a), id_bits_);
         ++out_.fresh_ids;
     }
     // One split's fan: tets (u, v, a, b), each a the one before's b; finest forms alongside.
     void fan(std::uint32_t tet, VertexId u, VertexId v, bool closed, const std::vector<Tet>& creation,
              const std::vector<Tet>& finest, int bucket) {
         const VertexId limit = v + 1;
-        rc_.bit(models_.closed, closed);
+        band_ = bands_.of_vertex(v);
+        stream().bit(models().closed, closed);
         ++out_.splits_in_fans;
         out_.closed += closed;
         ring_.assign(1, creation[0][2]);
@@ -290,9 +336,9 @@ public:
                     found = index;
                     return true;
                 });
-                rc_.bit(models_.escape, found < 0);
+                stream().bit(models().escape, found < 0);
                 if (found >= 0) {
-                    models_.next_index.encode(rc_, std::uint32_t(found));
+                    models().next_index.encode(stream(), std::uint32_t(found));
                 } else {
                     fresh(next, u, 1);
                     ++out_.escapes;
@@ -304,7 +350,7 @@ public:
                 const int role = std::min(i, 2);
                 if (before) {
                     const bool equal = *before == finest[s][i];
-                    rc_.bit(models_.same[role * kBuckets + bucket], equal);
+                    stream().bit(models().same[role * kBuckets + bucket], equal);
                     out_.same += equal;
                     if (equal) continue;
                 }
@@ -315,17 +361,27 @@ public:
         lists_.meet_fan(u, v, ring_, closed);
     }
     int list_position(VertexId a, VertexId b) const { return lists_.find(a, b); }
-    Bytes finish() {
-        out_.data = rc_.finish();
+    // The bytes of each band's stream.
+    Bytes finish(std::vector<std::vector<std::uint8_t>>& streams) {
+        for (codec::RangeEncoder& rc : band_rc_) {
+            streams.push_back(rc.finish());
+            out_.data.insert(out_.data.end(), streams.back().begin(), streams.back().end());
+        }
         return out_;
     }
 
 private:
+    // The stream and models of the band of the split (or base tet) being coded.
+    codec::RangeEncoder& stream() { return band_rc_[std::size_t(band_)]; }
+    Models& models() { return band_models_[std::size_t(band_)]; }
+
     const Forest& forest_;
+    const Bands& bands_;
     NeighbourLists lists_;
     int id_bits_;
-    codec::RangeEncoder rc_;
-    Models models_;
+    std::vector<codec::RangeEncoder> band_rc_;
+    std::vector<Models> band_models_;
+    int band_ = 0;
     Bytes out_;
     std::vector<VertexId> path_, ring_;
     std::uint32_t tet_ = 0;
@@ -336,48 +392,56 @@ private:
 // archive's order in `out`.
 void decode_part(const Forest& forest, const Progressive& p, const std::vector<Tet>& base_tets,
                  const std::vector<std::uint32_t>& base_of_part, const std::vector<std::uint32_t>& splits_of_part,
-                 const std::vector<std::uint8_t>& bytes, int id_bits, std::size_t level, NeighbourLists& lists,
-                 Tet* out, int prefetch, int fetch_width) {
+                 const Bands& bands, const std::vector<std::vector<std::uint8_t>>& band_bytes, int id_bits,
+                 std::size_t level, NeighbourLists& lists, Tet* out, int prefetch, int fetch_width) {
     lists.clear();
-    codec::RangeDecoder rc(bytes.data(), bytes.size());
-    Models models;
+    // The streams of the level's band and those below; `rc` and `models` are those of the band
+    // of the split being decoded.
+    const int last_band = bands.of_level(level);
+    std::vector<codec::RangeDecoder> band_rc;
+    band_rc.reserve(std::size_t(last_band) + 1);
+    for (int k = 0; k <= last_band; ++k) band_rc.emplace_back(band_bytes[std::size_t(k)].data(), band_bytes[std::size_t(k)].size());
+    std::vector<Models> band_models(std::size_t(last_band) + 1);
+    codec::RangeDecoder* rc = &band_rc[0];
+    Models* models = &band_models[0];
     const VertexId top = forest.base + VertexId(level);
-    auto walk = [&](VertexId x, VertexId limit, int role, int bucket) {
-        const std::uint32_t depth = decode_capped(rc, models.depth[role * kBuckets + bucket], models.long_value);
+    auto walk = [&](VertexId x, VertexId limit, int role, int bucket, int band) {
         // Children come after their parents, so the walk leaves the level at its first step to a
-        // vertex of B + level or above; its other steps are read, not followed.
-        VertexId above = limit;
-        bool inside = true;
-        for (std::uint32_t s = 0; s < depth; ++s) {
-            const std::uint32_t index = decode_capped(rc, models.step[std::min(s, 2u)], models.long_value);
-            if (!inside) continue;
-            const VertexId* first = forest.first_child(x, above);
-            if (index >= std::uint32_t(forest.end_child(x) - first)) throw std::runtime_error("walk past the forest");
-            if (first[index] >= top) {
-                inside = false;
-                continue;
-            }
-            x = first[index];
-            above = x + 1;
+        // vertex of B + level or above. The decisions after that are read while they lie in the
+        // level's band or below (streams that are read whole), and not followed.
+        VertexId at = x, above = limit;
+        int k = band;
+        for (std::size_t step = 0;; ++step) {
+            codec::RangeDecoder& r = band_rc[std::size_t(k)];
+            Models& m = band_models[std::size_t(k)];
+            if (r.bit(m.stop[stop_context(role, bucket, step)])) break;
+            const std::uint32_t index = decode_capped(r, m.step[std::min<std::size_t>(step, 2)], m.long_value);
+            const VertexId* first = forest.first_child(at, above);
+            if (index >= std::uint32_t(forest.end_child(at) - first)) throw std::runtime_error("walk past the forest");
+            at = first[index];
+            above = at + 1;
+            if (at < top) x = at;
+            k = bands.of_vertex(at);
+            if (k > last_band) break;
         }
         return x;
     };
     auto fresh = [&](VertexId u, int context) -> VertexId {
-        const std::uint32_t kind = models.fresh_kind[context].decode(rc);
+        const std::uint32_t kind = models->fresh_kind[context].decode(*rc);
         if (kind <= 1) {
             const VertexId owner = kind == 0 ? u : forest.parent(u);
-            const std::uint32_t at = (kind == 0 ? models.list_index : models.parent_index).decode(rc);
+            const std::uint32_t at = (kind == 0 ? models->list_index : models->parent_index).decode(*rc);
             if (owner < 0 || at >= std::uint32_t(lists.size(owner))) throw std::runtime_error("a list index past the list");
             return lists.begin(owner)[at];
         }
-        const auto id = VertexId(rc.direct(id_bits));
+        const auto id = VertexId(rc->direct(id_bits));
         if (id >= forest.base + VertexId(level)) throw std::runtime_error("a vertex id past the level");
         return id;
     };
     const int base_bucket = forest.bucket(forest.base);
     for (std::uint32_t t : base_of_part) {
         const Tet& corners = base_tets[t];
-        for (int i = 0; i < 4; ++i) out[t][i] = walk(corners[i], forest.base, role_u, base_bucket);
+        for (int i = 0; i < 4; ++i) out[t][i] = walk(corners[i], forest.base, role_u, base_bucket, 0);
         lists.meet_all(corners);
     }
     std::vector<VertexId> ring;
@@ -415,8 +479,10 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
         }
         const std::size_t count = std::size_t(p.level_tets[j + 1] - p.level_tets[j]);
         const VertexId u = p.split_parent[j], v = forest.base + VertexId(j), limit = v + 1;
-        const int bucket = forest.bucket(limit);
-        const bool closed = rc.bit(models.closed);
+        const int bucket = forest.bucket(limit), band = bands.of_split(j);
+        rc = &band_rc[std::size_t(band)];
+        models = &band_models[std::size_t(band)];
+        const bool closed = rc->bit(models->closed);
         ring.assign(1, fresh(u, 0));
         Tet* fan = out + p.level_tets[j];
         for (std::size_t s = 0; s < count; ++s) {
@@ -425,8 +491,8 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
             if (closed && s + 1 == count) {
                 next = ring[0];
             } else {
-                if (!rc.bit(models.escape)) {
-                    const std::uint32_t want = models.next_index.decode(rc);
+                if (!rc->bit(models->escape)) {
+                    const std::uint32_t want = models->next_index.decode(*rc);
                     next = -1;
                     scan_candidates(forest, lists, u, v, prev, ring, [&](VertexId y, int index) {
                         if (std::uint32_t(index) != want) return false;
@@ -444,24 +510,26 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
             for (int i = 0; i < 4; ++i) {
                 const VertexId* before = shared_before(fan, count, s, i, closed);
                 const int role = std::min(i, 2);
-                if (before && rc.bit(models.same[role * kBuckets + bucket])) {
+                if (before && rc->bit(models->same[role * kBuckets + bucket])) {
                     finest[i] = *before;
                     continue;
                 }
-                finest[i] = walk(c[i], limit, role, bucket);
+                finest[i] = walk(c[i], limit, role, bucket, band);
             }
             fan[s] = finest;
         }
         lists.meet_fan(u, v, ring, closed);
     }
-    if (!rc.consistent(level == p.splits())) throw std::runtime_error("the stream overran or was left over");
+    for (int k = 0; k <= last_band; ++k)  // the bands below the level's are read whole
+        if (!band_rc[std::size_t(k)].consistent(k < last_band || level == p.splits()))
+            throw std::runtime_error("a stream overran or was left over");
 }
 
 // Level `level`'s tets in the archive's order (the probe's fan and corner order), its parts on
 // `threads` threads, each with lists of its own.
 std::vector<Tet> decode(const Forest& forest, const Progressive& p, const Parts& parts, const std::vector<Tet>& base_tets,
-                        const std::vector<std::vector<std::uint8_t>>& streams, int capacity, int id_bits,
-                        std::size_t level, int threads, int prefetch, int fetch_width) {
+                        const Bands& bands, const std::vector<std::vector<std::vector<std::uint8_t>>>& streams,
+                        int capacity, int id_bits, std::size_t level, int threads, int prefetch, int fetch_width) {
     // Which part each base tet and split is in, from the points alone.
     std::vector<std::vector<std::uint32_t>> base_of_part(std::size_t(parts.count)), splits_of_part(std::size_t(parts.count));
     const auto& points = *forest.points;
@@ -475,7 +543,7 @@ std::vector<Tet> decode(const Forest& forest, const Progressive& p, const Parts&
         NeighbourLists lists(std::size_t(forest.base) + level, capacity);  // the level's vertices
         for (int part = first; part < parts.count; part += threads)
             decode_part(forest, p, base_tets, base_of_part[std::size_t(part)], splits_of_part[std::size_t(part)],
-                        streams[std::size_t(part)], id_bits, level, lists, out.data(), prefetch, fetch_width);
+                        bands, streams[std::size_t(part)], id_bits, level, lists, out.data(), prefetch, fetch_width);
     };
     std::vector<std::thread> others;
     for (int k = 1; k < threads; ++k) others.emplace_back(work, k);
@@ -542,10 +610,11 @@ Progressive splits_in_space_order(const Progressive& p) {
 int main(int argc, char** argv) {
     if (argc < 2) {
         std::fprintf(stderr, "usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] "
-                             "[--threads K] [--spatial] [--prefetch D] [--fetch-width W]\n");
+                             "[--threads K] [--spatial] [--prefetch D] [--fetch-width W] [--bands F]\n");
         return 2;
     }
     int capacity = 32, repeat = 5, part_count = 1, threads = 1, prefetch = 0, fetch_width = 12;
+    double band_factor = 0;
     bool any_side = false, spatial = false;
     std::vector<long> level_tets;
     for (int i = 2; i < argc; ++i) {
@@ -556,6 +625,7 @@ int main(int argc, char** argv) {
         else if (arg == "--prefetch" && i + 1 < argc) prefetch = std::clamp(std::atoi(argv[++i]), 0, 1024);
         else if (arg == "--fetch-width" && i + 1 < argc) fetch_width = std::clamp(std::atoi(argv[++i]), 0, kMaxList);
         else if (arg == "--spatial") spatial = true;
+        else if (arg == "--bands" && i + 1 < argc) band_factor = std::atof(argv[++i]);
         else if (arg == "--parts" && i + 1 < argc) part_count = std::clamp(std::atoi(argv[++i]), 1, 4096);
         else if (arg == "--threads" && i + 1 < argc) threads = std::clamp(std::atoi(argv[++i]), 1, 64);
         else if (arg[0] != '-') level_tets.push_back(std::atol(arg.c_str()));
@@ -580,7 +650,8 @@ int main(int argc, char** argv) {
         const Parts parts(p.mesh.points, part_count);
         std::vector<Encoder> encoders;
         encoders.reserve(std::size_t(part_count));
-        for (int k = 0; k < part_count; ++k) encoders.emplace_back(forest, capacity, id_bits);
+        const Bands bands(p, band_factor);
+        for (int k = 0; k < part_count; ++k) encoders.emplace_back(forest, bands, capacity, id_bits);
         auto encoder_of = [&](VertexId x) -> Encoder& { return encoders[std::size_t(parts.of(p.mesh.points[x]))]; };
         std::vector<Tet> expected, base_tets;
         expected.reserve(T);
@@ -663,14 +734,14 @@ int main(int argc, char** argv) {
             return 1;
         }
         Bytes bytes;
-        std::vector<std::vector<std::uint8_t>> streams;
+        std::vector<std::vector<std::vector<std::uint8_t>>> streams;  // part, band
         for (Encoder& e : encoders) {
-            Bytes part = e.finish();
+            streams.emplace_back();
+            Bytes part = e.finish(streams.back());
             bytes.splits_in_fans += part.splits_in_fans, bytes.closed += part.closed, bytes.fresh_ids += part.fresh_ids;
             bytes.escapes += part.escapes, bytes.walks += part.walks, bytes.same += part.same;
             bytes.data.insert(bytes.data.end(), part.data.begin(), part.data.end());
             bytes.walks_coded.insert(bytes.walks_coded.end(), part.walks_coded.begin(), part.walks_coded.end());
-            streams.push_back(std::move(part.data));
         }
 
         std::printf("%s: %zu tets, %d vertices (%d in the base), %llu splits, neighbour lists of %d%s%s; %d parts, "
@@ -683,8 +754,8 @@ int main(int argc, char** argv) {
                     (unsigned long long)bytes.closed, (unsigned long long)(bytes.splits_in_fans - bytes.closed),
                     (unsigned long long)bytes.fresh_ids, (unsigned long long)bytes.escapes,
                     (unsigned long long)bytes.walks, (unsigned long long)bytes.same);
-        std::printf("  finest level: %zu B, %.2f bits a tet\n", bytes.data.size(),
-                    8.0 * double(bytes.data.size()) / double(T));
+        std::printf("  finest level: %zu B, %.2f bits a tet; %d bands\n", bytes.data.size(),
+                    8.0 * double(bytes.data.size()) / double(T), bands.count());
         // The finest level, then each asked-for level as a prefix of the same bytes.
         std::vector<std::size_t> levels = {p.splits()};
         for (long n : level_tets) levels.push_back(ptet::level_with_tets(p, n));
@@ -695,7 +766,7 @@ int main(int argc, char** argv) {
             for (int r = 0; r < repeat; ++r) {
                 const Stopwatch watch;
                 const std::vector<Tet> decoded =
-                    decode(forest, p, parts, base_tets, streams, capacity, id_bits, level, threads, prefetch, fetch_width);
+                    decode(forest, p, parts, base_tets, bands, streams, capacity, id_bits, level, threads, prefetch, fetch_width);
                 times.push_back(watch.ms());
                 decoded_tets = decoded.size();
                 wrong = decoded.size() == std::size_t(p.level_tets[level]) ? 0 : T;
@@ -705,12 +776,20 @@ int main(int argc, char** argv) {
                     wrong += decoded[t] != Tet{rep(f[0], top), rep(f[1], top), rep(f[2], top), rep(f[3], top)};
                 }
             }
-            // The walks' steps a reader of this level reads, and those it follows (inside the level).
+            // The walks' steps a reader of this level reads (those taken from a vertex of its band
+            // or below), and those it follows (inside the level).
             std::uint64_t read = 0, followed = 0;
             const VertexId top = B + VertexId(level);
+            const int last_band = bands.of_level(level);
+            std::vector<VertexId> path;
             for (const Walk& w : bytes.walks_coded) {
                 if (w.tet >= decoded_tets) continue;
-                for (VertexId y = w.d; y != w.x; y = forest.parent(y)) ++read, followed += y < top;
+                path.clear();
+                for (VertexId y = w.d; y != w.x; y = forest.parent(y)) path.push_back(y);
+                for (std::size_t s = path.size(); s-- > 0;) {
+                    ++read, followed += path[s] < top;
+                    if (bands.of_vertex(path[s]) > last_band) break;
+                }
             }
             std::printf("  level %zu (%zu tets): decoded in %.1f ms (median of %d), %.0f ns a tet, %zu tets wrong; "
                         "walk steps a tet %.2f read, %.2f followed\n",
