@@ -15,8 +15,10 @@
 //     each next one an index among the previous ring vertex's neighbours that are off the ring
 //     and on the positive side of (u, v, previous), else coded as the first;
 //   - each corner's finest form is that of the fan's previous tet (a flag), or a walk down the
-//     split forest from its form at the split (a depth, then child indices among the children
-//     made after the split, so that a reader of a coarser level needs no later splits);
+//     split forest from its form at the split: at each vertex of the way a stop flag, else an
+//     index among the children made after the split (so that a reader of a coarser level needs
+//     no later splits); with --bands F each decision goes in the stream of its vertex's band
+//     (Bands), and a reader of a level stops a walk where it enters a later band;
 //   - neighbour lists hold, most recent first, the vertices each vertex shared a tet with in the
 //     forms the tets had when they were made (no moved tet is ever seen: there is no incidence).
 // With --parts P the splits are coded in P slabs apart (Parts), so that a decoder's working set
@@ -30,9 +32,10 @@
 // any tet is decoded.
 //
 // usage: ptet_prefix_probe ARCHIVE [TETS ...] [--cache C] [--repeat R] [--any-side] [--parts P] [--threads K]
-//                          [--spatial] [--prefetch D] [--fetch-width W]
+//                          [--spatial] [--prefetch D] [--fetch-width W] [--bands F]
 //   codes the finest level; prints its bytes and the median time of R runs (default 5) to decode
-//   it, and to decode the first tets of the levels with at least TETS tets.
+//   it, and to decode the first tets of the levels with at least TETS tets, with the walk steps
+//   a reader of each level reads and follows.
 //   --cache C keeps C neighbours a vertex (default and at most 32); --any-side leaves the side
 //   test out of the ring's candidates (no point is read).
 #include "bench/measure.h"
