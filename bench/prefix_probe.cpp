@@ -173,8 +173,8 @@ struct Parts {
 
 // Bands of splits (--bands F): band k holds the splits made while the level has T_0 F^k to
 // T_0 F^(k+1) tets, and the base vertices are in band 0. Each band has a stream of its own: its
-// splits' symbols, and the steps of every walk that lead to its vertices. A reader of a level
-// then reads the streams of its band and the bands below, and no step that leads past its band.
+// splits' symbols, and the walks' decisions made at its vertices. A reader of a level then reads
+// the streams of its band and the bands below, and no decision made past its band.
 // One band (F = 0, the default) is the plain code.
 struct Bands {
     VertexId base = 0;
