@@ -142,12 +142,24 @@ struct Forest {
     const VertexId* first_child(VertexId x, VertexId above) const {
         return std::lower_bound(tree.children.data() + tree.begin[x], end_child(x), above);
     }
+    // The same at a walk's later steps, where `above` is x + 1: all of x's children.
+    const VertexId* first_child(VertexId x) const { return tree.children.data() + tree.begin[x]; }
     const VertexId* end_child(VertexId x) const { return tree.children.data() + tree.begin[x + 1]; }
     // The sign of det[b - a, c - a, d - a] in floating point (both sides compute it alike).
     bool positive(VertexId a, VertexId b, VertexId c, VertexId d) const {
         const auto& p = *points;
         const Vec3 e = p[b] - p[a], f = p[c] - p[a], g = p[d] - p[a];
         return dot(cross(e, f), g) > 0;  // signed_volume's sign, inlined
+    }
+    // positive(a, b, c, d) for many d: the normal of (a, b, c) once, then the side of each d,
+    // by the same operations.
+    Vec3 normal(VertexId a, VertexId b, VertexId c) const {
+        const auto& p = *points;
+        return cross(p[b] - p[a], p[c] - p[a]);
+    }
+    bool positive_side(const Vec3& normal, VertexId a, VertexId d) const {
+        const auto& p = *points;
+        return dot(normal, p[d] - p[a]) > 0;
     }
     int bucket(VertexId level_vertices) const {
         return std::min(kBuckets - 1, int(2 * std::log2(double(vertices) / double(level_vertices))));
@@ -235,11 +247,12 @@ template <class Visit>
 void scan_candidates(const Forest& forest, const NeighbourLists& lists, VertexId u, VertexId v, VertexId prev,
                      const std::vector<VertexId>& ring, Visit&& visit) {
     const VertexId* list = lists.begin(prev);
+    const Vec3 normal = forest.use_side ? forest.normal(u, v, prev) : Vec3{};
     int index = 0;
     for (int i = 0; i < lists.size(prev); ++i) {
         const VertexId y = list[i];
         if (y == u || y == v || std::find(ring.begin(), ring.end(), y) != ring.end()) continue;
-        if (forest.use_side && !forest.positive(u, v, prev, y)) continue;
+        if (forest.use_side && !forest.positive_side(normal, u, y)) continue;
         if (visit(y, index++)) return;
     }
 }
@@ -278,7 +291,7 @@ public:
     void walk(VertexId x, VertexId d, VertexId limit, int role, int bucket) {
         path_.clear();
         for (VertexId y = d; y != x; y = forest_.parent(y)) path_.push_back(y);  // deepest first
-        VertexId at = x, above = limit;
+        VertexId at = x;
         int k = bands_.of_vertex(limit - 1);
         for (std::size_t left = path_.size(), step = 0;; ++step) {
             codec::RangeEncoder& rc = band_rc_[std::size_t(k)];
@@ -286,11 +299,10 @@ public:
             rc.bit(m.stop[stop_context(role, bucket, step)], left == 0);
             if (left == 0) break;
             const VertexId target = path_[--left];
-            const VertexId* first = forest_.first_child(at, above);
+            const VertexId* first = step == 0 ? forest_.first_child(at, limit) : forest_.first_child(at);
             const auto index = static_cast<std::uint32_t>(std::find(first, forest_.end_child(at), target) - first);
             encode_capped(rc, m.step[std::min<std::size_t>(step, 2)], m.long_value, index);
             at = target;
-            above = at + 1;
             k = bands_.of_vertex(at);
         }
         ++out_.walks;
@@ -412,17 +424,16 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
         // Children come after their parents, so the walk leaves the level at its first step to a
         // vertex of B + level or above. The decisions after that are read while they lie in the
         // level's band or below (streams that are read whole), and not followed.
-        VertexId at = x, above = limit;
+        VertexId at = x;
         int k = band;
         for (std::size_t step = 0;; ++step) {
             codec::RangeDecoder& r = band_rc[std::size_t(k)];
             Models& m = band_models[std::size_t(k)];
             if (r.bit(m.stop[stop_context(role, bucket, step)])) break;
             const std::uint32_t index = decode_capped(r, m.step[std::min<std::size_t>(step, 2)], m.long_value);
-            const VertexId* first = forest.first_child(at, above);
+            const VertexId* first = step == 0 ? forest.first_child(at, limit) : forest.first_child(at);
             if (index >= std::uint32_t(forest.end_child(at) - first)) throw std::runtime_error("walk past the forest");
             at = first[index];
-            above = at + 1;
             if (at < top) x = at;
             k = bands.of_vertex(at);
             if (k > last_band) break;
