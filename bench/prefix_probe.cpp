@@ -93,6 +93,15 @@ public:
         }
         if (n < capacity_) list[n] = carry, ++size_[a];  // else the last one falls off
     }
+    // meet(a, b) for a b that is not in a's list.
+    void meet_new(VertexId a, VertexId b) {
+        VertexId* list = &items_[std::size_t(a) * kMaxList];
+        int n = size_[a];
+        if (n < capacity_) ++size_[a];
+        else --n;  // the last one falls off
+        for (int i = n; i > 0; --i) list[i] = list[i - 1];
+        list[0] = b;
+    }
     void meet_all(const Tet& c) {
         for (int i = 0; i < 4; ++i)
             for (int k = 0; k < 4; ++k)
@@ -100,12 +109,14 @@ public:
     }
     // A split's fan, once decoded: the edges it made or showed, each once (u v, u and v with every
     // ring vertex, the ring's own edges), in both directions.
+    // v is new: it is in no list yet, and its own list is empty, so whatever meets it needs no
+    // search.
     void meet_fan(VertexId u, VertexId v, const std::vector<VertexId>& ring, bool closed) {
-        meet(u, v);
-        meet(v, u);
+        meet_new(u, v);
+        meet_new(v, u);
         for (std::size_t i = 0; i < ring.size(); ++i) {
             const VertexId a = ring[i];
-            meet(u, a), meet(a, u), meet(v, a), meet(a, v);
+            meet(u, a), meet(a, u), meet_new(v, a), meet_new(a, v);
             if (i + 1 < ring.size() || (closed && ring.size() > 2)) {
                 const VertexId b = ring[(i + 1) % ring.size()];
                 meet(a, b), meet(b, a);
@@ -209,15 +220,35 @@ struct Bands {
     int of_level(std::size_t level) const { return level == 0 ? 0 : of_split(level - 1); }
 };
 
-// A value through a 3-bit tree, 7 meaning 7 or more, the rest through `long_value`.
-void encode_capped(codec::RangeEncoder& rc, codec::BitTreeModel<3>& model, codec::UIntModel& long_value,
+// An index that is most often 0 or 1: a flag for each, then the rest less 2 through a bit tree,
+// so that the common cases take one or two of the range coder's steps instead of Bits.
+template <int Bits>
+struct SkewedIndexModel {
+    std::uint16_t zero = codec::kProbInit, one = codec::kProbInit;
+    codec::BitTreeModel<Bits> rest;
+    void encode(codec::RangeEncoder& rc, std::uint32_t value) {
+        rc.bit(zero, value == 0);
+        if (value == 0) return;
+        rc.bit(one, value == 1);
+        if (value > 1) rest.encode(rc, value - 2);
+    }
+    std::uint32_t decode(codec::RangeDecoder& rc) {
+        if (rc.bit(zero)) return 0;
+        if (rc.bit(one)) return 1;
+        return rest.decode(rc) + 2;
+    }
+};
+
+// A value through a skewed 3-bit index, 9 meaning 9 or more, the rest through `long_value`.
+constexpr std::uint32_t kCapped = 2 + 7;
+void encode_capped(codec::RangeEncoder& rc, SkewedIndexModel<3>& model, codec::UIntModel& long_value,
                    std::uint32_t value) {
-    model.encode(rc, std::min(value, 7u));
-    if (value >= 7) long_value.encode(rc, value - 7);
+    model.encode(rc, std::min(value, kCapped));
+    if (value >= kCapped) long_value.encode(rc, value - kCapped);
 }
-std::uint32_t decode_capped(codec::RangeDecoder& rc, codec::BitTreeModel<3>& model, codec::UIntModel& long_value) {
+std::uint32_t decode_capped(codec::RangeDecoder& rc, SkewedIndexModel<3>& model, codec::UIntModel& long_value) {
     std::uint32_t value = model.decode(rc);
-    if (value == 7) {
+    if (value == kCapped) {
         std::uint64_t more = 0;
         long_value.decode(rc, more);
         value += std::uint32_t(more);
@@ -228,11 +259,11 @@ std::uint32_t decode_capped(codec::RangeDecoder& rc, codec::BitTreeModel<3>& mod
 struct Models {
     std::uint16_t closed = codec::kProbInit;
     codec::BitTreeModel<2> fresh_kind[2];  // first ring vertex; an escaped next one
-    codec::BitTreeModel<5> list_index, parent_index;
+    SkewedIndexModel<5> list_index, parent_index;
     std::uint16_t escape = codec::kProbInit;
-    codec::BitTreeModel<5> next_index;
+    SkewedIndexModel<5> next_index;
     std::uint16_t same[3 * kBuckets];
-    codec::BitTreeModel<3> step[3];
+    SkewedIndexModel<3> step[3];
     std::uint16_t stop[3 * kBuckets * 4];  // a walk ends here: by role, bucket and steps so far
     codec::UIntModel long_value;
     Models() {
