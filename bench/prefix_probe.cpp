@@ -156,14 +156,8 @@ struct Forest {
     // The same at a walk's later steps, where `above` is x + 1: all of x's children.
     const VertexId* first_child(VertexId x) const { return tree.children.data() + tree.begin[x]; }
     const VertexId* end_child(VertexId x) const { return tree.children.data() + tree.begin[x + 1]; }
-    // The sign of det[b - a, c - a, d - a] in floating point (both sides compute it alike).
-    bool positive(VertexId a, VertexId b, VertexId c, VertexId d) const {
-        const auto& p = *points;
-        const Vec3 e = p[b] - p[a], f = p[c] - p[a], g = p[d] - p[a];
-        return dot(cross(e, f), g) > 0;  // signed_volume's sign, inlined
-    }
-    // positive(a, b, c, d) for many d: the normal of (a, b, c) once, then the side of each d,
-    // by the same operations.
+    // The sign of det[b - a, c - a, d - a] in floating point (both sides compute it alike), as
+    // the normal of (a, b, c), which a ring step computes once for many d, and the side of d.
     Vec3 normal(VertexId a, VertexId b, VertexId c) const {
         const auto& p = *points;
         return cross(p[b] - p[a], p[c] - p[a]);
@@ -171,6 +165,12 @@ struct Forest {
     bool positive_side(const Vec3& normal, VertexId a, VertexId d) const {
         const auto& p = *points;
         return dot(normal, p[d] - p[a]) > 0;
+    }
+    bool positive(VertexId a, VertexId b, VertexId c, VertexId d) const { return positive_side(normal(a, b, c), a, d); }
+    // The vertices from d up to x (a descendant of x), d first: a walk's targets, deepest first.
+    void path_up(VertexId x, VertexId d, std::vector<VertexId>& path) const {
+        path.clear();
+        for (VertexId y = d; y != x; y = parent(y)) path.push_back(y);
     }
     int bucket(VertexId level_vertices) const {
         return std::min(kBuckets - 1, int(2 * std::log2(double(vertices) / double(level_vertices))));
@@ -305,7 +305,7 @@ struct Walk {
 struct Bytes {
     std::vector<std::uint8_t> data;
     std::vector<Walk> walks_coded;
-    std::uint64_t splits_in_fans = 0, closed = 0, fresh_ids = 0, escapes = 0, walks = 0, same = 0;
+    std::uint64_t splits_in_fans = 0, closed = 0, fresh_ids = 0, escapes = 0, same = 0;
 };
 
 class Encoder {
@@ -320,8 +320,7 @@ public:
     // of the band of the vertex it is made at: a reader whose level lies below a vertex's band
     // never gets there.
     void walk(VertexId x, VertexId d, VertexId limit, int role, int bucket) {
-        path_.clear();
-        for (VertexId y = d; y != x; y = forest_.parent(y)) path_.push_back(y);  // deepest first
+        forest_.path_up(x, d, path_);
         VertexId at = x;
         int k = bands_.of_vertex(limit - 1);
         for (std::size_t left = path_.size(), step = 0;; ++step) {
@@ -336,7 +335,6 @@ public:
             at = target;
             k = bands_.of_vertex(at);
         }
-        ++out_.walks;
         out_.walks_coded.push_back({tet_, x, d});
     }
     // `tet`: the place of the (first) tet coded next in the archive's order.
@@ -480,7 +478,7 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
             return lists.begin(owner)[at];
         }
         const auto id = VertexId(rc->direct(id_bits));
-        if (id >= forest.base + VertexId(level)) throw std::runtime_error("a vertex id past the level");
+        if (id >= top) throw std::runtime_error("a vertex id past the level");
         return id;
     };
     const int base_bucket = forest.bucket(forest.base);
@@ -551,17 +549,17 @@ void decode_part(const Forest& forest, const Progressive& p, const std::vector<T
                 ring.push_back(next);
             }
             const Tet c = {u, v, prev, next};
-            Tet finest;
+            Tet form;  // at the level
             for (int i = 0; i < 4; ++i) {
                 const VertexId* before = shared_before(fan, count, s, i, closed);
                 const int role = std::min(i, 2);
                 if (before && rc->bit(models->same[role * kBuckets + bucket])) {
-                    finest[i] = *before;
+                    form[i] = *before;
                     continue;
                 }
-                finest[i] = walk(c[i], limit, role, bucket, band);
+                form[i] = walk(c[i], limit, role, bucket, band);
             }
-            fan[s] = finest;
+            fan[s] = form;
         }
         lists.meet_fan(u, v, ring, closed);
     }
@@ -784,7 +782,7 @@ int main(int argc, char** argv) {
             streams.emplace_back();
             Bytes part = e.finish(streams.back());
             bytes.splits_in_fans += part.splits_in_fans, bytes.closed += part.closed, bytes.fresh_ids += part.fresh_ids;
-            bytes.escapes += part.escapes, bytes.walks += part.walks, bytes.same += part.same;
+            bytes.escapes += part.escapes, bytes.same += part.same;
             bytes.data.insert(bytes.data.end(), part.data.begin(), part.data.end());
             bytes.walks_coded.insert(bytes.walks_coded.end(), part.walks_coded.begin(), part.walks_coded.end());
         }
@@ -798,7 +796,7 @@ int main(int argc, char** argv) {
                     "as the previous tet's %llu\n",
                     (unsigned long long)bytes.closed, (unsigned long long)(bytes.splits_in_fans - bytes.closed),
                     (unsigned long long)bytes.fresh_ids, (unsigned long long)bytes.escapes,
-                    (unsigned long long)bytes.walks, (unsigned long long)bytes.same);
+                    (unsigned long long)bytes.walks_coded.size(), (unsigned long long)bytes.same);
         std::printf("  finest level: %zu B, %.2f bits a tet; %d bands\n", bytes.data.size(),
                     8.0 * double(bytes.data.size()) / double(T), bands.count());
         // The finest level, then each asked-for level as a prefix of the same bytes.
@@ -806,6 +804,11 @@ int main(int argc, char** argv) {
         for (long n : level_tets) levels.push_back(ptet::level_with_tets(p, n));
         std::size_t wrong_total = 0;
         for (std::size_t level : levels) {
+            // The level's tets as the decoder must give them: the finest forms taken up to the level.
+            const VertexId top = B + VertexId(level);
+            std::vector<Tet> at_level(expected.begin(), expected.begin() + p.level_tets[level]);
+            for (Tet& f : at_level)
+                for (VertexId& x : f) x = rep(x, top);
             std::vector<double> times;
             std::size_t wrong = 0, decoded_tets = 0;
             for (int r = 0; r < repeat; ++r) {
@@ -814,23 +817,17 @@ int main(int argc, char** argv) {
                     decode(forest, p, parts, base_tets, bands, streams, capacity, id_bits, level, threads, prefetch, fetch_width);
                 times.push_back(watch.ms());
                 decoded_tets = decoded.size();
-                wrong = decoded.size() == std::size_t(p.level_tets[level]) ? 0 : T;
-                const VertexId top = B + VertexId(level);
-                for (std::size_t t = 0; t < std::min(decoded.size(), expected.size()); ++t) {
-                    const Tet& f = expected[t];
-                    wrong += decoded[t] != Tet{rep(f[0], top), rep(f[1], top), rep(f[2], top), rep(f[3], top)};
-                }
+                wrong = decoded.size() == at_level.size() ? 0 : T;
+                for (std::size_t t = 0; t < std::min(decoded.size(), at_level.size()); ++t) wrong += decoded[t] != at_level[t];
             }
             // The walks' steps a reader of this level reads (those taken from a vertex of its band
             // or below), and those it follows (inside the level).
             std::uint64_t read = 0, followed = 0;
-            const VertexId top = B + VertexId(level);
             const int last_band = bands.of_level(level);
             std::vector<VertexId> path;
             for (const Walk& w : bytes.walks_coded) {
                 if (w.tet >= decoded_tets) continue;
-                path.clear();
-                for (VertexId y = w.d; y != w.x; y = forest.parent(y)) path.push_back(y);
+                forest.path_up(w.x, w.d, path);
                 for (std::size_t s = path.size(); s-- > 0;) {
                     ++read, followed += path[s] < top;
                     if (bands.of_vertex(path[s]) > last_band) break;
@@ -842,8 +839,7 @@ int main(int argc, char** argv) {
                         double(read) / double(decoded_tets), double(followed) / double(decoded_tets));
             wrong_total += wrong;
         }
-        const std::size_t wrong = wrong_total;
-        return wrong ? 1 : 0;
+        return wrong_total ? 1 : 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ptet_prefix_probe: %s\n", e.what());
         return 1;
