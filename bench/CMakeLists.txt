@@ -33,3 +33,10 @@ if(TARGET ptet_format)
   add_executable(ptet_prefix_probe prefix_probe.cpp)
   target_link_libraries(ptet_prefix_probe PRIVATE ptet_format ptet_codec ptet_simplify)
 endif()
+
+# ptet_extract_timer: open + extract of some levels of an existing archive, timed (the reader
+# alone, without ptet_bench's simplification and VTK runs).
+if(TARGET ptet_format)
+  add_executable(ptet_extract_timer extract_timer.cpp)
+  target_link_libraries(ptet_extract_timer PRIVATE ptet_format)
+endif()

@@ -369,7 +369,7 @@ SplitForest::SplitForest(const std::vector<VertexId>& split_parent, std::size_t 
     begin.assign(n + 1, 0);
     for (std::size_t j = 0; j < splits; ++j) ++begin[static_cast<std::size_t>(split_parent[j]) + 1];
     for (std::size_t i = 0; i < n; ++i) begin[i + 1] += begin[i];
-    std::vector<std::int64_t> fill(begin.begin(), begin.end() - 1);
+    std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
     children.resize(splits);
     for (std::size_t j = 0; j < splits; ++j) {
         children[static_cast<std::size_t>(fill[split_parent[j]]++)] = base + static_cast<VertexId>(j);

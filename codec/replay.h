@@ -203,7 +203,9 @@ void checkpoint_origins(const CheckpointOrigins& origins, std::size_t t, int c, 
 struct SplitForest {
     VertexId base_vertices = 0;
     const std::vector<VertexId>* parent = nullptr;  // split_parent
-    std::vector<std::int64_t> begin;                // per vertex below base_vertices + splits
+    // Per vertex below base_vertices + splits: where its children start (splits fit 32 bits, and
+    // half the bytes keep more of a walk's steps in cache).
+    std::vector<std::uint32_t> begin;
     std::vector<VertexId> children;
     SplitForest(const std::vector<VertexId>& split_parent, std::size_t splits, VertexId base_vertices);
     std::size_t child_count(VertexId x) const { return static_cast<std::size_t>(begin[x + 1] - begin[x]); }
