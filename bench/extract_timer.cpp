@@ -73,8 +73,11 @@ int main(int argc, char** argv) {
         }
         const Archive archive = open_archive(path);
         for (std::size_t k = 0; k < levels.size(); ++k) {
-            const LevelRoute route = archive.route_to(levels[k]);
+            LevelRoute route = archive.route_to(levels[k]);
             const bool finest = levels[k] == archive.finest_level();
+            // The finest level in the input's order is stored, or replayed from the base: the
+            // input's tet order is coded against every split before.
+            if (finest && route.kind != LevelRoute::stored) route = {LevelRoute::replay, 0};
             std::printf("level %zu (%zu tets)%s: %s", levels[k], tets[k], finest ? ", the finest in the input's order" : "",
                         route_name(route.kind));
             if (route.kind != LevelRoute::stored) std::printf(" %zu", route.from);
