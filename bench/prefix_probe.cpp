@@ -303,7 +303,7 @@ struct Walk {
 };
 
 struct Bytes {
-    std::vector<std::uint8_t> data;
+    std::size_t size = 0;  // of every stream
     std::vector<Walk> walks_coded;
     std::uint64_t splits_in_fans = 0, closed = 0, fresh_ids = 0, escapes = 0, same = 0;
 };
@@ -409,7 +409,7 @@ public:
     Bytes finish(std::vector<std::vector<std::uint8_t>>& streams) {
         for (codec::RangeEncoder& rc : band_rc_) {
             streams.push_back(rc.finish());
-            out_.data.insert(out_.data.end(), streams.back().begin(), streams.back().end());
+            out_.size += streams.back().size();
         }
         return out_;
     }
@@ -783,7 +783,7 @@ int main(int argc, char** argv) {
             Bytes part = e.finish(streams.back());
             bytes.splits_in_fans += part.splits_in_fans, bytes.closed += part.closed, bytes.fresh_ids += part.fresh_ids;
             bytes.escapes += part.escapes, bytes.same += part.same;
-            bytes.data.insert(bytes.data.end(), part.data.begin(), part.data.end());
+            bytes.size += part.size;
             bytes.walks_coded.insert(bytes.walks_coded.end(), part.walks_coded.begin(), part.walks_coded.end());
         }
 
@@ -797,8 +797,8 @@ int main(int argc, char** argv) {
                     (unsigned long long)bytes.closed, (unsigned long long)(bytes.splits_in_fans - bytes.closed),
                     (unsigned long long)bytes.fresh_ids, (unsigned long long)bytes.escapes,
                     (unsigned long long)bytes.walks_coded.size(), (unsigned long long)bytes.same);
-        std::printf("  finest level: %zu B, %.2f bits a tet; %d bands\n", bytes.data.size(),
-                    8.0 * double(bytes.data.size()) / double(T), bands.count());
+        std::printf("  finest level: %zu B, %.2f bits a tet; %d bands\n", bytes.size,
+                    8.0 * double(bytes.size) / double(T), bands.count());
         // The finest level, then each asked-for level as a prefix of the same bytes.
         std::vector<std::size_t> levels = {p.splits()};
         for (long n : level_tets) levels.push_back(ptet::level_with_tets(p, n));
