@@ -2,6 +2,7 @@
 // the VTK preview.
 #include "codec/codec_constants.h"
 #include "format/archive.h"
+#include "mesh/geometry.h"
 #include "simplify/simplify.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
@@ -229,6 +230,31 @@ TEST_CASE("quantized archives decode to the values on their grid, within the rec
         CHECK(std::fabs(finest.points[i][0] - input.points[i][0]) <= s.error_bounds[0]);
     }
     CHECK(archive.verify(&input).ok());
+}
+
+TEST_CASE("the level index's volume change is each level's own volume against the finest one's", "[archive]") {
+    // The writer sums the change split by split while it encodes; here each level's volume is
+    // summed from its own tets. With midpoint placement a split also moves its vertex u.
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const Progressive p = test::random_progressive(3, 45, 11, placement);
+    test::ScratchDir dir("archive");
+    write_archive(dir.file("a.ptet.h5"), p, small_chunks(16));
+    const Archive archive = open_archive(dir.file("a.ptet.h5"));
+    const auto volume_of = [](const TetMesh& m) {
+        double v = 0;
+        for (TetId t = 0; t < static_cast<TetId>(m.tets.size()); ++t) v += signed_volume(m, t);
+        return v;
+    };
+    const double finest = volume_of(extract_level(p, p.finest_level()));
+    REQUIRE(finest > 0);
+    bool changes = false;
+    for (std::size_t level = 0; level <= p.finest_level(); ++level) {
+        INFO("level " << level);
+        const double expected = (volume_of(extract_level(p, level)) - finest) / finest;
+        changes = changes || std::fabs(expected) > 1e-6;
+        CHECK(archive.level_info(level).volume_change == Approx(expected).epsilon(1e-5).margin(1e-7));
+    }
+    CHECK(changes);  // the levels do differ in volume: the figures are tested
 }
 
 TEST_CASE("level queries pick levels by tets, ratio and field error", "[archive]") {
