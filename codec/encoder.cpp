@@ -157,12 +157,24 @@ ReplayState ChunkEncoder::initial_state() const {
     s.vertex_values.resize(static_cast<std::size_t>(nb) * vertex_width_);
     for (VertexId x = 0; x < nb; ++x) value_at(x, 0, s.vertex_values.data() + static_cast<std::size_t>(x) * vertex_width_);
     const TetId nt = p_.level_tets.at(0);
-    std::vector<Tet> tets(static_cast<std::size_t>(nt));
+    // Room for the finest level in every array the encoding grows, as a reader reserves it up
+    // to its level: nothing is copied on the way, and the incidence pool is sized for it.
+    const std::size_t n = p_.mesh.points.size(), tets_in_all = p_.mesh.tets.size();
+    std::vector<Tet> tets;
+    tets.reserve(tets_in_all);
+    tets.resize(static_cast<std::size_t>(nt));
     for (TetId t = 0; t < nt; ++t) {
         for (int c = 0; c < 4; ++c) tets[t][c] = resolve(p_.mesh.tets[t][c], nb);
     }
     set_level_tets(s, std::move(tets));
     ensure_incidence(s);
+    s.incident.reserve_vertices(n);
+    s.vertex_values.reserve(n * vertex_width_);
+    s.cell_values.reserve(tets_in_all * cell_width_);
+    s.split_parent.reserve(p_.splits());
+    s.level_tets.reserve(p_.splits() + 1);
+    s.input_vertex.reserve(n);
+    s.input_tet.reserve(tets_in_all);
     s.cell_values.resize(static_cast<std::size_t>(nt) * cell_width_);
     for (TetId t = 0; t < nt; ++t) {
         std::size_t o = 0;
@@ -206,6 +218,16 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
     Star star;
     std::vector<char> moved, coded;
     std::vector<double> row(W), u_row(W);
+    // The re-created tets at level k + 1, as (a, b) pairs beside u and v; buffers reused from
+    // split to split.
+    struct Created {
+        Tet corners;
+        VertexId a, b;
+    };
+    std::vector<Created> created;
+    std::vector<int> canonical, remaining;  // indices into `created`
+    std::vector<char> matched;
+    std::vector<Tet> new_tets;
 
     std::size_t current_batch_end = k0;  // the batch of the split being coded ends before this split
     VertexId previous_u = -1;
@@ -220,6 +242,21 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
             heads.batch.encode(heads_rc, static_cast<std::uint64_t>(current_batch_end - k - 1));
             previous_u = -1;
         }
+        // As the decoder does: the next split's star and values lie anywhere in memory, so
+        // start loading them, with the finest tets its moved test reads and the split after's
+        // incidence list.
+        if (k + 1 < end_split) {
+            const VertexId next_u = p_.split_parent[k + 1];
+            prefetch_vertex(state, next_u);
+            prefetch_star(state, next_u);
+            if (static_cast<std::size_t>(next_u) < state.incident.vertices()) {  // else this split makes it
+                for (const TetId* t = state.incident.begin(next_u); t != state.incident.end(next_u); ++t) {
+                    __builtin_prefetch(p_.mesh.tets.data() + *t);
+                }
+            }
+            __builtin_prefetch(p_.mesh.tets.data() + p_.level_tets[k + 1]);
+            if (k + 2 < end_split) prefetch_vertex(state, p_.split_parent[k + 2]);
+        }
         heads.gap.encode(heads_rc, static_cast<std::uint64_t>(u - previous_u - 1));
         previous_u = u;
         heads.created.encode(heads_rc, static_cast<std::uint64_t>(t_end - t_begin));
@@ -231,6 +268,11 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         state.input_vertex.push_back(p_.input_vertex[v]);
 
         analyse_star(state, u, star);
+        // Every corner the split reads from here on is u, v or a link vertex: their values
+        // (volumes, orientations), input ids (corner order) and incidence lists (the re-created
+        // tets join them).
+        for (VertexId x : star.link_vertices) prefetch_vertex(state, x);
+        // Before the values change (midpoint moves u).
         double volume_change = 0;
         if (volume_delta) {
             for (TetId t : star.tets) volume_change -= tet_volume(state, state.tets[t]);
@@ -279,12 +321,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
             coded[i] = 1;
         }
 
-        // The re-created tets at level k + 1, as (a, b) pairs beside u and v.
-        struct Created {
-            Tet corners;
-            VertexId a, b;
-        };
-        std::vector<Created> created;
+        created.clear();
         for (TetId t = t_begin; t < t_end; ++t) {
             Created c;
             int nu = 0, nvv = 0;
@@ -309,8 +346,8 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
             created.push_back(c);
         }
         const int m = static_cast<int>(created.size());
-        std::vector<int> canonical;  // indices into `created`
-        std::vector<char> matched(m, 0);
+        canonical.clear();
+        matched.assign(static_cast<std::size_t>(m), 0);
         for (int e = 0; e < static_cast<int>(star.edges.size()); ++e) {
             const int cls = candidate_class(star, e, moved);
             if (cls < 0) continue;
@@ -346,7 +383,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
             canonical.push_back(j);
         }
         // Their order: Lehmer digits of the true order over the canonical one.
-        std::vector<int> remaining = canonical;
+        remaining = canonical;
         for (int j = 0; j < m; ++j) {
             const int digit = static_cast<int>(std::find(remaining.begin(), remaining.end(), j) - remaining.begin());
             const int left = static_cast<int>(remaining.size());
@@ -358,13 +395,13 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
             remaining.erase(remaining.begin() + digit);
         }
         // Their corner order, relative to the order of the corners' input ids.
-        std::vector<Tet> new_tets;
+        new_tets.clear();
         for (int j = 0; j < m; ++j) {
             const Tet& t = created[j].corners;
-            const Tet canonical = canonical_corners(state, u, v, created[j].a, created[j].b);
-            const int symbol = corner_order_symbol(canonical, t);
+            const Tet by_input_id = canonical_corners(state, u, v, created[j].a, created[j].b);
+            const int symbol = corner_order_symbol(by_input_id, t);
             if (symbol < 0) contract("re-created tet of split " + std::to_string(k) + " has repeated corners");
-            topo.corner_order[orientation_context(state, canonical)].encode(arrange_rc, static_cast<std::uint32_t>(symbol));
+            topo.corner_order[orientation_context(state, by_input_id)].encode(arrange_rc, static_cast<std::uint32_t>(symbol));
             new_tets.push_back(t);
         }
 
