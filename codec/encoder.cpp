@@ -3,6 +3,8 @@
 #include "codec/bytes.h"
 #include "codec/models.h"
 #include "codec/prefix_code.h"
+#include "common/reused_thread.h"
+#include "common/second_thread.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -80,46 +82,51 @@ double tet_volume(const ReplayState& state, const Tet& t) {
 
 }  // namespace
 
+ForestPaths::ForestPaths(const SplitForest& forest) : forest_(forest) {
+    const auto n = static_cast<std::size_t>(forest.vertices());
+    enter_.assign(n, 0);
+    leave_.assign(n, 0);
+    child_index_.assign(n, 0);
+    for (VertexId x = 0; x < static_cast<VertexId>(n); ++x) {
+        for (std::size_t i = 0; i < forest.child_count(x); ++i) child_index_[static_cast<std::size_t>(forest.child(x, i))] = static_cast<std::uint32_t>(i);
+    }
+    // Preorder by an explicit stack: (vertex, its next child to enter).
+    std::uint32_t clock = 0;
+    std::vector<std::pair<VertexId, std::size_t>> stack;
+    for (VertexId root = 0; root < std::min(forest.base_vertices, static_cast<VertexId>(n)); ++root) {
+        enter_[static_cast<std::size_t>(root)] = clock++;
+        stack.push_back({root, 0});
+        while (!stack.empty()) {
+            auto& [x, next] = stack.back();
+            if (next < forest.child_count(x)) {
+                const VertexId c = forest.child(x, next++);
+                enter_[static_cast<std::size_t>(c)] = clock++;
+                stack.push_back({c, 0});
+            } else {
+                leave_[static_cast<std::size_t>(x)] = clock;
+                stack.pop_back();
+            }
+        }
+    }
+}
+
+bool ForestPaths::path(VertexId root, VertexId x, std::vector<std::uint32_t>& steps) const {
+    steps.clear();
+    if (!in_subtree(root, x)) return false;
+    for (VertexId y = x; y != root; y = forest_.parent_of(y)) steps.push_back(child_index_[static_cast<std::size_t>(y)]);
+    std::reverse(steps.begin(), steps.end());
+    return true;
+}
+
 ChunkEncoder::ChunkEncoder(const Progressive& progressive, StreamLayout layout)
-    : p_(progressive), layout_(std::move(layout)) {
+    : p_(progressive),
+      layout_(std::move(layout)),
+      forest_(progressive.split_parent, progressive.splits(), progressive.base_vertices),
+      paths_(forest_) {
     vertex_width_ = vertex_value_size(p_.mesh);
     cell_width_ = cell_width_of(p_.mesh);
     if (layout_.vertex_columns.size() != vertex_width_ || layout_.cell_columns.size() != cell_width_) {
         contract("layout columns do not match the mesh's fields");
-    }
-    const std::size_t n = p_.mesh.points.size();
-    const std::size_t splits = p_.splits();
-    // Children lists of the split forest (CSR), then preorder intervals by an explicit stack.
-    std::vector<std::int64_t> child_begin(n + 1, 0);
-    for (std::size_t k = 0; k < splits; ++k) ++child_begin[static_cast<std::size_t>(p_.split_parent[k]) + 1];
-    for (std::size_t i = 0; i < n; ++i) child_begin[i + 1] += child_begin[i];
-    parent_begin_ = child_begin;
-    std::vector<std::int64_t> fill(child_begin.begin(), child_begin.end() - 1);
-    std::vector<VertexId> children(splits);
-    parent_splits_.resize(splits);
-    for (std::size_t k = 0; k < splits; ++k) {
-        const auto u = static_cast<std::size_t>(p_.split_parent[k]);
-        parent_splits_[static_cast<std::size_t>(fill[u])] = static_cast<std::int64_t>(k);
-        children[static_cast<std::size_t>(fill[u]++)] = p_.base_vertices + static_cast<VertexId>(k);
-    }
-    tin_.assign(n, 0);
-    tout_.assign(n, 0);
-    int clock = 0;
-    std::vector<std::pair<VertexId, std::int64_t>> stack;
-    for (VertexId root = 0; root < p_.base_vertices; ++root) {
-        stack.push_back({root, child_begin[root]});
-        tin_[root] = clock++;
-        while (!stack.empty()) {
-            auto& [x, next] = stack.back();
-            if (next < child_begin[x + 1]) {
-                const VertexId c = children[static_cast<std::size_t>(next++)];
-                tin_[c] = clock++;
-                stack.push_back({c, child_begin[c]});
-            } else {
-                tout_[x] = clock;
-                stack.pop_back();
-            }
-        }
     }
 }
 
@@ -130,11 +137,13 @@ VertexId ChunkEncoder::resolve(VertexId w, VertexId vertices) const {
 
 void ChunkEncoder::value_at(VertexId x, std::size_t level, double* out) const {
     if (kept_vertex_changes(p_.placement)) {
-        const auto begin = parent_splits_.begin() + parent_begin_[x];
-        const auto end = parent_splits_.begin() + parent_begin_[x + 1];
-        const auto it = std::lower_bound(begin, end, static_cast<std::int64_t>(level));
-        if (it != end) {
-            std::copy_n(p_.split_coarse_values.begin() + *it * static_cast<std::int64_t>(vertex_width_), vertex_width_, out);
+        // The first split at or after `level` whose parent is x: the first child made by it.
+        const VertexId* first = forest_.children.data() + forest_.begin[x];
+        const VertexId* last = forest_.children.data() + forest_.begin[x + 1];
+        const VertexId* it = std::lower_bound(first, last, p_.base_vertices + static_cast<VertexId>(level));
+        if (it != last) {
+            const auto k = static_cast<std::size_t>(*it - p_.base_vertices);
+            std::copy_n(p_.split_coarse_values.begin() + static_cast<std::ptrdiff_t>(k * vertex_width_), vertex_width_, out);
             return;
         }
     }
@@ -310,7 +319,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         coded.assign(d, 0);
         for (int i = 0; i < d; ++i) {
             const VertexId fine = p_.mesh.tets[star.tets[i]][star.corner[i]];
-            moved[i] = in_subtree(v, fine) ? 1 : 0;
+            moved[i] = paths_.in_subtree(v, fine) ? 1 : 0;
         }
         for (int n = 0; n < d; ++n) {
             const int i = star.order[n];
@@ -526,95 +535,148 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     const std::vector<VertexId> none;
     const SplitForest forest(origins.split_parent ? *origins.split_parent : none, origins.split_parent ? splits : 0,
                              origins.base_vertices);
+    const ForestPaths paths(forest);
 
-    // First what each corner is (its symbol, path or id), counted per code; then the codes.
+    // Each corner's form: an origin and the path down from it, a repeat of a corner before it
+    // in its block, or its id. Worked out twice, to count the symbols for the codes and then to
+    // write them: no corner is kept in between (a list of all of them took most of the time,
+    // the kernel clearing its pages).
     struct Corner {
-        std::uint8_t symbol;
-        std::uint32_t value;  // the vertex id (symbol 8), the path's depth (origins)
-        std::size_t steps;    // origins: where its child indices start in `children`
+        int symbol = kCheckpointRepeats;
+        VertexId origin = -1;  // of the path
     };
-    std::vector<Corner> corners;
-    corners.reserve(4 * tets.size());
-    std::vector<std::uint32_t> children;
-    std::vector<std::vector<std::uint64_t>> corner_counts(kCheckpoint3CornerCodes, std::vector<std::uint64_t>(kCheckpoint3Symbols, 0));
-    std::vector<std::uint64_t> depth_counts(kCheckpoint3Counts, 0), child_counts(kCheckpoint3Counts, 0);
+    const auto form_of = [&](std::size_t t, int c, std::size_t& split, std::vector<std::uint32_t>& steps) {
+        const VertexId x = tets[t][c];
+        if (x < 0 || x >= vertices) contract("checkpoint corner outside the level");
+        VertexId origin[2];
+        checkpoint_origins(origins, t, c, split, origin);
+        Corner corner;
+        // The origins first: a corner is always in its origin's subtree when it has one,
+        // mostly near its top. v (origin 1) is a child of u (origin 0): try it first.
+        for (int o = 1; o >= 0; --o) {
+            if (origin[o] >= 0 && paths.path(origin[o], x, steps)) {
+                corner.symbol = kCheckpointOrigin + 4 * o + static_cast<int>(std::min<std::size_t>(steps.size(), kCheckpoint3Depths));
+                corner.origin = origin[o];
+                return corner;
+            }
+        }
+        // Repeats only within the tet's block, which decodes on its own.
+        const std::size_t block_first = t - t % block_tets;
+        for (int r = 0; r < kCheckpointRepeats; ++r) {
+            const std::size_t back = static_cast<std::size_t>(r / 4 + 1);
+            if (t >= block_first + back && tets[t - back][r % 4] == x) {
+                corner.symbol = r;
+                return corner;
+            }
+        }
+        return corner;
+    };
+    // The children a path names: those of vertices with more than one child (the others are
+    // implied), in order.
+    const auto for_each_named_child = [&](VertexId at, const std::vector<std::uint32_t>& steps, auto&& f) {
+        for (std::uint32_t i : steps) {
+            if (forest.child_count(at) > 1) f(i);
+            at = forest.child(at, i);
+        }
+    };
+    // Where checkpoint_origins' split cursor stands at tet t: the splits whose tets all come
+    // before it (any start at or below that gives the same origins).
+    const auto split_at = [&](std::size_t t) -> std::size_t {
+        if (!origins.level_tets || origins.level_tets->size() < 2) return 0;
+        const auto& lt = *origins.level_tets;
+        const auto before = static_cast<std::size_t>(std::upper_bound(lt.begin() + 1, lt.end(), static_cast<TetId>(t)) - (lt.begin() + 1));
+        return before > 0 ? before - 1 : 0;
+    };
+    // Big checkpoints take both cores: tets (and then blocks) split in two halves.
+    const std::size_t block_count = (tets.size() + block_tets - 1) / block_tets;
+    const bool two_threads = second_thread_pays(tets.size()) && block_count >= 2;
+    const std::size_t half_blocks = two_threads ? block_count / 2 : block_count;
+
+    struct Counts {
+        std::vector<std::vector<std::uint64_t>> corner =
+            std::vector<std::vector<std::uint64_t>>(kCheckpoint3CornerCodes, std::vector<std::uint64_t>(kCheckpoint3Symbols, 0));
+        std::vector<std::uint64_t> depth = std::vector<std::uint64_t>(kCheckpoint3Counts, 0);
+        std::vector<std::uint64_t> child = std::vector<std::uint64_t>(kCheckpoint3Counts, 0);
+    };
     const auto count_value = [](std::vector<std::uint64_t>& counts, std::uint32_t v) {
         ++counts[std::min<std::uint32_t>(v, kCheckpoint3Escape)];
     };
-    std::vector<std::uint32_t> steps;
-    std::size_t split = 0;
-    for (std::size_t t = 0; t < tets.size(); ++t) {
-        for (int c = 0; c < 4; ++c) {
-            const VertexId x = tets[t][c];
-            if (x < 0 || x >= vertices) contract("checkpoint corner outside the level");
-            VertexId origin[2];
-            checkpoint_origins(origins, t, c, split, origin);
-            Corner corner{static_cast<std::uint8_t>(kCheckpointRepeats), static_cast<std::uint32_t>(x), children.size()};
-            // The origins first: a corner is always in its origin's subtree when it has one,
-            // mostly near its top. v (origin 1) is a child of u (origin 0): try it first.
-            bool found = false;
-            for (int o = 1; o >= 0 && !found; --o) {
-                if (origin[o] >= 0 && forest.path(origin[o], x, steps)) {
-                    found = true;
-                    const std::size_t depth = steps.size();
-                    corner.symbol = static_cast<std::uint8_t>(kCheckpointOrigin + 4 * o + static_cast<int>(std::min<std::size_t>(depth, kCheckpoint3Depths)));
-                    corner.value = static_cast<std::uint32_t>(depth);
-                    if (depth >= kCheckpoint3Depths) count_value(depth_counts, static_cast<std::uint32_t>(depth - kCheckpoint3Depths));
-                    VertexId at = origin[o];
-                    for (std::uint32_t i : steps) {
-                        if (forest.child_count(at) > 1) {
-                            children.push_back(i);
-                            count_value(child_counts, i);
-                        }
-                        at = forest.child(at, i);
-                    }
+    const auto count_tets = [&](std::size_t first, std::size_t last, Counts& counts) {
+        std::vector<std::uint32_t> steps;
+        std::size_t split = split_at(first);
+        for (std::size_t t = first; t < last; ++t) {
+            for (int c = 0; c < 4; ++c) {
+                const Corner corner = form_of(t, c, split, steps);
+                ++counts.corner[(t < base_tets ? 0 : 4) + c][static_cast<std::size_t>(corner.symbol)];
+                if (corner.symbol < kCheckpointOrigin) continue;
+                if (steps.size() >= static_cast<std::size_t>(kCheckpoint3Depths)) {
+                    count_value(counts.depth, static_cast<std::uint32_t>(steps.size() - kCheckpoint3Depths));
                 }
+                for_each_named_child(corner.origin, steps, [&](std::uint32_t i) { count_value(counts.child, i); });
             }
-            // Repeats only within the tet's block, which decodes on its own.
-            const std::size_t block_first = t - t % block_tets;
-            for (int r = 0; r < kCheckpointRepeats && !found; ++r) {
-                const std::size_t back = static_cast<std::size_t>(r / 4 + 1);
-                if (t >= block_first + back && tets[t - back][r % 4] == x) {
-                    corner.symbol = static_cast<std::uint8_t>(r);
-                    found = true;
-                }
-            }
-            ++corner_counts[(t < base_tets ? 0 : 4) + c][corner.symbol];
-            corners.push_back(corner);
         }
+    };
+    Counts counts, other_counts;
+    const std::size_t split_tet = std::min(tets.size(), half_blocks * block_tets);
+    {
+        OtherThreadTask other;
+        if (two_threads) other = run_on_other_thread([&] { count_tets(split_tet, tets.size(), other_counts); });
+        count_tets(0, split_tet, counts);
+        if (other.valid()) other.get();
     }
+    for (std::size_t k = 0; k < counts.corner.size(); ++k) {
+        for (std::size_t i = 0; i < counts.corner[k].size(); ++i) counts.corner[k][i] += other_counts.corner[k][i];
+    }
+    for (std::size_t i = 0; i < counts.depth.size(); ++i) counts.depth[i] += other_counts.depth[i];
+    for (std::size_t i = 0; i < counts.child.size(); ++i) counts.child[i] += other_counts.child[i];
+
     BitWriter table_bits;
     std::vector<PrefixEncoder> corner_codes;
-    for (const auto& counts : corner_counts) {
-        corner_codes.emplace_back(code_lengths(counts));
+    for (const auto& c : counts.corner) {
+        corner_codes.emplace_back(code_lengths(c));
         corner_codes.back().write_lengths(table_bits);
     }
-    const PrefixEncoder depth_code(code_lengths(depth_counts)), child_code(code_lengths(child_counts));
+    const PrefixEncoder depth_code(code_lengths(counts.depth)), child_code(code_lengths(counts.child));
     depth_code.write_lengths(table_bits);
     child_code.write_lengths(table_bits);
     const std::vector<std::uint8_t> tables = table_bits.finish();
     put_varint(out, tables.size());
     out.insert(out.end(), tables.begin(), tables.end());
-    std::vector<std::vector<std::uint8_t>> blocks;
-    BitWriter bits;
-    const auto put_value = [&](const PrefixEncoder& code, std::uint32_t v) {
-        code.put(bits, std::min<std::uint32_t>(v, kCheckpoint3Escape));
-        if (v >= static_cast<std::uint32_t>(kCheckpoint3Escape)) bits.put(v, 32);
-    };
-    for (std::size_t k = 0; k < corners.size(); ++k) {
-        const Corner& corner = corners[k];
-        const std::size_t t = k / 4;
-        if (k % 4 == 0 && t > 0 && t % block_tets == 0) blocks.push_back(bits.finish());
-        corner_codes[(t < base_tets ? 0 : 4) + k % 4].put(bits, corner.symbol);
-        if (corner.symbol == kCheckpointRepeats) {
-            bits.put(corner.value, id_bits);
-        } else if (corner.symbol >= kCheckpointOrigin) {
-            if (corner.value >= static_cast<std::uint32_t>(kCheckpoint3Depths)) put_value(depth_code, corner.value - kCheckpoint3Depths);
-            const std::size_t end = k + 1 < corners.size() ? corners[k + 1].steps : children.size();
-            for (std::size_t i = corner.steps; i < end; ++i) put_value(child_code, children[i]);
+
+    std::vector<std::vector<std::uint8_t>> blocks(block_count);
+    const auto write_blocks = [&](std::size_t first_block, std::size_t last_block) {
+        std::vector<std::uint32_t> steps;
+        BitWriter bits;
+        const auto put_value = [&](const PrefixEncoder& code, std::uint32_t v) {
+            code.put(bits, std::min<std::uint32_t>(v, kCheckpoint3Escape));
+            if (v >= static_cast<std::uint32_t>(kCheckpoint3Escape)) bits.put(v, 32);
+        };
+        for (std::size_t b = first_block; b < last_block; ++b) {
+            const std::size_t first = b * block_tets, last = std::min(tets.size(), first + block_tets);
+            std::size_t split = split_at(first);
+            for (std::size_t t = first; t < last; ++t) {
+                for (int c = 0; c < 4; ++c) {
+                    const Corner corner = form_of(t, c, split, steps);
+                    corner_codes[(t < base_tets ? 0 : 4) + static_cast<std::size_t>(c)].put(bits, static_cast<std::uint32_t>(corner.symbol));
+                    if (corner.symbol == kCheckpointRepeats) {
+                        bits.put(static_cast<std::uint32_t>(tets[t][c]), id_bits);
+                    } else if (corner.symbol >= kCheckpointOrigin) {
+                        if (steps.size() >= static_cast<std::size_t>(kCheckpoint3Depths)) {
+                            put_value(depth_code, static_cast<std::uint32_t>(steps.size() - kCheckpoint3Depths));
+                        }
+                        for_each_named_child(corner.origin, steps, [&](std::uint32_t i) { put_value(child_code, i); });
+                    }
+                }
+            }
+            blocks[b] = bits.finish();
         }
+    };
+    {
+        OtherThreadTask other;
+        if (two_threads) other = run_on_other_thread([&] { write_blocks(half_blocks, block_count); });
+        write_blocks(0, half_blocks);
+        if (other.valid()) other.get();
     }
-    if (!tets.empty()) blocks.push_back(bits.finish());
     for (const auto& b : blocks) put_varint(out, b.size());
     for (const auto& b : blocks) out.insert(out.end(), b.begin(), b.end());
     return out;

@@ -16,11 +16,30 @@ struct SectionBytes {
     std::uint64_t section[kSectionCount] = {};
 };
 
+// What the encoder asks of the split forest: whether a vertex lies in another's subtree, and
+// the child indices down to it. Preorder intervals answer the first at once, and each vertex's
+// place among its parent's children makes a path one step per level.
+class ForestPaths {
+public:
+    explicit ForestPaths(const SplitForest& forest);
+    bool in_subtree(VertexId root, VertexId x) const { return enter_[root] <= enter_[x] && enter_[x] < leave_[root]; }
+    // The child indices leading from `root` down to x, or false if x is not in root's subtree.
+    bool path(VertexId root, VertexId x, std::vector<std::uint32_t>& steps) const;
+
+private:
+    const SplitForest& forest_;
+    std::vector<std::uint32_t> enter_, leave_;  // preorder interval of each vertex
+    std::vector<std::uint32_t> child_index_;    // among its parent's children (0 for a base vertex)
+};
+
 class ChunkEncoder {
 public:
     // `progressive` must outlive the encoder; its values must already lie on the grid of any
     // quantized column of `layout`.
     ChunkEncoder(const Progressive& progressive, StreamLayout layout);
+    // paths_ refers to forest_: not to be copied or moved.
+    ChunkEncoder(const ChunkEncoder&) = delete;
+    ChunkEncoder& operator=(const ChunkEncoder&) = delete;
 
     // Format 6: sections 4 and 5 left empty, the input's tet and vertex order being the
     // archive's tables instead (spec/FORMAT.md 4.12).
@@ -40,15 +59,13 @@ public:
 
 private:
     VertexId resolve(VertexId w, VertexId vertices) const;
-    bool in_subtree(VertexId root, VertexId w) const { return tin_[root] <= tin_[w] && tin_[w] < tout_[root]; }
 
     const Progressive& p_;
     StreamLayout layout_;
     std::size_t vertex_width_ = 0, cell_width_ = 0;
     bool input_order_in_tables_ = false;
-    std::vector<int> tin_, tout_;                 // preorder interval of each vertex in the split forest
-    std::vector<std::int64_t> parent_begin_;      // CSR: the splits each vertex is the parent of
-    std::vector<std::int64_t> parent_splits_;
+    SplitForest forest_;  // of every split
+    ForestPaths paths_;
 };
 
 // The layout of `progressive` with every column lossless, and what one chunk holding all of its

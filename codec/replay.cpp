@@ -376,20 +376,6 @@ SplitForest::SplitForest(const std::vector<VertexId>& split_parent, std::size_t 
     }
 }
 
-bool SplitForest::path(VertexId root, VertexId x, std::vector<std::uint32_t>& steps) const {
-    steps.clear();
-    // Parents have smaller ids, so the walk up stops at root or below it.
-    while (x > root && x >= base_vertices) {
-        const VertexId up = (*parent)[static_cast<std::size_t>(x - base_vertices)];
-        const auto first = children.begin() + begin[up], last = children.begin() + begin[up + 1];
-        steps.push_back(static_cast<std::uint32_t>(std::lower_bound(first, last, x) - first));
-        x = up;
-    }
-    if (x != root) return false;
-    std::reverse(steps.begin(), steps.end());
-    return true;
-}
-
 Tet canonical_corners(const ReplayState& state, VertexId u, VertexId v, VertexId a, VertexId b) {
     // (input id, id) packed in one word (both are non-negative), sorted.
     const auto key = [&](VertexId x) {

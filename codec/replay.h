@@ -210,8 +210,8 @@ struct SplitForest {
     SplitForest(const std::vector<VertexId>& split_parent, std::size_t splits, VertexId base_vertices);
     std::size_t child_count(VertexId x) const { return static_cast<std::size_t>(begin[x + 1] - begin[x]); }
     VertexId child(VertexId x, std::size_t i) const { return children[static_cast<std::size_t>(begin[x]) + i]; }
-    // The child indices leading from `root` down to x, or false if x is not in root's subtree.
-    bool path(VertexId root, VertexId x, std::vector<std::uint32_t>& steps) const;
+    VertexId vertices() const { return static_cast<VertexId>(begin.size() - 1); }
+    VertexId parent_of(VertexId x) const { return (*parent)[static_cast<std::size_t>(x - base_vertices)]; }  // x >= base_vertices
 };
 
 // Context of the corner order: the exact orientation sign of the canonical tet at this level
