@@ -515,7 +515,7 @@ std::size_t batch_end(const std::vector<VertexId>& split_parent, VertexId base_v
 }
 
 std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices, const CheckpointOrigins& origins,
-                                            std::size_t block_tets) {
+                                            std::size_t block_tets, unsigned threads) {
     if (block_tets == 0) contract("checkpoint blocks of no tets");
     std::vector<std::uint8_t> out(std::begin(kCheckpointMagic), std::end(kCheckpointMagic));
     out.push_back(kCheckpointMajor);
@@ -589,7 +589,7 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     };
     // Big checkpoints take both cores: tets (and then blocks) split in two halves.
     const std::size_t block_count = (tets.size() + block_tets - 1) / block_tets;
-    const bool two_threads = second_thread_pays(tets.size()) && block_count >= 2;
+    const bool two_threads = (threads == 0 ? second_thread_pays(tets.size()) : threads > 1) && block_count >= 2;
     const std::size_t half_blocks = two_threads ? block_count / 2 : block_count;
 
     struct Counts {

@@ -82,9 +82,11 @@ std::size_t batch_end(const std::vector<VertexId>& split_parent, VertexId base_v
 // A checkpoint: the tets of one level (corners < vertices) as a compact byte stream.
 // Checkpoint 3: corners may name their origins, in static prefix codes; the decoder must be
 // given the same `origins`.
-// Checkpoint 3 comes in blocks of `block_tets` tets (> 0) that decode on their own.
+// Checkpoint 3 comes in blocks of `block_tets` tets (> 0) that decode on their own. `threads`:
+// 1 or 2 to do it on that many, 0 for two when the checkpoint is big (the bytes are the same).
 std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, VertexId vertices,
-                                            const CheckpointOrigins& origins = {}, std::size_t block_tets = kCheckpoint3BlockTets);
+                                            const CheckpointOrigins& origins = {}, std::size_t block_tets = kCheckpoint3BlockTets,
+                                            unsigned threads = 0);
 
 // An input id table: input_tet[t] for every tet t of the finest level (or input_vertex[x] for
 // every vertex x), packed at bits_for(count) bits each, so that the finest level's input order

@@ -531,6 +531,24 @@ TEST_CASE("checkpoint corners coded from their origins: truncations refused and 
     CHECK(refused > 0);
 }
 
+TEST_CASE("a checkpoint coded on two threads is the one coded on one", "[archive]") {
+    // The halves split at a block; each counts its corners' symbols, and the codes are made from
+    // the sums. A finest level of a few thousand tets, every corner coded from its origin.
+    const Progressive p = test::random_progressive(7, 600, 17, Placement::endpoint);
+    const codec::ChunkEncoder encoder(p, codec::lossless_layout(p));
+    codec::ReplayState s = encoder.initial_state();
+    const std::vector<Tet> level0 = s.tets;
+    encoder.encode(s, p.splits());
+    const codec::CheckpointOrigins origins = codec::origins_at(level0, s, p.base_vertices);
+    const VertexId vertices = s.vertex_count();
+    const std::size_t block_tets = GENERATE(std::size_t(64), std::size_t(1000), codec::kCheckpoint3BlockTets);
+    INFO(s.tets.size() << " tets in blocks of " << block_tets);
+    const std::vector<std::uint8_t> one = codec::encode_checkpoint(s.tets, vertices, origins, block_tets, 1);
+    CHECK(codec::encode_checkpoint(s.tets, vertices, origins, block_tets, 2) == one);
+    CHECK(codec::decode_checkpoint(one.data(), one.size(), s.tets.size(), vertices, origins, "cp") == s.tets);
+    CHECK(codec::encode_checkpoint(s.tets, vertices, {}, block_tets, 2) == codec::encode_checkpoint(s.tets, vertices, {}, block_tets, 1));
+}
+
 TEST_CASE("a checkpoint cut for a coarser level gives that level's tets, as the replay does", "[archive]") {
     // Every level k below a checkpoint: its first tets, corners taken to their ancestors at k,
     // equal the replay's tets at k in order and corner order; the heads alone give the forest.
