@@ -7,6 +7,7 @@
 #include "common/second_thread.h"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -130,6 +131,28 @@ ChunkEncoder::ChunkEncoder(const Progressive& progressive, StreamLayout layout)
     }
 }
 
+bool ChunkEncoder::is_state_at(const ReplayState& state, std::size_t level) const {
+    if (level > p_.splits() || state.level != level || state.vertex_width != vertex_width_) return false;
+    const VertexId nv = p_.base_vertices + static_cast<VertexId>(level);
+    const auto nt = static_cast<std::size_t>(p_.level_tets[level]);
+    if (state.tets.size() != nt || state.vertex_values.size() != static_cast<std::size_t>(nv) * vertex_width_) return false;
+    for (std::size_t t = 0; t < nt; ++t) {
+        for (int c = 0; c < 4; ++c) {
+            if (state.tets[t][c] != resolve(p_.mesh.tets[t][c], nv)) return false;
+        }
+    }
+    std::vector<double> row(vertex_width_);
+    for (VertexId x = 0; x < nv; ++x) {
+        value_at(x, level, row.data());
+        if (std::memcmp(row.data(), state.vertex_values.data() + static_cast<std::size_t>(x) * vertex_width_, vertex_width_ * sizeof(double)) != 0) {
+            return false;
+        }
+    }
+    return std::equal(state.input_vertex.begin(), state.input_vertex.end(), p_.input_vertex.begin(), p_.input_vertex.begin() + nv) &&
+           std::equal(state.input_tet.begin(), state.input_tet.end(), p_.input_tet.begin(),
+                      p_.input_tet.begin() + static_cast<std::ptrdiff_t>(nt));
+}
+
 VertexId ChunkEncoder::resolve(VertexId w, VertexId vertices) const {
     while (w >= vertices) w = p_.split_parent[static_cast<std::size_t>(w - p_.base_vertices)];
     return w;
@@ -157,45 +180,59 @@ void ChunkEncoder::value_at(VertexId x, std::size_t level, double* out) const {
     }
 }
 
-ReplayState ChunkEncoder::initial_state() const {
+ReplayState ChunkEncoder::initial_state() const { return state_at(0, p_.splits()); }
+
+ReplayState ChunkEncoder::state_at(std::size_t level, std::size_t room_to) const {
+    if (level > p_.splits() || room_to < level || room_to > p_.splits()) contract("state_at: level outside the splits");
     ReplayState s;
     s.vertex_width = vertex_width_;
     s.cell_width = cell_width_;
     s.input_order = true;
-    const VertexId nb = p_.base_vertices;
-    s.vertex_values.resize(static_cast<std::size_t>(nb) * vertex_width_);
-    for (VertexId x = 0; x < nb; ++x) value_at(x, 0, s.vertex_values.data() + static_cast<std::size_t>(x) * vertex_width_);
-    const TetId nt = p_.level_tets.at(0);
-    // Room for the finest level in every array the encoding grows, as a reader reserves it up
-    // to its level: nothing is copied on the way, and the incidence pool is sized for it.
-    const std::size_t n = p_.mesh.points.size(), tets_in_all = p_.mesh.tets.size();
+    const VertexId nv = p_.base_vertices + static_cast<VertexId>(level);
+    const auto nt = static_cast<std::size_t>(p_.level_tets.at(level));
+    // Room for level `room_to` in every array the encoding grows, as a reader reserves it up to
+    // its level: nothing is copied on the way, and the incidence pool is sized for it.
+    const std::size_t n = static_cast<std::size_t>(p_.base_vertices) + room_to;
+    const auto tets_to = static_cast<std::size_t>(p_.level_tets.at(room_to));
+    // The level as the replay leaves it (spec/FORMAT.md 1): the values each vertex shows at the
+    // level, and its first tets, each corner shown as its representative (the incidence is
+    // built for the vertices there are).
+    s.vertex_values.reserve(n * vertex_width_);
+    s.vertex_values.resize(static_cast<std::size_t>(nv) * vertex_width_);
+    for (VertexId x = 0; x < nv; ++x) value_at(x, level, s.vertex_values.data() + static_cast<std::size_t>(x) * vertex_width_);
     std::vector<Tet> tets;
-    tets.reserve(tets_in_all);
-    tets.resize(static_cast<std::size_t>(nt));
-    for (TetId t = 0; t < nt; ++t) {
-        for (int c = 0; c < 4; ++c) tets[t][c] = resolve(p_.mesh.tets[t][c], nb);
+    tets.reserve(tets_to);
+    tets.resize(nt);
+    for (std::size_t t = 0; t < nt; ++t) {
+        for (int c = 0; c < 4; ++c) tets[t][c] = resolve(p_.mesh.tets[t][c], nv);
     }
     set_level_tets(s, std::move(tets));
     ensure_incidence(s);
     s.incident.reserve_vertices(n);
-    s.vertex_values.reserve(n * vertex_width_);
-    s.cell_values.reserve(tets_in_all * cell_width_);
-    s.split_parent.reserve(p_.splits());
-    s.level_tets.reserve(p_.splits() + 1);
-    s.input_vertex.reserve(n);
-    s.input_tet.reserve(tets_in_all);
-    s.cell_values.resize(static_cast<std::size_t>(nt) * cell_width_);
-    for (TetId t = 0; t < nt; ++t) {
+    s.cell_values.reserve(tets_to * cell_width_);
+    s.cell_values.resize(nt * cell_width_);
+    for (std::size_t t = 0; t < nt; ++t) {
         std::size_t o = 0;
         for (const auto& f : p_.mesh.cell_fields) {
             for (int c = 0; c < f.components; ++c) {
-                s.cell_values[static_cast<std::size_t>(t) * cell_width_ + o++] = f.values[static_cast<std::size_t>(t) * f.components + c];
+                s.cell_values[t * cell_width_ + o++] = f.values[t * static_cast<std::size_t>(f.components) + static_cast<std::size_t>(c)];
             }
         }
     }
-    s.level_tets = {nt};
-    s.input_vertex.assign(p_.input_vertex.begin(), p_.input_vertex.begin() + nb);
-    s.input_tet.assign(p_.input_tet.begin(), p_.input_tet.begin() + nt);
+    s.split_parent.reserve(room_to);
+    s.split_parent.assign(p_.split_parent.begin(), p_.split_parent.begin() + static_cast<std::ptrdiff_t>(level));
+    s.level_tets.reserve(room_to + 1);
+    s.level_tets.assign(p_.level_tets.begin(), p_.level_tets.begin() + static_cast<std::ptrdiff_t>(level + 1));
+    if (kept_vertex_changes(p_.placement)) {
+        s.split_coarse_values.reserve(room_to * vertex_width_);
+        s.split_coarse_values.assign(p_.split_coarse_values.begin(),
+                                     p_.split_coarse_values.begin() + static_cast<std::ptrdiff_t>(level * vertex_width_));
+    }
+    s.input_vertex.reserve(n);
+    s.input_vertex.assign(p_.input_vertex.begin(), p_.input_vertex.begin() + nv);
+    s.input_tet.reserve(tets_to);
+    s.input_tet.assign(p_.input_tet.begin(), p_.input_tet.begin() + static_cast<std::ptrdiff_t>(nt));
+    s.level = level;
     return s;
 }
 

@@ -47,6 +47,12 @@ public:
 
     // Level 0 as the decoder starts from it (input order tracked).
     ReplayState initial_state() const;
+    // Level `level` as a replay from level 0 leaves it, made directly from the hierarchy (so
+    // that chunks from there on can be encoded apart from the ones before), with room for the
+    // replay to go on to level `room_to`.
+    ReplayState state_at(std::size_t level, std::size_t room_to) const;
+    // Whether `state` shows level `level` as state_at makes it: its tets, values and input ids.
+    bool is_state_at(const ReplayState& state, std::size_t level) const;
 
     // Encodes splits [state.level, end_split) and advances `state` past them.
     // With `volume_delta`, appends per split the change of the total signed volume it makes.

@@ -1,6 +1,7 @@
 // Round trips through the archive: every level, the input order, determinism, quantization,
 // the VTK preview.
 #include "codec/codec_constants.h"
+#include "codec/encoder.h"
 #include "format/archive.h"
 #include "mesh/geometry.h"
 #include "simplify/simplify.h"
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 using namespace ptet;
 
@@ -230,6 +232,44 @@ TEST_CASE("quantized archives decode to the values on their grid, within the rec
         CHECK(std::fabs(finest.points[i][0] - input.points[i][0]) <= s.error_bounds[0]);
     }
     CHECK(archive.verify(&input).ok());
+}
+
+TEST_CASE("a level's replay state made directly from the hierarchy is the replay's, and encodes the same chunks", "[archive]") {
+    // The writer encodes the later chunks of a big archive on a second thread from such a state.
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const Progressive p = test::random_progressive(3, 45, 21, placement);
+    const codec::ChunkEncoder encoder(p, codec::lossless_layout(p));
+    const auto same_doubles = [](const std::vector<double>& a, const std::vector<double>& b) {
+        return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](double x, double y) {
+                   return std::memcmp(&x, &y, sizeof x) == 0;  // bit for bit, NaN included
+               });
+    };
+    codec::ReplayState replayed = encoder.initial_state();
+    for (std::size_t level : {std::size_t(0), std::size_t(1), std::size_t(17), p.splits() - 1, p.splits()}) {
+        INFO("level " << level);
+        if (level > replayed.level) encoder.encode(replayed, level);
+        const codec::ReplayState made = encoder.state_at(level, p.splits());
+        CHECK(made.level == replayed.level);
+        CHECK(made.tets == replayed.tets);
+        CHECK(same_doubles(made.vertex_values, replayed.vertex_values));
+        CHECK(same_doubles(made.cell_values, replayed.cell_values));
+        CHECK(same_doubles(made.split_coarse_values, replayed.split_coarse_values));
+        CHECK(made.split_parent == replayed.split_parent);
+        CHECK(made.level_tets == replayed.level_tets);
+        CHECK(made.input_vertex == replayed.input_vertex);
+        CHECK(made.input_tet == replayed.input_tet);
+        REQUIRE(made.incident.vertices() == replayed.incident.vertices());
+        for (VertexId x = 0; x < static_cast<VertexId>(made.incident.vertices()); ++x) {
+            CHECK(std::vector<TetId>(made.incident.begin(x), made.incident.end(x)) ==
+                  std::vector<TetId>(replayed.incident.begin(x), replayed.incident.end(x)));
+        }
+        // The rest of the splits, in two chunks, from either state.
+        codec::ReplayState a = replayed, b = made;
+        const std::size_t middle = (level + p.splits()) / 2;
+        CHECK(encoder.encode(a, middle) == encoder.encode(b, middle));
+        CHECK(encoder.encode(a, p.splits()) == encoder.encode(b, p.splits()));
+        CHECK(b.tets == p.mesh.tets);
+    }
 }
 
 TEST_CASE("the level index's volume change is each level's own volume against the finest one's", "[archive]") {
