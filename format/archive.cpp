@@ -6,6 +6,8 @@
 #include "codec/encoder.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/reused_thread.h"
+#include "common/second_thread.h"
 #include "format/h5.h"
 #include "format/layout.h"
 
@@ -264,7 +266,14 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     const bool finest_stored = options.finest_checkpoint && p.splits() > 0;
     codec::ChunkEncoder encoder(p, layout);
     if (finest_stored) encoder.leave_input_order_to_tables();
-    ReplayState state = encoder.initial_state();
+    // A big hierarchy's chunks are encoded in two runs at once: the second on another thread,
+    // from its first level made directly (ChunkEncoder::state_at). Each chunk's bytes depend on
+    // the level it starts from alone, so the archive is the same.
+    const std::size_t S = options.splits_per_chunk;
+    const std::size_t chunk_count = (p.splits() + S - 1) / S;
+    const std::size_t second_run = second_thread_pays(p.mesh.tets.size()) && chunk_count >= 2 ? chunk_count / 2 : chunk_count;
+    const std::size_t middle = std::min(p.splits(), second_run * S);  // the second run's first split
+    ReplayState state = encoder.state_at(0, middle);
     const std::vector<Tet> level0 = state.tets;
 
     AtomicFile out(path);
@@ -378,29 +387,63 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     }
 
     // Vsplit chunks, checkpoints on their boundaries.
-    const std::size_t S = options.splits_per_chunk;
     const std::vector<std::size_t> cp_levels = checkpoint_levels(p, options);
+    struct Run {
+        std::vector<std::vector<std::uint8_t>> chunks, checkpoints;
+        codec::SectionBytes section_bytes;
+        std::vector<double> volume_delta;
+    };
+    const auto encode_run = [&](ReplayState& s, std::size_t first_chunk, std::size_t last_chunk, Run& run, unsigned threads) {
+        for (std::size_t c = first_chunk; c < last_chunk; ++c) {
+            const std::size_t k1 = std::min(p.splits(), (c + 1) * S);
+            run.chunks.push_back(encoder.encode(s, k1, &run.section_bytes, &run.volume_delta));
+            if (std::binary_search(cp_levels.begin(), cp_levels.end(), k1)) {
+                const codec::CheckpointOrigins origins = codec::origins_at(level0, s, p.base_vertices);
+                run.checkpoints.push_back(
+                    codec::encode_checkpoint(s.tets, s.vertex_count(), origins, options.checkpoint_block_tets, threads));
+            }
+        }
+    };
+    Run runs[2];
+    ReplayState later;  // the second run's
+    {
+        const bool two = second_run < chunk_count;
+        OtherThreadTask other;
+        if (two) {
+            other = run_on_other_thread([&] {
+                later = encoder.state_at(middle, p.splits());
+                encode_run(later, second_run, chunk_count, runs[1], 1);
+            });
+        }
+        encode_run(state, 0, second_run, runs[0], two ? 1 : 0);
+        if (other.valid()) other.get();
+        // The first run must have ended where the second one started.
+        if (two && !encoder.is_state_at(state, middle)) {
+            throw std::logic_error("write_archive: the encoder's replay does not reach the level the second run started from");
+        }
+        if (two) state = std::move(later);
+    }
+    // The replay must have rebuilt the hierarchy exactly.
+    if (state.tets != p.mesh.tets || state.input_vertex != p.input_vertex || state.input_tet != p.input_tet) {
+        throw std::logic_error("write_archive: the encoder's replay does not reproduce the hierarchy");
+    }
     std::vector<std::vector<std::uint8_t>> checkpoints;
     std::vector<std::uint8_t> stream;
     std::vector<std::int64_t> table;
     codec::SectionBytes section_bytes;
     std::vector<double> volume_delta;
-    for (std::size_t k0 = 0; k0 < p.splits(); k0 += S) {
-        const std::size_t k1 = std::min(p.splits(), k0 + S);
-        const std::vector<std::uint8_t> chunk = encoder.encode(state, k1, &section_bytes, &volume_delta);
-        table.insert(table.end(), {static_cast<std::int64_t>(stream.size()), static_cast<std::int64_t>(chunk.size()),
-                                   static_cast<std::int64_t>(crc32_of(chunk.data(), chunk.size())), static_cast<std::int64_t>(k0),
-                                   static_cast<std::int64_t>(k1 - k0), p.level_tets[k0],
-                                   p.level_tets[k1] - p.level_tets[k0]});
-        stream.insert(stream.end(), chunk.begin(), chunk.end());
-        if (std::binary_search(cp_levels.begin(), cp_levels.end(), k1)) {
-            const codec::CheckpointOrigins origins = codec::origins_at(level0, state, p.base_vertices);
-            checkpoints.push_back(codec::encode_checkpoint(state.tets, state.vertex_count(), origins, options.checkpoint_block_tets));
+    for (Run& run : runs) {
+        for (const auto& chunk : run.chunks) {
+            const std::size_t k0 = table.size() / kChunkColumns * S, k1 = std::min(p.splits(), k0 + S);
+            table.insert(table.end(), {static_cast<std::int64_t>(stream.size()), static_cast<std::int64_t>(chunk.size()),
+                                       static_cast<std::int64_t>(crc32_of(chunk.data(), chunk.size())), static_cast<std::int64_t>(k0),
+                                       static_cast<std::int64_t>(k1 - k0), p.level_tets[k0], p.level_tets[k1] - p.level_tets[k0]});
+            stream.insert(stream.end(), chunk.begin(), chunk.end());
         }
-    }
-    // The replay must have rebuilt the hierarchy exactly.
-    if (state.tets != p.mesh.tets || state.input_vertex != p.input_vertex || state.input_tet != p.input_tet) {
-        throw std::logic_error("write_archive: the encoder's replay does not reproduce the hierarchy");
+        for (auto& cp : run.checkpoints) checkpoints.push_back(std::move(cp));
+        section_bytes.header += run.section_bytes.header;
+        for (int i = 0; i < codec::kSectionCount; ++i) section_bytes.section[i] += run.section_bytes.section[i];
+        volume_delta.insert(volume_delta.end(), run.volume_delta.begin(), run.volume_delta.end());
     }
     // The finest level (in the archive's order) and the input's order, read without a replay.
     std::vector<std::uint8_t> finest, input_tets, input_vertices;
