@@ -271,7 +271,8 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     // the level it starts from alone, so the archive is the same.
     const std::size_t S = options.splits_per_chunk;
     const std::size_t chunk_count = (p.splits() + S - 1) / S;
-    const std::size_t second_run = second_thread_pays(p.mesh.tets.size()) && chunk_count >= 2 ? chunk_count / 2 : chunk_count;
+    const bool two_runs = options.threads == 0 ? second_thread_pays(p.mesh.tets.size()) : options.threads > 1;
+    const std::size_t second_run = two_runs && chunk_count >= 2 ? chunk_count / 2 : chunk_count;
     const std::size_t middle = std::min(p.splits(), second_run * S);  // the second run's first split
     ReplayState state = encoder.state_at(0, middle);
     const std::vector<Tet> level0 = state.tets;

@@ -46,6 +46,9 @@ struct ArchiveOptions {
     // The finest level as a checkpoint too, with the input order as tables (format 6.0): every
     // level is then cut, never replayed, at 6.0 to 6.5 bytes more per input tet (spec/FORMAT.md 4.12).
     bool finest_checkpoint = false;
+    // Threads to encode with: 1, or 2 (the chunks in two runs at once); 0 for two when the
+    // hierarchy is big. The bytes are the same.
+    unsigned threads = 0;
 
     // `ptet simplify --fast-levels`: the finest level stored, and checkpoints at about 10 % and
     // 30 % (a level cut from the finest level decodes the heads of every split; the one at 30 %

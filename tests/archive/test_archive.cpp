@@ -272,6 +272,26 @@ TEST_CASE("a level's replay state made directly from the hierarchy is the replay
     }
 }
 
+TEST_CASE("an archive encoded on two threads is the one encoded on one", "[archive]") {
+    // The second run of chunks starts from its level made directly; checkpoints fall in either.
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    const bool finest = GENERATE(false, true);
+    const std::size_t chunk = GENERATE(5, 9);
+    INFO("chunks of " << chunk << " splits, finest level stored " << finest);
+    const Progressive p = test::random_progressive(3, 45, 23, placement);
+    test::ScratchDir dir("archive");
+    ArchiveOptions o = small_chunks(chunk);
+    o.finest_checkpoint = finest;
+    o.threads = 1;
+    write_archive(dir.file("one.ptet.h5"), p, o);
+    o.threads = 2;
+    write_archive(dir.file("two.ptet.h5"), p, o);
+    const std::string one = test::read_text(dir.file("one.ptet.h5"));
+    REQUIRE(!one.empty());
+    CHECK(test::read_text(dir.file("two.ptet.h5")) == one);
+    check_every_level(open_archive(dir.file("two.ptet.h5")), p);
+}
+
 TEST_CASE("the level index's volume change is each level's own volume against the finest one's", "[archive]") {
     // The writer sums the change split by split while it encodes; here each level's volume is
     // summed from its own tets. With midpoint placement a split also moves its vertex u.
