@@ -1,4 +1,4 @@
-// The ptet archive, format version 3 (the writer; the reader reads 1 to 3): spec/FORMAT.md.
+// Writing a ptet archive (spec/FORMAT.md): format 5.1, or 6.0 with the finest level stored.
 #include "format/archive.h"
 
 #include "codec/bytes.h"

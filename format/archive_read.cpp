@@ -1,4 +1,4 @@
-// Reading a ptet archive (format versions 1 to 5, spec/FORMAT.md): open, level queries, extraction
+// Reading a ptet archive (format versions 1.0 to 6.0, spec/FORMAT.md): open, level queries, extraction
 // by replay from the nearest checkpoint below or cut from one above, verification and the summary.
 #include "codec/decoder.h"
 #include "common/error.h"
