@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
 
 namespace ptet {
 
@@ -36,44 +37,81 @@ std::vector<Edge> unique_edges(const std::vector<Tet>& tets) {
 }
 
 namespace {
+
+// A face as its corners in increasing order, and where it sits (tet * 4 + face).
 struct FaceKey {
-    std::array<VertexId, 3> sorted;
-    std::int64_t slot;  // tet * 4 + face
-    bool operator<(const FaceKey& o) const {
-        return sorted < o.sorted || (sorted == o.sorted && slot < o.slot);
-    }
+    VertexId a, b, c;
+    std::uint32_t slot;
 };
+
+bool same_face(const FaceKey& x, const FaceKey& y) { return x.a == y.a && x.b == y.b && x.c == y.c; }
+bool face_before(const FaceKey& x, const FaceKey& y) {
+    return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.c != y.c ? x.c < y.c : x.slot < y.slot;
+}
+
+FaceKey face_key(const Tet& t, std::size_t tet, int f) {
+    VertexId a = t[kTetFaceCorners[f][0]], b = t[kTetFaceCorners[f][1]], c = t[kTetFaceCorners[f][2]];
+    if (a > b) std::swap(a, b);
+    if (b > c) std::swap(b, c);
+    if (a > b) std::swap(a, b);
+    return {a, b, c, static_cast<std::uint32_t>(tet * 4 + static_cast<std::size_t>(f))};
+}
+
 }  // namespace
 
 FaceAdjacency face_adjacency(const std::vector<Tet>& tets) {
-    std::vector<FaceKey> keys;
-    keys.reserve(tets.size() * 4);
+    if (tets.size() >= (std::size_t(1) << 30)) throw std::length_error("face_adjacency: 2^30 tets or more");
+    // The faces bucketed by their smallest corner (a counting sort: one bucket per vertex of a
+    // mesh with fewer vertices than tets, as every real one has), then each small bucket sorted.
+    // Matching faces meet in one bucket; sorting all of them as one list took several times as
+    // long on a mesh of a million tets.
+    std::size_t buckets = 1;
+    while (buckets < tets.size()) buckets *= 2;
+    const std::uint32_t mask = static_cast<std::uint32_t>(buckets - 1);
+    const auto bucket_of = [mask](VertexId a) { return static_cast<std::size_t>(static_cast<std::uint32_t>(a) & mask); };
+    std::vector<std::uint32_t> begin(buckets + 1, 0);
     for (std::size_t t = 0; t < tets.size(); ++t) {
-        for (int f = 0; f < 4; ++f) {
-            std::array<VertexId, 3> s{tets[t][kTetFaceCorners[f][0]], tets[t][kTetFaceCorners[f][1]],
-                                      tets[t][kTetFaceCorners[f][2]]};
-            std::sort(s.begin(), s.end());
-            keys.push_back({s, static_cast<std::int64_t>(t) * 4 + f});
-        }
+        for (int f = 0; f < 4; ++f) ++begin[bucket_of(face_key(tets[t], t, f).a) + 1];
     }
-    std::sort(keys.begin(), keys.end());
-    FaceAdjacency adj;
-    adj.neighbor.assign(tets.size(), {kNoNeighbor, kNoNeighbor, kNoNeighbor, kNoNeighbor});
-    std::size_t i = 0;
-    while (i < keys.size()) {
-        std::size_t j = i + 1;
-        while (j < keys.size() && keys[j].sorted == keys[i].sorted) ++j;
-        if (j - i == 2) {
-            const auto a = keys[i].slot, b = keys[i + 1].slot;
-            adj.neighbor[a / 4][a % 4] = static_cast<TetId>(b / 4);
-            adj.neighbor[b / 4][b % 4] = static_cast<TetId>(a / 4);
-        } else if (j - i > 2) {
-            ++adj.nonmanifold_faces;
-            for (std::size_t k = i; k < j; ++k) {
-                adj.neighbor[keys[k].slot / 4][keys[k].slot % 4] = kNonManifoldFace;
+    for (std::size_t k = 0; k < buckets; ++k) begin[k + 1] += begin[k];
+    std::vector<FaceKey> keys(4 * tets.size());
+    {
+        std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+        for (std::size_t t = 0; t < tets.size(); ++t) {
+            for (int f = 0; f < 4; ++f) {
+                const FaceKey key = face_key(tets[t], t, f);
+                keys[fill[bucket_of(key.a)]++] = key;
             }
         }
-        i = j;
+    }
+    FaceAdjacency adj;
+    adj.neighbor.assign(tets.size(), {kNoNeighbor, kNoNeighbor, kNoNeighbor, kNoNeighbor});
+    for (std::size_t k = 0; k < buckets; ++k) {
+        FaceKey* first = keys.data() + begin[k];
+        FaceKey* last = keys.data() + begin[k + 1];
+        if (last - first <= 32) {
+            for (FaceKey* x = first + 1; x < last; ++x) {
+                const FaceKey key = *x;
+                FaceKey* y = x;
+                for (; y > first && face_before(key, *(y - 1)); --y) *y = *(y - 1);
+                *y = key;
+            }
+        } else {
+            std::sort(first, last, face_before);
+        }
+        for (FaceKey* i = first; i < last;) {
+            FaceKey* j = i + 1;
+            while (j < last && same_face(*j, *i)) ++j;
+            if (j - i == 2) {
+                const auto x = i[0].slot, y = i[1].slot;
+                adj.neighbor[x / 4][x % 4] = static_cast<TetId>(y / 4);
+                adj.neighbor[y / 4][y % 4] = static_cast<TetId>(x / 4);
+            } else if (j - i > 2) {
+                ++adj.nonmanifold_faces;
+                for (FaceKey* q = i; q < j; ++q) adj.neighbor[q->slot / 4][q->slot % 4] = kNonManifoldFace;
+            }
+            i = j;
+        }
     }
     return adj;
 }

@@ -4,6 +4,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
+#include <map>
+#include <random>
+#include <vector>
+
 using namespace ptet;
 
 TEST_CASE("cube_of_tets is positively oriented and fills the unit cube", "[mesh][topology]") {
@@ -61,3 +67,44 @@ TEST_CASE("face adjacency marks faces shared by three tets", "[mesh][topology]")
     CHECK(adj.nonmanifold_faces == 1);
     CHECK(adj.neighbor[0][3] == kNonManifoldFace);
 }
+
+TEST_CASE("face adjacency agrees with a plain map of faces on meshes of any ids", "[mesh][topology]") {
+    // Tets drawn from a few vertices (so faces repeat, twice or more), with ids that are large,
+    // sparse or negative: faces are bucketed by their smallest id, which such ids make collide.
+    std::mt19937 rng(5);
+    for (int trial = 0; trial < 200; ++trial) {
+        const int tets = 1 + static_cast<int>(rng() % 60);
+        const int vertices = 4 + static_cast<int>(rng() % 12);
+        const VertexId offset = trial % 3 == 0 ? -7 : trial % 3 == 1 ? 1000003 : 0;
+        std::vector<Tet> m;
+        while (static_cast<int>(m.size()) < tets) {
+            Tet t;
+            for (VertexId& x : t) x = offset + static_cast<VertexId>(rng() % static_cast<unsigned>(vertices)) * (trial % 2 ? 97 : 1);
+            if (t[0] != t[1] && t[0] != t[2] && t[0] != t[3] && t[1] != t[2] && t[1] != t[3] && t[2] != t[3]) m.push_back(t);
+        }
+        std::map<std::array<VertexId, 3>, std::vector<std::pair<TetId, int>>> faces;
+        for (std::size_t t = 0; t < m.size(); ++t) {
+            for (int f = 0; f < 4; ++f) {
+                std::array<VertexId, 3> key{m[t][kTetFaceCorners[f][0]], m[t][kTetFaceCorners[f][1]], m[t][kTetFaceCorners[f][2]]};
+                std::sort(key.begin(), key.end());
+                faces[key].push_back({static_cast<TetId>(t), f});
+            }
+        }
+        std::vector<std::array<TetId, 4>> expected(m.size(), {kNoNeighbor, kNoNeighbor, kNoNeighbor, kNoNeighbor});
+        std::size_t nonmanifold = 0;
+        for (const auto& [key, at] : faces) {
+            if (at.size() == 2) {
+                expected[at[0].first][at[0].second] = at[1].first;
+                expected[at[1].first][at[1].second] = at[0].first;
+            } else if (at.size() > 2) {
+                ++nonmanifold;
+                for (const auto& [t, f] : at) expected[t][f] = kNonManifoldFace;
+            }
+        }
+        INFO("trial " << trial);
+        const FaceAdjacency adj = face_adjacency(m);
+        CHECK(adj.nonmanifold_faces == nonmanifold);
+        CHECK(adj.neighbor == expected);
+    }
+}
+
