@@ -294,12 +294,7 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         if (k + 1 < end_split) {
             const VertexId next_u = p_.split_parent[k + 1];
             prefetch_vertex(state, next_u);
-            prefetch_star(state, next_u);
-            if (static_cast<std::size_t>(next_u) < state.incident.vertices()) {  // else this split makes it
-                for (const TetId* t = state.incident.begin(next_u); t != state.incident.end(next_u); ++t) {
-                    __builtin_prefetch(p_.mesh.tets.data() + *t);
-                }
-            }
+            prefetch_star(state, next_u, &p_.mesh.tets);
             __builtin_prefetch(p_.mesh.tets.data() + p_.level_tets[k + 1]);
             if (k + 2 < end_split) prefetch_vertex(state, p_.split_parent[k + 2]);
         }
@@ -634,6 +629,14 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
             std::vector<std::vector<std::uint64_t>>(kCheckpoint3CornerCodes, std::vector<std::uint64_t>(kCheckpoint3Symbols, 0));
         std::vector<std::uint64_t> depth = std::vector<std::uint64_t>(kCheckpoint3Counts, 0);
         std::vector<std::uint64_t> child = std::vector<std::uint64_t>(kCheckpoint3Counts, 0);
+        void add(const Counts& other) {
+            const auto add_to = [](std::vector<std::uint64_t>& to, const std::vector<std::uint64_t>& from) {
+                for (std::size_t i = 0; i < to.size(); ++i) to[i] += from[i];
+            };
+            for (std::size_t k = 0; k < corner.size(); ++k) add_to(corner[k], other.corner[k]);
+            add_to(depth, other.depth);
+            add_to(child, other.child);
+        }
     };
     const auto count_value = [](std::vector<std::uint64_t>& counts, std::uint32_t v) {
         ++counts[std::min<std::uint32_t>(v, kCheckpoint3Escape)];
@@ -661,11 +664,7 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
         count_tets(0, split_tet, counts);
         if (other.valid()) other.get();
     }
-    for (std::size_t k = 0; k < counts.corner.size(); ++k) {
-        for (std::size_t i = 0; i < counts.corner[k].size(); ++i) counts.corner[k][i] += other_counts.corner[k][i];
-    }
-    for (std::size_t i = 0; i < counts.depth.size(); ++i) counts.depth[i] += other_counts.depth[i];
-    for (std::size_t i = 0; i < counts.child.size(); ++i) counts.child[i] += other_counts.child[i];
+    counts.add(other_counts);
 
     BitWriter table_bits;
     std::vector<PrefixEncoder> corner_codes;

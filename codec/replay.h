@@ -158,11 +158,15 @@ inline void prefetch_vertex(const ReplayState& state, VertexId x) {
 }
 
 // The tets around x, for a split a little ahead: its list is loaded (prefetch_vertex asked for
-// its header a split before) and its tets asked for. Only a hint: the split in between may
-// still change the star, or create x (then there is nothing to ask for yet).
-inline void prefetch_star(const ReplayState& state, VertexId x) {
+// its header a split before) and its tets asked for, with the same tets of `also` if given (the
+// encoder's finest ones). Only a hint: the split in between may still change the star, or
+// create x (then there is nothing to ask for yet).
+inline void prefetch_star(const ReplayState& state, VertexId x, const std::vector<Tet>* also = nullptr) {
     if (static_cast<std::size_t>(x) >= state.incident.vertices()) return;
-    for (const TetId* t = state.incident.begin(x); t != state.incident.end(x); ++t) __builtin_prefetch(state.tets.data() + *t);
+    for (const TetId* t = state.incident.begin(x); t != state.incident.end(x); ++t) {
+        __builtin_prefetch(state.tets.data() + *t);
+        if (also) __builtin_prefetch(also->data() + *t);
+    }
 }
 
 // The four corners of a re-created tet in canonical order: by input vertex id (ties, possible

@@ -69,6 +69,8 @@ FaceAdjacency face_adjacency(const std::vector<Tet>& tets) {
     while (buckets < tets.size()) buckets *= 2;
     const std::uint32_t mask = static_cast<std::uint32_t>(buckets - 1);
     const auto bucket_of = [mask](VertexId a) { return static_cast<std::size_t>(static_cast<std::uint32_t>(a) & mask); };
+    // Each face's key is made twice, to count and to place it: a list of them in tet order to
+    // place from would take as much memory again.
     std::vector<std::uint32_t> begin(buckets + 1, 0);
     for (std::size_t t = 0; t < tets.size(); ++t) {
         for (int f = 0; f < 4; ++f) ++begin[bucket_of(face_key(tets[t], t, f).a) + 1];
