@@ -564,21 +564,20 @@ std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
 
 namespace {
 
-// `tets`: the state's first tet_count() tets.
-TetMesh mesh_with_tets(const codec::ReplayState& s, std::vector<Tet> tets, const std::vector<FieldShape>& point_fields,
-                       const std::vector<FieldShape>& cell_fields) {
+// The first n vertex rows of `vertex_values` (W wide) and `tets` with their cell rows (Wc wide).
+TetMesh mesh_of_rows(const double* vertex_values, std::size_t n, std::size_t W, const double* cell_values, std::size_t Wc,
+                     std::vector<Tet> tets, const std::vector<FieldShape>& point_fields, const std::vector<FieldShape>& cell_fields) {
     TetMesh m;
-    const std::size_t W = s.vertex_width, Wc = s.cell_width;
-    const std::size_t n = static_cast<std::size_t>(s.vertex_count());
+    const double* const v = vertex_values;
     const std::size_t t = tets.size();
     m.points.resize(n);
-    for (std::size_t i = 0; i < n; ++i) m.points[i] = {s.vertex_values[i * W], s.vertex_values[i * W + 1], s.vertex_values[i * W + 2]};
+    for (std::size_t i = 0; i < n; ++i) m.points[i] = {v[i * W], v[i * W + 1], v[i * W + 2]};
     std::size_t o = 3;
     for (const auto& shape : point_fields) {
         Field fd{shape.name, shape.components, {}};
         fd.values.resize(n * static_cast<std::size_t>(fd.components));
         for (std::size_t i = 0; i < n; ++i) {
-            for (int c = 0; c < fd.components; ++c) fd.values[i * fd.components + c] = s.vertex_values[i * W + o + c];
+            for (int c = 0; c < fd.components; ++c) fd.values[i * fd.components + c] = v[i * W + o + c];
         }
         o += static_cast<std::size_t>(fd.components);
         m.point_fields.push_back(std::move(fd));
@@ -589,12 +588,19 @@ TetMesh mesh_with_tets(const codec::ReplayState& s, std::vector<Tet> tets, const
         Field fd{shape.name, shape.components, {}};
         fd.values.resize(t * static_cast<std::size_t>(fd.components));
         for (std::size_t i = 0; i < t; ++i) {
-            for (int c = 0; c < fd.components; ++c) fd.values[i * fd.components + c] = s.cell_values[i * Wc + o + c];
+            for (int c = 0; c < fd.components; ++c) fd.values[i * fd.components + c] = cell_values[i * Wc + o + c];
         }
         o += static_cast<std::size_t>(fd.components);
         m.cell_fields.push_back(std::move(fd));
     }
     return m;
+}
+
+// `tets`: the state's first tet_count() tets.
+TetMesh mesh_with_tets(const codec::ReplayState& s, std::vector<Tet> tets, const std::vector<FieldShape>& point_fields,
+                       const std::vector<FieldShape>& cell_fields) {
+    return mesh_of_rows(s.vertex_values.data(), static_cast<std::size_t>(s.vertex_count()), s.vertex_width, s.cell_values.data(),
+                        s.cell_width, std::move(tets), point_fields, cell_fields);
 }
 
 }  // namespace
@@ -603,6 +609,34 @@ TetMesh mesh_from_state(const codec::ReplayState& s, const std::vector<FieldShap
                         const std::vector<FieldShape>& cell_fields) {
     const auto t = static_cast<std::ptrdiff_t>(s.tet_count());
     return mesh_with_tets(s, std::vector<Tet>(s.tets.begin(), s.tets.begin() + t), point_fields, cell_fields);
+}
+
+TetMesh coarser_mesh_from_state(const codec::ReplayState& s, std::size_t level, bool coarse_values,
+                                const std::vector<FieldShape>& point_fields, const std::vector<FieldShape>& cell_fields) {
+    if (level > s.level || s.split_parent.size() != s.level || s.level_tets.size() <= s.level) {
+        throw std::logic_error("coarser_mesh_from_state: the state is not at or above the level");
+    }
+    const std::size_t W = s.vertex_width;
+    const std::size_t base = static_cast<std::size_t>(s.vertex_count()) - s.level;
+    const auto n = static_cast<VertexId>(base + level);
+    const auto t = static_cast<std::size_t>(s.level_tets[level]);
+    std::vector<double> rows(s.vertex_values.begin(), s.vertex_values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(n) * W));
+    if (coarse_values) {
+        if (s.split_coarse_values.size() != s.level * W) throw std::logic_error("coarser_mesh_from_state: no coarse values");
+        // From the last split down, so that the earliest one at or after the level is written last.
+        for (std::size_t j = s.level; j-- > level;) {
+            const VertexId u = s.split_parent[j];
+            if (u < n) std::copy_n(s.split_coarse_values.begin() + static_cast<std::ptrdiff_t>(j * W), W, rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(u) * W));
+        }
+    }
+    std::vector<Tet> tets(s.tets.begin(), s.tets.begin() + static_cast<std::ptrdiff_t>(t));
+    for (Tet& tet : tets) {
+        for (VertexId& x : tet) {
+            while (x >= n) x = s.split_parent[static_cast<std::size_t>(x) - base];
+        }
+    }
+    return mesh_of_rows(rows.data(), static_cast<std::size_t>(n), W, s.cell_values.data(), s.cell_width, std::move(tets), point_fields,
+                        cell_fields);
 }
 
 TetMesh take_mesh_from_state(codec::ReplayState& s, const std::vector<FieldShape>& point_fields,

@@ -7,6 +7,7 @@
 #include "progressive/progressive.h"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -135,6 +136,10 @@ public:
     // Level `level`; the finest level comes in the input's own order (equal to the input),
     // coarser levels in the archive's order (vertex i of level k is vertex i of every finer one).
     TetMesh extract(std::size_t level) const;
+    // Several levels, each as extract() gives it, handed to `each` in increasing order (each
+    // level once). One replay serves the levels it passes: the levels a replay reaches are
+    // decoded as far as the highest of them once, not once each.
+    void extract_levels(std::vector<std::size_t> levels, const std::function<void(std::size_t level, TetMesh mesh)>& each) const;
     // Level `level` in the archive's order, the finest included.
     TetMesh extract_renumbered(std::size_t level) const;
     // The route extract_renumbered takes (extract takes it too, but for the finest level, which

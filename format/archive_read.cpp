@@ -80,7 +80,10 @@ struct Archive::Impl {
     void run_to(ReplayState& state, std::size_t level) const;
     LevelRoute route_to(std::size_t level) const;
     LevelRoute replay_route(std::size_t level) const;  // from below only
-    ReplayState state_at(std::size_t level) const;
+    // Level `level` by its route. With `carry_on` set, a replay's state is made so that it can
+    // replay on (input vertex ids kept, room made up to `room_level`), and *carry_on tells
+    // whether the result is such a replay (else it is a cut or a stored level).
+    ReplayState state_at(std::size_t level, bool* carry_on = nullptr, std::size_t room_level = 0) const;
     // Level `level` cut from checkpoint i at or above it (LevelRoute::cut; at it: the start of a
     // replay, which needs the input vertex ids too). Room is made up to `room_level`.
     ReplayState cut_state(std::size_t level, std::size_t i, bool vertex_ids, std::size_t room_level) const;
@@ -95,8 +98,11 @@ struct Archive::Impl {
     // table; `at_checkpoint` (if set) is called at every checkpoint on the way with the base tets
     // and the replay at its level. progressive_from makes the hierarchy of it (format 6: the tet
     // order from the table).
+    // `at_level` (if set) is called likewise at each of `levels` (increasing, below the finest).
     using CheckpointCheck = std::function<void(std::size_t, const std::vector<Tet>&, const ReplayState&)>;
-    ReplayState replay_from_base(const CheckpointCheck& at_checkpoint) const;
+    using LevelVisit = std::function<void(const ReplayState&)>;
+    ReplayState replay_from_base(const CheckpointCheck& at_checkpoint, const std::vector<std::size_t>& levels = {},
+                                 const LevelVisit& at_level = {}) const;
     Progressive progressive_from(ReplayState s) const;
     // Format 6: sections 4 and 5 are empty, the input's tet and vertex order are
     // /ptet/checkpoints/input_tets and input_vertices alone.
@@ -850,7 +856,9 @@ LevelRoute Archive::Impl::route_to(std::size_t level) const {
     return replay;
 }
 
-ReplayState Archive::Impl::state_at(std::size_t level) const {
+ReplayState Archive::Impl::state_at(std::size_t level, bool* carry_on, std::size_t room_level) const {
+    if (carry_on) *carry_on = false;
+    room_level = std::max(room_level, level);
     LevelRoute route = route_to(level);
     if (route.kind == LevelRoute::cut) {
         try {
@@ -865,9 +873,11 @@ ReplayState Archive::Impl::state_at(std::size_t level) const {
     // From a checkpoint: its tets and the values up to it on two threads, as a cut at its own
     // level (with the input vertex ids if a replay follows: it codes corner orders against them).
     try {
-        ReplayState s = cp < checkpoint_levels.size() ? cut_state(route.from, cp, level > route.from, level) : base_state(false);
-        reserve_to(s, level);
+        const bool ids = level > route.from || carry_on;
+        ReplayState s = cp < checkpoint_levels.size() ? cut_state(route.from, cp, ids, room_level) : base_state(false);
+        reserve_to(s, room_level);
         run_to(s, level);
+        if (carry_on) *carry_on = true;
         return s;
     } catch (const Error&) {
         // Format 6: a replay takes its input vertex ids from their table; without it, the level
@@ -938,7 +948,8 @@ TetMesh Archive::extract_renumbered(std::size_t level) const {
     return take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
 }
 
-ReplayState Archive::Impl::replay_from_base(const CheckpointCheck& at_checkpoint) const {
+ReplayState Archive::Impl::replay_from_base(const CheckpointCheck& at_checkpoint, const std::vector<std::size_t>& levels,
+                                             const LevelVisit& at_level) const {
     ReplayState s = base_state(true);
     // Format 6: the replay takes no input tet ids from the stream (progressive_from takes them
     // from the table); the base's stay in input_tet, untouched, to be checked against it. The
@@ -947,9 +958,17 @@ ReplayState Archive::Impl::replay_from_base(const CheckpointCheck& at_checkpoint
     load_vertex_table(static_cast<std::size_t>(input_vertices));
     reserve_to(s, static_cast<std::size_t>(splits));
     const std::vector<Tet> level0 = at_checkpoint ? s.tets : std::vector<Tet>{};
-    for (std::size_t i = 0; at_checkpoint && i < checkpoint_levels.size(); ++i) {
-        run_to(s, static_cast<std::size_t>(checkpoint_levels[i]));
-        at_checkpoint(i, level0, s);
+    // The checkpoints and the levels asked for, in increasing order (both are).
+    constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+    std::size_t i = 0, j = 0;
+    for (;;) {
+        const std::size_t checkpoint = at_checkpoint && i < checkpoint_levels.size() ? static_cast<std::size_t>(checkpoint_levels[i]) : kNone;
+        const std::size_t visit = at_level && j < levels.size() ? levels[j] : kNone;
+        const std::size_t next = std::min(checkpoint, visit);
+        if (next == kNone) break;
+        run_to(s, next);
+        if (next == checkpoint) at_checkpoint(i++, level0, s);
+        if (next == visit) at_level(s), ++j;
     }
     run_to(s, static_cast<std::size_t>(splits));
     return s;
@@ -983,6 +1002,73 @@ Progressive Archive::Impl::progressive_from(ReplayState s) const {
 }
 
 Progressive Archive::read_progressive() const { return impl_->progressive_from(impl_->replay_from_base({})); }
+
+void Archive::extract_levels(std::vector<std::size_t> levels, const std::function<void(std::size_t, TetMesh)>& each) const {
+    const Impl& m = *impl_;
+    const std::size_t K = finest_level();
+    for (std::size_t level : levels) {
+        if (level > K) throw Error(path_ + ": no level " + std::to_string(level) + " (the finest is " + std::to_string(K) + ")");
+    }
+    std::sort(levels.begin(), levels.end());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+    if (levels.empty()) return;
+    const bool finest = levels.back() == K;
+    if (finest) levels.pop_back();
+    // A replay stops at chunk ends only (a chunk decodes from its start): a level inside a chunk
+    // is taken from the replay at that chunk's end, as a cut takes it from a checkpoint above.
+    const auto S = static_cast<std::size_t>(m.splits_per_chunk);
+    const auto stop_for = [&](std::size_t level) { return std::min(K, (level + S - 1) / S * S); };
+    const bool coarse_values = m.layout.placement != Placement::endpoint;
+    const auto take_level = [&](const ReplayState& s, std::size_t level) {
+        each(level, coarser_mesh_from_state(s, level, coarse_values, m.point_fields, m.cell_fields));
+    };
+
+    if (finest && !m.finest_stored()) {
+        // The finest level in the input's order is a replay from the base, which passes every
+        // other level on its way.
+        std::vector<std::size_t> stops;
+        for (std::size_t level : levels) {
+            if (stop_for(level) < K && (stops.empty() || stops.back() != stop_for(level))) stops.push_back(stop_for(level));
+        }
+        std::size_t next = 0;
+        ReplayState s = m.replay_from_base({}, stops, [&](const ReplayState& at) {
+            for (; next < levels.size() && stop_for(levels[next]) == at.level; ++next) take_level(at, levels[next]);
+        });
+        for (; next < levels.size(); ++next) take_level(s, levels[next]);  // those in the last chunk
+        each(K, restore_input(m.progressive_from(std::move(s))));
+        return;
+    }
+    // A replay carries on to the next level when it is already past where that level's own
+    // replay would start: never more splits than starting anew.
+    std::optional<ReplayState> replay;
+    const std::size_t last_stop = levels.empty() ? 0 : stop_for(levels.back());
+    for (std::size_t level : levels) {
+        const LevelRoute route = m.route_to(level);
+        if (route.kind != LevelRoute::replay) {
+            ReplayState s = m.state_at(level);
+            each(level, take_mesh_from_state(s, m.point_fields, m.cell_fields));
+            continue;
+        }
+        const std::size_t stop = stop_for(level);
+        if (replay && replay->level >= route.from && replay->level <= stop) {
+            m.run_to(*replay, stop);
+        } else {
+            bool carry_on = false;
+            ReplayState s = m.state_at(stop, &carry_on, last_stop);
+            if (!carry_on) {  // that chunk end is cut from a checkpoint above: the level alone
+                ReplayState alone = m.state_at(level);
+                each(level, take_mesh_from_state(alone, m.point_fields, m.cell_fields));
+                continue;
+            }
+            replay = std::move(s);
+        }
+        take_level(*replay, level);
+    }
+    if (finest) {
+        replay.reset();  // its memory, before the finest level's
+        each(K, extract(K));
+    }
+}
 
 TetMesh Archive::extract(std::size_t level) const {
     if (level != finest_level()) return extract_renumbered(level);

@@ -23,6 +23,13 @@ TetMesh mesh_from_state(const codec::ReplayState& state, const std::vector<Field
 TetMesh take_mesh_from_state(codec::ReplayState& state, const std::vector<FieldShape>& point_fields,
                              const std::vector<FieldShape>& cell_fields);
 
+// Level `level` (at most the state's) from a replay state at a finer level (spec/FORMAT.md 5, the
+// cut): the first tets with each corner's ancestor at that level, the first vertices with the
+// values they show there (with `coarse_values`, midpoint-like placements: the coarse value of
+// their earliest split at or after the level).
+TetMesh coarser_mesh_from_state(const codec::ReplayState& state, std::size_t level, bool coarse_values,
+                                const std::vector<FieldShape>& point_fields, const std::vector<FieldShape>& cell_fields);
+
 std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size);
 
 }  // namespace ptet::archive_layout

@@ -1,13 +1,20 @@
-// `ptet extract ARCHIVE -o OUT (--level I | --tets N | --ratio R | --max-field-error E)`: one
-// level of an archive, written in any mesh format. The finest level (--ratio 1) comes back in
-// the input's own order, equal to the input; coarser levels in the archive's order.
+// `ptet extract ARCHIVE -o OUT (--level I | --tets N | --ratio R | --max-field-error E)`: levels
+// of an archive, written in any mesh format. The finest level (--ratio 1) comes back in the
+// input's own order, equal to the input; coarser levels in the archive's order. Each option takes
+// a comma-separated list: the levels are then extracted in one pass (one replay serves the levels
+// it passes) and OUT names each file with `{}` where the level number goes.
 #include "common/error.h"
 #include "converters/converters.h"
 #include "format/archive.h"
 #include "tools/command.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 namespace ptet::tools {
 
@@ -15,34 +22,109 @@ namespace {
 
 struct ExtractArgs {
     std::string archive, output;
-    std::int64_t level = -1, tets = -1;
-    double ratio = -1, max_field_error = -1;
+    std::vector<std::int64_t> level, tets;
+    std::vector<double> ratio, max_field_error;
     bool quiet = false;
 };
 
-int run_extract(const ExtractArgs& args) {
-    const Archive archive = open_archive(args.archive);
-    std::size_t level;
-    if (args.level >= 0) {
-        if (static_cast<std::uint64_t>(args.level) > archive.finest_level()) {
+constexpr const char* kLevelSlot = "{}";
+
+std::vector<std::size_t> chosen_levels(const Archive& archive, const ExtractArgs& args) {
+    std::vector<std::size_t> levels;
+    for (std::int64_t level : args.level) {
+        if (static_cast<std::uint64_t>(level) > archive.finest_level()) {
             fail(args.archive, "--level", "expected a level from 0 to " + std::to_string(archive.finest_level()) +
-                                              ", found " + std::to_string(args.level));
+                                              ", found " + std::to_string(level));
         }
-        level = static_cast<std::size_t>(args.level);
-    } else if (args.tets >= 0) {
-        level = archive.level_with_tets(args.tets);
-    } else if (args.ratio >= 0) {
-        level = archive.level_for_ratio(args.ratio);
-    } else {
-        level = archive.level_for_field_error(args.max_field_error);
+        levels.push_back(static_cast<std::size_t>(level));
+    }
+    for (std::int64_t tets : args.tets) levels.push_back(archive.level_with_tets(tets));
+    for (double ratio : args.ratio) levels.push_back(archive.level_for_ratio(ratio));
+    for (double error : args.max_field_error) levels.push_back(archive.level_for_field_error(error));
+    std::sort(levels.begin(), levels.end());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+    return levels;
+}
+
+std::string output_for_level(const std::string& pattern, std::size_t level) {
+    std::string path = pattern;
+    for (std::size_t at = path.find(kLevelSlot); at != std::string::npos; at = path.find(kLevelSlot, at)) {
+        const std::string number = std::to_string(level);
+        path.replace(at, 2, number);
+        at += number.size();
+    }
+    return path;
+}
+
+// Several levels' files appear together or not at all: each is written beside its final name
+// under a name of this run's own, and all are renamed once every level is written.
+class StagedOutputs {
+public:
+    StagedOutputs() : prefix_(".ptet-extract-" + std::to_string(::getpid()) + "-") {}
+    ~StagedOutputs() {
+        for (const auto& f : files_) std::remove(f.first.c_str());
+    }
+    std::string staged_path(const std::string& final_path) const {
+        const std::size_t slash = final_path.find_last_of('/');
+        const std::size_t name = slash == std::string::npos ? 0 : slash + 1;
+        return final_path.substr(0, name) + prefix_ + final_path.substr(name);
+    }
+    void written(const std::vector<std::string>& staged_files) {
+        for (const std::string& staged : staged_files) {
+            const std::size_t at = staged.rfind(prefix_);
+            if (at == std::string::npos) throw Error(staged + ": a file outside the staged outputs");
+            files_.emplace_back(staged, staged.substr(0, at) + staged.substr(at + prefix_.size()));
+        }
+    }
+    void commit_all() {
+        while (!files_.empty()) {
+            const auto& f = files_.front();
+            if (std::rename(f.first.c_str(), f.second.c_str()) != 0) throw Error(f.second + ": cannot rename the finished file to this name");
+            files_.erase(files_.begin());
+        }
+    }
+
+private:
+    std::string prefix_;
+    std::vector<std::pair<std::string, std::string>> files_;  // staged, final
+};
+
+std::string summary_line(const std::string& path, const Archive& archive, std::size_t level, const TetMesh& mesh) {
+    std::ostringstream line;
+    line << path << ": level " << level << " of " << archive.finest_level() << ", " << mesh.points.size() << " vertices, "
+         << mesh.tets.size() << " tets" << (level == archive.finest_level() ? " (the input, in its own order)" : "");
+    return line.str();
+}
+
+int run_extract(const ExtractArgs& args) {
+    const std::size_t values = args.level.size() + args.tets.size() + args.ratio.size() + args.max_field_error.size();
+    const bool slot = args.output.find(kLevelSlot) != std::string::npos;
+    if (values > 1 && !slot) {
+        std::cerr << "ptet extract: several levels need " << kLevelSlot << " in -o where the level number goes (e.g. -o lod-"
+                  << kLevelSlot << ".vtu)\n";
+        return kExitUsage;
     }
     format_for_path(args.output);  // an unknown extension fails before the work
-    const TetMesh mesh = archive.extract(level);
-    write_mesh(args.output, mesh);
+    const Archive archive = open_archive(args.archive);
+    const std::vector<std::size_t> levels = chosen_levels(archive, args);
+
+    if (levels.size() == 1) {
+        const std::string path = output_for_level(args.output, levels[0]);
+        const TetMesh mesh = archive.extract(levels[0]);
+        write_mesh(path, mesh);
+        if (!args.quiet) std::cout << summary_line(path, archive, levels[0], mesh) << "\n";
+        return kExitOk;
+    }
+    StagedOutputs staged;
+    std::vector<std::string> lines;
+    archive.extract_levels(levels, [&](std::size_t level, TetMesh mesh) {
+        const std::string path = output_for_level(args.output, level);
+        staged.written(write_mesh(staged.staged_path(path), mesh).files);
+        lines.push_back(summary_line(path, archive, level, mesh));
+    });
+    staged.commit_all();
     if (!args.quiet) {
-        std::cout << args.output << ": level " << level << " of " << archive.finest_level() << ", " << mesh.points.size()
-                  << " vertices, " << mesh.tets.size() << " tets"
-                  << (level == archive.finest_level() ? " (the input, in its own order)" : "") << "\n";
+        for (const std::string& line : lines) std::cout << line << "\n";
     }
     return kExitOk;
 }
@@ -51,18 +133,24 @@ int run_extract(const ExtractArgs& args) {
 
 Subcommand add_extract_command(CLI::App& app) {
     auto args = std::make_shared<ExtractArgs>();
-    CLI::App* sub = app.add_subcommand("extract", "Write one level of a progressive archive as a mesh file");
+    CLI::App* sub = app.add_subcommand("extract", "Write levels of a progressive archive as mesh files");
     sub->add_option("ARCHIVE", args->archive, "archive (.ptet.h5)")->required();
-    sub->add_option("-o,--output", args->output, "mesh file to write (.vtu, .node/.ele, .off)")->required();
-    CLI::Option_group* which = sub->add_option_group("level", "which level (exactly one)");
+    sub->add_option("-o,--output", args->output,
+                    "mesh file to write (.vtu, .node/.ele, .off); {} in it is replaced by the level number, "
+                    "which several levels need")
+        ->required();
+    CLI::Option_group* which = sub->add_option_group("level", "which levels (one option; each takes a comma-separated list)");
     which->add_option("--level", args->level, "level number: 0 is the base mesh, the last one the input")
+        ->delimiter(',')
         ->check(CLI::NonNegativeNumber);
-    which->add_option("--tets", args->tets, "the smallest level with at least N tets")->check(CLI::NonNegativeNumber);
+    which->add_option("--tets", args->tets, "the smallest level with at least N tets")->delimiter(',')->check(CLI::NonNegativeNumber);
     which->add_option("--ratio", args->ratio, "the level nearest R times the input's tets; 1 gives the input exactly")
+        ->delimiter(',')
         ->check(CLI::Range(0.0, 1.0));
     which->add_option("--max-field-error", args->max_field_error,
                       "the coarsest level whose collapse error bound is at most E for every point field "
                       "(normalised by the field's range)")
+        ->delimiter(',')
         ->check(CLI::NonNegativeNumber);
     which->require_option(1);
     sub->add_flag("-q,--quiet", args->quiet, "print nothing on success");

@@ -128,6 +128,43 @@ TEST_CASE("levels below a checkpoint are cut from it, and equal the progressive 
     CHECK(cut > L / 2);
 }
 
+TEST_CASE("several levels extracted in one pass equal each level extracted alone", "[archive]") {
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    // Checkpoints and chunks of 7 splits, so that levels fall inside chunks and between
+    // checkpoints; the finest level stored or not; no checkpoint at all.
+    const int kind = GENERATE(0, 1, 2);
+    INFO("archive kind " << kind);
+    const Progressive p = test::random_progressive(5, 190, 31, placement);
+    test::ScratchDir dir("archive");
+    const std::string path = dir.file("cube.ptet.h5");
+    ArchiveOptions o = small_chunks(7);
+    if (kind == 1) o.use_fast_levels();
+    if (kind == 2) o.checkpoint_fractions.clear();
+    write_archive(path, p, o);
+    const Archive archive = open_archive(path);
+    const std::size_t K = archive.finest_level();
+    const auto expected = [&](std::size_t level) { return level == K ? restore_input(p) : extract_level(p, level); };
+
+    std::vector<std::size_t> all(K + 1);
+    for (std::size_t level = 0; level <= K; ++level) all[level] = level;
+    // Unsorted, repeated, with and without the finest; one inside the last chunk.
+    const std::vector<std::vector<std::size_t>> sets = {
+        all, {K - 1, 3, 40, 3, 41, K, 0}, {150, 20, 90, 91, 13}, {K}, {K - 2}, {}};
+    for (const auto& levels : sets) {
+        std::vector<std::size_t> wanted = levels;
+        std::sort(wanted.begin(), wanted.end());
+        wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+        std::vector<std::size_t> handed;
+        archive.extract_levels(levels, [&](std::size_t level, TetMesh mesh) {
+            INFO("level " << level << " of " << levels.size() << " asked for");
+            CHECK(first_difference(mesh, expected(level)) == "");
+            handed.push_back(level);
+        });
+        CHECK(handed == wanted);  // each once, in increasing order
+    }
+    CHECK_THROWS_AS(archive.extract_levels({1, K + 1}, [](std::size_t, TetMesh) {}), Error);
+}
+
 TEST_CASE("with the finest level stored, every level is cut and the input comes back without a replay", "[archive]") {
     const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
     const std::size_t block_tets = GENERATE(std::size_t(4096), std::size_t(50));

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 
 using namespace ptet;
@@ -58,6 +59,59 @@ TEST_CASE("ptet extract: usage errors exit 2, bad input exits 1", "[archive][cli
     CHECK(r.err.find("level") != std::string::npos);
     CHECK(test::run_ptet({"extract", f.dir.file("none.ptet.h5"), "-o", f.dir.file("x.vtu"), "--level", "0"}).exit_code == 1);
     CHECK(test::run_ptet({"extract", f.archive, "-o", f.dir.file("x.xyz"), "--level", "0"}).exit_code == 1);
+}
+
+TEST_CASE("ptet extract writes several levels in one run, {} in -o naming each", "[archive][cli]") {
+    Fixture f;
+    test::ScratchDir out("extract-levels");
+    const std::size_t K = f.p.finest_level();
+    auto r = test::run_ptet({"extract", f.archive, "-o", out.file("lod-{}.vtu"), "--ratio", "1,0.2,0.6,0.2"});
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    const Archive archive = open_archive(f.archive);
+    const std::vector<std::size_t> levels = {archive.level_for_ratio(0.2), archive.level_for_ratio(0.6), K};
+    std::vector<std::string> names;
+    for (std::size_t level : levels) {
+        const std::string name = "lod-" + std::to_string(level) + ".vtu";
+        names.push_back(name);
+        CHECK(r.out.find(out.file(name) + ": level " + std::to_string(level)) != std::string::npos);
+        CHECK(first_difference(read_mesh(out.file(name)), level == K ? f.input : extract_level(f.p, level)) == "");
+    }
+    std::sort(names.begin(), names.end());
+    CHECK(out.files() == names);  // one file a level, nothing else left behind
+    // TetGen's three files a level, levels by number.
+    r = test::run_ptet({"extract", f.archive, "-o", out.file("t{}.node"), "--level", "0,5", "-q"});
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.empty());
+    CHECK(first_difference(read_mesh(out.file("t5.node")), extract_level(f.p, 5)) == "");
+    CHECK(std::ifstream(out.file("t0.face")).good());
+    // One level may be named with {} too.
+    CHECK(test::run_ptet({"extract", f.archive, "-o", out.file("one-{}.off"), "--tets", "1", "-q"}).exit_code == 0);
+    CHECK(std::ifstream(out.file("one-0.off")).good());
+}
+
+TEST_CASE("ptet extract of several levels: no {} is a usage error, damage leaves no file", "[archive][cli]") {
+    Fixture f;
+    test::ScratchDir out("extract-levels");
+    auto r = test::run_ptet({"extract", f.archive, "-o", out.file("x.vtu"), "--level", "1,2"});
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("{}") != std::string::npos);
+    CHECK(out.files().empty());
+    // The last chunk damaged: the base comes first and is fine, the finest level fails; neither
+    // file is left, nor anything written on the way.
+    std::string bytes = test::read_text(f.archive);
+    const std::size_t at = bytes.rfind("PTVS");
+    REQUIRE(at != std::string::npos);
+    bytes[at + 20] = static_cast<char>(bytes[at + 20] ^ 0x10);
+    const std::string bad = f.dir.file("bad-last.ptet.h5");
+    test::write_text(bad, bytes);
+    r = test::run_ptet({"extract", bad, "-o", out.file("lod-{}.vtu"), "--level", "0," + std::to_string(f.p.finest_level())});
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("chunk") != std::string::npos);
+    CHECK(out.files().empty());
+    r = test::run_ptet({"extract", f.archive, "-o", out.file("lod-{}.vtu"), "--level", "0,100000"});
+    CHECK(r.exit_code == 1);
+    CHECK(out.files().empty());
 }
 
 TEST_CASE("ptet verify passes a sound archive and names what is damaged", "[archive][cli]") {
