@@ -73,6 +73,21 @@ void check_golden(Placement placement, int version, int minor = 0) {
     }
     const TetMesh finest = archive.extract(archive.finest_level());
     CHECK(first_difference(finest, input) == "");
+    // Every level in one pass, and the even levels without the finest.
+    std::vector<std::size_t> every, even;
+    for (std::size_t level = 0; level <= p.finest_level(); ++level) {
+        every.push_back(level);
+        if (level % 2 == 0 && level < p.finest_level()) even.push_back(level);
+    }
+    for (const auto& levels : {every, even}) {
+        std::size_t handed = 0;
+        archive.extract_levels(levels, [&](std::size_t level, TetMesh mesh) {
+            INFO("level " << level << " in one pass of " << levels.size());
+            CHECK(first_difference(mesh, level == p.finest_level() ? input : extract_level(p, level)) == "");
+            ++handed;
+        });
+        CHECK(handed == levels.size());
+    }
     const std::uint64_t base = fingerprint(archive.extract(0));
     CHECK(base == (placement == Placement::endpoint ? 0x23b2d06b5c85ff34ull : 0x8bed4f467b8e1d21ull));
     CHECK(fingerprint(finest) == 0x19a77a77193d8314ull);
