@@ -19,7 +19,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOHDF FiltersCore)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy IOHDF FiltersCore)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
 

@@ -2,6 +2,9 @@
 add_library(ptet_converters STATIC
   converters.cpp
   text_io.cpp
+  vtk_cells.cpp
+  vtk_legacy/vtk_legacy_reader.cpp
+  vtk_legacy/vtk_legacy_writer.cpp
   vtu/vtk_messages.cpp
   vtu/vtu_appended.cpp
   vtu/vtu_reader.cpp

@@ -4,6 +4,7 @@
 #include "common/error.h"
 #include "converters/off/off.h"
 #include "converters/tetgen/tetgen.h"
+#include "converters/vtk_legacy/vtk_legacy.h"
 #include "converters/vtu/vtu.h"
 
 #include <algorithm>
@@ -24,6 +25,8 @@ const std::vector<Format>& formats() {
     static const std::vector<Format> table = {
         {{"vtu", {".vtu"}, "VTK XML unstructured grid (VTK's reader and writer; zlib, appended raw binary)", false},
          vtu::read, vtu::write},
+        {{"vtk", {".vtk"}, "legacy VTK unstructured grid (ASCII or binary read; binary version 4.2 written)", false},
+         vtk_legacy::read, vtk_legacy::write},
         {{"tetgen", {".node", ".ele"}, "TetGen .node/.ele pair (+ .face written for the boundary)", false},
          tetgen::read, tetgen::write},
         {{"off", {".off"}, "tetrahedral OFF of volume renderers; --surface writes Geomview OFF", true},

@@ -4,6 +4,8 @@
 //
 // What each format carries (round trips between them are exact where both carry a thing):
 //   .vtu           points, tets, every point and cell field (float64, 1..9 components)
+//   .vtk           points, tets, every point and cell field (float64, 1..9 components); legacy
+//                  VTK, ASCII or binary, versions up to 5.1 read, binary 4.2 written
 //   .node/.ele     points, tets, point fields as node attributes, cell fields as tet attributes;
 //                  field names and component counts in a "# ptet ... fields:" comment line
 //   .off           points, tets, point fields as scalar columns (all of them with all_fields,

@@ -15,6 +15,7 @@
 #include "converters/vtu/vtu.h"
 
 #include "common/error.h"
+#include "converters/vtk_cells.h"
 #include "converters/vtu/vtk_messages.h"
 #include "converters/vtu/vtu_appended.h"
 
@@ -276,26 +277,6 @@ void check_compressed_blocks(const std::string& path) {
     }
 }
 
-std::string type_name(int type) {
-    const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
-    return name && *name ? name : "unknown";
-}
-
-bool lower_dimensional(int type) {
-    switch (type) {
-        case VTK_EMPTY_CELL: case VTK_VERTEX: case VTK_POLY_VERTEX: case VTK_LINE: case VTK_POLY_LINE:
-        case VTK_TRIANGLE: case VTK_TRIANGLE_STRIP: case VTK_POLYGON: case VTK_PIXEL: case VTK_QUAD:
-        case VTK_QUADRATIC_EDGE: case VTK_QUADRATIC_TRIANGLE: case VTK_QUADRATIC_QUAD:
-        case VTK_QUADRATIC_POLYGON: case VTK_BIQUADRATIC_QUAD: case VTK_BIQUADRATIC_TRIANGLE:
-        case VTK_QUADRATIC_LINEAR_QUAD: case VTK_CUBIC_LINE: case VTK_LAGRANGE_CURVE:
-        case VTK_LAGRANGE_TRIANGLE: case VTK_LAGRANGE_QUADRILATERAL: case VTK_BEZIER_CURVE:
-        case VTK_BEZIER_TRIANGLE: case VTK_BEZIER_QUADRILATERAL:
-            return true;
-        default:
-            return false;
-    }
-}
-
 // `rows`: the tuples to keep, in order (all of them when null).
 std::vector<Field> read_arrays(const std::string& path, vtkDataSetAttributes* data, vtkIdType tuples,
                                const char* kind, const std::vector<vtkIdType>* rows = nullptr) {
@@ -341,28 +322,13 @@ std::vector<vtkIdType> read_cells(const std::string& path, vtkUnstructuredGrid* 
     if (!types || !cell_array || types->GetNumberOfTuples() != cells) {
         fail(path, "array types", "expected one cell type per cell, found none");
     }
-    std::map<int, std::size_t> refused, skipped;
+    vtk_cells::TypeCounts counts;
     for (vtkIdType c = 0; c < cells; ++c) {
         const int type = types->GetValue(c);
-        if (type == VTK_TETRA || (type == VTK_QUADRATIC_TETRA && options.linearize)) {
-            kept.push_back(c);
-        } else if (lower_dimensional(type)) {
-            ++skipped[type];
-        } else {
-            ++refused[type];
-        }
+        if (vtk_cells::kept(type, options)) kept.push_back(c);
+        counts.add(type, options);
     }
-    if (!refused.empty()) {
-        std::string found;
-        for (const auto& [type, count] : refused) {
-            found += (found.empty() ? "" : ", ") + std::to_string(count) + " cells of VTK type " + std::to_string(type) +
-                     " (" + type_name(type) + ")";
-        }
-        const bool quadratic = refused.count(VTK_QUADRATIC_TETRA) > 0;
-        fail(path, "array types",
-             "expected only linear tetrahedra (VTK type 10), found " + found +
-                 (quadratic ? "; --linearize keeps the corners of quadratic tetrahedra" : ""));
-    }
+    counts.report(path, "array types", options);
 
     vtkDataArray* offsets = cell_array->GetOffsetsArray();
     vtkDataArray* connectivity = cell_array->GetConnectivityArray();
@@ -370,24 +336,17 @@ std::vector<vtkIdType> read_cells(const std::string& path, vtkUnstructuredGrid* 
     if (!offsets || offsets->GetNumberOfTuples() != cells + 1) {
         fail(path, "array offsets", "expected " + std::to_string(cells) + " offsets, found fewer");
     }
-    if (!skipped.empty() && options.notes) {
-        std::string what;
-        for (const auto& [type, count] : skipped) {
-            what += (what.empty() ? "" : ", ") + std::to_string(count) + " " + type_name(type);
-        }
-        options.notes->push_back(path + ": skipped the lower-dimensional cells (" + what + ")");
-    }
     const auto vertex_count = static_cast<std::int64_t>(mesh.points.size());
     mesh.tets.resize(kept.size());
     for (std::size_t t = 0; t < kept.size(); ++t) {
         const vtkIdType c = kept[t];
         const auto begin = static_cast<std::int64_t>(offsets->GetComponent(c, 0));
         const auto end = static_cast<std::int64_t>(offsets->GetComponent(c + 1, 0));
-        const std::int64_t expected = types->GetValue(c) == VTK_TETRA ? 4 : 10;
+        const std::int64_t expected = vtk_cells::point_ids(types->GetValue(c));
         if (begin < 0 || end > ids || end - begin != expected) {
             fail(path, "array offsets",
                  "expected " + std::to_string(expected) + " point ids for cell " + std::to_string(c) + " (" +
-                     type_name(types->GetValue(c)) + "), found offsets " + std::to_string(begin) + ".." +
+                     vtk_cells::type_name(types->GetValue(c)) + "), found offsets " + std::to_string(begin) + ".." +
                      std::to_string(end) + " in " + std::to_string(ids) + " ids");
         }
         for (int k = 0; k < 4; ++k) {

@@ -143,6 +143,19 @@ std::vector<Bytes> off_seeds() {
 
 std::vector<Bytes> vtu_seeds() { return {written_as(small_mesh(2), "mesh.vtu")}; }
 
+// ptet's binary legacy file, and an ASCII one in the 5.1 layout with every kind of array keyword.
+std::vector<Bytes> vtk_legacy_seeds() {
+    const std::string ascii =
+        "# vtk DataFile Version 5.1\nseed\nASCII\nDATASET UNSTRUCTURED_GRID\nFIELD FieldData 1\nTIME 1 1 double\n0.5\n"
+        "POINTS 5 float\n0 0 0 1 0 0 0 1 0 0 0 1 1 1 1\nMETADATA\nINFORMATION 0\n\n"
+        "CELLS 4 11\nOFFSETS vtktypeint64\n0 4 8 11\nCONNECTIVITY vtktypeint64\n0 1 2 3 1 2 3 4 0 1 2\n"
+        "CELL_TYPES 3\n10\n10\n5\n"
+        "POINT_DATA 5\nSCALARS p double 2\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8 9 10\nVECTORS v float\n"
+        "1 0 0 0 1 0 0 0 1 1 1 1 0 0 0\nFIELD FieldData 1\nq 1 5 int\n1 2 3 4 5\n"
+        "CELL_DATA 3\nSCALARS m int 1\nLOOKUP_TABLE default\n7 8 9\nCOLOR_SCALARS c 1\n0.5 0.25 1\n";
+    return {written_as(small_mesh(2), "mesh.vtk"), Bytes(ascii.begin(), ascii.end())};
+}
+
 std::vector<Bytes> chunk_seeds() { return {with_selector(0, hierarchy(0).chunk), with_selector(1, hierarchy(1).chunk)}; }
 
 std::vector<Bytes> checkpoint_seeds() {
@@ -170,6 +183,12 @@ void read_tetgen(const std::uint8_t* data, std::size_t size) {
 
 void read_off(const std::uint8_t* data, std::size_t size) {
     const fs::path path = scratch() / "in.off";
+    write_file(path, data, size);
+    read_expecting_errors(path);
+}
+
+void read_vtk_legacy(const std::uint8_t* data, std::size_t size) {
+    const fs::path path = scratch() / "in.vtk";
     write_file(path, data, size);
     read_expecting_errors(path);
 }
@@ -222,6 +241,7 @@ const std::vector<Target>& targets() {
         {"tetgen", read_tetgen, tetgen_seeds},
         {"off", read_off, off_seeds},
         {"vtu", read_vtu, vtu_seeds},
+        {"vtk", read_vtk_legacy, vtk_legacy_seeds},
         {"vsplit_chunk", decode_vsplit_chunk, chunk_seeds},
         {"checkpoint", decode_checkpoint, checkpoint_seeds},
         {"input_id_table", decode_input_id_table, input_id_table_seeds},
