@@ -23,6 +23,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <string_view>
 
 namespace ptet::vtk_legacy {
 
@@ -258,7 +259,9 @@ void Reader::read_values(const DataType& type, std::int64_t n, const std::string
     for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
         skip_space();
         const std::size_t at = pos_;
-        const std::string t = token("value " + std::to_string(i) + " of " + std::to_string(n) + " of " + what);
+        if (at >= data_.size()) fail_here("expected value " + std::to_string(i) + " of " + std::to_string(n) + " of " + what + ", found the end of the file");
+        while (pos_ < data_.size() && !std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+        const std::string_view t(data_.data() + at, pos_ - at);  // no copy: millions of values
         if (type.kind == DataType::real) {
             double x;
             if (!parse_real(t, x)) {
