@@ -70,6 +70,17 @@ bool data_type(const std::string& token, DataType& type) {
     return false;
 }
 
+// Keywords, numbers and names are short; binary data read as a token is not.
+constexpr std::size_t kLongestToken = 4096;
+
+// Bytes that would garble a message, as '?'.
+std::string printable(std::string s) {
+    for (char& c : s) {
+        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+    }
+    return s;
+}
+
 std::string percent_decoded(const std::string& name) {
     std::string out;
     for (std::size_t i = 0; i < name.size(); ++i) {
@@ -115,7 +126,7 @@ private:
         if (pos_ >= data_.size()) return "the end of the file";
         std::size_t end = pos_;
         while (end < data_.size() && end - pos_ < 24 && !std::isspace(static_cast<unsigned char>(data_[end]))) ++end;
-        return "'" + data_.substr(pos_, end - pos_) + "'";
+        return "'" + printable(data_.substr(pos_, end - pos_)) + "'";
     }
     void skip_space() {
         while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
@@ -129,6 +140,10 @@ private:
         if (pos_ >= data_.size()) fail_here("expected " + what + ", found the end of the file");
         const std::size_t begin = pos_;
         while (pos_ < data_.size() && !std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+        if (const std::size_t length = pos_ - begin; length > kLongestToken) {
+            pos_ = begin;
+            fail_here("expected " + what + ", found " + std::to_string(length) + " bytes without a space, starting " + found_here());
+        }
         return data_.substr(begin, pos_ - begin);
     }
     std::string line_text() {  // the rest of the current line, without its end
@@ -393,7 +408,7 @@ TetMesh Reader::read() {
     const std::string magic = "# vtk DataFile Version";
     if (upper(head.substr(0, magic.size())) != upper(magic)) {
         pos_ = 0;
-        fail_here("expected a legacy VTK file ('" + magic + " X.Y'), found '" + head.substr(0, 40) + "'");
+        fail_here("expected a legacy VTK file ('" + magic + " X.Y'), found '" + printable(head.substr(0, 40)) + "'");
     }
     std::int64_t version_major = 0;
     {
@@ -402,7 +417,7 @@ TetMesh Reader::read() {
         version = version.substr(0, version.find('.'));
         if (!parse_integer(version, version_major) || version_major < 1) {
             pos_ = 0;
-            fail_here("expected a version X.Y after '" + magic + "', found '" + head.substr(magic.size()) + "'");
+            fail_here("expected a version X.Y after '" + magic + "', found '" + printable(head.substr(magic.size(), 24)) + "'");
         }
     }
     line_text();  // the title

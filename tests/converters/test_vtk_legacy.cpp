@@ -338,6 +338,8 @@ TEST_CASE("bad legacy VTK files are refused with the place and what was expected
                         {"line 13: expected LOOKUP_TABLE after SCALARS p, found '1'"});
     test::check_refused("m.vtk", one_tet("POINT_DATA 4\nFIELD f 1\nq 1 3 double\n1 2 3\n"),
                         {"expected 4 tuples in array q, found 3"});
+    test::check_refused("m.vtk", one_tet(std::string(5000, 'K') + "\n"), {"line 11: expected a keyword, found 5000 bytes without a space"});
+    test::check_refused("m.vtk", one_tet(std::string("\x01\x02") + "BAD\n"), {"found '??BAD'"});
     test::check_refused("m.vtk", one_tet("BOGUS 3\n"), {"line 11: expected a keyword of an unstructured grid", "found 'BOGUS'"});
     test::check_refused("m.vtk", legacy_head() + "POINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\n", {"expected CELLS, found the end of the file"});
     test::check_refused("m.vtk", legacy_head("ASCII", "5.1") + "POINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\n"
