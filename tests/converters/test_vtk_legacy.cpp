@@ -365,3 +365,17 @@ TEST_CASE("a legacy VTK file with its lines ended by CR LF, keywords in any case
     REQUIRE(m.cell_fields.size() == 1);
     CHECK(m.cell_fields[0].components == 3);
 }
+
+TEST_CASE("a quadratic tet in a legacy VTK file keeps its corners with linearize", "[converters][vtk]") {
+    const std::string text = legacy_head() + "POINTS 10 double\n0 0 0 1 0 0 0 1 0 0 0 1 .5 0 0 .5 .5 0 0 .5 0 0 0 .5 .5 0 .5 0 .5 .5\n"
+                                             "CELLS 1 11\n10 0 1 2 3 4 5 6 7 8 9\nCELL_TYPES 1\n24\n";
+    ScratchDir dir("vtk-quadratic");
+    test::write_text(dir.file("q.vtk"), text);
+    CHECK_THROWS_WITH(read_mesh(dir.file("q.vtk")), Catch::Contains("--linearize"));
+    ReadOptions o;
+    o.linearize = true;
+    const TetMesh m = read_mesh(dir.file("q.vtk"), o);
+    REQUIRE(m.tets.size() == 1);
+    CHECK(m.tets[0] == Tet{0, 1, 2, 3});
+    CHECK(m.points.size() == 10);  // the mid-edge nodes stay, unused, as in VTU
+}
