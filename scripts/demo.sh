@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds, and runs ptet's main job on the bundled example mesh (examples/post.vtu,
 # VTK's CFD "post" data set: 8,750 tets with a Pressure field): simplify it into a progressive
-# archive, look inside, pull a level out, measure it, verify the archive, convert the level.
+# archive, look inside, pull a level out, measure it, verify the archive, convert the level,
+# and pull a series of levels in one pass.
 # Everything it writes goes to demo-output/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,3 +22,5 @@ $ptet stats examples/post.vtu "$out/post-quarter.vtu"
 $ptet verify "$out/post.ptet.h5" --against examples/post.vtu
 $ptet convert "$out/post-quarter.vtu" "$out/post-quarter.ele"
 $ptet convert "$out/post-quarter.vtu" "$out/post-quarter.off" --field Pressure
+$ptet convert "$out/post-quarter.vtu" "$out/post-quarter.vtk"
+$ptet extract "$out/post.ptet.h5" -o "$out/post-lod-{}.vtu" --ratio 0.05,0.25,1
