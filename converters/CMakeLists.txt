@@ -5,6 +5,8 @@ add_library(ptet_converters STATIC
   vtk_cells.cpp
   vtk_legacy/vtk_legacy_reader.cpp
   vtk_legacy/vtk_legacy_writer.cpp
+  gmsh/gmsh_reader.cpp
+  gmsh/gmsh_writer.cpp
   vtu/vtk_messages.cpp
   vtu/vtu_appended.cpp
   vtu/vtu_reader.cpp

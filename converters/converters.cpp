@@ -2,6 +2,7 @@
 #include "converters/converters.h"
 
 #include "common/error.h"
+#include "converters/gmsh/gmsh.h"
 #include "converters/off/off.h"
 #include "converters/tetgen/tetgen.h"
 #include "converters/vtk_legacy/vtk_legacy.h"
@@ -27,6 +28,8 @@ const std::vector<Format>& formats() {
          vtu::read, vtu::write},
         {{"vtk", {".vtk"}, "legacy VTK unstructured grid (ASCII or binary read; binary version 4.2 written)", false},
          vtk_legacy::read, vtk_legacy::write},
+        {{"gmsh", {".msh"}, "Gmsh MSH (versions 4.1 and 2.2, ASCII or binary, read; binary 2.2 written)", false},
+         gmsh::read, gmsh::write},
         {{"tetgen", {".node", ".ele"}, "TetGen .node/.ele pair (+ .face written for the boundary)", false},
          tetgen::read, tetgen::write},
         {{"off", {".off"}, "tetrahedral OFF of volume renderers; --surface writes Geomview OFF", true},

@@ -6,6 +6,9 @@
 //   .vtu           points, tets, every point and cell field (float64, 1..9 components)
 //   .vtk           points, tets, every point and cell field (float64, 1..9 components); legacy
 //                  VTK, ASCII or binary, versions up to 5.1 read, binary 4.2 written
+//   .msh           points, tets, point fields ($NodeData) and cell fields ($ElementData); Gmsh
+//                  MSH 4.1 and 2.2 read, binary 2.2 written (fields of other than 1, 3 or 9
+//                  components split into one a component, with a warning)
 //   .node/.ele     points, tets, point fields as node attributes, cell fields as tet attributes;
 //                  field names and component counts in a "# ptet ... fields:" comment line
 //   .off           points, tets, point fields as scalar columns (all of them with all_fields,

@@ -41,8 +41,8 @@ int run_convert(const ConvertArgs& args) {
 
 Subcommand add_convert_command(CLI::App& app) {
     auto args = std::make_shared<ConvertArgs>();
-    CLI::App* sub = app.add_subcommand("convert", "Convert a mesh between VTU, legacy VTK, TetGen (.node/.ele) and OFF");
-    sub->add_option("IN", args->input, "input mesh (.vtu, .vtk, .node or .ele, .off)")->required();
+    CLI::App* sub = app.add_subcommand("convert", "Convert a mesh between VTU, legacy VTK, Gmsh, TetGen (.node/.ele) and OFF");
+    sub->add_option("IN", args->input, "input mesh (.vtu, .vtk, .msh, .node or .ele, .off)")->required();
     sub->add_option("OUT", args->output,
                     "output mesh; .node or .ele writes BASE.node, BASE.ele and BASE.face")->required();
     sub->add_option("--field", args->write.field, "OFF: the point field written as the scalar column (default: the first)");

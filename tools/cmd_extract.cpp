@@ -136,7 +136,7 @@ Subcommand add_extract_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand("extract", "Write levels of a progressive archive as mesh files");
     sub->add_option("ARCHIVE", args->archive, "archive (.ptet.h5)")->required();
     sub->add_option("-o,--output", args->output,
-                    "mesh file to write (.vtu, .vtk, .node/.ele, .off); {} in it is replaced by the level number, "
+                    "mesh file to write (.vtu, .vtk, .msh, .node/.ele, .off); {} in it is replaced by the level number, "
                     "which several levels need")
         ->required();
     CLI::Option_group* which = sub->add_option_group("level", "which levels (one option; each takes a comma-separated list)");

@@ -180,3 +180,45 @@ meshio.write(out + '/m.node', mesh)
     CHECK(tetgen.points == mesh.points);
     CHECK(tetgen.tets == mesh.tets);
 }
+
+TEST_CASE("ptet reads Gmsh files written by meshio: versions 2.2 and 4.1, ASCII and binary", "[interop][meshio][gmsh]") {
+    const TetMesh mesh = read_mesh(test::data_path("cylinder.vtu"));
+    ScratchDir dir("meshio-gmsh");
+    const char* const script = R"(
+import sys, meshio
+mesh = meshio.read(sys.argv[1])
+for version in ['2.2', '4.1']:
+    for binary in [False, True]:
+        meshio.gmsh.write('%s/m-%s-%d.msh' % (sys.argv[2], version, binary), mesh, fmt_version=version, binary=binary)
+)";
+    test::RunResult r;
+    if (!run_with_meshio({"-c", script, test::data_path("cylinder.vtu"), dir.path()}, r)) return;
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    for (const char* name : {"m-2.2-0.msh", "m-2.2-1.msh", "m-4.1-0.msh", "m-4.1-1.msh"}) {
+        INFO(name);
+        // meshio prints 16 significant digits in ASCII, which give these values back exactly.
+        CHECK(first_difference(mesh, read_mesh(dir.file(name))) == "");
+    }
+}
+
+TEST_CASE("meshio reads ptet's Gmsh and legacy VTK files with the same values", "[interop][meshio][gmsh]") {
+    const TetMesh mesh = read_mesh(test::data_path("cylinder.vtu"));
+    ScratchDir dir("meshio-read-msh");
+    write_mesh(dir.file("m.msh"), mesh);
+    write_mesh(dir.file("m.vtk"), mesh);
+    test::RunResult r;
+    if (!run_with_meshio({"-c", kDumpScript, dir.file("m.msh"), dir.file("msh"), dir.file("m.vtk"), dir.file("vtk")}, r)) return;
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    // meshio may warn on stdout first; its counts end the output.
+    CHECK(r.out.size() >= 4);
+    CHECK(r.out.compare(r.out.size() - 4, 4, "2 2\n") == 0);
+    for (const char* dump : {"msh", "vtk"}) {
+        INFO(dump);
+        CHECK(read_doubles(dir.file(std::string(dump) + ".points")) == flat_points(mesh));
+        CHECK(read_doubles(dir.file(std::string(dump) + ".tets")) == flat_tets(mesh));
+        CHECK(read_doubles(dir.file(std::string(dump) + ".field0")) == mesh.point_fields[0].values);
+        CHECK(read_doubles(dir.file(std::string(dump) + ".field1")) == mesh.point_fields[1].values);
+    }
+}

@@ -1,4 +1,4 @@
-// Round trips VTU <-> legacy VTK <-> TetGen <-> OFF: every chain must give back the very same mesh (vertex
+// Round trips VTU <-> legacy VTK <-> Gmsh <-> TetGen <-> OFF: every chain must give back the very same mesh (vertex
 // order, tet order, corner order, bit-identical values), and writers leave their input alone.
 #include "converters/converters.h"
 #include "tests/converters/converter_test_helpers.h"
@@ -45,8 +45,8 @@ TEST_CASE("each format gives back what it wrote, bit for bit", "[converters][rou
 }
 
 namespace {
-// VTU -> TetGen -> OFF -> VTU -> OFF -> TetGen -> legacy VTK -> VTU, compared with the original
-// at each step.
+// VTU -> TetGen -> OFF -> VTU -> OFF -> TetGen -> legacy VTK -> Gmsh -> VTU, compared with the
+// original at each step.
 void check_chain(const char* name) {
     const TetMesh original = read_mesh(test::data_path(name));
     ScratchDir dir("chain");
@@ -61,15 +61,17 @@ void check_chain(const char* name) {
     CHECK(first_difference(as_off_holds(original), m) == "");
     m = write_and_read(dir, m, "f.vtk");
     CHECK(first_difference(as_off_holds(original), m) == "");
-    m = write_and_read(dir, m, "g.vtu");
+    m = write_and_read(dir, m, "g.msh");  // these meshes' fields have 1 or 3 components: all kept
+    CHECK(first_difference(as_off_holds(original), m) == "");
+    m = write_and_read(dir, m, "h.vtu");
     CHECK(first_difference(as_off_holds(original), m) == "");
 }
 }  // namespace
 
-TEST_CASE("a chain of all four formats reproduces cube.vtu", "[converters][roundtrip]") { check_chain("cube.vtu"); }
-TEST_CASE("a chain of all four formats reproduces cylinder.vtu", "[converters][roundtrip]") { check_chain("cylinder.vtu"); }
-TEST_CASE("a chain of all four formats reproduces post.vtu", "[converters][roundtrip]") { check_chain("post.vtu"); }
-TEST_CASE("a chain of all four formats reproduces torus.vtu", "[converters][roundtrip]") { check_chain("torus.vtu"); }
+TEST_CASE("a chain of all five formats reproduces cube.vtu", "[converters][roundtrip]") { check_chain("cube.vtu"); }
+TEST_CASE("a chain of all five formats reproduces cylinder.vtu", "[converters][roundtrip]") { check_chain("cylinder.vtu"); }
+TEST_CASE("a chain of all five formats reproduces post.vtu", "[converters][roundtrip]") { check_chain("post.vtu"); }
+TEST_CASE("a chain of all five formats reproduces torus.vtu", "[converters][roundtrip]") { check_chain("torus.vtu"); }
 
 TEST_CASE("a larger mesh survives VTU -> TetGen -> VTU", "[converters][roundtrip]") {
     const TetMesh original = read_mesh(test::data_path("dinosaur.vtu"));
@@ -126,7 +128,7 @@ TEST_CASE("OFF writes one field by default and names it", "[converters][off]") {
 TEST_CASE("writing is deterministic", "[converters]") {
     const TetMesh mesh = test::mesh_with_all_kinds_of_fields(2);
     ScratchDir dir("determinism");
-    for (const char* ext : {".vtu", ".vtk", ".node", ".off"}) {
+    for (const char* ext : {".vtu", ".vtk", ".msh", ".node", ".off"}) {
         write_mesh(dir.file(std::string("a") + ext), mesh);
         write_mesh(dir.file(std::string("b") + ext), mesh);
         CHECK(test::read_text(dir.file(std::string("a") + ext)) == test::read_text(dir.file(std::string("b") + ext)));
@@ -152,8 +154,9 @@ TEST_CASE("the extension table", "[converters]") {
     CHECK(format_for_path("b.node").name == "tetgen");
     CHECK(format_for_path("b.off").name == "off");
     CHECK(format_for_path("b.VTK").name == "vtk");
+    CHECK(format_for_path("b.msh").name == "gmsh");
     CHECK_FALSE(is_mesh_path("b.stl"));
-    CHECK_THROWS_WITH(format_for_path("b.stl"), Catch::Contains(".vtu") && Catch::Contains(".vtk") && Catch::Contains(".node") &&
+    CHECK_THROWS_WITH(format_for_path("b.stl"), Catch::Contains(".vtu") && Catch::Contains(".vtk") && Catch::Contains(".msh") && Catch::Contains(".node") &&
                                                    Catch::Contains(".ele") && Catch::Contains(".off") &&
                                                    Catch::Contains("'.stl'"));
 }

@@ -100,6 +100,7 @@ TEST_CASE("ptet formats lists the table", "[cli][formats]") {
     CHECK(r.out.find("tetgen\t.node .ele") != std::string::npos);
     CHECK(r.out.find("off\t.off") != std::string::npos);
     CHECK(r.out.find("vtk\t.vtk") != std::string::npos);
+    CHECK(r.out.find("gmsh\t.msh") != std::string::npos);
 }
 
 TEST_CASE("--help for each command", "[cli]") {

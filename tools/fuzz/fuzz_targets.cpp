@@ -156,6 +156,19 @@ std::vector<Bytes> vtk_legacy_seeds() {
     return {written_as(small_mesh(2), "mesh.vtk"), Bytes(ascii.begin(), ascii.end())};
 }
 
+// ptet's binary MSH 2.2, and an ASCII MSH 4.1 with entities, sparse tags and data sections.
+std::vector<Bytes> gmsh_seeds() {
+    const std::string ascii =
+        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 0 1\n1 0 0 0 1 1 1 0 0\n$EndEntities\n"
+        "$Nodes\n2 5 1 90\n3 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n2 1 1 2\n40\n90\n0 0 1 0.5 0.5\n1 1 1 0.5 0.5\n$EndNodes\n"
+        "$Elements\n2 3 1 9\n3 1 4 2\n1 1 2 3 40\n2 2 3 40 90\n2 1 2 1\n9 1 2 3\n$EndElements\n"
+        "$NodeData\n1\n\"p\"\n1\n0\n3\n0\n1\n5\n1 1\n2 2\n3 3\n40 4\n90 5\n$EndNodeData\n"
+        "$ElementData\n1\n\"m\"\n1\n0\n3\n0\n3\n2\n1 1 2 3\n2 4 5 6\n$EndElementData\n";
+    TetMesh mesh = small_mesh(2);
+    mesh.cell_fields.clear();  // its 2-component field would be split
+    return {written_as(mesh, "mesh.msh"), Bytes(ascii.begin(), ascii.end())};
+}
+
 std::vector<Bytes> chunk_seeds() { return {with_selector(0, hierarchy(0).chunk), with_selector(1, hierarchy(1).chunk)}; }
 
 std::vector<Bytes> checkpoint_seeds() {
@@ -189,6 +202,12 @@ void read_off(const std::uint8_t* data, std::size_t size) {
 
 void read_vtk_legacy(const std::uint8_t* data, std::size_t size) {
     const fs::path path = scratch() / "in.vtk";
+    write_file(path, data, size);
+    read_expecting_errors(path);
+}
+
+void read_gmsh(const std::uint8_t* data, std::size_t size) {
+    const fs::path path = scratch() / "in.msh";
     write_file(path, data, size);
     read_expecting_errors(path);
 }
@@ -242,6 +261,7 @@ const std::vector<Target>& targets() {
         {"off", read_off, off_seeds},
         {"vtu", read_vtu, vtu_seeds},
         {"vtk", read_vtk_legacy, vtk_legacy_seeds},
+        {"gmsh", read_gmsh, gmsh_seeds},
         {"vsplit_chunk", decode_vsplit_chunk, chunk_seeds},
         {"checkpoint", decode_checkpoint, checkpoint_seeds},
         {"input_id_table", decode_input_id_table, input_id_table_seeds},

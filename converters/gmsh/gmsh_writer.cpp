@@ -1,0 +1,116 @@
+// Gmsh MSH writer: version 2.2, binary (the version every reader of the format takes: Gmsh,
+// meshio, FEM codes' importers). Nodes tagged 1..n in vertex order, tets as 4-node elements tagged
+// 1..T in tet order, all in physical group 1 and elementary entity 1; each point field a
+// $NodeData and each cell field an $ElementData section. Gmsh's data sections hold 1, 3 or 9
+// components: a field of another count is written as one section a component, NAME:0, NAME:1,
+// ..., with a warning. Names keep their bytes but for '"' and control bytes, written as '_'.
+#include "converters/gmsh/gmsh.h"
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "converters/text_io.h"
+
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+namespace ptet::gmsh {
+
+namespace {
+
+template <class T>
+void append_raw(std::string& out, T value) {  // little-endian, as this machine and Gmsh's files
+    char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    out.append(bytes, sizeof(T));
+}
+
+std::string quoted_name(const std::string& name, std::vector<std::string>& warnings) {
+    std::string out = name;
+    bool changed = false;
+    for (char& c : out) {
+        if (c == '"' || static_cast<unsigned char>(c) < 0x20) {
+            c = '_';
+            changed = true;
+        }
+    }
+    if (changed) warnings.push_back("field '" + out + "': '\"' and control bytes in its name are written as '_'");
+    return "\"" + out + "\"";
+}
+
+// One data section of `rows` entries tagged 1..rows, `components` values each, taken from
+// `values` (`stride` wide, starting at `offset`).
+void append_data(text_io::TextWriter& w, const char* section, const std::string& quoted, std::size_t rows, int components,
+                 const std::vector<double>& values, std::size_t stride, std::size_t offset) {
+    std::string& out = w.buffer();
+    out += std::string("$") + section + "\n1\n" + quoted + "\n1\n0\n3\n0\n" + std::to_string(components) + "\n" + std::to_string(rows) + "\n";
+    for (std::size_t i = 0; i < rows; ++i) {
+        append_raw(out, static_cast<std::int32_t>(i + 1));
+        for (int c = 0; c < components; ++c) append_raw(out, values[i * stride + offset + static_cast<std::size_t>(c)]);
+        w.maybe_flush();
+    }
+    out += std::string("\n$End") + section + "\n";
+}
+
+void append_fields(text_io::TextWriter& w, const char* section, std::size_t rows, const std::vector<Field>& fields,
+                   std::vector<std::string>& warnings) {
+    for (const Field& f : fields) {
+        const auto width = static_cast<std::size_t>(f.components);
+        if (f.components == 1 || f.components == 3 || f.components == 9) {
+            append_data(w, section, quoted_name(f.name, warnings), rows, f.components, f.values, width, 0);
+            continue;
+        }
+        warnings.push_back("field '" + f.name + "' has " + std::to_string(f.components) +
+                           " components; Gmsh's hold 1, 3 or 9: written as " + f.name + ":0 to " + f.name + ":" +
+                           std::to_string(f.components - 1));
+        for (std::size_t c = 0; c < width; ++c) {
+            append_data(w, section, quoted_name(f.name + ":" + std::to_string(c), warnings), rows, 1, f.values, width, c);
+        }
+    }
+}
+
+}  // namespace
+
+WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptions&) {
+    constexpr auto kMost = static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
+    if (mesh.points.size() > kMost || mesh.tets.size() > kMost) {
+        fail(path, "$Nodes", "expected at most 2^31 - 1 nodes and elements for MSH 2.2's int tags, found " +
+                                 std::to_string(mesh.points.size()) + " and " + std::to_string(mesh.tets.size()));
+    }
+    WriteResult result{{path}, {}};
+    AtomicFile file(path);
+    {
+        text_io::TextWriter w(file.temp_path(), path);
+        std::string& out = w.buffer();
+        out += "$MeshFormat\n2.2 1 8\n";
+        append_raw(out, std::int32_t{1});
+        out += "\n$EndMeshFormat\n$Nodes\n" + std::to_string(mesh.points.size()) + "\n";
+        for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+            append_raw(out, static_cast<std::int32_t>(i + 1));
+            for (const double x : mesh.points[i]) append_raw(out, x);
+            w.maybe_flush();
+        }
+        out += "\n$EndNodes\n$Elements\n" + std::to_string(mesh.tets.size()) + "\n";
+        if (!mesh.tets.empty()) {
+            // One group: type 4 (4-node tetrahedron), every tet, two tags (physical, elementary).
+            append_raw(out, std::int32_t{4});
+            append_raw(out, static_cast<std::int32_t>(mesh.tets.size()));
+            append_raw(out, std::int32_t{2});
+            for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+                append_raw(out, static_cast<std::int32_t>(t + 1));
+                append_raw(out, std::int32_t{1});
+                append_raw(out, std::int32_t{1});
+                for (const VertexId x : mesh.tets[t]) append_raw(out, static_cast<std::int32_t>(x + 1));
+                w.maybe_flush();
+            }
+        }
+        out += "\n$EndElements\n";
+        append_fields(w, "NodeData", mesh.points.size(), mesh.point_fields, result.warnings);
+        append_fields(w, "ElementData", mesh.tets.size(), mesh.cell_fields, result.warnings);
+        w.close();
+    }
+    file.commit();
+    return result;
+}
+
+}  // namespace ptet::gmsh
