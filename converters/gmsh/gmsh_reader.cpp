@@ -174,11 +174,11 @@ private:
         while (pos_ < data_.size() && (data_[pos_] == ' ' || data_[pos_] == '\t' || data_[pos_] == '\r')) ++pos_;
         if (pos_ < data_.size() && data_[pos_] == '\n') ++pos_;
     }
-    // Room for `count` items of `size` bytes (binary) or of a character and a separator each
-    // (ASCII) in what is left of the file, checked before anything is allocated.
-    void check_fits(std::uint64_t count, std::uint64_t size, const std::string& what) {
+    // Room for `count` items of `size` bytes (binary) or of `tokens` tokens of a character and a
+    // separator each (ASCII) in what is left of the file, checked before anything is allocated.
+    void check_fits(std::uint64_t count, std::uint64_t size, std::uint64_t tokens, const std::string& what) {
         const std::size_t left = data_.size() - std::min(pos_, data_.size());
-        const std::uint64_t need_per = binary_ ? size : 2;
+        const std::uint64_t need_per = binary_ ? size : 2 * tokens;
         if (need_per > 0 && count > (left + 1) / need_per) {
             fail_here("expected " + std::to_string(count) + " " + what + ", found " + std::to_string(left) +
                       " bytes left in the file, too few to hold them");
@@ -204,7 +204,7 @@ private:
     void end_of(const std::string& name) {
         skip_space();
         const std::string end = "$End" + name;
-        if (data_.compare(pos_, end.size(), end) != 0) fail_here("expected " + end + ", found " + found_here());
+        if (pos_ >= data_.size() || data_.compare(pos_, end.size(), end) != 0) fail_here("expected " + end + ", found " + found_here());
         pos_ += end.size();
     }
 
@@ -261,7 +261,7 @@ void Reader::nodes() {
     if (version_ == 22) {
         const std::int64_t n = integer("the number of nodes", 0, most);
         if (binary_) to_next_line();
-        check_fits(static_cast<std::uint64_t>(n), 4 + 3 * 8, "nodes");
+        check_fits(static_cast<std::uint64_t>(n), 4 + 3 * 8, 4, "nodes");
         points_.resize(static_cast<std::size_t>(n));
         node_tags_.resize(static_cast<std::size_t>(n));
         for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
@@ -275,8 +275,8 @@ void Reader::nodes() {
         size_value("the smallest node tag");
         size_value("the largest node tag");
         if (n > most) fail_here("expected at most " + std::to_string(most) + " nodes, found " + std::to_string(n));
-        check_fits(static_cast<std::uint64_t>(n), 8 + 3 * 8, "nodes");
-        check_fits(static_cast<std::uint64_t>(blocks), 3 * 4 + 8, "node blocks");
+        check_fits(static_cast<std::uint64_t>(n), 8 + 3 * 8, 4, "nodes");
+        check_fits(static_cast<std::uint64_t>(blocks), 3 * 4 + 8, 4, "node blocks");
         points_.reserve(static_cast<std::size_t>(n));
         node_tags_.reserve(static_cast<std::size_t>(n));
         for (std::int64_t b = 0; b < blocks; ++b) {
@@ -336,7 +336,7 @@ void Reader::elements() {
     if (version_ == 22) {
         const std::int64_t n = integer("the number of elements");
         if (binary_) to_next_line();
-        check_fits(static_cast<std::uint64_t>(n), 4 * 3, "elements");
+        check_fits(static_cast<std::uint64_t>(n), 4 * 3, 4, "elements");
         std::int64_t done = 0;
         while (done < n) {
             if (binary_) {
@@ -349,7 +349,7 @@ void Reader::elements() {
                     fail_here("expected a group of 1 to " + std::to_string(n - done) + " elements with 0 to 1000 tags, found " +
                               std::to_string(count) + " with " + std::to_string(tags));
                 }
-                check_fits(static_cast<std::uint64_t>(count), static_cast<std::uint64_t>(4 * (1 + tags + e.nodes)), "elements");
+                check_fits(static_cast<std::uint64_t>(count), static_cast<std::uint64_t>(4 * (1 + tags + e.nodes)), 0, "elements");
                 node_tags.resize(static_cast<std::size_t>(e.nodes));
                 for (std::int64_t i = 0; i < count; ++i) {
                     const std::int64_t tag = raw<std::int32_t>("an element tag");
@@ -376,8 +376,8 @@ void Reader::elements() {
         const std::int64_t n = size_value("the number of elements");
         size_value("the smallest element tag");
         size_value("the largest element tag");
-        check_fits(static_cast<std::uint64_t>(n), 8 * 2, "elements");
-        check_fits(static_cast<std::uint64_t>(blocks), 3 * 4 + 8, "element blocks");
+        check_fits(static_cast<std::uint64_t>(n), 8 * 2, 2, "elements");
+        check_fits(static_cast<std::uint64_t>(blocks), 3 * 4 + 8, 4, "element blocks");
         std::int64_t done = 0;
         for (std::int64_t b = 0; b < blocks; ++b) {
             int_value("the dimension of an element block");
@@ -386,7 +386,7 @@ void Reader::elements() {
             const ElementType e = known(type);
             const std::int64_t count = size_value("the number of elements in a block");
             if (count > n - done) fail_here("expected at most " + std::to_string(n) + " elements in all, found a block of " + std::to_string(count) + " more");
-            check_fits(static_cast<std::uint64_t>(count), static_cast<std::uint64_t>(size_t_) * static_cast<std::uint64_t>(1 + e.nodes), "elements");
+            check_fits(static_cast<std::uint64_t>(count), static_cast<std::uint64_t>(size_t_) * static_cast<std::uint64_t>(1 + e.nodes), static_cast<std::uint64_t>(1 + e.nodes), "elements");
             node_tags.resize(static_cast<std::size_t>(e.nodes));
             for (std::int64_t i = 0; i < count; ++i) {
                 const std::int64_t tag = size_value("an element tag");
@@ -419,7 +419,7 @@ void Reader::data(bool node_data) {
     const std::int64_t entries = integer("the number of entries of " + d.name);
     for (std::int64_t i = 3; i < ints; ++i) integer("an integer tag", std::numeric_limits<std::int64_t>::min());
     if (binary_) to_next_line();
-    check_fits(static_cast<std::uint64_t>(entries), static_cast<std::uint64_t>(4 + 8 * d.components), "entries of " + d.name);
+    check_fits(static_cast<std::uint64_t>(entries), static_cast<std::uint64_t>(4 + 8 * d.components), static_cast<std::uint64_t>(1 + d.components), "entries of " + d.name);
     d.tags.resize(static_cast<std::size_t>(entries));
     d.values.resize(static_cast<std::size_t>(entries) * static_cast<std::size_t>(d.components));
     for (std::size_t i = 0; i < d.tags.size(); ++i) {
