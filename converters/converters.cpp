@@ -24,7 +24,7 @@ struct Format {
 
 const std::vector<Format>& formats() {
     static const std::vector<Format> table = {
-        {{"vtu", {".vtu"}, "VTK XML unstructured grid (VTK's reader and writer; zlib, appended raw binary)", false},
+        {{"vtu", {".vtu"}, "VTK XML unstructured grid (appended raw binary with zlib written; every layout VTK reads read)", false},
          vtu::read, vtu::write},
         {{"vtk", {".vtk"}, "legacy VTK unstructured grid (ASCII or binary read; binary version 4.2 written)", false},
          vtk_legacy::read, vtk_legacy::write},
