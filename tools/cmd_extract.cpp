@@ -108,10 +108,20 @@ int run_extract(const ExtractArgs& args) {
     const Archive archive = open_archive(args.archive);
     const std::vector<std::size_t> levels = chosen_levels(archive, args);
 
+    // What the output format could not hold (OFF: cell fields), said once.
+    std::vector<std::string> warnings;
+    const auto warn = [&](const WriteResult& written) {
+        for (const std::string& w : written.warnings) {
+            if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) {
+                warnings.push_back(w);
+                std::cerr << "ptet extract: warning: " << w << "\n";
+            }
+        }
+    };
     if (levels.size() == 1) {
         const std::string path = output_for_level(args.output, levels[0]);
         const TetMesh mesh = archive.extract(levels[0]);
-        write_mesh(path, mesh);
+        warn(write_mesh(path, mesh));
         if (!args.quiet) std::cout << summary_line(path, archive, levels[0], mesh) << "\n";
         return kExitOk;
     }
@@ -119,7 +129,9 @@ int run_extract(const ExtractArgs& args) {
     std::vector<std::string> lines;
     archive.extract_levels(levels, [&](std::size_t level, TetMesh mesh) {
         const std::string path = output_for_level(args.output, level);
-        staged.written(write_mesh(staged.staged_path(path), mesh).files);
+        const WriteResult written = write_mesh(staged.staged_path(path), mesh);
+        staged.written(written.files);
+        warn(written);
         lines.push_back(summary_line(path, archive, level, mesh));
     });
     staged.commit_all();

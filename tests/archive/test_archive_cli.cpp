@@ -85,6 +85,12 @@ TEST_CASE("ptet extract writes several levels in one run, {} in -o naming each",
     CHECK(r.out.empty());
     CHECK(first_difference(read_mesh(out.file("t5.node")), extract_level(f.p, 5)) == "");
     CHECK(std::ifstream(out.file("t0.face")).good());
+    // What OFF cannot hold (the cell fields) is said once, for all the levels.
+    r = test::run_ptet({"extract", f.archive, "-o", out.file("w{}.off"), "--level", "0,5,9", "-q"});
+    CHECK(r.exit_code == 0);
+    std::size_t said = 0;
+    for (std::size_t at = r.err.find("cell field(s) not written"); at != std::string::npos; at = r.err.find("cell field(s) not written", at + 1)) ++said;
+    CHECK(said == 1);
     // One level may be named with {} too.
     CHECK(test::run_ptet({"extract", f.archive, "-o", out.file("one-{}.off"), "--tets", "1", "-q"}).exit_code == 0);
     CHECK(std::ifstream(out.file("one-0.off")).good());
