@@ -202,6 +202,10 @@ private:
                     [&](std::size_t i, double x) { out[i] = x; });
         return out;
     }
+    // Read past, nothing kept (what is not mesh data takes no memory).
+    void skip_values(const DataType& type, std::int64_t n, const std::string& what) {
+        read_values(type, n, what, [](std::size_t) {}, [](std::size_t, double) {});
+    }
     std::vector<std::int64_t> integers(const DataType& type, std::int64_t n, const std::string& what) {
         if (type.kind == DataType::real) fail_here("expected an integer type for " + what + ", found '" + type.name + "'");
         std::vector<std::int64_t> out;
@@ -316,8 +320,8 @@ void Reader::attribute(const std::string& keyword, std::int64_t tuples, std::vec
     if (keyword == "LOOKUP_TABLE") {  // a colour table of SCALARS: not mesh data
         token("the name of the lookup table");
         const std::int64_t size = count("the size of the lookup table", std::int64_t(1) << 40);
-        reals(binary_ ? DataType{"unsigned_char", 1, DataType::unsigned_int} : DataType{"float", 4, DataType::real}, size * 4,
-              "the lookup table");
+        skip_values(binary_ ? DataType{"unsigned_char", 1, DataType::unsigned_int} : DataType{"float", 4, DataType::real}, size * 4,
+                    "the lookup table");
         return;
     }
     const std::string name = token("the name of the " + keyword + " array");
@@ -384,7 +388,7 @@ void Reader::field(std::vector<Array>* arrays, std::int64_t tuples) {
         const DataType type = type_token(what);
         if (!arrays) {
             if (n > std::numeric_limits<std::int64_t>::max() / std::max<std::int64_t>(components, 1)) fail_here("expected a size that fits for " + what);
-            reals(type, n * components, what);
+            skip_values(type, n * components, what);
             continue;
         }
         if (n != tuples) {
