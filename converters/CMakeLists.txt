@@ -2,6 +2,7 @@
 add_library(ptet_converters STATIC
   converters.cpp
   text_io.cpp
+  byte_reader.cpp
   vtk_cells.cpp
   vtk_legacy/vtk_legacy_reader.cpp
   vtk_legacy/vtk_legacy_writer.cpp

@@ -18,13 +18,13 @@
 
 #include "common/error.h"
 #include "common/text_scanner.h"
+#include "converters/byte_reader.h"
 
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <string_view>
@@ -81,27 +81,10 @@ ElementType element_type(std::int64_t type) {
 }
 
 constexpr std::int64_t kTet4 = 4, kTet10 = 11;
-constexpr std::size_t kLongestToken = 4096;
 
-std::string printable(std::string s) {
-    for (char& c : s) {
-        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-    }
-    return s;
-}
-
-class Reader {
+class Reader : private ByteReader {
 public:
-    Reader(const std::string& path, const ReadOptions& options) : path_(path), options_(options) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) fail(path, "", "expected a readable file, found none");
-        in.seekg(0, std::ios::end);
-        const std::streamoff size = in.tellg();
-        if (size < 0) fail(path, "", "expected a readable file, found one whose size is unknown");
-        data_.resize(static_cast<std::size_t>(size));
-        in.seekg(0);
-        if (size > 0 && !in.read(&data_[0], size)) fail(path, "", "expected to read " + std::to_string(size) + " bytes, found fewer");
-    }
+    Reader(const std::string& path, const ReadOptions& options) : ByteReader(path), options_(options) {}
     TetMesh read();
 
 private:
@@ -113,35 +96,11 @@ private:
         std::size_t steps = 1;
     };
 
-    [[noreturn]] void fail_here(const std::string& what) const {
-        const auto line = std::count(data_.begin(), data_.begin() + static_cast<std::ptrdiff_t>(std::min(pos_, data_.size())), '\n') + 1;
-        fail(path_, section_.empty() ? "line " + std::to_string(line) : section_ + ", line " + std::to_string(line), what);
-    }
-    std::string found_here() const {
-        if (pos_ >= data_.size()) return "the end of the file";
-        std::size_t end = pos_;
-        while (end < data_.size() && end - pos_ < 24 && !std::isspace(static_cast<unsigned char>(data_[end]))) ++end;
-        return "'" + printable(data_.substr(pos_, end - pos_)) + "'";
-    }
-    void skip_space() {
-        while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
-    }
-    std::string_view token(const std::string& what) {
-        skip_space();
-        if (pos_ >= data_.size()) fail_here("expected " + what + ", found the end of the file");
-        const std::size_t begin = pos_;
-        while (pos_ < data_.size() && !std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
-        if (pos_ - begin > kLongestToken) {
-            pos_ = begin;
-            fail_here("expected " + what + ", found a token of more than " + std::to_string(kLongestToken) + " bytes");
-        }
-        return std::string_view(data_.data() + begin, pos_ - begin);
-    }
     std::int64_t integer(const std::string& what, std::int64_t least = 0,
                          std::int64_t most = std::numeric_limits<std::int64_t>::max()) {
         skip_space();
         const std::size_t at = pos_;
-        const std::string_view t = token(what);
+        const std::string_view t = token_view(what);
         std::int64_t v;
         if (!parse_integer(t, v) || v < least || v > most) {
             pos_ = at;
@@ -153,7 +112,7 @@ private:
     double real(const std::string& what) {
         skip_space();
         const std::size_t at = pos_;
-        const std::string_view t = token(what);
+        const std::string_view t = token_view(what);
         double x;
         if (!parse_real(t, x)) {
             pos_ = at;
@@ -161,32 +120,18 @@ private:
         }
         return x;
     }
-    std::string rest_of_line() {
-        const std::size_t begin = pos_;
-        while (pos_ < data_.size() && data_[pos_] != '\n') ++pos_;
-        std::string text = data_.substr(begin, pos_ - begin);
-        if (pos_ < data_.size()) ++pos_;
-        if (!text.empty() && text.back() == '\r') text.pop_back();
-        return text;
-    }
-    // Binary data begins after the line before it.
-    void to_next_line() {
-        while (pos_ < data_.size() && (data_[pos_] == ' ' || data_[pos_] == '\t' || data_[pos_] == '\r')) ++pos_;
-        if (pos_ < data_.size() && data_[pos_] == '\n') ++pos_;
-    }
     // Room for `count` items of `size` bytes (binary) or of `tokens` tokens of a character and a
     // separator each (ASCII) in what is left of the file, checked before anything is allocated.
     void check_fits(std::uint64_t count, std::uint64_t size, std::uint64_t tokens, const std::string& what) {
-        const std::size_t left = data_.size() - std::min(pos_, data_.size());
         const std::uint64_t need_per = binary_ ? size : 2 * tokens;
-        if (need_per > 0 && count > (left + 1) / need_per) {
-            fail_here("expected " + std::to_string(count) + " " + what + ", found " + std::to_string(left) +
+        if (need_per > 0 && count > (left() + 1) / need_per) {
+            fail_here("expected " + std::to_string(count) + " " + what + ", found " + std::to_string(left()) +
                       " bytes left in the file, too few to hold them");
         }
     }
     template <class T>
     T raw(const std::string& what) {
-        if (data_.size() - std::min(pos_, data_.size()) < sizeof(T)) fail_here("expected " + what + ", found the end of the file");
+        if (left() < sizeof(T)) fail_here("expected " + what + ", found the end of the file");
         T v;
         std::memcpy(&v, data_.data() + pos_, sizeof(T));
         pos_ += sizeof(T);
@@ -214,11 +159,7 @@ private:
     void data(bool node_data);
     void element(std::int64_t tag, std::int64_t type, const std::vector<std::int64_t>& node_tags);
 
-    std::string path_;
     const ReadOptions& options_;
-    std::string data_;
-    std::size_t pos_ = 0;
-    std::string section_;
     bool binary_ = false;
     int version_ = 0;  // 22 or 41
     int size_t_ = 8;
@@ -233,7 +174,7 @@ private:
 };
 
 void Reader::mesh_format() {
-    const std::string_view version = token("the format version");
+    const std::string_view version = token_view("the format version");
     if (version == "2.2" || version == "2.1" || version == "2.0") {
         version_ = 22;
     } else if (version == "4.1") {
@@ -443,7 +384,7 @@ TetMesh Reader::read() {
         skip_space();
         if (pos_ >= data_.size()) break;
         if (data_[pos_] != '$') fail_here("expected a section ($MeshFormat, $Nodes, $Elements, ...), found " + found_here());
-        const std::string name(token("a section name").substr(1));
+        const std::string name(token_view("a section name").substr(1));
         section_ = "$" + name;
         if (!have_format && name != "MeshFormat") fail_here("expected $MeshFormat first, found $" + printable(name));
         if (name == "MeshFormat") {

@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "common/text_scanner.h"
+#include "converters/byte_reader.h"
 #include "converters/vtk_cells.h"
 
 #include <algorithm>
@@ -70,17 +71,6 @@ bool data_type(const std::string& token, DataType& type) {
     return false;
 }
 
-// Keywords, numbers and names are short; binary data read as a token is not.
-constexpr std::size_t kLongestToken = 4096;
-
-// Bytes that would garble a message, as '?'.
-std::string printable(std::string s) {
-    for (char& c : s) {
-        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-    }
-    return s;
-}
-
 std::string percent_decoded(const std::string& name) {
     std::string out;
     for (std::size_t i = 0; i < name.size(); ++i) {
@@ -95,18 +85,9 @@ std::string percent_decoded(const std::string& name) {
     return out;
 }
 
-class Reader {
+class Reader : private ByteReader {
 public:
-    Reader(const std::string& path, const ReadOptions& options) : path_(path), options_(options) {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) fail(path, "", "expected a readable file, found none");
-        in.seekg(0, std::ios::end);
-        const std::streamoff size = in.tellg();
-        if (size < 0) fail(path, "", "expected a readable file, found one whose size is unknown");
-        data_.resize(static_cast<std::size_t>(size));
-        in.seekg(0);
-        if (size > 0 && !in.read(&data_[0], size)) fail(path, "", "expected to read " + std::to_string(size) + " bytes, found fewer");
-    }
+    Reader(const std::string& path, const ReadOptions& options) : ByteReader(path), options_(options) {}
 
     TetMesh read();
 
@@ -118,42 +99,6 @@ private:
     };
     enum class Attributes { none, point, cell };
 
-    [[noreturn]] void fail_here(const std::string& what) const {
-        const auto line = std::count(data_.begin(), data_.begin() + static_cast<std::ptrdiff_t>(std::min(pos_, data_.size())), '\n') + 1;
-        fail(path_, "line " + std::to_string(line), what);
-    }
-    std::string found_here() const {
-        if (pos_ >= data_.size()) return "the end of the file";
-        std::size_t end = pos_;
-        while (end < data_.size() && end - pos_ < 24 && !std::isspace(static_cast<unsigned char>(data_[end]))) ++end;
-        return "'" + printable(data_.substr(pos_, end - pos_)) + "'";
-    }
-    void skip_space() {
-        while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
-    }
-    bool at_end() {
-        skip_space();
-        return pos_ >= data_.size();
-    }
-    std::string token(const std::string& what) {
-        skip_space();
-        if (pos_ >= data_.size()) fail_here("expected " + what + ", found the end of the file");
-        const std::size_t begin = pos_;
-        while (pos_ < data_.size() && !std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
-        if (const std::size_t length = pos_ - begin; length > kLongestToken) {
-            pos_ = begin;
-            fail_here("expected " + what + ", found " + std::to_string(length) + " bytes without a space, starting " + found_here());
-        }
-        return data_.substr(begin, pos_ - begin);
-    }
-    std::string line_text() {  // the rest of the current line, without its end
-        const std::size_t begin = pos_;
-        while (pos_ < data_.size() && data_[pos_] != '\n') ++pos_;
-        std::string text = data_.substr(begin, pos_ - begin);
-        if (pos_ < data_.size()) ++pos_;
-        if (!text.empty() && text.back() == '\r') text.pop_back();
-        return text;
-    }
     std::int64_t count(const std::string& what, std::int64_t most = std::numeric_limits<std::int64_t>::max()) {
         const std::size_t at = pos_;
         const std::string t = token(what);
@@ -189,11 +134,6 @@ private:
         }
         return type;
     }
-    // Binary data starts after the line that announces it.
-    void to_next_line() {
-        while (pos_ < data_.size() && (data_[pos_] == ' ' || data_[pos_] == '\t' || data_[pos_] == '\r')) ++pos_;
-        if (pos_ < data_.size() && data_[pos_] == '\n') ++pos_;
-    }
     // `n` values of `type` as doubles (integers exact up to 2^53), checked against what is left
     // of the file before any room is made.
     std::vector<double> reals(const DataType& type, std::int64_t n, const std::string& what) {
@@ -221,20 +161,16 @@ private:
     void field(std::vector<Array>* arrays, std::int64_t tuples);
     void skip_metadata();
 
-    std::string path_;
     const ReadOptions& options_;
-    std::string data_;
-    std::size_t pos_ = 0;
     bool binary_ = false;
 };
 
 template <class Resize, class Put>
 void Reader::read_values(const DataType& type, std::int64_t n, const std::string& what, Resize resize, Put put,
                          std::vector<std::int64_t>* exact) {
-    const std::size_t left = data_.size() - std::min(pos_, data_.size());
     if (binary_) {
         to_next_line();
-        const std::size_t rest = data_.size() - std::min(pos_, data_.size());
+        const std::size_t rest = left();
         if (static_cast<std::uint64_t>(n) > rest / static_cast<std::size_t>(type.size)) {
             fail_here("expected " + std::to_string(n) + " binary " + type.name + " values of " + what + " (" +
                       std::to_string(n) + " x " + std::to_string(type.size) + " bytes), found " + std::to_string(rest) +
@@ -270,8 +206,8 @@ void Reader::read_values(const DataType& type, std::int64_t n, const std::string
         return;
     }
     // ASCII: every value takes at least one character and a separator.
-    if (static_cast<std::uint64_t>(n) > (left + 1) / 2) {
-        fail_here("expected " + std::to_string(n) + " values of " + what + ", found a file of " + std::to_string(left) +
+    if (static_cast<std::uint64_t>(n) > (left() + 1) / 2) {
+        fail_here("expected " + std::to_string(n) + " values of " + what + ", found a file of " + std::to_string(left()) +
                   " bytes left, too few to hold them");
     }
     resize(static_cast<std::size_t>(n));
@@ -346,7 +282,7 @@ void Reader::attribute(const std::string& keyword, std::int64_t tuples, std::vec
         type = type_token(what);
         if (keyword == "SCALARS") {
             // An optional component count ends the line; a LOOKUP_TABLE line follows, as VTK requires.
-            std::string rest = line_text();
+            std::string rest = rest_of_line();
             rest.erase(0, rest.find_first_not_of(" \t"));
             rest.erase(rest.find_last_not_of(" \t") + 1);
             if (!rest.empty()) {
@@ -400,15 +336,15 @@ void Reader::field(std::vector<Array>* arrays, std::int64_t tuples) {
 
 // METADATA: text lines up to the next blank one (component names, information keys).
 void Reader::skip_metadata() {
-    line_text();
+    rest_of_line();
     while (pos_ < data_.size()) {
-        const std::string line = line_text();
+        const std::string line = rest_of_line();
         if (line.find_first_not_of(" \t\r") == std::string::npos) return;
     }
 }
 
 TetMesh Reader::read() {
-    const std::string head = line_text();
+    const std::string head = rest_of_line();
     const std::string magic = "# vtk DataFile Version";
     if (upper(head.substr(0, magic.size())) != upper(magic)) {
         pos_ = 0;
@@ -424,7 +360,7 @@ TetMesh Reader::read() {
             fail_here("expected a version X.Y after '" + magic + "', found '" + printable(head.substr(magic.size(), 24)) + "'");
         }
     }
-    line_text();  // the title
+    rest_of_line();  // the title
     skip_space();
     const std::size_t encoding_at = pos_;
     const std::string encoding = upper(token("ASCII or BINARY"));

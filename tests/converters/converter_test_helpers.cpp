@@ -1,8 +1,12 @@
 #include "tests/converters/converter_test_helpers.h"
 
+#include "common/error.h"
+#include "converters/converters.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace ptet::test {
@@ -49,6 +53,36 @@ void check_refused(const std::string& input, const std::string& contents,
     CHECK(r.err.find(input) != std::string::npos);
     for (const auto& e : expected) CHECK(r.err.find(e) != std::string::npos);
     CHECK(dir.files() == inputs);
+}
+
+bool same_field(const Field& a, const Field& b) {
+    return a.name == b.name && a.components == b.components && a.values.size() == b.values.size() &&
+           std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;
+}
+
+std::size_t check_truncations(const std::string& whole, const std::string& extension, const TetMesh& mesh,
+                              const std::function<bool(std::size_t)>& may_read) {
+    ScratchDir dir("truncated");
+    const std::string cut = dir.file("cut" + extension);
+    std::size_t read = 0;
+    for (std::size_t n = 0; n < whole.size(); ++n) {
+        write_text(cut, whole.substr(0, n));
+        try {
+            const TetMesh back = read_mesh(cut);
+            ++read;
+            INFO("cut after " << n << " of " << whole.size() << " bytes");
+            CHECK(may_read(n));
+            CHECK(back.points == mesh.points);
+            CHECK(back.tets == mesh.tets);
+            REQUIRE(back.point_fields.size() <= mesh.point_fields.size());
+            REQUIRE(back.cell_fields.size() <= mesh.cell_fields.size());
+            for (std::size_t f = 0; f < back.point_fields.size(); ++f) CHECK(same_field(back.point_fields[f], mesh.point_fields[f]));
+            for (std::size_t f = 0; f < back.cell_fields.size(); ++f) CHECK(same_field(back.cell_fields[f], mesh.cell_fields[f]));
+        } catch (const Error& e) {
+            CHECK(std::string(e.what()).find(cut) != std::string::npos);
+        }
+    }
+    return read;
 }
 
 }  // namespace ptet::test

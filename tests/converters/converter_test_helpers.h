@@ -4,6 +4,7 @@
 #include "mesh/tet_mesh.h"
 #include "tests/support/test_support.h"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,5 +21,15 @@ void check_refused(const std::string& input, const std::string& contents,
                    const std::vector<std::string>& expected,
                    const std::vector<std::pair<std::string, std::string>>& partners = {},
                    const std::string& output = "out.vtu");
+
+// Name, components and values bit for bit.
+bool same_field(const Field& a, const Field& b);
+
+// Every cut of `whole` (each of its prefixes, the whole left out) written as cut.EXTENSION in a
+// scratch folder and read. A cut that reads must hold `mesh`'s points and tets and the first of
+// its fields of each kind, whole, and `may_read(n)` must allow a cut of n bytes to read; a cut
+// refused must be refused with a message naming the file. Returns how many cuts read.
+std::size_t check_truncations(const std::string& whole, const std::string& extension, const TetMesh& mesh,
+                              const std::function<bool(std::size_t)>& may_read);
 
 }  // namespace ptet::test

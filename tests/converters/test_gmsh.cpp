@@ -14,11 +14,6 @@ using ptet::test::ScratchDir;
 
 namespace {
 
-bool same_field(const Field& a, const Field& b) {
-    return a.name == b.name && a.components == b.components && a.values.size() == b.values.size() &&
-           std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;
-}
-
 // One tet over four nodes tagged 10, 20, 30, 40, MSH 2.2 ASCII; `elements` and `extra` replace
 // the element section and follow it.
 std::string one_tet(const std::string& elements = "1\n7 4 2 0 1 10 20 30 40\n", const std::string& extra = "") {
@@ -118,30 +113,15 @@ TEST_CASE("every truncation of a Gmsh file is refused or reads what it holds", "
     ScratchDir dir("gmsh-truncated");
     write_mesh(dir.file("whole.msh"), mesh);
     const std::string whole = test::read_text(dir.file("whole.msh"));
-    std::size_t read = 0;
-    for (std::size_t n = 0; n < whole.size(); ++n) {
-        test::write_text(dir.file("cut.msh"), whole.substr(0, n));
-        try {
-            const TetMesh back = read_mesh(dir.file("cut.msh"));
-            ++read;
-            INFO("cut after " << n << " of " << whole.size() << " bytes");
-            CHECK(back.points == mesh.points);
-            CHECK(back.tets == mesh.tets);
-            REQUIRE(back.point_fields.size() <= mesh.point_fields.size());
-            REQUIRE(back.cell_fields.size() <= mesh.cell_fields.size());
-            for (std::size_t f = 0; f < back.point_fields.size(); ++f) CHECK(same_field(back.point_fields[f], mesh.point_fields[f]));
-            for (std::size_t f = 0; f < back.cell_fields.size(); ++f) CHECK(same_field(back.cell_fields[f], mesh.cell_fields[f]));
-            // Only just after a section's end mark, or its line's end.
-            const std::string before = whole.substr(0, n);
-            const std::size_t mark = before.rfind("$End");
-            REQUIRE(mark != std::string::npos);
-            const std::string end = before.substr(mark);
-            CHECK((end == "$EndElements" || end == "$EndNodeData" || end == "$EndElementData" || end == "$EndElements\n" ||
-                   end == "$EndNodeData\n" || end == "$EndElementData\n"));
-        } catch (const Error& e) {
-            CHECK(std::string(e.what()).find("cut.msh") != std::string::npos);
-        }
-    }
+    const std::size_t read = test::check_truncations(whole, ".msh", mesh, [&](std::size_t n) {
+        // Only just after a section's end mark, or its line's end.
+        const std::string before = whole.substr(0, n);
+        const std::size_t mark = before.rfind("$End");
+        if (mark == std::string::npos) return false;
+        const std::string end = before.substr(mark);
+        return end == "$EndElements" || end == "$EndNodeData" || end == "$EndElementData" || end == "$EndElements\n" ||
+               end == "$EndNodeData\n" || end == "$EndElementData\n";
+    });
     // After $EndElements and after each data section's end mark, with or without its newline
     // (the whole file itself is not among the cuts).
     CHECK(read == 2 * (1 + mesh.point_fields.size() + mesh.cell_fields.size()) - 1);

@@ -128,11 +128,6 @@ void check_vtk_reads(const std::string& path, const TetMesh& mesh) {
     check_fields(grid->GetCellData(), mesh.cell_fields);
 }
 
-bool same_field(const Field& a, const Field& b) {
-    return a.name == b.name && a.components == b.components && a.values.size() == b.values.size() &&
-           std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;
-}
-
 std::string legacy_head(const std::string& encoding = "ASCII", const std::string& version = "4.2") {
     return "# vtk DataFile Version " + version + "\ntitle\n" + encoding + "\nDATASET UNSTRUCTURED_GRID\n";
 }
@@ -276,32 +271,15 @@ TEST_CASE("ptet's legacy VTK files read back bit for bit, and VTK reads them", "
 }
 
 TEST_CASE("every truncation of a legacy VTK file is refused or reads what it holds", "[converters][vtk][bad]") {
-    // The format has no end mark: a file cut where a section or an array ends is a whole file
-    // with fewer arrays. Cut anywhere else, it is refused.
+    // The format has no end mark: a file cut where an array ends is a whole file with fewer
+    // arrays. Cut anywhere else, it is refused.
     const TetMesh mesh = test::mesh_with_all_kinds_of_fields(1);
     ScratchDir dir("vtk-truncated");
     write_mesh(dir.file("whole.vtk"), mesh);
     const std::string whole = test::read_text(dir.file("whole.vtk"));
-    std::size_t read = 0;
-    for (std::size_t n = 0; n < whole.size(); ++n) {
-        test::write_text(dir.file("cut.vtk"), whole.substr(0, n));
-        try {
-            const TetMesh back = read_mesh(dir.file("cut.vtk"));
-            ++read;
-            INFO("cut after " << n << " of " << whole.size() << " bytes");
-            CHECK(back.points == mesh.points);
-            CHECK(back.tets == mesh.tets);
-            // Whole arrays, the first ones of each kind.
-            REQUIRE(back.point_fields.size() <= mesh.point_fields.size());
-            REQUIRE(back.cell_fields.size() <= mesh.cell_fields.size());
-            for (std::size_t f = 0; f < back.point_fields.size(); ++f) CHECK(same_field(back.point_fields[f], mesh.point_fields[f]));
-            for (std::size_t f = 0; f < back.cell_fields.size(); ++f) CHECK(same_field(back.cell_fields[f], mesh.cell_fields[f]));
-            const char before = whole[n - 1];
-            CHECK((before == '\n' || whole.compare(n, 1, "\n") == 0));  // at the end of a line
-        } catch (const Error& e) {
-            CHECK(std::string(e.what()).find("cut.vtk") != std::string::npos);
-        }
-    }
+    const std::size_t read = test::check_truncations(whole, ".vtk", mesh, [&](std::size_t n) {
+        return whole[n - 1] == '\n' || whole[n] == '\n';  // at the end of a line
+    });
     // Cut after the cells' types, the point data and each array, with and without the newline.
     CHECK(read <= 2 * (2 + mesh.point_fields.size() + mesh.cell_fields.size()));
     CHECK(read >= 2);
