@@ -1,6 +1,7 @@
 #include "converters/byte_reader.h"
 
 #include "common/error.h"
+#include "common/text_scanner.h"
 
 #include <algorithm>
 #include <cctype>
@@ -57,6 +58,29 @@ std::string_view ByteReader::token_view(const std::string& what) {
         fail_here("expected " + what + ", found " + std::to_string(length) + " bytes without a space, starting " + found_here());
     }
     return std::string_view(data_.data() + begin, pos_ - begin);
+}
+
+std::int64_t ByteReader::integer(const std::string& what, std::int64_t least, std::int64_t most) {
+    skip_space();
+    const std::size_t at = pos_;
+    std::int64_t v;
+    if (!parse_integer(token_view(what), v) || v < least || v > most) {
+        pos_ = at;
+        fail_here("expected " + what + " (a whole number from " + std::to_string(least) +
+                  (most < std::numeric_limits<std::int64_t>::max() ? " to " + std::to_string(most) : "") + "), found " + found_here());
+    }
+    return v;
+}
+
+double ByteReader::real(const std::string& what) {
+    skip_space();
+    const std::size_t at = pos_;
+    double x;
+    if (!parse_real(token_view(what), x)) {
+        pos_ = at;
+        fail_here("expected " + what + " (a number), found " + found_here());
+    }
+    return x;
 }
 
 std::string ByteReader::rest_of_line() {

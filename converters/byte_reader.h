@@ -2,6 +2,8 @@
 // A whole file in memory and a read position, for the formats that mix text and binary (legacy
 // VTK, Gmsh MSH): whitespace-separated tokens, lines, and failures that name the line.
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -24,6 +26,11 @@ protected:
     // was expected. The view lives as long as the reader.
     std::string_view token_view(const std::string& what);
     std::string token(const std::string& what) { return std::string(token_view(what)); }
+    // The next token as a whole number in [least, most], or as a number; else a failure showing
+    // what is there instead.
+    std::int64_t integer(const std::string& what, std::int64_t least = 0,
+                         std::int64_t most = std::numeric_limits<std::int64_t>::max());
+    double real(const std::string& what);
     std::string rest_of_line();  // without its end (LF or CR LF)
     void to_next_line();         // past spaces and the line's end: where binary data begins
     std::size_t left() const { return data_.size() - (pos_ < data_.size() ? pos_ : data_.size()); }

@@ -96,30 +96,6 @@ private:
         std::size_t steps = 1;
     };
 
-    std::int64_t integer(const std::string& what, std::int64_t least = 0,
-                         std::int64_t most = std::numeric_limits<std::int64_t>::max()) {
-        skip_space();
-        const std::size_t at = pos_;
-        const std::string_view t = token_view(what);
-        std::int64_t v;
-        if (!parse_integer(t, v) || v < least || v > most) {
-            pos_ = at;
-            fail_here("expected " + what + " (a whole number from " + std::to_string(least) +
-                      (most < std::numeric_limits<std::int64_t>::max() ? " to " + std::to_string(most) : "") + "), found " + found_here());
-        }
-        return v;
-    }
-    double real(const std::string& what) {
-        skip_space();
-        const std::size_t at = pos_;
-        const std::string_view t = token_view(what);
-        double x;
-        if (!parse_real(t, x)) {
-            pos_ = at;
-            fail_here("expected " + what + " (a number), found " + found_here());
-        }
-        return x;
-    }
     // Room for `count` items of `size` bytes (binary) or of `tokens` tokens of a character and a
     // separator each (ASCII) in what is left of the file, checked before anything is allocated.
     void check_fits(std::uint64_t count, std::uint64_t size, std::uint64_t tokens, const std::string& what) {

@@ -22,7 +22,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <string_view>
 
@@ -92,26 +91,8 @@ public:
     TetMesh read();
 
 private:
-    struct Array {
-        std::string name;
-        int components = 1;
-        std::vector<double> values;
-    };
     enum class Attributes { none, point, cell };
 
-    std::int64_t count(const std::string& what, std::int64_t most = std::numeric_limits<std::int64_t>::max()) {
-        const std::size_t at = pos_;
-        const std::string t = token(what);
-        std::int64_t value;
-        if (!parse_integer(t, value) || value < 0 || value > most) {
-            pos_ = at;
-            skip_space();
-            fail_here("expected " + what + " (a whole number from 0" +
-                      (most < std::numeric_limits<std::int64_t>::max() ? " to " + std::to_string(most) : "") + "), found " +
-                      found_here());
-        }
-        return value;
-    }
     // The keyword `word` (any case) next, else an error that shows what is there instead.
     void expect_keyword(const std::string& word, const std::string& where) {
         skip_space();
@@ -156,9 +137,9 @@ private:
     template <class Resize, class Put>
     void read_values(const DataType& type, std::int64_t n, const std::string& what, Resize resize, Put put,
                      std::vector<std::int64_t>* exact = nullptr);
-    Array field_array(const std::string& name, int components, std::int64_t tuples, const DataType& type, const std::string& what);
-    void attribute(const std::string& keyword, std::int64_t tuples, std::vector<Array>& arrays);
-    void field(std::vector<Array>* arrays, std::int64_t tuples);
+    Field field_array(const std::string& name, int components, std::int64_t tuples, const DataType& type, const std::string& what);
+    void attribute(const std::string& keyword, std::int64_t tuples, std::vector<Field>& arrays);
+    void field(std::vector<Field>* arrays, std::int64_t tuples);
     void skip_metadata();
 
     const ReadOptions& options_;
@@ -236,26 +217,22 @@ void Reader::read_values(const DataType& type, std::int64_t n, const std::string
     }
 }
 
-Reader::Array Reader::field_array(const std::string& name, int components, std::int64_t tuples, const DataType& type,
+Field Reader::field_array(const std::string& name, int components, std::int64_t tuples, const DataType& type,
                                   const std::string& what) {
     if (components < 1 || components > kMaxFieldComponents) {
         fail_here("expected 1 to " + std::to_string(kMaxFieldComponents) + " components for " + what + ", found " +
                   std::to_string(components));
     }
     if (tuples > std::numeric_limits<std::int64_t>::max() / components) fail_here("expected a size that fits for " + what);
-    Array a;
-    a.name = percent_decoded(name);
-    a.components = components;
-    a.values = reals(type, tuples * components, what);
-    return a;
+    return {percent_decoded(name), components, reals(type, tuples * components, what)};
 }
 
 // One array of POINT_DATA or CELL_DATA (`tuples` rows) after its keyword.
-void Reader::attribute(const std::string& keyword, std::int64_t tuples, std::vector<Array>& arrays) {
+void Reader::attribute(const std::string& keyword, std::int64_t tuples, std::vector<Field>& arrays) {
     if (keyword == "FIELD") return field(&arrays, tuples);
     if (keyword == "LOOKUP_TABLE") {  // a colour table of SCALARS: not mesh data
         token("the name of the lookup table");
-        const std::int64_t size = count("the size of the lookup table", std::int64_t(1) << 40);
+        const std::int64_t size = integer("the size of the lookup table", 0, std::int64_t(1) << 40);
         skip_values(binary_ ? DataType{"unsigned_char", 1, DataType::unsigned_int} : DataType{"float", 4, DataType::real}, size * 4,
                     "the lookup table");
         return;
@@ -263,9 +240,9 @@ void Reader::attribute(const std::string& keyword, std::int64_t tuples, std::vec
     const std::string name = token("the name of the " + keyword + " array");
     const std::string what = keyword + " " + name;
     if (keyword == "COLOR_SCALARS") {
-        const int components = static_cast<int>(count("the number of values of " + what, kMaxFieldComponents));
+        const int components = static_cast<int>(integer("the number of values of " + what, 0, kMaxFieldComponents));
         // Binary: bytes, 0..255 for 0..1; ASCII: floats in 0..1.
-        Array a = field_array(name, components, tuples,
+        Field a = field_array(name, components, tuples,
                               binary_ ? DataType{"unsigned_char", 1, DataType::unsigned_int} : DataType{"float", 4, DataType::real}, what);
         if (binary_) {
             for (double& x : a.values) x /= 255.0;
@@ -276,7 +253,7 @@ void Reader::attribute(const std::string& keyword, std::int64_t tuples, std::vec
     int components = 1;
     DataType type;
     if (keyword == "TEXTURE_COORDINATES") {
-        components = static_cast<int>(count("the dimension of " + what, 3));
+        components = static_cast<int>(integer("the dimension of " + what, 0, 3));
         type = type_token(what);
     } else {
         type = type_token(what);
@@ -312,15 +289,15 @@ void Reader::attribute(const std::string& keyword, std::int64_t tuples, std::vec
 
 // FIELD NAME k, then k arrays "NAME components tuples TYPE" with their values. `arrays` null:
 // the data set's own field data, read past; else every array must have `tuples` tuples.
-void Reader::field(std::vector<Array>* arrays, std::int64_t tuples) {
+void Reader::field(std::vector<Field>* arrays, std::int64_t tuples) {
     const std::string field_name = token("the name of the FIELD");
-    const std::int64_t k = count("the number of arrays of FIELD " + field_name, 1 << 20);
+    const std::int64_t k = integer("the number of arrays of FIELD " + field_name, 0, 1 << 20);
     for (std::int64_t i = 0; i < k; ++i) {
         const std::string name = token("the name of array " + std::to_string(i) + " of FIELD " + field_name);
         if (upper(name) == "NULL_ARRAY") continue;
         const std::string what = "array " + name;
-        const auto components = count("the number of components of " + what, 1 << 20);
-        const std::int64_t n = count("the number of tuples of " + what);
+        const auto components = integer("the number of components of " + what, 0, 1 << 20);
+        const std::int64_t n = integer("the number of tuples of " + what);
         const DataType type = type_token(what);
         if (!arrays) {
             if (n > std::numeric_limits<std::int64_t>::max() / std::max<std::int64_t>(components, 1)) fail_here("expected a size that fits for " + what);
@@ -330,7 +307,7 @@ void Reader::field(std::vector<Array>* arrays, std::int64_t tuples) {
         if (n != tuples) {
             fail_here("expected " + std::to_string(tuples) + " tuples in " + what + ", found " + std::to_string(n));
         }
-        arrays->push_back(field_array(name, static_cast<int>(std::min<std::int64_t>(components, 1 << 20)), n, type, what));
+        arrays->push_back(field_array(name, static_cast<int>(components), n, type, what));
     }
 }
 
@@ -378,7 +355,7 @@ TetMesh Reader::read() {
     std::vector<double> points;
     std::int64_t point_count = -1, cell_count = -1;
     std::vector<std::int64_t> offsets, connectivity, types;
-    std::vector<Array> point_arrays, cell_arrays;
+    std::vector<Field> point_arrays, cell_arrays;
     Attributes current = Attributes::none;
     std::int64_t attribute_tuples = 0;
     while (!at_end()) {
@@ -386,11 +363,11 @@ TetMesh Reader::read() {
         const std::string keyword = upper(token("a keyword"));
         if (keyword == "POINTS") {
             if (point_count >= 0) fail_here("expected one POINTS section, found another");
-            point_count = count("the number of points", std::numeric_limits<VertexId>::max());
+            point_count = integer("the number of points", 0, std::numeric_limits<VertexId>::max());
             points = reals(type_token("POINTS"), point_count * 3, "POINTS");
         } else if (keyword == "CELLS") {
             if (cell_count >= 0) fail_here("expected one CELLS section, found another");
-            const std::int64_t a = count("the number of cells"), b = count("the size of the cell list");
+            const std::int64_t a = integer("the number of cells"), b = integer("the size of the cell list");
             if (version_major >= 5) {
                 // a: offsets (cells + 1, or 0), b: connectivity ids; each a typed array.
                 expect_keyword("OFFSETS", " (a version 5 cell list)");
@@ -427,7 +404,7 @@ TetMesh Reader::read() {
                 if (offsets[c] < offsets[c - 1]) fail_here("expected OFFSETS that never decrease, found " + std::to_string(offsets[c]) + " after " + std::to_string(offsets[c - 1]));
             }
         } else if (keyword == "CELL_TYPES") {
-            const std::int64_t n = count("the number of cell types");
+            const std::int64_t n = integer("the number of cell types");
             if (cell_count < 0 || n != cell_count) {
                 fail_here("expected CELL_TYPES after CELLS, as many as cells (" + std::to_string(std::max<std::int64_t>(cell_count, 0)) + "), found " + std::to_string(n));
             }
@@ -438,7 +415,7 @@ TetMesh Reader::read() {
             field(nullptr, 0);
         } else if (keyword == "POINT_DATA" || keyword == "CELL_DATA") {
             const bool point = keyword == "POINT_DATA";
-            attribute_tuples = count("the number of tuples of " + keyword);
+            attribute_tuples = integer("the number of tuples of " + keyword);
             const std::int64_t expected = point ? point_count : cell_count;
             if (attribute_tuples != expected) {
                 fail_here("expected " + keyword + " " + std::to_string(std::max<std::int64_t>(expected, 0)) + " (after " +
@@ -499,8 +476,8 @@ TetMesh Reader::read() {
             mesh.tets[k][q] = static_cast<VertexId>(id);
         }
     }
-    for (Array& a : point_arrays) mesh.point_fields.push_back({std::move(a.name), a.components, std::move(a.values)});
-    for (Array& a : cell_arrays) {
+    mesh.point_fields = std::move(point_arrays);
+    for (Field& a : cell_arrays) {
         Field f{std::move(a.name), a.components, {}};
         f.values.reserve(kept.size() * static_cast<std::size_t>(a.components));
         for (std::size_t c : kept) {
