@@ -620,14 +620,18 @@ TetMesh coarser_mesh_from_state(const codec::ReplayState& s, std::size_t level, 
     const std::size_t base = static_cast<std::size_t>(s.vertex_count()) - s.level;
     const auto n = static_cast<VertexId>(base + level);
     const auto t = static_cast<std::size_t>(s.level_tets[level]);
-    std::vector<double> rows(s.vertex_values.begin(), s.vertex_values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(n) * W));
+    // The rows as the state has them, copied only where coarse values replace some of them.
+    const double* vertex_rows = s.vertex_values.data();
+    std::vector<double> rows;
     if (coarse_values) {
         if (s.split_coarse_values.size() != s.level * W) throw std::logic_error("coarser_mesh_from_state: no coarse values");
+        rows.assign(s.vertex_values.begin(), s.vertex_values.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(n) * W));
         // From the last split down, so that the earliest one at or after the level is written last.
         for (std::size_t j = s.level; j-- > level;) {
             const VertexId u = s.split_parent[j];
             if (u < n) std::copy_n(s.split_coarse_values.begin() + static_cast<std::ptrdiff_t>(j * W), W, rows.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(u) * W));
         }
+        vertex_rows = rows.data();
     }
     std::vector<Tet> tets(s.tets.begin(), s.tets.begin() + static_cast<std::ptrdiff_t>(t));
     for (Tet& tet : tets) {
@@ -635,7 +639,7 @@ TetMesh coarser_mesh_from_state(const codec::ReplayState& s, std::size_t level, 
             while (x >= n) x = s.split_parent[static_cast<std::size_t>(x) - base];
         }
     }
-    return mesh_of_rows(rows.data(), static_cast<std::size_t>(n), W, s.cell_values.data(), s.cell_width, std::move(tets), point_fields,
+    return mesh_of_rows(vertex_rows, static_cast<std::size_t>(n), W, s.cell_values.data(), s.cell_width, std::move(tets), point_fields,
                         cell_fields);
 }
 

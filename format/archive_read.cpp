@@ -1050,14 +1050,20 @@ void Archive::extract_levels(std::vector<std::size_t> levels, const std::functio
             continue;
         }
         const std::size_t stop = stop_for(level);
+        const auto alone = [&] {
+            ReplayState s = m.state_at(level);
+            each(level, take_mesh_from_state(s, m.point_fields, m.cell_fields));
+        };
         if (replay && replay->level >= route.from && replay->level <= stop) {
             m.run_to(*replay, stop);
+        } else if (m.route_to(stop).kind == LevelRoute::cut) {
+            alone();  // that chunk end is cut from a checkpoint above: no replay to carry on
+            continue;
         } else {
             bool carry_on = false;
             ReplayState s = m.state_at(stop, &carry_on, last_stop);
-            if (!carry_on) {  // that chunk end is cut from a checkpoint above: the level alone
-                ReplayState alone = m.state_at(level);
-                each(level, take_mesh_from_state(alone, m.point_fields, m.cell_fields));
+            if (!carry_on) {  // a damaged checkpoint made it a cut after all
+                alone();
                 continue;
             }
             replay = std::move(s);
