@@ -52,6 +52,13 @@ void read_expecting_errors(const fs::path& path) {
     }
 }
 
+// The bytes as a file of that name in the scratch folder (its extension picks the reader), read.
+void read_as(const char* name, const std::uint8_t* data, std::size_t size) {
+    const fs::path path = scratch() / name;
+    write_file(path, data, size);
+    read_expecting_errors(path);
+}
+
 // A small mesh with a point field (with a jump) and a two-component cell field.
 TetMesh small_mesh(int n) {
     TetMesh m = unit_cube_of_tets(n);
@@ -194,29 +201,13 @@ void read_tetgen(const std::uint8_t* data, std::size_t size) {
     read_expecting_errors(base.string() + ".node");
 }
 
-void read_off(const std::uint8_t* data, std::size_t size) {
-    const fs::path path = scratch() / "in.off";
-    write_file(path, data, size);
-    read_expecting_errors(path);
-}
+void read_off(const std::uint8_t* data, std::size_t size) { read_as("in.off", data, size); }
 
-void read_vtk_legacy(const std::uint8_t* data, std::size_t size) {
-    const fs::path path = scratch() / "in.vtk";
-    write_file(path, data, size);
-    read_expecting_errors(path);
-}
+void read_vtk_legacy(const std::uint8_t* data, std::size_t size) { read_as("in.vtk", data, size); }
 
-void read_gmsh(const std::uint8_t* data, std::size_t size) {
-    const fs::path path = scratch() / "in.msh";
-    write_file(path, data, size);
-    read_expecting_errors(path);
-}
+void read_gmsh(const std::uint8_t* data, std::size_t size) { read_as("in.msh", data, size); }
 
-void read_vtu(const std::uint8_t* data, std::size_t size) {
-    const fs::path path = scratch() / "in.vtu";
-    write_file(path, data, size);
-    read_expecting_errors(path);
-}
+void read_vtu(const std::uint8_t* data, std::size_t size) { read_as("in.vtu", data, size); }
 
 void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size) {
     if (size == 0) return;
