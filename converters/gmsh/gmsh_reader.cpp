@@ -17,12 +17,10 @@
 #include "converters/gmsh/gmsh.h"
 
 #include "common/error.h"
-#include "common/text_scanner.h"
 #include "converters/byte_reader.h"
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
