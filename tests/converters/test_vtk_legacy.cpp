@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "converters/converters.h"
 #include "tests/converters/converter_test_helpers.h"
+#include "tests/converters/vtk_grids.h"
 
 #include <catch2/catch.hpp>
 
@@ -27,31 +28,10 @@
 
 using namespace ptet;
 using ptet::test::ScratchDir;
+using ptet::test::add_fields;
+using ptet::test::grid_of;
 
 namespace {
-
-vtkNew<vtkUnstructuredGrid> grid_of(const TetMesh& mesh) {
-    vtkNew<vtkUnstructuredGrid> grid;
-    vtkNew<vtkPoints> points;
-    points->SetDataTypeToDouble();
-    for (const auto& p : mesh.points) points->InsertNextPoint(p.data());
-    grid->SetPoints(points);
-    grid->Allocate(static_cast<vtkIdType>(mesh.tets.size()));
-    for (const auto& t : mesh.tets) {
-        const vtkIdType ids[4] = {t[0], t[1], t[2], t[3]};
-        grid->InsertNextCell(VTK_TETRA, 4, ids);
-    }
-    const auto add = [](vtkDataSetAttributes* data, const Field& f) {
-        vtkNew<vtkDoubleArray> a;
-        a->SetName(f.name.c_str());
-        a->SetNumberOfComponents(f.components);
-        for (double v : f.values) a->InsertNextValue(v);
-        data->AddArray(a);
-    };
-    for (const auto& f : mesh.point_fields) add(grid->GetPointData(), f);
-    for (const auto& f : mesh.cell_fields) add(grid->GetCellData(), f);
-    return grid;
-}
 
 void write_with_vtk(vtkUnstructuredGrid* grid, const std::string& path, bool binary, int version) {
     vtkNew<vtkUnstructuredGridWriter> writer;
@@ -80,6 +60,7 @@ TetMesh mesh_for_vtk_keywords() {
 
 vtkNew<vtkUnstructuredGrid> grid_with_attributes(const TetMesh& m) {
     vtkNew<vtkUnstructuredGrid> grid = grid_of(m);
+    add_fields(grid, m);
     grid->GetPointData()->SetActiveScalars("pressure");
     grid->GetPointData()->SetActiveVectors("velocity");
     grid->GetPointData()->SetActiveNormals("normal");
@@ -202,8 +183,7 @@ TEST_CASE("VTK's legacy writer's files read back: binary and ASCII, versions 4.2
 
 TEST_CASE("legacy VTK arrays of any numeric type become float64 fields; other cells are skipped or refused", "[converters][vtk]") {
     TetMesh mesh = test::cube_of_tets(1);
-    mesh.point_fields.clear();
-    vtkNew<vtkUnstructuredGrid> grid = grid_of(mesh);
+    vtkNew<vtkUnstructuredGrid> grid = grid_of(mesh);  // its tets only, the fields below
     // Two boundary triangles after the tets, with cell data rows that must be dropped.
     const vtkIdType tri[3] = {0, 1, 2};
     grid->InsertNextCell(VTK_TRIANGLE, 3, tri);

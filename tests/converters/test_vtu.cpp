@@ -6,6 +6,7 @@
 #include "converters/vtu/vtu.h"
 #include "converters/vtu/vtu_appended.h"
 #include "tests/converters/converter_test_helpers.h"
+#include "tests/converters/vtk_grids.h"
 
 #include <catch2/catch.hpp>
 
@@ -32,27 +33,10 @@
 
 using namespace ptet;
 using ptet::test::ScratchDir;
+using ptet::test::add_fields;
+using ptet::test::grid_of;
 
 namespace {
-
-// A grid of the given cells (each a type and its point ids) over the mesh's points.
-vtkNew<vtkUnstructuredGrid> grid_of(const std::vector<Vec3>& points,
-                                    const std::vector<std::pair<int, std::vector<vtkIdType>>>& cells) {
-    vtkNew<vtkUnstructuredGrid> grid;
-    vtkNew<vtkPoints> vtk_points;
-    vtk_points->SetDataTypeToDouble();
-    for (const auto& p : points) vtk_points->InsertNextPoint(p.data());
-    grid->SetPoints(vtk_points);
-    grid->Allocate(static_cast<vtkIdType>(cells.size()));
-    for (const auto& [type, ids] : cells) grid->InsertNextCell(type, static_cast<vtkIdType>(ids.size()), ids.data());
-    return grid;
-}
-
-vtkNew<vtkUnstructuredGrid> grid_of(const TetMesh& mesh) {
-    std::vector<std::pair<int, std::vector<vtkIdType>>> cells;
-    for (const auto& t : mesh.tets) cells.push_back({VTK_TETRA, {t[0], t[1], t[2], t[3]}});
-    return grid_of(mesh.points, cells);
-}
 
 // `id_type`: VTK's default with 64-bit ids (vtkOptions.h), unless given.
 void write_grid(vtkUnstructuredGrid* grid, const std::string& path, int mode, bool base64, int compressor,
@@ -77,20 +61,7 @@ void write_grid(vtkUnstructuredGrid* grid, const std::string& path) {
 TEST_CASE("every VTU encoding reads to the same values", "[converters][vtu]") {
     const TetMesh mesh = test::mesh_with_all_kinds_of_fields(1);
     auto grid = grid_of(mesh);
-    for (const auto& f : mesh.point_fields) {
-        vtkNew<vtkDoubleArray> a;
-        a->SetName(f.name.c_str());
-        a->SetNumberOfComponents(f.components);
-        for (double v : f.values) a->InsertNextValue(v);
-        grid->GetPointData()->AddArray(a);
-    }
-    for (const auto& f : mesh.cell_fields) {
-        vtkNew<vtkDoubleArray> a;
-        a->SetName(f.name.c_str());
-        a->SetNumberOfComponents(f.components);
-        for (double v : f.values) a->InsertNextValue(v);
-        grid->GetCellData()->AddArray(a);
-    }
+    add_fields(grid, mesh);
     ScratchDir dir("encodings");
     struct Encoding {
         const char* name;
