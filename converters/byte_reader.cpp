@@ -40,7 +40,12 @@ std::string ByteReader::found_here() const {
 }
 
 void ByteReader::skip_space() {
-    while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+    for (;;) {
+        while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+        if (!hash_comments_ || pos_ >= data_.size() || data_[pos_] != '#') return;
+        ++pos_;
+        comments_.push_back(rest_of_line());
+    }
 }
 
 bool ByteReader::at_end() {

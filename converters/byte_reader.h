@@ -1,11 +1,12 @@
 #pragma once
 // A whole file in memory and a read position, for the formats that mix text and binary (legacy
-// VTK, Gmsh MSH): whitespace-separated tokens, lines, and failures that name the line.
+// VTK, Gmsh MSH, Medit): whitespace-separated tokens, lines, and failures that name the line.
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace ptet {
 
@@ -42,6 +43,10 @@ protected:
     std::string data_;
     std::size_t pos_ = 0;
     std::string section_;  // named in failures when set
+    // Formats with '#' comments to the end of the line (Medit): skip_space passes over them and
+    // keeps their text, without the '#', in comments_.
+    bool hash_comments_ = false;
+    std::vector<std::string> comments_;
 };
 
 }  // namespace ptet

@@ -102,9 +102,8 @@ std::string field_comment(const std::string& kind, const std::vector<FieldLayout
     return line + "\n";
 }
 
-std::vector<FieldLayout> fields_from_comments(const std::vector<std::string>& comments,
-                                              const std::string& kind, std::size_t columns,
-                                              const std::string& generic_prefix) {
+std::optional<std::vector<FieldLayout>> layout_from_comments(const std::vector<std::string>& comments,
+                                                             const std::string& kind, std::size_t columns) {
     const std::string prefix = comment_prefix(kind);
     for (const auto& comment : comments) {
         const auto start = comment.find_first_not_of(" \t");
@@ -127,6 +126,13 @@ std::vector<FieldLayout> fields_from_comments(const std::vector<std::string>& co
         }
         if (ok && total == columns) return layout;
     }
+    return std::nullopt;
+}
+
+std::vector<FieldLayout> fields_from_comments(const std::vector<std::string>& comments,
+                                              const std::string& kind, std::size_t columns,
+                                              const std::string& generic_prefix) {
+    if (auto layout = layout_from_comments(comments, kind, columns)) return *layout;
     std::vector<FieldLayout> generic;
     for (std::size_t i = 0; i < columns; ++i) generic.push_back({generic_prefix + std::to_string(i), 1});
     return generic;

@@ -1,11 +1,12 @@
 #pragma once
-// Pieces the two text formats (TetGen, OFF) share: shortest round-trip printing of doubles,
+// Pieces the text formats (TetGen, OFF, Medit) share: shortest round-trip printing of doubles,
 // a buffered output file with checked writes, the field-name comment ptet writes, and the
 // "can this file hold that many lines" test applied before anything is allocated.
 #include "mesh/tet_mesh.h"
 
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,9 @@ std::string field_comment(const std::string& kind, const std::vector<FieldLayout
 // Finds the comment for `kind` ("point" or "cell") among comment lines and returns its layout
 // if its components add up to `columns`; otherwise generic names PREFIX0, PREFIX1, ... of one
 // component each.
+// The layout of the first such comment whose components add up to `columns`, if there is one.
+std::optional<std::vector<FieldLayout>> layout_from_comments(const std::vector<std::string>& comments,
+                                                             const std::string& kind, std::size_t columns);
 std::vector<FieldLayout> fields_from_comments(const std::vector<std::string>& comments,
                                               const std::string& kind, std::size_t columns,
                                               const std::string& generic_prefix);
