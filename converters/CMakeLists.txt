@@ -8,6 +8,9 @@ add_library(ptet_converters STATIC
   vtk_legacy/vtk_legacy_writer.cpp
   gmsh/gmsh_reader.cpp
   gmsh/gmsh_writer.cpp
+  medit/medit_keywords.cpp
+  medit/medit_reader.cpp
+  medit/medit_writer.cpp
   vtu/vtk_messages.cpp
   vtu/vtu_appended.cpp
   vtu/vtu_reader.cpp

@@ -3,6 +3,7 @@
 
 #include "common/error.h"
 #include "converters/gmsh/gmsh.h"
+#include "converters/medit/medit.h"
 #include "converters/off/off.h"
 #include "converters/tetgen/tetgen.h"
 #include "converters/vtk_legacy/vtk_legacy.h"
@@ -30,6 +31,8 @@ const std::vector<Format>& formats() {
          vtk_legacy::read, vtk_legacy::write},
         {{"gmsh", {".msh"}, "Gmsh MSH (versions 4.1 and 2.2, ASCII or binary, read; binary 2.2 written)", false},
          gmsh::read, gmsh::write},
+        {{"medit", {".mesh", ".meshb"}, "Medit / Gamma Mesh Format (MMG, TetGen -g): .mesh ASCII, .meshb binary, fields in .sol/.solb beside", false},
+         medit::read, medit::write},
         {{"tetgen", {".node", ".ele"}, "TetGen .node/.ele pair (+ .face written for the boundary)", false},
          tetgen::read, tetgen::write},
         {{"off", {".off"}, "tetrahedral OFF of volume renderers; --surface writes Geomview OFF", true},
@@ -92,7 +95,19 @@ WriteResult write_mesh(const std::string& path, const TetMesh& mesh, const Write
         fail(path, "", "expected an output format that holds a surface for --surface (.off), found " +
                            format.info.name);
     }
-    return format.write(path, mesh, options);
+    WriteResult result = format.write(path, mesh, options);
+    remove_obsolete(result.obsolete, result.warnings);
+    return result;
+}
+
+void remove_obsolete(const std::vector<std::string>& obsolete, std::vector<std::string>& warnings) {
+    for (const std::string& file : obsolete) {
+        std::error_code ec;
+        if (!std::filesystem::exists(file, ec)) continue;
+        std::filesystem::remove(file, ec);
+        warnings.push_back(ec ? "could not remove " + file + ", left from before, which readers would take for part of this mesh: " + ec.message()
+                              : "removed " + file + ", left from before, which readers would have taken for part of this mesh");
+    }
 }
 
 }  // namespace ptet

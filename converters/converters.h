@@ -9,6 +9,9 @@
 //   .msh           points, tets, point fields ($NodeData) and cell fields ($ElementData); Gmsh
 //                  MSH 4.1 and 2.2 read, binary 2.2 written (fields of other than 1, 3 or 9
 //                  components split into one a component, with a warning)
+//   .mesh/.meshb   points, tets, vertex and tet references (as the fields "medit:ref"); point
+//                  and cell fields in the .sol/.solb file beside (SolAtVertices, SolAtTetrahedra),
+//                  their names in a "# ptet point fields:" comment of the ASCII .sol
 //   .node/.ele     points, tets, point fields as node attributes, cell fields as tet attributes;
 //                  field names and component counts in a "# ptet ... fields:" comment line
 //   .off           points, tets, point fields as scalar columns (all of them with all_fields,
@@ -38,6 +41,11 @@ struct WriteOptions {
 struct WriteResult {
     std::vector<std::string> files;
     std::vector<std::string> warnings;  // e.g. "cell fields are not written: OFF has none"
+    // Companions of the files that this write does not make (Medit: a .sol when there are no
+    // fields): left beside them from before, readers would take them for part of the mesh.
+    // write_mesh removes those that exist once the files are in place, with a warning; a caller
+    // that writes under staged names maps them to the final names and removes those instead.
+    std::vector<std::string> obsolete;
 };
 
 struct FormatInfo {
@@ -59,5 +67,8 @@ TetMesh read_mesh(const std::string& path, const ReadOptions& options = {});
 
 // Writes through temporary names renamed at the end: a failure leaves no file behind.
 WriteResult write_mesh(const std::string& path, const TetMesh& mesh, const WriteOptions& options = {});
+
+// Removes the files of `obsolete` that exist, a warning for each (WriteResult::obsolete).
+void remove_obsolete(const std::vector<std::string>& obsolete, std::vector<std::string>& warnings);
 
 }  // namespace ptet

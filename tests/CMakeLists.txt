@@ -48,7 +48,7 @@ ptet_add_test(test_simplify
 ptet_add_test(test_converters
   SOURCES converters/converter_test_helpers.cpp converters/vtk_grids.cpp converters/test_round_trips.cpp converters/test_vtu.cpp
           converters/test_bad_input.cpp converters/test_interop.cpp converters/test_truncation.cpp
-          converters/test_text_formats.cpp converters/test_vtk_legacy.cpp converters/test_gmsh.cpp
+          converters/test_text_formats.cpp converters/test_vtk_legacy.cpp converters/test_gmsh.cpp converters/test_medit.cpp
   LIBS ptet_converters)
 vtk_module_autoinit(TARGETS test_converters MODULES ${VTK_LIBRARIES})
 ptet_add_test(test_cli

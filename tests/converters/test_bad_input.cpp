@@ -314,7 +314,7 @@ TEST_CASE("vtu: a missing file", "[bad][vtu]") {
 // --- The table --------------------------------------------------------------------------
 
 TEST_CASE("an unknown input extension lists the known ones", "[bad]") {
-    check_refused("m.stl", "solid x\n", {"m.stl: expected a mesh file extension (.vtu, .vtk, .msh, .node, .ele, .off), found '.stl'"});
+    check_refused("m.stl", "solid x\n", {"m.stl: expected a mesh file extension (.vtu, .vtk, .msh, .mesh, .meshb, .node, .ele, .off), found '.stl'"});
 }
 
 TEST_CASE("an unknown output extension is refused before reading", "[bad]") {
@@ -322,6 +322,6 @@ TEST_CASE("an unknown output extension is refused before reading", "[bad]") {
     ptet::test::write_text(dir.file("m.off"), kOff);
     const auto r = ptet::test::run_ptet({"convert", dir.file("m.off"), dir.file("out.obj")});
     CHECK(r.exit_code == 1);
-    CHECK(r.err.find("out.obj: expected a mesh file extension (.vtu, .vtk, .msh, .node, .ele, .off), found '.obj'") != std::string::npos);
+    CHECK(r.err.find("out.obj: expected a mesh file extension (.vtu, .vtk, .msh, .mesh, .meshb, .node, .ele, .off), found '.obj'") != std::string::npos);
     CHECK(dir.files() == std::vector<std::string>{"m.off"});
 }

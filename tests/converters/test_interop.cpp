@@ -222,3 +222,58 @@ TEST_CASE("meshio reads ptet's Gmsh and legacy VTK files with the same values", 
         CHECK(read_doubles(dir.file(std::string(dump) + ".field1")) == mesh.point_fields[1].values);
     }
 }
+
+TEST_CASE("tetgen -g writes a Medit file that ptet reads as tetgen's own .node/.ele", "[interop][tetgen][medit]") {
+    if (!test::program_available("tetgen")) {
+        WARN("tetgen is not installed: skipped");
+        return;
+    }
+    ScratchDir dir("tetgen-g");
+    const auto c = test::run_ptet({"convert", test::data_path("cylinder.vtu"), dir.file("s.off"), "--surface"});
+    REQUIRE(c.exit_code == 0);
+    const auto r = test::run_program("tetgen", {"-pqgQ", dir.file("s.off")});
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    const TetMesh medit = read_mesh(dir.file("s.1.mesh"));
+    const TetMesh tetgen = read_mesh(dir.file("s.1.ele"));
+    CHECK(medit.tets.size() > 0);
+    CHECK(first_difference(medit, tetgen) == "");
+}
+
+TEST_CASE("meshio and ptet read each other's Medit files, ASCII and binary", "[interop][meshio][medit]") {
+    TetMesh mesh = read_mesh(test::data_path("cylinder.vtu"));
+    Field refs{"medit:ref", 1, {}};
+    for (std::size_t i = 0; i < mesh.points.size(); ++i) refs.values.push_back(static_cast<double>(i % 5));
+    TetMesh with_refs = mesh;
+    with_refs.point_fields = {refs};
+    ScratchDir dir("meshio-medit");
+    write_mesh(dir.file("m.mesh"), with_refs);
+    write_mesh(dir.file("m.meshb"), with_refs);
+    // meshio writes from ptet's files: ASCII, and binary (meshio writes version 4, 8-byte ints).
+    const char* const script = R"(
+import sys, meshio
+mesh = meshio.read(sys.argv[1])
+meshio.write(sys.argv[2] + '/back.mesh', mesh)
+meshio.write(sys.argv[2] + '/back.meshb', mesh)
+)";
+    test::RunResult r;
+    if (!run_with_meshio({"-c", kDumpScript, dir.file("m.mesh"), dir.file("ascii"), dir.file("m.meshb"), dir.file("binary")}, r)) return;
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.size() >= 4);
+    CHECK(r.out.compare(r.out.size() - 4, 4, "1 1\n") == 0);  // medit:ref, meshio's name too
+    for (const char* dump : {"ascii", "binary"}) {
+        INFO(dump);
+        CHECK(read_doubles(dir.file(std::string(dump) + ".points")) == flat_points(mesh));
+        // meshio's tets are 0-based, as ptet's.
+        CHECK(read_doubles(dir.file(std::string(dump) + ".tets")) == flat_tets(mesh));
+        CHECK(read_doubles(dir.file(std::string(dump) + ".field0")) == refs.values);
+    }
+    REQUIRE(run_with_meshio({"-c", script, dir.file("m.mesh"), dir.path()}, r));
+    REQUIRE(r.exit_code == 0);
+    for (const char* name : {"back.mesh", "back.meshb"}) {
+        INFO(name);
+        // meshio prints 16 significant digits in ASCII, which give these values back exactly.
+        CHECK(first_difference(read_mesh(dir.file(name)), with_refs) == "");
+    }
+}
