@@ -49,7 +49,7 @@ Subcommand add_check_command(CLI::App& app) {
     auto path = std::make_shared<std::string>();
     CLI::App* sub = app.add_subcommand("check", "Check a mesh: orientation, duplicates, non-manifold faces, "
                                                 "unused vertices, boundary self-intersections; exit 1 if invalid");
-    sub->add_option("FILE", *path, "mesh file (.vtu, .vtk, .msh, .node/.ele, .off)")->required();
+    sub->add_option("FILE", *path, "mesh file (.vtu, .vtk, .msh, .mesh/.meshb, .node/.ele, .off)")->required();
     return {sub, [path] { return run_check(*path); }};
 }
 

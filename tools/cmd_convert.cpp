@@ -41,10 +41,10 @@ int run_convert(const ConvertArgs& args) {
 
 Subcommand add_convert_command(CLI::App& app) {
     auto args = std::make_shared<ConvertArgs>();
-    CLI::App* sub = app.add_subcommand("convert", "Convert a mesh between VTU, legacy VTK, Gmsh, TetGen (.node/.ele) and OFF");
-    sub->add_option("IN", args->input, "input mesh (.vtu, .vtk, .msh, .node or .ele, .off)")->required();
+    CLI::App* sub = app.add_subcommand("convert", "Convert a mesh between VTU, legacy VTK, Gmsh, Medit, TetGen (.node/.ele) and OFF");
+    sub->add_option("IN", args->input, "input mesh (.vtu, .vtk, .msh, .mesh or .meshb, .node or .ele, .off)")->required();
     sub->add_option("OUT", args->output,
-                    "output mesh; .node or .ele writes BASE.node, BASE.ele and BASE.face")->required();
+                    "output mesh; .node or .ele writes BASE.node, BASE.ele and BASE.face, .mesh (.meshb) the fields to BASE.sol (.solb)")->required();
     sub->add_option("--field", args->write.field, "OFF: the point field written as the scalar column (default: the first)");
     sub->add_flag("--all-fields", args->write.all_fields, "OFF: write every point field as columns (lossless)");
     sub->add_flag("--surface", args->write.surface, "write the boundary as a Geomview surface OFF (outward triangles)");

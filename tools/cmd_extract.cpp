@@ -69,24 +69,31 @@ public:
         const std::size_t name = slash == std::string::npos ? 0 : slash + 1;
         return final_path.substr(0, name) + prefix_ + final_path.substr(name);
     }
-    void written(const std::vector<std::string>& staged_files) {
-        for (const std::string& staged : staged_files) {
-            const std::size_t at = staged.rfind(prefix_);
-            if (at == std::string::npos) throw Error(staged + ": a file outside the staged outputs");
-            files_.emplace_back(staged, staged.substr(0, at) + staged.substr(at + prefix_.size()));
-        }
+    void written(const WriteResult& result) {
+        for (const std::string& staged : result.files) files_.emplace_back(staged, final_path(staged));
+        for (const std::string& staged : result.obsolete) obsolete_.push_back(final_path(staged));
     }
-    void commit_all() {
+    // Renames every file to its final name, then removes the obsolete companions of the final
+    // names (a warning each, in `warnings`).
+    void commit_all(std::vector<std::string>& warnings) {
         while (!files_.empty()) {
             const auto& f = files_.front();
             if (std::rename(f.first.c_str(), f.second.c_str()) != 0) throw Error(f.second + ": cannot rename the finished file to this name");
             files_.erase(files_.begin());
         }
+        remove_obsolete(obsolete_, warnings);
     }
 
 private:
+    std::string final_path(const std::string& staged) const {
+        const std::size_t at = staged.rfind(prefix_);
+        if (at == std::string::npos) throw Error(staged + ": a file outside the staged outputs");
+        return staged.substr(0, at) + staged.substr(at + prefix_.size());
+    }
+
     std::string prefix_;
     std::vector<std::pair<std::string, std::string>> files_;  // staged, final
+    std::vector<std::string> obsolete_;                       // final names
 };
 
 std::string summary_line(const std::string& path, const Archive& archive, std::size_t level, const TetMesh& mesh) {
@@ -130,11 +137,13 @@ int run_extract(const ExtractArgs& args) {
     archive.extract_levels(levels, [&](std::size_t level, TetMesh mesh) {
         const std::string path = output_for_level(args.output, level);
         const WriteResult written = write_mesh(staged.staged_path(path), mesh);
-        staged.written(written.files);
+        staged.written(written);
         warn(written);
         lines.push_back(summary_line(path, archive, level, mesh));
     });
-    staged.commit_all();
+    WriteResult removed;
+    staged.commit_all(removed.warnings);
+    warn(removed);
     if (!args.quiet) {
         for (const std::string& line : lines) std::cout << line << "\n";
     }
@@ -148,7 +157,7 @@ Subcommand add_extract_command(CLI::App& app) {
     CLI::App* sub = app.add_subcommand("extract", "Write levels of a progressive archive as mesh files");
     sub->add_option("ARCHIVE", args->archive, "archive (.ptet.h5)")->required();
     sub->add_option("-o,--output", args->output,
-                    "mesh file to write (.vtu, .vtk, .msh, .node/.ele, .off); {} in it is replaced by the level number, "
+                    "mesh file to write (.vtu, .vtk, .msh, .mesh/.meshb, .node/.ele, .off); {} in it is replaced by the level number, "
                     "which several levels need")
         ->required();
     CLI::Option_group* which = sub->add_option_group("level", "which levels (one option; each takes a comma-separated list)");

@@ -120,7 +120,7 @@ int run_info(const InfoArgs& args) {
 Subcommand add_info_command(CLI::App& app) {
     auto args = std::make_shared<InfoArgs>();
     CLI::App* sub = app.add_subcommand("info", "Summarize a mesh: counts, bounding box, fields and their ranges, boundary");
-    sub->add_option("FILE", args->path, "mesh file (.vtu, .vtk, .msh, .node/.ele, .off)")->required();
+    sub->add_option("FILE", args->path, "mesh file (.vtu, .vtk, .msh, .mesh/.meshb, .node/.ele, .off)")->required();
     sub->add_flag("--json", args->json, "print one JSON object instead of text");
     sub->add_option("--plot", args->plot, "archives: also draw field error and volume change per level (SVG)");
     return {sub, [args] { return run_info(*args); }};

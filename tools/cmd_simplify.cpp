@@ -192,8 +192,8 @@ Subcommand add_simplify_command(CLI::App& app) {
     auto& o = args->options;
     CLI::App* sub = app.add_subcommand(
         "simplify", "Simplify a tet mesh by edge collapse (Staadt & Gross 1998) and write the coarse level");
-    sub->add_option("IN", args->input, "input mesh (.vtu, .vtk, .msh, .node or .ele, .off)")->required();
-    sub->add_option("-o,--output", args->output, "output mesh (.vtu, .vtk, .msh, .node/.ele, .off)")->required();
+    sub->add_option("IN", args->input, "input mesh (.vtu, .vtk, .msh, .mesh or .meshb, .node or .ele, .off)")->required();
+    sub->add_option("-o,--output", args->output, "output mesh (.vtu, .vtk, .msh, .mesh/.meshb, .node/.ele, .off)")->required();
     auto* tets = sub->add_option("--tets", args->tets, "stop at this many tets (or fewer)")->check(CLI::NonNegativeNumber);
     sub->add_option("--ratio", args->ratio,
                     "fraction of the tets to KEEP: 0.1 keeps 10 % of them (a 90 % reduction)")

@@ -261,3 +261,29 @@ TEST_CASE("ptet extract --ratio 1 from a --fast-levels archive whose tet table i
     CHECK(r.exit_code == 1);
     CHECK(r.err.find("input_tets") != std::string::npos);
 }
+
+TEST_CASE("ptet extract to Medit files writes each level's .sol, and removes one left from before", "[archive][cli][medit]") {
+    Fixture f;
+    test::ScratchDir out("extract-medit");
+    auto r = test::run_ptet({"extract", f.archive, "-o", out.file("m{}.mesh"), "--level", "0,5", "-q"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(out.files() == std::vector<std::string>{"m0.mesh", "m0.sol", "m5.mesh", "m5.sol"});
+    CHECK(first_difference(read_mesh(out.file("m5.mesh")), extract_level(f.p, 5)) == "");
+
+    // Levels without fields write no .sol; those left beside their names from before go, since
+    // they would be read as the levels' fields. Nothing else is touched.
+    TetMesh bare = test::cube_of_tets(3);
+    bare.point_fields.clear();
+    const Progressive p = build_progressive(bare, test::random_collapses(bare, 20, 5, Placement::endpoint));
+    const std::string archive = f.dir.file("bare.ptet.h5");
+    write_archive(archive, p, ArchiveOptions{});
+    for (const char* stale : {"s0.sol", "s3.sol", "s4.sol"}) test::write_text(out.file(stale), "stale");
+    r = test::run_ptet({"extract", archive, "-o", out.file("s{}.mesh"), "--level", "0,3", "-q"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.find("removed " + out.file("s0.sol")) != std::string::npos);
+    CHECK(r.err.find("removed " + out.file("s3.sol")) != std::string::npos);
+    CHECK(out.files() == std::vector<std::string>{"m0.mesh", "m0.sol", "m5.mesh", "m5.sol", "s0.mesh", "s3.mesh", "s4.sol"});
+    CHECK(first_difference(read_mesh(out.file("s3.mesh")), extract_level(p, 3)) == "");
+}
