@@ -77,6 +77,8 @@ TEST_CASE("fuzz target off: mutated OFF files are read or refused", "[fuzz]") { 
 TEST_CASE("fuzz target vtu: mutated VTU files are read or refused", "[fuzz]") { run_target("vtu", 400); }
 TEST_CASE("fuzz target vtk: mutated legacy VTK files are read or refused", "[fuzz]") { run_target("vtk", 1500); }
 TEST_CASE("fuzz target gmsh: mutated Gmsh files are read or refused", "[fuzz]") { run_target("gmsh", 1500); }
+TEST_CASE("fuzz target medit: mutated .mesh/.sol pairs are read or refused", "[fuzz]") { run_target("medit", 1500); }
+TEST_CASE("fuzz target meshb: mutated .meshb/.solb pairs are read or refused", "[fuzz]") { run_target("meshb", 1500); }
 TEST_CASE("fuzz target vsplit_chunk: mutated chunks are decoded or refused", "[fuzz]") { run_target("vsplit_chunk", 1500); }
 TEST_CASE("fuzz target checkpoint: mutated checkpoints are decoded or refused", "[fuzz]") { run_target("checkpoint", 1500); }
 TEST_CASE("fuzz target input_id_table: mutated tables are decoded or refused", "[fuzz]") { run_target("input_id_table", 1500); }
@@ -84,5 +86,5 @@ TEST_CASE("fuzz target input_id_table: mutated tables are decoded or refused", "
 TEST_CASE("every fuzz target has a test case here") {
     std::vector<std::string> names;
     for (const auto& t : fuzz::targets()) names.push_back(t.name);
-    CHECK(names == std::vector<std::string>{"tetgen", "off", "vtu", "vtk", "gmsh", "vsplit_chunk", "checkpoint", "input_id_table"});
+    CHECK(names == std::vector<std::string>{"tetgen", "off", "vtu", "vtk", "gmsh", "medit", "meshb", "vsplit_chunk", "checkpoint", "input_id_table"});
 }

@@ -59,6 +59,22 @@ void read_as(const char* name, const std::uint8_t* data, std::size_t size) {
     read_expecting_errors(path);
 }
 
+// The mesh and solution file of kMeditSeparator's input, written side by side, then read.
+void read_medit_pair(const char* mesh_name, const char* sol_name, const std::uint8_t* data, std::size_t size) {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    const std::string separator = kMeditSeparator;
+    const std::size_t at = text.find(separator);
+    const std::string mesh = at == std::string::npos ? text : text.substr(0, at);
+    const fs::path sol = scratch() / sol_name;
+    std::error_code ec;
+    fs::remove(sol, ec);
+    if (at != std::string::npos) {
+        const std::string rest = text.substr(at + separator.size());
+        write_file(sol, reinterpret_cast<const std::uint8_t*>(rest.data()), rest.size());
+    }
+    read_as(mesh_name, reinterpret_cast<const std::uint8_t*>(mesh.data()), mesh.size());
+}
+
 // A small mesh with a point field (with a jump) and a two-component cell field.
 TetMesh small_mesh(int n) {
     TetMesh m = unit_cube_of_tets(n);
@@ -176,6 +192,35 @@ std::vector<Bytes> gmsh_seeds() {
     return {written_as(mesh, "mesh.msh"), Bytes(ascii.begin(), ascii.end())};
 }
 
+// A mesh file and the solution file beside it as one input, joined by kMeditSeparator.
+Bytes medit_pair(const TetMesh& mesh, const std::string& mesh_name, const std::string& sol_name) {
+    Bytes out = written_as(mesh, mesh_name);
+    const std::string separator = kMeditSeparator;
+    out.insert(out.end(), separator.begin(), separator.end());
+    const Bytes sol = read_file(scratch() / ("seed-" + sol_name));
+    out.insert(out.end(), sol.begin(), sol.end());
+    return out;
+}
+
+// ptet's files with references and fields, and one by hand with comments, skipped keywords and
+// quadratic tets.
+std::vector<Bytes> medit_seeds() {
+    TetMesh mesh = small_mesh(2);
+    mesh.cell_fields.push_back({"medit:ref", 1, std::vector<double>(mesh.tets.size(), 3)});
+    const std::string hand =
+        "MeshVersionFormatted 1\n# by hand\nDimension\n3\nVertices\n5\n0 0 0 1\n1 0 0 1\n0 1 0 2\n0 0 1 2\n1 1 1 0\n"
+        "Corners\n1\n1\nTriangles\n1\n1 2 3 4\nTetrahedra\n1\n1 2 3 4 0\nTetrahedraP2\n1\n2 3 4 5 1 1 1 1 1 1 9\n"
+        "Comments\n1\n ptet point fields: a:1 b:3\nEnd\n" + std::string(kMeditSeparator) +
+        "MeshVersionFormatted 2\nDimension 3\nSolAtVertices\n5\n2 1 2\n" + std::string(5 * 8, '1') + "\nSolAtTriangles\n1\n1 1\n4\nEnd\n";
+    return {medit_pair(mesh, "mesh.mesh", "mesh.sol"), Bytes(hand.begin(), hand.end())};
+}
+
+std::vector<Bytes> meshb_seeds() {
+    TetMesh mesh = small_mesh(2);
+    mesh.point_fields.push_back({"medit:ref", 1, std::vector<double>(mesh.points.size(), -2)});
+    return {medit_pair(mesh, "mesh.meshb", "mesh.solb")};
+}
+
 std::vector<Bytes> chunk_seeds() { return {with_selector(0, hierarchy(0).chunk), with_selector(1, hierarchy(1).chunk)}; }
 
 std::vector<Bytes> checkpoint_seeds() {
@@ -206,6 +251,10 @@ void read_off(const std::uint8_t* data, std::size_t size) { read_as("in.off", da
 void read_vtk_legacy(const std::uint8_t* data, std::size_t size) { read_as("in.vtk", data, size); }
 
 void read_gmsh(const std::uint8_t* data, std::size_t size) { read_as("in.msh", data, size); }
+
+void read_medit(const std::uint8_t* data, std::size_t size) { read_medit_pair("in.mesh", "in.sol", data, size); }
+
+void read_meshb(const std::uint8_t* data, std::size_t size) { read_medit_pair("in.meshb", "in.solb", data, size); }
 
 void read_vtu(const std::uint8_t* data, std::size_t size) { read_as("in.vtu", data, size); }
 
@@ -253,6 +302,8 @@ const std::vector<Target>& targets() {
         {"vtu", read_vtu, vtu_seeds},
         {"vtk", read_vtk_legacy, vtk_legacy_seeds},
         {"gmsh", read_gmsh, gmsh_seeds},
+        {"medit", read_medit, medit_seeds},
+        {"meshb", read_meshb, meshb_seeds},
         {"vsplit_chunk", decode_vsplit_chunk, chunk_seeds},
         {"checkpoint", decode_checkpoint, checkpoint_seeds},
         {"input_id_table", decode_input_id_table, input_id_table_seeds},

@@ -21,7 +21,7 @@ struct Target {
     std::vector<Bytes> (*seeds)();                     // valid inputs to start from
 };
 
-// Every target: tetgen, off, vtu, vtk, gmsh, vsplit_chunk, checkpoint, input_id_table.
+// Every target: tetgen, off, vtu, vtk, gmsh, medit, meshb, vsplit_chunk, checkpoint, input_id_table.
 const std::vector<Target>& targets();
 const Target& target(const std::string& name);
 
@@ -32,6 +32,11 @@ void read_off(const std::uint8_t* data, std::size_t size);
 void read_vtu(const std::uint8_t* data, std::size_t size);
 void read_vtk_legacy(const std::uint8_t* data, std::size_t size);
 void read_gmsh(const std::uint8_t* data, std::size_t size);
+// Medit: the .mesh (.meshb) bytes, the separator, then those of the .sol (.solb) beside it; without
+// the separator, the mesh alone.
+constexpr const char* kMeditSeparator = "\n#ptet-fuzz: sol\n";
+void read_medit(const std::uint8_t* data, std::size_t size);
+void read_meshb(const std::uint8_t* data, std::size_t size);
 // A vsplit chunk decoded onto the base of a small hierarchy, and its vertex residuals alone. The
 // first byte picks the hierarchy (even: endpoint placement, odd: midpoint with a cell field);
 // the rest is the chunk.
