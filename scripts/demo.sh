@@ -23,4 +23,5 @@ $ptet verify "$out/post.ptet.h5" --against examples/post.vtu
 $ptet convert "$out/post-quarter.vtu" "$out/post-quarter.ele"
 $ptet convert "$out/post-quarter.vtu" "$out/post-quarter.off" --field Pressure
 $ptet convert "$out/post-quarter.vtu" "$out/post-quarter.vtk"
+$ptet convert "$out/post-quarter.vtu" "$out/post-quarter.mesh"   # + post-quarter.sol, for MMG
 $ptet extract "$out/post.ptet.h5" -o "$out/post-lod-{}.vtu" --ratio 0.05,0.25,1
