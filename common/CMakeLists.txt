@@ -1,5 +1,6 @@
 add_library(ptet_common STATIC
   atomic_file.cpp
+  error.cpp
   json_text.cpp
   reused_thread.cpp
   text_scanner.cpp
