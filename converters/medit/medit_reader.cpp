@@ -104,7 +104,19 @@ private:
     }
     // Words of a keyword's header are 4 bytes in every binary version (libMeshb's RecWrd).
     std::int64_t header_word(const std::string& what) { return binary_ ? raw<std::int32_t>(what) : integer(what, std::numeric_limits<std::int64_t>::min()); }
-    std::int64_t dimension() { return header_word("the dimension"); }
+    void dimension_keyword(const Header& h) {
+        const std::int64_t d = header_word("the dimension");
+        if (d != 3) fail_at("expected Dimension 3 (a volume mesh), found " + std::to_string(d));
+        have_dimension_ = true;
+        check_next(h);
+    }
+    // One note for all that was skipped, the keywords with their entry counts.
+    void note_skipped(const std::string& what) {
+        if (skipped_.empty()) return;
+        std::string list;
+        for (const auto& [name, count] : skipped_) list += (list.empty() ? "" : ", ") + name + (count >= 0 ? " (" + std::to_string(count) + ")" : "");
+        note("skipped " + what + ": " + list);
+    }
     // Room for `count` entries of `ints` ints and `reals` reals in what is left, checked before
     // anything is allocated (ASCII: a character and a separator a number at the least).
     void check_fits(std::int64_t count, std::int64_t ints, std::int64_t reals, const std::string& what) {
@@ -273,10 +285,7 @@ TetMesh Reader::read_mesh() {
     Header h;
     while (next_keyword(h)) {
         if (h.code == kDimension) {
-            const std::int64_t d = dimension();
-            if (d != 3) fail_at("expected Dimension 3 (a volume mesh), found " + std::to_string(d));
-            have_dimension_ = true;
-            check_next(h);
+            dimension_keyword(h);
             continue;
         }
         if (h.code == kVertices) {
@@ -346,11 +355,7 @@ TetMesh Reader::read_mesh() {
             }
         }
     }
-    if (!skipped_.empty()) {
-        std::string what;
-        for (const auto& [name, count] : skipped_) what += (what.empty() ? "" : ", ") + name + (count >= 0 ? " (" + std::to_string(count) + ")" : "");
-        note("skipped what is not a vertex or tetrahedron: " + what);
-    }
+    note_skipped("what is not a vertex or tetrahedron");
     // References: kept unless all are 0 (what a file without them holds).
     const auto keep_refs = [](std::vector<double>& refs, std::vector<Field>& fields) {
         if (std::any_of(refs.begin(), refs.end(), [](double r) { return r != 0; })) fields.push_back({"medit:ref", 1, std::move(refs)});
@@ -367,10 +372,7 @@ void Reader::read_solutions(TetMesh& mesh) {
     Header h;
     while (next_keyword(h)) {
         if (h.code == kDimension) {
-            const std::int64_t d = dimension();
-            if (d != 3) fail_at("expected Dimension 3, as the mesh has, found " + std::to_string(d));
-            have_dimension_ = true;
-            check_next(h);
+            dimension_keyword(h);
             continue;
         }
         if (h.code == kSolAtVertices || h.code == kSolAtTetrahedra) {
@@ -395,11 +397,7 @@ void Reader::read_solutions(TetMesh& mesh) {
         section_.clear();
     }
     section_.clear();
-    if (!skipped_.empty()) {
-        std::string what;
-        for (const auto& [name, count] : skipped_) what += (what.empty() ? "" : ", ") + name + (count >= 0 ? " (" + std::to_string(count) + ")" : "");
-        note("skipped the solutions not at vertices or tetrahedra: " + what);
-    }
+    note_skipped("the solutions not at vertices or tetrahedra");
     // Fields as a ptet comment names them, else one a solution type.
     const auto take = [&](Solution& s, const std::string& kind, const std::string& prefix, std::vector<Field>& out) {
         if (s.components.empty()) return;

@@ -55,6 +55,14 @@ void check_refused(const std::string& input, const std::string& contents,
     CHECK(dir.files() == inputs);
 }
 
+void check_same_geometry(const TetMesh& mesh, const TetMesh& reference, double margin) {
+    CHECK(mesh.tets == reference.tets);
+    REQUIRE(mesh.points.size() == reference.points.size());
+    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+        for (int k = 0; k < 3; ++k) CHECK(mesh.points[i][k] == Approx(reference.points[i][k]).margin(margin));
+    }
+}
+
 bool same_field(const Field& a, const Field& b) {
     return a.name == b.name && a.components == b.components && a.values.size() == b.values.size() &&
            std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;

@@ -22,6 +22,9 @@ void check_refused(const std::string& input, const std::string& contents,
                    const std::vector<std::pair<std::string, std::string>>& partners = {},
                    const std::string& output = "out.vtu");
 
+// The same tets, and points within `margin` of `reference`'s (a file that prints fewer digits).
+void check_same_geometry(const TetMesh& mesh, const TetMesh& reference, double margin);
+
 // Name, components and values bit for bit.
 bool same_field(const Field& a, const Field& b);
 

@@ -29,11 +29,7 @@ TEST_CASE("a Gmsh file another program wrote reads as its VTU version", "[conver
     o.notes = &notes;
     const TetMesh msh = read_mesh(test::data_path("gmsh/cube.msh"), o);
     const TetMesh vtu = read_mesh(test::data_path("cube.vtu"));
-    CHECK(msh.tets == vtu.tets);
-    REQUIRE(msh.points.size() == vtu.points.size());
-    for (std::size_t i = 0; i < msh.points.size(); ++i) {
-        for (int k = 0; k < 3; ++k) CHECK(msh.points[i][k] == Approx(vtu.points[i][k]).margin(1e-15));
-    }
+    test::check_same_geometry(msh, vtu, 1e-15);
     REQUIRE(notes.size() == 1);
     CHECK(notes[0].find("60 2-node lines, 300 3-node triangles, 152 points") != std::string::npos);
 }

@@ -125,12 +125,8 @@ TEST_CASE("a Medit file another program wrote reads as its VTU version", "[conve
     o.notes = &notes;
     const TetMesh mesh = read_mesh(test::data_path("medit/cube.mesh"), o);
     const TetMesh vtu = read_mesh(test::data_path("cube.vtu"));
-    CHECK(mesh.tets == vtu.tets);
-    REQUIRE(mesh.points.size() == vtu.points.size());
     // The .mesh prints 15 digits of the float32 values the VTU holds exactly.
-    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
-        for (int k = 0; k < 3; ++k) CHECK(mesh.points[i][k] == Approx(vtu.points[i][k]).margin(1e-15));
-    }
+    test::check_same_geometry(mesh, vtu, 1e-15);
     CHECK(mesh.point_fields.empty());  // its references are all 0
     CHECK(mesh.cell_fields.empty());
     REQUIRE(notes.size() == 1);
