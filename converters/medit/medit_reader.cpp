@@ -118,10 +118,11 @@ private:
         note("skipped " + what + ": " + list);
     }
     // Room for `count` entries of `ints` ints and `reals` reals in what is left, checked before
-    // anything is allocated (ASCII: a character and a separator a number at the least).
+    // anything is allocated (ASCII: a character and a separator a number at the least, the last
+    // one without its separator).
     void check_fits(std::int64_t count, std::int64_t ints, std::int64_t reals, const std::string& what) {
         const std::int64_t per = binary_ ? ints * (version_ >= 4 ? 8 : 4) + reals * (version_ == 1 ? 4 : 8) : 2 * (ints + reals);
-        if (per > 0 && static_cast<std::uint64_t>(count) > (left() + 1) / static_cast<std::uint64_t>(per)) {
+        if (per > 0 && static_cast<std::uint64_t>(count) > (left() + (binary_ ? 0 : 1)) / static_cast<std::uint64_t>(per)) {
             fail_at("expected " + std::to_string(count) + " " + what + ", found " + std::to_string(left()) +
                       " bytes left in the file, too few to hold them");
         }
