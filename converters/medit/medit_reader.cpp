@@ -237,7 +237,6 @@ void Reader::skip_entries(const Header& h) {
         pos_ = h.next;
         return;
     }
-
     if (!h.info) fail_at("expected a keyword of known layout or its next-keyword position, found code " + std::to_string(h.code) + " without one");
     const std::int64_t ints = h.info->ints;
     const std::int64_t reals = h.info->solution ? h.solution.width() : h.info->reals;

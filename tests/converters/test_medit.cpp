@@ -186,6 +186,22 @@ TEST_CASE("ptet's Medit files read back bit for bit, every field in the solution
     CHECK(back.cell_fields.size() == 4);
 }
 
+TEST_CASE("a .solb whose field names pass a comment's 255 bytes keeps the values, with a warning", "[converters][medit]") {
+    ScratchDir dir("medit-long-names");
+    TetMesh mesh = test::cube_of_tets(1);
+    mesh.point_fields[0].name = std::string(300, 'n');
+    const WriteResult w = write_mesh(dir.file("l.meshb"), mesh);
+    REQUIRE(w.warnings.size() == 1);
+    CHECK(w.warnings[0].find("they read back as sol0") != std::string::npos);
+    const TetMesh back = read_mesh(dir.file("l.meshb"));
+    REQUIRE(back.point_fields.size() == 1);
+    CHECK(back.point_fields[0].name == "sol0");
+    CHECK(back.point_fields[0].values == mesh.point_fields[0].values);
+    // The ASCII .sol has no such limit.
+    CHECK(write_mesh(dir.file("l.mesh"), mesh).warnings.empty());
+    CHECK(first_difference(read_mesh(dir.file("l.mesh")), mesh) == "");
+}
+
 TEST_CASE("Medit references that are no whole numbers go to the solution file, and a stale one is removed", "[converters][medit]") {
     ScratchDir dir("medit-refs");
     TetMesh mesh = test::cube_of_tets(1);
