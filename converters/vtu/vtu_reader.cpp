@@ -173,10 +173,14 @@ void check_compressed_blocks(const std::string& path) {
     std::string head;
     std::vector<char> block(1 << 16);
     std::size_t appended = std::string::npos;
+    const std::string tag = "<AppendedData";
     while (in && appended == std::string::npos) {
+        // Only the new bytes (and a tag's length before them) are searched: searching the whole
+        // head each time made a file without appended data cost its size squared over the block.
+        const std::size_t from = head.size() >= tag.size() ? head.size() - tag.size() + 1 : 0;
         in.read(block.data(), static_cast<std::streamsize>(block.size()));
         head.append(block.data(), static_cast<std::size_t>(in.gcount()));
-        appended = head.find("<AppendedData");
+        appended = head.find(tag, from);
         if (head.size() > (std::size_t{64} << 20)) return;  // inline (ascii or base64) data: nothing appended to check
     }
     if (appended == std::string::npos) return;
