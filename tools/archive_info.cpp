@@ -85,7 +85,16 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         << "checkpoints at levels:";
     if (s.checkpoint_levels.empty()) out << " none";
     for (auto l : s.checkpoint_levels) out << " " << l;
-    if (s.finest_checkpoint) out << " (the finest, with the input order: every level is cut, none replayed)";
+    if (s.finest_checkpoint) {
+        out << " (the finest, with the input order: every level is cut, none replayed)";
+    } else if (s.levels > 1) {
+        // What reaching a level costs: a replay applies splits one by one (spec/FORMAT.md 5).
+        const std::uint64_t finest = s.levels - 1;
+        const std::uint64_t last = s.checkpoint_levels.empty() ? 0 : static_cast<std::uint64_t>(s.checkpoint_levels.back());
+        out << "\n  " << (last > 0 ? "levels above " + std::to_string(last) + " are replayed from it" : std::string("levels are replayed from the base"))
+            << " (up to " << finest - last << " splits), the input's own order from the base (" << finest
+            << " splits); --fast-levels stores the finest level, so that every level is cut";
+    }
     out << "\npreview (/VTKHDF): level " << s.preview_level << ", " << s.preview_tets << " tets\n";
     if (s.quantize_bits > 0) {
         out << "values: quantized to " << s.quantize_bits << " bits; coordinate error bound " << s.error_bounds[0] << ", "

@@ -154,6 +154,11 @@ TEST_CASE("ptet info summarises an archive in text and JSON", "[archive][cli]") 
     REQUIRE(r.exit_code == 0);
     CHECK(r.out.find("ptet archive, format 5.1") != std::string::npos);
     CHECK(r.out.find("vsplits") != std::string::npos);
+    // Which levels a replay reaches, and how far.
+    const auto last = open_archive(f.archive).summary().checkpoint_levels.back();
+    INFO(r.out);
+    CHECK(r.out.find("\n  levels above " + std::to_string(last) + " are replayed from it (up to " + std::to_string(40 - last) +
+                     " splits), the input's own order from the base (40 splits)") != std::string::npos);
     r = test::run_ptet({"info", f.archive, "--json"});
     REQUIRE(r.exit_code == 0);
     CHECK(r.out.find("\"format\": \"ptet-archive\"") != std::string::npos);
@@ -198,6 +203,7 @@ TEST_CASE("ptet simplify -o NAME.ptet.h5 writes an archive that verifies against
                         "--splits-per-chunk", "256"});
     REQUIRE(r.exit_code == 0);
     CHECK(open_archive(dir.file("none.ptet.h5")).summary().checkpoint_levels.empty());
+    CHECK(test::run_ptet({"info", dir.file("none.ptet.h5")}).out.find("\n  levels are replayed from the base (up to ") != std::string::npos);
     // --fast-levels: the finest level stored too; the input comes back from it.
     r = test::run_ptet({"simplify", input, "-o", dir.file("fast.ptet.h5"), "--ratio", "0.1", "--quiet", "--fast-levels"});
     REQUIRE(r.exit_code == 0);
