@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <stdexcept>
 
 namespace ptet::fuzz {
@@ -59,20 +60,38 @@ void read_as(const char* name, const std::uint8_t* data, std::size_t size) {
     read_expecting_errors(path);
 }
 
+// An input of two files: the first file's bytes, the separator, the second's (the targets that
+// read a file with another beside it: TetGen, Medit).
+struct TwoFiles {
+    std::string first;
+    std::optional<std::string> second;  // none without the separator
+};
+
+TwoFiles split_at(const std::uint8_t* data, std::size_t size, const std::string& separator) {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    const std::size_t at = text.find(separator);
+    if (at == std::string::npos) return {text, std::nullopt};
+    return {text.substr(0, at), text.substr(at + separator.size())};
+}
+
+Bytes joined(Bytes first, const std::string& separator, const Bytes& second) {
+    first.insert(first.end(), separator.begin(), separator.end());
+    first.insert(first.end(), second.begin(), second.end());
+    return first;
+}
+
+void write_text_file(const fs::path& path, const std::string& text) {
+    write_file(path, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
+}
+
 // The mesh and solution file of kMeditSeparator's input, written side by side, then read.
 void read_medit_pair(const char* mesh_name, const char* sol_name, const std::uint8_t* data, std::size_t size) {
-    const std::string text(reinterpret_cast<const char*>(data), size);
-    const std::string separator = kMeditSeparator;
-    const std::size_t at = text.find(separator);
-    const std::string mesh = at == std::string::npos ? text : text.substr(0, at);
+    const TwoFiles files = split_at(data, size, kMeditSeparator);
     const fs::path sol = scratch() / sol_name;
     std::error_code ec;
     fs::remove(sol, ec);
-    if (at != std::string::npos) {
-        const std::string rest = text.substr(at + separator.size());
-        write_file(sol, reinterpret_cast<const std::uint8_t*>(rest.data()), rest.size());
-    }
-    read_as(mesh_name, reinterpret_cast<const std::uint8_t*>(mesh.data()), mesh.size());
+    if (files.second) write_text_file(sol, *files.second);
+    read_as(mesh_name, reinterpret_cast<const std::uint8_t*>(files.first.data()), files.first.size());
 }
 
 // A small mesh with a point field (with a jump) and a two-component cell field.
@@ -150,12 +169,7 @@ std::vector<Bytes> tetgen_seeds() {
     const TetMesh mesh = small_mesh(2);
     const fs::path base = scratch() / "seed-tetgen";
     write_mesh((base.string() + ".node"), mesh);
-    Bytes out = read_file(base.string() + ".node");
-    const std::string separator = kTetgenSeparator;
-    out.insert(out.end(), separator.begin(), separator.end());
-    const Bytes ele = read_file(base.string() + ".ele");
-    out.insert(out.end(), ele.begin(), ele.end());
-    return {out};
+    return {joined(read_file(base.string() + ".node"), kTetgenSeparator, read_file(base.string() + ".ele"))};
 }
 
 std::vector<Bytes> off_seeds() {
@@ -194,12 +208,8 @@ std::vector<Bytes> gmsh_seeds() {
 
 // A mesh file and the solution file beside it as one input, joined by kMeditSeparator.
 Bytes medit_pair(const TetMesh& mesh, const std::string& mesh_name, const std::string& sol_name) {
-    Bytes out = written_as(mesh, mesh_name);
-    const std::string separator = kMeditSeparator;
-    out.insert(out.end(), separator.begin(), separator.end());
-    const Bytes sol = read_file(scratch() / ("seed-" + sol_name));
-    out.insert(out.end(), sol.begin(), sol.end());
-    return out;
+    Bytes written = written_as(mesh, mesh_name);
+    return joined(std::move(written), kMeditSeparator, read_file(scratch() / ("seed-" + sol_name)));
 }
 
 // ptet's files with references and fields, and one by hand with comments, skipped keywords and
@@ -235,14 +245,10 @@ std::vector<Bytes> input_id_table_seeds() {
 }  // namespace
 
 void read_tetgen(const std::uint8_t* data, std::size_t size) {
-    const std::string text(reinterpret_cast<const char*>(data), size);
-    const std::string separator = kTetgenSeparator;
-    const std::size_t at = text.find(separator);
-    const std::string node = at == std::string::npos ? text : text.substr(0, at);
-    const std::string ele = at == std::string::npos ? std::string() : text.substr(at + separator.size());
+    const TwoFiles files = split_at(data, size, kTetgenSeparator);
     const fs::path base = scratch() / "in";
-    write_file(base.string() + ".node", reinterpret_cast<const std::uint8_t*>(node.data()), node.size());
-    write_file(base.string() + ".ele", reinterpret_cast<const std::uint8_t*>(ele.data()), ele.size());
+    write_text_file(base.string() + ".node", files.first);
+    write_text_file(base.string() + ".ele", files.second.value_or(""));
     read_expecting_errors(base.string() + ".node");
 }
 
