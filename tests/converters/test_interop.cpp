@@ -77,6 +77,34 @@ for source, out in zip(sys.argv[1::2], sys.argv[2::2]):
 print(' '.join(counts))
 )";
 
+// What kDumpScript wrote as OUT for a file of `mesh`: its points and tets, exactly.
+void check_dumped_geometry(const ScratchDir& dir, const std::string& dump, const TetMesh& mesh) {
+    INFO(dump);
+    CHECK(read_doubles(dir.file(dump + ".points")) == flat_points(mesh));
+    // meshio's tets are 0-based, as ptet's.
+    CHECK(read_doubles(dir.file(dump + ".tets")) == flat_tets(mesh));
+}
+
+// meshio may warn on stdout first: kDumpScript's counts end the output.
+bool output_ends_with(const std::string& out, const std::string& counts) {
+    return out.size() >= counts.size() && out.compare(out.size() - counts.size(), counts.size(), counts) == 0;
+}
+
+// ptet writes cylinder.vtu's boundary as dir/s.off and tetgen meshes it with `switches`
+// (s.1.node, s.1.ele, ...). False, after a warning, where tetgen is not installed.
+bool tetgen_meshes_cylinder_surface(const ScratchDir& dir, const std::string& switches) {
+    if (!test::program_available("tetgen")) {
+        WARN("tetgen is not installed: skipped");
+        return false;
+    }
+    const auto c = test::run_ptet({"convert", test::data_path("cylinder.vtu"), dir.file("s.off"), "--surface"});
+    REQUIRE(c.exit_code == 0);
+    const auto r = test::run_program("tetgen", {switches, dir.file("s.off")});
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    return true;
+}
+
 }  // namespace
 
 TEST_CASE("tetgen -rNEFV reads ptet's .node/.ele with the same counts", "[interop][tetgen]") {
@@ -95,17 +123,8 @@ TEST_CASE("tetgen -rNEFV reads ptet's .node/.ele with the same counts", "[intero
 }
 
 TEST_CASE("tetgen -pQ meshes ptet's surface OFF, and ptet reads tetgen's output", "[interop][tetgen]") {
-    if (!test::program_available("tetgen")) {
-        WARN("tetgen is not installed: skipped");
-        return;
-    }
     ScratchDir dir("tetgen-p");
-    const TetMesh mesh = read_mesh(test::data_path("cylinder.vtu"));
-    const auto c = test::run_ptet({"convert", test::data_path("cylinder.vtu"), dir.file("s.off"), "--surface"});
-    REQUIRE(c.exit_code == 0);
-    const auto r = test::run_program("tetgen", {"-pqQ", dir.file("s.off")});
-    INFO(r.out << r.err);
-    REQUIRE(r.exit_code == 0);
+    if (!tetgen_meshes_cylinder_surface(dir, "-pqQ")) return;
     const TetMesh back = read_mesh(dir.file("s.1.ele"));
     CHECK(back.tets.size() > 0);
     const auto report = check_validity(back);
@@ -132,11 +151,7 @@ TEST_CASE("meshio reads ptet's VTU and TetGen files with the same values", "[int
     }
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
-    for (const char* dump : {"vtu", "tetgen"}) {
-        INFO(dump);
-        CHECK(read_doubles(dir.file(std::string(dump) + ".points")) == flat_points(mesh));
-        CHECK(read_doubles(dir.file(std::string(dump) + ".tets")) == flat_tets(mesh));
-    }
+    for (const char* dump : {"vtu", "tetgen"}) check_dumped_geometry(dir, dump, mesh);
     // meshio keeps the VTU arrays by name, in the file's order: velocity (3), vel_norm.
     CHECK(r.out == "2 4\n");
     CHECK(read_doubles(dir.file("vtu.field0")) == mesh.point_fields[0].values);
@@ -211,29 +226,18 @@ TEST_CASE("meshio reads ptet's Gmsh and legacy VTK files with the same values", 
     if (!run_with_meshio({"-c", kDumpScript, dir.file("m.msh"), dir.file("msh"), dir.file("m.vtk"), dir.file("vtk")}, r)) return;
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
-    // meshio may warn on stdout first; its counts end the output.
-    CHECK(r.out.size() >= 4);
-    CHECK(r.out.compare(r.out.size() - 4, 4, "2 2\n") == 0);
+    CHECK(output_ends_with(r.out, "2 2\n"));
     for (const char* dump : {"msh", "vtk"}) {
+        check_dumped_geometry(dir, dump, mesh);
         INFO(dump);
-        CHECK(read_doubles(dir.file(std::string(dump) + ".points")) == flat_points(mesh));
-        CHECK(read_doubles(dir.file(std::string(dump) + ".tets")) == flat_tets(mesh));
         CHECK(read_doubles(dir.file(std::string(dump) + ".field0")) == mesh.point_fields[0].values);
         CHECK(read_doubles(dir.file(std::string(dump) + ".field1")) == mesh.point_fields[1].values);
     }
 }
 
 TEST_CASE("tetgen -g writes a Medit file that ptet reads as tetgen's own .node/.ele", "[interop][tetgen][medit]") {
-    if (!test::program_available("tetgen")) {
-        WARN("tetgen is not installed: skipped");
-        return;
-    }
     ScratchDir dir("tetgen-g");
-    const auto c = test::run_ptet({"convert", test::data_path("cylinder.vtu"), dir.file("s.off"), "--surface"});
-    REQUIRE(c.exit_code == 0);
-    const auto r = test::run_program("tetgen", {"-pqgQ", dir.file("s.off")});
-    INFO(r.out << r.err);
-    REQUIRE(r.exit_code == 0);
+    if (!tetgen_meshes_cylinder_surface(dir, "-pqgQ")) return;
     const TetMesh medit = read_mesh(dir.file("s.1.mesh"));
     const TetMesh tetgen = read_mesh(dir.file("s.1.ele"));
     CHECK(medit.tets.size() > 0);
@@ -260,13 +264,10 @@ meshio.write(sys.argv[2] + '/back.meshb', mesh)
     if (!run_with_meshio({"-c", kDumpScript, dir.file("m.mesh"), dir.file("ascii"), dir.file("m.meshb"), dir.file("binary")}, r)) return;
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
-    CHECK(r.out.size() >= 4);
-    CHECK(r.out.compare(r.out.size() - 4, 4, "1 1\n") == 0);  // medit:ref, meshio's name too
+    CHECK(output_ends_with(r.out, "1 1\n"));  // medit:ref, meshio's name too
     for (const char* dump : {"ascii", "binary"}) {
+        check_dumped_geometry(dir, dump, mesh);
         INFO(dump);
-        CHECK(read_doubles(dir.file(std::string(dump) + ".points")) == flat_points(mesh));
-        // meshio's tets are 0-based, as ptet's.
-        CHECK(read_doubles(dir.file(std::string(dump) + ".tets")) == flat_tets(mesh));
         CHECK(read_doubles(dir.file(std::string(dump) + ".field0")) == refs.values);
     }
     REQUIRE(run_with_meshio({"-c", script, dir.file("m.mesh"), dir.path()}, r));
