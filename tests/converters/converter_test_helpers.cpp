@@ -55,6 +55,12 @@ void check_refused(const std::string& input, const std::string& contents,
     CHECK(dir.files() == inputs);
 }
 
+TetMesh read_noting(const std::string& path, std::vector<std::string>& notes) {
+    ReadOptions options;
+    options.notes = &notes;
+    return read_mesh(path, options);
+}
+
 void check_same_geometry(const TetMesh& mesh, const TetMesh& reference, double margin) {
     CHECK(mesh.tets == reference.tets);
     REQUIRE(mesh.points.size() == reference.points.size());

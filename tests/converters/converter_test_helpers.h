@@ -1,6 +1,7 @@
 #pragma once
 // Helpers of the converter tests: meshes with every kind of field, and the check that a bad
 // input is refused cleanly by `ptet convert`.
+#include "converters/converters.h"
 #include "mesh/tet_mesh.h"
 #include "tests/support/test_support.h"
 
@@ -21,6 +22,9 @@ void check_refused(const std::string& input, const std::string& contents,
                    const std::vector<std::string>& expected,
                    const std::vector<std::pair<std::string, std::string>>& partners = {},
                    const std::string& output = "out.vtu");
+
+// read_mesh with its notes (what the reader read but did not keep) collected in `notes`.
+TetMesh read_noting(const std::string& path, std::vector<std::string>& notes);
 
 // The same tets, and points within `margin` of `reference`'s (a file that prints fewer digits).
 void check_same_geometry(const TetMesh& mesh, const TetMesh& reference, double margin);

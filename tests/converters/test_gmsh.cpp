@@ -25,9 +25,7 @@ std::string one_tet(const std::string& elements = "1\n7 4 2 0 1 10 20 30 40\n", 
 
 TEST_CASE("a Gmsh file another program wrote reads as its VTU version", "[converters][gmsh]") {
     std::vector<std::string> notes;
-    ReadOptions o;
-    o.notes = &notes;
-    const TetMesh msh = read_mesh(test::data_path("gmsh/cube.msh"), o);
+    const TetMesh msh = test::read_noting(test::data_path("gmsh/cube.msh"), notes);
     const TetMesh vtu = read_mesh(test::data_path("cube.vtu"));
     test::check_same_geometry(msh, vtu, 1e-15);
     REQUIRE(notes.size() == 1);
@@ -84,9 +82,7 @@ TEST_CASE("Gmsh files: sparse node tags in any order, other sections skipped, th
     ScratchDir dir("gmsh-sparse");
     test::write_text(dir.file("m.msh"), text);
     std::vector<std::string> notes;
-    ReadOptions o;
-    o.notes = &notes;
-    const TetMesh m = read_mesh(dir.file("m.msh"), o);
+    const TetMesh m = test::read_noting(dir.file("m.msh"), notes);
     REQUIRE(m.points.size() == 5);
     CHECK(m.points[0] == Vec3{0, 0, 1});  // in the order the nodes come
     REQUIRE(m.tets.size() == 1);

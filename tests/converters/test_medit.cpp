@@ -121,9 +121,7 @@ TetMesh with_refs(TetMesh m) {
 
 TEST_CASE("a Medit file another program wrote reads as its VTU version", "[converters][medit]") {
     std::vector<std::string> notes;
-    ReadOptions o;
-    o.notes = &notes;
-    const TetMesh mesh = read_mesh(test::data_path("medit/cube.mesh"), o);
+    const TetMesh mesh = test::read_noting(test::data_path("medit/cube.mesh"), notes);
     const TetMesh vtu = read_mesh(test::data_path("cube.vtu"));
     // The .mesh prints 15 digits of the float32 values the VTU holds exactly.
     test::check_same_geometry(mesh, vtu, 1e-15);
@@ -154,9 +152,7 @@ TEST_CASE("ptet's Medit files read back bit for bit, every field in the solution
         CHECK(w.warnings.empty());
         REQUIRE(w.files == std::vector<std::string>{dir.file(name), dir.file(binary ? "m.solb" : "m.sol")});
         std::vector<std::string> notes;
-        ReadOptions o;
-        o.notes = &notes;
-        CHECK(first_difference(read_mesh(dir.file(name), o), mesh) == "");
+        CHECK(first_difference(test::read_noting(dir.file(name), notes), mesh) == "");
         REQUIRE(notes.size() == 1);
         CHECK(notes[0].find("read its fields from " + dir.file(binary ? "m.solb" : "m.sol")) != std::string::npos);
         // Deterministic.
@@ -228,9 +224,7 @@ TEST_CASE("binary Medit files of every version and either byte order", "[convert
             INFO("version " << version << (big ? ", big-endian" : ", little-endian"));
             test::write_text(dir.file("b.meshb"), binary_one_tet(version, big));
             std::vector<std::string> notes;
-            ReadOptions o;
-            o.notes = &notes;
-            const TetMesh m = read_mesh(dir.file("b.meshb"), o);
+            const TetMesh m = test::read_noting(dir.file("b.meshb"), notes);
             CHECK(m.points == std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1.5}});
             CHECK(m.tets == std::vector<Tet>{{0, 1, 2, 3}});
             REQUIRE(m.point_fields.size() == 1);

@@ -126,9 +126,7 @@ TEST_CASE("legacy VTK files other programs wrote read as their VTU versions", "[
                                    {"legacy/cube.vtk", "cube.vtu"}}) {
         INFO(vtk);
         std::vector<std::string> notes;
-        ReadOptions o;
-        o.notes = &notes;
-        const TetMesh legacy = read_mesh(test::data_path(vtk), o);
+        const TetMesh legacy = test::read_noting(test::data_path(vtk), notes);
         CHECK(first_difference(legacy, read_mesh(test::data_path(vtu))) == "");
         // cube.vtk carries its boundary triangles and edges as cells too.
         CHECK(notes.size() == (std::string(vtk) == "legacy/cube.vtk" ? 1u : 0u));
@@ -209,9 +207,7 @@ TEST_CASE("legacy VTK arrays of any numeric type become float64 fields; other ce
         const std::string path = dir.file(binary ? "b.vtk" : "a.vtk");
         write_with_vtk(grid, path, binary, vtkUnstructuredGridWriter::VTK_LEGACY_READER_VERSION_5_1);
         std::vector<std::string> notes;
-        ReadOptions o;
-        o.notes = &notes;
-        const TetMesh back = read_mesh(path, o);
+        const TetMesh back = test::read_noting(path, notes);
         CHECK(back.tets == mesh.tets);
         REQUIRE(notes.size() == 1);
         CHECK(notes[0].find("2 vtkTriangle") != std::string::npos);
