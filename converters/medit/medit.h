@@ -15,6 +15,8 @@ namespace ptet::medit {
 TetMesh read(const std::string& path, const ReadOptions& options);
 WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptions& options);
 
+// Whether a path names a binary file: .meshb or .solb (its extension ends in 'b').
+bool is_binary_path(const std::string& path);
 // The solution file that goes with a mesh path: X.mesh -> X.sol, X.meshb -> X.solb.
 std::string solution_path(const std::string& mesh_path);
 

@@ -44,7 +44,7 @@ struct Solution {
 class Reader : private ByteReader {
 public:
     Reader(const std::string& path, const ReadOptions& options)
-        : ByteReader(path), options_(options), binary_(path_ends_with_b(path)) {
+        : ByteReader(path), options_(options), binary_(is_binary_path(path)) {
         hash_comments_ = !binary_;
     }
 
@@ -53,11 +53,6 @@ public:
     void read_solutions(TetMesh& mesh);
 
 private:
-    static bool path_ends_with_b(const std::string& path) {
-        const std::string e = std::filesystem::path(path).extension().string();
-        return !e.empty() && (e.back() == 'b' || e.back() == 'B');
-    }
-
     // The header of one keyword, whatever the file's kind.
     struct Header {
         int code = 0;
@@ -426,11 +421,13 @@ void Reader::read_solutions(TetMesh& mesh) {
 
 }  // namespace
 
+bool is_binary_path(const std::string& path) {
+    const std::string e = std::filesystem::path(path).extension().string();
+    return !e.empty() && (e.back() == 'b' || e.back() == 'B');
+}
+
 std::string solution_path(const std::string& mesh_path) {
-    std::filesystem::path p(mesh_path);
-    const std::string e = p.extension().string();
-    const bool binary = !e.empty() && (e.back() == 'b' || e.back() == 'B');
-    return p.replace_extension(binary ? ".solb" : ".sol").string();
+    return std::filesystem::path(mesh_path).replace_extension(is_binary_path(mesh_path) ? ".solb" : ".sol").string();
 }
 
 TetMesh read(const std::string& path, const ReadOptions& options) {

@@ -17,7 +17,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <limits>
 
 namespace ptet::medit {
@@ -236,8 +235,7 @@ void write_solution(GmfWriter& w, int code, const char* name, const char* kind, 
 
 WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptions& options) {
     if (options.surface) fail(path, "", "expected a volume format for --surface, found Medit (use .off)");
-    const std::string e = std::filesystem::path(path).extension().string();
-    const bool binary = !e.empty() && (e.back() == 'b' || e.back() == 'B');
+    const bool binary = is_binary_path(path);
     const Field* vertex_refs = usable_refs(mesh.point_fields);
     const Field* tet_refs = usable_refs(mesh.cell_fields);
     const auto at_vertices = solution_fields(mesh.point_fields, vertex_refs);
