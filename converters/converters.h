@@ -6,8 +6,9 @@
 //   .vtu           points, tets, every point and cell field (float64, 1..9 components)
 //   .vtk           points, tets, every point and cell field (float64, 1..9 components); legacy
 //                  VTK, ASCII or binary, versions up to 5.1 read, binary 4.2 written
-//   .msh           points, tets, point fields ($NodeData) and cell fields ($ElementData); Gmsh
-//                  MSH 4.1 and 2.2 read, binary 2.2 written (fields of other than 1, 3 or 9
+//   .msh           points, tets, point fields ($NodeData) and cell fields ($ElementData), the
+//                  tets' physical groups and entities (as "gmsh:physical", "gmsh:geometrical");
+//                  Gmsh MSH 4.1 and 2.2 read, binary 2.2 written (fields of other than 1, 3 or 9
 //                  components split into one a component, with a warning)
 //   .mesh/.meshb   points, tets, vertex and tet references (as the fields "medit:ref"); point
 //                  and cell fields in the .sol/.solb file beside (SolAtVertices, SolAtTetrahedra),

@@ -9,15 +9,19 @@
 //                 "tag nodes..." (binary: size_t)
 //   $NodeData / $ElementData   string tags (the first the name), real tags, integer tags (time
 //                 step, components, entries), then "tag values..." (binary: int tag, doubles)
-// Every other section ($PhysicalNames, $Entities, $Periodic, ...) is skipped to its end. Node
-// tags may be sparse and in any order; vertices are numbered in the order the nodes come.
-// Cells as in VTU (vtk_cells.h): 4-node tets, 10-node tets with --linearize, elements of dimension
-// 0..2 skipped with a note, other volume elements refused. A data section of a name met before
-// (another time step) replaces it, with a note. Physical and elementary tags are not kept.
+//   $Entities     4.1: the physical groups of each entity (a volume's give its tets' group)
+// Every other section ($PhysicalNames, $Periodic, ...) is skipped to its end. Node tags may be
+// sparse and in any order; vertices are numbered in the order the nodes come. Cells as in VTU
+// (vtk_cells.h): 4-node tets, 10-node tets with --linearize, elements of dimension 0..2 skipped
+// with a note, other volume elements refused. A data section of a name met before (another time
+// step) replaces it, with a note. Each tet's physical group and elementary entity become the
+// cell fields "gmsh:physical" and "gmsh:geometrical" (region_tags.h), unless all tets have the
+// same one and it is 0 or 1: that is what writers without regions put there, ptet's among them.
 #include "converters/gmsh/gmsh.h"
 
 #include "common/error.h"
 #include "converters/byte_reader.h"
+#include "converters/region_tags.h"
 
 #include <algorithm>
 #include <array>
@@ -131,7 +135,9 @@ private:
     void nodes();
     void elements();
     void data(bool node_data);
-    void element(std::int64_t tag, std::int64_t type, const std::vector<std::int64_t>& node_tags);
+    void entities();
+    void element(std::int64_t tag, std::int64_t type, const std::vector<std::int64_t>& node_tags, std::int64_t physical, std::int64_t entity);
+    void add_tag_field(const char* name, const std::vector<std::int64_t>& tags, std::vector<Field>& cell_fields) const;
 
     const ReadOptions& options_;
     bool binary_ = false;
@@ -143,6 +149,12 @@ private:
     std::vector<std::int64_t> node_tags_;  // of vertex i
     std::vector<std::array<std::int64_t, 4>> tet_nodes_;  // node tags until the nodes are known
     std::vector<std::int64_t> tet_tags_;   // element tag of each tet
+    // Each tet's physical group (2.2: its first tag) and elementary entity (2.2: its second
+    // tag; 4.1: its block's entity), 0 where the file gives none.
+    std::vector<std::int64_t> tet_physical_, tet_entity_;
+    // 4.1 $Entities: the physical groups of each volume entity.
+    std::map<std::int64_t, std::vector<std::int64_t>> volume_groups_;
+    bool have_entities_ = false;
     std::map<std::int64_t, std::size_t> skipped_, refused_;  // by element type
     std::vector<Data> node_data_, element_data_;
 };
@@ -228,10 +240,13 @@ void Reader::nodes() {
     end_of("Nodes");
 }
 
-void Reader::element(std::int64_t tag, std::int64_t type, const std::vector<std::int64_t>& node_tags) {
+void Reader::element(std::int64_t tag, std::int64_t type, const std::vector<std::int64_t>& node_tags, std::int64_t physical,
+                     std::int64_t entity) {
     if (type == kTet4 || (type == kTet10 && options_.linearize)) {
         tet_nodes_.push_back({node_tags[0], node_tags[1], node_tags[2], node_tags[3]});
         tet_tags_.push_back(tag);
+        tet_physical_.push_back(physical);
+        tet_entity_.push_back(entity);
     } else if (element_type(type).dimension < 3) {
         ++skipped_[type];
     } else {
@@ -268,9 +283,14 @@ void Reader::elements() {
                 node_tags.resize(static_cast<std::size_t>(e.nodes));
                 for (std::int64_t i = 0; i < count; ++i) {
                     const std::int64_t tag = raw<std::int32_t>("an element tag");
-                    pos_ += static_cast<std::size_t>(4 * tags);  // physical and elementary tags
+                    std::int64_t physical = 0, entity = 0;
+                    for (std::int64_t k = 0; k < tags; ++k) {
+                        const std::int64_t t = raw<std::int32_t>("a tag of element " + std::to_string(tag));
+                        if (k == 0) physical = t;
+                        if (k == 1) entity = t;
+                    }
                     for (auto& x : node_tags) x = raw<std::int32_t>("a node tag");
-                    element(tag, type, node_tags);
+                    element(tag, type, node_tags, physical, entity);
                 }
                 done += count;
             } else {
@@ -278,10 +298,16 @@ void Reader::elements() {
                 const std::int64_t type = integer("an element type");
                 const ElementType e = known(type);
                 const std::int64_t tags = integer("the number of tags of element " + std::to_string(tag), 0, 1000);
-                for (std::int64_t k = 0; k < tags; ++k) integer("a tag of element " + std::to_string(tag), std::numeric_limits<std::int64_t>::min());
+                std::int64_t physical = 0, entity = 0;
+                for (std::int64_t k = 0; k < tags; ++k) {
+                    const std::int64_t t = integer("a tag of element " + std::to_string(tag), std::numeric_limits<std::int32_t>::min(),
+                                                   std::numeric_limits<std::int32_t>::max());
+                    if (k == 0) physical = t;
+                    if (k == 1) entity = t;
+                }
                 node_tags.resize(static_cast<std::size_t>(e.nodes));
                 for (auto& x : node_tags) x = integer("a node of element " + std::to_string(tag), std::numeric_limits<std::int64_t>::min());
-                element(tag, type, node_tags);
+                element(tag, type, node_tags, physical, entity);
                 ++done;
             }
         }
@@ -296,7 +322,7 @@ void Reader::elements() {
         std::int64_t done = 0;
         for (std::int64_t b = 0; b < blocks; ++b) {
             int_value("the dimension of an element block");
-            int_value("the entity of an element block");
+            const std::int64_t entity = int_value("the entity of an element block");
             const std::int64_t type = int_value("the element type of a block");
             const ElementType e = known(type);
             const std::int64_t count = size_value("the number of elements in a block");
@@ -306,7 +332,7 @@ void Reader::elements() {
             for (std::int64_t i = 0; i < count; ++i) {
                 const std::int64_t tag = size_value("an element tag");
                 for (auto& x : node_tags) x = size_value("a node tag");
-                element(tag, type, node_tags);
+                element(tag, type, node_tags, 0, entity);  // the group comes from $Entities
             }
             done += count;
         }
@@ -352,6 +378,52 @@ void Reader::data(bool node_data) {
     }
 }
 
+// 4.1 only: four counts (points, curves, surfaces, volumes), then each entity: its tag, its
+// bounding box (a point: its position), its physical groups, and (but for points) the entities
+// that bound it.
+void Reader::entities() {
+    if (have_entities_) fail_here("expected one $Entities section, found another");
+    have_entities_ = true;
+    if (binary_) to_next_line();
+    std::int64_t counts[4];
+    for (auto& c : counts) c = size_value("the number of entities of a dimension");
+    for (int d = 0; d < 4; ++d) {
+        // At least its tag, its box and its group count; then, but for points, its bound count.
+        const std::uint64_t least = 4 + 8 * (d == 0 ? 3 : 6) + static_cast<std::uint64_t>(size_t_) * (d == 0 ? 1 : 2);
+        check_fits(static_cast<std::uint64_t>(counts[d]), least, d == 0 ? 5 : 9, "entities of dimension " + std::to_string(d));
+        for (std::int64_t i = 0; i < counts[d]; ++i) {
+            const std::int64_t tag = int_value("an entity tag");
+            const std::string of = "entity " + std::to_string(tag) + " of dimension " + std::to_string(d);
+            for (int k = 0; k < (d == 0 ? 3 : 6); ++k) double_value("a bounding box coordinate of " + of);
+            const std::int64_t groups = size_value("the number of physical groups of " + of);
+            check_fits(static_cast<std::uint64_t>(groups), 4, 1, "physical groups of " + of);
+            std::vector<std::int64_t> physical(static_cast<std::size_t>(groups));
+            for (auto& p : physical) p = int_value("a physical group of " + of);
+            if (d == 3 && !volume_groups_.emplace(tag, std::move(physical)).second) {
+                fail_here("expected each volume entity once, found " + std::to_string(tag) + " twice");
+            }
+            if (d == 0) continue;
+            const std::int64_t bounds = size_value("the number of entities bounding " + of);
+            check_fits(static_cast<std::uint64_t>(bounds), 4, 1, "entities bounding " + of);
+            for (std::int64_t k = 0; k < bounds; ++k) int_value("an entity bounding " + of);
+        }
+    }
+    end_of("Entities");
+}
+
+void Reader::add_tag_field(const char* name, const std::vector<std::int64_t>& tags, std::vector<Field>& cell_fields) const {
+    const bool regions = std::any_of(tags.begin(), tags.end(), [&](std::int64_t t) { return t != tags.front(); }) ||
+                         (!tags.empty() && tags.front() != 0 && tags.front() != 1);
+    if (!regions) return;
+    const bool named = std::any_of(element_data_.begin(), element_data_.end(), [&](const Data& d) { return d.name == name; });
+    if (named) {
+        // An $ElementData section of that name says more than the tags.
+        if (options_.notes) options_.notes->push_back(path_ + ": kept the $ElementData " + name + ", not the element tags of that name");
+        return;
+    }
+    cell_fields.push_back({name, 1, std::vector<double>(tags.begin(), tags.end())});
+}
+
 TetMesh Reader::read() {
     bool have_format = false;
     for (;;) {
@@ -371,6 +443,8 @@ TetMesh Reader::read() {
             elements();
         } else if (name == "NodeData" || name == "ElementData") {
             data(name == "NodeData");
+        } else if (name == "Entities" && version_ == 41) {
+            entities();
         } else if (name.rfind("End", 0) == 0) {
             fail_here("expected a section, found $" + printable(name) + " with no section open");
         } else {
@@ -475,6 +549,23 @@ TetMesh Reader::read() {
             out.push_back(std::move(f));
         }
     };
+    // The tets' physical groups in 4.1 are their volume's (the first, if it is in several).
+    if (version_ == 41) {
+        std::map<std::int64_t, std::size_t> several;  // volume -> its group count
+        for (std::size_t e = 0; e < tet_entity_.size(); ++e) {
+            const auto it = volume_groups_.find(tet_entity_[e]);
+            if (it == volume_groups_.end() || it->second.empty()) continue;
+            tet_physical_[e] = it->second.front();
+            if (it->second.size() > 1) several.emplace(it->first, it->second.size());
+        }
+        if (!several.empty() && options_.notes) {
+            std::string which;
+            for (const auto& [volume, count] : several) which += (which.empty() ? "" : ", ") + std::to_string(volume) + " (" + std::to_string(count) + ")";
+            options_.notes->push_back(path_ + ": volumes in several physical groups, their tets keep the first: " + which);
+        }
+    }
+    add_tag_field(kGmshPhysical, tet_physical_, mesh.cell_fields);
+    add_tag_field(kGmshGeometrical, tet_entity_, mesh.cell_fields);
     take(node_data_, true, mesh.point_fields);
     take(element_data_, false, mesh.cell_fields);
     check_field_shapes(mesh, path_);

@@ -1,15 +1,19 @@
 // Gmsh MSH writer: version 2.2, binary (the version every reader of the format takes: Gmsh,
 // meshio, FEM codes' importers). Nodes tagged 1..n in vertex order, tets as 4-node elements tagged
-// 1..T in tet order, all in physical group 1 and elementary entity 1; each point field a
-// $NodeData and each cell field an $ElementData section. Gmsh's data sections hold 1, 3 or 9
+// 1..T in tet order. Each tet's physical group is its "gmsh:physical" field, else its "medit:ref"
+// (region_tags.h), else 1; its elementary entity its "gmsh:geometrical" field, else 1 (FEM codes
+// want a group of at least 1). Each other point field is a $NodeData and each other cell field an
+// $ElementData section. Gmsh's data sections hold 1, 3 or 9
 // components: a field of another count is written as one section a component, NAME:0, NAME:1,
 // ..., with a warning. Names keep their bytes but for '"' and control bytes, written as '_'.
 #include "converters/gmsh/gmsh.h"
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "converters/region_tags.h"
 #include "converters/text_io.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -53,8 +57,9 @@ void append_data(text_io::TextWriter& w, const char* section, const std::string&
 }
 
 void append_fields(text_io::TextWriter& w, const char* section, std::size_t rows, const std::vector<Field>& fields,
-                   std::vector<std::string>& warnings) {
+                   const std::vector<const Field*>& written_as_tags, std::vector<std::string>& warnings) {
     for (const Field& f : fields) {
+        if (std::find(written_as_tags.begin(), written_as_tags.end(), &f) != written_as_tags.end()) continue;
         const auto width = static_cast<std::size_t>(f.components);
         if (f.components == 1 || f.components == 3 || f.components == 9) {
             append_data(w, section, quoted_name(f.name, warnings), rows, f.components, f.values, width, 0);
@@ -77,7 +82,11 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
         fail(path, "$Nodes", "expected at most 2^31 - 1 nodes and elements for MSH 2.2's int tags, found " +
                                  std::to_string(mesh.points.size()) + " and " + std::to_string(mesh.tets.size()));
     }
-    WriteResult result{{path}, {}};
+    const Field* physical = region_tags(mesh.cell_fields, kGmshPhysical, kMeditRef);
+    const Field* elementary = integer_tags(mesh.cell_fields, kGmshGeometrical);
+    const auto tag_of = [](const Field* f, std::size_t t) { return f ? static_cast<std::int32_t>(f->values[t]) : std::int32_t{1}; };
+    WriteResult result;
+    result.files.push_back(path);
     AtomicFile file(path);
     {
         text_io::TextWriter w(file.temp_path(), path);
@@ -98,15 +107,15 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
             append_raw(out, std::int32_t{2});
             for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
                 append_raw(out, static_cast<std::int32_t>(t + 1));
-                append_raw(out, std::int32_t{1});
-                append_raw(out, std::int32_t{1});
+                append_raw(out, tag_of(physical, t));
+                append_raw(out, tag_of(elementary, t));
                 for (const VertexId x : mesh.tets[t]) append_raw(out, static_cast<std::int32_t>(x + 1));
                 w.maybe_flush();
             }
         }
         out += "\n$EndElements\n";
-        append_fields(w, "NodeData", mesh.points.size(), mesh.point_fields, result.warnings);
-        append_fields(w, "ElementData", mesh.tets.size(), mesh.cell_fields, result.warnings);
+        append_fields(w, "NodeData", mesh.points.size(), mesh.point_fields, {}, result.warnings);
+        append_fields(w, "ElementData", mesh.tets.size(), mesh.cell_fields, {physical, elementary}, result.warnings);
         w.close();
     }
     file.commit();

@@ -2,7 +2,7 @@
 // or 3 when a file passes 2 GiB), as libMeshb lays them out: Dimension 3, Vertices with their
 // references, Tetrahedra with theirs, End. The references are the fields "medit:ref" when they
 // are whole numbers that fit an int (else 0, and the field goes to the solution file like any
-// other). Every other point field goes to SolAtVertices and every other cell field to
+// other); a tet without such a field takes its Gmsh physical group instead (region_tags.h). Every other point field goes to SolAtVertices and every other cell field to
 // SolAtTetrahedra, as a scalar, vector, symmetric matrix or matrix (1, 3, 6, 9 components) or
 // as that many scalars; the .sol names them in a "# ptet point fields:" comment, the .solb in the
 // same line of a Comments keyword (if the line fits its 255 bytes). Without such fields no
@@ -13,6 +13,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "converters/medit/medit_keywords.h"
+#include "converters/region_tags.h"
 #include "converters/text_io.h"
 
 #include <cmath>
@@ -28,16 +29,6 @@ void append_raw(std::string& out, T value) {  // this machine's byte order, whic
     char bytes[sizeof(T)];
     std::memcpy(bytes, &value, sizeof(T));
     out.append(bytes, sizeof(T));
-}
-
-// A field usable as references: one component of whole numbers that fit an int.
-const Field* usable_refs(const std::vector<Field>& fields) {
-    const Field* f = find_field(fields, "medit:ref");
-    if (!f || f->components != 1) return nullptr;
-    for (double r : f->values) {
-        if (!(r == std::floor(r) && r >= std::numeric_limits<std::int32_t>::min() && r <= std::numeric_limits<std::int32_t>::max())) return nullptr;
-    }
-    return f;
 }
 
 std::vector<const Field*> solution_fields(const std::vector<Field>& fields, const Field* refs) {
@@ -236,8 +227,8 @@ void write_solution(GmfWriter& w, int code, const char* name, const char* kind, 
 WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptions& options) {
     if (options.surface) fail(path, "", "expected a volume format for --surface, found Medit (use .off)");
     const bool binary = is_binary_path(path);
-    const Field* vertex_refs = usable_refs(mesh.point_fields);
-    const Field* tet_refs = usable_refs(mesh.cell_fields);
+    const Field* vertex_refs = integer_tags(mesh.point_fields, kMeditRef);
+    const Field* tet_refs = region_tags(mesh.cell_fields, kMeditRef, kGmshPhysical);
     const auto at_vertices = solution_fields(mesh.point_fields, vertex_refs);
     const auto at_tets = solution_fields(mesh.cell_fields, tet_refs);
 

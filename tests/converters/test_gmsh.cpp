@@ -157,3 +157,143 @@ TEST_CASE("a 10-node tet in a Gmsh file keeps its corners with linearize", "[con
     REQUIRE(m.tets.size() == 1);
     CHECK(m.tets[0] == Tet{0, 1, 2, 3});
 }
+
+namespace {
+
+// The region fields of a mesh read from two_regions.msh: each tet's group and entity must be
+// those of the box it lies in (x < 1: group 7, entity 1; x > 1: group 9, entity 2).
+void check_regions_by_side(const TetMesh& m, const std::string& group_field, const std::string& entity_field) {
+    const Field* group = m.find_cell_field(group_field);
+    REQUIRE(group);
+    const Field* entity = entity_field.empty() ? nullptr : m.find_cell_field(entity_field);
+    REQUIRE((entity_field.empty() || entity));
+    std::size_t left = 0, right = 0;
+    for (std::size_t t = 0; t < m.tets.size(); ++t) {
+        double x = 0;
+        for (VertexId v : m.tets[t]) x += m.points[static_cast<std::size_t>(v)][0] / 4;
+        const bool is_left = x < 1;
+        (is_left ? left : right) += 1;
+        INFO("tet " << t << " at x = " << x);
+        CHECK(group->values[t] == (is_left ? 7 : 9));
+        if (entity) CHECK(entity->values[t] == (is_left ? 1 : 2));
+    }
+    CHECK(left > 0);
+    CHECK(right > 0);
+}
+
+}  // namespace
+
+TEST_CASE("Gmsh's physical groups and entities become cell fields and are written back as tags", "[converters][gmsh]") {
+    const TetMesh m = read_mesh(test::data_path("gmsh/two_regions.msh"));
+    REQUIRE(m.tets.size() == 200);
+    REQUIRE(m.cell_fields.size() == 2);
+    CHECK(m.cell_fields[0].name == "gmsh:physical");
+    CHECK(m.cell_fields[1].name == "gmsh:geometrical");
+    check_regions_by_side(m, "gmsh:physical", "gmsh:geometrical");
+
+    // Written back (MSH 2.2) as the elements' tags, not as data sections, and read back exactly.
+    ScratchDir dir("gmsh-regions");
+    REQUIRE(write_mesh(dir.file("back.msh"), m).warnings.empty());
+    CHECK(test::read_text(dir.file("back.msh")).find("$ElementData") == std::string::npos);
+    CHECK(first_difference(read_mesh(dir.file("back.msh")), m) == "");
+
+    // Beside other cell fields, the tags come first, as meshio reads them.
+    TetMesh with_data = m;
+    with_data.cell_fields.insert(with_data.cell_fields.begin(), Field{"quality", 1, std::vector<double>(m.tets.size(), 0.5)});
+    write_mesh(dir.file("data.msh"), with_data);
+    const TetMesh data_back = read_mesh(dir.file("data.msh"));
+    REQUIRE(data_back.cell_fields.size() == 3);
+    CHECK(data_back.cell_fields[0].name == "gmsh:physical");
+    CHECK(data_back.cell_fields[2].name == "quality");
+    CHECK(test::same_field(data_back.cell_fields[2], with_data.cell_fields[0]));
+
+    // A field that cannot be tags (not whole numbers) stays data; the tets go in group 1.
+    TetMesh fractional = m;
+    fractional.cell_fields[0].values[0] = 7.5;
+    write_mesh(dir.file("fractional.msh"), fractional);
+    const TetMesh fractional_back = read_mesh(dir.file("fractional.msh"));
+    CHECK(fractional_back.cell_fields[0].name == "gmsh:geometrical");  // the tags, first
+    CHECK(test::same_field(fractional_back.cell_fields[1], fractional.cell_fields[0]));
+}
+
+TEST_CASE("region tags cross between Gmsh and Medit: physical groups become references and back", "[converters][gmsh][medit]") {
+    const TetMesh m = read_mesh(test::data_path("gmsh/two_regions.msh"));
+    ScratchDir dir("gmsh-medit-regions");
+    write_mesh(dir.file("m.mesh"), m);
+    const TetMesh medit = read_mesh(dir.file("m.mesh"));
+    check_regions_by_side(medit, "medit:ref", "gmsh:geometrical");  // the entities in the .sol
+    CHECK(medit.cell_fields.size() == 2);
+
+    write_mesh(dir.file("again.msh"), medit);
+    const TetMesh again = read_mesh(dir.file("again.msh"));
+    check_regions_by_side(again, "gmsh:physical", "gmsh:geometrical");
+    CHECK(again.cell_fields.size() == 2);
+}
+
+TEST_CASE("Gmsh tags: one group 0 or 1 is no region, an $ElementData of the name wins, a volume in two groups keeps the first",
+          "[converters][gmsh]") {
+    ScratchDir dir("gmsh-tags");
+    // MSH 2.2 ASCII: tags "physical entity" per element.
+    const std::string two_tets = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n5\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 1 1 1\n$EndNodes\n"
+                                 "$Elements\n2\n1 4 TAGS1 1 2 3 4\n2 4 TAGS2 2 3 4 5\n$EndElements\n";
+    const auto with_tags = [&](const std::string& a, const std::string& b) {  // each tet's tags, counted
+        const auto counted = [](const std::string& tags) {
+            std::size_t n = 0;
+            for (std::size_t i = 0; i < tags.size(); ++i) n += tags[i] != ' ' && (i == 0 || tags[i - 1] == ' ');
+            return std::to_string(n) + (tags.empty() ? "" : " " + tags);
+        };
+        std::string s = two_tets;
+        s.replace(s.find("TAGS1"), 5, counted(a));
+        s.replace(s.find("TAGS2"), 5, counted(b));
+        return s;
+    };
+    const auto fields_of = [&](const std::string& text, std::vector<std::string>* notes = nullptr) {
+        test::write_text(dir.file("t.msh"), text);
+        std::vector<std::string> n;
+        const TetMesh m = test::read_noting(dir.file("t.msh"), n);
+        if (notes) *notes = n;
+        std::vector<std::string> names;
+        for (const auto& f : m.cell_fields) names.push_back(f.name + "=" + std::to_string(static_cast<int>(f.values[0])) + "," +
+                                                           std::to_string(static_cast<int>(f.values[1])));
+        return names;
+    };
+    CHECK(fields_of(with_tags("0 0", "0 0")).empty());  // meshio's tags without regions
+    CHECK(fields_of(with_tags("1 1", "1 1")).empty());  // ptet's
+    CHECK(fields_of(with_tags("3 1", "3 1")) == std::vector<std::string>{"gmsh:physical=3,3"});
+    CHECK(fields_of(with_tags("1 1", "2 1")) == std::vector<std::string>{"gmsh:physical=1,2"});
+    CHECK(fields_of(with_tags("1 4", "1 5")) == std::vector<std::string>{"gmsh:geometrical=4,5"});
+    // A tet with one tag has a group and no entity; with none, neither.
+    CHECK(fields_of(with_tags("4", "")) == std::vector<std::string>{"gmsh:physical=4,0"});
+
+    std::vector<std::string> notes;
+    const std::string data = "$ElementData\n1\n\"gmsh:physical\"\n1\n0\n3\n0\n1\n2\n1 10\n2 20\n$EndElementData\n";
+    CHECK(fields_of(with_tags("3 1", "4 1") + data, &notes) == std::vector<std::string>{"gmsh:physical=10,20"});
+    REQUIRE(notes.size() == 1);
+    CHECK(notes[0].find("kept the $ElementData gmsh:physical, not the element tags of that name") != std::string::npos);
+
+    // MSH 4.1: the groups come from $Entities; volume 2 is in groups 5 and 6.
+    const std::string v41 =
+        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 0 2\n1 0 0 0 1 1 1 1 4 0\n2 0 0 0 1 1 1 2 5 6 1 -3\n$EndEntities\n"
+        "$Nodes\n1 5 1 5\n3 1 0 5\n1\n2\n3\n4\n5\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\n$EndNodes\n"
+        "$Elements\n2 2 1 2\n3 1 4 1\n1 1 2 3 4\n3 2 4 1\n2 2 3 4 5\n$EndElements\n";
+    CHECK(fields_of(v41, &notes) == std::vector<std::string>{"gmsh:physical=4,5", "gmsh:geometrical=1,2"});
+    REQUIRE(notes.size() == 1);
+    CHECK(notes[0].find("volumes in several physical groups, their tets keep the first: 2 (2)") != std::string::npos);
+}
+
+TEST_CASE("bad or cut $Entities sections are refused with the place", "[converters][gmsh][bad]") {
+    const std::string head = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+    test::check_refused("m.msh", head + "$Entities\n0 0 0 2000000000\n1 0 0 0 1 1 1 0 0\n$EndEntities\n",
+                        {"$Entities", "expected 2000000000 entities of dimension 3", "too few to hold them"});
+    test::check_refused("m.msh", head + "$Entities\n0 0 0 2\n1 0 0 0 1 1 1 0 0\n1 0 0 0 1 1 1 0 0\n$EndEntities\n",
+                        {"expected each volume entity once, found 1 twice"});
+    test::check_refused("m.msh", head + "$Entities\n0 0 0 1\n1 0 0 0 1 1 1 3000000000 0\n$EndEntities\n",
+                        {"expected 3000000000 physical groups of entity 1 of dimension 3"});
+    test::check_refused("m.msh", head + "$Entities\n0 0 0 1\n1 0 0 0 1 1 1 0 0\n$Entities\n0 0 0 0\n$EndEntities\n",
+                        {"expected $EndEntities, found '$Entities'"});
+
+    const std::string whole = test::read_text(test::data_path("gmsh/two_regions.msh"));
+    const TetMesh mesh = read_mesh(test::data_path("gmsh/two_regions.msh"));
+    // Only the cut of the last line's end reads.
+    CHECK(test::check_truncations(whole, ".msh", mesh, [&](std::size_t n) { return n + 1 == whole.size(); }) == 1);
+}

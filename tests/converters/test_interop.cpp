@@ -217,6 +217,34 @@ for version in ['2.2', '4.1']:
     }
 }
 
+TEST_CASE("meshio and ptet read each other's Gmsh physical groups and entities", "[interop][meshio][gmsh]") {
+    const TetMesh mesh = read_mesh(test::data_path("gmsh/two_regions.msh"));
+    REQUIRE(mesh.cell_fields.size() == 2);
+    ScratchDir dir("meshio-gmsh-regions");
+    write_mesh(dir.file("ptet.msh"), mesh);
+    // meshio rewrites Gmsh's file in both versions, and dumps the tags it reads from ptet's.
+    const char* const script = R"(
+import sys, meshio, numpy as np
+mesh = meshio.read(sys.argv[1])
+for version in ['2.2', '4.1']:
+    for binary in [False, True]:
+        meshio.gmsh.write('%s/m-%s-%d.msh' % (sys.argv[3], version, binary), mesh, fmt_version=version, binary=binary)
+back = meshio.read(sys.argv[2])
+for name in ['gmsh:physical', 'gmsh:geometrical']:
+    np.concatenate(back.cell_data[name]).astype('<f8').tofile('%s/%s' % (sys.argv[3], name[5:]))
+)";
+    test::RunResult r;
+    if (!run_with_meshio({"-c", script, test::data_path("gmsh/two_regions.msh"), dir.file("ptet.msh"), dir.path()}, r)) return;
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    for (const char* name : {"m-2.2-0.msh", "m-2.2-1.msh", "m-4.1-0.msh", "m-4.1-1.msh"}) {
+        INFO(name);
+        CHECK(first_difference(mesh, read_mesh(dir.file(name))) == "");
+    }
+    CHECK(read_doubles(dir.file("physical")) == mesh.cell_fields[0].values);
+    CHECK(read_doubles(dir.file("geometrical")) == mesh.cell_fields[1].values);
+}
+
 TEST_CASE("meshio reads ptet's Gmsh and legacy VTK files with the same values", "[interop][meshio][gmsh]") {
     const TetMesh mesh = read_mesh(test::data_path("cylinder.vtu"));
     ScratchDir dir("meshio-read-msh");

@@ -193,10 +193,11 @@ std::vector<Bytes> vtk_legacy_seeds() {
     return {written_as(small_mesh(2), "mesh.vtk"), Bytes(ascii.begin(), ascii.end())};
 }
 
-// ptet's binary MSH 2.2, and an ASCII MSH 4.1 with entities, sparse tags and data sections.
+// ptet's binary MSH 2.2, and an ASCII MSH 4.1 with a volume in a physical group, sparse tags and
+// data sections.
 std::vector<Bytes> gmsh_seeds() {
     const std::string ascii =
-        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 0 1\n1 0 0 0 1 1 1 0 0\n$EndEntities\n"
+        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 0 1\n1 0 0 0 1 1 1 1 5 0\n$EndEntities\n"
         "$Nodes\n2 5 1 90\n3 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n2 1 1 2\n40\n90\n0 0 1 0.5 0.5\n1 1 1 0.5 0.5\n$EndNodes\n"
         "$Elements\n2 3 1 9\n3 1 4 2\n1 1 2 3 40\n2 2 3 40 90\n2 1 2 1\n9 1 2 3\n$EndElements\n"
         "$NodeData\n1\n\"p\"\n1\n0\n3\n0\n1\n5\n1 1\n2 2\n3 3\n40 4\n90 5\n$EndNodeData\n"
