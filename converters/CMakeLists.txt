@@ -1,7 +1,6 @@
 # Mesh formats: one folder per format (reader + writer), one table keyed by extension.
 add_library(ptet_converters STATIC
   converters.cpp
-  region_tags.cpp
   text_io.cpp
   byte_reader.cpp
   vtk_cells.cpp

@@ -1,5 +1,6 @@
 add_library(ptet_mesh STATIC
   tet_mesh.cpp
+  region_tags.cpp
   topology.cpp
   geometry.cpp
   predicates.cpp

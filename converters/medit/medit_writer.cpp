@@ -2,18 +2,19 @@
 // or 3 when a file passes 2 GiB), as libMeshb lays them out: Dimension 3, Vertices with their
 // references, Tetrahedra with theirs, End. The references are the fields "medit:ref" when they
 // are whole numbers that fit an int (else 0, and the field goes to the solution file like any
-// other); a tet without such a field takes its Gmsh physical group instead (region_tags.h). Every other point field goes to SolAtVertices and every other cell field to
-// SolAtTetrahedra, as a scalar, vector, symmetric matrix or matrix (1, 3, 6, 9 components) or
-// as that many scalars; the .sol names them in a "# ptet point fields:" comment, the .solb in the
-// same line of a Comments keyword (if the line fits its 255 bytes). Without such fields no
-// solution file is written, and one of the same name is reported obsolete (WriteResult), since
-// readers of the mesh would take it for its fields. The files are renamed into place together.
+// other); tets without such a field take their Gmsh physical groups (mesh/region_tags.h). Every
+// other point field goes to SolAtVertices and every other cell field to SolAtTetrahedra, as a
+// scalar, vector, symmetric matrix or matrix (1, 3, 6, 9 components) or as that many scalars;
+// the .sol names them in a "# ptet point fields:" comment, the .solb in the same line of a
+// Comments keyword (if the line fits its 255 bytes). Without such fields no solution file is
+// written, and one of the same name is reported obsolete (WriteResult), since readers of the
+// mesh would take it for its fields. The files are renamed into place together.
 #include "converters/medit/medit.h"
 
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "converters/medit/medit_keywords.h"
-#include "converters/region_tags.h"
+#include "mesh/region_tags.h"
 #include "converters/text_io.h"
 
 #include <cmath>

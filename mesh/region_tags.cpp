@@ -1,4 +1,4 @@
-#include "converters/region_tags.h"
+#include "mesh/region_tags.h"
 
 #include <cmath>
 #include <cstdint>
