@@ -188,18 +188,21 @@ void CollapseCost::collapsed(VertexId removed, VertexId kept, const Vec3& positi
 // sum to (1/6) Σ det(p0, p1, p2) over the outward boundary triangles (the interior faces
 // cancel), so only triangles holding a moving vertex change the sum. About the kept vertex's
 // old position, where a triangle through it and the removed one contributes exactly nothing.
+// Interfaces between regions (working_mesh.h) sum apart, to the volume one region takes from
+// the other; the change is the domain's and that one's, in magnitude.
 double CollapseCost::boundary_volume_change(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed,
                                             VertexId kept, const Vec3& position, bool kept_moves) {
     const auto& P = mesh.points;
     const Vec3 o = P[kept];
     const auto moved = [&](VertexId x) { return x == removed || (kept_moves && x == kept) ? position : P[x]; };
-    double sum = 0;
+    double sum = 0, across_interfaces = 0;
     const auto add = [&](const std::vector<TriangleId>& triangles) {
         for (TriangleId t : triangles) {
             const Triangle& c = mesh.triangles[t];
             const Vec3 n0 = moved(c[0]) - o, n1 = moved(c[1]) - o, n2 = moved(c[2]) - o;
             const Vec3 p0 = P[c[0]] - o, p1 = P[c[1]] - o, p2 = P[c[2]] - o;
-            sum += dot(cross(n0, n1), n2) - dot(cross(p0, p1), p2);
+            const bool interface = mesh.has_regions() && mesh.triangle_sides[t].interface;
+            (interface ? across_interfaces : sum) += dot(cross(n0, n1), n2) - dot(cross(p0, p1), p2);
         }
     };
     add(edge.triangles_only(removed));
@@ -207,7 +210,8 @@ double CollapseCost::boundary_volume_change(const WorkingMesh& mesh, const EdgeN
         add(edge.triangles_shared);
         add(edge.triangles_only(kept));
     }
-    return sum / 6.0;
+    if (across_interfaces == 0) return sum / 6.0;
+    return (std::abs(sum) + std::abs(across_interfaces)) / 6.0;
 }
 
 double CollapseCost::placed_terms(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, VertexId removed,

@@ -41,6 +41,51 @@ int others(const Triangle& t, VertexId v, VertexId w, VertexId out[2]) {
 }  // namespace
 
 bool LinkCondition::holds(const WorkingMesh& mesh, const EdgeNeighbourhood& e) {
+    if (!mesh.has_regions()) return holds_in(mesh, e);
+    // Around an edge inside one region, with no interface at either end, the region is the
+    // domain there: one test. Otherwise the domain's, then each region's around the edge.
+    regions_.clear();
+    for (const auto* tets : {&e.shared, &e.only_a, &e.only_b})
+        for (TetId t : *tets)
+            if (std::find(regions_.begin(), regions_.end(), mesh.tet_region[t]) == regions_.end()) regions_.push_back(mesh.tet_region[t]);
+    bool interface = false;
+    for (const auto* triangles : {&e.triangles_shared, &e.triangles_only_a, &e.triangles_only_b})
+        for (TriangleId t : *triangles) interface = interface || mesh.triangle_sides[t].interface;
+    if (regions_.size() == 1 && !interface) return holds_in(mesh, e);
+    restrict_to(mesh, e, nullptr);
+    if (!holds_in(mesh, part_)) return false;
+    std::sort(regions_.begin(), regions_.end());
+    for (const std::int32_t r : regions_) {
+        restrict_to(mesh, e, &r);
+        if (!holds_in(mesh, part_)) return false;
+    }
+    return true;
+}
+
+void LinkCondition::restrict_to(const WorkingMesh& mesh, const EdgeNeighbourhood& e, const std::int32_t* region) {
+    part_.a = e.a;
+    part_.b = e.b;
+    const auto tets = [&](const std::vector<TetId>& from, std::vector<TetId>& to) {
+        to.clear();
+        for (TetId t : from)
+            if (!region || mesh.tet_region[t] == *region) to.push_back(t);
+    };
+    tets(e.shared, part_.shared);
+    tets(e.only_a, part_.only_a);
+    tets(e.only_b, part_.only_b);
+    const auto triangles = [&](const std::vector<TriangleId>& from, std::vector<TriangleId>& to) {
+        to.clear();
+        for (TriangleId t : from) {
+            const auto& s = mesh.triangle_sides[t];
+            if (region ? (s.inside == *region || (s.interface && s.across == *region)) : !s.interface) to.push_back(t);
+        }
+    };
+    triangles(e.triangles_shared, part_.triangles_shared);
+    triangles(e.triangles_only_a, part_.triangles_only_a);
+    triangles(e.triangles_only_b, part_.triangles_only_b);
+}
+
+bool LinkCondition::holds_in(const WorkingMesh& mesh, const EdgeNeighbourhood& e) {
     const VertexId a = e.a, b = e.b;
     if (stamp_.size() < mesh.points.size()) stamp_.resize(mesh.points.size(), 0);
     base_ += 2;

@@ -9,6 +9,11 @@
 // outside Lk(ab), dimension by dimension: a vertex, an edge, a triangle (Lk(ab) of a 3-complex
 // has none). Vertices of Lk(a) are stamped per vertex, so each simplex of Lk(b) is tested in
 // constant time; only a simplex whose corners are all stamped is looked up in Lk(a)'s lists.
+//
+// With regions (working_mesh.h), the domain and each region are 3-manifolds with boundary of
+// their own: the condition must hold in the domain (its tets, the cone over its outer boundary)
+// and in every region around the edge (that region's tets, the cone over the outer triangles
+// and interfaces it is bounded by). Otherwise a region could pinch while the domain does not.
 #include "simplify/edge_neighbourhood.h"
 
 #include <cstdint>
@@ -21,6 +26,14 @@ public:
     bool holds(const WorkingMesh& mesh, const EdgeNeighbourhood& edge);
 
 private:
+    // The condition in the complex of `edge`'s tets and the cone over its triangles.
+    bool holds_in(const WorkingMesh& mesh, const EdgeNeighbourhood& edge);
+    // `edge` restricted to the tets of `region` and the triangles bounding it, or (region
+    // null) to its tets and the outer triangles.
+    void restrict_to(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, const std::int32_t* region);
+
+    EdgeNeighbourhood part_;
+    std::vector<std::int32_t> regions_;
     // stamp_[x] == base_: x in Lk(a); base_ + 1: x in Lk(ab) as well. Two values per call.
     std::vector<std::uint32_t> stamp_;
     std::uint32_t base_ = 0;

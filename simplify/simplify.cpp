@@ -25,6 +25,7 @@
 #include "common/second_thread.h"
 #include "mesh/geometry.h"
 #include "mesh/predicates.h"
+#include "mesh/region_tags.h"
 #include "simplify/boundary_grid.h"
 #include "simplify/collapse_checks.h"
 #include "simplify/costs.h"
@@ -137,9 +138,10 @@ class Simplifier {
 public:
     // Takes over the input's points and tets (the working mesh renames its tets in place); the
     // cost reads them there, before any collapse.
-    Simplifier(TetMesh&& input, const SimplifyOptions& options)
+    // `regions`: each tet's region, or empty for one region.
+    Simplifier(TetMesh&& input, std::vector<std::int32_t> regions, const SimplifyOptions& options)
         : options_(options),
-          mesh_(adopt_points_and_tets(std::move(input.points), std::move(input.tets))),
+          mesh_(adopt_points_and_tets(std::move(input.points), std::move(input.tets), std::move(regions))),
           cost_(cost_while_deriving(mesh_, input.point_fields, options)),
           layers_(mesh_.tets.size(), static_cast<VertexId>(mesh_.points.size()), bounding_box(mesh_.points),
                   mesh_.triangles.size()) {
@@ -868,6 +870,40 @@ void check_options(const SimplifyOptions& options) {
 }
 }  // namespace
 
+std::string region_field(const TetMesh& mesh, const SimplifyOptions& options) {
+    if (options.regions.empty() || options.regions == "none") return "";
+    if (options.regions == "auto") {
+        const Field* f = region_tags(mesh.cell_fields, kGmshPhysical, kMeditRef);
+        return f ? f->name : "";
+    }
+    if (!mesh.find_cell_field(options.regions)) {
+        std::string names;
+        for (const auto& f : mesh.cell_fields) names += (names.empty() ? "" : ", ") + f.name;
+        throw Error("regions: expected a cell field '" + options.regions + "', found " + (names.empty() ? "no cell fields" : names));
+    }
+    if (!integer_tags(mesh.cell_fields, options.regions)) {
+        throw Error("regions: expected cell field '" + options.regions + "' to hold one whole number that fits an int a tet");
+    }
+    return options.regions;
+}
+
+namespace {
+
+// Each tet's region in the simplifier's order, or empty for one region.
+std::vector<std::int32_t> regions_in_order(const TetMesh& input, const SimplifyOptions& options, const SpatialOrder* order) {
+    const std::string name = region_field(input, options);
+    if (name.empty()) return {};
+    const Field& f = *input.find_cell_field(name);
+    std::vector<std::int32_t> regions(input.tets.size());
+    for (std::size_t t = 0; t < regions.size(); ++t) {
+        const std::size_t from = order ? static_cast<std::size_t>(order->input_tet[t]) : t;
+        regions[t] = static_cast<std::int32_t>(f.values[from]);
+    }
+    return regions;
+}
+
+}  // namespace
+
 SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options) {
     check_options(options);
     check_input(input);
@@ -877,7 +913,7 @@ SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options) {
     SimplifyResult result;
     {
         TetMesh work = reorder(input, order);
-        Simplifier simplifier(std::move(work), options);
+        Simplifier simplifier(std::move(work), regions_in_order(input, options, &order), options);
         simplifier.check_faces();
         work = TetMesh{};  // its fields
         const double setup = seconds_since(start);
@@ -907,7 +943,7 @@ std::optional<Refusal> check_collapse(const TetMesh& mesh, VertexId removed, Ver
                                       const SimplifyOptions& options) {
     check_options(options);
     check_input(mesh);
-    Simplifier simplifier(TetMesh(mesh), options);
+    Simplifier simplifier(TetMesh(mesh), regions_in_order(mesh, options, nullptr), options);
     simplifier.check_faces();
     return simplifier.verdict(removed, kept);
 }

@@ -43,6 +43,13 @@ struct SimplifyOptions {
     // as large as the smallest one around the edge before the collapse, whichever is lower.
     double min_relative_volume = 0.02;
 
+    // The cell field that says which region (material, zone) each tet belongs to: faces between
+    // tets of different regions are kept as the boundary is (Table 1's tests, the link condition
+    // in each region, no crossing), so that every level keeps each region's shape and no tet
+    // moves to another. "auto": the input's "gmsh:physical" field, else its "medit:ref" field
+    // (mesh/region_tags.h), if one of whole numbers exists; "" or "none": no regions.
+    std::string regions = "auto";
+
     // Threads for the setup and for costing every input edge at the start: 0 uses two on meshes
     // of over 200,000 tets if the machine has two cores, 1 one, 2 or more two. The result is the
     // same either way.
@@ -82,6 +89,10 @@ struct SimplifyResult {
     std::vector<TetId> final_tet_ids;
     std::vector<Tet> final_tets;
 };
+
+// The name of the cell field `options.regions` selects in `mesh`, or "" for none. Throws
+// ptet::Error if a named field does not exist or is not one component of whole numbers.
+std::string region_field(const TetMesh& mesh, const SimplifyOptions& options);
 
 // Throws ptet::Error if a requested field does not exist or the options are out of range.
 // Precondition: `input` is valid (check_validity): positive tets, manifold faces.

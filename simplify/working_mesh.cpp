@@ -70,18 +70,24 @@ void find_boundary(WorkingMesh& w) {
             std::size_t j = i + 1;
             while (j < faces.size() && faces[j].others == faces[i].others) ++j;
             if (j - i > 2) ++w.nonmanifold_faces;
+            const auto add_triangle = [&](const LocalFace& from, WorkingMesh::TriangleSides sides) {
+                const Tet& tet = w.tets[from.tet];
+                const int f = from.face;
+                const auto id = static_cast<TriangleId>(w.triangles.size());
+                w.triangles.push_back({tet[kTetFaceCorners[f][0]], tet[kTetFaceCorners[f][1]], tet[kTetFaceCorners[f][2]]});
+                for (VertexId v : w.triangles.back()) w.vertex_triangles[v].push_back(id);
+                if (w.has_regions()) w.triangle_sides.push_back(sides);
+            };
             if (j - i == 2) {
                 // Two tets on one face are the same tet if their fourth corners agree.
                 const auto fourth = [&](const LocalFace& f) { return w.tets[f.tet][f.face]; };
                 if (fourth(faces[i]) == fourth(faces[i + 1])) ++w.duplicate_tets;
+                if (w.has_regions()) {
+                    const std::int32_t r0 = w.tet_region[faces[i].tet], r1 = w.tet_region[faces[i + 1].tet];
+                    if (r0 != r1) add_triangle(r0 < r1 ? faces[i] : faces[i + 1], {std::min(r0, r1), std::max(r0, r1), true});
+                }
             }
-            if (j - i == 1) {
-                const Tet& tet = w.tets[faces[i].tet];
-                const int f = faces[i].face;
-                const auto id = static_cast<TriangleId>(w.triangles.size());
-                w.triangles.push_back({tet[kTetFaceCorners[f][0]], tet[kTetFaceCorners[f][1]], tet[kTetFaceCorners[f][2]]});
-                for (VertexId v : w.triangles.back()) w.vertex_triangles[v].push_back(id);
-            }
+            if (j - i == 1) add_triangle(faces[i], {w.has_regions() ? w.tet_region[faces[i].tet] : 0, 0, false});
             i = j;
         }
     }
@@ -175,10 +181,11 @@ WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, d
     return w;
 }
 
-WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tets) {
+WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tets, std::vector<std::int32_t> regions) {
     WorkingMesh w;
     w.points = std::move(points);
     w.tets = std::move(tets);
+    w.tet_region = std::move(regions);
     return w;
 }
 

@@ -3,6 +3,12 @@
 // boundary triangles with vertex -> triangle lists, the boundary creases, and the kind of every
 // vertex (vertex_kinds.h). Ids are input ids throughout; nothing is ever renumbered, so a
 // collapse only renames one vertex in the tets and triangles around it.
+//
+// With regions (SimplifyOptions::regions), a face between tets of two regions is a boundary
+// triangle too, an interface: the static and dynamic tests then keep it as they keep the
+// domain's boundary. Which regions a triangle lies between never changes: a collapse only
+// renames corners, and when a tet vanishes the tets on its two sides meet in its place, with
+// the regions its two faces had faced.
 #include "mesh/tet_mesh.h"
 #include "mesh/topology.h"
 #include "simplify/packed_list.h"
@@ -30,6 +36,16 @@ struct WorkingMesh {
     std::vector<char> triangle_alive;
     std::vector<PackedList<TriangleId>> vertex_triangles;  // empty for interior vertices
 
+    // Each tet's region; empty when the mesh is one region. Then also, per triangle, the region
+    // it faces out of and, for an interface, the one across it (oriented out of the lower one).
+    std::vector<std::int32_t> tet_region;
+    struct TriangleSides {
+        std::int32_t inside = 0, across = 0;
+        bool interface = false;
+    };
+    std::vector<TriangleSides> triangle_sides;
+    bool has_regions() const { return !tet_region.empty(); }
+
     // Neighbours along boundary crease (feature) edges; empty for most vertices.
     std::vector<PackedList<VertexId>> crease_neighbors;
     std::vector<VertexKind> kind;
@@ -50,7 +66,8 @@ WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg);
 WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, double feature_angle_deg);
 // The same in two steps, so that other state can be built from the points and tets meanwhile:
 // they are taken over, then everything else is derived from them, which only reads them.
-WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tets);
+// `regions`: each tet's region, or empty for one region.
+WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tets, std::vector<std::int32_t> regions = {});
 void derive_working_mesh(WorkingMesh& w, double feature_angle_deg);
 
 }  // namespace ptet

@@ -130,6 +130,7 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
                           {"placement", args.placement},
                           {"allow_dents", options.allow_dents ? "true" : "false"},
                           {"feature_angle_deg", text(options.feature_angle_deg)},
+                          {"regions", region_field(input, options).empty() ? "none" : region_field(input, options)},
                           {"min_relative_volume", text(options.min_relative_volume)},
                           {"stop", stop_reason_name(result.stats.stop)}};
     write_archive(args.output, progressive, archive);
@@ -216,6 +217,10 @@ Subcommand add_simplify_command(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--w-len", o.w_len, "weight of the edge length term (default 0.25)")->check(CLI::NonNegativeNumber);
     sub->add_flag("--allow-dents", o.allow_dents, "let boundary vertices collapse onto interior ones (the paper's dent)");
+    sub->add_option("--regions", o.regions,
+                    "cell field of whole numbers naming each tet's region (material, zone); faces between regions are "
+                    "kept as the boundary is, so no level mixes them. auto: gmsh:physical, else medit:ref, if there is one "
+                    "(default); none: no regions");
     sub->add_option("--feature-angle", o.feature_angle_deg,
                     "boundary edges with a crease angle above this are kept as features (default 30 degrees)")
         ->check(CLI::Range(0.0, 180.0));
