@@ -208,6 +208,16 @@ TEST_CASE("regions: a vertex of an interface moves only along it", "[simplify][r
     // Along the interface the static tests let it go (the dynamic ones decide).
     const auto along = check_collapse(m, centre, on, o);
     CHECK((!along || (*along != Refusal::dent && *along != Refusal::interior_edge_between_boundary_vertices)));
+
+    // Where the interface meets the boundary z = 0 (a junction), a vertex slides only along that
+    // line: not onto the interface above it, nor onto the boundary beside it.
+    const VertexId junction = at({0.5, 0.5, 0});
+    CHECK(check_collapse(m, junction, at({0.5, 0.5, 0.25}), o) == Refusal::feature_edge);
+    CHECK(check_collapse(m, junction, at({0.25, 0.5, 0}), o) == Refusal::feature_edge);
+    CHECK(check_collapse(m, junction, at({0.5, 0.25, 0}), o) == std::nullopt);
+    CHECK(check_collapse(m, junction, at({0.5, 0.25, 0}), plain) == std::nullopt);  // a boundary vertex without regions
+    // Where the junction turns, at the cube's edge, the vertex is a corner.
+    CHECK(check_collapse(m, at({0.5, 0, 0}), at({0.5, 0.25, 0}), o) == Refusal::corner);
 }
 
 TEST_CASE("ptet simplify --regions: the field used is recorded, a wrong one is refused before any output", "[simplify][regions][cli]") {
