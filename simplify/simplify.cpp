@@ -873,8 +873,9 @@ void check_options(const SimplifyOptions& options) {
 std::string region_field(const TetMesh& mesh, const SimplifyOptions& options) {
     if (options.regions.empty() || options.regions == "none") return "";
     if (options.regions == "auto") {
-        const Field* f = region_tags(mesh.cell_fields, kGmshPhysical, kMeditRef);
-        return f ? f->name : "";
+        for (const char* name : {kGmshPhysical, kMeditRef, kGmshGeometrical})
+            if (integer_tags(mesh.cell_fields, name)) return name;
+        return "";
     }
     if (!mesh.find_cell_field(options.regions)) {
         std::string names;

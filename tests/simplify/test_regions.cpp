@@ -165,6 +165,8 @@ TEST_CASE("regions: the field is found, named or refused", "[simplify][regions]"
     TetMesh m = unit_cube_of_tets(1);
     SimplifyOptions o;
     CHECK(region_field(m, o) == "");  // auto, none there
+    m.cell_fields.push_back({kGmshGeometrical, 1, std::vector<double>(m.tets.size(), 4)});
+    CHECK(region_field(m, o) == "gmsh:geometrical");  // Gmsh's volumes, without groups
     m.cell_fields.push_back({kMeditRef, 1, std::vector<double>(m.tets.size(), 3)});
     CHECK(region_field(m, o) == "medit:ref");
     m.cell_fields.push_back({kGmshPhysical, 1, std::vector<double>(m.tets.size(), 2)});
@@ -175,7 +177,7 @@ TEST_CASE("regions: the field is found, named or refused", "[simplify][regions]"
     o.regions = "medit:ref";
     CHECK(region_field(m, o) == "medit:ref");
     o.regions = "zone";
-    CHECK_THROWS_WITH(region_field(m, o), "regions: expected a cell field 'zone', found medit:ref, gmsh:physical, density");
+    CHECK_THROWS_WITH(region_field(m, o), "regions: expected a cell field 'zone', found gmsh:geometrical, medit:ref, gmsh:physical, density");
     o.regions = "density";
     CHECK_THROWS_WITH(region_field(m, o), "regions: expected cell field 'density' to hold one whole number that fits an int a tet");
     CHECK_THROWS_WITH(simplify(m, o), "regions: expected cell field 'density' to hold one whole number that fits an int a tet");
