@@ -5,6 +5,7 @@
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
 #include "mesh/predicates.h"
+#include "mesh/region_tags.h"
 #include "mesh/surface_intersections.h"
 #include "quality/locate.h"
 
@@ -108,6 +109,40 @@ std::vector<ComparedField> select_fields(const TetMesh& original, const TetMesh&
     return out;
 }
 
+// region_mismatch (compare.h): each original tet's centroid located among the simplified tets.
+void regions_figure(const TetMesh& original, const TetMesh& simplified, const TetLocator& locator, unsigned threads,
+                    QualityReport& r) {
+    const Field *from = nullptr, *to = nullptr;
+    for (const char* name : {kGmshPhysical, kMeditRef, kGmshGeometrical}) {
+        from = integer_tags(original.cell_fields, name);
+        to = integer_tags(simplified.cell_fields, name);
+        if (from && to) break;
+    }
+    if (!from || !to) return;
+    r.region_field = from->name;
+    std::vector<double> volume(original.tets.size(), 0.0);
+    std::vector<char> mismatched(original.tets.size(), 0);
+    parallel_blocks(original.tets.size(), threads, [&](std::size_t b, std::size_t e) {
+        for (std::size_t t = b; t < e; ++t) {
+            const Tet& c = original.tets[t];
+            const auto& P = original.points;
+            volume[t] = std::abs(signed_volume(P[c[0]], P[c[1]], P[c[2]], P[c[3]]));
+            const Vec3 centroid = 0.25 * (P[c[0]] + P[c[1]] + P[c[2]] + P[c[3]]);
+            const Location loc = locator.locate(centroid);
+            mismatched[t] = loc.tet < 0 || to->values[static_cast<std::size_t>(loc.tet)] != from->values[t];
+        }
+    });
+    double total = 0, wrong = 0;
+    for (std::size_t t = 0; t < volume.size(); ++t) {
+        total += volume[t];
+        if (mismatched[t]) {
+            wrong += volume[t];
+            ++r.region_mismatched_tets;
+        }
+    }
+    r.region_mismatch = total > 0 ? wrong / total : 0.0;
+}
+
 double total_volume(const TetMesh& mesh) {
     double sum = 0;
     for (std::size_t t = 0; t < mesh.tets.size(); ++t) sum += signed_volume(mesh, static_cast<TetId>(t));
@@ -155,8 +190,8 @@ QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified,
     std::vector<std::array<VertexId, 4>> corner(n, {-1, -1, -1, -1});
     std::vector<std::array<double, 4>> weight(n, {0, 0, 0, 0});
     std::vector<char> outside(n, 0);
+    const TetLocator locator(simplified.points, simplified.tets);
     {
-        const TetLocator locator(simplified.points, simplified.tets);
         parallel_blocks(n, options.threads, [&](std::size_t b, std::size_t e) {
             for (std::size_t v = b; v < e; ++v) {
                 const Location loc = locator.locate(original.points[v]);
@@ -230,6 +265,8 @@ QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified,
         if (i == 0 || worse(r.fields[i].rms, r.field_rms)) r.field_rms = r.fields[i].rms;
         if (i == 0 || worse(r.fields[i].max, r.field_max)) r.field_max = r.fields[i].max;
     }
+
+    regions_figure(original, simplified, locator, options.threads, r);
 
     // Domain.
     r.original_volume = total_volume(original);
@@ -322,7 +359,10 @@ std::string quality_report_json(const QualityReport& r) {
       << ", \"volume\": " << number(r.volume) << ", \"original_volume\": " << number(r.original_volume)
       << ", \"bbox_diagonal\": " << number(r.bbox_diagonal)
       << ", \"hausdorff_to_simplified\": " << number(r.hausdorff_to_simplified)
-      << ", \"hausdorff_to_original\": " << number(r.hausdorff_to_original) << ", \"fields\": [";
+      << ", \"hausdorff_to_original\": " << number(r.hausdorff_to_original)
+      << ", \"region_field\": " << (r.region_field.empty() ? std::string("null") : json_quoted(r.region_field))
+      << ", \"region_mismatch\": " << number(r.region_mismatch) << ", \"region_mismatched_tets\": " << r.region_mismatched_tets
+      << ", \"fields\": [";
     for (std::size_t i = 0; i < r.fields.size(); ++i) {
         const auto& f = r.fields[i];
         o << (i ? ", " : "") << "{\"name\": " << json_quoted(f.name) << ", \"components\": " << f.components
@@ -356,6 +396,10 @@ std::string quality_report_text(const QualityReport& r) {
     o << "boundary self-intersections    " << r.self_intersections << "\n";
     o << "dihedral angle  min " << number(r.min_dihedral_deg) << " deg, 1st percentile "
       << number(r.p01_dihedral_deg) << " deg\n";
+    if (!r.region_field.empty()) {
+        o << "regions        " << pct(r.region_mismatch) << " of the volume in another region (" << r.region_mismatched_tets
+          << " original tets, by " << r.region_field << ")\n";
+    }
     return o.str();
 }
 

@@ -30,6 +30,11 @@
 //                 grid search of mesh/surface_intersections.h); 0 when a coordinate is not finite.
 //   dihedral      Minimum and 1st percentile (nearest rank) of all 6 * tets interior dihedral
 //                 angles of the simplified mesh, in degrees.
+//   region_mismatch  With region tags in both meshes (the first of "gmsh:physical", "medit:ref",
+//                 "gmsh:geometrical" that both hold as whole numbers, mesh/region_tags.h): the
+//                 fraction of the original's volume that the simplified mesh puts in another
+//                 region, each original tet counted whole by where its centroid is located
+//                 (outside every simplified tet: counted too). NaN without such tags.
 #include "mesh/tet_mesh.h"
 
 #include <limits>
@@ -80,6 +85,10 @@ struct QualityReport {
     std::size_t self_intersections = 0;
     double min_dihedral_deg = std::numeric_limits<double>::quiet_NaN();
     double p01_dihedral_deg = std::numeric_limits<double>::quiet_NaN();
+
+    std::string region_field;  // "" without region tags in both
+    double region_mismatch = std::numeric_limits<double>::quiet_NaN();
+    std::size_t region_mismatched_tets = 0;
 };
 
 // Throws ptet::Error when a field named in `options.fields` is not a point field of both

@@ -329,6 +329,37 @@ TEST_CASE("nearest surface point agrees with brute force", "[quality][locate]") 
     }
 }
 
+TEST_CASE("region mismatch: the original volume a simplified mesh puts in another region", "[quality][regions]") {
+    TetMesh m = test::cube_of_tets(2);
+    Field physical{"gmsh:physical", 1, {}};
+    for (const Tet& t : m.tets) {
+        double x = 0;
+        for (VertexId v : t) x += m.points[static_cast<std::size_t>(v)][0] / 4;
+        physical.values.push_back(x < 0.5 ? 1 : 2);
+    }
+    TetMesh tagged = m;
+    tagged.cell_fields.push_back(physical);
+    // Without tags in both meshes there is no figure.
+    CHECK(std::isnan(compare_meshes(tagged, m).region_mismatch));
+    CHECK(compare_meshes(tagged, m).region_field.empty());
+
+    const QualityReport same = compare_meshes(tagged, tagged);
+    CHECK(same.region_field == "gmsh:physical");
+    CHECK(same.region_mismatch == 0);
+    CHECK(same.region_mismatched_tets == 0);
+
+    // Every tet in region 1: the half x > 1/2 is in another region.
+    TetMesh one = tagged;
+    std::fill(one.cell_fields[0].values.begin(), one.cell_fields[0].values.end(), 1.0);
+    const QualityReport half = compare_meshes(tagged, one);
+    CHECK(half.region_mismatch == Approx(0.5).epsilon(1e-12));
+    CHECK(half.region_mismatched_tets == m.tets.size() / 2);
+    CHECK(quality_report_text(half).find("regions        50 % of the volume in another region (24 original tets, by gmsh:physical)") !=
+          std::string::npos);
+    CHECK(quality_report_json(half).find("\"region_field\": \"gmsh:physical\", \"region_mismatch\": 0.5, \"region_mismatched_tets\": 24") !=
+          std::string::npos);
+}
+
 TEST_CASE("the JSON report carries the documented keys", "[quality]") {
     const TetMesh m = test::cube_of_tets(1);
     const std::string json = quality_report_json(compare_meshes(m, m));
