@@ -1,10 +1,12 @@
 // `ptet info FILE [--json]`: what a mesh file holds -- counts, bounding box, every field with
-// the range of each component, and the size of the boundary.
+// the range of each component, the size of the boundary, and the regions the simplifier would
+// keep apart (simplify.h: SimplifyOptions::regions, auto).
 #include "common/error.h"
 #include "converters/converters.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
 #include "common/json_text.h"
+#include "simplify/simplify.h"
 #include "tools/command.h"
 
 #include <charconv>
@@ -66,6 +68,32 @@ std::string fields_json(const std::vector<Field>& fields) {
     return out + "]";
 }
 
+// The regions `ptet simplify` would find by itself: the tets of each, and the faces between two.
+struct RegionSummary {
+    std::string field;                                // "" without regions
+    std::vector<std::pair<double, std::size_t>> tets;  // by region, in increasing order
+    std::size_t interface_faces = 0;
+};
+
+RegionSummary region_summary(const TetMesh& mesh, const FaceAdjacency& adjacency) {
+    RegionSummary s;
+    s.field = region_field(mesh, SimplifyOptions{});
+    if (s.field.empty()) return s;
+    const std::vector<double>& tags = mesh.find_cell_field(s.field)->values;
+    std::vector<double> sorted = tags;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t i = 0; i < sorted.size();) {
+        std::size_t j = i;
+        while (j < sorted.size() && sorted[j] == sorted[i]) ++j;
+        s.tets.push_back({sorted[i], j - i});
+        i = j;
+    }
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
+        for (TetId n : adjacency.neighbor[t])
+            if (n > static_cast<TetId>(t) && tags[static_cast<std::size_t>(n)] != tags[t]) ++s.interface_faces;
+    return s;
+}
+
 }  // namespace
 
 // The summary of a mesh file (any format of the converter table). An archive summary lives
@@ -78,7 +106,9 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
     for (const auto& note : notes) std::cerr << "ptet info: note: " << note << "\n";
     const FormatInfo& format = format_for_path(path);
     const Box box = bounding_box(mesh.points);
-    const auto faces = boundary_faces(mesh.tets);
+    const FaceAdjacency adjacency = face_adjacency(mesh.tets);
+    const auto faces = boundary_faces(mesh.tets, adjacency);
+    const RegionSummary regions = region_summary(mesh, adjacency);
     std::size_t boundary_vertices = 0;
     for (char flag : boundary_vertex_flags(faces, mesh.points.size())) boundary_vertices += flag ? 1 : 0;
 
@@ -88,7 +118,17 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
             << ", \"bounding_box\": {\"min\": " << json_vec(box.lo) << ", \"max\": " << json_vec(box.hi) << "}"
             << ", \"boundary\": {\"faces\": " << faces.size() << ", \"vertices\": " << boundary_vertices << "}"
             << ", \"point_fields\": " << fields_json(mesh.point_fields)
-            << ", \"cell_fields\": " << fields_json(mesh.cell_fields) << "}\n";
+            << ", \"cell_fields\": " << fields_json(mesh.cell_fields) << ", \"regions\": ";
+        if (regions.field.empty()) {
+            out << "null";
+        } else {
+            out << "{\"field\": " << json_quoted(regions.field) << ", \"tets\": {";
+            for (std::size_t i = 0; i < regions.tets.size(); ++i) {
+                out << (i ? ", " : "") << "\"" << number(regions.tets[i].first) << "\": " << regions.tets[i].second;
+            }
+            out << "}, \"interface_faces\": " << regions.interface_faces << "}";
+        }
+        out << "}\n";
         return kExitOk;
     }
     out << "file: " << path << " (" << format.name << ")\n"
@@ -99,6 +139,16 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
         << "boundary: " << faces.size() << " faces, " << boundary_vertices << " vertices\n";
     print_fields_text(out, "point", mesh.point_fields);
     print_fields_text(out, "cell", mesh.cell_fields);
+    if (!regions.field.empty()) {
+        // The first few by tag; a field of many values is more likely data than regions.
+        constexpr std::size_t kListed = 12;
+        out << "regions (" << regions.field << "): " << regions.tets.size() << ", ";
+        for (std::size_t i = 0; i < regions.tets.size() && i < kListed; ++i) {
+            out << (i ? ", " : "") << number(regions.tets[i].first) << ": " << regions.tets[i].second << " tets";
+        }
+        if (regions.tets.size() > kListed) out << ", ...";
+        out << "; " << regions.interface_faces << " faces between two\n";
+    }
     return kExitOk;
 }
 
