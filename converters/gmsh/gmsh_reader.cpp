@@ -15,8 +15,9 @@
 // (vtk_cells.h): 4-node tets, 10-node tets with --linearize, elements of dimension 0..2 skipped
 // with a note, other volume elements refused. A data section of a name met before (another time
 // step) replaces it, with a note. Each tet's physical group and elementary entity become the
-// cell fields "gmsh:physical" and "gmsh:geometrical" (mesh/region_tags.h), unless all tets have the
-// same one and it is 0 or 1: that is what writers without regions put there, ptet's among them.
+// cell fields "gmsh:physical" and "gmsh:geometrical" (mesh/region_tags.h), unless all tets have
+// the same one and it is 0 or 1: that is what writers without regions put there, ptet's among
+// them.
 #include "converters/gmsh/gmsh.h"
 
 #include "common/error.h"

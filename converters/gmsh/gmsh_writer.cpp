@@ -1,17 +1,17 @@
 // Gmsh MSH writer: version 2.2, binary (the version every reader of the format takes: Gmsh,
 // meshio, FEM codes' importers). Nodes tagged 1..n in vertex order, tets as 4-node elements tagged
-// 1..T in tet order. Each tet's physical group is its "gmsh:physical" field, else its "medit:ref"
-// (mesh/region_tags.h), else 1; its elementary entity its "gmsh:geometrical" field, else 1 (FEM codes
-// want a group of at least 1). Each other point field is a $NodeData and each other cell field an
-// $ElementData section. Gmsh's data sections hold 1, 3 or 9
-// components: a field of another count is written as one section a component, NAME:0, NAME:1,
-// ..., with a warning. Names keep their bytes but for '"' and control bytes, written as '_'.
+// 1..T in tet order. Each tet's physical group is its "gmsh:physical" field, else its
+// "medit:ref" (mesh/region_tags.h), else 1; its elementary entity its "gmsh:geometrical" field,
+// else 1 (FEM codes want a group of at least 1). Each other point field is a $NodeData and each
+// other cell field an $ElementData section. Gmsh's data sections hold 1, 3 or 9 components: a
+// field of another count is written as one section a component, NAME:0, NAME:1, ..., with a
+// warning. Names keep their bytes but for '"' and control bytes, written as '_'.
 #include "converters/gmsh/gmsh.h"
 
 #include "common/atomic_file.h"
 #include "common/error.h"
-#include "mesh/region_tags.h"
 #include "converters/text_io.h"
+#include "mesh/region_tags.h"
 
 #include <algorithm>
 #include <cstdint>

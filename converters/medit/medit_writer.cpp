@@ -14,12 +14,10 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "converters/medit/medit_keywords.h"
-#include "mesh/region_tags.h"
 #include "converters/text_io.h"
+#include "mesh/region_tags.h"
 
-#include <cmath>
 #include <cstring>
-#include <limits>
 
 namespace ptet::medit {
 
