@@ -119,6 +119,7 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
     archive.splits_per_chunk = args.splits_per_chunk;
     std::string fields;
     for (const auto& f : options.fields) fields += (fields.empty() ? "" : ",") + f;
+    const std::string regions = region_field(input, options);
     archive.parameters = {{"target_tets", std::to_string(options.target_tets)},
                           {"keep_ratio", text(options.keep_ratio)},
                           {"fields", fields.empty() ? "(all point fields)" : fields},
@@ -130,7 +131,7 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
                           {"placement", args.placement},
                           {"allow_dents", options.allow_dents ? "true" : "false"},
                           {"feature_angle_deg", text(options.feature_angle_deg)},
-                          {"regions", region_field(input, options).empty() ? "none" : region_field(input, options)},
+                          {"regions", regions.empty() ? "none" : regions},
                           {"min_relative_volume", text(options.min_relative_volume)},
                           {"stop", stop_reason_name(result.stats.stop)}};
     write_archive(args.output, progressive, archive);
@@ -218,9 +219,9 @@ Subcommand add_simplify_command(CLI::App& app) {
     sub->add_option("--w-len", o.w_len, "weight of the edge length term (default 0.25)")->check(CLI::NonNegativeNumber);
     sub->add_flag("--allow-dents", o.allow_dents, "let boundary vertices collapse onto interior ones (the paper's dent)");
     sub->add_option("--regions", o.regions,
-                    "cell field of whole numbers naming each tet's region (material, zone); faces between regions are "
-                    "kept as the boundary is, so no level mixes them. auto: gmsh:physical, else medit:ref, else gmsh:geometrical, if there is one "
-                    "(default); none: no regions");
+                    "cell field of whole numbers naming each tet's region (material, zone); faces between regions "
+                    "are kept as the boundary is, so no level mixes them. auto: gmsh:physical, else medit:ref, else "
+                    "gmsh:geometrical, if there is one (default); none: no regions");
     sub->add_option("--feature-angle", o.feature_angle_deg,
                     "boundary edges with a crease angle above this are kept as features (default 30 degrees)")
         ->check(CLI::Range(0.0, 180.0));
