@@ -172,8 +172,7 @@ int run_simplify(SimplifyArgs& args) {
     if (archive) {
         write_progressive_archive(args, input, options, result);
     } else {
-        // Branch point: `-o NAME.ptet.h5` will write the whole progressive archive here instead.
-    write_level(args.output, input, result);
+        write_level(args.output, input, result);
     }
 
     const auto& s = result.stats;
@@ -181,7 +180,10 @@ int run_simplify(SimplifyArgs& args) {
         const double reduction = s.tets_start > 0 ? 100.0 * (1.0 - double(s.tets_end) / double(s.tets_start)) : 0.0;
         std::cerr << "ptet simplify: " << args.input << ": " << s.tets_start << " -> " << s.tets_end << " tets ("
                   << reduction << " % reduction, " << s.collapses << " collapses, " << stop_reason_name(s.stop)
-                  << ") in " << simplify_seconds << " s\n";
+                  << ") in " << simplify_seconds << " s";
+        const std::string regions = region_field(input, options);
+        if (!regions.empty()) std::cerr << ", regions kept apart by " << regions;
+        std::cerr << "\n";
     }
     if (args.stats) print_stats(s, simplify_seconds);
     return kExitOk;

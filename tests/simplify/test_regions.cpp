@@ -233,8 +233,13 @@ TEST_CASE("ptet simplify --regions: the field used is recorded, a wrong one is r
     REQUIRE(test::run_ptet({"simplify", input, "-o", dir.file("n.ptet.h5"), "-q", "--regions", "none"}).exit_code == 0);
     CHECK(test::run_ptet({"info", dir.file("n.ptet.h5")}).out.find(" regions=none ") != std::string::npos);
 
+    const auto level = test::run_ptet({"simplify", input, "-o", dir.file("l.vtu"), "--ratio", "0.5"});
+    CHECK(level.err.find(" s, regions kept apart by gmsh:physical\n") != std::string::npos);
+    const auto plain = test::run_ptet({"simplify", test::data_path("cylinder.vtu"), "-o", dir.file("c.vtu"), "--ratio", "0.5"});
+    CHECK(plain.err.find("regions") == std::string::npos);
+
     const auto bad = test::run_ptet({"simplify", input, "-o", dir.file("bad.vtu"), "--ratio", "0.5", "--regions", "zone"});
     CHECK(bad.exit_code == 1);
     CHECK(bad.err.find("two_regions.msh: regions: expected a cell field 'zone', found gmsh:physical, gmsh:geometrical") != std::string::npos);
-    CHECK(dir.files() == std::vector<std::string>{"n.ptet.h5", "r.ptet.h5"});
+    CHECK(dir.files() == std::vector<std::string>{"c.vtu", "l.vtu", "n.ptet.h5", "r.ptet.h5"});
 }
