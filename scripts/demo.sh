@@ -2,7 +2,8 @@
 # Sets up, builds, and runs ptet's main job on the bundled example mesh (examples/post.vtu,
 # VTK's CFD "post" data set: 8,750 tets with a Pressure field): simplify it into a progressive
 # archive, look inside, pull a level out, measure it, verify the archive, convert the level,
-# and pull a series of levels in one pass.
+# and pull a series of levels in one pass. Then a mesh of two materials (Gmsh's physical groups
+# 7 and 9, tests/data/gmsh/two_regions.msh): its coarsest level mixes none of their volume.
 # Everything it writes goes to demo-output/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,3 +26,7 @@ $ptet convert "$out/post-quarter.vtu" "$out/post-quarter.off" --field Pressure
 $ptet convert "$out/post-quarter.vtu" "$out/post-quarter.vtk"
 $ptet convert "$out/post-quarter.vtu" "$out/post-quarter.mesh"   # + post-quarter.sol, for MMG
 $ptet extract "$out/post.ptet.h5" -o "$out/post-lod-{}.vtu" --ratio 0.05,0.25,1
+$ptet info tests/data/gmsh/two_regions.msh
+$ptet simplify tests/data/gmsh/two_regions.msh -o "$out/two_regions.ptet.h5"
+$ptet extract "$out/two_regions.ptet.h5" -o "$out/two_regions-base.msh" --level 0
+$ptet stats tests/data/gmsh/two_regions.msh "$out/two_regions-base.msh"
