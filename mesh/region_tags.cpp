@@ -15,9 +15,16 @@ const Field* integer_tags(const std::vector<Field>& fields, const std::string& n
     return f;
 }
 
-const Field* region_tags(const std::vector<Field>& cell_fields, const std::string& own, const std::string& other) {
-    if (const Field* f = integer_tags(cell_fields, own)) return f;
-    return integer_tags(cell_fields, other);
+const Field* region_tags(const std::vector<Field>& cell_fields, std::initializer_list<const char*> names) {
+    for (const char* name : names)
+        if (const Field* f = integer_tags(cell_fields, name)) return f;
+    return nullptr;
+}
+
+const Field* region_tags(const std::vector<Field>& cell_fields) {
+    for (const char* name : kRegionTagNames)
+        if (const Field* f = integer_tags(cell_fields, name)) return f;
+    return nullptr;
 }
 
 }  // namespace ptet

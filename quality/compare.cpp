@@ -113,7 +113,7 @@ std::vector<ComparedField> select_fields(const TetMesh& original, const TetMesh&
 void regions_figure(const TetMesh& original, const TetMesh& simplified, const TetLocator& locator, unsigned threads,
                     QualityReport& r) {
     const Field *from = nullptr, *to = nullptr;
-    for (const char* name : {kGmshPhysical, kMeditRef, kGmshGeometrical}) {
+    for (const char* name : kRegionTagNames) {
         from = integer_tags(original.cell_fields, name);
         to = integer_tags(simplified.cell_fields, name);
         if (from && to) break;

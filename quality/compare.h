@@ -31,7 +31,7 @@
 //   dihedral      Minimum and 1st percentile (nearest rank) of all 6 * tets interior dihedral
 //                 angles of the simplified mesh, in degrees.
 //   region_mismatch  With region tags in both meshes (the first of "gmsh:physical", "medit:ref",
-//                 "gmsh:geometrical" that both hold as whole numbers, mesh/region_tags.h): the
+//                 "tetgen:ref", "gmsh:geometrical" both hold as whole numbers, region_tags.h): the
 //                 fraction of the original's volume that the simplified mesh puts in another
 //                 region, each original tet counted whole by where its centroid is located
 //                 (outside every simplified tet: counted too). NaN without such tags.

@@ -873,9 +873,8 @@ void check_options(const SimplifyOptions& options) {
 std::string region_field(const TetMesh& mesh, const SimplifyOptions& options) {
     if (options.regions.empty() || options.regions == "none") return "";
     if (options.regions == "auto") {
-        for (const char* name : {kGmshPhysical, kMeditRef, kGmshGeometrical})
-            if (integer_tags(mesh.cell_fields, name)) return name;
-        return "";
+        const Field* f = region_tags(mesh.cell_fields);
+        return f ? f->name : "";
     }
     if (!mesh.find_cell_field(options.regions)) {
         std::string names;

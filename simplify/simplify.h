@@ -46,9 +46,9 @@ struct SimplifyOptions {
     // The cell field that says which region (material, zone) each tet belongs to: faces between
     // tets of different regions are kept as the boundary is (Table 1's tests, the link condition
     // in each region, no crossing), so that every level keeps each region's shape and no tet
-    // moves to another. "auto": the input's "gmsh:physical" field, else its "medit:ref" field,
-    // else its "gmsh:geometrical" field (Gmsh's volumes, when it has no physical groups;
-    // mesh/region_tags.h), the first of whole numbers; "" or "none": no regions.
+    // moves to another. "auto": the first of the input's "gmsh:physical", "medit:ref",
+    // "tetgen:ref" and "gmsh:geometrical" fields (Gmsh's volumes, when it has no physical
+    // groups) that holds whole numbers (mesh/region_tags.h); "" or "none": no regions.
     std::string regions = "auto";
 
     // Threads for the setup and for costing every input edge at the start: 0 uses two on meshes

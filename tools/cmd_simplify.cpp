@@ -222,8 +222,8 @@ Subcommand add_simplify_command(CLI::App& app) {
     sub->add_flag("--allow-dents", o.allow_dents, "let boundary vertices collapse onto interior ones (the paper's dent)");
     sub->add_option("--regions", o.regions,
                     "cell field of whole numbers naming each tet's region (material, zone); faces between regions "
-                    "are kept as the boundary is, so no level mixes them. auto: gmsh:physical, else medit:ref, else "
-                    "gmsh:geometrical, if there is one (default); none: no regions");
+                    "are kept as the boundary is, so no level mixes them. auto: the first of gmsh:physical, medit:ref, "
+                    "tetgen:ref and gmsh:geometrical the input has (default); none: no regions");
     sub->add_option("--feature-angle", o.feature_angle_deg,
                     "boundary edges with a crease angle above this are kept as features (default 30 degrees)")
         ->check(CLI::Range(0.0, 180.0));

@@ -82,7 +82,7 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
         fail(path, "$Nodes", "expected at most 2^31 - 1 nodes and elements for MSH 2.2's int tags, found " +
                                  std::to_string(mesh.points.size()) + " and " + std::to_string(mesh.tets.size()));
     }
-    const Field* physical = region_tags(mesh.cell_fields, kGmshPhysical, kMeditRef);
+    const Field* physical = region_tags(mesh.cell_fields, {kGmshPhysical, kMeditRef, kTetgenRef});
     const Field* elementary = integer_tags(mesh.cell_fields, kGmshGeometrical);
     const auto tag_of = [](const Field* f, std::size_t t) { return f ? static_cast<std::int32_t>(f->values[t]) : std::int32_t{1}; };
     WriteResult result;

@@ -227,7 +227,7 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
     if (options.surface) fail(path, "", "expected a volume format for --surface, found Medit (use .off)");
     const bool binary = is_binary_path(path);
     const Field* vertex_refs = integer_tags(mesh.point_fields, kMeditRef);
-    const Field* tet_refs = region_tags(mesh.cell_fields, kMeditRef, kGmshPhysical);
+    const Field* tet_refs = region_tags(mesh.cell_fields, {kMeditRef, kGmshPhysical, kTetgenRef});
     const auto at_vertices = solution_fields(mesh.point_fields, vertex_refs);
     const auto at_tets = solution_fields(mesh.cell_fields, tet_refs);
 

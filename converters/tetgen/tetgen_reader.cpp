@@ -6,12 +6,15 @@
 // Indices are numbered consecutively from 0 or 1: the first index decides. '#' starts a comment
 // anywhere; blank lines are skipped; separators are spaces, tabs or commas (TextScanner).
 // Point attributes become point fields and tet attributes cell fields, named by the
-// "# ptet point fields:" / "# ptet cell fields:" comment ptet writes (attribute0, ... otherwise).
+// "# ptet point fields:" / "# ptet cell fields:" comment ptet writes. Otherwise point attributes
+// are attribute0, attribute1, ...; tet attributes are TetGen's region attributes (-A), named as
+// meshio names them, tetgen:ref, tetgen:ref2, ... (mesh/region_tags.h).
 #include "converters/tetgen/tetgen.h"
 
 #include "common/error.h"
 #include "common/text_scanner.h"
 #include "converters/text_io.h"
+#include "mesh/region_tags.h"
 
 #include <cmath>
 #include <filesystem>
@@ -19,6 +22,14 @@
 namespace ptet::tetgen {
 
 namespace {
+
+// The tet attributes' fields: as ptet's comment names them, else tetgen:ref, tetgen:ref2, ...
+std::vector<text_io::FieldLayout> tet_attribute_layout(const std::vector<std::string>& comments, std::int64_t attributes) {
+    if (auto layout = text_io::layout_from_comments(comments, "cell", static_cast<std::size_t>(attributes))) return *layout;
+    std::vector<text_io::FieldLayout> fields;
+    for (std::int64_t i = 0; i < attributes; ++i) fields.push_back({kTetgenRef + (i == 0 ? std::string() : std::to_string(i + 1)), 1});
+    return fields;
+}
 
 constexpr std::int64_t kMaxAttributes = 10000;
 
@@ -181,7 +192,7 @@ void read_ele_file(const std::string& path, const Nodes& nodes, const ReadOption
     }
     check_end(s, count, "tetrahedra");
     mesh.cell_fields = fields_from_columns(
-        values, count, text_io::fields_from_comments(s.comments(), "cell", attributes, "attribute"));
+        values, count, tet_attribute_layout(s.comments(), attributes));
 }
 
 }  // namespace

@@ -216,7 +216,7 @@ TEST_CASE("Gmsh's physical groups and entities become cell fields and are writte
     CHECK(test::same_field(fractional_back.cell_fields[1], fractional.cell_fields[0]));
 }
 
-TEST_CASE("region tags cross between Gmsh and Medit: physical groups become references and back", "[converters][gmsh][medit]") {
+TEST_CASE("region tags cross between Gmsh, Medit and TetGen: physical groups become references and back", "[converters][gmsh][medit]") {
     const TetMesh m = read_mesh(test::data_path("gmsh/two_regions.msh"));
     ScratchDir dir("gmsh-medit-regions");
     write_mesh(dir.file("m.mesh"), m);
@@ -228,6 +228,16 @@ TEST_CASE("region tags cross between Gmsh and Medit: physical groups become refe
     const TetMesh again = read_mesh(dir.file("again.msh"));
     check_regions_by_side(again, "gmsh:physical", "gmsh:geometrical");
     CHECK(again.cell_fields.size() == 2);
+
+    // TetGen's region attributes (tetgen:ref) become either format's tags too.
+    TetMesh tetgen = m;
+    tetgen.cell_fields = {m.cell_fields[0]};
+    tetgen.cell_fields[0].name = "tetgen:ref";
+    write_mesh(dir.file("t.mesh"), tetgen);
+    write_mesh(dir.file("t.msh"), tetgen);
+    check_regions_by_side(read_mesh(dir.file("t.mesh")), "medit:ref", "");
+    check_regions_by_side(read_mesh(dir.file("t.msh")), "gmsh:physical", "");
+    CHECK(read_mesh(dir.file("t.msh")).cell_fields.size() == 1);
 }
 
 TEST_CASE("Gmsh tags: one group 0 or 1 is no region, an $ElementData of the name wins, a volume in two groups keeps the first",

@@ -129,6 +129,30 @@ TEST_CASE("regions: every level of Gmsh's two boxes keeps each tet in its box", 
     CHECK(mixed > 0);
 }
 
+TEST_CASE("regions: TetGen's region attributes (-A) are found and kept apart at every level", "[simplify][regions][tetgen]") {
+    if (!test::program_available("tetgen")) {
+        WARN("tetgen is not installed: skipped");
+        return;
+    }
+    // Two unit boxes sharing the facet x = 1, with region points 7 (left) and 9 (right).
+    test::ScratchDir dir("tetgen-regions");
+    test::write_text(dir.file("two.poly"),
+                     "12 3 0 0\n1 0 0 0\n2 1 0 0\n3 2 0 0\n4 0 1 0\n5 1 1 0\n6 2 1 0\n7 0 0 1\n8 1 0 1\n9 2 0 1\n"
+                     "10 0 1 1\n11 1 1 1\n12 2 1 1\n11 0\n1\n4 1 2 5 4\n1\n4 2 3 6 5\n1\n4 7 8 11 10\n1\n4 8 9 12 11\n"
+                     "1\n4 1 2 8 7\n1\n4 2 3 9 8\n1\n4 4 5 11 10\n1\n4 5 6 12 11\n1\n4 1 4 10 7\n1\n4 3 6 12 9\n1\n"
+                     "4 2 5 11 8\n0\n2\n1 0.5 0.5 0.5 7 0\n2 1.5 0.5 0.5 9 0\n");
+    const auto r = test::run_program("tetgen", {"-pqa0.01AQ", dir.file("two.poly")});
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    const TetMesh input = read_mesh(dir.file("two.1.ele"));
+    REQUIRE(input.cell_fields.size() == 1);
+    CHECK(input.cell_fields[0].name == "tetgen:ref");  // meshio's name for TetGen's region attribute
+    SimplifyOptions o;
+    o.keep_ratio = 0.0;
+    REQUIRE(region_field(input, o) == "tetgen:ref");
+    check_regions(input, o, "tetgen:ref", 16, [](double region, const Vec3& p) { return region == 7 ? p[0] <= 1 : p[0] >= 1; });
+}
+
 TEST_CASE("regions: three slabs and a ball in a cube stay apart at every level, endpoint and midpoint placement",
           "[simplify][regions]") {
     SimplifyOptions o;
@@ -167,6 +191,8 @@ TEST_CASE("regions: the field is found, named or refused", "[simplify][regions]"
     CHECK(region_field(m, o) == "");  // auto, none there
     m.cell_fields.push_back({kGmshGeometrical, 1, std::vector<double>(m.tets.size(), 4)});
     CHECK(region_field(m, o) == "gmsh:geometrical");  // Gmsh's volumes, without groups
+    m.cell_fields.push_back({kTetgenRef, 1, std::vector<double>(m.tets.size(), 5)});
+    CHECK(region_field(m, o) == "tetgen:ref");
     m.cell_fields.push_back({kMeditRef, 1, std::vector<double>(m.tets.size(), 3)});
     CHECK(region_field(m, o) == "medit:ref");
     m.cell_fields.push_back({kGmshPhysical, 1, std::vector<double>(m.tets.size(), 2)});
@@ -177,7 +203,7 @@ TEST_CASE("regions: the field is found, named or refused", "[simplify][regions]"
     o.regions = "medit:ref";
     CHECK(region_field(m, o) == "medit:ref");
     o.regions = "zone";
-    CHECK_THROWS_WITH(region_field(m, o), "regions: expected a cell field 'zone', found gmsh:geometrical, medit:ref, gmsh:physical, density");
+    CHECK_THROWS_WITH(region_field(m, o), "regions: expected a cell field 'zone', found gmsh:geometrical, tetgen:ref, medit:ref, gmsh:physical, density");
     o.regions = "density";
     CHECK_THROWS_WITH(region_field(m, o), "regions: expected cell field 'density' to hold one whole number that fits an int a tet");
     CHECK_THROWS_WITH(simplify(m, o), "regions: expected cell field 'density' to hold one whole number that fits an int a tet");
