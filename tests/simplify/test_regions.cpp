@@ -54,10 +54,10 @@ std::vector<double> region_values(const TetMesh& mesh, const std::string& name) 
 }
 
 // Simplifies `input` with `options` and checks every sampled level (0: all): the domain and
-// every region valid with their input's invariants and volumes, and `inside(region, point)`
-// true for every corner of every tet of that region.
+// every region valid with their input's invariants (and volumes, where its interfaces are
+// planar), and `inside(region, point)` true for every corner of every tet of that region.
 void check_regions(const TetMesh& input, const SimplifyOptions& options, const std::string& field, std::size_t samples,
-                   const std::function<bool(double, const Vec3&)>& inside) {
+                   const std::function<bool(double, const Vec3&)>& inside, bool volumes_kept = true) {
     const auto s = test::simplify_and_build(input, options);
     REQUIRE(s.result.stats.collapses > 0);
     const std::vector<double> regions = region_values(input, field);
@@ -89,7 +89,7 @@ void check_regions(const TetMesh& input, const SimplifyOptions& options, const s
             INFO("region " << r);
             const TetMesh part = region_of(m, field, r);
             CHECK(test::level_problem(part, expected[r], test::Intersections::brute_force) == "");
-            CHECK(std::abs(volume(part) - volumes[r]) <= 1e-12 * volumes[r]);
+            if (volumes_kept) CHECK(std::abs(volume(part) - volumes[r]) <= 1e-12 * volumes[r]);
         }
     }
 }
@@ -127,6 +127,24 @@ TEST_CASE("regions: every level of Gmsh's two boxes keeps each tet in its box", 
     for (std::size_t t = 0; t < coarse.tets.size(); ++t)
         for (VertexId v : coarse.tets[t]) mixed += !in_box(tags.values[t], coarse.points[static_cast<std::size_t>(v)]);
     CHECK(mixed > 0);
+}
+
+TEST_CASE("regions: the blade's slab keeps its two holes around its plugs at every level", "[simplify][regions]") {
+    // The link condition must hold in each region: one test over the whole mesh, with every
+    // interface in the cone, lets the slab's Euler characteristic go from -1 to 0 here.
+    const TetMesh input = read_mesh(test::data_path("gmsh/blade_regions.msh"));
+    SimplifyOptions o;
+    o.keep_ratio = 0.0;
+    // A plug's tets inside its cylinder (radius 0.4 about x = 1 or 3, y = 1), the slab's outside
+    // both; Gmsh puts the walls' vertices on the cylinders, to rounding.
+    const auto in_place = [](double region, const Vec3& p) {
+        const double left = std::hypot(p[0] - 1, p[1] - 1), right = std::hypot(p[0] - 3, p[1] - 1);
+        constexpr double r = 0.4, slack = 1e-9;
+        if (region == 2) return left <= r + slack;
+        if (region == 3) return right <= r + slack;
+        return left >= r - slack && right >= r - slack;
+    };
+    check_regions(input, o, "gmsh:physical", 24, in_place, false);
 }
 
 TEST_CASE("regions: TetGen's region attributes (-A) are found and kept apart at every level", "[simplify][regions][tetgen]") {
