@@ -109,16 +109,37 @@ std::vector<ComparedField> select_fields(const TetMesh& original, const TetMesh&
     return out;
 }
 
-// region_mismatch (compare.h): each original tet's centroid located among the simplified tets.
-void regions_figure(const TetMesh& original, const TetMesh& simplified, const TetLocator& locator, unsigned threads,
-                    QualityReport& r) {
-    const Field *from = nullptr, *to = nullptr;
-    for (const char* name : kRegionTagNames) {
-        from = integer_tags(original.cell_fields, name);
-        to = integer_tags(simplified.cell_fields, name);
-        if (from && to) break;
+// The region tags of both meshes that region_mismatch compares (compare.h), or two nulls.
+struct RegionFields {
+    const Field* original = nullptr;
+    const Field* simplified = nullptr;
+};
+
+RegionFields select_region_fields(const TetMesh& original, const TetMesh& simplified, const CompareOptions& options) {
+    if (options.regions == "none") return {};
+    if (options.regions != "auto") {
+        const Field* from = integer_tags(original.cell_fields, options.regions);
+        const Field* to = integer_tags(simplified.cell_fields, options.regions);
+        if (!from || !to) {
+            throw Error("regions: expected a cell field '" + options.regions + "' of whole numbers in both meshes, found it " +
+                        (from ? "in the original only" : to ? "in the simplified mesh only" : "in neither"));
+        }
+        return {from, to};
     }
-    if (!from || !to) return;
+    for (const char* name : kRegionTagNames) {
+        const Field* from = integer_tags(original.cell_fields, name);
+        const Field* to = integer_tags(simplified.cell_fields, name);
+        if (from && to) return {from, to};
+    }
+    return {};
+}
+
+// region_mismatch (compare.h): each original tet's centroid located among the simplified tets.
+void regions_figure(const TetMesh& original, const RegionFields& regions, const TetLocator& locator, unsigned threads,
+                    QualityReport& r) {
+    if (!regions.original) return;
+    const Field* from = regions.original;
+    const Field* to = regions.simplified;
     r.region_field = from->name;
     std::vector<double> volume(original.tets.size(), 0.0);
     std::vector<char> mismatched(original.tets.size(), 0);
@@ -158,6 +179,7 @@ QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified,
     r.verts = simplified.vertex_count();
     r.tets = simplified.tet_count();
     const auto fields = select_fields(original, simplified, options);
+    const RegionFields region_fields = select_region_fields(original, simplified, options);
 
     // Boundaries of both meshes (the two face adjacencies side by side: they dominate the
     // cost on large meshes), and a nearest-point index over each.
@@ -266,7 +288,7 @@ QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified,
         if (i == 0 || worse(r.fields[i].max, r.field_max)) r.field_max = r.fields[i].max;
     }
 
-    regions_figure(original, simplified, locator, options.threads, r);
+    regions_figure(original, region_fields, locator, options.threads, r);
 
     // Domain.
     r.original_volume = total_volume(original);

@@ -49,6 +49,9 @@ struct CompareOptions {
     std::vector<std::string> fields;
     bool check_self_intersections = true;
     unsigned threads = 0;  // 0: one per hardware thread
+    // The cell field of region tags for region_mismatch: "auto" (the first of kRegionTagNames
+    // both meshes hold), "none", or a name, which both meshes must hold as whole numbers.
+    std::string regions = "auto";
 };
 
 struct FieldErrorFigures {
@@ -92,7 +95,8 @@ struct QualityReport {
 };
 
 // Throws ptet::Error when a field named in `options.fields` is not a point field of both
-// meshes with the same number of components. Precondition: both meshes have valid vertex ids
+// meshes with the same number of components, or `options.regions` names a field that is not
+// a cell field of whole numbers in both. Precondition: both meshes have valid vertex ids
 // (e.g. from read_mesh or check_validity).
 QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified, const CompareOptions& options = {});
 

@@ -1,5 +1,5 @@
-// `ptet stats ORIGINAL SIMPLIFIED [--field NAME]... [--json]`: the quality figures of a
-// simplified mesh against its original (quality/compare.h defines each one).
+// `ptet stats ORIGINAL SIMPLIFIED [--field NAME]... [--regions FIELD] [--json]`: the quality
+// figures of a simplified mesh against its original (quality/compare.h defines each one).
 //
 // Without --field, every point field the two meshes share (same name, same component count)
 // is compared; the top-level field_rms and field_max are those of the worst field (the
@@ -22,6 +22,7 @@ struct StatsArgs {
     std::vector<std::string> fields;
     bool json = false;
     bool no_intersections = false;
+    std::string regions = "auto";
 };
 
 int run_stats(const StatsArgs& args) {
@@ -30,6 +31,7 @@ int run_stats(const StatsArgs& args) {
     CompareOptions options;
     options.fields = args.fields;
     options.check_self_intersections = !args.no_intersections;
+    options.regions = args.regions;
     QualityReport report;
     try {
         report = compare_meshes(original, simplified, options);
@@ -56,6 +58,9 @@ Subcommand add_stats_command(CLI::App& app) {
     sub->add_option("--field", args->fields,
                     "point field to compare (repeatable; default: every point field both meshes have)")
         ->allow_extra_args(false);
+    sub->add_option("--regions", args->regions,
+                    "cell field of region tags: report the original's volume the simplified mesh puts in another "
+                    "region (default auto: gmsh:physical, medit:ref, tetgen:ref or gmsh:geometrical, if both have it; none)");
     sub->add_flag("--json", args->json, "print one JSON object");
     sub->add_flag("--no-intersections", args->no_intersections,
                   "skip the boundary self-intersection test (reported as 0)");

@@ -358,6 +358,19 @@ TEST_CASE("region mismatch: the original volume a simplified mesh puts in anothe
           std::string::npos);
     CHECK(quality_report_json(half).find("\"region_field\": \"gmsh:physical\", \"region_mismatch\": 0.5, \"region_mismatched_tets\": 24") !=
           std::string::npos);
+
+    // A field named for them; none; one the simplified mesh lacks.
+    TetMesh zoned = tagged, zoned_one = one;
+    zoned.cell_fields[0].name = zoned_one.cell_fields[0].name = "zone";
+    CompareOptions options;
+    CHECK(compare_meshes(zoned, zoned_one, options).region_field.empty());  // auto does not know "zone"
+    options.regions = "zone";
+    CHECK(compare_meshes(zoned, zoned_one, options).region_mismatch == Approx(0.5).epsilon(1e-12));
+    options.regions = "none";
+    CHECK(std::isnan(compare_meshes(tagged, one, options).region_mismatch));
+    options.regions = "zone";
+    CHECK_THROWS_WITH(compare_meshes(zoned, m, options),
+                      "regions: expected a cell field 'zone' of whole numbers in both meshes, found it in the original only");
 }
 
 TEST_CASE("the JSON report carries the documented keys", "[quality]") {
