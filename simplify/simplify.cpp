@@ -889,9 +889,9 @@ std::string region_field(const TetMesh& mesh, const SimplifyOptions& options) {
 
 namespace {
 
-// Each tet's region in the simplifier's order, or empty for one region.
-std::vector<std::int32_t> regions_in_order(const TetMesh& input, const SimplifyOptions& options, const SpatialOrder* order) {
-    const std::string name = region_field(input, options);
+// Each tet's region (of the cell field `name`, region_field()) in the simplifier's order, or
+// empty for one region.
+std::vector<std::int32_t> regions_in_order(const TetMesh& input, const std::string& name, const SpatialOrder* order) {
     if (name.empty()) return {};
     const Field& f = *input.find_cell_field(name);
     std::vector<std::int32_t> regions(input.tets.size());
@@ -907,19 +907,21 @@ std::vector<std::int32_t> regions_in_order(const TetMesh& input, const SimplifyO
 SimplifyResult simplify(const TetMesh& input, const SimplifyOptions& options) {
     check_options(options);
     check_input(input);
+    const std::string regions = region_field(input, options);
     const auto start = std::chrono::steady_clock::now();
     // Work on a spatially ordered copy (spatial_order.h), freed once the working state is built.
     const SpatialOrder order = spatial_order(input);
     SimplifyResult result;
     {
         TetMesh work = reorder(input, order);
-        Simplifier simplifier(std::move(work), regions_in_order(input, options, &order), options);
+        Simplifier simplifier(std::move(work), regions_in_order(input, regions, &order), options);
         simplifier.check_faces();
         work = TetMesh{};  // its fields
         const double setup = seconds_since(start);
         result = simplifier.run();
         result.stats.seconds_setup = setup;
     }
+    result.region_field = regions;
     // Back to input ids.
     for (Collapse& c : result.sequence.collapses) {
         c.removed = order.input_vertex[c.removed];
@@ -943,7 +945,7 @@ std::optional<Refusal> check_collapse(const TetMesh& mesh, VertexId removed, Ver
                                       const SimplifyOptions& options) {
     check_options(options);
     check_input(mesh);
-    Simplifier simplifier(TetMesh(mesh), regions_in_order(mesh, options, nullptr), options);
+    Simplifier simplifier(TetMesh(mesh), regions_in_order(mesh, region_field(mesh, options), nullptr), options);
     simplifier.check_faces();
     return simplifier.verdict(removed, kept);
 }

@@ -89,6 +89,8 @@ struct SimplifyResult {
     // must give the same tets.
     std::vector<TetId> final_tet_ids;
     std::vector<Tet> final_tets;
+    // The cell field whose regions were kept apart (region_field()), or "" for none.
+    std::string region_field;
 };
 
 // The name of the cell field `options.regions` selects in `mesh`, or "" for none. Throws

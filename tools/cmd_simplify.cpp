@@ -119,7 +119,6 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
     archive.splits_per_chunk = args.splits_per_chunk;
     std::string fields;
     for (const auto& f : options.fields) fields += (fields.empty() ? "" : ",") + f;
-    const std::string regions = region_field(input, options);
     archive.parameters = {{"target_tets", std::to_string(options.target_tets)},
                           {"keep_ratio", text(options.keep_ratio)},
                           {"fields", fields.empty() ? "(all point fields)" : fields},
@@ -131,7 +130,7 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
                           {"placement", args.placement},
                           {"allow_dents", options.allow_dents ? "true" : "false"},
                           {"feature_angle_deg", text(options.feature_angle_deg)},
-                          {"regions", regions.empty() ? "none" : regions},
+                          {"regions", result.region_field.empty() ? "none" : result.region_field},
                           {"min_relative_volume", text(options.min_relative_volume)},
                           {"stop", stop_reason_name(result.stats.stop)}};
     write_archive(args.output, progressive, archive);
@@ -181,8 +180,7 @@ int run_simplify(SimplifyArgs& args) {
         std::cerr << "ptet simplify: " << args.input << ": " << s.tets_start << " -> " << s.tets_end << " tets ("
                   << reduction << " % reduction, " << s.collapses << " collapses, " << stop_reason_name(s.stop)
                   << ") in " << simplify_seconds << " s";
-        const std::string regions = region_field(input, options);
-        if (!regions.empty()) std::cerr << ", regions kept apart by " << regions;
+        if (!result.region_field.empty()) std::cerr << ", regions kept apart by " << result.region_field;
         std::cerr << "\n";
     }
     if (args.stats) print_stats(s, simplify_seconds);
