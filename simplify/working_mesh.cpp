@@ -139,79 +139,6 @@ void find_creases(WorkingMesh& w, double feature_angle_deg, std::vector<char>& n
     }
 }
 
-// Whether one of v's crease edges is a junction (find_creases): in three or more triangles.
-bool on_junction(const WorkingMesh& w, VertexId v) {
-    if (!w.has_regions()) return false;
-    for (VertexId x : w.crease_neighbors[v]) {
-        int holding = 0;
-        for (TriangleId t : w.vertex_triangles[v]) {
-            const Triangle& c = w.triangles[t];
-            holding += c[0] == x || c[1] == x || c[2] == x;
-        }
-        if (holding >= 3) return true;
-    }
-    return false;
-}
-
-// A vertex on a junction (find_creases) is only a "crease" if the sheets meeting there are fans
-// that all run from the one junction edge through v to the other: exactly two edges of v in
-// three or more triangles, as many in each, every other edge of v in two, and every triangle of
-// v on such a fan.
-bool sheets_meet_along_one_line_at(const WorkingMesh& w, VertexId v) {
-    const auto& triangles = w.vertex_triangles[v];
-    const auto other_two = [&](TriangleId t, VertexId out[2]) {
-        int k = 0;
-        for (VertexId x : w.triangles[t])
-            if (x != v) out[k++] = x;
-    };
-    std::vector<std::pair<VertexId, int>> uses;  // each edge (v, x): the triangles holding it
-    for (TriangleId t : triangles) {
-        VertexId ends[2];
-        other_two(t, ends);
-        for (VertexId x : ends) {
-            auto it = std::find_if(uses.begin(), uses.end(), [&](const auto& u) { return u.first == x; });
-            if (it == uses.end()) uses.push_back({x, 1});
-            else ++it->second;
-        }
-    }
-    std::vector<VertexId> junction;
-    for (const auto& [x, count] : uses) {
-        if (count >= 3) junction.push_back(x);
-        else if (count != 2) return false;
-    }
-    if (junction.size() != 2) return false;
-    const int fans = std::find_if(uses.begin(), uses.end(), [&](const auto& u) { return u.first == junction[0]; })->second;
-    if (std::find_if(uses.begin(), uses.end(), [&](const auto& u) { return u.first == junction[1]; })->second != fans) return false;
-    // Walk each fan from the first junction edge; it must end on the second.
-    std::vector<char> seen(triangles.size(), 0);
-    std::size_t reached = 0;
-    for (std::size_t start = 0; start < triangles.size(); ++start) {
-        VertexId ends[2];
-        other_two(triangles[start], ends);
-        if (seen[start] || (ends[0] != junction[0] && ends[1] != junction[0])) continue;
-        std::size_t at = start;
-        VertexId entered = junction[0];
-        for (;;) {
-            seen[at] = 1;
-            ++reached;
-            other_two(triangles[at], ends);
-            const VertexId leave = ends[0] == entered ? ends[1] : ends[0];
-            if (leave == junction[1]) break;
-            if (leave == junction[0]) return false;
-            std::size_t next = triangles.size();
-            for (std::size_t j = 0; j < triangles.size() && next == triangles.size(); ++j) {
-                VertexId e[2];
-                other_two(triangles[j], e);
-                if (j != at && (e[0] == leave || e[1] == leave)) next = j;
-            }
-            if (next == triangles.size() || seen[next]) return false;
-            at = next;
-            entered = leave;
-        }
-    }
-    return reached == triangles.size();
-}
-
 // A boundary vertex is only "surface" or "crease" if its boundary triangles form one disk:
 // as many triangles as boundary edges around it, all edges used twice (closed fan).
 bool boundary_is_disk_at(const WorkingMesh& w, VertexId v) {
@@ -250,6 +177,66 @@ bool boundary_is_disk_at(const WorkingMesh& w, VertexId v) {
         }
     }
     return reached == n;
+}
+
+// With regions, a boundary vertex is only "surface" or "crease" if its triangles form one disk
+// (boundary_is_disk_at) or, where v is on a junction (find_creases: an edge of v in three or
+// more triangles), if the sheets meeting there are fans that all run from the one junction edge
+// through v to the other: exactly two such edges, in as many triangles each, every other edge
+// of v in two, and every triangle of v on such a fan.
+bool boundary_is_disk_or_fans_at(const WorkingMesh& w, VertexId v) {
+    const auto& triangles = w.vertex_triangles[v];
+    const auto other_two = [&](TriangleId t, VertexId out[2]) {
+        int k = 0;
+        for (VertexId x : w.triangles[t])
+            if (x != v) out[k++] = x;
+    };
+    std::vector<std::pair<VertexId, int>> uses;  // each edge (v, x): the triangles holding it
+    for (TriangleId t : triangles) {
+        VertexId ends[2];
+        other_two(t, ends);
+        for (VertexId x : ends) {
+            auto it = std::find_if(uses.begin(), uses.end(), [&](const auto& u) { return u.first == x; });
+            if (it == uses.end()) uses.push_back({x, 1});
+            else ++it->second;
+        }
+    }
+    std::vector<std::pair<VertexId, int>> junctions;  // the edges in three or more triangles
+    for (const auto& use : uses) {
+        if (use.second >= 3) junctions.push_back(use);
+        else if (use.second != 2) return false;
+    }
+    if (junctions.empty()) return boundary_is_disk_at(w, v);
+    if (junctions.size() != 2 || junctions[0].second != junctions[1].second) return false;
+    const VertexId junction[2] = {junctions[0].first, junctions[1].first};
+    // Walk each fan from the first junction edge; it must end on the second.
+    std::vector<char> seen(triangles.size(), 0);
+    std::size_t reached = 0;
+    for (std::size_t start = 0; start < triangles.size(); ++start) {
+        VertexId ends[2];
+        other_two(triangles[start], ends);
+        if (seen[start] || (ends[0] != junction[0] && ends[1] != junction[0])) continue;
+        std::size_t at = start;
+        VertexId entered = junction[0];
+        for (;;) {
+            seen[at] = 1;
+            ++reached;
+            other_two(triangles[at], ends);
+            const VertexId leave = ends[0] == entered ? ends[1] : ends[0];
+            if (leave == junction[1]) break;
+            if (leave == junction[0]) return false;
+            std::size_t next = triangles.size();
+            for (std::size_t j = 0; j < triangles.size() && next == triangles.size(); ++j) {
+                VertexId e[2];
+                other_two(triangles[j], e);
+                if (j != at && (e[0] == leave || e[1] == leave)) next = j;
+            }
+            if (next == triangles.size() || seen[next]) return false;
+            at = next;
+            entered = leave;
+        }
+    }
+    return reached == triangles.size();
 }
 
 }  // namespace
@@ -312,7 +299,7 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg) {
             w.kind[v] = VertexKind::corner;
         }
         const auto vertex = static_cast<VertexId>(v);
-        const bool shaped = on_junction(w, vertex) ? sheets_meet_along_one_line_at(w, vertex) : boundary_is_disk_at(w, vertex);
+        const bool shaped = w.has_regions() ? boundary_is_disk_or_fans_at(w, vertex) : boundary_is_disk_at(w, vertex);
         if (nonmanifold[v] || !shaped) w.kind[v] = VertexKind::corner;
     }
 }
