@@ -6,6 +6,17 @@
 
 namespace ptet {
 
+namespace {
+
+template <class Names>
+const Field* first_tags(const std::vector<Field>& cell_fields, const Names& names) {
+    for (const char* name : names)
+        if (const Field* f = integer_tags(cell_fields, name)) return f;
+    return nullptr;
+}
+
+}  // namespace
+
 const Field* integer_tags(const std::vector<Field>& fields, const std::string& name) {
     const Field* f = find_field(fields, name);
     if (!f || f->components != 1) return nullptr;
@@ -16,15 +27,9 @@ const Field* integer_tags(const std::vector<Field>& fields, const std::string& n
 }
 
 const Field* region_tags(const std::vector<Field>& cell_fields, std::initializer_list<const char*> names) {
-    for (const char* name : names)
-        if (const Field* f = integer_tags(cell_fields, name)) return f;
-    return nullptr;
+    return first_tags(cell_fields, names);
 }
 
-const Field* region_tags(const std::vector<Field>& cell_fields) {
-    for (const char* name : kRegionTagNames)
-        if (const Field* f = integer_tags(cell_fields, name)) return f;
-    return nullptr;
-}
+const Field* region_tags(const std::vector<Field>& cell_fields) { return first_tags(cell_fields, kRegionTagNames); }
 
 }  // namespace ptet

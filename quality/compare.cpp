@@ -147,7 +147,7 @@ void regions_figure(const TetMesh& original, const RegionFields& regions, const 
         for (std::size_t t = b; t < e; ++t) {
             const Tet& c = original.tets[t];
             const auto& P = original.points;
-            volume[t] = std::abs(signed_volume(P[c[0]], P[c[1]], P[c[2]], P[c[3]]));
+            volume[t] = std::abs(signed_volume(original, static_cast<TetId>(t)));
             const Vec3 centroid = 0.25 * (P[c[0]] + P[c[1]] + P[c[2]] + P[c[3]]);
             const Location loc = locator.locate(centroid);
             mismatched[t] = loc.tet < 0 || to->values[static_cast<std::size_t>(loc.tet)] != from->values[t];

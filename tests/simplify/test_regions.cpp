@@ -43,7 +43,7 @@ TetMesh region_of(const TetMesh& mesh, const std::string& name, double r) {
 
 double volume(const TetMesh& m) {
     double v = 0;
-    for (const Tet& t : m.tets) v += signed_volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
+    for (std::size_t t = 0; t < m.tets.size(); ++t) v += signed_volume(m, static_cast<TetId>(t));
     return v;
 }
 
