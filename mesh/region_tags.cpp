@@ -1,5 +1,6 @@
 #include "mesh/region_tags.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -31,5 +32,12 @@ const Field* region_tags(const std::vector<Field>& cell_fields, std::initializer
 }
 
 const Field* region_tags(const std::vector<Field>& cell_fields) { return first_tags(cell_fields, kRegionTagNames); }
+
+std::vector<const Field*> fields_besides(const std::vector<Field>& fields, std::initializer_list<const Field*> tags) {
+    std::vector<const Field*> out;
+    for (const Field& f : fields)
+        if (std::find(tags.begin(), tags.end(), &f) == tags.end()) out.push_back(&f);
+    return out;
+}
 
 }  // namespace ptet

@@ -32,4 +32,8 @@ const Field* region_tags(const std::vector<Field>& cell_fields, std::initializer
 // The same over kRegionTagNames.
 const Field* region_tags(const std::vector<Field>& cell_fields);
 
+// The fields of `fields` a writer stores as data: all but `tags`, those it writes as its
+// format's tags (null entries stand for none).
+std::vector<const Field*> fields_besides(const std::vector<Field>& fields, std::initializer_list<const Field*> tags);
+
 }  // namespace ptet

@@ -13,7 +13,6 @@
 #include "converters/text_io.h"
 #include "mesh/region_tags.h"
 
-#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -56,10 +55,10 @@ void append_data(text_io::TextWriter& w, const char* section, const std::string&
     out += std::string("\n$End") + section + "\n";
 }
 
-void append_fields(text_io::TextWriter& w, const char* section, std::size_t rows, const std::vector<Field>& fields,
-                   const std::vector<const Field*>& written_as_tags, std::vector<std::string>& warnings) {
-    for (const Field& f : fields) {
-        if (std::find(written_as_tags.begin(), written_as_tags.end(), &f) != written_as_tags.end()) continue;
+void append_fields(text_io::TextWriter& w, const char* section, std::size_t rows, const std::vector<const Field*>& fields,
+                   std::vector<std::string>& warnings) {
+    for (const Field* field : fields) {
+        const Field& f = *field;
         const auto width = static_cast<std::size_t>(f.components);
         if (f.components == 1 || f.components == 3 || f.components == 9) {
             append_data(w, section, quoted_name(f.name, warnings), rows, f.components, f.values, width, 0);
@@ -114,8 +113,8 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
             }
         }
         out += "\n$EndElements\n";
-        append_fields(w, "NodeData", mesh.points.size(), mesh.point_fields, {}, result.warnings);
-        append_fields(w, "ElementData", mesh.tets.size(), mesh.cell_fields, {physical, elementary}, result.warnings);
+        append_fields(w, "NodeData", mesh.points.size(), fields_besides(mesh.point_fields, {}), result.warnings);
+        append_fields(w, "ElementData", mesh.tets.size(), fields_besides(mesh.cell_fields, {physical, elementary}), result.warnings);
         w.close();
     }
     file.commit();

@@ -30,14 +30,6 @@ void append_raw(std::string& out, T value) {  // this machine's byte order, whic
     out.append(bytes, sizeof(T));
 }
 
-std::vector<const Field*> solution_fields(const std::vector<Field>& fields, const Field* refs) {
-    std::vector<const Field*> out;
-    for (const Field& f : fields) {
-        if (&f != refs) out.push_back(&f);
-    }
-    return out;
-}
-
 // The solution types of the fields, in order: one a field of 1, 3, 6 or 9 components, else one
 // scalar a component.
 std::vector<int> solution_types(const std::vector<const Field*>& fields) {
@@ -228,8 +220,8 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
     const bool binary = is_binary_path(path);
     const Field* vertex_refs = integer_tags(mesh.point_fields, kMeditRef);
     const Field* tet_refs = region_tags(mesh.cell_fields, {kMeditRef, kGmshPhysical, kTetgenRef});
-    const auto at_vertices = solution_fields(mesh.point_fields, vertex_refs);
-    const auto at_tets = solution_fields(mesh.cell_fields, tet_refs);
+    const auto at_vertices = fields_besides(mesh.point_fields, {vertex_refs});
+    const auto at_tets = fields_besides(mesh.cell_fields, {tet_refs});
 
     WriteResult result;
     AtomicFileSet files;
