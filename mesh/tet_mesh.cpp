@@ -20,6 +20,8 @@ const Field* TetMesh::find_point_field(const std::string& name) const { return f
 
 const Field* TetMesh::find_cell_field(const std::string& name) const { return find_field(cell_fields, name); }
 
+Field with_values(const Field& f, std::vector<double> values) { return {f.name, f.components, std::move(values), f.labels}; }
+
 namespace {
 void check_fields(const std::vector<Field>& fields, std::size_t tuples, const char* kind,
                   const std::string& source) {
@@ -36,6 +38,15 @@ void check_fields(const std::vector<Field>& fields, std::size_t tuples, const ch
                      std::to_string(f.values.size() / f.components));
         }
         if (!names.insert(f.name).second) fail(source, place, "expected unique field names");
+        if (!f.labels.empty() && f.components != 1) {
+            fail(source, place, "expected value names only on a field of one component, found " + std::to_string(f.components));
+        }
+        for (std::size_t i = 1; i < f.labels.size(); ++i) {
+            if (f.labels[i].value <= f.labels[i - 1].value) {
+                fail(source, place, "expected value names by increasing value, found " + std::to_string(f.labels[i].value) + " after " +
+                                        std::to_string(f.labels[i - 1].value));
+            }
+        }
     }
 }
 
@@ -57,6 +68,10 @@ std::string compare_fields(const std::vector<Field>& a, const std::vector<Field>
         }
         if (a[i].components != b[i].components) {
             return std::string(kind) + " field '" + a[i].name + "' components differ";
+        }
+        if (a[i].labels != b[i].labels) {
+            return std::string(kind) + " field '" + a[i].name + "' value names differ (" + std::to_string(a[i].labels.size()) +
+                   " vs " + std::to_string(b[i].labels.size()) + " names)";
         }
         if (!same_bits(a[i].values, b[i].values)) {
             for (std::size_t j = 0; j < std::min(a[i].values.size(), b[i].values.size()); ++j) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ptet {
@@ -19,10 +20,24 @@ using Tet = std::array<VertexId, 4>;
 // The most ids a mesh may hold: ids are stored as int32.
 constexpr std::int64_t kMaxElements = 2'000'000'000;
 
+// The name a file gives one whole-number value of a tag field: Gmsh's physical group names
+// ($PhysicalNames) for the groups of "gmsh:physical".
+struct FieldLabel {
+    std::int32_t value = 0;
+    std::string name;
+
+    bool operator==(const FieldLabel& o) const { return value == o.value && name == o.name; }
+};
+
 struct Field {
+    Field() = default;
+    Field(std::string name_, int components_, std::vector<double> values_, std::vector<FieldLabel> labels_ = {})
+        : name(std::move(name_)), components(components_), values(std::move(values_)), labels(std::move(labels_)) {}
+
     std::string name;
     int components = 1;          // 1 to 9
     std::vector<double> values;  // tuple-major: values[i * components + c]
+    std::vector<FieldLabel> labels;  // names of some of its values, by increasing value; one component only
 
     std::size_t tuples() const { return components > 0 ? values.size() / components : 0; }
     double at(std::size_t tuple, int component) const { return values[tuple * components + component]; }
@@ -42,6 +57,10 @@ struct TetMesh {
     const Field* find_point_field(const std::string& name) const;
     const Field* find_cell_field(const std::string& name) const;
 };
+
+// A field like `f` (name, components, labels) holding `values`: what code that reorders or
+// subsets a field's tuples builds, so that the labels travel with it.
+Field with_values(const Field& f, std::vector<double> values);
 
 // The field called `name` among `fields`, or nullptr.
 const Field* find_field(const std::vector<Field>& fields, const std::string& name);

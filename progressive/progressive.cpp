@@ -65,7 +65,7 @@ template <class Reorder>
 std::vector<Field> reorder_fields(const std::vector<Field>& fields, const Reorder& reorder) {
     std::vector<Field> out;
     out.reserve(fields.size());
-    for (const auto& f : fields) out.push_back({f.name, f.components, reorder(f.values, static_cast<std::size_t>(f.components))});
+    for (const auto& f : fields) out.push_back(with_values(f, reorder(f.values, static_cast<std::size_t>(f.components))));
     return out;
 }
 
@@ -304,13 +304,11 @@ TetMesh extract_level(const Progressive& p, std::size_t level) {
     out.points.assign(p.mesh.points.begin(), p.mesh.points.begin() + nv);
     for (const auto& f : p.mesh.point_fields) {
         out.point_fields.push_back(
-            {f.name, f.components,
-             std::vector<double>(f.values.begin(), f.values.begin() + static_cast<std::ptrdiff_t>(nv) * f.components)});
+            with_values(f, std::vector<double>(f.values.begin(), f.values.begin() + static_cast<std::ptrdiff_t>(nv) * f.components)));
     }
     for (const auto& f : p.mesh.cell_fields) {
         out.cell_fields.push_back(
-            {f.name, f.components,
-             std::vector<double>(f.values.begin(), f.values.begin() + static_cast<std::ptrdiff_t>(nt) * f.components)});
+            with_values(f, std::vector<double>(f.values.begin(), f.values.begin() + static_cast<std::ptrdiff_t>(nt) * f.components)));
     }
     if (kept_vertex_changes(p.placement)) {
         // A vertex shows the value it had before its earliest split at or after this level:

@@ -83,7 +83,7 @@ TetMesh reorder(const TetMesh& mesh, const SpatialOrder& order) {
         out.tets[i] = {new_id[c[0]], new_id[c[1]], new_id[c[2]], new_id[c[3]]};
     }
     for (const Field& f : mesh.point_fields) {
-        Field g{f.name, f.components, std::vector<double>(f.values.size())};
+        Field g = with_values(f, std::vector<double>(f.values.size()));
         const auto w = static_cast<std::size_t>(f.components);
         for (std::size_t i = 0; i < n; ++i) {
             std::copy_n(f.values.begin() + static_cast<std::ptrdiff_t>(order.input_vertex[i] * w), w,

@@ -37,6 +37,27 @@ std::string json_vec(const Vec3& v) {
     return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
 }
 
+// The name a field gives `value`, or nullptr.
+const std::string* label_of(const Field& f, double value) {
+    for (const FieldLabel& l : f.labels)
+        if (static_cast<double>(l.value) == value) return &l.name;
+    return nullptr;
+}
+
+std::string labels_text(const Field& f) {
+    std::string out;
+    for (const FieldLabel& l : f.labels) out += (out.empty() ? "" : ", ") + std::to_string(l.value) + " " + json_quoted(l.name);
+    return out;
+}
+
+std::string labels_json(const std::vector<FieldLabel>& labels) {
+    std::string out = "{";
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        out += std::string(i ? ", " : "") + "\"" + std::to_string(labels[i].value) + "\": " + json_quoted(labels[i].name);
+    }
+    return out + "}";
+}
+
 void print_fields_text(std::ostream& out, const char* kind, const std::vector<Field>& fields) {
     if (fields.empty()) {
         out << kind << " fields: none\n";
@@ -49,6 +70,7 @@ void print_fields_text(std::ostream& out, const char* kind, const std::vector<Fi
             const Range r = field_range(f, c);
             out << (c ? ", " : " ") << "[" << number(r.min) << ", " << number(r.max) << "]";
         }
+        if (!f.labels.empty()) out << "; names: " << labels_text(f);
         out << "\n";
     }
 }
@@ -63,7 +85,9 @@ std::string fields_json(const std::vector<Field>& fields) {
             const Range r = field_range(f, c);
             out += std::string(c ? ", " : "") + "[" + json_number(r.min) + ", " + json_number(r.max) + "]";
         }
-        out += "]}";
+        out += "]";
+        if (!f.labels.empty()) out += ", \"labels\": " + labels_json(f.labels);
+        out += "}";
     }
     return out + "]";
 }
@@ -72,6 +96,7 @@ std::string fields_json(const std::vector<Field>& fields) {
 struct RegionSummary {
     std::string field;                                // "" without regions
     std::vector<std::pair<double, std::size_t>> tets;  // by region, in increasing order
+    std::vector<const std::string*> names;            // of each region (nullptr: none)
     std::size_t interface_faces = 0;
 };
 
@@ -86,6 +111,7 @@ RegionSummary region_summary(const TetMesh& mesh, const FaceAdjacency& adjacency
         std::size_t j = i;
         while (j < sorted.size() && sorted[j] == sorted[i]) ++j;
         s.tets.push_back({sorted[i], j - i});
+        s.names.push_back(label_of(*mesh.find_cell_field(s.field), sorted[i]));
         i = j;
     }
     for (std::size_t t = 0; t < mesh.tets.size(); ++t)
@@ -126,7 +152,8 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
             for (std::size_t i = 0; i < regions.tets.size(); ++i) {
                 out << (i ? ", " : "") << "\"" << number(regions.tets[i].first) << "\": " << regions.tets[i].second;
             }
-            out << "}, \"interface_faces\": " << regions.interface_faces << "}";
+            out << "}, \"names\": " << labels_json(mesh.find_cell_field(regions.field)->labels)
+                << ", \"interface_faces\": " << regions.interface_faces << "}";
         }
         out << "}\n";
         return kExitOk;
@@ -144,7 +171,9 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
         constexpr std::size_t kListed = 12;
         out << "regions (" << regions.field << "): " << regions.tets.size() << ", ";
         for (std::size_t i = 0; i < regions.tets.size() && i < kListed; ++i) {
-            out << (i ? ", " : "") << number(regions.tets[i].first) << ": " << regions.tets[i].second << " tets";
+            out << (i ? ", " : "") << number(regions.tets[i].first);
+            if (regions.names[i]) out << " " << json_quoted(*regions.names[i]);
+            out << ": " << regions.tets[i].second << " tets";
         }
         if (regions.tets.size() > kListed) out << ", ...";
         out << "; " << regions.interface_faces << " faces between two\n";

@@ -10,14 +10,16 @@
 //   $NodeData / $ElementData   string tags (the first the name), real tags, integer tags (time
 //                 step, components, entries), then "tag values..." (binary: int tag, doubles)
 //   $Entities     4.1: the physical groups of each entity (a volume's give its tets' group)
-// Every other section ($PhysicalNames, $Periodic, ...) is skipped to its end. Node tags may be
+//   $PhysicalNames  n, then "dimension tag "name"" (ASCII in binary files too): the names of
+//                 the volume groups (dimension 3) become the labels of "gmsh:physical"
+// Every other section ($Periodic, ...) is skipped to its end. Node tags may be
 // sparse and in any order; vertices are numbered in the order the nodes come. Cells as in VTU
 // (vtk_cells.h): 4-node tets, 10-node tets with --linearize, elements of dimension 0..2 skipped
 // with a note, other volume elements refused. A data section of a name met before (another time
 // step) replaces it, with a note. Each tet's physical group and elementary entity become the
 // cell fields "gmsh:physical" and "gmsh:geometrical" (mesh/region_tags.h), unless all tets have
-// the same one and it is 0 or 1: that is what writers without regions put there, ptet's among
-// them.
+// the same one, it is 0 or 1 and it has no name: that is what writers without regions put
+// there, ptet's among them.
 #include "converters/gmsh/gmsh.h"
 
 #include "common/error.h"
@@ -137,8 +139,10 @@ private:
     void elements();
     void data(bool node_data);
     void entities();
+    void physical_names();
     void element(std::int64_t tag, std::int64_t type, const std::vector<std::int64_t>& node_tags, std::int64_t physical, std::int64_t entity);
-    void add_tag_field(const char* name, const std::vector<std::int64_t>& tags, std::vector<Field>& cell_fields) const;
+    void add_tag_field(const char* name, const std::vector<std::int64_t>& tags, std::vector<FieldLabel> labels,
+                       std::vector<Field>& cell_fields) const;
 
     const ReadOptions& options_;
     bool binary_ = false;
@@ -156,6 +160,9 @@ private:
     // 4.1 $Entities: the physical groups of each volume entity.
     std::map<std::int64_t, std::vector<std::int64_t>> volume_groups_;
     bool have_entities_ = false;
+    // $PhysicalNames: the names of the volume groups, by tag.
+    std::map<std::int32_t, std::string> volume_names_;
+    bool have_names_ = false;
     std::map<std::int64_t, std::size_t> skipped_, refused_;  // by element type
     std::vector<Data> node_data_, element_data_;
 };
@@ -412,17 +419,48 @@ void Reader::entities() {
     end_of("Entities");
 }
 
-void Reader::add_tag_field(const char* name, const std::vector<std::int64_t>& tags, std::vector<Field>& cell_fields) const {
+void Reader::physical_names() {
+    if (have_names_) fail_here("expected one $PhysicalNames section, found another");
+    have_names_ = true;
+    const std::int64_t n = integer("the number of physical names");
+    check_fits(static_cast<std::uint64_t>(n), 6, 3, "physical names");  // at least 3 1 "" a line
+    for (std::int64_t i = 0; i < n; ++i) {
+        const std::int64_t dimension = integer("the dimension of a physical group", 0, 3);
+        const auto tag = static_cast<std::int32_t>(integer("the tag of a physical group", std::numeric_limits<std::int32_t>::min(),
+                                                           std::numeric_limits<std::int32_t>::max()));
+        // The rest of this line, blanks around it dropped: the name may hold spaces.
+        while (pos_ < data_.size() && (data_[pos_] == ' ' || data_[pos_] == '\t')) ++pos_;
+        const std::size_t line_start = pos_;
+        std::string quoted = rest_of_line();
+        while (!quoted.empty() && (quoted.back() == ' ' || quoted.back() == '\t')) quoted.pop_back();
+        if (quoted.size() < 2 || quoted.front() != '"' || quoted.back() != '"') {
+            pos_ = line_start;  // the failure names this line
+            constexpr std::size_t kShown = 40;
+            fail_here("expected the name of physical group " + std::to_string(tag) + " in double quotes, found '" +
+                      printable(quoted.substr(0, kShown)) + (quoted.size() > kShown ? "...'" : "'"));
+        }
+        if (dimension == 3 && !volume_names_.emplace(tag, quoted.substr(1, quoted.size() - 2)).second) {
+            fail_here("expected each volume group's name once, found group " + std::to_string(tag) + " twice");
+        }
+    }
+    end_of("PhysicalNames");
+}
+
+void Reader::add_tag_field(const char* name, const std::vector<std::int64_t>& tags, std::vector<FieldLabel> labels,
+                           std::vector<Field>& cell_fields) const {
+    const auto named = [&](std::int64_t t) {
+        return std::any_of(labels.begin(), labels.end(), [&](const FieldLabel& l) { return l.value == t; });
+    };
     const bool regions = std::any_of(tags.begin(), tags.end(), [&](std::int64_t t) { return t != tags.front(); }) ||
-                         (!tags.empty() && tags.front() != 0 && tags.front() != 1);
+                         (!tags.empty() && ((tags.front() != 0 && tags.front() != 1) || named(tags.front())));
     if (!regions) return;
-    const bool named = std::any_of(element_data_.begin(), element_data_.end(), [&](const Data& d) { return d.name == name; });
-    if (named) {
+    const bool as_data = std::any_of(element_data_.begin(), element_data_.end(), [&](const Data& d) { return d.name == name; });
+    if (as_data) {
         // An $ElementData section of that name says more than the tags.
         if (options_.notes) options_.notes->push_back(path_ + ": kept the $ElementData " + name + ", not the element tags of that name");
         return;
     }
-    cell_fields.push_back({name, 1, std::vector<double>(tags.begin(), tags.end())});
+    cell_fields.push_back({name, 1, std::vector<double>(tags.begin(), tags.end()), std::move(labels)});
 }
 
 TetMesh Reader::read() {
@@ -446,6 +484,8 @@ TetMesh Reader::read() {
             data(name == "NodeData");
         } else if (name == "Entities" && version_ == 41) {
             entities();
+        } else if (name == "PhysicalNames") {
+            physical_names();
         } else if (name.rfind("End", 0) == 0) {
             fail_here("expected a section, found $" + printable(name) + " with no section open");
         } else {
@@ -565,8 +605,10 @@ TetMesh Reader::read() {
             options_.notes->push_back(path_ + ": volumes in several physical groups, their tets keep the first: " + which);
         }
     }
-    add_tag_field(kGmshPhysical, tet_physical_, mesh.cell_fields);
-    add_tag_field(kGmshGeometrical, tet_entity_, mesh.cell_fields);
+    std::vector<FieldLabel> group_names;
+    for (const auto& [tag, group] : volume_names_) group_names.push_back({tag, group});
+    add_tag_field(kGmshPhysical, tet_physical_, std::move(group_names), mesh.cell_fields);
+    add_tag_field(kGmshGeometrical, tet_entity_, {}, mesh.cell_fields);
     take(node_data_, true, mesh.point_fields);
     take(element_data_, false, mesh.cell_fields);
     check_field_shapes(mesh, path_);

@@ -1,8 +1,9 @@
 // Gmsh MSH writer: version 2.2, binary (the version every reader of the format takes: Gmsh,
 // meshio, FEM codes' importers). Nodes tagged 1..n in vertex order, tets as 4-node elements tagged
 // 1..T in tet order. Each tet's physical group is its "gmsh:physical" field, else its
-// "medit:ref" (mesh/region_tags.h), else 1; its elementary entity its "gmsh:geometrical" field,
-// else 1 (FEM codes want a group of at least 1). Each other point field is a $NodeData and each
+// "medit:ref", else its "tetgen:ref" (mesh/region_tags.h), else 1; its elementary entity its
+// "gmsh:geometrical" field, else 1 (FEM codes want a group of at least 1). The names of the
+// group field's values (its labels) are the volume groups' names, in $PhysicalNames. Each other point field is a $NodeData and each
 // other cell field an $ElementData section. Gmsh's data sections hold 1, 3 or 9 components: a
 // field of another count is written as one section a component, NAME:0, NAME:1, ..., with a
 // warning. Names keep their bytes but for '"' and control bytes, written as '_'.
@@ -28,7 +29,8 @@ void append_raw(std::string& out, T value) {  // little-endian, as this machine 
     out.append(bytes, sizeof(T));
 }
 
-std::string quoted_name(const std::string& name, std::vector<std::string>& warnings) {
+// `what` says whose name it is in the warning: "field" or "physical group".
+std::string quoted_name(const std::string& name, std::vector<std::string>& warnings, const char* what = "field") {
     std::string out = name;
     bool changed = false;
     for (char& c : out) {
@@ -37,7 +39,7 @@ std::string quoted_name(const std::string& name, std::vector<std::string>& warni
             changed = true;
         }
     }
-    if (changed) warnings.push_back("field '" + out + "': '\"' and control bytes in its name are written as '_'");
+    if (changed) warnings.push_back(std::string(what) + " '" + out + "': '\"' and control bytes in its name are written as '_'");
     return "\"" + out + "\"";
 }
 
@@ -92,7 +94,14 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
         std::string& out = w.buffer();
         out += "$MeshFormat\n2.2 1 8\n";
         append_raw(out, std::int32_t{1});
-        out += "\n$EndMeshFormat\n$Nodes\n" + std::to_string(mesh.points.size()) + "\n";
+        out += "\n$EndMeshFormat\n";
+        if (physical && !physical->labels.empty()) {
+            // ASCII in a binary file too; dimension 3: volume groups.
+            out += "$PhysicalNames\n" + std::to_string(physical->labels.size()) + "\n";
+            for (const FieldLabel& l : physical->labels) out += "3 " + std::to_string(l.value) + " " + quoted_name(l.name, result.warnings, "physical group") + "\n";
+            out += "$EndPhysicalNames\n";
+        }
+        out += "$Nodes\n" + std::to_string(mesh.points.size()) + "\n";
         for (std::size_t i = 0; i < mesh.points.size(); ++i) {
             append_raw(out, static_cast<std::int32_t>(i + 1));
             for (const double x : mesh.points[i]) append_raw(out, x);

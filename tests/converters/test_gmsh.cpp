@@ -70,7 +70,7 @@ TEST_CASE("ptet's Gmsh files read back bit for bit, fields of 1, 3 and 9 compone
     CHECK(dir.files() == std::vector<std::string>{"p.msh", "q.msh", "s.msh"});
 }
 
-TEST_CASE("Gmsh files: sparse node tags in any order, other sections skipped, the last time step kept", "[converters][gmsh]") {
+TEST_CASE("Gmsh files: sparse node tags in any order, other sections skipped, the last time step kept, a named group kept", "[converters][gmsh]") {
     const std::string text =
         "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n1\n3 1 \"volume\"\n$EndPhysicalNames\n"
         "$Nodes\n5\n900 0 0 1\n7 0 0 0\n1000000 1 0 0\n5 0 1 0\n6 9 9 9\n$EndNodes\n"
@@ -89,8 +89,12 @@ TEST_CASE("Gmsh files: sparse node tags in any order, other sections skipped, th
     CHECK(m.tets[0] == Tet{1, 2, 3, 0});
     REQUIRE(m.point_fields.size() == 1);
     CHECK(m.point_fields[0].values == std::vector<double>{40, 10, 20, 30, 50});
-    REQUIRE(m.cell_fields.size() == 1);
-    CHECK(m.cell_fields[0].values == std::vector<double>{1, 2, 3});  // the triangle's entry dropped
+    // Group 1 on every tet is what a writer without groups puts there, but this one has a name.
+    REQUIRE(m.cell_fields.size() == 2);
+    CHECK(m.cell_fields[0].name == "gmsh:physical");
+    CHECK(m.cell_fields[0].values == std::vector<double>{1});
+    CHECK(m.cell_fields[0].labels == std::vector<FieldLabel>{{1, "volume"}});
+    CHECK(m.cell_fields[1].values == std::vector<double>{1, 2, 3});  // the triangle's entry dropped
     REQUIRE(notes.size() == 2);
     CHECK(notes[1].find("kept the last of 2 time steps of p") != std::string::npos);
 }
@@ -214,6 +218,62 @@ TEST_CASE("Gmsh's physical groups and entities become cell fields and are writte
     const TetMesh fractional_back = read_mesh(dir.file("fractional.msh"));
     CHECK(fractional_back.cell_fields[0].name == "gmsh:geometrical");  // the tags, first
     CHECK(test::same_field(fractional_back.cell_fields[1], fractional.cell_fields[0]));
+}
+
+TEST_CASE("Gmsh's volume group names ($PhysicalNames) are the group field's labels, written back and read back", "[converters][gmsh]") {
+    const TetMesh m = read_mesh(test::data_path("gmsh/two_regions.msh"));
+    const Field* group = m.find_cell_field("gmsh:physical");
+    REQUIRE(group);
+    // As Gmsh 4.8 wrote them (meshio's field_data: {"solid": [7, 3], "fluid": [9, 3]}).
+    CHECK(group->labels == std::vector<FieldLabel>{{7, "solid"}, {9, "fluid"}});
+    CHECK(m.find_cell_field("gmsh:geometrical")->labels.empty());
+
+    ScratchDir dir("gmsh-names");
+    REQUIRE(write_mesh(dir.file("back.msh"), m).warnings.empty());
+    const std::string text = test::read_text(dir.file("back.msh"));
+    CHECK(text.find("$EndMeshFormat\n$PhysicalNames\n2\n3 7 \"solid\"\n3 9 \"fluid\"\n$EndPhysicalNames\n$Nodes\n") != std::string::npos);
+    CHECK(read_mesh(dir.file("back.msh")).find_cell_field("gmsh:physical")->labels == group->labels);
+
+    // Names of other dimensions are not the tets'; spaces, a CR LF and trailing blanks are read;
+    // a quote in a name is written as '_' with a warning.
+    const std::string names_text =
+        "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n4\n2 5 \"wall\"\n3 5 \"left  part\"\r\n3 6 \"right\" \t\n3 8 \"\"\n"
+        "$EndPhysicalNames\n$Nodes\n5\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 1 1 1\n$EndNodes\n"
+        "$Elements\n2\n1 4 2 5 1 1 2 3 4\n2 4 2 6 1 2 3 4 5\n$EndElements\n";
+    test::write_text(dir.file("n.msh"), names_text);
+    TetMesh named = read_mesh(dir.file("n.msh"));
+    REQUIRE(named.cell_fields.size() == 1);
+    CHECK(named.cell_fields[0].labels == std::vector<FieldLabel>{{5, "left  part"}, {6, "right"}, {8, ""}});
+    named.cell_fields[0].labels[1].name = "say \"right\"";
+    const WriteResult written = write_mesh(dir.file("q.msh"), named);
+    REQUIRE(written.warnings.size() == 1);
+    CHECK(written.warnings[0] == "physical group 'say _right_': '\"' and control bytes in its name are written as '_'");
+    CHECK(read_mesh(dir.file("q.msh")).cell_fields[0].labels == std::vector<FieldLabel>{{5, "left  part"}, {6, "say _right_"}, {8, ""}});
+
+    // A mesh whose groups are not from Gmsh gets their names too: Medit references and back.
+    write_mesh(dir.file("m.mesh"), m);
+    TetMesh medit = read_mesh(dir.file("m.mesh"));
+    CHECK(medit.find_cell_field("medit:ref")->labels.empty());  // Medit has no place for names
+}
+
+TEST_CASE("bad or cut $PhysicalNames sections are refused with the place", "[converters][gmsh][bad]") {
+    const std::string head = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n";
+    test::check_refused("m.msh", head + "$PhysicalNames\n2000000000\n3 1 \"a\"\n$EndPhysicalNames\n",
+                        {"$PhysicalNames", "expected 2000000000 physical names", "too few to hold them"});
+    test::check_refused("m.msh", head + "$PhysicalNames\n1\n3 1 a\n$EndPhysicalNames\n",
+                        {"$PhysicalNames, line 6: expected the name of physical group 1 in double quotes, found 'a'"});
+    test::check_refused("m.msh", head + "$PhysicalNames\n1\n4 1 \"a\"\n$EndPhysicalNames\n",
+                        {"expected the dimension of a physical group (a whole number from 0 to 3), found '4'"});
+    test::check_refused("m.msh", head + "$PhysicalNames\n2\n3 1 \"a\"\n3 1 \"b\"\n$EndPhysicalNames\n",
+                        {"expected each volume group's name once, found group 1 twice"});
+    test::check_refused("m.msh", head + "$PhysicalNames\n1\n3 1 \"a\"\n$PhysicalNames\n",
+                        {"expected $EndPhysicalNames, found '$PhysicalNames'"});
+    test::check_refused("m.msh", head + "$PhysicalNames\n0\n$EndPhysicalNames\n$PhysicalNames\n0\n$EndPhysicalNames\n",
+                        {"expected one $PhysicalNames section, found another"});
+    test::check_refused("m.msh", head + "$PhysicalNames\n1\n3 1\n",
+                        {"line 6: expected the name of physical group 1 in double quotes, found ''"});
+    test::check_refused("m.msh", head + "$PhysicalNames\n1\n3 1 \"" + std::string(100, 'x') + "\n",
+                        {"in double quotes, found '\"" + std::string(39, 'x') + "...'"});
 }
 
 TEST_CASE("region tags cross between Gmsh, Medit and TetGen: physical groups become references and back", "[converters][gmsh][medit]") {

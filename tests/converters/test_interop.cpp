@@ -217,7 +217,7 @@ for version in ['2.2', '4.1']:
     }
 }
 
-TEST_CASE("meshio and ptet read each other's Gmsh physical groups and entities", "[interop][meshio][gmsh]") {
+TEST_CASE("meshio and ptet read each other's Gmsh physical groups, their names and entities", "[interop][meshio][gmsh]") {
     const TetMesh mesh = read_mesh(test::data_path("gmsh/two_regions.msh"));
     REQUIRE(mesh.cell_fields.size() == 2);
     ScratchDir dir("meshio-gmsh-regions");
@@ -232,6 +232,9 @@ for version in ['2.2', '4.1']:
 back = meshio.read(sys.argv[2])
 for name in ['gmsh:physical', 'gmsh:geometrical']:
     np.concatenate(back.cell_data[name]).astype('<f8').tofile('%s/%s' % (sys.argv[3], name[5:]))
+with open('%s/names' % sys.argv[3], 'w') as out:
+    for name, (tag, dim) in sorted(back.field_data.items(), key=lambda kv: kv[1][0]):
+        out.write('%d %d %s\n' % (dim, tag, name))
 )";
     test::RunResult r;
     if (!run_with_meshio({"-c", script, test::data_path("gmsh/two_regions.msh"), dir.file("ptet.msh"), dir.path()}, r)) return;
@@ -243,6 +246,10 @@ for name in ['gmsh:physical', 'gmsh:geometrical']:
     }
     CHECK(read_doubles(dir.file("physical")) == mesh.cell_fields[0].values);
     CHECK(read_doubles(dir.file("geometrical")) == mesh.cell_fields[1].values);
+    // meshio's field_data from ptet's $PhysicalNames; its files' names came back above (the
+    // labels are part of first_difference).
+    CHECK(test::read_text(dir.file("names")) == "3 7 solid\n3 9 fluid\n");
+    CHECK(mesh.cell_fields[0].labels.size() == 2);
 }
 
 TEST_CASE("meshio reads ptet's Gmsh and legacy VTK files with the same values", "[interop][meshio][gmsh]") {

@@ -22,13 +22,16 @@ TEST_CASE("ptet info summarizes a mesh", "[cli][info]") {
 }
 
 TEST_CASE("ptet info names the regions simplify keeps apart", "[cli][info][regions]") {
-    // Counted by meshio too: 100 tets in each box, 14 faces between them.
+    // Counted by meshio too: 100 tets in each box, 14 faces between them; its field_data has
+    // the same names ({"solid": [7, 3], "fluid": [9, 3]}).
     const auto r = run_ptet({"info", test::data_path("gmsh/two_regions.msh")});
     REQUIRE(r.exit_code == 0);
-    CHECK(r.out.find("regions (gmsh:physical): 2, 7: 100 tets, 9: 100 tets; 14 faces between two\n") != std::string::npos);
+    CHECK(r.out.find("regions (gmsh:physical): 2, 7 \"solid\": 100 tets, 9 \"fluid\": 100 tets; 14 faces between two\n") != std::string::npos);
+    CHECK(r.out.find("gmsh:physical (1 component): [7, 9]; names: 7 \"solid\", 9 \"fluid\"\n") != std::string::npos);
     const auto j = run_ptet({"info", test::data_path("gmsh/two_regions.msh"), "--json"});
-    CHECK(j.out.find("\"regions\": {\"field\": \"gmsh:physical\", \"tets\": {\"7\": 100, \"9\": 100}, \"interface_faces\": 14}}") !=
-          std::string::npos);
+    CHECK(j.out.find("\"regions\": {\"field\": \"gmsh:physical\", \"tets\": {\"7\": 100, \"9\": 100}, \"names\": {\"7\": \"solid\", \"9\": "
+                     "\"fluid\"}, \"interface_faces\": 14}}") != std::string::npos);
+    CHECK(j.out.find("\"labels\": {\"7\": \"solid\", \"9\": \"fluid\"}") != std::string::npos);
     const auto none = run_ptet({"info", test::data_path("cylinder.vtu"), "--json"});
     CHECK(none.out.find("\"regions\": null}") != std::string::npos);
     CHECK(run_ptet({"info", test::data_path("cylinder.vtu")}).out.find("regions") == std::string::npos);
