@@ -281,8 +281,12 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     h5::File file = h5::File::create(out.temp_path());
     const h5::Group root = file.root();
     const h5::Group top = root.create_group("ptet");
-    top.set_attribute<std::int32_t>("format_version", finest_stored ? std::vector<std::int32_t>{kArchiveFormatMajor, kArchiveFormatMinor}
-                                                                    : std::vector<std::int32_t>{kReplayArchiveFormatMajor, kReplayArchiveFormatMinor});
+    const auto labelled = [](const std::vector<Field>& fields) {
+        return std::any_of(fields.begin(), fields.end(), [](const Field& f) { return !f.labels.empty(); });
+    };
+    const int minor_step = labelled(p.mesh.point_fields) || labelled(p.mesh.cell_fields) ? kLabelsMinorStep : 0;
+    top.set_attribute<std::int32_t>("format_version", finest_stored ? std::vector<std::int32_t>{kArchiveFormatMajor, kArchiveFormatMinor + minor_step}
+                                                                    : std::vector<std::int32_t>{kReplayArchiveFormatMajor, kReplayArchiveFormatMinor + minor_step});
     top.set_string_attribute("creator", options.creator);
     top.set_string_attribute("input_name", options.input_name);
     top.set_attribute<std::int64_t>("input_vertices", static_cast<std::int64_t>(p.mesh.points.size()));
@@ -305,6 +309,9 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
             const h5::Group f = g.create_group(std::to_string(i));
             f.set_string_attribute("name", fields[i].name);
             f.set_attribute<std::int32_t>("components", fields[i].components);
+            if (fields[i].labels.empty()) continue;
+            const h5::Group labels = f.create_group("labels");
+            for (const FieldLabel& l : fields[i].labels) labels.set_string_attribute(std::to_string(l.value), l.name);
         }
     };
     write_fields("point_fields", p.mesh.point_fields);
@@ -365,7 +372,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         std::vector<Field> base_cells;
         o = 0;
         for (const auto& f : p.mesh.cell_fields) {
-            Field b{f.name, f.components, {}};
+            Field b = with_values(f, {});
             for (std::size_t t = 0; t < state.tets.size(); ++t) {
                 for (int c = 0; c < f.components; ++c) b.values.push_back(state.cell_values[t * Wc + o + c]);
             }
@@ -574,7 +581,7 @@ TetMesh mesh_of_rows(const double* vertex_values, std::size_t n, std::size_t W, 
     for (std::size_t i = 0; i < n; ++i) m.points[i] = {v[i * W], v[i * W + 1], v[i * W + 2]};
     std::size_t o = 3;
     for (const auto& shape : point_fields) {
-        Field fd{shape.name, shape.components, {}};
+        Field fd{shape.name, shape.components, {}, shape.labels};
         fd.values.resize(n * static_cast<std::size_t>(fd.components));
         for (std::size_t i = 0; i < n; ++i) {
             for (int c = 0; c < fd.components; ++c) fd.values[i * fd.components + c] = v[i * W + o + c];
@@ -585,7 +592,7 @@ TetMesh mesh_of_rows(const double* vertex_values, std::size_t n, std::size_t W, 
     m.tets = std::move(tets);
     o = 0;
     for (const auto& shape : cell_fields) {
-        Field fd{shape.name, shape.components, {}};
+        Field fd{shape.name, shape.components, {}, shape.labels};
         fd.values.resize(t * static_cast<std::size_t>(fd.components));
         for (std::size_t i = 0; i < t; ++i) {
             for (int c = 0; c < fd.components; ++c) fd.values[i * fd.components + c] = cell_values[i * Wc + o + c];

@@ -23,6 +23,10 @@ constexpr int kArchiveFormatMajor = 6;
 constexpr int kArchiveFormatMinor = 0;
 constexpr int kReplayArchiveFormatMajor = 5;  // without the finest level stored
 constexpr int kReplayArchiveFormatMinor = 1;
+// One minor higher (6.1, 5.2) when the archive names values of a field (/ptet/point_fields/<i>/labels,
+// /ptet/cell_fields/<i>/labels): an archive that names none stays at the lower minor, byte for
+// byte what it was, and a reader of that minor reads the rest of one that does.
+constexpr int kLabelsMinorStep = 1;
 constexpr int kFirstArchiveFormatMajor = 1;
 
 struct ArchiveOptions {
@@ -91,6 +95,7 @@ struct ArchiveSummary {
         std::string name;
         int components = 1;
         bool cell = false;
+        std::vector<FieldLabel> labels = {};  // names of its values
     };
     std::vector<FieldInfo> fields;
     // Bytes in the file, by region (dataset storage after filters).

@@ -15,6 +15,7 @@
 #include <functional>
 #include <future>
 #include <iterator>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <system_error>
@@ -25,6 +26,34 @@ namespace ptet {
 
 using namespace archive_layout;
 using codec::ReplayState;
+
+namespace {
+
+// /ptet/*_fields/<i>/labels: one string attribute a named value, the value in decimal as its
+// name (spec/FORMAT.md 3). Returned by increasing value.
+template <class Bad>
+std::vector<FieldLabel> read_labels(const h5::Group& g, int components, const Bad& bad) {
+    if (components != 1) bad("expected value names only on a field of one component, found " + std::to_string(components));
+    std::vector<FieldLabel> labels;
+    for (const std::string& key : g.attribute_names()) {
+        std::size_t used = 0;
+        long long value = 0;
+        try {
+            value = std::stoll(key, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used == 0 || used != key.size() || value < std::numeric_limits<std::int32_t>::min() || value > std::numeric_limits<std::int32_t>::max() ||
+            std::to_string(value) != key) {
+            bad("expected attributes named by whole numbers that fit an int32, found '" + key + "'");
+        }
+        labels.push_back({static_cast<std::int32_t>(value), g.string_attribute(key)});
+    }
+    std::sort(labels.begin(), labels.end(), [](const FieldLabel& x, const FieldLabel& y) { return x.value < y.value; });
+    return labels;
+}
+
+}  // namespace
 
 struct Archive::Impl {
     h5::File file;
@@ -261,6 +290,7 @@ Archive Archive::open(const std::string& path) {
                 m.bad(f.path(), "expected 1 to 9 components");
             }
             s.components = comps[0];
+            if (f.exists("labels")) s.labels = read_labels(f.open_group("labels"), s.components, [&](const std::string& what) { m.bad(f.path() + "/labels", what); });
             out.push_back(s);
         }
     };
@@ -1280,8 +1310,8 @@ ArchiveSummary Archive::summary() const {
     s.finest_checkpoint = m.finest_stored();
     s.quantize_bits = m.quantize_bits;
     s.error_bounds = m.load_vertex_bounds();
-    for (const auto& f : m.point_fields) s.fields.push_back({f.name, f.components, false});
-    for (const auto& f : m.cell_fields) s.fields.push_back({f.name, f.components, true});
+    for (const auto& f : m.point_fields) s.fields.push_back({f.name, f.components, false, f.labels});
+    for (const auto& f : m.cell_fields) s.fields.push_back({f.name, f.components, true, f.labels});
     // Datasets of the preview linked to /base (a level-0 preview) are counted with the base.
     const auto group_bytes = [&](const h5::Group& g, bool skip_shared = false) {
         std::uint64_t total = 0;

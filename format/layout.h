@@ -14,6 +14,7 @@ enum ChunkColumn { kByteOffset, kByteSize, kCrc32, kFirstSplit, kSplits, kFirstT
 struct FieldShape {
     std::string name;
     int components = 1;
+    std::vector<FieldLabel> labels = {};  // names of values (/ptet/*_fields/<i>/labels)
 };
 
 // The mesh a replay state holds at its level, fields named and shaped as given.

@@ -62,7 +62,15 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
             << s.preview_level << ", \"tets\": " << s.preview_tets << "}, \"quantize_bits\": " << s.quantize_bits << ", \"fields\": [";
         for (std::size_t i = 0; i < s.fields.size(); ++i) {
             out << (i ? ", " : "") << "{\"name\": " << json_quoted(s.fields[i].name) << ", \"kind\": \""
-                << (s.fields[i].cell ? "cell" : "point") << "\", \"components\": " << s.fields[i].components << "}";
+                << (s.fields[i].cell ? "cell" : "point") << "\", \"components\": " << s.fields[i].components;
+            if (!s.fields[i].labels.empty()) {
+                out << ", \"labels\": {";
+                for (std::size_t k = 0; k < s.fields[i].labels.size(); ++k) {
+                    out << (k ? ", " : "") << "\"" << s.fields[i].labels[k].value << "\": " << json_quoted(s.fields[i].labels[k].name);
+                }
+                out << "}";
+            }
+            out << "}";
         }
         out << "], \"parameters\": {";
         for (std::size_t i = 0; i < s.parameters.size(); ++i) {
@@ -105,7 +113,13 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     out << "fields:";
     if (s.fields.empty()) out << " none";
     out << "\n";
-    for (const auto& f : s.fields) out << "  " << f.name << " (" << (f.cell ? "cell" : "point") << ", " << f.components << ")\n";
+    for (const auto& f : s.fields) {
+        out << "  " << f.name << " (" << (f.cell ? "cell" : "point") << ", " << f.components << ")";
+        for (std::size_t i = 0; i < f.labels.size(); ++i) {
+            out << (i ? ", " : "; names: ") << f.labels[i].value << " " << json_quoted(f.labels[i].name);
+        }
+        out << "\n";
+    }
     if (!s.parameters.empty()) {
         out << "parameters:";
         for (const auto& [k, v] : s.parameters) out << " " << k << "=" << v;

@@ -238,6 +238,45 @@ TEST_CASE("a progressive mesh without splits or fields is an archive too", "[arc
     CHECK(archive.verify(&input).ok());
 }
 
+TEST_CASE("names of a field's values travel through the archive, one minor version up", "[archive]") {
+    TetMesh input = test::fielded_cube(3);
+    Field group{"gmsh:physical", 1, {}, {{-2, "minus two"}, {7, "solid"}, {9, "fluid \"9\""}}};
+    for (const Tet& t : input.tets) group.values.push_back(input.points[static_cast<std::size_t>(t[0])][0] < 0.5 ? 7 : 9);
+    input.cell_fields.push_back(group);
+    const Progressive p = build_progressive(input, test::random_collapses(input, 60, 5, Placement::endpoint));
+    test::ScratchDir dir("archive-labels");
+    for (const bool fast : {false, true}) {
+        INFO((fast ? "finest level stored" : "replayed"));
+        ArchiveOptions o = small_chunks(8);
+        o.finest_checkpoint = fast;
+        const std::string path = dir.file(fast ? "fast.ptet.h5" : "plain.ptet.h5");
+        write_archive(path, p, o);
+        const Archive archive = open_archive(path);
+        const ArchiveSummary s = archive.summary();
+        CHECK(s.version_major == (fast ? 6 : 5));
+        CHECK(s.version_minor == (fast ? 1 : 2));
+        REQUIRE(s.fields.size() == input.point_fields.size() + input.cell_fields.size());
+        CHECK(s.fields.back().name == "gmsh:physical");
+        CHECK(s.fields.back().labels == group.labels);
+        for (std::size_t i = 0; i + 1 < s.fields.size(); ++i) CHECK(s.fields[i].labels.empty());
+        for (std::size_t level = 0; level <= archive.finest_level(); level += 7) {
+            INFO("level " << level);
+            CHECK(first_difference(archive.extract_renumbered(level), extract_level(p, level)) == "");
+            CHECK(archive.extract_renumbered(level).cell_fields.back().labels == group.labels);
+        }
+        CHECK(identical(archive.extract(archive.finest_level()), input));
+        CHECK(archive.verify(&input).ok());
+        // Without the names, the same archive at the lower minor; and verify --against sees them.
+        TetMesh unnamed = input;
+        unnamed.cell_fields.back().labels.clear();
+        const VerifyReport report = archive.verify(&unnamed);
+        REQUIRE_FALSE(report.ok());
+        CHECK(report.problems[0].find("value names differ") != std::string::npos);
+    }
+    write_archive(dir.file("none.ptet.h5"), test::random_progressive(3, 60, 5, Placement::endpoint), small_chunks(8));
+    CHECK(open_archive(dir.file("none.ptet.h5")).summary().version_minor == 1);
+}
+
 TEST_CASE("the same input and options give a byte-identical archive", "[archive]") {
     const Progressive p = test::random_progressive(3, 40, 9, Placement::midpoint);
     test::ScratchDir dir("archive");

@@ -356,6 +356,45 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
     }
 }
 
+TEST_CASE("names of values that do not name a whole number, or on a field of several components, are refused", "[archive][damage]") {
+    TetMesh input = test::fielded_cube(2);
+    input.cell_fields.push_back({"gmsh:physical", 1, std::vector<double>(input.tets.size(), 4), {{4, "solid"}}});
+    const Progressive p = build_progressive(input, test::random_collapses(input, 10, 3, Placement::endpoint));
+    test::ScratchDir dir("damage-labels");
+    const std::string path = dir.file("a.ptet.h5");
+    write_archive(path, p);
+    REQUIRE(open_archive(path).summary().fields.back().labels.size() == 1);
+    const auto with_attribute = [](const char* group, const char* name) {
+        return [group, name](hid_t file) {
+            const hid_t g = H5Gopen2(file, group, H5P_DEFAULT);
+            const hid_t type = H5Tcopy(H5T_C_S1);
+            H5Tset_size(type, 1);
+            const hid_t space = H5Screate(H5S_SCALAR);
+            const hid_t a = H5Acreate2(g, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+            H5Awrite(a, type, "x");
+            H5Aclose(a);
+            H5Sclose(space);
+            H5Tclose(type);
+            H5Gclose(g);
+        };
+    };
+    for (const char* bad : {"x", "4x", "04", "+4", " 4", "3000000000"}) {
+        INFO("attribute '" << bad << "'");
+        const std::string copy = modified_copy(path, dir.file("bad.ptet.h5"), with_attribute("/ptet/cell_fields/1/labels", bad));
+        CHECK_THROWS_WITH(open_archive(copy), Catch::Contains("/ptet/cell_fields/1/labels") &&
+                                                  Catch::Contains("expected attributes named by whole numbers that fit an int32"));
+    }
+    // Names on the 3-component point field, velocity (the second: the cube's own comes first).
+    REQUIRE(open_archive(path).summary().fields[1].components == 3);
+    const std::string copy = modified_copy(path, dir.file("wide.ptet.h5"), [&](hid_t file) {
+        const hid_t g = H5Gcreate2(file, "/ptet/point_fields/1/labels", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        REQUIRE(g >= 0);
+        H5Gclose(g);
+        with_attribute("/ptet/point_fields/1/labels", "1")(file);
+    });
+    CHECK_THROWS_WITH(open_archive(copy), Catch::Contains("expected value names only on a field of one component, found 3"));
+}
+
 TEST_CASE("a damaged or missing finest checkpoint or input id table: the finest level is replayed, or the error names the table",
           "[archive][damage]") {
     const Progressive p = test::random_progressive(3, 40, 37);

@@ -254,6 +254,22 @@ TEST_CASE("the spec reader keeps NaN payloads, infinities and signed zeros as pt
     }
 }
 
+TEST_CASE("the spec reader decodes archives that name values, formats 5.2 and 6.1, ignoring the names", "[spec_reader]") {
+    TetMesh input = test::fielded_cube(3);
+    input.cell_fields.push_back({"gmsh:physical", 1, std::vector<double>(input.tets.size(), 3), {{3, "solid"}}});
+    test::ScratchDir dir("spec_reader_labels");
+    const Progressive p = build_progressive(input, test::random_collapses(input, 60, 12, Placement::endpoint));
+    for (const bool fast : {false, true}) {
+        ArchiveOptions options;
+        options.splits_per_chunk = 8;
+        options.finest_checkpoint = fast;
+        const std::string out = dir.file(fast ? "fast.ptet.h5" : "plain.ptet.h5");
+        write_archive(out, p, options);
+        REQUIRE(open_archive(out).summary().version_minor == (fast ? 1 : 2));
+        check_archive(out);
+    }
+}
+
 // Collapses that make the split forest wide and deep: `fan` neighbours collapsed one after the
 // other onto vertex `hub` (one vertex with that many children), then a chain of `chain`
 // collapses, each vertex onto a neighbour of it that the next collapse removes (a path that
