@@ -12,6 +12,7 @@ add_library(ptet_converters STATIC
   medit/medit_reader.cpp
   medit/medit_writer.cpp
   vtu/vtk_messages.cpp
+  vtu/group_names.cpp
   vtu/vtu_appended.cpp
   vtu/vtu_reader.cpp
   vtu/vtu_writer.cpp

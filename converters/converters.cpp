@@ -21,16 +21,17 @@ struct Format {
     FormatInfo info;
     TetMesh (*read)(const std::string&, const ReadOptions&);
     WriteResult (*write)(const std::string&, const TetMesh&, const WriteOptions&);
+    bool writes_labels = false;  // its writer keeps the names of values (Field::labels) it can, and warns of the rest
 };
 
 const std::vector<Format>& formats() {
     static const std::vector<Format> table = {
         {{"vtu", {".vtu"}, "VTK XML unstructured grid (appended raw binary with zlib written; every layout VTK reads read)", false},
-         vtu::read, vtu::write},
+         vtu::read, vtu::write, true},
         {{"vtk", {".vtk"}, "legacy VTK unstructured grid (ASCII or binary read; binary version 4.2 written)", false},
          vtk_legacy::read, vtk_legacy::write},
         {{"gmsh", {".msh"}, "Gmsh MSH (versions 4.1 and 2.2, ASCII or binary, read; binary 2.2 written)", false},
-         gmsh::read, gmsh::write},
+         gmsh::read, gmsh::write, true},
         {{"medit", {".mesh", ".meshb"}, "Medit / Gamma Mesh Format (MMG, TetGen -g): .mesh ASCII, .meshb binary, fields in .sol/.solb beside", false},
          medit::read, medit::write},
         {{"tetgen", {".node", ".ele"}, "TetGen .node/.ele pair (+ .face written for the boundary)", false},
@@ -96,6 +97,16 @@ WriteResult write_mesh(const std::string& path, const TetMesh& mesh, const Write
                            format.info.name);
     }
     WriteResult result = format.write(path, mesh, options);
+    if (!format.writes_labels && !options.surface) {
+        for (const auto* fields : {&mesh.point_fields, &mesh.cell_fields}) {
+            for (const Field& f : *fields) {
+                if (f.labels.empty()) continue;
+                result.warnings.push_back("the names of values of " + std::string(fields == &mesh.cell_fields ? "cell" : "point") +
+                                          " field '" + f.name + "' are not written: " + format.info.name +
+                                          " has no place for them (.msh, .vtu and .ptet.h5 keep them)");
+            }
+        }
+    }
     remove_obsolete(result.obsolete, result.warnings);
     return result;
 }

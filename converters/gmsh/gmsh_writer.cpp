@@ -95,6 +95,12 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
         out += "$MeshFormat\n2.2 1 8\n";
         append_raw(out, std::int32_t{1});
         out += "\n$EndMeshFormat\n";
+        for (const auto* fields : {&mesh.point_fields, &mesh.cell_fields}) {
+            for (const Field& f : *fields) {
+                if (f.labels.empty() || &f == physical) continue;
+                result.warnings.push_back("the names of values of field '" + f.name + "' are not written: Gmsh keeps those of the group tags only");
+            }
+        }
         if (physical && !physical->labels.empty()) {
             // ASCII in a binary file too; dimension 3: volume groups.
             out += "$PhysicalNames\n" + std::to_string(physical->labels.size()) + "\n";

@@ -1,8 +1,8 @@
 // VTU files of appended raw data read without VTK ("VTK File Formats", XML section: "Appended
 // data", "Compressed data"). Only one layout is taken: the XML head holds the VTKFile,
-// UnstructuredGrid and one Piece with its PointData, CellData, Points and Cells, each
-// DataArray format="appended" (no InformationKey inside), only linear tets; little-endian,
-// UInt32 or UInt64 headers, zlib or no compressor.
+// UnstructuredGrid (with a FieldData of numeric arrays or none) and one Piece with its
+// PointData, CellData, Points and Cells, each DataArray format="appended" (no InformationKey
+// inside), only linear tets; little-endian, UInt32 or UInt64 headers, zlib or no compressor.
 // Anything else returns nothing and VTK's reader takes the file; so does any inconsistency,
 // since VTK's path words the refusals. Arrays are checked against the file before anything is
 // allocated for them: a block may claim at most 1032 times its deflated size (deflate's limit),
@@ -12,6 +12,7 @@
 #include "common/deflate_handles.h"
 #include "common/huge_pages.h"
 #include "common/reused_thread.h"
+#include "converters/vtu/group_names.h"
 
 #include <libdeflate.h>
 
@@ -414,6 +415,27 @@ std::optional<TetMesh> read_appended(const std::string& path) {
     const std::uint64_t word = header == "UInt64" ? 8 : 4;
     if (!next_is("UnstructuredGrid", Tag::open)) return std::nullopt;
     ++i;
+    // FieldData: arrays of NumberOfTuples tuples each (VTK writes it before the Piece).
+    std::vector<Array> field_data;
+    if (next_is("FieldData", Tag::empty)) {
+        ++i;
+    } else if (next_is("FieldData", Tag::open)) {
+        ++i;
+        while (i < tags.size() && tags[i].name == "DataArray") {
+            Array a;
+            std::uint64_t tuples = 0;
+            if (tags[i].kind == Tag::close || !parse_whole_number(tags[i].attribute("NumberOfTuples"), tuples) || !array_of(tags[i], tuples, a)) {
+                return std::nullopt;
+            }
+            if (tags[i++].kind == Tag::open) {
+                if (!next_is("DataArray", Tag::close)) return std::nullopt;
+                ++i;
+            }
+            field_data.push_back(std::move(a));
+        }
+        if (!next_is("FieldData", Tag::close)) return std::nullopt;
+        ++i;
+    }
     if (!next_is("Piece", Tag::open)) return std::nullopt;
     std::uint64_t points = 0, cells = 0;
     if (!parse_whole_number(tags[i].attribute("NumberOfPoints"), points) || !parse_whole_number(tags[i].attribute("NumberOfCells"), cells) ||
@@ -478,6 +500,7 @@ std::optional<TetMesh> read_appended(const std::string& path) {
     std::vector<Array*> cell_layout;
     if (offsets) cell_layout.push_back(offsets);
     if (types) cell_layout.push_back(types);
+    for (Array& a : field_data) cell_layout.push_back(&a);
     std::vector<Block> pieces;
     if (!plan(cell_layout, file, data, !compressor.empty(), word, pieces) || !load(pieces, file)) return std::nullopt;
     if (cells > 0) {
@@ -552,6 +575,12 @@ std::optional<TetMesh> read_appended(const std::string& path) {
     mesh.point_fields = fields_of(point_data);
     mesh.cell_fields = fields_of(cell_data);
     if (!load(pieces, file)) return std::nullopt;
+    std::vector<TwoValueArray> two_values;
+    for (const Array& a : field_data) {
+        if (a.tuples * a.components != 2) continue;
+        two_values.push_back({a.name, a.type != Type::f32 && a.type != Type::f64, {value_at(a.raw.data(), a.type, 0), value_at(a.raw.data(), a.type, 1)}});
+    }
+    if (!apply_group_names(two_values, mesh).empty()) return std::nullopt;  // VTK's path words it
     return mesh;
 }
 

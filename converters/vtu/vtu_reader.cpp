@@ -11,17 +11,20 @@
 // (VTK_QUADRATIC_TETRA = 24) keep their four corners. Other volume cells are refused.
 // Cells of dimension 0 to 2 (vertices, lines, triangles, quads: the boundary and feature
 // annotations Medit and Gmsh meshes carry) are skipped with their cell data, and noted.
-// All numeric arrays become float64 fields.
+// All numeric arrays become float64 fields; FieldData arrays of two whole numbers [tag, 3] name
+// the groups of a cell field "gmsh:physical" (group_names.h), and other FieldData is left out.
 #include "converters/vtu/vtu.h"
 
 #include "common/error.h"
 #include "converters/vtk_cells.h"
+#include "converters/vtu/group_names.h"
 #include "converters/vtu/vtk_messages.h"
 #include "converters/vtu/vtu_appended.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -45,11 +48,11 @@ constexpr std::uintmax_t kMaxPointsPerByte = 100;
 constexpr std::uintmax_t kMaxCellsPerByte = 200;
 
 struct DeclaredCounts {
-    std::uintmax_t points = 0, cells = 0;
+    std::uintmax_t points = 0, cells = 0, tuples = 0;
 };
 
-// Sums the NumberOfPoints / NumberOfCells attributes of every <Piece> before the appended
-// (binary) section, reading the file in blocks.
+// Sums the NumberOfPoints / NumberOfCells attributes of every <Piece> and the NumberOfTuples of
+// every FieldData array before the appended (binary) section, reading the file in blocks.
 DeclaredCounts declared_counts(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     DeclaredCounts counts;
@@ -95,6 +98,7 @@ DeclaredCounts declared_counts(const std::string& path) {
             std::uintmax_t components = 0;  // NumberOfComponents: checked, not summed
             for (const auto& [key, sum] : {std::pair<const char*, std::uintmax_t*>{"NumberOfPoints=\"", &counts.points},
                                            std::pair<const char*, std::uintmax_t*>{"NumberOfCells=\"", &counts.cells},
+                                           std::pair<const char*, std::uintmax_t*>{"NumberOfTuples=\"", &counts.tuples},
                                            std::pair<const char*, std::uintmax_t*>{"NumberOfComponents=\"", &components}}) {
                 if (text.compare(at, std::strlen(key), key) == 0) {
                     total = sum;
@@ -112,13 +116,13 @@ DeclaredCounts declared_counts(const std::string& path) {
                 const char c = text[i];
                 if (c == ' ') continue;
                 if (c < '0' || c > '9' || value > (UINTMAX_MAX - 9) / 10) {
-                    fail(path, total == &components ? "DataArray" : "Piece",
+                    fail(path, total == &components || total == &counts.tuples ? "DataArray" : "Piece",
                          "expected a whole number in " + text.substr(at, value_start - at - 2) + ", found '" +
                              text.substr(value_start, std::min<std::size_t>(quote - value_start, 24)) + "'");
                 }
                 value = value * 10 + (c - '0');
             }
-            *total += value;
+            *total = value > UINTMAX_MAX - *total ? UINTMAX_MAX : *total + value;
             // VTK allocates tuples times components before reading a value, and a negative or
             // huge count makes it throw or exhaust memory: only what a field may have passes.
             if (total == &components && (value < 1 || value > static_cast<std::uintmax_t>(kMaxFieldComponents))) {
@@ -140,9 +144,9 @@ void check_counts_fit(const std::string& path) {
     std::error_code ec;
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
     const DeclaredCounts counts = declared_counts(path);
-    const auto check = [&](std::uintmax_t count, std::uintmax_t per_byte, const char* what) {
+    const auto check = [&](std::uintmax_t count, std::uintmax_t per_byte, const char* what, const char* place = "Piece") {
         if (count > static_cast<std::uintmax_t>(kMaxElements) || count > size * per_byte) {
-            fail(path, "Piece",
+            fail(path, place,
                  std::string("expected a ") + what + " the file can hold (at most " +
                      std::to_string(std::min<std::uintmax_t>(size * per_byte, kMaxElements)) + " in " +
                      std::to_string(size) + " bytes), found " + std::to_string(count));
@@ -150,6 +154,7 @@ void check_counts_fit(const std::string& path) {
     };
     check(counts.points, kMaxPointsPerByte, "NumberOfPoints");
     check(counts.cells, kMaxCellsPerByte, "NumberOfCells");
+    check(counts.tuples, kMaxPointsPerByte, "NumberOfTuples", "FieldData");
 }
 
 // The text of attribute `name` in `tag` ("" when absent).
@@ -427,6 +432,16 @@ TetMesh read_with_vtk(const std::string& path, const ReadOptions& options) {
     const std::vector<vtkIdType> kept_cells = read_cells(path, grid, options, mesh);
     mesh.point_fields = read_arrays(path, grid->GetPointData(), points, "point");
     mesh.cell_fields = read_arrays(path, grid->GetCellData(), grid->GetNumberOfCells(), "cell", &kept_cells);
+    std::vector<TwoValueArray> two_values;
+    if (vtkFieldData* field_data = grid->GetFieldData()) {
+        for (int i = 0; i < field_data->GetNumberOfArrays(); ++i) {
+            vtkDataArray* a = field_data->GetArray(i);  // null for a string array
+            if (!a || !a->GetName() || a->GetNumberOfValues() != 2) continue;
+            const int type = a->GetDataType();
+            two_values.push_back({a->GetName(), type != VTK_FLOAT && type != VTK_DOUBLE, {a->GetComponent(0, 0), a->GetNumberOfComponents() == 2 ? a->GetComponent(0, 1) : a->GetComponent(1, 0)}});
+        }
+    }
+    if (const std::string problem = apply_group_names(two_values, mesh); !problem.empty()) fail(path, "FieldData", problem);
     check_field_shapes(mesh, path);
     return mesh;
 }

@@ -4,7 +4,8 @@
 // mesh's order and corner order, each array deflated in 32 KiB blocks behind a header of their
 // sizes. The blocks are deflated here by libdeflate on two threads, not one by one through
 // VTK's zlib: several times faster (bench figures in converters/FORMATS.md), and any VTK
-// reader (ParaView, meshio) reads the file as VTK's own. Written under a temporary name and
+// reader (ParaView, meshio) reads the file as VTK's own. The names of Gmsh's volume groups go
+// in FieldData, where meshio keeps them (group_names.h). Written under a temporary name and
 // renamed, so a failure leaves nothing.
 #include "converters/vtu/vtu.h"
 
@@ -13,6 +14,7 @@
 #include "common/error.h"
 #include "common/reused_thread.h"
 #include "converters/text_io.h"
+#include "converters/vtu/group_names.h"
 
 #include <libdeflate.h>
 
@@ -136,8 +138,22 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
     if (options.surface) fail(path, "", "expected a volume format for --surface, found VTU (use .off)");
     const std::size_t n = mesh.points.size(), T = mesh.tets.size();
 
-    // The arrays in VTK's order: point data, cell data, points, then connectivity, offsets, types.
+    // The arrays in VTK's order: field data, point data, cell data, points, then connectivity,
+    // offsets, types.
+    WriteResult result{{path}, {}};
     std::vector<AppendedArray> arrays;
+    const std::vector<GroupNameArray> group_names = group_name_arrays(mesh, result.warnings);
+    for (const GroupNameArray& g : group_names) {
+        AppendedArray a;
+        a.attributes = "type=\"Int64\" Name=\"" + xml_escaped(g.name) + "\" NumberOfTuples=\"2\" format=\"appended\"" +
+                       range_attributes(Range{static_cast<double>(std::min(g.values[0], g.values[1])),
+                                              static_cast<double>(std::max(g.values[0], g.values[1]))});
+        a.bytes = sizeof g.values;
+        const auto* raw = reinterpret_cast<const std::uint8_t*>(g.values.data());
+        a.fill = [raw](std::size_t begin, std::size_t end, std::uint8_t* out) { std::memcpy(out, raw + begin, end - begin); };
+        arrays.push_back(std::move(a));
+    }
+    const std::size_t field_arrays = arrays.size();
     for (const Field& f : mesh.point_fields) {
         arrays.push_back(float64_array(f.name, f.components, f.values.data(), f.values.size(), field_range(f, f.components == 1 ? 0 : -1)));
     }
@@ -198,9 +214,14 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
     };
     std::string xml =
         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" "
-        "compressor=\"vtkZLibDataCompressor\">\n  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"" +
-        std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(T) + "\">\n      <PointData>\n";
-    for (std::size_t a = 0; a < point_arrays; ++a) xml += element(a);
+        "compressor=\"vtkZLibDataCompressor\">\n  <UnstructuredGrid>\n";
+    if (field_arrays > 0) {
+        xml += "    <FieldData>\n";
+        for (std::size_t a = 0; a < field_arrays; ++a) xml += element(a).substr(2);  // VTK's indent: one level less
+        xml += "    </FieldData>\n";
+    }
+    xml += "    <Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" + std::to_string(T) + "\">\n      <PointData>\n";
+    for (std::size_t a = field_arrays; a < point_arrays; ++a) xml += element(a);
     xml += "      </PointData>\n      <CellData>\n";
     const std::size_t points = arrays.size() - 4;
     for (std::size_t a = point_arrays; a < points; ++a) xml += element(a);
@@ -230,7 +251,7 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
         out.close();
     }
     file.commit();
-    return WriteResult{{path}, {}};
+    return result;
 }
 
 }  // namespace ptet::vtu

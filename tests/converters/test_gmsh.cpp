@@ -250,10 +250,21 @@ TEST_CASE("Gmsh's volume group names ($PhysicalNames) are the group field's labe
     CHECK(written.warnings[0] == "physical group 'say _right_': '\"' and control bytes in its name are written as '_'");
     CHECK(read_mesh(dir.file("q.msh")).cell_fields[0].labels == std::vector<FieldLabel>{{5, "left  part"}, {6, "say _right_"}, {8, ""}});
 
-    // A mesh whose groups are not from Gmsh gets their names too: Medit references and back.
-    write_mesh(dir.file("m.mesh"), m);
-    TetMesh medit = read_mesh(dir.file("m.mesh"));
-    CHECK(medit.find_cell_field("medit:ref")->labels.empty());  // Medit has no place for names
+    // Medit and TetGen have no place for names: written without them, with a warning.
+    for (const char* file : {"m.mesh", "m.ele", "m.vtk"}) {
+        INFO(file);
+        const WriteResult w = write_mesh(dir.file(file), m);
+        REQUIRE(w.warnings.size() == 1);
+        CHECK(w.warnings[0].find("the names of values of cell field 'gmsh:physical' are not written: ") == 0);
+        CHECK(w.warnings[0].find(" has no place for them (.msh, .vtu and .ptet.h5 keep them)") != std::string::npos);
+    }
+    CHECK(read_mesh(dir.file("m.mesh")).find_cell_field("medit:ref")->labels.empty());
+    // Names of a field Gmsh does not write as tags are not written either.
+    TetMesh other = m;
+    other.cell_fields[1].labels = {{1, "left box"}};
+    const WriteResult w = write_mesh(dir.file("other.msh"), other);
+    REQUIRE(w.warnings.size() == 1);
+    CHECK(w.warnings[0] == "the names of values of field 'gmsh:geometrical' are not written: Gmsh keeps those of the group tags only");
 }
 
 TEST_CASE("bad or cut $PhysicalNames sections are refused with the place", "[converters][gmsh][bad]") {

@@ -222,7 +222,9 @@ TEST_CASE("meshio and ptet read each other's Gmsh physical groups, their names a
     REQUIRE(mesh.cell_fields.size() == 2);
     ScratchDir dir("meshio-gmsh-regions");
     write_mesh(dir.file("ptet.msh"), mesh);
-    // meshio rewrites Gmsh's file in both versions, and dumps the tags it reads from ptet's.
+    write_mesh(dir.file("ptet.vtu"), mesh);
+    // meshio rewrites Gmsh's file in both versions, and dumps the tags it reads from ptet's, and
+    // the names from ptet's .msh and .vtu.
     const char* const script = R"(
 import sys, meshio, numpy as np
 mesh = meshio.read(sys.argv[1])
@@ -232,12 +234,15 @@ for version in ['2.2', '4.1']:
 back = meshio.read(sys.argv[2])
 for name in ['gmsh:physical', 'gmsh:geometrical']:
     np.concatenate(back.cell_data[name]).astype('<f8').tofile('%s/%s' % (sys.argv[3], name[5:]))
-with open('%s/names' % sys.argv[3], 'w') as out:
-    for name, (tag, dim) in sorted(back.field_data.items(), key=lambda kv: kv[1][0]):
-        out.write('%d %d %s\n' % (dim, tag, name))
+for path, file in [(sys.argv[2], 'names'), (sys.argv[4], 'vtu_names')]:
+    with open('%s/%s' % (sys.argv[3], file), 'w') as out:
+        for name, (tag, dim) in sorted(meshio.read(path).field_data.items(), key=lambda kv: kv[1][0]):
+            out.write('%d %d %s\n' % (dim, tag, name))
 )";
     test::RunResult r;
-    if (!run_with_meshio({"-c", script, test::data_path("gmsh/two_regions.msh"), dir.file("ptet.msh"), dir.path()}, r)) return;
+    if (!run_with_meshio({"-c", script, test::data_path("gmsh/two_regions.msh"), dir.file("ptet.msh"), dir.path(), dir.file("ptet.vtu")}, r)) {
+        return;
+    }
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
     for (const char* name : {"m-2.2-0.msh", "m-2.2-1.msh", "m-4.1-0.msh", "m-4.1-1.msh"}) {
@@ -249,6 +254,7 @@ with open('%s/names' % sys.argv[3], 'w') as out:
     // meshio's field_data from ptet's $PhysicalNames; its files' names came back above (the
     // labels are part of first_difference).
     CHECK(test::read_text(dir.file("names")) == "3 7 solid\n3 9 fluid\n");
+    CHECK(test::read_text(dir.file("vtu_names")) == "3 7 solid\n3 9 fluid\n");
     CHECK(mesh.cell_fields[0].labels.size() == 2);
 }
 

@@ -14,6 +14,7 @@
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
@@ -432,4 +433,97 @@ TEST_CASE("a VTU whose appended offset is no whole number is refused, not read a
     text.replace(text.find("offset=\"0\""), 10, "offset=\"0.5\"");
     test::write_text(dir.file("m.vtu"), text);
     CHECK_THROWS_WITH(read_mesh(dir.file("m.vtu")), Catch::Contains("expected a whole number as the offset, found '0.5'"));
+}
+
+TEST_CASE("Gmsh's group names go in FieldData as meshio keeps them, and come back by either VTU reader", "[converters][vtu][regions]") {
+    const TetMesh m = read_mesh(test::data_path("gmsh/two_regions.msh"));
+    REQUIRE(m.find_cell_field("gmsh:physical")->labels == std::vector<FieldLabel>{{7, "solid"}, {9, "fluid"}});
+    ScratchDir dir("vtu-group-names");
+    REQUIRE(write_mesh(dir.file("ptet.vtu"), m).warnings.empty());
+    const std::string text = test::read_text(dir.file("ptet.vtu"));
+    CHECK(text.find("  <UnstructuredGrid>\n    <FieldData>\n      <DataArray type=\"Int64\" Name=\"solid\" NumberOfTuples=\"2\" format=\"appended\"") !=
+          std::string::npos);
+    const std::optional<TetMesh> fast = vtu::read_appended(dir.file("ptet.vtu"));
+    REQUIRE(fast.has_value());
+    CHECK(first_difference(*fast, m) == "");
+    CHECK(first_difference(vtu::read_with_vtk(dir.file("ptet.vtu"), {}), m) == "");
+
+    // VTK's own writer, field data in every encoding: the same names either way.
+    auto grid = grid_of(m);
+    add_fields(grid, m);
+    for (const auto& [name, tag] : {std::pair<const char*, vtkIdType>{"solid", 7}, {"fluid", 9}}) {
+        vtkNew<vtkIdTypeArray> names;
+        names->SetName(name);
+        names->InsertNextValue(tag);
+        names->InsertNextValue(3);
+        grid->GetFieldData()->AddArray(names);
+    }
+    // Not names: a surface group (dimension 2), a float pair, one value, and a string array.
+    const auto add = [&](auto array, const char* name, std::vector<double> values) {
+        array->SetName(name);
+        for (double v : values) array->InsertNextTuple1(v);
+        grid->GetFieldData()->AddArray(array);
+    };
+    add(vtkSmartPointer<vtkIntArray>::New(), "wall", {7, 2});
+    add(vtkSmartPointer<vtkDoubleArray>::New(), "pair", {9, 3});
+    add(vtkSmartPointer<vtkIntArray>::New(), "TimeValue", {3});
+    write_grid(grid, dir.file("vtk.vtu"));
+    write_grid(grid, dir.file("vtk-ascii.vtu"), vtkXMLWriter::Ascii, false, vtkXMLWriter::NONE, vtkXMLWriter::UInt64);
+    const std::optional<TetMesh> vtk_fast = vtu::read_appended(dir.file("vtk.vtu"));
+    REQUIRE(vtk_fast.has_value());
+    CHECK(first_difference(*vtk_fast, m) == "");
+    CHECK(first_difference(vtu::read_with_vtk(dir.file("vtk.vtu"), {}), m) == "");
+    CHECK(first_difference(read_mesh(dir.file("vtk-ascii.vtu")), m) == "");
+
+    // VTK reads ptet's names as field data (what ParaView shows).
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    reader->SetFileName(dir.file("ptet.vtu").c_str());
+    reader->Update();
+    vtkDataArray* solid = reader->GetOutput()->GetFieldData()->GetArray("solid");
+    REQUIRE(solid);
+    CHECK(solid->GetNumberOfValues() == 2);
+    CHECK(solid->GetComponent(0, 0) == 7);
+    CHECK(solid->GetComponent(1, 0) == 3);
+
+    // Without a gmsh:physical field there is nothing to name; names of another field are not
+    // written, with a warning.
+    TetMesh renamed = m;
+    renamed.cell_fields[0].name = "medit:ref";
+    const WriteResult written = write_mesh(dir.file("renamed.vtu"), renamed);
+    REQUIRE(written.warnings.size() == 1);
+    CHECK(written.warnings[0] == "the names of values of cell field 'medit:ref' are not written: VTU keeps only those of gmsh:physical (as meshio does)");
+    CHECK(test::read_text(dir.file("renamed.vtu")).find("FieldData") == std::string::npos);
+    write_grid(grid, dir.file("no-groups.vtu"));
+    TetMesh unnamed = m;
+    unnamed.cell_fields[0].labels.clear();
+    test::write_text(dir.file("no-groups.vtu"), [&] {
+        std::string t = test::read_text(dir.file("no-groups.vtu"));
+        t.replace(t.find("Name=\"gmsh:physical\""), 20, "Name=\"gmsh:physicaX\"");
+        return t;
+    }());
+    unnamed.cell_fields[0].name = "gmsh:physicaX";
+    CHECK(first_difference(read_mesh(dir.file("no-groups.vtu")), unnamed) == "");
+}
+
+TEST_CASE("a VTU naming one group twice, or claiming a huge FieldData array, is refused", "[converters][vtu][bad]") {
+    const TetMesh m = read_mesh(test::data_path("gmsh/two_regions.msh"));
+    ScratchDir dir("vtu-group-names-bad");
+    write_mesh(dir.file("m.vtu"), m);
+    const std::string text = test::read_text(dir.file("m.vtu"));
+    // The first name's offset pointed at the second one's bytes: both name group 9.
+    const auto offset_of = [&](const std::string& name) {
+        const std::size_t at = text.find("offset=\"", text.find("Name=\"" + name + "\""));
+        return text.substr(at, text.find('"', at + 8) + 1 - at);
+    };
+    std::string same = text;
+    same.replace(same.find(offset_of("solid")), offset_of("solid").size(), offset_of("fluid"));
+    test::write_text(dir.file("same.vtu"), same);
+    CHECK_FALSE(vtu::read_appended(dir.file("same.vtu")).has_value());
+    CHECK_THROWS_WITH(read_mesh(dir.file("same.vtu")),
+                      Catch::Contains("FieldData: expected one name for each volume group of gmsh:physical, found group 9 named 'fluid' and 'solid'"));
+
+    std::string huge = text;
+    huge.replace(huge.find("NumberOfTuples=\"2\""), 18, "NumberOfTuples=\"2000000000\"");
+    test::write_text(dir.file("huge.vtu"), huge);
+    CHECK_THROWS_WITH(read_mesh(dir.file("huge.vtu")), Catch::Contains("FieldData: expected a NumberOfTuples the file can hold"));
 }
