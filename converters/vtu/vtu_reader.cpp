@@ -32,11 +32,16 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <algorithm>
+#include <cctype>
+#include <iterator>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <new>
+#include <optional>
 
 namespace ptet::vtu {
 
@@ -368,6 +373,120 @@ std::vector<vtkIdType> read_cells(const std::string& path, vtkUnstructuredGrid* 
     return kept;
 }
 
+// The element at `at` ('<' of a tag) up to its '>' outside quotes, with `name` set to its name;
+// npos when the tag does not end.
+std::size_t tag_end(const std::string& text, std::size_t at, std::string& name) {
+    std::size_t p = at + 1;
+    while (p < text.size() && (std::isalnum(static_cast<unsigned char>(text[p])) || text[p] == '_' || text[p] == ':')) ++p;
+    name = text.substr(at + 1, p - at - 1);
+    char quote = 0;
+    for (; p < text.size(); ++p) {
+        if (quote) {
+            if (text[p] == quote) quote = 0;
+        } else if (text[p] == '"' || text[p] == '\'') {
+            quote = text[p];
+        } else if (text[p] == '>') {
+            return p;
+        }
+    }
+    return std::string::npos;
+}
+
+// The attributes of the tag text [at, end) (after its name), quoted either way, as an XML parser
+// splits them: a value holding `type="..."` is not taken for the attribute.
+std::map<std::string, std::string> attributes_of(const std::string& text, std::size_t at, std::size_t end) {
+    std::map<std::string, std::string> out;
+    std::size_t p = at;
+    while (p < end) {
+        while (p < end && std::isspace(static_cast<unsigned char>(text[p]))) ++p;
+        const std::size_t key = p;
+        while (p < end && text[p] != '=' && !std::isspace(static_cast<unsigned char>(text[p]))) ++p;
+        const std::string name = text.substr(key, p - key);
+        while (p < end && std::isspace(static_cast<unsigned char>(text[p]))) ++p;
+        if (p >= end || text[p] != '=') break;
+        ++p;
+        while (p < end && std::isspace(static_cast<unsigned char>(text[p]))) ++p;
+        if (p >= end || (text[p] != '"' && text[p] != '\'')) break;
+        const char quote = text[p++];
+        const std::size_t value = p;
+        while (p < end && text[p] != quote) ++p;
+        out.emplace(name, text.substr(value, p - value));
+        ++p;
+    }
+    return out;
+}
+
+// VTK 9.1's XML reader dereferences a null array for an array of a type it does not know (or of
+// none), and writes past a string array holding more strings than its NumberOfTuples: hostile
+// files crash it. So before VTK sees a file, every array's type is checked: an unknown one is
+// refused, a string array in the point or cell data is refused as every non-numeric array is,
+// and string arrays in FieldData (Exodus's QA records, say), which ptet does not keep, are cut
+// from the XML VTK reads. Returns the text VTK is to read instead of the file, if any was cut.
+std::optional<std::string> xml_for_vtk(const std::string& path) {
+    std::string text;
+    {
+        std::ifstream in(path, std::ios::binary);
+        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::size_t appended = text.find("<AppendedData");
+    const std::size_t head = appended == std::string::npos ? text.size() : appended;
+    static const char* const kNumeric[] = {"Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64", "Float32", "Float64", "Bit"};
+    std::vector<std::pair<std::size_t, std::size_t>> cuts;  // [begin, end) of FieldData string arrays
+    bool in_field_data = false;
+    std::string name;
+    for (std::size_t at = text.find('<'); at < head; at = text.find('<', at + 1)) {
+        const std::size_t end = tag_end(text, at, name);
+        if (end == std::string::npos || end >= head) break;  // VTK's parser words it
+        if (name.empty() && at + 1 < text.size() && text[at + 1] == '/') {
+            if (text.compare(at, 12, "</FieldData>") == 0) in_field_data = false;
+            at = end;
+            continue;
+        }
+        if (name == "FieldData") in_field_data = text[end - 1] != '/';
+        if (name != "DataArray" && name != "Array") {
+            at = end;
+            continue;
+        }
+        const auto attributes = attributes_of(text, at + 1 + name.size(), text[end - 1] == '/' ? end - 1 : end);
+        const auto value = [&](const char* key) {
+            const auto it = attributes.find(key);
+            return it == attributes.end() ? std::string() : it->second;
+        };
+        const std::string type = value("type"), array = value("Name");
+        const bool numeric = std::find_if(std::begin(kNumeric), std::end(kNumeric), [&](const char* t) { return type == t; }) != std::end(kNumeric);
+        if (!numeric && type != "String") {
+            fail(path, "array " + array, "expected an array type VTK reads (Int8 to UInt64, Float32, Float64, Bit or String), found " +
+                                             (type.empty() ? std::string("none") : "'" + type + "'"));
+        }
+        if (type == "String" && !in_field_data) {
+            fail(path, "array " + array, "expected a numeric array, found a String array (ptet keeps numeric fields only)");
+        }
+        if (type == "String") {
+            std::size_t close = end + 1;
+            if (text[end - 1] != '/') {
+                const std::string closing = "</" + name + ">";
+                close = text.find(closing, end);
+                if (close == std::string::npos || close >= head) fail(path, "array " + array, "expected " + closing + ", found none");
+                close += closing.size();
+            }
+            cuts.push_back({at, close});
+            at = close - 1;
+            continue;
+        }
+        at = end;
+    }
+    if (cuts.empty()) return std::nullopt;
+    std::string kept;
+    kept.reserve(text.size());
+    std::size_t from = 0;
+    for (const auto& [begin, end] : cuts) {
+        kept.append(text, from, begin - from);
+        from = end;
+    }
+    kept.append(text, from, std::string::npos);
+    return kept;
+}
+
 }  // namespace
 
 TetMesh read(const std::string& path, const ReadOptions& options) {
@@ -387,11 +506,17 @@ TetMesh read_with_vtk(const std::string& path, const ReadOptions& options) {
     if (!std::filesystem::is_regular_file(path)) fail(path, "", "cannot open the file: no such file");
     check_counts_fit(path);
     check_compressed_blocks(path);
+    const std::optional<std::string> xml = xml_for_vtk(path);
 
     VtkMessageCapture messages;
     vtkNew<vtkXMLUnstructuredGridReader> reader;
     messages.observe(reader);
-    reader->SetFileName(path.c_str());
+    if (xml) {
+        reader->ReadFromInputStringOn();
+        reader->SetInputString(*xml);
+    } else {
+        reader->SetFileName(path.c_str());
+    }
     try {
         reader->Update();
     } catch (const std::bad_alloc&) {

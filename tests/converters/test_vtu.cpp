@@ -24,6 +24,7 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
+#include <vtkStringArray.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <cmath>
@@ -526,4 +527,52 @@ TEST_CASE("a VTU naming one group twice, or claiming a huge FieldData array, is 
     huge.replace(huge.find("NumberOfTuples=\"2\""), 18, "NumberOfTuples=\"2000000000\"");
     test::write_text(dir.file("huge.vtu"), huge);
     CHECK_THROWS_WITH(read_mesh(dir.file("huge.vtu")), Catch::Contains("FieldData: expected a NumberOfTuples the file can hold"));
+}
+
+TEST_CASE("arrays that would crash VTK's reader are refused, or cut from FieldData, before VTK reads the file", "[converters][vtu][bad]") {
+    // VTK 9.1 dereferences a null array for a type it does not know, and writes past a string
+    // array of more strings than its NumberOfTuples (both found by fuzzing).
+    const TetMesh m = read_mesh(test::data_path("gmsh/two_regions.msh"));
+    ScratchDir dir("vtu-vtk-guard");
+    auto grid = grid_of(m);
+    add_fields(grid, m);
+    vtkNew<vtkStringArray> records;  // as Exodus's QA records come to a VTU through ParaView
+    records->SetName("QA Records");
+    records->InsertNextValue("ptet");
+    records->InsertNextValue("test");
+    grid->GetFieldData()->AddArray(records);
+    TetMesh unnamed = m;
+    unnamed.cell_fields[0].labels.clear();  // no group names in this file
+    const std::vector<std::pair<std::string, int>> encodings = {{"appended", vtkXMLWriter::Appended}, {"ascii", vtkXMLWriter::Ascii},
+                                                                {"binary", vtkXMLWriter::Binary}};
+    for (const auto& [encoding, mode] : encodings) {
+        INFO(encoding);
+        const std::string path = dir.file(encoding + ".vtu");
+        write_grid(grid, path, mode, mode == vtkXMLWriter::Binary, vtkXMLWriter::ZLIB, vtkXMLWriter::UInt64);
+        CHECK(first_difference(read_mesh(path), unnamed) == "");
+        // Fewer tuples than strings: VTK would write past the array.
+        std::string text = test::read_text(path);
+        const std::size_t at = text.find("NumberOfTuples=\"2\"");
+        REQUIRE(at != std::string::npos);
+        text.replace(at, 18, "NumberOfTuples=\"1\"");
+        test::write_text(dir.file("short.vtu"), text);
+        CHECK(first_difference(read_mesh(dir.file("short.vtu")), unnamed) == "");
+    }
+    const std::string text = test::read_text(dir.file("appended.vtu"));
+    const auto refused_with = [&](const std::string& from, const std::string& to, const std::string& message) {
+        INFO(to);
+        std::string t = text;
+        const std::size_t at = t.find(from);
+        REQUIRE(at != std::string::npos);
+        t.replace(at, from.size(), to);
+        test::write_text(dir.file("bad.vtu"), t);
+        CHECK_THROWS_WITH(read_mesh(dir.file("bad.vtu")), Catch::Contains(message));
+    };
+    const std::string unknown = "expected an array type VTK reads (Int8 to UInt64, Float32, Float64, Bit or String), found ";
+    refused_with("<Array type=\"String\"", "<Array type=\"Int66\"", "array QA Records: " + unknown + "'Int66'");
+    refused_with("<Array type=\"String\"", "<Array", "array QA Records: " + unknown + "none");
+    refused_with("type=\"Float64\" Name=\"gmsh:physical\"", "type=\"Int66\" Name=\"gmsh:physical\"", unknown + "'Int66'");
+    refused_with("type=\"Float64\" Name=\"gmsh:physical\"", "Name='x type=\"Float64\"' type=\"Int66\"", unknown + "'Int66'");
+    refused_with("<DataArray type=\"Float64\" Name=\"gmsh:physical\"", "<Array type=\"String\" Name=\"gmsh:physical\"",
+                 "array gmsh:physical: expected a numeric array, found a String array (ptet keeps numeric fields only)");
 }

@@ -178,7 +178,23 @@ std::vector<Bytes> off_seeds() {
     return {written_as(mesh, "mesh.off")};
 }
 
-std::vector<Bytes> vtu_seeds() { return {written_as(small_mesh(2), "mesh.vtu")}; }
+// ptet's VTU, one with a group's name in FieldData, and an ASCII one by hand whose FieldData
+// holds a string array (what VTK's reader must not see, vtu_reader.cpp) and a group's name.
+std::vector<Bytes> vtu_seeds() {
+    TetMesh named = small_mesh(2);
+    named.cell_fields.push_back({"gmsh:physical", 1, std::vector<double>(named.tets.size(), 7), {{7, "solid"}}});
+    const std::string hand =
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+        "<UnstructuredGrid>\n<FieldData>\n<Array type=\"String\" Name=\"QA\" NumberOfTuples=\"2\" format=\"ascii\">\n"
+        "112 116 101 116 0 113 97 0\n</Array>\n<DataArray type=\"Int64\" Name=\"solid\" NumberOfTuples=\"2\" format=\"ascii\">7 3</DataArray>\n"
+        "</FieldData>\n<Piece NumberOfPoints=\"4\" NumberOfCells=\"1\">\n"
+        "<CellData><DataArray type=\"Float64\" Name=\"gmsh:physical\" format=\"ascii\">7</DataArray></CellData>\n"
+        "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points>\n"
+        "<Cells><DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">0 1 2 3</DataArray>\n"
+        "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">4</DataArray>\n"
+        "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">10</DataArray></Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+    return {written_as(small_mesh(2), "mesh.vtu"), written_as(named, "named.vtu"), Bytes(hand.begin(), hand.end())};
+}
 
 // ptet's binary legacy file, and an ASCII one in the 5.1 layout with every kind of array keyword.
 std::vector<Bytes> vtk_legacy_seeds() {
@@ -193,11 +209,12 @@ std::vector<Bytes> vtk_legacy_seeds() {
     return {written_as(small_mesh(2), "mesh.vtk"), Bytes(ascii.begin(), ascii.end())};
 }
 
-// ptet's binary MSH 2.2, and an ASCII MSH 4.1 with a volume in a physical group, sparse tags and
-// data sections.
+// ptet's binary MSH 2.2, and an ASCII MSH 4.1 with a volume in a named physical group, sparse
+// tags and data sections.
 std::vector<Bytes> gmsh_seeds() {
     const std::string ascii =
-        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Entities\n0 0 0 1\n1 0 0 0 1 1 1 1 5 0\n$EndEntities\n"
+        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n2\n2 5 \"wall\"\n3 5 \"the volume\"\n$EndPhysicalNames\n"
+        "$Entities\n0 0 0 1\n1 0 0 0 1 1 1 1 5 0\n$EndEntities\n"
         "$Nodes\n2 5 1 90\n3 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n2 1 1 2\n40\n90\n0 0 1 0.5 0.5\n1 1 1 0.5 0.5\n$EndNodes\n"
         "$Elements\n2 3 1 9\n3 1 4 2\n1 1 2 3 40\n2 2 3 40 90\n2 1 2 1\n9 1 2 3\n$EndElements\n"
         "$NodeData\n1\n\"p\"\n1\n0\n3\n0\n1\n5\n1 1\n2 2\n3 3\n40 4\n90 5\n$EndNodeData\n"
