@@ -34,11 +34,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <iterator>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <new>
 #include <optional>
@@ -172,6 +172,98 @@ std::string attribute(const std::string& tag, const std::string& name) {
     return end == std::string::npos ? "" : tag.substr(start, end - start);
 }
 
+// The claims of one compressed array's header (VTK File Formats, "Compressed data"): block count,
+// block size, last block size (0: full), then `compressed`, each block's compressed size. VTK
+// allocates from them before it decompresses anything: no block may claim more than `ratio`
+// times its compressed size (and 1024 bytes), the compressed blocks must fit the `available`
+// bytes, and an array of no blocks may state blocks of at most 1 MiB.
+void check_block_claims(const std::string& path, const std::string& name, std::uint64_t block_size, std::uint64_t last_size,
+                        const std::vector<std::uint64_t>& compressed, std::uint64_t available, std::uint64_t ratio) {
+    if (compressed.empty()) {
+        // An empty array: VTK still allocates the stated block size (its writer states 32 KiB).
+        constexpr std::uint64_t kEmptyArrayBlock = std::uint64_t{1} << 20;
+        if (block_size > kEmptyArrayBlock || last_size > kEmptyArrayBlock) {
+            fail(path, name, "expected the block sizes of an array of no blocks to be at most " + std::to_string(kEmptyArrayBlock) +
+                                 ", found " + std::to_string(std::max(block_size, last_size)));
+        }
+        return;
+    }
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < compressed.size(); ++i) {
+        if (compressed[i] > available - total) {
+            fail(path, name, "expected compressed blocks within the file (" + std::to_string(available) +
+                                 " bytes), found block sizes adding up to more");
+        }
+        total += compressed[i];
+        const std::uint64_t size = (i + 1 < compressed.size() || last_size == 0) ? block_size : last_size;
+        const std::uint64_t most = ratio * compressed[i] + 1024;  // no overflow: compressed[i] <= available
+        if (size > most) {
+            fail(path, name, "expected a compressed block of at most " + std::to_string(most) + " bytes from its " +
+                                 std::to_string(compressed[i]) + " compressed bytes, found a claim of " + std::to_string(size));
+        }
+    }
+}
+
+// `bytes` bytes of standard base64 (RFC 4648) read from text[at, end), white space skipped;
+// false if the text ends, or holds another character, first. `at` moves past what was read.
+bool base64_bytes(const std::string& text, std::size_t& at, std::size_t end, std::size_t bytes, std::vector<unsigned char>& out) {
+    const auto sextet = [](char c) -> int {
+        if (c >= 'A' && c <= 'Z') return c - 'A';
+        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+        if (c >= '0' && c <= '9') return c - '0' + 52;
+        return c == '+' ? 62 : c == '/' ? 63 : -1;
+    };
+    out.clear();
+    std::uint32_t group = 0;
+    int filled = 0;
+    while (out.size() < bytes) {
+        while (at < end && std::isspace(static_cast<unsigned char>(text[at]))) ++at;
+        if (at >= end) return false;
+        const int v = sextet(text[at++]);
+        if (v < 0) return false;  // padding too: a header ends on whole words, before any '='
+        group = (group << 6) | static_cast<std::uint32_t>(v);
+        if (++filled == 4) {
+            for (int k = 2; k >= 0 && out.size() < bytes; --k) out.push_back(static_cast<unsigned char>(group >> (8 * k)));
+            group = 0;
+            filled = 0;
+        }
+    }
+    return true;
+}
+
+// A compressed array's header from base64 text at `at`: false if the text cannot hold it.
+// `words` gets the block count, block size, last block size and every compressed size.
+bool base64_header(const std::string& text, std::size_t at, std::size_t end, std::uint64_t word, bool big_endian,
+                   std::vector<std::uint64_t>& words) {
+    const auto decode = [&](std::size_t count) {
+        std::size_t p = at;
+        std::vector<unsigned char> bytes;
+        // Whole base64 groups: the header was encoded apart from the data, so it ends padded.
+        const std::size_t need = count * word;
+        if (!base64_bytes(text, p, end, need - need % 3, bytes)) return false;
+        if (need % 3 != 0) {
+            std::vector<unsigned char> tail;
+            std::string group;
+            while (p < end && group.size() < 4) {
+                if (!std::isspace(static_cast<unsigned char>(text[p]))) group += text[p] == '=' ? 'A' : text[p];
+                ++p;
+            }
+            std::size_t q = 0;
+            if (group.size() != 4 || !base64_bytes(group, q, 4, 3, tail)) return false;
+            bytes.insert(bytes.end(), tail.begin(), tail.begin() + static_cast<std::ptrdiff_t>(need % 3));
+        }
+        words.assign(count, 0);
+        for (std::size_t i = 0; i < count; ++i) {
+            for (std::uint64_t k = 0; k < word; ++k) words[i] |= std::uint64_t{bytes[i * word + (big_endian ? word - 1 - k : k)]} << (8 * k);
+        }
+        return true;
+    };
+    if (!decode(3)) return false;
+    const std::uint64_t blocks = words[0];
+    if (blocks > (end - at) / word) return false;  // more sizes than the text has bytes
+    return decode(static_cast<std::size_t>(3 + blocks));
+}
+
 // Compressed appended data (VTK File Formats, "Compressed data"): each array starts with a header
 // of block count, block size, last block size and the compressed size of every block. VTK
 // allocates every block as large as the header says before it decompresses anything, so the
@@ -200,7 +292,8 @@ void check_compressed_blocks(const std::string& path) {
     const std::string compressor = attribute(vtk_file, "compressor");
     const auto appended_end = head.find('>', appended);
     if (compressor.empty() || appended_end == std::string::npos) return;
-    if (attribute(head.substr(appended, appended_end - appended), "encoding") != "raw") return;
+    const std::string encoding = attribute(head.substr(appended, appended_end - appended), "encoding");
+    if (encoding != "raw" && encoding != "base64") return;
     const std::uint64_t word = attribute(vtk_file, "header_type") == "UInt64" ? 8 : 4;
     const bool big_endian = attribute(vtk_file, "byte_order") == "BigEndian";
     const std::uint64_t ratio = compressor.find("LZMA") != std::string::npos ? 100000 : kDeflateMaxRatio;
@@ -252,39 +345,40 @@ void check_compressed_blocks(const std::string& path) {
         if (!parse_whole_number(offset_text, offset)) {
             fail(path, name, "expected a whole number as the offset, found '" + offset_text.substr(0, 24) + "'");
         }
+        if (encoding == "base64") {
+            // The header in base64 at the offset, encoded apart from the data (padded): read as
+            // much text as its block count asks for, never more than the file holds.
+            if (offset > file_size - data_start) fail(path, name, "expected a compressed-data header within the file, found offset " + offset_text);
+            const std::uint64_t at = data_start + offset, left = file_size - at;
+            const auto text_of = [&](std::uint64_t words_wanted) {
+                std::string text(static_cast<std::size_t>(std::min<std::uint64_t>(left, 4 * ((words_wanted * word + 2) / 3) + 64)), '\0');
+                in.clear();
+                in.seekg(static_cast<std::streamoff>(at));
+                in.read(text.data(), static_cast<std::streamsize>(text.size()));
+                text.resize(static_cast<std::size_t>(in.gcount()));
+                return text;
+            };
+            std::string text = text_of(3);
+            std::vector<std::uint64_t> header;
+            bool whole = base64_header(text, 0, text.size(), word, big_endian, header);
+            if (!whole && header.size() == 3 && header[0] <= left / word) {  // the sizes lie further on
+                text = text_of(3 + header[0]);
+                whole = base64_header(text, 0, text.size(), word, big_endian, header);
+            }
+            if (!whole) fail(path, name, "expected a compressed-data header in the base64 data at offset " + offset_text + ", found too little text for it");
+            check_block_claims(path, name, header[1], header[2], std::vector<std::uint64_t>(header.begin() + 3, header.end()), left * 3 / 4, ratio);
+            continue;
+        }
         if (offset > file_size || !read_words(data_start + offset, 3, words)) {
             fail(path, name, "expected a compressed-data header within the file, found offset " + offset_text);
         }
         const std::uint64_t header_at = data_start + offset;
         const std::uint64_t blocks = words[0], block_size = words[1], last_size = words[2];
-        if (blocks == 0) {
-            // An empty array: VTK still allocates the stated block size (its writer states 32 KiB).
-            constexpr std::uint64_t kEmptyArrayBlock = std::uint64_t{1} << 20;
-            if (block_size > kEmptyArrayBlock || last_size > kEmptyArrayBlock) {
-                fail(path, name, "expected the block sizes of an array of no blocks to be at most " +
-                                     std::to_string(kEmptyArrayBlock) + ", found " + std::to_string(std::max(block_size, last_size)));
-            }
-            continue;
-        }
         std::vector<std::uint64_t> compressed;
-        if (!read_words(header_at + 3 * word, blocks, compressed)) {
+        if (blocks > 0 && !read_words(header_at + 3 * word, blocks, compressed)) {
             fail(path, name, "expected " + std::to_string(blocks) + " compressed block sizes within the file");
         }
-        std::uint64_t total = 0;
-        for (std::uint64_t i = 0; i < blocks; ++i) {
-            if (compressed[i] > file_size - total) {
-                fail(path, name, "expected compressed blocks within the file (" + std::to_string(file_size) +
-                                     " bytes), found block sizes adding up to more");
-            }
-            total += compressed[i];
-            const std::uint64_t size = (i + 1 < blocks || last_size == 0) ? block_size : last_size;
-            const std::uint64_t most = ratio * compressed[i] + 1024;  // no overflow: compressed[i] <= file size
-            if (size > most) {
-                fail(path, name,
-                     "expected a compressed block of at most " + std::to_string(most) + " bytes from its " +
-                         std::to_string(compressed[i]) + " compressed bytes, found a claim of " + std::to_string(size));
-            }
-        }
+        check_block_claims(path, name, block_size, last_size, compressed, file_size, ratio);
     }
 }
 
@@ -417,11 +511,14 @@ std::map<std::string, std::string> attributes_of(const std::string& text, std::s
 }
 
 // VTK 9.1's XML reader dereferences a null array for an array of a type it does not know (or of
-// none), and writes past a string array holding more strings than its NumberOfTuples: hostile
-// files crash it. So before VTK sees a file, every array's type is checked: an unknown one is
-// refused, a string array in the point or cell data is refused as every non-numeric array is,
-// and string arrays in FieldData (Exodus's QA records, say), which ptet does not keep, are cut
-// from the XML VTK reads. Returns the text VTK is to read instead of the file, if any was cut.
+// none), writes past a string array holding more strings than its NumberOfTuples, and
+// allocates what the compressed header of an inline binary array claims: hostile files crash it
+// or make it take gigabytes. So before VTK sees a file, every array is checked: an unknown type
+// or format (or none) is refused, a string array in the point or cell data is refused as every
+// non-numeric array is, string arrays in FieldData (Exodus's QA records, say), which ptet does
+// not keep, are cut from the XML VTK reads, and the header of every compressed inline binary
+// array must claim no more than its text can hold (check_block_claims). Returns the text VTK is
+// to read instead of the file, if any was cut.
 std::optional<std::string> xml_for_vtk(const std::string& path) {
     std::string text;
     {
@@ -433,7 +530,9 @@ std::optional<std::string> xml_for_vtk(const std::string& path) {
     static const char* const kNumeric[] = {"Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64", "Float32", "Float64", "Bit"};
     std::vector<std::pair<std::size_t, std::size_t>> cuts;  // [begin, end) of FieldData string arrays
     bool in_field_data = false;
-    std::string name;
+    std::string name, compressor;
+    std::uint64_t word = 4;
+    bool big_endian = false;
     for (std::size_t at = text.find('<'); at < head; at = text.find('<', at + 1)) {
         const std::size_t end = tag_end(text, at, name);
         if (end == std::string::npos || end >= head) break;  // VTK's parser words it
@@ -443,6 +542,13 @@ std::optional<std::string> xml_for_vtk(const std::string& path) {
             continue;
         }
         if (name == "FieldData") in_field_data = text[end - 1] != '/';
+        if (name == "VTKFile") {
+            const auto file = attributes_of(text, at + 1 + name.size(), end);
+            const auto get = [&](const char* key) { return file.count(key) ? file.at(key) : std::string(); };
+            compressor = get("compressor");
+            word = get("header_type") == "UInt64" ? 8 : 4;
+            big_endian = get("byte_order") == "BigEndian";
+        }
         if (name != "DataArray" && name != "Array") {
             at = end;
             continue;
@@ -458,6 +564,11 @@ std::optional<std::string> xml_for_vtk(const std::string& path) {
             fail(path, "array " + array, "expected an array type VTK reads (Int8 to UInt64, Float32, Float64, Bit or String), found " +
                                              (type.empty() ? std::string("none") : "'" + type + "'"));
         }
+        const std::string format = value("format");
+        if (format != "ascii" && format != "binary" && format != "appended") {
+            fail(path, "array " + array, "expected format ascii, binary or appended, found " +
+                                             (format.empty() ? std::string("none") : "'" + format + "'"));
+        }
         if (type == "String" && !in_field_data) {
             fail(path, "array " + array, "expected a numeric array, found a String array (ptet keeps numeric fields only)");
         }
@@ -472,6 +583,16 @@ std::optional<std::string> xml_for_vtk(const std::string& path) {
             cuts.push_back({at, close});
             at = close - 1;
             continue;
+        }
+        if (format == "binary" && !compressor.empty()) {
+            const std::size_t data_end = text[end - 1] == '/' ? end + 1 : text.find('<', end);
+            std::vector<std::uint64_t> words;
+            if (data_end == std::string::npos || !base64_header(text, end + 1, std::min(data_end, head), word, big_endian, words)) {
+                fail(path, "array " + array, "expected a compressed-data header in its base64 text, found too little text for it");
+            }
+            const std::uint64_t ratio = compressor.find("LZMA") != std::string::npos ? 100000 : kDeflateMaxRatio;
+            check_block_claims(path, "array " + array, words[1], words[2], std::vector<std::uint64_t>(words.begin() + 3, words.end()),
+                               (std::min(data_end, head) - end) * 3 / 4, ratio);
         }
         at = end;
     }

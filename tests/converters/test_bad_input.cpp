@@ -295,7 +295,9 @@ TEST_CASE("vtu: XML of another VTK type", "[bad][vtu]") {
 
 TEST_CASE("vtu: a truncated file", "[bad][vtu]") {
     const std::string whole = ptet::test::read_text(ptet::test::data_path("post.vtu"));
-    check_refused("m.vtu", whole.substr(0, whole.size() / 2), {"m.vtu: VTK cannot read it: "});
+    // Cut inside the inline binary connectivity: its text ends before its compressed header does.
+    check_refused("m.vtu", whole.substr(0, whole.size() / 2),
+                  {"m.vtu: array connectivity: expected a compressed-data header in its base64 text, found too little text for it"});
 }
 
 TEST_CASE("vtu: garbled XML", "[bad][vtu]") {

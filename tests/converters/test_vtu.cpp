@@ -32,6 +32,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <tuple>
 
 using namespace ptet;
 using ptet::test::ScratchDir;
@@ -575,4 +576,54 @@ TEST_CASE("arrays that would crash VTK's reader are refused, or cut from FieldDa
     refused_with("type=\"Float64\" Name=\"gmsh:physical\"", "Name='x type=\"Float64\"' type=\"Int66\"", unknown + "'Int66'");
     refused_with("<DataArray type=\"Float64\" Name=\"gmsh:physical\"", "<Array type=\"String\" Name=\"gmsh:physical\"",
                  "array gmsh:physical: expected a numeric array, found a String array (ptet keeps numeric fields only)");
+}
+
+TEST_CASE("base64 compressed headers claiming more than their text holds are refused before VTK allocates", "[converters][vtu][bad]") {
+    // An inline binary array whose header claimed 2^31 blocks took VTK 96 s and 16.8 GB before
+    // these checks (found by fuzzing FieldData).
+    const TetMesh mesh = test::cube_of_tets(2);
+    ScratchDir dir("vtu-base64-headers");
+    const auto encoded_header = [](std::uint64_t blocks, std::uint64_t block, std::uint64_t last) {
+        static const char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        unsigned char bytes[24];
+        for (int i = 0; i < 8; ++i) {
+            bytes[i] = static_cast<unsigned char>(blocks >> (8 * i));
+            bytes[8 + i] = static_cast<unsigned char>(block >> (8 * i));
+            bytes[16 + i] = static_cast<unsigned char>(last >> (8 * i));
+        }
+        std::string out;
+        for (int g = 0; g < 8; ++g) {
+            const std::uint32_t v = std::uint32_t{bytes[3 * g]} << 16 | std::uint32_t{bytes[3 * g + 1]} << 8 | bytes[3 * g + 2];
+            for (int k = 3; k >= 0; --k) out += kDigits[(v >> (6 * k)) & 63];
+        }
+        return out;  // 32 characters: the first three words, as VTK writes them
+    };
+    for (const bool appended : {false, true}) {
+        INFO((appended ? "appended base64" : "inline binary"));
+        const std::string path = dir.file("m.vtu");
+        write_grid(grid_of(mesh), path, appended ? vtkXMLWriter::Appended : vtkXMLWriter::Binary, true, vtkXMLWriter::ZLIB,
+                   vtkXMLWriter::UInt64);
+        const TetMesh back = read_mesh(path);
+        CHECK(back.points == mesh.points);
+        CHECK(back.tets == mesh.tets);
+        const std::string text = test::read_text(path);
+        // The points' header: in the element (inline), or at offset 0 after the '_' (appended).
+        std::size_t at = appended ? text.find('_', text.find("<AppendedData")) + 1 : text.find('>', text.find("Name=\"Points\"")) + 1;
+        while (text[at] == ' ' || text[at] == '\n') ++at;
+        for (const auto& [blocks, block, message] :
+             {std::tuple<std::uint64_t, std::uint64_t, std::string>{std::uint64_t{1} << 31, 32768, "found too little text for it"},
+              {1, std::uint64_t{1} << 40, "expected a compressed block of at most"}}) {
+            INFO(blocks << " blocks of " << block);
+            std::string bad = text;
+            bad.replace(at, 32, encoded_header(blocks, block, 0));
+            test::write_text(dir.file("bad.vtu"), bad);
+            CHECK_THROWS_WITH(read_mesh(dir.file("bad.vtu")), Catch::Contains("array Points") && Catch::Contains(message));
+        }
+    }
+    // An array of no format VTK would read its header from wherever: refused.
+    write_grid(grid_of(mesh), dir.file("m.vtu"));
+    std::string text = test::read_text(dir.file("m.vtu"));
+    text.replace(text.find("format=\"appended\""), 17, "formau=\"appended\"");
+    test::write_text(dir.file("no-format.vtu"), text);
+    CHECK_THROWS_WITH(read_mesh(dir.file("no-format.vtu")), Catch::Contains("expected format ascii, binary or appended, found none"));
 }
