@@ -39,10 +39,12 @@ struct ArchiveOptions {
     std::size_t splits_per_chunk = 4096;
     // Checkpoints at the first chunk boundary at or above the level holding each of these
     // fractions of the input's tets. Every level below a checkpoint is cut from it, with no
-    // replay (spec/FORMAT.md 5), and levels above it replay from there. A checkpoint costs about 3
-    // bytes per tet it holds, so the default keeps one of about a tenth of the input (4 to 8 % of
-    // the lossless archives in bench/); a higher one speeds up more levels at the price of its tets.
-    std::vector<double> checkpoint_fractions = {0.1};
+    // replay (spec/FORMAT.md 5), and levels above it replay from there. A checkpoint costs 3 to 4
+    // bytes per tet it holds. The default keeps one of about a fifth of the input: the most that
+    // keeps the 1.18M-tet blade's lossless archive under half of VTK's zlib VTU (0.489 of it; one
+    // of a quarter makes it 0.503), and it cuts every level up to it at VTK's speed or better
+    // (bench/RESULTS.md, "Extraction").
+    std::vector<double> checkpoint_fractions = {0.2};
     // Tets per checkpoint block, each decodable on its own (so on several threads).
     std::size_t checkpoint_block_tets = 4096;
     // Levels per HDF5 chunk of the level index's tet counts: choosing a level by its tets, and

@@ -237,7 +237,7 @@ Subcommand add_simplify_command(CLI::App& app) {
         ->check(CLI::Range(1, 52));
     sub->add_option("--checkpoints", args->checkpoints,
                     "archive output: complete meshes at about these fractions of the input's tets, comma "
-                    "separated; every level below one is read from it without a replay (default 0.1; 0: none)")
+                    "separated; every level below one is read from it without a replay (default 0.2; 0: none)")
         ->delimiter(',')
         ->check(CLI::Range(0.0, 1.0));
     sub->add_flag("--fast-levels", args->fast_levels,
