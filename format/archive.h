@@ -43,7 +43,7 @@ struct ArchiveOptions {
     // bytes per tet it holds. The default keeps one of about a fifth of the input: the most that
     // keeps the 1.18M-tet blade's lossless archive under half of VTK's zlib VTU (0.489 of it; one
     // of a quarter makes it 0.503), and it cuts every level up to it at VTK's speed or better
-    // (bench/RESULTS.md, "Extraction").
+    // (bench/RESULTS.md, "The default checkpoint at a fifth").
     std::vector<double> checkpoint_fractions = {0.2};
     // Tets per checkpoint block, each decodable on its own (so on several threads).
     std::size_t checkpoint_block_tets = 4096;
