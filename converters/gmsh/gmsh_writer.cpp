@@ -3,10 +3,11 @@
 // 1..T in tet order. Each tet's physical group is its "gmsh:physical" field, else its
 // "medit:ref", else its "tetgen:ref" (mesh/region_tags.h), else 1; its elementary entity its
 // "gmsh:geometrical" field, else 1 (FEM codes want a group of at least 1). The names of the
-// group field's values (its labels) are the volume groups' names, in $PhysicalNames. Each other point field is a $NodeData and each
-// other cell field an $ElementData section. Gmsh's data sections hold 1, 3 or 9 components: a
-// field of another count is written as one section a component, NAME:0, NAME:1, ..., with a
-// warning. Names keep their bytes but for '"' and control bytes, written as '_'.
+// group field's values (its labels) are the volume groups' names, in $PhysicalNames. Each other
+// point field is a $NodeData and each other cell field an $ElementData section. Gmsh's data
+// sections hold 1, 3 or 9 components: a field of another count is written as one section a
+// component, NAME:0, NAME:1, ..., with a warning. Names keep their bytes but for '"' and control
+// bytes, written as '_'.
 #include "converters/gmsh/gmsh.h"
 
 #include "common/atomic_file.h"
