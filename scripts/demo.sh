@@ -3,7 +3,8 @@
 # VTK's CFD "post" data set: 8,750 tets with a Pressure field): simplify it into a progressive
 # archive, look inside, pull a level out, measure it, verify the archive, convert the level,
 # and pull a series of levels in one pass. Then a mesh of two materials (Gmsh's physical groups
-# 7 and 9, tests/data/gmsh/two_regions.msh): its coarsest level mixes none of their volume.
+# 7 "solid" and 9 "fluid", tests/data/gmsh/two_regions.msh): its coarsest level mixes none of
+# their volume, and keeps their names.
 # Everything it writes goes to demo-output/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,3 +31,4 @@ $ptet info tests/data/gmsh/two_regions.msh
 $ptet simplify tests/data/gmsh/two_regions.msh -o "$out/two_regions.ptet.h5"
 $ptet extract "$out/two_regions.ptet.h5" -o "$out/two_regions-base.msh" --level 0
 $ptet stats tests/data/gmsh/two_regions.msh "$out/two_regions-base.msh"
+$ptet info "$out/two_regions-base.msh"
