@@ -1,7 +1,7 @@
 #pragma once
 // The ptet archive: one HDF5 file holding a whole progressive tetrahedralization, from which
 // any level is extracted by a bounded replay or cut. spec/FORMAT.md is the contract; this is the
-// reader of format versions 1 to 6 and the writer of versions 5.1 and 6.0.
+// reader of format versions 1 to 6 and the writer of versions 5.1 and 6.0 (5.2 and 6.1 with labels).
 #include "common/error.h"
 #include "mesh/tet_mesh.h"
 #include "progressive/progressive.h"
