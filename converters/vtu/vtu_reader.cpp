@@ -162,16 +162,6 @@ void check_counts_fit(const std::string& path) {
     check(counts.tuples, kMaxPointsPerByte, "NumberOfTuples", "FieldData");
 }
 
-// The text of attribute `name` in `tag` ("" when absent).
-std::string attribute(const std::string& tag, const std::string& name) {
-    const std::string key = " " + name + "=\"";
-    const auto at = tag.find(key);
-    if (at == std::string::npos) return "";
-    const auto start = at + key.size();
-    const auto end = tag.find('"', start);
-    return end == std::string::npos ? "" : tag.substr(start, end - start);
-}
-
 // The claims of one compressed array's header (VTK File Formats, "Compressed data"): block count,
 // block size, last block size (0: full), then `compressed`, each block's compressed size. VTK
 // allocates from them before it decompresses anything: no block may claim more than `ratio`
@@ -262,124 +252,6 @@ bool base64_header(const std::string& text, std::size_t at, std::size_t end, std
     const std::uint64_t blocks = words[0];
     if (blocks > (end - at) / word) return false;  // more sizes than the text has bytes
     return decode(static_cast<std::size_t>(3 + blocks));
-}
-
-// Compressed appended data (VTK File Formats, "Compressed data"): each array starts with a header
-// of block count, block size, last block size and the compressed size of every block. VTK
-// allocates every block as large as the header says before it decompresses anything, so the
-// header is checked first: no block may claim more bytes than its compressed size can give
-// (deflate's limit is 1032:1, LZ4's lower; LZMA's is set far higher), and the compressed blocks
-// must lie within the file.
-void check_compressed_blocks(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::string head;
-    std::vector<char> block(1 << 16);
-    std::size_t appended = std::string::npos;
-    const std::string tag = "<AppendedData";
-    while (in && appended == std::string::npos) {
-        // Only the new bytes (and a tag's length before them) are searched: searching the whole
-        // head each time made a file without appended data cost its size squared over the block.
-        const std::size_t from = head.size() >= tag.size() ? head.size() - tag.size() + 1 : 0;
-        in.read(block.data(), static_cast<std::streamsize>(block.size()));
-        head.append(block.data(), static_cast<std::size_t>(in.gcount()));
-        appended = head.find(tag, from);
-        if (head.size() > (std::size_t{64} << 20)) return;  // inline (ascii or base64) data: nothing appended to check
-    }
-    if (appended == std::string::npos) return;
-    const auto file_tag = head.find("<VTKFile");
-    if (file_tag == std::string::npos) return;
-    const std::string vtk_file = head.substr(file_tag, head.find('>', file_tag) - file_tag);
-    const std::string compressor = attribute(vtk_file, "compressor");
-    const auto appended_end = head.find('>', appended);
-    if (compressor.empty() || appended_end == std::string::npos) return;
-    const std::string encoding = attribute(head.substr(appended, appended_end - appended), "encoding");
-    if (encoding != "raw" && encoding != "base64") return;
-    const std::uint64_t word = attribute(vtk_file, "header_type") == "UInt64" ? 8 : 4;
-    const bool big_endian = attribute(vtk_file, "byte_order") == "BigEndian";
-    const std::uint64_t ratio = compressor.find("LZMA") != std::string::npos ? 100000 : kDeflateMaxRatio;
-
-    std::error_code ec;
-    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
-    in.clear();
-    in.seekg(static_cast<std::streamoff>(appended_end + 1));
-    // The data starts after the '_' that follows the tag; anything but white space before it
-    // would make VTK look elsewhere than these checks do.
-    std::uint64_t data_start = appended_end + 1;
-    for (char c;; ++data_start) {
-        if (!in.get(c)) fail(path, "AppendedData", "expected '_' before the appended data, found the end of the file");
-        if (c == '_') break;
-        if (c != ' ' && c != '\n' && c != '\r' && c != '\t') {
-            fail(path, "AppendedData", "expected only white space before its '_', found byte " +
-                                           std::to_string(static_cast<unsigned char>(c)));
-        }
-    }
-    ++data_start;  // past '_'
-    const auto read_words = [&](std::uint64_t at, std::uint64_t count, std::vector<std::uint64_t>& out) {
-        if (at > file_size || count > (file_size - at) / word) return false;
-        out.assign(count, 0);
-        in.clear();
-        in.seekg(static_cast<std::streamoff>(at));
-        for (std::uint64_t i = 0; i < count; ++i) {
-            unsigned char b[8] = {};
-            in.read(reinterpret_cast<char*>(b), static_cast<std::streamsize>(word));
-            if (!in) return false;
-            std::uint64_t v = 0;
-            for (std::uint64_t k = 0; k < word; ++k) v |= std::uint64_t{b[big_endian ? word - 1 - k : k]} << (8 * k);
-            out[i] = v;
-        }
-        return true;
-    };
-
-    std::vector<std::uint64_t> words;
-    for (std::size_t at = head.find("<DataArray"); at != std::string::npos && at < appended;
-         at = head.find("<DataArray", at + 1)) {
-        const std::string tag = head.substr(at, head.find('>', at) - at);
-        if (attribute(tag, "format") != "appended") continue;
-        const std::string array_name = attribute(tag, "Name");
-        const std::string name = "array " + (array_name.empty() ? std::string("(unnamed)") : array_name);
-        const std::string offset_text = attribute(tag, "offset");
-        if (offset_text.empty()) continue;  // VTK's to refuse
-        // VTK reads the leading digits of what it is given ("1.5" as 1): a header there would be
-        // one these checks never saw.
-        std::uint64_t offset = 0;
-        if (!parse_whole_number(offset_text, offset)) {
-            fail(path, name, "expected a whole number as the offset, found '" + offset_text.substr(0, 24) + "'");
-        }
-        if (encoding == "base64") {
-            // The header in base64 at the offset, encoded apart from the data (padded): read as
-            // much text as its block count asks for, never more than the file holds.
-            if (offset > file_size - data_start) fail(path, name, "expected a compressed-data header within the file, found offset " + offset_text);
-            const std::uint64_t at = data_start + offset, left = file_size - at;
-            const auto text_of = [&](std::uint64_t words_wanted) {
-                std::string text(static_cast<std::size_t>(std::min<std::uint64_t>(left, 4 * ((words_wanted * word + 2) / 3) + 64)), '\0');
-                in.clear();
-                in.seekg(static_cast<std::streamoff>(at));
-                in.read(text.data(), static_cast<std::streamsize>(text.size()));
-                text.resize(static_cast<std::size_t>(in.gcount()));
-                return text;
-            };
-            std::string text = text_of(3);
-            std::vector<std::uint64_t> header;
-            bool whole = base64_header(text, 0, text.size(), word, big_endian, header);
-            if (!whole && header.size() == 3 && header[0] <= left / word) {  // the sizes lie further on
-                text = text_of(3 + header[0]);
-                whole = base64_header(text, 0, text.size(), word, big_endian, header);
-            }
-            if (!whole) fail(path, name, "expected a compressed-data header in the base64 data at offset " + offset_text + ", found too little text for it");
-            check_block_claims(path, name, header[1], header[2], std::vector<std::uint64_t>(header.begin() + 3, header.end()), left * 3 / 4, ratio);
-            continue;
-        }
-        if (offset > file_size || !read_words(data_start + offset, 3, words)) {
-            fail(path, name, "expected a compressed-data header within the file, found offset " + offset_text);
-        }
-        const std::uint64_t header_at = data_start + offset;
-        const std::uint64_t blocks = words[0], block_size = words[1], last_size = words[2];
-        std::vector<std::uint64_t> compressed;
-        if (blocks > 0 && !read_words(header_at + 3 * word, blocks, compressed)) {
-            fail(path, name, "expected " + std::to_string(blocks) + " compressed block sizes within the file");
-        }
-        check_block_claims(path, name, block_size, last_size, compressed, file_size, ratio);
-    }
 }
 
 // `rows`: the tuples to keep, in order (all of them when null).
@@ -510,15 +382,17 @@ std::map<std::string, std::string> attributes_of(const std::string& text, std::s
     return out;
 }
 
-// VTK 9.1's XML reader dereferences a null array for an array of a type it does not know (or of
-// none), writes past a string array holding more strings than its NumberOfTuples, and
-// allocates what the compressed header of an inline binary array claims: hostile files crash it
-// or make it take gigabytes. So before VTK sees a file, every array is checked: an unknown type
-// or format (or none) is refused, a string array in the point or cell data is refused as every
-// non-numeric array is, string arrays in FieldData (Exodus's QA records, say), which ptet does
-// not keep, are cut from the XML VTK reads, and the header of every compressed inline binary
-// array must claim no more than its text can hold (check_block_claims). Returns the text VTK is
-// to read instead of the file, if any was cut.
+// What VTK's reader would trip on, checked before it sees the file; each array is checked where
+// its tag is. Compressed data (VTK File Formats, "Compressed data"): each array starts with a
+// header of block count, block size, last block size and the compressed size of every block,
+// raw or in base64, in the appended data or inline (format="binary"). VTK allocates every block
+// as large as the header says before it decompresses anything, so each header is checked first
+// (check_block_claims). VTK 9.1's XML reader also dereferences a null array for an array of a
+// type it does not know (or of none), and writes past a string array holding more strings than
+// its NumberOfTuples. So an unknown type or format (or none) is refused, a string array in the
+// point or cell data is refused as every non-numeric array is, and string arrays in FieldData
+// (Exodus's QA records, say), which ptet does not keep, are cut from the XML VTK reads. Returns
+// the text VTK is to read instead of the file, if any was cut.
 std::optional<std::string> xml_for_vtk(const std::string& path) {
     std::string text;
     {
@@ -527,12 +401,65 @@ std::optional<std::string> xml_for_vtk(const std::string& path) {
     }
     const std::size_t appended = text.find("<AppendedData");
     const std::size_t head = appended == std::string::npos ? text.size() : appended;
+    std::string name;
+    const auto attributes_at = [&](std::size_t at, std::size_t end) {
+        return attributes_of(text, at + 1 + name.size(), text[end - 1] == '/' ? end - 1 : end);
+    };
+    const auto value_of = [](const std::map<std::string, std::string>& attributes, const char* key) {
+        const auto it = attributes.find(key);
+        return it == attributes.end() ? std::string() : it->second;
+    };
+
+    // How compressed headers are written: the VTKFile's attributes; where the appended data
+    // starts: after the '_' that follows its tag (anything but white space before it would make
+    // VTK look elsewhere than these checks do).
+    std::string compressor, encoding;
+    std::uint64_t word = 4, data_start = 0;
+    bool big_endian = false;
+    if (const std::size_t file_tag = text.find("<VTKFile"); file_tag < head) {
+        const std::size_t end = tag_end(text, file_tag, name);
+        if (end != std::string::npos) {
+            const auto file = attributes_at(file_tag, end);
+            compressor = value_of(file, "compressor");
+            word = value_of(file, "header_type") == "UInt64" ? 8 : 4;
+            big_endian = value_of(file, "byte_order") == "BigEndian";
+        }
+    }
+    const std::uint64_t ratio = compressor.find("LZMA") != std::string::npos ? 100000 : kDeflateMaxRatio;
+    if (appended != std::string::npos && !compressor.empty()) {
+        const std::size_t end = tag_end(text, appended, name);
+        if (end != std::string::npos) encoding = value_of(attributes_at(appended, end), "encoding");
+        if (encoding == "raw" || encoding == "base64") {
+            data_start = end + 1;
+            for (;; ++data_start) {
+                if (data_start >= text.size()) fail(path, "AppendedData", "expected '_' before the appended data, found the end of the file");
+                const char c = text[data_start];
+                if (c == '_') break;
+                if (c != ' ' && c != '\n' && c != '\r' && c != '\t') {
+                    fail(path, "AppendedData", "expected only white space before its '_', found byte " +
+                                                   std::to_string(static_cast<unsigned char>(c)));
+                }
+            }
+            ++data_start;  // past '_'
+        } else {
+            encoding.clear();  // VTK's to read or refuse
+        }
+    }
+    const std::uint64_t file_size = text.size();
+    const auto raw_words = [&](std::uint64_t at, std::uint64_t count, std::vector<std::uint64_t>& out) {
+        if (at > file_size || count > (file_size - at) / word) return false;
+        out.assign(count, 0);
+        for (std::uint64_t i = 0; i < count; ++i) {
+            for (std::uint64_t k = 0; k < word; ++k) {
+                out[i] |= std::uint64_t{static_cast<unsigned char>(text[at + i * word + (big_endian ? word - 1 - k : k)])} << (8 * k);
+            }
+        }
+        return true;
+    };
+
     static const char* const kNumeric[] = {"Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64", "Float32", "Float64", "Bit"};
     std::vector<std::pair<std::size_t, std::size_t>> cuts;  // [begin, end) of FieldData string arrays
     bool in_field_data = false;
-    std::string name, compressor;
-    std::uint64_t word = 4;
-    bool big_endian = false;
     for (std::size_t at = text.find('<'); at < head; at = text.find('<', at + 1)) {
         const std::size_t end = tag_end(text, at, name);
         if (end == std::string::npos || end >= head) break;  // VTK's parser words it
@@ -542,42 +469,31 @@ std::optional<std::string> xml_for_vtk(const std::string& path) {
             continue;
         }
         if (name == "FieldData") in_field_data = text[end - 1] != '/';
-        if (name == "VTKFile") {
-            const auto file = attributes_of(text, at + 1 + name.size(), end);
-            const auto get = [&](const char* key) { return file.count(key) ? file.at(key) : std::string(); };
-            compressor = get("compressor");
-            word = get("header_type") == "UInt64" ? 8 : 4;
-            big_endian = get("byte_order") == "BigEndian";
-        }
         if (name != "DataArray" && name != "Array") {
             at = end;
             continue;
         }
-        const auto attributes = attributes_of(text, at + 1 + name.size(), text[end - 1] == '/' ? end - 1 : end);
-        const auto value = [&](const char* key) {
-            const auto it = attributes.find(key);
-            return it == attributes.end() ? std::string() : it->second;
-        };
-        const std::string type = value("type"), array = value("Name");
+        const auto attributes = attributes_at(at, end);
+        const std::string type = value_of(attributes, "type"), array_name = value_of(attributes, "Name");
+        const std::string array = "array " + (array_name.empty() ? std::string("(unnamed)") : array_name);
         const bool numeric = std::find_if(std::begin(kNumeric), std::end(kNumeric), [&](const char* t) { return type == t; }) != std::end(kNumeric);
         if (!numeric && type != "String") {
-            fail(path, "array " + array, "expected an array type VTK reads (Int8 to UInt64, Float32, Float64, Bit or String), found " +
-                                             (type.empty() ? std::string("none") : "'" + type + "'"));
+            fail(path, array, "expected an array type VTK reads (Int8 to UInt64, Float32, Float64, Bit or String), found " +
+                                  (type.empty() ? std::string("none") : "'" + type + "'"));
         }
-        const std::string format = value("format");
+        const std::string format = value_of(attributes, "format");
         if (format != "ascii" && format != "binary" && format != "appended") {
-            fail(path, "array " + array, "expected format ascii, binary or appended, found " +
-                                             (format.empty() ? std::string("none") : "'" + format + "'"));
+            fail(path, array, "expected format ascii, binary or appended, found " + (format.empty() ? std::string("none") : "'" + format + "'"));
         }
         if (type == "String" && !in_field_data) {
-            fail(path, "array " + array, "expected a numeric array, found a String array (ptet keeps numeric fields only)");
+            fail(path, array, "expected a numeric array, found a String array (ptet keeps numeric fields only)");
         }
         if (type == "String") {
             std::size_t close = end + 1;
             if (text[end - 1] != '/') {
                 const std::string closing = "</" + name + ">";
                 close = text.find(closing, end);
-                if (close == std::string::npos || close >= head) fail(path, "array " + array, "expected " + closing + ", found none");
+                if (close == std::string::npos || close >= head) fail(path, array, "expected " + closing + ", found none");
                 close += closing.size();
             }
             cuts.push_back({at, close});
@@ -585,14 +501,43 @@ std::optional<std::string> xml_for_vtk(const std::string& path) {
             continue;
         }
         if (format == "binary" && !compressor.empty()) {
-            const std::size_t data_end = text[end - 1] == '/' ? end + 1 : text.find('<', end);
+            // The text runs to the element's end; a file cut before it holds no whole array.
+            const std::size_t close = text[end - 1] == '/' ? end + 1 : text.find('<', end);
+            const std::size_t data_end = std::min(close, head);
             std::vector<std::uint64_t> words;
-            if (data_end == std::string::npos || !base64_header(text, end + 1, std::min(data_end, head), word, big_endian, words)) {
-                fail(path, "array " + array, "expected a compressed-data header in its base64 text, found too little text for it");
+            if (close == std::string::npos || !base64_header(text, end + 1, data_end, word, big_endian, words)) {
+                fail(path, array, "expected a compressed-data header in its base64 text, found too little text for it");
             }
-            const std::uint64_t ratio = compressor.find("LZMA") != std::string::npos ? 100000 : kDeflateMaxRatio;
-            check_block_claims(path, "array " + array, words[1], words[2], std::vector<std::uint64_t>(words.begin() + 3, words.end()),
-                               (std::min(data_end, head) - end) * 3 / 4, ratio);
+            check_block_claims(path, array, words[1], words[2], std::vector<std::uint64_t>(words.begin() + 3, words.end()),
+                               (data_end - end) * 3 / 4, ratio);
+        }
+        const std::string offset_text = value_of(attributes, "offset");
+        if (format == "appended" && !encoding.empty() && !offset_text.empty()) {  // no offset: VTK's to refuse
+            // VTK reads the leading digits of what it is given ("1.5" as 1): a header there would
+            // be one these checks never saw.
+            std::uint64_t offset = 0;
+            if (!parse_whole_number(offset_text, offset)) {
+                fail(path, array, "expected a whole number as the offset, found '" + offset_text.substr(0, 24) + "'");
+            }
+            if (offset > file_size - data_start) fail(path, array, "expected a compressed-data header within the file, found offset " + offset_text);
+            const std::uint64_t header_at = data_start + offset;
+            std::vector<std::uint64_t> words;
+            if (encoding == "base64") {
+                // The header in base64 at the offset, encoded apart from the data (padded).
+                if (!base64_header(text, static_cast<std::size_t>(header_at), text.size(), word, big_endian, words)) {
+                    fail(path, array, "expected a compressed-data header in the base64 data at offset " + offset_text + ", found too little text for it");
+                }
+                check_block_claims(path, array, words[1], words[2], std::vector<std::uint64_t>(words.begin() + 3, words.end()),
+                                   (file_size - header_at) * 3 / 4, ratio);
+            } else {
+                if (!raw_words(header_at, 3, words)) fail(path, array, "expected a compressed-data header within the file, found offset " + offset_text);
+                const std::uint64_t blocks = words[0];
+                std::vector<std::uint64_t> compressed;
+                if (blocks > 0 && !raw_words(header_at + 3 * word, blocks, compressed)) {
+                    fail(path, array, "expected " + std::to_string(blocks) + " compressed block sizes within the file");
+                }
+                check_block_claims(path, array, words[1], words[2], compressed, file_size, ratio);
+            }
         }
         at = end;
     }
@@ -626,7 +571,6 @@ TetMesh read(const std::string& path, const ReadOptions& options) {
 TetMesh read_with_vtk(const std::string& path, const ReadOptions& options) {
     if (!std::filesystem::is_regular_file(path)) fail(path, "", "cannot open the file: no such file");
     check_counts_fit(path);
-    check_compressed_blocks(path);
     const std::optional<std::string> xml = xml_for_vtk(path);
 
     VtkMessageCapture messages;
