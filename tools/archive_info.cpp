@@ -63,13 +63,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         for (std::size_t i = 0; i < s.fields.size(); ++i) {
             out << (i ? ", " : "") << "{\"name\": " << json_quoted(s.fields[i].name) << ", \"kind\": \""
                 << (s.fields[i].cell ? "cell" : "point") << "\", \"components\": " << s.fields[i].components;
-            if (!s.fields[i].labels.empty()) {
-                out << ", \"labels\": {";
-                for (std::size_t k = 0; k < s.fields[i].labels.size(); ++k) {
-                    out << (k ? ", " : "") << "\"" << s.fields[i].labels[k].value << "\": " << json_quoted(s.fields[i].labels[k].name);
-                }
-                out << "}";
-            }
+            if (!s.fields[i].labels.empty()) out << ", \"labels\": " << labels_json(s.fields[i].labels);
             out << "}";
         }
         out << "], \"parameters\": {";
@@ -115,9 +109,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     out << "\n";
     for (const auto& f : s.fields) {
         out << "  " << f.name << " (" << (f.cell ? "cell" : "point") << ", " << f.components << ")";
-        for (std::size_t i = 0; i < f.labels.size(); ++i) {
-            out << (i ? ", " : "; names: ") << f.labels[i].value << " " << json_quoted(f.labels[i].name);
-        }
+        if (!f.labels.empty()) out << "; names: " << labels_text(f.labels);
         out << "\n";
     }
     if (!s.parameters.empty()) {

@@ -44,19 +44,6 @@ const std::string* label_of(const Field& f, double value) {
     return nullptr;
 }
 
-std::string labels_text(const Field& f) {
-    std::string out;
-    for (const FieldLabel& l : f.labels) out += (out.empty() ? "" : ", ") + std::to_string(l.value) + " " + json_quoted(l.name);
-    return out;
-}
-
-std::string labels_json(const std::vector<FieldLabel>& labels) {
-    std::string out = "{";
-    for (std::size_t i = 0; i < labels.size(); ++i) {
-        out += std::string(i ? ", " : "") + "\"" + std::to_string(labels[i].value) + "\": " + json_quoted(labels[i].name);
-    }
-    return out + "}";
-}
 
 void print_fields_text(std::ostream& out, const char* kind, const std::vector<Field>& fields) {
     if (fields.empty()) {
@@ -70,7 +57,7 @@ void print_fields_text(std::ostream& out, const char* kind, const std::vector<Fi
             const Range r = field_range(f, c);
             out << (c ? ", " : " ") << "[" << number(r.min) << ", " << number(r.max) << "]";
         }
-        if (!f.labels.empty()) out << "; names: " << labels_text(f);
+        if (!f.labels.empty()) out << "; names: " << labels_text(f.labels);
         out << "\n";
     }
 }
@@ -121,6 +108,20 @@ RegionSummary region_summary(const TetMesh& mesh, const FaceAdjacency& adjacency
 }
 
 }  // namespace
+
+std::string labels_text(const std::vector<FieldLabel>& labels) {
+    std::string out;
+    for (const FieldLabel& l : labels) out += (out.empty() ? "" : ", ") + std::to_string(l.value) + " " + json_quoted(l.name);
+    return out;
+}
+
+std::string labels_json(const std::vector<FieldLabel>& labels) {
+    std::string out = "{";
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        out += std::string(i ? ", " : "") + "\"" + std::to_string(labels[i].value) + "\": " + json_quoted(labels[i].name);
+    }
+    return out + "}";
+}
 
 // The summary of a mesh file (any format of the converter table). An archive summary lives
 // beside it, chosen in run_info by the file name.

@@ -1,6 +1,8 @@
 #pragma once
 // How subcommands plug into the `ptet` program: each tools/cmd_*.cpp adds its CLI11
 // subcommand and the function that runs it. main.cpp lists them in one table.
+#include "mesh/tet_mesh.h"
+
 #include <CLI/CLI.hpp>
 
 #include <functional>
@@ -41,5 +43,9 @@ void write_archive_plot(const std::string& archive_path, const std::string& svg_
 
 // The text or JSON summary of a mesh file (cmd_info.cpp); the archive summary sits beside it.
 int print_mesh_info(const std::string& path, bool json, std::ostream& out);
+// A field's value names as both summaries print them (cmd_info.cpp): `7 "solid", 9 "fluid"`, and
+// the JSON object {"7": "solid", "9": "fluid"}.
+std::string labels_text(const std::vector<FieldLabel>& labels);
+std::string labels_json(const std::vector<FieldLabel>& labels);
 
 }  // namespace ptet::tools
