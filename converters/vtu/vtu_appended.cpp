@@ -415,26 +415,33 @@ std::optional<TetMesh> read_appended(const std::string& path) {
     const std::uint64_t word = header == "UInt64" ? 8 : 4;
     if (!next_is("UnstructuredGrid", Tag::open)) return std::nullopt;
     ++i;
+    // The DataArray tags from tag i on, each <DataArray .../> or with nothing before its
+    // </DataArray>, of `tuples` tuples each (none given: each its NumberOfTuples), then the end
+    // of `section`.
+    const auto section_arrays = [&](const char* section, std::optional<std::uint64_t> tuples, std::vector<Array>& out) {
+        while (i < tags.size() && tags[i].name == "DataArray") {
+            Array a;
+            std::uint64_t n = tuples.value_or(0);
+            if (tags[i].kind == Tag::close || (!tuples && !parse_whole_number(tags[i].attribute("NumberOfTuples"), n)) || !array_of(tags[i], n, a)) {
+                return false;
+            }
+            if (tags[i++].kind == Tag::open) {
+                if (!next_is("DataArray", Tag::close)) return false;
+                ++i;
+            }
+            out.push_back(std::move(a));
+        }
+        if (!next_is(section, Tag::close)) return false;
+        ++i;
+        return true;
+    };
     // FieldData: arrays of NumberOfTuples tuples each (VTK writes it before the Piece).
     std::vector<Array> field_data;
     if (next_is("FieldData", Tag::empty)) {
         ++i;
     } else if (next_is("FieldData", Tag::open)) {
         ++i;
-        while (i < tags.size() && tags[i].name == "DataArray") {
-            Array a;
-            std::uint64_t tuples = 0;
-            if (tags[i].kind == Tag::close || !parse_whole_number(tags[i].attribute("NumberOfTuples"), tuples) || !array_of(tags[i], tuples, a)) {
-                return std::nullopt;
-            }
-            if (tags[i++].kind == Tag::open) {
-                if (!next_is("DataArray", Tag::close)) return std::nullopt;
-                ++i;
-            }
-            field_data.push_back(std::move(a));
-        }
-        if (!next_is("FieldData", Tag::close)) return std::nullopt;
-        ++i;
+        if (!section_arrays("FieldData", std::nullopt, field_data)) return std::nullopt;
     }
     if (!next_is("Piece", Tag::open)) return std::nullopt;
     std::uint64_t points = 0, cells = 0;
@@ -455,18 +462,7 @@ std::optional<TetMesh> read_appended(const std::string& path) {
         seen[section] = true;
         if (tags[i++].kind == Tag::empty) continue;
         std::vector<Array>& out = section == 0 ? point_data : section == 1 ? cell_data : section == 2 ? point_arrays : cell_arrays;
-        const std::uint64_t tuples = section == 0 || section == 2 ? points : cells;
-        while (i < tags.size() && tags[i].name == "DataArray") {
-            Array a;
-            if (tags[i].kind == Tag::close || !array_of(tags[i], tuples, a)) return std::nullopt;
-            if (tags[i++].kind == Tag::open) {  // <DataArray ...></DataArray>: nothing between
-                if (!next_is("DataArray", Tag::close)) return std::nullopt;
-                ++i;
-            }
-            out.push_back(std::move(a));
-        }
-        if (!next_is(kSections[section], Tag::close)) return std::nullopt;
-        ++i;
+        if (!section_arrays(kSections[section], section == 0 || section == 2 ? points : cells, out)) return std::nullopt;
     }
     if (!next_is("Piece", Tag::close)) return std::nullopt;
     ++i;
