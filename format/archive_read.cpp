@@ -10,12 +10,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <future>
 #include <iterator>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <system_error>
@@ -36,18 +36,13 @@ std::vector<FieldLabel> read_labels(const h5::Group& g, int components, const Ba
     if (components != 1) bad("expected value names only on a field of one component, found " + std::to_string(components));
     std::vector<FieldLabel> labels;
     for (const std::string& key : g.attribute_names()) {
-        std::size_t used = 0;
-        long long value = 0;
-        try {
-            value = std::stoll(key, &used);
-        } catch (const std::exception&) {
-            used = 0;
-        }
-        if (used == 0 || used != key.size() || value < std::numeric_limits<std::int32_t>::min() || value > std::numeric_limits<std::int32_t>::max() ||
-            std::to_string(value) != key) {
+        // Decimal as std::to_string writes it: no sign but '-', no leading zeros, nothing after.
+        std::int32_t value = 0;
+        const auto [end, error] = std::from_chars(key.data(), key.data() + key.size(), value);
+        if (error != std::errc() || end != key.data() + key.size() || std::to_string(value) != key) {
             bad("expected attributes named by whole numbers that fit an int32, found '" + key + "'");
         }
-        labels.push_back({static_cast<std::int32_t>(value), g.string_attribute(key)});
+        labels.push_back({value, g.string_attribute(key)});
     }
     std::sort(labels.begin(), labels.end(), [](const FieldLabel& x, const FieldLabel& y) { return x.value < y.value; });
     return labels;
