@@ -22,7 +22,12 @@ namespace {
 // HDF5 prints its error stack to stderr unless told not to; we collect it instead.
 void silence_library() {
     static std::once_flag once;
-    std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+    std::call_once(once, [] {
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+        // An archive needs only the built-in filters: a file naming another must not make HDF5
+        // load a plugin library from its search path.
+        H5PLset_loading_state(0);
+    });
 }
 
 herr_t collect(unsigned n, const H5E_error2_t* e, void* data) {
@@ -317,6 +322,7 @@ std::vector<std::string> Group::attribute_names() const {
 // --- Dataset ---------------------------------------------------------------------
 
 std::vector<std::uint64_t> Dataset::shape() const {
+    if (stored_) return stored_->dims;
     Handle space(check(H5Dget_space(handle_.id()), file_, path_, "cannot read the dataspace"), H5Sclose);
     const int rank = H5Sget_simple_extent_ndims(space.id());
     if (rank < 0 || rank > 2) fail(file_, path_, "expected a dataset of rank 1 or 2, found rank " + std::to_string(rank));
@@ -325,14 +331,82 @@ std::vector<std::uint64_t> Dataset::shape() const {
     return std::vector<std::uint64_t>(dims, dims + rank);
 }
 
-std::uint64_t Dataset::element_count() const {
-    std::uint64_t n = 1;
-    for (auto d : shape()) n *= d;
-    if (n > (std::uint64_t(1) << 34)) fail(file_, path_, "dataset too large");
-    return n;
-}
+std::uint64_t Dataset::element_count() const { return stored().elements; }
 
 std::uint64_t Dataset::storage_size() const { return H5Dget_storage_size(handle_.id()); }
+
+// Deflate codes a run of 258 bytes in at least 2 bits: no stream inflates more than 1032-fold.
+// The slack leaves room for the zlib and Fletcher-32 bytes of small chunks.
+constexpr std::uint64_t kMaxInflation = 1032;
+constexpr std::uint64_t kStoredSlack = std::uint64_t(64) << 10;
+
+const Dataset::Stored& Dataset::stored() const {
+    if (stored_) return *stored_;
+    auto s = std::make_unique<Stored>();
+    s->dims = shape();
+    s->elements = 1;
+    for (auto d : s->dims) {
+        if (d > (std::uint64_t(1) << 34)) fail(file_, path_, "dataset too large");
+        s->elements *= d;
+    }
+    if (s->elements > (std::uint64_t(1) << 34)) fail(file_, path_, "dataset too large");
+    s->width = s->dims.size() == 2 ? s->dims[1] : 1;
+    s->type = Handle(check(H5Dget_type(handle_.id()), file_, path_, "cannot read the type"), H5Tclose);
+    s->element_bytes = H5Tget_size(s->type.id());
+    const std::uint64_t bytes = s->elements * s->element_bytes;
+    Handle dcpl(check(H5Dget_create_plist(handle_.id()), file_, path_, "cannot read the creation properties"), H5Pclose);
+    if (H5Pget_external_count(dcpl.id()) != 0) fail(file_, path_, "its data lies in external files, which an archive never uses");
+    const H5D_layout_t layout = H5Pget_layout(dcpl.id());
+    if (layout == H5D_CONTIGUOUS || layout == H5D_COMPACT) {
+        const std::uint64_t on_disk = storage_size();
+        if (on_disk < bytes) {
+            fail(file_, path_, "holds " + std::to_string(on_disk) + " bytes of the " + std::to_string(bytes) + " its extent claims");
+        }
+    } else if (layout == H5D_CHUNKED) {
+        hsize_t chunk[2] = {0, 0};
+        if (H5Pget_chunk(dcpl.id(), 2, chunk) != static_cast<int>(s->dims.size())) fail(file_, path_, "cannot read the chunk shape");
+        int stage = 0;
+        s->in_pipeline_order = true;
+        const int filters = H5Pget_nfilters(dcpl.id());
+        for (int i = 0; i < filters; ++i) {
+            unsigned flags = 0, config = 0;
+            std::size_t values = 0;
+            char name[16];
+            const H5Z_filter_t id = H5Pget_filter2(dcpl.id(), static_cast<unsigned>(i), &flags, &values, nullptr, sizeof name, name, &config);
+            const int at = id == H5Z_FILTER_SHUFFLE ? 1 : id == H5Z_FILTER_DEFLATE ? 2 : id == H5Z_FILTER_FLETCHER32 ? 3 : 0;
+            if (at == 0) fail(file_, path_, "uses HDF5 filter " + std::to_string(id) + "; expected only shuffle, deflate and Fletcher32");
+            s->in_pipeline_order = s->in_pipeline_order && at > stage;
+            stage = std::max(stage, at);
+            s->shuffled |= at == 1;
+            s->deflated |= at == 2;
+            s->summed |= at == 3;
+        }
+        // Every chunk of the extent is written: HDF5 would give fill values for the others.
+        std::uint64_t expected = s->elements == 0 ? 0 : 1;
+        for (std::size_t i = 0; i < s->dims.size() && expected > 0; ++i) {
+            if (chunk[i] == 0) fail(file_, path_, "a chunk shape with an empty side");
+            expected *= (s->dims[i] + chunk[i] - 1) / chunk[i];
+        }
+        if (expected > 0) {
+            Handle space(check(H5Dget_space(handle_.id()), file_, path_, "cannot read the dataspace"), H5Sclose);
+            hsize_t allocated = 0;
+            check(H5Dget_num_chunks(handle_.id(), space.id(), &allocated), file_, path_, "cannot count the chunks");
+            if (allocated < expected) {
+                fail(file_, path_, std::to_string(expected - allocated) + " of its " + std::to_string(expected) + " chunks are missing");
+            }
+            const std::uint64_t on_disk = storage_size();
+            if (bytes > kMaxInflation * on_disk + kStoredSlack) {
+                fail(file_, path_, "claims " + std::to_string(bytes) + " bytes, more than its " + std::to_string(on_disk) +
+                                       " stored bytes inflate to");
+            }
+        }
+        if (s->dims.size() == 1 || chunk[1] == s->width) s->chunk_rows = chunk[0];
+    } else {
+        fail(file_, path_, "a virtual dataset, which an archive never holds");
+    }
+    stored_ = std::move(s);
+    return *stored_;
+}
 
 std::uint64_t Dataset::chunk_rows() const {
     Handle dcpl(check(H5Dget_create_plist(handle_.id()), file_, path_, "cannot read the creation properties"), H5Pclose);
@@ -441,8 +515,7 @@ bool inflate_chunk(const std::uint8_t* data, std::size_t size, bool checked, std
 }  // namespace
 
 bool Dataset::read_chunks_directly(hid_t memory_type, void* out) const {
-    const auto dims = shape();
-    return !dims.empty() && read_rows_directly(memory_type, 0, dims[0], out);
+    return read_rows_directly(memory_type, 0, stored().dims.empty() ? 0 : stored().dims[0], out);
 }
 
 bool Dataset::read_rows_directly(hid_t memory_type, std::uint64_t first_row, std::uint64_t row_count, void* out) const {
@@ -450,40 +523,23 @@ bool Dataset::read_rows_directly(hid_t memory_type, std::uint64_t first_row, std
     std::uint8_t first_byte;
     std::memcpy(&first_byte, &probe, 1);
     if (first_byte != 1) return false;  // the gather below assumes a little-endian host
-    Handle type(H5Dget_type(handle_.id()), H5Tclose);
-    if (!type.valid() || H5Tequal(type.id(), memory_type) <= 0) return false;
-    const std::size_t element = H5Tget_size(memory_type);
-    Handle dcpl(H5Dget_create_plist(handle_.id()), H5Pclose);
-    if (!dcpl.valid() || H5Pget_layout(dcpl.id()) != H5D_CHUNKED) return false;
-    const auto dims = shape();
-    hsize_t chunk[2] = {0, 0};
-    if (H5Pget_chunk(dcpl.id(), 2, chunk) != static_cast<int>(dims.size())) return false;
-    const std::uint64_t width = dims.size() == 2 ? dims[1] : 1;
-    if (dims.size() == 2 && chunk[1] != width) return false;  // chunks of whole rows only
-    const std::uint64_t rows_per_chunk = chunk[0];
-    if (rows_per_chunk == 0 || dims[0] == 0 || first_row > dims[0] || row_count > dims[0] - first_row) return false;
-    // The filters this reader undoes, in the order the writer applies them.
-    bool shuffled = false, deflated = false, summed = false;
-    int stage = 0;
-    const int filters = H5Pget_nfilters(dcpl.id());
-    for (int i = 0; i < filters; ++i) {
-        unsigned flags = 0, config = 0;
-        std::size_t values = 0;
-        char name[16];
-        const H5Z_filter_t id = H5Pget_filter2(dcpl.id(), static_cast<unsigned>(i), &flags, &values, nullptr, sizeof name, name, &config);
-        const int at = id == H5Z_FILTER_SHUFFLE ? 1 : id == H5Z_FILTER_DEFLATE ? 2 : id == H5Z_FILTER_FLETCHER32 ? 3 : 0;
-        if (at <= stage) return false;
-        stage = at;
-        shuffled |= at == 1;
-        deflated |= at == 2;
-        summed |= at == 3;
+    const Stored& s = stored();
+    if (H5Tequal(s.type.id(), memory_type) <= 0) return false;
+    const std::size_t element = s.element_bytes;
+    const auto& dims = s.dims;
+    const std::uint64_t width = s.width;
+    const std::uint64_t rows_per_chunk = s.chunk_rows;  // chunks of whole rows only
+    if (!s.in_pipeline_order || rows_per_chunk == 0 || dims.empty() || dims[0] == 0 || first_row > dims[0] ||
+        row_count > dims[0] - first_row) {
+        return false;
     }
+    const bool shuffled = s.shuffled, deflated = s.deflated, summed = s.summed;
     const std::uint64_t chunk_bytes = rows_per_chunk * width * element;
     const std::uint64_t total_bytes = dims[0] * width * element;
     if (chunk_bytes > total_bytes + (std::uint64_t(1) << 20)) return false;  // a chunk far larger than the data
     // Kept from call to call, as HDF5 keeps its own buffers: freed, they would be faulted in
     // afresh by every read.
-    thread_local std::vector<std::uint8_t> stored, inflated;
+    thread_local std::vector<std::uint8_t> packed, inflated;
     if (shuffled || deflated) inflated.resize(static_cast<std::size_t>(chunk_bytes));
     auto* target = static_cast<std::uint8_t*>(out);
     const std::uint64_t end_row = first_row + row_count;
@@ -496,29 +552,29 @@ bool Dataset::read_rows_directly(hid_t memory_type, std::uint64_t first_row, std
         }
         // What a chunk of these bytes can take: deflate adds a few bytes per 16 KiB at worst.
         if (size == 0 || size > chunk_bytes + chunk_bytes / 256 + 64 + (summed ? 4 : 0)) return false;
-        stored.resize(static_cast<std::size_t>(size));
+        packed.resize(static_cast<std::size_t>(size));
         std::uint32_t skipped = 0;
-        if (H5Dread_chunk(handle_.id(), H5P_DEFAULT, offset, &skipped, stored.data()) < 0) {
+        if (H5Dread_chunk(handle_.id(), H5P_DEFAULT, offset, &skipped, packed.data()) < 0) {
             H5Eclear2(H5E_DEFAULT);
             return false;
         }
         if (skipped != 0) return false;
-        std::size_t body = stored.size();
+        std::size_t body = packed.size();
         if (summed) {
             if (body < 4) return false;
             body -= 4;
-            const std::uint8_t* s = stored.data() + body;
+            const std::uint8_t* s = packed.data() + body;
             const std::uint32_t expected = static_cast<std::uint32_t>(s[0]) | static_cast<std::uint32_t>(s[1]) << 8 |
                                            static_cast<std::uint32_t>(s[2]) << 16 | static_cast<std::uint32_t>(s[3]) << 24;
-            if (hdf5_fletcher32(stored.data(), body) != expected) return false;
+            if (hdf5_fletcher32(packed.data(), body) != expected) return false;
         }
         // The rows of this chunk that were asked for: [lo, hi).
         const std::uint64_t lo = std::max(first, first_row), hi = std::min({first + rows_per_chunk, dims[0], end_row});
         const std::size_t skip = static_cast<std::size_t>((lo - first) * width), keep = static_cast<std::size_t>((hi - lo) * width);
         std::uint8_t* into = target + (lo - first_row) * width * element;
-        const std::uint8_t* plain = stored.data();
+        const std::uint8_t* plain = packed.data();
         if (deflated) {
-            if (!inflate_chunk(stored.data(), body, summed, inflated)) return false;
+            if (!inflate_chunk(packed.data(), body, summed, inflated)) return false;
             plain = inflated.data();
         } else if (body != chunk_bytes) {
             return false;
@@ -541,11 +597,16 @@ void Dataset::read_raw(hid_t memory_type, void* out) const {
           "cannot read the dataset (damaged data or checksum mismatch)");
 }
 
-void Dataset::read_rows_raw(hid_t memory_type, std::uint64_t first, std::uint64_t count, void* out) const {
-    const auto s = shape();
+void Dataset::check_rows(std::uint64_t first, std::uint64_t count) const {
+    const auto& s = stored().dims;
     if (s.empty() || first > s[0] || count > s[0] - first) {
         fail(file_, path_, "rows " + std::to_string(first) + " + " + std::to_string(count) + " outside the dataset");
     }
+}
+
+void Dataset::read_rows_raw(hid_t memory_type, std::uint64_t first, std::uint64_t count, void* out) const {
+    check_rows(first, count);
+    const auto& s = stored().dims;
     if (count == 0) return;
     if (read_rows_directly(memory_type, first, count, out)) return;
     Handle space(check(H5Dget_space(handle_.id()), file_, path_, "cannot read the dataspace"), H5Sclose);

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -74,9 +75,14 @@ public:
     // Whether the stored element type is a float / signed / unsigned integer of `bytes` bytes.
     bool element_is(H5T_class_t cls, std::size_t bytes, bool is_signed = true) const;
 
+    // Every read first checks that the dataset holds what its extent claims, as this library
+    // writes it: every chunk stored, no external or virtual storage, no filter but shuffle,
+    // deflate and Fletcher32, and no more bytes than deflate could have packed into what is
+    // stored. HDF5 would give fill values for what is missing, so a small damaged file could
+    // claim gigabytes, or a mesh of zeros. Nothing is allocated before the check.
     template <class T>
     std::vector<T> read() const {
-        std::vector<T> out(static_cast<std::size_t>(element_count()));
+        std::vector<T> out(static_cast<std::size_t>(stored().elements));
         read_raw(Type<T>::memory(), out.data());
         return out;
     }
@@ -90,9 +96,9 @@ public:
     // The same into `out`, whose storage is reused when large enough.
     template <class T>
     void read_rows_into(std::uint64_t first, std::uint64_t count, std::vector<T>& out) const {
-        const auto s = shape();
-        std::uint64_t width = s.size() == 2 ? s[1] : 1;
-        out.resize(static_cast<std::size_t>(count * width));
+        const Stored& s = stored();
+        check_rows(first, count);
+        out.resize(static_cast<std::size_t>(count * s.width));
         read_rows_raw(Type<T>::memory(), first, count, out.data());
     }
     hid_t id() const { return handle_.id(); }
@@ -108,12 +114,25 @@ public:
     bool read_rows_directly(hid_t memory_type, std::uint64_t first, std::uint64_t count, void* out) const;
 
 private:
+    // What a read needs to know of the dataset, asked of HDF5 once per handle, and checked.
+    struct Stored {
+        std::vector<std::uint64_t> dims;
+        std::uint64_t elements = 0, width = 1;  // width: columns of a rank-2 dataset
+        Handle type;
+        std::size_t element_bytes = 0;
+        std::uint64_t chunk_rows = 0;  // 0: not chunked by whole rows
+        bool shuffled = false, deflated = false, summed = false;
+        bool in_pipeline_order = false;  // its filters are shuffle, deflate, Fletcher32 in this order
+    };
+    const Stored& stored() const;
     std::uint64_t element_count() const;
+    void check_rows(std::uint64_t first, std::uint64_t count) const;
     void read_raw(hid_t memory_type, void* out) const;
     void read_rows_raw(hid_t memory_type, std::uint64_t first, std::uint64_t count, void* out) const;
 
     Handle handle_;
     std::string file_, path_;
+    mutable std::unique_ptr<const Stored> stored_;
 };
 
 class Group {

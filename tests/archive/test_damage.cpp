@@ -330,6 +330,37 @@ TEST_CASE("a missing chunk, checkpoint or group is reported", "[archive][damage]
         CHECK_THROWS_WITH(a.level_with_tets(p.level_tets[level]), Catch::Contains("/ptet/levels/tets"));
         CHECK_THROWS_WITH(open_archive(copy).level_info(0), Catch::Contains("/ptet/levels/tets"));
     }
+    SECTION("the base points hold fewer chunks than their extent") {
+        // HDF5 reads fill values (zeros) for chunks never written: a mesh of them would be silently
+        // wrong, and a small file could claim any number of vertices.
+        const std::string copy = modify("unwritten.ptet.h5", [](hid_t file) {
+            const hid_t d = H5Dopen2(file, "/ptet/base/points", H5P_DEFAULT);
+            const hid_t space = H5Dget_space(d);
+            hsize_t dims[2] = {0, 0};
+            H5Sget_simple_extent_dims(space, dims, nullptr);
+            std::vector<double> points(dims[0] * dims[1]);
+            H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, points.data());
+            H5Dclose(d);
+            H5Ldelete(file, "/ptet/base/points", H5P_DEFAULT);
+            const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+            const hsize_t chunk[2] = {1, 3};
+            H5Pset_chunk(dcpl, 2, chunk);
+            H5Pset_deflate(dcpl, 6);
+            const hid_t d2 = H5Dcreate2(file, "/ptet/base/points", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+            const hsize_t start[2] = {0, 0}, count[2] = {1, 3};  // the first point only
+            H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+            const hid_t memory = H5Screate_simple(2, count, nullptr);
+            H5Dwrite(d2, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, points.data());
+            H5Sclose(memory);
+            H5Dclose(d2);
+            H5Pclose(dcpl);
+            H5Sclose(space);
+        });
+        const Archive a = open_archive(copy);
+        CHECK_THROWS_WITH(a.extract(0), Catch::Contains("/ptet/base/points") && Catch::Contains("chunks are missing"));
+        CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains("chunks are missing"));
+        CHECK(!a.verify().ok());
+    }
     SECTION("the vsplit group is gone") {
         const std::string copy = modify("novs.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/vsplits", H5P_DEFAULT); });
         CHECK_THROWS_WITH(open_archive(copy), Catch::Contains("/ptet/vsplits"));

@@ -257,3 +257,107 @@ TEST_CASE("the cached read driver reads what HDF5's own driver reads, whole or t
     }
     H5Pclose(cached);
 }
+
+namespace {
+
+// A dataset made through the C API with creation properties `dcpl`, of `rows` x `width` i64 (rank
+// 1 when width is 0); `write(dataset)` fills what it wants of it.
+template <class Write>
+void make_dataset(const std::string& path, const char* name, hsize_t rows, hsize_t width, hid_t dcpl, const Write& write) {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    const hsize_t dims[2] = {rows, width};
+    const hid_t space = H5Screate_simple(width == 0 ? 1 : 2, dims, nullptr);
+    const hid_t d = H5Dcreate2(file, name, H5T_STD_I64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    INFO(name);
+    REQUIRE(d >= 0);
+    write(d);
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Fclose(file);
+}
+
+}  // namespace
+
+TEST_CASE("a dataset holding less than its extent claims is refused before anything is allocated for it", "[archive][h5][damage]") {
+    const ScratchDir dir("h5_claims");
+    const std::string path = dir.file("c.h5");
+    h5::File::create(path).close();
+    const auto values = ramp<std::int64_t>(3 * 1000, 7);
+    const auto refused = [&](const char* name, const std::string& why) {
+        INFO(name);
+        const h5::File f = h5::File::open_read(path);
+        const h5::Dataset d = f.root().open_dataset(name);
+        CHECK_THROWS_WITH(d.read<std::int64_t>(), Catch::Contains(std::string("/") + name) && Catch::Contains(why));
+        CHECK_THROWS_WITH(d.read_rows<std::int64_t>(0, 1), Catch::Contains(why));
+    };
+    const hid_t chunked = H5Pcreate(H5P_DATASET_CREATE);
+    const hsize_t chunk[2] = {100, 3};
+    H5Pset_chunk(chunked, 2, chunk);
+    H5Pset_shuffle(chunked);
+    H5Pset_deflate(chunked, 6);
+    H5Pset_fletcher32(chunked);
+
+    // Only the first 100 of 1000 rows written: HDF5 would read zeros for the other nine chunks.
+    make_dataset(path, "part", 1000, 3, chunked, [&](hid_t d) {
+        const hid_t file_space = H5Dget_space(d);
+        const hsize_t start[2] = {0, 0}, count[2] = {100, 3};
+        H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+        const hid_t memory = H5Screate_simple(2, count, nullptr);
+        H5Dwrite(d, H5T_NATIVE_INT64, memory, file_space, H5P_DEFAULT, values.data());
+        H5Sclose(memory);
+        H5Sclose(file_space);
+    });
+    refused("part", "9 of its 10 chunks are missing");
+
+    // A billion rows claimed in a file of a few kilobytes, nothing written.
+    make_dataset(path, "billion", 1000000000, 3, chunked, [](hid_t) {});
+    refused("billion", "10000000 of its 10000000 chunks are missing");
+
+    // A chunk of 2^20 values whose stored bytes claim to be deflated: far more than any deflate
+    // stream of 16 bytes inflates to.
+    const hid_t one_chunk = H5Pcreate(H5P_DATASET_CREATE);
+    const hsize_t big_chunk[1] = {hsize_t(1) << 20};
+    H5Pset_chunk(one_chunk, 1, big_chunk);
+    H5Pset_deflate(one_chunk, 6);
+    make_dataset(path, "bomb", hsize_t(1) << 20, 0, one_chunk, [](hid_t d) {
+        const hsize_t offset[1] = {0};
+        const std::uint8_t bytes[16] = {0x78, 0x9c};
+        REQUIRE(H5Dwrite_chunk(d, H5P_DEFAULT, 0, offset, sizeof bytes, bytes) >= 0);
+    });
+    refused("bomb", "more than its 16 stored bytes inflate to");
+
+    // Contiguous, its space never allocated.
+    const hid_t late = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_layout(late, H5D_CONTIGUOUS);
+    H5Pset_alloc_time(late, H5D_ALLOC_TIME_LATE);
+    make_dataset(path, "unwritten", 1000, 0, late, [](hid_t) {});
+    refused("unwritten", "holds 0 bytes of the 8000 its extent claims");
+
+    // Data in another file: a reader of the archive must not read whatever that names.
+    const hid_t external = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_external(external, dir.file("elsewhere.bin").c_str(), 0, 8000);
+    make_dataset(path, "external", 1000, 0, external, [&](hid_t d) {
+        H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+    });
+    refused("external", "external files");
+
+    // A filter the archive never uses (HDF5's scale-offset, which stores a constant in no bytes).
+    const hid_t scaled = H5Pcreate(H5P_DATASET_CREATE);
+    const hsize_t rows_chunk[1] = {500};
+    H5Pset_chunk(scaled, 1, rows_chunk);
+    H5Pset_scaleoffset(scaled, H5Z_SO_INT, H5Z_SO_INT_MINBITS_DEFAULT);
+    make_dataset(path, "scaled", 1000, 0, scaled, [&](hid_t d) {
+        H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+    });
+    refused("scaled", "uses HDF5 filter 6; expected only shuffle, deflate and Fletcher32");
+
+    // All of it written: read as before.
+    make_dataset(path, "whole", 1000, 3, chunked, [&](hid_t d) {
+        H5Dwrite(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+    });
+    for (const hid_t p : {chunked, one_chunk, late, external, scaled}) H5Pclose(p);
+    const h5::File f = h5::File::open_read(path);
+    CHECK(f.root().open_dataset("whole").read<std::int64_t>() == values);
+    CHECK(f.root().open_dataset("whole").read_rows<std::int64_t>(999, 1) == std::vector<std::int64_t>(values.end() - 3, values.end()));
+}
