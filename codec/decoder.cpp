@@ -755,9 +755,16 @@ CheckpointReader::CheckpointReader(const std::uint8_t* data, std::size_t size, s
     if (blocks > in.remaining()) in.fail(std::to_string(blocks) + " blocks in " + std::to_string(in.remaining()) + " bytes");
     std::vector<std::uint64_t> lengths(static_cast<std::size_t>(blocks));
     for (auto& n : lengths) n = in.varint();
-    for (std::uint64_t n : lengths) {
-        m.block_bytes.push_back({in.position(), static_cast<std::size_t>(n)});
-        in.take(n);
+    for (std::size_t b = 0; b < lengths.size(); ++b) {
+        // Each corner takes a code of one bit at least, a tet four: a block claiming more tets
+        // than that is damage, found before any room is made for them.
+        const std::uint64_t first = b * m.block_tets, block_count = std::min<std::uint64_t>(tets - first, m.block_tets);
+        if (block_count > 2 * lengths[b]) {
+            in.fail("block " + std::to_string(b) + " of " + std::to_string(block_count) + " tets in " + std::to_string(lengths[b]) +
+                    " bytes; a tet takes 4 bits at least");
+        }
+        m.block_bytes.push_back({in.position(), static_cast<std::size_t>(lengths[b])});
+        in.take(lengths[b]);
     }
     if (m.minor <= kCheckpointMinor && in.remaining() != 0) in.fail(std::to_string(in.remaining()) + " bytes after the last block");
 }

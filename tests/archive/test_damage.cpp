@@ -562,6 +562,38 @@ TEST_CASE("every truncation of a checkpoint stream is refused, flips never crash
     }
 }
 
+TEST_CASE("a checkpoint claiming more tets than its bytes can code is refused before room is made for them", "[archive][damage]") {
+    const Progressive p = test::random_progressive(3, 30, 5);
+    const TetMesh level = extract_level(p, 10);
+    const auto vertices = static_cast<VertexId>(level.points.size());
+    const std::vector<std::uint8_t> bytes = codec::encode_checkpoint(level.tets, vertices);
+    REQUIRE(bytes[4] == 3);
+    // Its header up to the code tables, read as the reader does.
+    codec::ByteReader in(bytes.data(), bytes.size(), "cp");
+    in.take(6);
+    in.varint();  // tets
+    in.varint();  // vertices
+    in.varint();  // base tets
+    in.varint();  // tets per block
+    const std::uint64_t table_size = in.varint();
+    const std::uint8_t* tables = in.take(table_size);
+    // A billion tets in one block of one byte.
+    const std::uint64_t claimed = 1000000000;
+    std::vector<std::uint8_t> bomb(bytes.begin(), bytes.begin() + 6);
+    codec::put_varint(bomb, claimed);
+    codec::put_varint(bomb, static_cast<std::uint64_t>(vertices));
+    codec::put_varint(bomb, 0);
+    codec::put_varint(bomb, claimed);
+    codec::put_varint(bomb, table_size);
+    bomb.insert(bomb.end(), tables, tables + table_size);
+    codec::put_varint(bomb, 1);
+    bomb.push_back(0);
+    CHECK_THROWS_WITH(codec::decode_checkpoint(bomb.data(), bomb.size(), claimed, vertices, {}, "cp"),
+                      Catch::Contains("block 0 of 1000000000 tets in 1 bytes; a tet takes 4 bits at least"));
+    // The real checkpoint is within the bound.
+    CHECK(codec::decode_checkpoint(bytes.data(), bytes.size(), level.tets.size(), vertices, {}, "cp") == level.tets);
+}
+
 TEST_CASE("checkpoint corners coded from their origins: truncations refused and flips never crash", "[archive][damage]") {
     // One block, and blocks of 7 tets (each its own bit stream).
     const std::size_t block_tets = GENERATE(codec::kCheckpoint3BlockTets, std::size_t(7));
