@@ -278,7 +278,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     const std::vector<Tet> level0 = state.tets;
 
     AtomicFile out(path);
-    h5::File file = h5::File::create(out.temp_path());
+    h5::File file = h5::File::create(out.temp_path(), path);
     const h5::Group root = file.root();
     const h5::Group top = root.create_group("ptet");
     const auto labelled = [](const std::vector<Field>& fields) {

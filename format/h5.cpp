@@ -23,6 +23,9 @@ namespace {
 void silence_library() {
     static std::once_flag once;
     std::call_once(once, [] {
+        // No clean-up at exit: after a failed write (a full disk) HDF5 1.10 cannot close the
+        // file, and its exit handler crashed closing it again. Every file is closed explicitly.
+        H5dont_atexit();
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
         // An archive needs only the built-in filters: a file naming another must not make HDF5
         // load a plugin library from its search path.
@@ -30,21 +33,33 @@ void silence_library() {
     });
 }
 
+struct ErrorStack {
+    std::string outer;   // the outermost entries: what failed
+    std::string system;  // the system's message, when a system call failed (a full disk, say)
+};
+
 herr_t collect(unsigned n, const H5E_error2_t* e, void* data) {
-    auto* text = static_cast<std::string*>(data);
-    if (n >= 4) return 0;  // the innermost few entries say what went wrong
-    if (!text->empty()) text->append("; ");
-    text->append(e->func_name ? e->func_name : "?");
-    text->append(": ");
-    text->append(e->desc ? e->desc : "");
+    auto* stack = static_cast<ErrorStack*>(data);
+    const char* desc = e->desc ? e->desc : "";
+    // The file driver's entry, the innermost, quotes the system's message among its details.
+    constexpr const char* kSystem = "error message = '";
+    if (const char* at = std::strstr(desc, kSystem)) {
+        at += std::strlen(kSystem);
+        if (const char* end = std::strchr(at, '\'')) stack->system.assign(at, end);
+    }
+    if (n >= 4) return 0;
+    if (!stack->outer.empty()) stack->outer.append("; ");
+    stack->outer.append(e->func_name ? e->func_name : "?");
+    stack->outer.append(": ");
+    stack->outer.append(desc);
     return 0;
 }
 
-std::string error_stack() {
-    std::string text;
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect, &text);
+ErrorStack error_stack() {
+    ErrorStack stack;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect, &stack);
     H5Eclear2(H5E_DEFAULT);
-    return text;
+    return stack;
 }
 
 template <class T>
@@ -69,12 +84,17 @@ bool found_after_failure(Lookup lookup) {
 
 }  // namespace
 
-void fail(const std::string& file, const std::string& place, const std::string& what) {
-    const std::string stack = error_stack();
-    std::string message = describe_location(file, place, what);
-    if (!stack.empty()) message += " (HDF5: " + stack + ")";
+namespace {
+
+[[noreturn]] void throw_with(const std::string& file, const std::string& place, const std::string& what, const ErrorStack& stack) {
+    std::string message = describe_location(file, place, stack.system.empty() ? what : what + ": " + stack.system);
+    if (!stack.outer.empty()) message += " (HDF5: " + stack.outer + ")";
     throw Error(message);
 }
+
+}  // namespace
+
+void fail(const std::string& file, const std::string& place, const std::string& what) { throw_with(file, place, what, error_stack()); }
 
 Handle& Handle::operator=(Handle&& other) noexcept {
     if (this != &other) {
@@ -95,15 +115,19 @@ void Handle::reset() {
 
 // Not paged (H5F_FSPACE_STRATEGY_PAGE): read through a page buffer, HDF5 1.10 copies past the
 // end of a page when it reads an object header speculatively (AddressSanitizer, in H5PB_read).
-File File::create(const std::string& path) {
+File File::create(const std::string& path, const std::string& shown_as) {
     silence_library();
-    Handle fcpl = property_list(H5P_FILE_CREATE, path);
-    check(H5Pset_obj_track_times(fcpl.id(), false), path, "", "cannot switch off time tracking");
-    Handle fapl = property_list(H5P_FILE_ACCESS, path);
-    check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_V110), path, "", "cannot set the format bounds");
+    const std::string& name = shown_as.empty() ? path : shown_as;
+    Handle fcpl = property_list(H5P_FILE_CREATE, name);
+    check(H5Pset_obj_track_times(fcpl.id(), false), name, "", "cannot switch off time tracking");
+    Handle fapl = property_list(H5P_FILE_ACCESS, name);
+    check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_V110), name, "", "cannot set the format bounds");
+    // close() closes the file itself, and the groups and datasets still open with it: by default
+    // HDF5 would wait for the last of them, and that late flush could fail unreported.
+    check(H5Pset_fclose_degree(fapl.id(), H5F_CLOSE_STRONG), name, "", "cannot set the close degree");
     const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
-    if (id < 0) fail(path, "", "cannot create the HDF5 file");
-    return File(Handle(id, H5Fclose), path);
+    if (id < 0) fail(name, "", "cannot create the HDF5 file");
+    return File(Handle(id, H5Fclose), name);
 }
 
 File File::open_read(const std::string& path) {
@@ -139,8 +163,15 @@ void File::flush() const { check(H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL), path_
 
 void File::close() {
     if (!handle_.valid()) return;
-    // Ownership goes first, so that a failed close is not retried by the destructor.
+    // Ownership goes first, so that a failed close is not retried by the destructor. Flushed
+    // first, so that a write that fails (a full disk) is reported, not only a close that does.
     const hid_t id = handle_.release();
+    const bool flushed = H5Fflush(id, H5F_SCOPE_GLOBAL) >= 0;
+    if (!flushed) {
+        const ErrorStack stack = error_stack();
+        H5Fclose(id);
+        throw_with(path_, "", "cannot write the file", stack);
+    }
     if (H5Fclose(id) < 0) fail(path_, "", "cannot close the file");
 }
 

@@ -200,7 +200,8 @@ class File {
 public:
     // A new file (truncating), in the HDF5 1.10 file format (superblock 3, object header 2,
     // fixed-array chunk indexes): metadata then carries checksums. No times are tracked.
-    static File create(const std::string& path);
+    // Errors name `shown_as` if given (the final name of a file written under a temporary one).
+    static File create(const std::string& path, const std::string& shown_as = {});
     static File open_read(const std::string& path);
     Group root() const;
     void flush() const;

@@ -293,3 +293,21 @@ TEST_CASE("ptet extract to Medit files writes each level's .sol, and removes one
     CHECK(out.files() == std::vector<std::string>{"m0.mesh", "m0.sol", "m5.mesh", "m5.sol", "s0.mesh", "s3.mesh", "s4.sol"});
     CHECK(first_difference(read_mesh(out.file("s3.mesh")), extract_level(p, 3)) == "");
 }
+
+TEST_CASE("a write that runs out of room exits 1 naming the file and the system's reason, and leaves no file", "[archive][cli]") {
+    // The file size limit stands in for a full disk: writes past it fail as they would there
+    // (with SIGXFSZ ignored, EFBIG). HDF5 1.10 used to crash at exit after such a failed write.
+    test::ScratchDir dir("archive-cli-full");
+    const std::string input = test::data_path("post.vtu");
+    for (const std::string name : {"post.ptet.h5", "post.vtu", "post.msh", "post.node"}) {
+        INFO(name);
+        const std::string out = dir.file(name);
+        const auto r = test::run_program("sh", {"-c", "ulimit -f 8; trap '' XFSZ; exec \"$0\" \"$@\"", PTET_EXECUTABLE, "simplify", input,
+                                                "--ratio", "0.9", "--quiet", "-o", out});
+        INFO(r.err);
+        CHECK(r.exit_code == 1);
+        CHECK(r.err.find(out) != std::string::npos);
+        CHECK(r.err.find("File too large") != std::string::npos);
+        CHECK(dir.files().empty());
+    }
+}
