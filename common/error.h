@@ -18,4 +18,8 @@ std::string describe_location(const std::string& file, const std::string& place,
 
 [[noreturn]] void fail(const std::string& file, const std::string& place, const std::string& what);
 
+// Throws unless `path` names a regular file (through links): a directory, a device such as
+// /dev/zero or a pipe is refused by name before any reader opens it.
+void require_regular_file(const std::string& path);
+
 }  // namespace ptet

@@ -87,7 +87,9 @@ const FormatInfo& format_for_path(const std::string& path) { return format_or_fa
 bool is_mesh_path(const std::string& path) { return find_format(path) != nullptr; }
 
 TetMesh read_mesh(const std::string& path, const ReadOptions& options) {
-    return format_or_fail(path).read(path, options);
+    const Format& format = format_or_fail(path);
+    require_regular_file(path);
+    return format.read(path, options);
 }
 
 WriteResult write_mesh(const std::string& path, const TetMesh& mesh, const WriteOptions& options) {

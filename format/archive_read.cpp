@@ -234,6 +234,7 @@ bool is_archive_path(const std::string& path) {
 }
 
 Archive Archive::open(const std::string& path) {
+    require_regular_file(path);
     Archive a;
     a.path_ = path;
     a.impl_ = std::make_unique<Impl>(h5::File::open_read(path));

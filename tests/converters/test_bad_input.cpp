@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -326,4 +327,25 @@ TEST_CASE("an unknown output extension is refused before reading", "[bad]") {
     CHECK(r.exit_code == 1);
     CHECK(r.err.find("out.obj: expected a mesh file extension (.vtu, .vtk, .msh, .mesh, .meshb, .node, .ele, .off), found '.obj'") != std::string::npos);
     CHECK(dir.files() == std::vector<std::string>{"m.off"});
+}
+
+// --- Not a regular file ------------------------------------------------------------------
+
+TEST_CASE("a directory, a device or a missing file is refused by name before any reader opens it", "[bad]") {
+    const ptet::test::ScratchDir dir("bad-not-a-file");
+    std::filesystem::create_directory(dir.file("folder.vtu"));
+    std::filesystem::create_symlink("/dev/zero", dir.file("zeros.msh"));  // endless, of size 0
+    std::filesystem::create_symlink("/dev/zero", dir.file("zeros.ptet.h5"));
+    const auto refused = [&](const std::string& name, const std::string& why) {
+        INFO(name);
+        const auto r = ptet::test::run_ptet({"info", dir.file(name)});
+        CHECK(r.exit_code == 1);
+        CHECK(r.err.find(dir.file(name) + ": " + why) != std::string::npos);
+    };
+    refused("folder.vtu", "expected a file, found a directory");
+    refused("zeros.msh", "expected a regular file, found a device, pipe or socket");
+    refused("zeros.ptet.h5", "expected a regular file, found a device, pipe or socket");
+    refused("missing.node", "cannot open the file: no such file");
+    refused("missing.ptet.h5", "cannot open the file: no such file");
+    CHECK_THROWS_WITH(ptet::read_mesh(dir.file("folder.vtu")), Catch::Contains("found a directory"));
 }
