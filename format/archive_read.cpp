@@ -1312,8 +1312,6 @@ ArchiveSummary Archive::summary() const {
     const auto group_bytes = [&](const h5::Group& g, bool skip_shared = false) {
         std::uint64_t total = 0;
         for (const auto& name : g.member_names()) {
-            const htri_t is_group = H5Lexists(g.id(), name.c_str(), H5P_DEFAULT) > 0 ? 1 : 0;
-            (void)is_group;
             H5O_info_t info;
             if (H5Oget_info_by_name2(g.id(), name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) continue;
             if (info.type == H5O_TYPE_DATASET && !(skip_shared && info.rc > 1)) total += g.open_dataset(name).storage_size();
