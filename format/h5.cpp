@@ -375,15 +375,17 @@ const Dataset::Stored& Dataset::stored() const {
     if (stored_) return *stored_;
     auto s = std::make_unique<Stored>();
     s->dims = shape();
+    constexpr std::uint64_t kMaxElements = std::uint64_t(1) << 34;
     s->elements = 1;
     for (auto d : s->dims) {
-        if (d > (std::uint64_t(1) << 34)) fail(file_, path_, "dataset too large");
+        if (d != 0 && s->elements > kMaxElements / d) fail(file_, path_, "dataset too large");
         s->elements *= d;
     }
-    if (s->elements > (std::uint64_t(1) << 34)) fail(file_, path_, "dataset too large");
     s->width = s->dims.size() == 2 ? s->dims[1] : 1;
     s->type = Handle(check(H5Dget_type(handle_.id()), file_, path_, "cannot read the type"), H5Tclose);
     s->element_bytes = H5Tget_size(s->type.id());
+    // Numbers of at most 8 bytes are all an archive stores in datasets.
+    if (s->element_bytes == 0 || s->element_bytes > 16) fail(file_, path_, "an element type of " + std::to_string(s->element_bytes) + " bytes");
     const std::uint64_t bytes = s->elements * s->element_bytes;
     Handle dcpl(check(H5Dget_create_plist(handle_.id()), file_, path_, "cannot read the creation properties"), H5Pclose);
     if (H5Pget_external_count(dcpl.id()) != 0) fail(file_, path_, "its data lies in external files, which an archive never uses");
