@@ -69,6 +69,11 @@ public:
         const std::size_t name = slash == std::string::npos ? 0 : slash + 1;
         return final_path.substr(0, name) + prefix_ + final_path.substr(name);
     }
+    // A writer's message about a staged file, naming its final name instead.
+    std::string final_names_in(std::string message) const {
+        for (std::size_t at = message.find(prefix_); at != std::string::npos; at = message.find(prefix_, at)) message.erase(at, prefix_.size());
+        return message;
+    }
     void written(const WriteResult& result) {
         for (const std::string& staged : result.files) files_.emplace_back(staged, final_path(staged));
         for (const std::string& staged : result.obsolete) obsolete_.push_back(final_path(staged));
@@ -136,7 +141,12 @@ int run_extract(const ExtractArgs& args) {
     std::vector<std::string> lines;
     archive.extract_levels(levels, [&](std::size_t level, TetMesh mesh) {
         const std::string path = output_for_level(args.output, level);
-        const WriteResult written = write_mesh(staged.staged_path(path), mesh);
+        WriteResult written;
+        try {
+            written = write_mesh(staged.staged_path(path), mesh);
+        } catch (const Error& e) {
+            throw Error(staged.final_names_in(e.what()));
+        }
         staged.written(written);
         warn(written);
         lines.push_back(summary_line(path, archive, level, mesh));

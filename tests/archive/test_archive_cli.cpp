@@ -310,4 +310,16 @@ TEST_CASE("a write that runs out of room exits 1 naming the file and the system'
         CHECK(r.err.find("File too large") != std::string::npos);
         CHECK(dir.files().empty());
     }
+    // Several levels, staged under names of the run's own: the message names the level's file.
+    const test::ScratchDir archive_dir("archive-cli-full-levels");
+    const std::string archive = archive_dir.file("post.ptet.h5");
+    REQUIRE(test::run_ptet({"simplify", input, "--ratio", "0.1", "--quiet", "-o", archive}).exit_code == 0);
+    const auto r = test::run_program("sh", {"-c", "ulimit -f 8; trap '' XFSZ; exec \"$0\" \"$@\"", PTET_EXECUTABLE, "extract", archive,
+                                            "--ratio", "0.3,0.6", "-o", dir.file("lod-{}.vtu")});
+    INFO(r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find(dir.file("lod-")) != std::string::npos);
+    CHECK(r.err.find(".ptet-extract-") == std::string::npos);
+    CHECK(r.err.find("File too large") != std::string::npos);
+    CHECK(dir.files().empty());
 }
