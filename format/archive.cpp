@@ -302,7 +302,6 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     for (const auto& [name, value] : options.parameters) params.set_string_attribute(name, value);
 
     // Fields and their value columns.
-    const std::vector<double> ranges = point_field_ranges(p.mesh);
     const auto write_fields = [&](const std::string& name, const std::vector<Field>& fields) {
         const h5::Group g = top.create_group(name);
         for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -496,58 +495,31 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     // Level index.
     {
         const std::size_t L = p.splits() + 1;
-        std::vector<std::int64_t> vertices(L), tets(L), chunk(L), split_in_chunk(L), offset(L);
         std::vector<double> volumes(L);
         volumes[0] = volume;
         for (std::size_t k = 0; k < p.splits(); ++k) volumes[k + 1] = volumes[k] + volume_delta[k];
         const double finest = volumes.back();
         std::vector<float> volume_change(L);
         for (std::size_t k = 0; k < L; ++k) {
-            vertices[k] = p.base_vertices + static_cast<std::int64_t>(k);
-            tets[k] = p.level_tets[k];
-            chunk[k] = static_cast<std::int64_t>(std::min(k, p.splits() ? p.splits() - 1 : 0) / S);
-            if (p.splits() == 0) chunk[k] = -1;
-            split_in_chunk[k] = chunk[k] < 0 ? 0 : static_cast<std::int64_t>(k) - chunk[k] * static_cast<std::int64_t>(S);
-            offset[k] = chunk[k] < 0 ? 0 : table[static_cast<std::size_t>(chunk[k]) * kChunkColumns + kByteOffset];
             volume_change[k] = finest != 0 ? static_cast<float>((volumes[k] - finest) / std::fabs(finest)) : 0.0f;
         }
-        // Field errors: per split the normalised largest difference between the removed
-        // vertex's value and the value of the vertex it was collapsed onto; per level the
-        // largest over the splits still to come (so it never grows toward finer levels).
+        const std::vector<std::int64_t> tets(p.level_tets.begin(), p.level_tets.end());
+        std::vector<std::int64_t> chunk_offsets;
+        for (std::size_t c = 0; c < table.size() / kChunkColumns; ++c) chunk_offsets.push_back(table[c * kChunkColumns + kByteOffset]);
+        const archive_layout::DerivedLevelIndex derived = archive_layout::derived_level_index(p, encoder, S, chunk_offsets);
         const std::size_t F = p.mesh.point_fields.size();
-        std::vector<float> field_error(F * L, 0.0f);
-        std::vector<double> vrow(W), urow(W);
-        std::vector<double> running(F, 0.0);
-        for (std::size_t k = p.splits(); k-- > 0;) {
-            const VertexId v = p.base_vertices + static_cast<VertexId>(k);
-            encoder.value_at(v, k + 1, vrow.data());
-            encoder.value_at(p.split_parent[k], k, urow.data());
-            std::size_t o = 3;
-            for (std::size_t f = 0; f < F; ++f) {
-                const int comps = p.mesh.point_fields[f].components;
-                double e = 0;
-                for (int c = 0; c < comps; ++c) {
-                    const double d = std::fabs(vrow[o + c] - urow[o + c]);
-                    if (std::isfinite(d)) e = std::max(e, d);
-                }
-                if (ranges[f] > 0) e /= ranges[f];
-                running[f] = std::max(running[f], e);
-                field_error[f * L + k] = static_cast<float>(running[f]);
-                o += static_cast<std::size_t>(comps);
-            }
-        }
         const h5::Group lv = top.create_group("levels");
-        lv.write("vertices", vertices);
+        lv.write("vertices", derived.vertices);
         // Small HDF5 chunks: a level is chosen, and its route planned, from the block of counts
         // near it (a small level's 4096-row chunk took a tenth of its extraction).
         h5::DatasetOptions blocks;
         blocks.chunk_rows = options.level_index_block;
         lv.write("tets", tets, 0, blocks);
-        lv.write("chunk", chunk);
-        lv.write("split_in_chunk", split_in_chunk);
-        lv.write("byte_offset", offset);
+        lv.write("chunk", derived.chunk);
+        lv.write("split_in_chunk", derived.split_in_chunk);
+        lv.write("byte_offset", derived.byte_offset);
         lv.write("volume_change", volume_change);
-        lv.write("field_error", field_error, F > 0 ? L : 0);
+        lv.write("field_error", derived.field_error, F > 0 ? L : 0);
     }
 
     // Preview for VTK.
@@ -563,6 +535,50 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
 }
 
 namespace archive_layout {
+
+DerivedLevelIndex derived_level_index(const Progressive& p, const codec::ChunkEncoder& encoder, std::size_t S,
+                                      const std::vector<std::int64_t>& chunk_offsets) {
+    const std::size_t K = p.splits(), L = K + 1;
+    DerivedLevelIndex d;
+    d.vertices.resize(L);
+    d.chunk.resize(L);
+    d.split_in_chunk.resize(L);
+    d.byte_offset.resize(L);
+    for (std::size_t k = 0; k < L; ++k) {
+        d.vertices[k] = p.base_vertices + static_cast<std::int64_t>(k);
+        d.chunk[k] = K == 0 ? -1 : static_cast<std::int64_t>(std::min(k, K - 1) / S);
+        d.split_in_chunk[k] = d.chunk[k] < 0 ? 0 : static_cast<std::int64_t>(k) - d.chunk[k] * static_cast<std::int64_t>(S);
+        d.byte_offset[k] = d.chunk[k] < 0 ? 0 : chunk_offsets.at(static_cast<std::size_t>(d.chunk[k]));
+    }
+    // Field errors: per split the normalised largest difference between the removed vertex's
+    // value and the value of the vertex it was collapsed onto; per level the largest over the
+    // splits still to come (so it never grows toward finer levels).
+    const std::size_t F = p.mesh.point_fields.size();
+    const std::vector<double> ranges = point_field_ranges(p.mesh);
+    const std::size_t W = vertex_value_size(p.mesh);
+    d.field_error.assign(F * L, 0.0f);
+    std::vector<double> vrow(W), urow(W);
+    std::vector<double> running(F, 0.0);
+    for (std::size_t k = K; k-- > 0;) {
+        const VertexId v = p.base_vertices + static_cast<VertexId>(k);
+        encoder.value_at(v, k + 1, vrow.data());
+        encoder.value_at(p.split_parent[k], k, urow.data());
+        std::size_t o = 3;
+        for (std::size_t f = 0; f < F; ++f) {
+            const int comps = p.mesh.point_fields[f].components;
+            double e = 0;
+            for (int c = 0; c < comps; ++c) {
+                const double diff = std::fabs(vrow[o + c] - urow[o + c]);
+                if (std::isfinite(diff)) e = std::max(e, diff);
+            }
+            if (ranges[f] > 0) e /= ranges[f];
+            running[f] = std::max(running[f], e);
+            d.field_error[f * L + k] = static_cast<float>(running[f]);
+            o += static_cast<std::size_t>(comps);
+        }
+    }
+    return d;
+}
 
 std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
     // libdeflate's CRC-32 is zlib's, several times as fast (carry-less multiplication).

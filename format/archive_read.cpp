@@ -1243,6 +1243,73 @@ VerifyReport Archive::verify(const TetMesh* original) const {
                 }
             }
         }
+        for (std::size_t k = 0; k < L; ++k) {
+            if (!std::isfinite(m.volume_change[k]) || (k + 1 == L && m.volume_change[k] != 0)) {
+                fail(m.path, "/ptet/levels/volume_change", "expected a finite change, 0 at the finest level; level " + std::to_string(k) +
+                                                               " says " + std::to_string(m.volume_change[k]));
+            }
+        }
+        if (!replayed) return;
+        // The columns that follow from the hierarchy, recomputed as the writer computes them.
+        std::vector<std::int64_t> offsets;
+        for (std::size_t c = 0; c < m.chunk_count(); ++c) offsets.push_back(m.chunk(c, kByteOffset));
+        const codec::ChunkEncoder encoder(p, m.layout);
+        const archive_layout::DerivedLevelIndex derived =
+            archive_layout::derived_level_index(p, encoder, static_cast<std::size_t>(m.splits_per_chunk), offsets);
+        const h5::Group lv = m.top().open_group("levels");
+        const auto compare = [&](const char* name, const std::vector<std::int64_t>& expected) {
+            const auto stored = read_checked<std::int64_t>(lv, name, L, 0, m.path);
+            for (std::size_t k = 0; k < L; ++k) {
+                if (stored[k] != expected[k]) {
+                    fail(m.path, std::string("/ptet/levels/") + name, "level " + std::to_string(k) + " says " + std::to_string(stored[k]) +
+                                                                          ", the hierarchy gives " + std::to_string(expected[k]));
+                }
+            }
+        };
+        compare("vertices", derived.vertices);
+        compare("chunk", derived.chunk);
+        compare("split_in_chunk", derived.split_in_chunk);
+        compare("byte_offset", derived.byte_offset);
+        for (std::size_t i = 0; i < derived.field_error.size(); ++i) {
+            if (m.field_error[i] != derived.field_error[i]) {
+                fail(m.path, "/ptet/levels/field_error", "field " + std::to_string(i / L) + ", level " + std::to_string(i % L) + " says " +
+                                                             std::to_string(m.field_error[i]) + ", the replay's values give " +
+                                                             std::to_string(derived.field_error[i]));
+            }
+        }
+    });
+    // The value columns' codings and recorded bounds (section 3.2).
+    attempt("value columns", [&] {
+        const h5::Group cols = m.top().open_group("columns");
+        for (const bool vertex : {true, false}) {
+            const auto& columns = vertex ? m.layout.vertex_columns : m.layout.cell_columns;
+            const std::string prefix = vertex ? "vertex" : "cell";
+            const std::size_t W = columns.size();
+            // Origins and steps, W each (a quantized column's were checked on opening).
+            (void)read_checked<double>(cols, prefix + "_origin", W, 0, m.path);
+            const auto step = read_checked<double>(cols, prefix + "_step", W, 0, m.path);
+            const auto bound = read_checked<double>(cols, prefix + "_error_bound", W, 0, m.path);
+            for (std::size_t c = 0; c < W; ++c) {
+                const bool quantized = columns[c].coding == codec::ValueCoding::quantized;
+                const double expected = quantized ? step[c] / 2 : 0.0;
+                if (!(bound[c] == expected)) {
+                    fail(m.path, "/ptet/columns/" + prefix + "_error_bound", "column " + std::to_string(c) + " says " + std::to_string(bound[c]) +
+                                                                                 ", its coding gives " + std::to_string(expected));
+                }
+            }
+        }
+    });
+    // The checkpoint table: a checksum for each listed checkpoint, and the checkpoint itself.
+    attempt("checkpoint table", [&] {
+        const h5::Group cp = m.top().open_group("checkpoints");
+        const std::size_t listed = m.checkpoint_levels.size() - (m.finest_stored() ? 1 : 0);
+        (void)read_checked<std::int64_t>(cp, "crc32", listed, 0, m.path);
+        for (std::size_t i = 0; i < listed; ++i) {
+            if (!cp.exists("tets_" + std::to_string(i))) fail(m.path, m.checkpoint_name(i), "listed in /ptet/checkpoints/levels, missing");
+        }
+        if (cp.exists("tets_" + std::to_string(listed))) {
+            fail(m.path, "/ptet/checkpoints/tets_" + std::to_string(listed), "a checkpoint /ptet/checkpoints/levels does not list");
+        }
     });
     // 3. The preview against its level.
     if (replayed) {

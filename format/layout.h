@@ -1,5 +1,6 @@
 #pragma once
 // Pieces of the archive layout (spec/FORMAT.md) that the writer and the reader share.
+#include "codec/encoder.h"
 #include "codec/replay.h"
 #include "mesh/tet_mesh.h"
 
@@ -32,5 +33,16 @@ TetMesh coarser_mesh_from_state(const codec::ReplayState& state, std::size_t lev
                                 const std::vector<FieldShape>& point_fields, const std::vector<FieldShape>& cell_fields);
 
 std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size);
+
+// The level index's columns that follow from the hierarchy and the chunk table (spec/FORMAT.md
+// 6), as the writer stores them and `ptet verify` recomputes them: per level its vertex count,
+// chunk, split in that chunk and the chunk's byte offset, and per point field the collapse error
+// bound (field-major, F x (K + 1)). `chunk_offsets`: each chunk's byte offset.
+struct DerivedLevelIndex {
+    std::vector<std::int64_t> vertices, chunk, split_in_chunk, byte_offset;
+    std::vector<float> field_error;
+};
+DerivedLevelIndex derived_level_index(const Progressive& p, const codec::ChunkEncoder& encoder, std::size_t splits_per_chunk,
+                                      const std::vector<std::int64_t>& chunk_offsets);
 
 }  // namespace ptet::archive_layout

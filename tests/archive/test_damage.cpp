@@ -894,3 +894,125 @@ TEST_CASE("a chunk decoded part way leaves the ids of the later splits free", "[
         CHECK(t.free_tet_ids.free_count() == p.mesh.tets.size() - t.input_tet.size());
     }
 }
+
+namespace {
+
+// The paths of every dataset in the file, in name order.
+std::vector<std::string> dataset_paths(hid_t file) {
+    std::vector<std::string> paths;
+    const auto visit = [](hid_t, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+        if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
+        return 0;
+    };
+    H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, visit, &paths, H5O_INFO_BASIC);
+    return paths;
+}
+
+// Dataset `path` of `file` replaced by one of the same name, made by `kind` from the original:
+// gone, a row short or long, all bytes 0 or 0xFF, or its values in the other kind of number.
+void replace_dataset(hid_t file, const std::string& path, const std::string& kind) {
+    const hid_t d = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+    REQUIRE(d >= 0);
+    const hid_t file_type = H5Dget_type(d), type = H5Tget_native_type(file_type, H5T_DIR_ASCEND);
+    const hid_t space = H5Dget_space(d);
+    const int rank = H5Sget_simple_extent_ndims(space);
+    hsize_t dims[2] = {0, 0};
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    const std::size_t element = H5Tget_size(type);
+    const hsize_t row = rank == 2 ? dims[1] : 1;
+    std::vector<std::uint8_t> data(static_cast<std::size_t>(dims[0] * row) * element);
+    if (!data.empty()) H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+    const bool integer = H5Tget_class(type) == H5T_INTEGER;
+    H5Sclose(space);
+    H5Dclose(d);
+    H5Ldelete(file, path.c_str(), H5P_DEFAULT);
+    if (kind == "gone") {
+        H5Tclose(type);
+        H5Tclose(file_type);
+        return;
+    }
+    hid_t new_type = type;
+    if (kind == "short" && dims[0] > 0) {
+        --dims[0];
+    } else if (kind == "long") {
+        const std::vector<std::uint8_t> last = data.empty() ? std::vector<std::uint8_t>(row * element, 0)
+                                                            : std::vector<std::uint8_t>(data.end() - static_cast<std::ptrdiff_t>(row * element), data.end());
+        data.insert(data.end(), last.begin(), last.end());
+        ++dims[0];
+    } else if (kind == "zeros" || kind == "ones") {
+        std::fill(data.begin(), data.end(), kind == "zeros" ? 0 : 0xFF);
+    } else if (kind == "other") {
+        // The same values through HDF5's conversion to the other kind of 8-byte number.
+        new_type = integer ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
+        std::vector<std::uint8_t> converted(data.size() / element * 8 + 8);
+        std::copy(data.begin(), data.end(), converted.begin());
+        H5Tconvert(type, new_type, data.size() / element, converted.data(), nullptr, H5P_DEFAULT);
+        converted.resize(data.size() / element * 8);
+        data = converted;
+    }
+    const hid_t new_space = H5Screate_simple(rank, dims, nullptr);
+    const hid_t nd = H5Dcreate2(file, path.c_str(), new_type, new_space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    REQUIRE(nd >= 0);
+    if (dims[0] > 0) H5Dwrite(nd, new_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+    H5Dclose(nd);
+    H5Sclose(new_space);
+    H5Tclose(type);
+    H5Tclose(file_type);
+}
+
+}  // namespace
+
+TEST_CASE("every dataset replaced by a wrong one, checksums made to hold: refused, reported by verify, or harmless", "[archive][damage]") {
+    // What a crafted file can do: HDF5's own checksums hold on every variant, so only ptet's
+    // checks stand between it and the decoder. Whatever verify passes must decode to the truth.
+    const Progressive p = test::random_progressive(3, 40, 17);
+    const TetMesh truth = restore_input(p);
+    test::ScratchDir dir("damage-replaced");
+    const bool fast = GENERATE(false, true);
+    INFO((fast ? "finest level stored" : "default"));
+    const std::string path = dir.file("a.ptet.h5");
+    ArchiveOptions o;
+    o.splits_per_chunk = 8;
+    o.checkpoint_fractions = {0.5};
+    o.finest_checkpoint = fast;
+    write_archive(path, p, o);
+    std::vector<std::string> paths;
+    {
+        const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        paths = dataset_paths(file);
+        H5Fclose(file);
+    }
+    REQUIRE(paths.size() > 20);
+    const Archive intact = open_archive(path);
+    int refused = 0, reported = 0, harmless = 0;
+    for (const std::string& dataset : paths) {
+        for (const std::string kind : {"gone", "short", "long", "zeros", "ones", "other"}) {
+            INFO(dataset << ", " << kind);
+            const std::string copy = modified_copy(path, dir.file("replaced.ptet.h5"), [&](hid_t file) { replace_dataset(file, dataset, kind); });
+            try {
+                const Archive a = open_archive(copy);
+                const std::size_t mid = a.finest_level() / 2 + 3;  // above the checkpoint: a replay
+                const TetMesh finest = a.extract(a.finest_level()), middle = a.extract_renumbered(mid), coarse = a.extract(1);
+                (void)a.summary();
+                if (!a.verify().ok()) {
+                    ++reported;
+                    continue;
+                }
+                ++harmless;
+                for (const std::size_t k : {std::size_t(0), mid, a.finest_level()}) {
+                    const LevelInfo got = a.level_info(k), want = intact.level_info(k);
+                    CHECK(got.tets == want.tets);
+                    CHECK(got.field_error == want.field_error);
+                }
+                CHECK(a.level_for_field_error(intact.level_info(mid).field_error[0]) == intact.level_for_field_error(intact.level_info(mid).field_error[0]));
+                CHECK(first_difference(finest, truth) == "");
+                CHECK(first_difference(middle, extract_level(p, mid)) == "");
+                CHECK(first_difference(coarse, extract_level(p, 1)) == "");
+            } catch (const Error&) {
+                ++refused;
+            }
+        }
+    }
+    INFO(refused << " refused, " << reported << " reported by verify, " << harmless << " harmless");
+    CHECK(refused + reported > harmless);
+}
