@@ -1,13 +1,29 @@
 #pragma once
 // Output files that appear under their real name only when complete: everything is written
 // to a temporary name in the target folder and renamed by commit(). If the object is
-// destroyed without commit() (an exception on the way), the temporary file is removed, so a
-// failed run never leaves a partial file behind.
+// destroyed without commit() (an exception on the way), or the process is interrupted, the
+// temporary file is removed, so a failed run never leaves a partial file behind.
 #include <string>
 #include <memory>
 #include <vector>
 
 namespace ptet {
+
+// A file removed if the process is interrupted or terminated (SIGINT, SIGTERM, SIGHUP) while it
+// is held: an output not yet complete. The signal then ends the process as it would have (exit
+// status 128 + the signal). At most 64 files at once are covered, paths of at most 4095 bytes.
+class RemovedOnSignal {
+public:
+    explicit RemovedOnSignal(const std::string& path);
+    ~RemovedOnSignal() { release(); }
+    RemovedOnSignal(const RemovedOnSignal&) = delete;
+    RemovedOnSignal& operator=(const RemovedOnSignal&) = delete;
+    // The file is complete (or already removed): a signal leaves it alone.
+    void release();
+
+private:
+    int slot_ = -1;
+};
 
 class AtomicFile {
 public:
@@ -26,6 +42,7 @@ public:
 private:
     std::string final_path_;
     std::string temp_path_;
+    RemovedOnSignal removed_on_signal_;
     bool committed_ = false;
 };
 

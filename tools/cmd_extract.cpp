@@ -3,6 +3,7 @@
 // input's own order, equal to the input; coarser levels in the archive's order. Each option takes
 // a comma-separated list: the levels are then extracted in one pass (one replay serves the levels
 // it passes) and OUT names each file with `{}` where the level number goes.
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "converters/converters.h"
 #include "format/archive.h"
@@ -75,7 +76,10 @@ public:
         return message;
     }
     void written(const WriteResult& result) {
-        for (const std::string& staged : result.files) files_.emplace_back(staged, final_path(staged));
+        for (const std::string& staged : result.files) {
+            files_.emplace_back(staged, final_path(staged));
+            removed_on_signal_.push_back(std::make_unique<RemovedOnSignal>(staged));
+        }
         for (const std::string& staged : result.obsolete) obsolete_.push_back(final_path(staged));
     }
     // Renames every file to its final name, then removes the obsolete companions of the final
@@ -98,6 +102,7 @@ private:
 
     std::string prefix_;
     std::vector<std::pair<std::string, std::string>> files_;  // staged, final
+    std::vector<std::unique_ptr<RemovedOnSignal>> removed_on_signal_;  // the staged files until renamed
     std::vector<std::string> obsolete_;                       // final names
 };
 

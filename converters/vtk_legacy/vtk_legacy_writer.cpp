@@ -89,7 +89,7 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
         w.close();
     }
     file.commit();
-    return {{path}, {}};
+    return {{path}, {}, {}};
 }
 
 }  // namespace ptet::vtk_legacy

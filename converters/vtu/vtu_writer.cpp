@@ -140,7 +140,7 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
 
     // The arrays in VTK's order: field data, point data, cell data, points, then connectivity,
     // offsets, types.
-    WriteResult result{{path}, {}};
+    WriteResult result{{path}, {}, {}};
     std::vector<AppendedArray> arrays;
     const std::vector<GroupNameArray> group_names = group_name_arrays(mesh, result.warnings);
     for (const GroupNameArray& g : group_names) {

@@ -4,6 +4,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <csignal>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 using namespace ptet;
 using ptet::test::run_ptet;
 using ptet::test::ScratchDir;
@@ -133,4 +138,36 @@ TEST_CASE("wrong usage exits 2", "[cli]") {
     CHECK(run_ptet({"info"}).exit_code == 2);
     CHECK(run_ptet({"convert", "a.vtu", "b.vtu", "--no-such-flag"}).exit_code == 2);
     CHECK(run_ptet({}).exit_code == 2);
+}
+
+TEST_CASE("a run terminated while it writes leaves no file behind", "[cli]") {
+    // SIGTERM as soon as the output's temporary file appears: the handler removes it, and the
+    // process still ends by the signal.
+    test::ScratchDir in("cli-signal-in"), out("cli-signal-out");
+    const std::string input = in.file("big.vtu");
+    write_mesh(input, test::cube_of_tets(40));  // 384,000 tets: a .msh of some 20 MB to write
+    for (const int signal_number : {SIGTERM, SIGHUP}) {
+        INFO("signal " << signal_number);
+        const pid_t pid = ::fork();
+        REQUIRE(pid >= 0);
+        if (pid == 0) {
+            const int null = ::open("/dev/null", O_WRONLY);
+            ::dup2(null, 1);
+            ::dup2(null, 2);
+            ::execl(PTET_EXECUTABLE, PTET_EXECUTABLE, "convert", input.c_str(), out.file("big.msh").c_str(), static_cast<char*>(nullptr));
+            ::_exit(127);
+        }
+        bool seen = false;
+        for (int i = 0; i < 20000 && !seen; ++i) {
+            for (const auto& name : out.files()) seen = seen || name.find(".tmp-") != std::string::npos;
+            if (!seen) ::usleep(500);
+        }
+        CHECK(seen);
+        ::kill(pid, signal_number);
+        int status = 0;
+        ::waitpid(pid, &status, 0);
+        CHECK(WIFSIGNALED(status));
+        CHECK((WIFSIGNALED(status) && WTERMSIG(status) == signal_number));
+        CHECK(out.files().empty());
+    }
 }
