@@ -2,6 +2,7 @@
 
 #include "common/error.h"
 #include "common/json_text.h"
+#include "common/reused_thread.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
 #include "mesh/predicates.h"
@@ -36,13 +37,20 @@ void parallel_blocks(std::size_t n, unsigned threads, Body&& body) {
         body(std::size_t{0}, n);
         return;
     }
-    std::vector<std::thread> pool;
+    // Block 0 here, the others on threads of their own (or here too when none is to be had);
+    // what any block throws comes out of this call once all are done.
+    std::vector<OtherThreadTask> others;
     const std::size_t block = (n + threads - 1) / threads;
-    for (unsigned t = 0; t < threads; ++t) {
+    for (unsigned t = 1; t < threads; ++t) {
         const std::size_t b = std::min(n, t * block), e = std::min(n, b + block);
-        pool.emplace_back([&body, b, e] { body(b, e); });
+        try {
+            others.push_back(run_on_other_thread([&body, b, e] { body(b, e); }));
+        } catch (const std::system_error&) {
+            body(b, e);
+        }
     }
-    for (auto& th : pool) th.join();
+    body(std::size_t{0}, std::min(n, block));
+    for (auto& other : others) other.get();
 }
 
 bool finite(const Vec3& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
@@ -192,10 +200,17 @@ QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified,
             simplified_faces = boundary_faces(simplified.tets, adjacency);
         };
         const unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
+        OtherThreadTask other;
         if (threads > 1 && original.tets.size() + simplified.tets.size() > 20000) {
-            std::thread other(simplified_side);
+            try {
+                other = run_on_other_thread(simplified_side);
+            } catch (const std::system_error&) {
+                // No thread to be had: both sides here, below.
+            }
+        }
+        if (other.valid()) {
             original_faces = boundary_faces(original.tets);
-            other.join();
+            other.get();
         } else {
             simplified_side();
             original_faces = boundary_faces(original.tets);

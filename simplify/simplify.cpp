@@ -22,6 +22,7 @@
 #include "simplify/simplify.h"
 
 #include "common/error.h"
+#include "common/reused_thread.h"
 #include "common/second_thread.h"
 #include "mesh/geometry.h"
 #include "mesh/predicates.h"
@@ -108,24 +109,18 @@ CollapseCost cost_while_deriving(WorkingMesh& mesh, const std::vector<Field>& po
         derive_working_mesh(mesh, options.feature_angle_deg);
         return cost;
     }
-    std::exception_ptr failure;
-    std::thread second([&] {
-        try {
-            derive_working_mesh(mesh, options.feature_angle_deg);
-        } catch (...) {
-            failure = std::current_exception();
-        }
-    });
-    std::optional<CollapseCost> cost;
+    OtherThreadTask second;
     try {
-        cost.emplace(mesh.points, mesh.tets, point_fields, options);
-    } catch (...) {
-        second.join();
-        throw;
+        second = run_on_other_thread([&] { derive_working_mesh(mesh, options.feature_angle_deg); });
+    } catch (const std::system_error&) {
+        CollapseCost cost(mesh.points, mesh.tets, point_fields, options);
+        derive_working_mesh(mesh, options.feature_angle_deg);
+        return cost;
     }
-    second.join();
-    if (failure) std::rethrow_exception(failure);
-    return std::move(*cost);
+    // If the cost throws, `second` is waited for before the mesh it works on goes.
+    CollapseCost cost(mesh.points, mesh.tets, point_fields, options);
+    second.get();
+    return cost;
 }
 
 // One direction of an edge that passed the static tests.
@@ -700,12 +695,19 @@ void Simplifier::cost_every_edge() {
             }
         }
     };
+    // What either part throws (out of memory, say) comes out of this call, not std::terminate.
+    OtherThreadTask second;
     if (two_threads(options_, static_cast<std::size_t>(mesh_.alive_tets))) {
-        std::thread second(cost_part, 1);
-        cost_part(0);
-        second.join();
+        try {
+            second = run_on_other_thread([&] { cost_part(1); });
+        } catch (const std::system_error&) {
+            // No thread to be had: both parts here.
+        }
+    }
+    cost_part(0);
+    if (second.valid()) {
+        second.get();
     } else {
-        cost_part(0);
         cost_part(1);
     }
     // Part 0, its overflow, part 1 (written backwards from the end), its overflow.
