@@ -51,7 +51,10 @@ herr_t collect(unsigned n, const H5E_error2_t* e, void* data) {
     if (!stack->outer.empty()) stack->outer.append("; ");
     stack->outer.append(e->func_name ? e->func_name : "?");
     stack->outer.append(": ");
-    stack->outer.append(desc);
+    // Without the details some entries append (the time, file names, flags, over several lines).
+    std::string text(desc);
+    text = text.substr(0, std::min({text.find(": time = "), text.find(": name = "), text.find('\n')}));
+    stack->outer.append(text);
     return 0;
 }
 
