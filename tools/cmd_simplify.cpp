@@ -156,6 +156,8 @@ int run_simplify(SimplifyArgs& args) {
     if (archive && args.tets < 0 && args.ratio < 0) options.target_tets = 0;  // as far as the tests allow
 
     const TetMesh input = read_mesh(args.input);
+    // A surface mesh, or a file of other cells only: nothing to simplify, most likely the wrong file.
+    if (input.tets.empty()) fail(args.input, "", "expected tetrahedra, found none");
     ProgressBar bar;
     if (!args.quiet && isatty(STDERR_FILENO)) options.progress = [&bar](const SimplifyProgress& p) { bar(p); };
     const auto start = std::chrono::steady_clock::now();

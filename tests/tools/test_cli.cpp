@@ -171,3 +171,16 @@ TEST_CASE("a run terminated while it writes leaves no file behind", "[cli]") {
         CHECK(out.files().empty());
     }
 }
+
+TEST_CASE("ptet simplify of a file without tetrahedra exits 1 and writes nothing", "[cli]") {
+    test::ScratchDir dir("cli-no-tets");
+    TetMesh points_only;
+    points_only.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    write_mesh(dir.file("surface.vtu"), points_only);
+    for (const std::string out : {"out.ptet.h5", "out.vtu"}) {
+        const auto r = run_ptet({"simplify", dir.file("surface.vtu"), "--ratio", "0.5", "-o", dir.file(out)});
+        CHECK(r.exit_code == 1);
+        CHECK(r.err.find(dir.file("surface.vtu") + ": expected tetrahedra, found none") != std::string::npos);
+    }
+    CHECK(dir.files() == std::vector<std::string>{"surface.vtu"});
+}
