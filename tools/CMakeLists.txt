@@ -10,6 +10,7 @@ add_executable(ptet
   archive_info.cpp
   cmd_simplify.cpp
   info_plot.cpp
+  option_checks.cpp
 )
 target_link_libraries(ptet PRIVATE ptet_mesh ptet_converters CLI11::CLI11)
 target_link_libraries(ptet PRIVATE ptet_quality)  # ptet stats

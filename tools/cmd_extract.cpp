@@ -178,16 +178,16 @@ Subcommand add_extract_command(CLI::App& app) {
     CLI::Option_group* which = sub->add_option_group("level", "which levels (one option; each takes a comma-separated list)");
     which->add_option("--level", args->level, "level number: 0 is the base mesh, the last one the input")
         ->delimiter(',')
-        ->check(CLI::NonNegativeNumber);
-    which->add_option("--tets", args->tets, "the smallest level with at least N tets")->delimiter(',')->check(CLI::NonNegativeNumber);
+        ->check(non_negative());
+    which->add_option("--tets", args->tets, "the smallest level with at least N tets")->delimiter(',')->check(non_negative());
     which->add_option("--ratio", args->ratio, "the level nearest R times the input's tets; 1 gives the input exactly")
         ->delimiter(',')
-        ->check(CLI::Range(0.0, 1.0));
+        ->check(fraction_above_0());
     which->add_option("--max-field-error", args->max_field_error,
                       "the coarsest level whose collapse error bound is at most E for every point field "
                       "(normalised by the field's range)")
         ->delimiter(',')
-        ->check(CLI::NonNegativeNumber);
+        ->check(non_negative());
     which->require_option(1);
     sub->add_flag("-q,--quiet", args->quiet, "print nothing on success");
     return {sub, [args] { return run_extract(*args); }};

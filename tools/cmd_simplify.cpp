@@ -198,10 +198,10 @@ Subcommand add_simplify_command(CLI::App& app) {
         "simplify", "Simplify a tet mesh by edge collapse (Staadt & Gross 1998) and write the coarse level");
     sub->add_option("IN", args->input, "input mesh (.vtu, .vtk, .msh, .mesh or .meshb, .node or .ele, .off)")->required();
     sub->add_option("-o,--output", args->output, "output mesh (.vtu, .vtk, .msh, .mesh/.meshb, .node/.ele, .off)")->required();
-    auto* tets = sub->add_option("--tets", args->tets, "stop at this many tets (or fewer)")->check(CLI::NonNegativeNumber);
+    auto* tets = sub->add_option("--tets", args->tets, "stop at this many tets (or fewer)")->check(non_negative());
     sub->add_option("--ratio", args->ratio,
                     "fraction of the tets to KEEP: 0.1 keeps 10 % of them (a 90 % reduction)")
-        ->check(CLI::Range(0.0, 1.0))
+        ->check(in_range(0, 1))
         ->excludes(tets);
     sub->add_option("--field", o.fields, "point field driving the field costs; repeatable (default: all)")
         ->take_all();
@@ -213,12 +213,12 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "(lowest field error)")
         ->check(CLI::IsMember(placement_names()));
     sub->add_option("--w-field", o.w_field, "weight of the field error quadric term (default 100)")
-        ->check(CLI::NonNegativeNumber);
-    sub->add_option("--w-grad", o.w_grad, "weight of the field gradient term (default 1)")->check(CLI::NonNegativeNumber);
-    sub->add_option("--w-vol", o.w_vol, "weight of the volume change term (default 1)")->check(CLI::NonNegativeNumber);
+        ->check(non_negative());
+    sub->add_option("--w-grad", o.w_grad, "weight of the field gradient term (default 1)")->check(non_negative());
+    sub->add_option("--w-vol", o.w_vol, "weight of the volume change term (default 1)")->check(non_negative());
     sub->add_option("--w-equi", o.w_equi, "weight of the edge-length spread term, eq. 7 (default 0)")
-        ->check(CLI::NonNegativeNumber);
-    sub->add_option("--w-len", o.w_len, "weight of the edge length term (default 0.25)")->check(CLI::NonNegativeNumber);
+        ->check(non_negative());
+    sub->add_option("--w-len", o.w_len, "weight of the edge length term (default 0.25)")->check(non_negative());
     sub->add_flag("--allow-dents", o.allow_dents, "let boundary vertices collapse onto interior ones (the paper's dent)");
     sub->add_option("--regions", o.regions,
                     "cell field of whole numbers naming each tet's region (material, zone); faces between regions "
@@ -226,13 +226,13 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "tetgen:ref and gmsh:geometrical the input has (default); none: no regions");
     sub->add_option("--feature-angle", o.feature_angle_deg,
                     "boundary edges with a crease angle above this are kept as features (default 30 degrees)")
-        ->check(CLI::Range(0.0, 180.0));
+        ->check(in_range(0, 180));
     sub->add_option("--min-relative-volume", o.min_relative_volume,
                     "smallest relative volume a collapse may leave (1: regular tet; default 0.02)")
-        ->check(CLI::Range(0.0, 1.0));
+        ->check(in_range(0, 1));
     sub->add_option("--preview-tets", args->preview_tets,
                     "archive output: tets of the preview level VTK opens (default: 1 % of the input)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(non_negative());
     sub->add_option("--quantize", args->quantize_bits,
                     "archive output: store coordinates and fields on a grid of BITS bits per column (lossy, "
                     "the bound is recorded); default lossless")
@@ -241,7 +241,7 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "archive output: complete meshes at about these fractions of the input's tets, comma "
                     "separated; every level below one is read from it without a replay (default 0.2; 0: none)")
         ->delimiter(',')
-        ->check(CLI::Range(0.0, 1.0));
+        ->check(in_range(0, 1));
     sub->add_flag("--fast-levels", args->fast_levels,
                   "archive output: store the finest level as a checkpoint too, with the input order, so "
                   "that every level (the input included) is read without a replay; checkpoints default to 0.1,0.3 "

@@ -17,6 +17,12 @@ constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 1;
 constexpr int kExitUsage = 2;
 
+// Option checks that say what they want: CLI11's NonNegativeNumber names its range up to the
+// largest double, and its Range lets NaN through.
+const CLI::Validator& non_negative();      // a number >= 0
+const CLI::Validator& fraction_above_0();  // a number in (0, 1]
+CLI::Validator in_range(double lo, double hi);  // a number in [lo, hi]
+
 struct Subcommand {
     CLI::App* app;
     std::function<int()> run;  // returns an exit code; throws ptet::Error for bad input

@@ -59,6 +59,25 @@ TEST_CASE("ptet extract: usage errors exit 2, bad input exits 1", "[archive][cli
     CHECK(r.err.find("level") != std::string::npos);
     CHECK(test::run_ptet({"extract", f.dir.file("none.ptet.h5"), "-o", f.dir.file("x.vtu"), "--level", "0"}).exit_code == 1);
     CHECK(test::run_ptet({"extract", f.archive, "-o", f.dir.file("x.xyz"), "--level", "0"}).exit_code == 1);
+    // Values out of range are usage errors, each message saying what was expected.
+    const std::vector<std::pair<std::vector<std::string>, std::string>> wrong = {
+        {{"--ratio", "0"}, "--ratio: expected a fraction in (0, 1], found 0"},
+        {{"--ratio", "nan"}, "--ratio: expected a fraction in (0, 1], found nan"},
+        {{"--ratio", "0.5,1.5"}, "--ratio: expected a fraction in (0, 1], found 1.5"},
+        {{"--tets", "-5"}, "--tets: expected a number of 0 or more, found -5"},
+        {{"--max-field-error", "nan"}, "--max-field-error: expected a number of 0 or more, found nan"},
+    };
+    for (const auto& [options, message] : wrong) {
+        std::vector<std::string> args = {"extract", f.archive, "-o", f.dir.file("x.vtu")};
+        args.insert(args.end(), options.begin(), options.end());
+        const auto w = test::run_ptet(args);
+        INFO(w.err);
+        CHECK(w.exit_code == 2);
+        CHECK(w.err.find(message) != std::string::npos);
+    }
+    const auto angle = test::run_ptet({"simplify", f.original, "-o", f.dir.file("y.vtu"), "--feature-angle", "nan"});
+    CHECK(angle.exit_code == 2);
+    CHECK(angle.err.find("--feature-angle: expected a number from 0 to 180, found nan") != std::string::npos);
 }
 
 TEST_CASE("ptet extract writes several levels in one run, {} in -o naming each", "[archive][cli]") {
