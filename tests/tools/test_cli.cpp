@@ -148,6 +148,9 @@ TEST_CASE("a run terminated while it writes leaves no file behind", "[cli]") {
     write_mesh(input, test::cube_of_tets(40));  // 384,000 tets: a .msh of some 20 MB to write
     for (const int signal_number : {SIGTERM, SIGHUP}) {
         INFO("signal " << signal_number);
+        // A signal this process ignores (SIGHUP under nohup) stays ignored in ptet, as it should.
+        struct sigaction inherited {};
+        if (::sigaction(signal_number, nullptr, &inherited) == 0 && inherited.sa_handler == SIG_IGN) continue;
         const pid_t pid = ::fork();
         REQUIRE(pid >= 0);
         if (pid == 0) {
