@@ -104,22 +104,21 @@ bool two_threads(const SimplifyOptions& options, std::size_t tets) {
 // other: with two threads, the working mesh is derived while the cost is built.
 CollapseCost cost_while_deriving(WorkingMesh& mesh, const std::vector<Field>& point_fields,
                                  const SimplifyOptions& options) {
-    if (!two_threads(options, mesh.tets.size())) {
-        CollapseCost cost(mesh.points, mesh.tets, point_fields, options);
-        derive_working_mesh(mesh, options.feature_angle_deg);
-        return cost;
-    }
     OtherThreadTask second;
-    try {
-        second = run_on_other_thread([&] { derive_working_mesh(mesh, options.feature_angle_deg); });
-    } catch (const std::system_error&) {
-        CollapseCost cost(mesh.points, mesh.tets, point_fields, options);
-        derive_working_mesh(mesh, options.feature_angle_deg);
-        return cost;
+    if (two_threads(options, mesh.tets.size())) {
+        try {
+            second = run_on_other_thread([&] { derive_working_mesh(mesh, options.feature_angle_deg); });
+        } catch (const std::system_error&) {
+            // No thread to be had: the working mesh after the cost, here.
+        }
     }
     // If the cost throws, `second` is waited for before the mesh it works on goes.
     CollapseCost cost(mesh.points, mesh.tets, point_fields, options);
-    second.get();
+    if (second.valid()) {
+        second.get();
+    } else {
+        derive_working_mesh(mesh, options.feature_angle_deg);
+    }
     return cost;
 }
 
