@@ -118,6 +118,8 @@ struct Archive::Impl {
         return i == finest_index ? "/ptet/checkpoints/finest" : "/ptet/checkpoints/tets_" + std::to_string(i);
     }
     bool finest_stored() const { return finest_index < checkpoint_levels.size(); }
+    // The checkpoints /ptet/checkpoints/levels lists (the finest one, if stored, is not among them).
+    std::size_t listed_checkpoints() const { return checkpoint_levels.size() - (finest_stored() ? 1 : 0); }
     // The replay from the base to the finest level, with the input order but for format 6's tet
     // table; `at_checkpoint` (if set) is called at every checkpoint on the way with the base tets
     // and the replay at its level. progressive_from makes the hierarchy of it (format 6: the tet
@@ -634,8 +636,8 @@ void Archive::Impl::run_to(ReplayState& state, std::size_t level) const {
 std::vector<std::uint8_t> Archive::Impl::checkpoint_bytes(std::size_t i) const {
     const h5::Group cp = top().open_group("checkpoints");
     const bool finest = i == finest_index;
-    const std::size_t listed = checkpoint_levels.size() - (finest_stored() ? 1 : 0);  // in /ptet/checkpoints/levels
-    const std::int64_t expected = finest ? load_finest_crc()[0] : read_checked<std::int64_t>(cp, "crc32", listed, 0, path)[i];
+    const std::int64_t expected =
+        finest ? load_finest_crc()[0] : read_checked<std::int64_t>(cp, "crc32", listed_checkpoints(), 0, path)[i];
     auto bytes = cp.open_dataset(finest ? "finest" : "tets_" + std::to_string(i)).read<std::uint8_t>();
     if (!crc_matches(bytes, expected)) {
         fail(path, checkpoint_name(i), "CRC32 mismatch: the checkpoint is damaged");
@@ -1302,7 +1304,7 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     // The checkpoint table: a checksum for each listed checkpoint, and the checkpoint itself.
     attempt("checkpoint table", [&] {
         const h5::Group cp = m.top().open_group("checkpoints");
-        const std::size_t listed = m.checkpoint_levels.size() - (m.finest_stored() ? 1 : 0);
+        const std::size_t listed = m.listed_checkpoints();
         (void)read_checked<std::int64_t>(cp, "crc32", listed, 0, m.path);
         for (std::size_t i = 0; i < listed; ++i) {
             if (!cp.exists("tets_" + std::to_string(i))) fail(m.path, m.checkpoint_name(i), "listed in /ptet/checkpoints/levels, missing");
