@@ -569,7 +569,7 @@ TetMesh read(const std::string& path, const ReadOptions& options) {
 }
 
 TetMesh read_with_vtk(const std::string& path, const ReadOptions& options) {
-    if (!std::filesystem::is_regular_file(path)) fail(path, "", "cannot open the file: no such file");
+    require_regular_file(path);
     check_counts_fit(path);
     const std::optional<std::string> xml = xml_for_vtk(path);
 
