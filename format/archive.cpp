@@ -18,6 +18,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <system_error>
 #include <sys/stat.h>
 
 namespace ptet {
@@ -415,14 +416,21 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     ReplayState later;  // the second run's
     {
         const bool two = second_run < chunk_count;
+        const auto second = [&] {
+            later = encoder.state_at(middle, p.splits());
+            encode_run(later, second_run, chunk_count, runs[1], 1);
+        };
         OtherThreadTask other;
+        bool in_turn = false;  // no thread to be had (a process limit): the second run after the first
         if (two) {
-            other = run_on_other_thread([&] {
-                later = encoder.state_at(middle, p.splits());
-                encode_run(later, second_run, chunk_count, runs[1], 1);
-            });
+            try {
+                other = run_on_other_thread(second);
+            } catch (const std::system_error&) {
+                in_turn = true;
+            }
         }
         encode_run(state, 0, second_run, runs[0], two ? 1 : 0);
+        if (in_turn) second();
         if (other.valid()) other.get();
         // The first run must have ended where the second one started.
         if (two && !encoder.is_state_at(state, middle)) {
