@@ -658,11 +658,10 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
     };
     Counts counts, other_counts;
     const std::size_t split_tet = std::min(tets.size(), half_blocks * block_tets);
-    {
-        OtherThreadTask other;
-        if (two_threads) other = run_on_other_thread([&] { count_tets(split_tet, tets.size(), other_counts); });
+    if (two_threads) {
+        run_alongside([&] { count_tets(split_tet, tets.size(), other_counts); }, [&] { count_tets(0, split_tet, counts); });
+    } else {
         count_tets(0, split_tet, counts);
-        if (other.valid()) other.get();
     }
     counts.add(other_counts);
 
@@ -707,11 +706,10 @@ std::vector<std::uint8_t> encode_checkpoint(const std::vector<Tet>& tets, Vertex
             blocks[b] = bits.finish();
         }
     };
-    {
-        OtherThreadTask other;
-        if (two_threads) other = run_on_other_thread([&] { write_blocks(half_blocks, block_count); });
+    if (two_threads) {
+        run_alongside([&] { write_blocks(half_blocks, block_count); }, [&] { write_blocks(0, half_blocks); });
+    } else {
         write_blocks(0, half_blocks);
-        if (other.valid()) other.get();
     }
     for (const auto& b : blocks) put_varint(out, b.size());
     for (const auto& b : blocks) out.insert(out.end(), b.begin(), b.end());

@@ -1,7 +1,7 @@
 #include "common/reused_thread.h"
 
-#include <system_error>
-
+#include <atomic>
+#include <cerrno>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -25,6 +25,8 @@ struct ThreadPool {
     std::size_t idle = 0;
     std::size_t started = 0;
 };
+
+std::atomic<bool> threads_refused{false};
 
 // Never destroyed: its threads wait on it until the process ends.
 ThreadPool& pool() {
@@ -63,6 +65,9 @@ void serve(ThreadPool& p) {
 }  // namespace
 
 OtherThreadTask run_on_other_thread(std::function<void()> work) {
+    if (threads_refused.load(std::memory_order_relaxed)) {
+        throw std::system_error(EAGAIN, std::generic_category(), "no other thread (refused)");
+    }
     Task task{std::move(work), {}};
     std::future<void> done = task.done.get_future();
     ThreadPool& p = pool();
@@ -102,6 +107,21 @@ void run_on_both_threads(const std::function<void()>& work) {
     }
     if (failed) std::rethrow_exception(failed);
 }
+
+void run_alongside(const std::function<void()>& there, const std::function<void()>& here) {
+    OtherThreadTask other;
+    bool in_turn = false;
+    try {
+        other = run_on_other_thread(there);
+    } catch (const std::system_error&) {
+        in_turn = true;  // no thread to be had: `there` after `here`, on this one
+    }
+    here();  // on an exception, `other` is still waited for as it goes
+    if (in_turn) there();
+    if (other.valid()) other.get();
+}
+
+void refuse_other_threads(bool refused) { threads_refused.store(refused, std::memory_order_relaxed); }
 
 std::size_t other_threads_started() {
     ThreadPool& p = pool();

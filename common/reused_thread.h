@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <functional>
 #include <future>
+#include <system_error>
 
 namespace ptet {
 
@@ -43,6 +44,15 @@ OtherThreadTask run_on_other_thread(std::function<void()> work);
 // counter both take from), or on this thread alone when no other is to be had; returns when
 // both are done, rethrowing an exception of either (this thread's first).
 void run_on_both_threads(const std::function<void()>& work);
+
+// `there` on another thread while `here` runs on this one, or, when no other thread is to be
+// had, `there` after `here` on this one; returns when both are done, rethrowing an exception of
+// either (this thread's first).
+void run_alongside(const std::function<void()>& there, const std::function<void()>& here);
+
+// While `refused`, run_on_other_thread throws std::system_error as under a process limit that
+// allows no more threads: how tests reach the paths that do without a second thread.
+void refuse_other_threads(bool refused);
 
 // How many threads run_on_other_thread has started so far (for tests and diagnostics).
 std::size_t other_threads_started();

@@ -18,7 +18,6 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <system_error>
 #include <sys/stat.h>
 
 namespace ptet {
@@ -416,22 +415,17 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     ReplayState later;  // the second run's
     {
         const bool two = second_run < chunk_count;
-        const auto second = [&] {
-            later = encoder.state_at(middle, p.splits());
-            encode_run(later, second_run, chunk_count, runs[1], 1);
-        };
-        OtherThreadTask other;
-        bool in_turn = false;  // no thread to be had (a process limit): the second run after the first
+        const auto first = [&] { encode_run(state, 0, second_run, runs[0], two ? 1 : 0); };
         if (two) {
-            try {
-                other = run_on_other_thread(second);
-            } catch (const std::system_error&) {
-                in_turn = true;
-            }
+            run_alongside(
+                [&] {
+                    later = encoder.state_at(middle, p.splits());
+                    encode_run(later, second_run, chunk_count, runs[1], 1);
+                },
+                first);
+        } else {
+            first();
         }
-        encode_run(state, 0, second_run, runs[0], two ? 1 : 0);
-        if (in_turn) second();
-        if (other.valid()) other.get();
         // The first run must have ended where the second one started.
         if (two && !encoder.is_state_at(state, middle)) {
             throw std::logic_error("write_archive: the encoder's replay does not reach the level the second run started from");

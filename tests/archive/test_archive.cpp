@@ -2,6 +2,7 @@
 // the VTK preview.
 #include "codec/codec_constants.h"
 #include "codec/encoder.h"
+#include "common/reused_thread.h"
 #include "format/archive.h"
 #include "mesh/geometry.h"
 #include "simplify/simplify.h"
@@ -544,4 +545,54 @@ TEST_CASE("batched splits decode to the same levels and code their split vertice
     }
     INFO("heads: " << heads[0] << " bytes in the simplifier's order, " << heads[1] << " batched");
     CHECK(heads[1] < heads[0] * 9 / 10);
+}
+
+TEST_CASE("with no second thread to be had, the simplifier, the archive, its levels and verify give what two threads give",
+          "[archive][threads]") {
+    // refuse_other_threads stands for a process limit that allows no more threads: every piece
+    // of work meant for a second thread then runs on this one, to the same result.
+    struct Refused {
+        Refused() { refuse_other_threads(true); }
+        ~Refused() { refuse_other_threads(false); }
+    };
+    const TetMesh input = test::fielded_cube(10);
+    SimplifyOptions so;
+    so.keep_ratio = 0.1;
+    so.threads = 2;
+    const SimplifyResult two = simplify(input, so);
+    SimplifyResult one;
+    {
+        const Refused refused;
+        one = simplify(input, so);
+    }
+    REQUIRE(one.final_tets == two.final_tets);
+    REQUIRE(one.final_tet_ids == two.final_tet_ids);
+    const Progressive p = build_progressive(input, batch_collapses(two.sequence, static_cast<VertexId>(input.points.size())));
+
+    test::ScratchDir dir("one-thread");
+    ArchiveOptions o = small_chunks(64);
+    o.threads = 2;  // the writer's two runs of chunks
+    const bool fast = GENERATE(false, true);
+    o.finest_checkpoint = fast;
+    INFO((fast ? "finest level stored" : "default"));
+    write_archive(dir.file("two.ptet.h5"), p, o);
+    {
+        const Refused refused;
+        write_archive(dir.file("one.ptet.h5"), p, o);
+    }
+    CHECK(test::read_text(dir.file("one.ptet.h5")) == test::read_text(dir.file("two.ptet.h5")));
+
+    const Archive archive = open_archive(dir.file("two.ptet.h5"));
+    std::vector<TetMesh> with_two;
+    const std::size_t levels[] = {1, archive.finest_level() / 3, archive.finest_level() / 2 + 1, archive.finest_level()};
+    for (std::size_t level : levels) with_two.push_back(archive.extract(level));
+    const Refused refused;
+    const Archive again = open_archive(dir.file("two.ptet.h5"));
+    for (std::size_t i = 0; i < std::size(levels); ++i) {
+        INFO("level " << levels[i] << ", route kind " << static_cast<int>(again.route_to(levels[i]).kind));
+        CHECK(first_difference(again.extract(levels[i]), with_two[i]) == "");
+    }
+    const VerifyReport report = again.verify(&input);
+    CHECK(report.ok());
+    for (const auto& problem : report.problems) UNSCOPED_INFO(problem);
 }

@@ -4,6 +4,7 @@
 #include "codec/decoder.h"
 #include "codec/encoder.h"
 #include "common/error.h"
+#include "common/reused_thread.h"
 #include "format/archive.h"
 #include "format/layout.h"
 #include "tests/archive/archive_fixtures.h"
@@ -649,6 +650,17 @@ TEST_CASE("a checkpoint coded on two threads is the one coded on one", "[archive
     CHECK(codec::encode_checkpoint(s.tets, vertices, origins, block_tets, 2) == one);
     CHECK(codec::decode_checkpoint(one.data(), one.size(), s.tets.size(), vertices, origins, "cp") == s.tets);
     CHECK(codec::encode_checkpoint(s.tets, vertices, {}, block_tets, 2) == codec::encode_checkpoint(s.tets, vertices, {}, block_tets, 1));
+    // Two threads asked for, none to be had (as under a process limit): both halves on this one.
+    refuse_other_threads(true);
+    std::vector<std::uint8_t> refused;
+    try {
+        refused = codec::encode_checkpoint(s.tets, vertices, origins, block_tets, 2);
+    } catch (...) {
+        refuse_other_threads(false);
+        throw;
+    }
+    refuse_other_threads(false);
+    CHECK(refused == one);
 }
 
 TEST_CASE("a checkpoint cut for a coarser level gives that level's tets, as the replay does", "[archive]") {

@@ -1,6 +1,7 @@
 // run_on_other_thread (common/reused_thread.h): work runs on another thread, its exceptions come
 // back, it is waited for on destruction, never waits behind other work, and threads are reused.
 // run_on_both_threads: both threads share the pieces, and either one's exception comes back.
+// run_alongside: the other part on another thread, or after this one when no thread is to be had.
 #include "common/reused_thread.h"
 
 #include <catch2/catch.hpp>
@@ -12,6 +13,8 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -91,4 +94,41 @@ TEST_CASE("work on both threads shares its pieces, and either thread's exception
                           if (std::this_thread::get_id() == caller) throw std::runtime_error("from this thread");
                       }),
                       "from this thread");
+}
+
+TEST_CASE("work alongside runs on another thread, or after this thread's part when none is to be had", "[common][threads]") {
+    const std::thread::id caller = std::this_thread::get_id();
+    for (const bool refused : {false, true}) {
+        INFO((refused ? "no other thread to be had" : "another thread"));
+        refuse_other_threads(refused);
+        std::vector<std::string> order;
+        std::mutex m;
+        std::thread::id there_on;
+        try {
+            run_alongside(
+                [&] {
+                    there_on = std::this_thread::get_id();
+                    const std::lock_guard<std::mutex> lock(m);
+                    order.push_back("there");
+                },
+                [&] {
+                    const std::lock_guard<std::mutex> lock(m);
+                    order.push_back("here");
+                });
+            CHECK_THROWS_WITH(run_alongside([] { throw std::runtime_error("there"); }, [] {}), "there");
+            CHECK_THROWS_WITH(run_alongside([] {}, [] { throw std::runtime_error("here"); }), "here");
+            if (refused) CHECK_THROWS_AS(run_on_other_thread([] {}), std::system_error);
+        } catch (...) {
+            refuse_other_threads(false);
+            throw;
+        }
+        refuse_other_threads(false);
+        CHECK(order.size() == 2);
+        if (refused) {
+            CHECK(there_on == caller);
+            CHECK(order == std::vector<std::string>{"here", "there"});
+        } else {
+            CHECK(there_on != caller);
+        }
+    }
 }
