@@ -70,17 +70,6 @@ void put_section(std::vector<std::uint8_t>& out, const std::vector<std::uint8_t>
     out.insert(out.end(), section.begin(), section.end());
 }
 
-// Signed volume from the values the vertices show at this level (a figure, not decoded data).
-double tet_volume(const ReplayState& state, const Tet& t) {
-    const std::size_t w = state.vertex_width;
-    const double* p[4];
-    for (int i = 0; i < 4; ++i) p[i] = state.vertex_values.data() + static_cast<std::size_t>(t[i]) * w;
-    const double a[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
-    const double b[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
-    const double c[3] = {p[3][0] - p[0][0], p[3][1] - p[0][1], p[3][2] - p[0][2]};
-    return (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
-}
-
 }  // namespace
 
 ForestPaths::ForestPaths(const SplitForest& forest) : forest_(forest) {
@@ -237,7 +226,7 @@ ReplayState ChunkEncoder::state_at(std::size_t level, std::size_t room_to) const
 }
 
 std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t end_split, SectionBytes* bytes,
-                                               std::vector<double>* volume_delta) const {
+                                               std::vector<VolumeSum>* volume_delta) const {
     const std::size_t k0 = state.level;
     if (end_split < k0 || end_split > p_.splits()) contract("chunk range outside the splits");
     if (!state.topology || !state.input_order) contract("the encoder needs the full state");
@@ -314,9 +303,9 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
         // tets join them).
         for (VertexId x : star.link_vertices) prefetch_vertex(state, x);
         // Before the values change (midpoint moves u).
-        double volume_change = 0;
+        VolumeSum volume;
         if (volume_delta) {
-            for (TetId t : star.tets) volume_change -= tet_volume(state, state.tets[t]);
+            for (TetId t : star.tets) volume.subtract(tet_volume(state, state.tets[t]));
         }
 
         // Values: v's row, predicted from u's value at level k; midpoint: u's new row too.
@@ -467,9 +456,9 @@ std::vector<std::uint8_t> ChunkEncoder::encode(ReplayState& state, std::size_t e
 
         apply_topology(state, star, v, moved, new_tets);
         if (volume_delta) {
-            for (TetId t : star.tets) volume_change += tet_volume(state, state.tets[t]);
-            for (const Tet& t : new_tets) volume_change += tet_volume(state, t);
-            volume_delta->push_back(volume_change);
+            for (TetId t : star.tets) volume.add(tet_volume(state, state.tets[t]));
+            for (const Tet& t : new_tets) volume.add(tet_volume(state, t));
+            volume_delta->push_back(volume);
         }
 
         // Cell values of the re-created tets, each predicted from the tet before it.

@@ -57,7 +57,7 @@ public:
     // Encodes splits [state.level, end_split) and advances `state` past them.
     // With `volume_delta`, appends per split the change of the total signed volume it makes.
     std::vector<std::uint8_t> encode(ReplayState& state, std::size_t end_split, SectionBytes* bytes = nullptr,
-                                     std::vector<double>* volume_delta = nullptr) const;
+                                     std::vector<VolumeSum>* volume_delta = nullptr) const;
 
     // The value vertex x shows at `level` (vertex_width doubles).
     void value_at(VertexId x, std::size_t level, double* out) const;

@@ -341,6 +341,12 @@ void apply_topology(ReplayState& state, const Star& star, VertexId v, const std:
     }
 }
 
+VolumeSum level_volume(const ReplayState& state) {
+    VolumeSum volume;
+    for (const Tet& t : state.tets) volume.add(tet_volume(state, t));
+    return volume;
+}
+
 int find_edge(const Star& star, VertexId a, VertexId b) {
     const std::array<VertexId, 2> key{a, b};
     const auto it = std::lower_bound(star.edges.begin(), star.edges.end(), key);

@@ -9,6 +9,7 @@
 #include "mesh/tet_mesh.h"
 #include "progressive/progressive.h"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -113,6 +114,35 @@ struct Star {
     unsigned generation = 0;
 };
 void analyse_star(const ReplayState& state, VertexId u, Star& star);
+
+// The signed volume of a tet from the values its corners show at this level (a figure of the
+// level index, not decoded data).
+inline double tet_volume(const ReplayState& state, const Tet& t) {
+    const std::size_t w = state.vertex_width;
+    const double* p[4];
+    for (int i = 0; i < 4; ++i) p[i] = state.vertex_values.data() + static_cast<std::size_t>(t[i]) * w;
+    const double a[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+    const double b[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+    const double c[3] = {p[3][0] - p[0][0], p[3][1] - p[0][1], p[3][2] - p[0][2]};
+    return (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+}
+
+// A sum of signed tet volumes, term by term in order, and of their absolute values (the scale of
+// its rounding). A split changes the total by its star's volume after the split (the star's tets,
+// then the re-created ones) less its volume before (ChunkEncoder::encode sums it so).
+struct VolumeSum {
+    double signed_sum = 0, magnitude = 0;
+    void add(double volume) {
+        signed_sum += volume;
+        magnitude += std::fabs(volume);
+    }
+    void subtract(double volume) {
+        signed_sum -= volume;
+        magnitude += std::fabs(volume);
+    }
+};
+// The total signed volume of the state's level, tet by tet.
+VolumeSum level_volume(const ReplayState& state);
 
 // Kinds of link edge a re-created tet (u, v, a, b) is likely to sit on, given the moved set.
 // Returns -1 if the edge is no candidate.

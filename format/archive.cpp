@@ -29,13 +29,6 @@ using codec::ReplayState;
 using codec::StreamLayout;
 using namespace archive_layout;
 
-double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-    const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-    return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])) / 6;
-}
-
 std::size_t cell_width(const TetMesh& m) {
     std::size_t w = 0;
     for (const auto& f : m.cell_fields) w += static_cast<std::size_t>(f.components);
@@ -384,21 +377,14 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     }
 
     // Level 0 figures.
-    double volume = 0;
-    for (const Tet& t : state.tets) {
-        const auto pt = [&](VertexId x) {
-            const double* v = state.vertex_values.data() + static_cast<std::size_t>(x) * W;
-            return Vec3{v[0], v[1], v[2]};
-        };
-        volume += signed_volume(pt(t[0]), pt(t[1]), pt(t[2]), pt(t[3]));
-    }
+    const double volume = codec::level_volume(state).signed_sum;
 
     // Vsplit chunks, checkpoints on their boundaries.
     const std::vector<std::size_t> cp_levels = checkpoint_levels(p, options);
     struct Run {
         std::vector<std::vector<std::uint8_t>> chunks, checkpoints;
         codec::SectionBytes section_bytes;
-        std::vector<double> volume_delta;
+        std::vector<codec::VolumeSum> volume_delta;
     };
     const auto encode_run = [&](ReplayState& s, std::size_t first_chunk, std::size_t last_chunk, Run& run, unsigned threads) {
         for (std::size_t c = first_chunk; c < last_chunk; ++c) {
@@ -440,7 +426,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     std::vector<std::uint8_t> stream;
     std::vector<std::int64_t> table;
     codec::SectionBytes section_bytes;
-    std::vector<double> volume_delta;
+    std::vector<codec::VolumeSum> volume_delta;
     for (Run& run : runs) {
         for (const auto& chunk : run.chunks) {
             const std::size_t k0 = table.size() / kChunkColumns * S, k1 = std::min(p.splits(), k0 + S);
@@ -497,14 +483,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     // Level index.
     {
         const std::size_t L = p.splits() + 1;
-        std::vector<double> volumes(L);
-        volumes[0] = volume;
-        for (std::size_t k = 0; k < p.splits(); ++k) volumes[k + 1] = volumes[k] + volume_delta[k];
-        const double finest = volumes.back();
-        std::vector<float> volume_change(L);
-        for (std::size_t k = 0; k < L; ++k) {
-            volume_change[k] = finest != 0 ? static_cast<float>((volumes[k] - finest) / std::fabs(finest)) : 0.0f;
-        }
+        const std::vector<float> volume_change = archive_layout::volume_change_column(volume, volume_delta);
         const std::vector<std::int64_t> tets(p.level_tets.begin(), p.level_tets.end());
         std::vector<std::int64_t> chunk_offsets;
         for (std::size_t c = 0; c < table.size() / kChunkColumns; ++c) chunk_offsets.push_back(table[c * kChunkColumns + kByteOffset]);
@@ -537,6 +516,36 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
 }
 
 namespace archive_layout {
+
+std::vector<float> volume_change_column(double level0_volume, const std::vector<codec::VolumeSum>& split_changes) {
+    std::vector<double> volumes(split_changes.size() + 1);
+    volumes[0] = level0_volume;
+    for (std::size_t k = 0; k < split_changes.size(); ++k) volumes[k + 1] = volumes[k] + split_changes[k].signed_sum;
+    const double finest = volumes.back();
+    std::vector<float> change(volumes.size());
+    for (std::size_t k = 0; k < volumes.size(); ++k) {
+        change[k] = finest != 0 ? static_cast<float>((volumes[k] - finest) / std::fabs(finest)) : 0.0f;
+    }
+    return change;
+}
+
+std::vector<codec::VolumeSum> split_volume_changes(const Progressive& p, const codec::ChunkEncoder& encoder, std::size_t S) {
+    const std::size_t K = p.splits(), chunk_count = (K + S - 1) / S;
+    const std::size_t middle = std::min(K, chunk_count / 2 * S);  // the second run's first split
+    const auto run = [&](std::size_t from, std::size_t to, std::vector<codec::VolumeSum>& out) {
+        ReplayState s = encoder.state_at(from, to);
+        out.reserve(to - from);
+        for (std::size_t k = from; k < to; k = std::min(to, k + S)) (void)encoder.encode(s, std::min(to, k + S), nullptr, &out);
+    };
+    std::vector<codec::VolumeSum> changes, later;
+    if (chunk_count >= 2) {
+        run_alongside([&] { run(middle, K, later); }, [&] { run(0, middle, changes); });
+    } else {
+        run(0, K, changes);
+    }
+    changes.insert(changes.end(), later.begin(), later.end());
+    return changes;
+}
 
 DerivedLevelIndex derived_level_index(const Progressive& p, const codec::ChunkEncoder& encoder, std::size_t S,
                                       const std::vector<std::int64_t>& chunk_offsets) {

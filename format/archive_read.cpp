@@ -1166,6 +1166,29 @@ VerifyReport Archive::verify(const TetMesh* original) const {
         }
         return false;
     };
+    // The level index's volume_change against the writer's sums over the replayed hierarchy
+    // (spec/FORMAT.md 6). Another build (another compiler's rounding, fused multiply-adds) may
+    // sum them differently in the last bits: the comparison allows for float32 storage and for a
+    // rounding of a billionth of the sums' absolute terms, far below what damage of the column shows.
+    const auto check_volume_change = [&](const Progressive& p, const codec::ChunkEncoder& encoder) {
+        const codec::VolumeSum level0 = codec::level_volume(m.base_state(false, false));
+        const std::vector<codec::VolumeSum> changes =
+            archive_layout::split_volume_changes(p, encoder, static_cast<std::size_t>(m.splits_per_chunk));
+        const std::vector<float> expected = archive_layout::volume_change_column(level0.signed_sum, changes);
+        double finest = level0.signed_sum, magnitude = level0.magnitude;
+        for (const codec::VolumeSum& d : changes) {
+            finest += d.signed_sum;
+            magnitude += d.magnitude;
+        }
+        const double slack = finest != 0 ? 1e-9 * magnitude / std::fabs(finest) : 0.0;
+        for (std::size_t k = 0; k < expected.size(); ++k) {
+            const double stored = m.volume_change[k], want = expected[k];
+            if (!(std::fabs(stored - want) <= 1e-6 * std::fabs(want) + slack)) {
+                fail(m.path, "/ptet/levels/volume_change", "level " + std::to_string(k) + " says " + std::to_string(stored) +
+                                                               ", the hierarchy's volumes give " + std::to_string(want));
+            }
+        }
+    };
     // 1. Every chunk's checksum.
     std::size_t bad_chunks = 0;
     std::vector<std::uint8_t> bytes;
@@ -1279,6 +1302,7 @@ VerifyReport Archive::verify(const TetMesh* original) const {
                                                              std::to_string(derived.field_error[i]));
             }
         }
+        check_volume_change(p, encoder);
     });
     // The value columns' codings and recorded bounds (section 3.2).
     attempt("value columns", [&] {

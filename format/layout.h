@@ -45,4 +45,12 @@ struct DerivedLevelIndex {
 DerivedLevelIndex derived_level_index(const Progressive& p, const codec::ChunkEncoder& encoder, std::size_t splits_per_chunk,
                                       const std::vector<std::int64_t>& chunk_offsets);
 
+// The level index's volume_change column (spec/FORMAT.md 6) from the total signed volume of
+// level 0 and each split's change of it.
+std::vector<float> volume_change_column(double level0_volume, const std::vector<codec::VolumeSum>& split_changes);
+// Each split's change of the total signed volume as the writer sums it while it encodes `p`
+// (ChunkEncoder::encode), the chunks encoded again and their bytes dropped; two runs at once
+// when there are two chunks or more. What `ptet verify` checks volume_change with.
+std::vector<codec::VolumeSum> split_volume_changes(const Progressive& p, const codec::ChunkEncoder& encoder, std::size_t splits_per_chunk);
+
 }  // namespace ptet::archive_layout

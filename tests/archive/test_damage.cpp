@@ -1015,6 +1015,7 @@ TEST_CASE("every dataset replaced by a wrong one, checksums made to hold: refuse
                     const LevelInfo got = a.level_info(k), want = intact.level_info(k);
                     CHECK(got.tets == want.tets);
                     CHECK(got.field_error == want.field_error);
+                    CHECK(got.volume_change == want.volume_change);
                 }
                 CHECK(a.level_for_field_error(intact.level_info(mid).field_error[0]) == intact.level_for_field_error(intact.level_info(mid).field_error[0]));
                 CHECK(first_difference(finest, truth) == "");
@@ -1027,4 +1028,49 @@ TEST_CASE("every dataset replaced by a wrong one, checksums made to hold: refuse
     }
     INFO(refused << " refused, " << reported << " reported by verify, " << harmless << " harmless");
     CHECK(refused + reported > harmless);
+}
+
+TEST_CASE("verify recomputes the level index's volume change: a changed level is reported, a rounding is not", "[archive][damage]") {
+    // Endpoint placement changes the volume only where a boundary vertex moves; midpoint moves u,
+    // whose row the decoder has replaced before it sums the star's old volume.
+    const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    INFO(placement_name(placement));
+    const Progressive p = test::random_progressive(3, 40, 23, placement);
+    test::ScratchDir dir("damage-volume");
+    const std::string path = dir.file("a.ptet.h5");
+    ArchiveOptions o;
+    o.splits_per_chunk = 8;
+    write_archive(path, p, o);
+    const Archive intact = open_archive(path);
+    REQUIRE(intact.verify().ok());
+    std::vector<float> column(intact.levels());
+    std::size_t changed = intact.levels();  // the first level whose volume differs from the finest
+    for (std::size_t k = 0; k < column.size(); ++k) {
+        column[k] = static_cast<float>(intact.level_info(k).volume_change);
+        if (changed == intact.levels() && column[k] != 0) changed = k;
+    }
+    REQUIRE(changed < intact.levels());
+    const auto with_column = [&](const std::string& name, const std::vector<float>& values) {
+        return modified_copy(path, dir.file(name), [&](hid_t file) {
+            const hid_t d = H5Dopen2(file, "/ptet/levels/volume_change", H5P_DEFAULT);
+            REQUIRE(H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) >= 0);
+            H5Dclose(d);
+        });
+    };
+    SECTION("a level's figure a hundredth off") {
+        std::vector<float> bad = column;
+        bad[changed] *= 1.01f;
+        const VerifyReport report = open_archive(with_column("off.ptet.h5", bad)).verify();
+        REQUIRE(report.problems.size() == 1);
+        CHECK_THAT(report.problems[0], Catch::Contains("/ptet/levels/volume_change: level " + std::to_string(changed) + " says"));
+    }
+    SECTION("every figure zero") {
+        CHECK(!open_archive(with_column("zeros.ptet.h5", std::vector<float>(column.size(), 0.0f))).verify().ok());
+    }
+    SECTION("every figure one float step off, as another build's rounding may give") {
+        std::vector<float> near = column;
+        for (float& x : near) x = std::nextafter(x, 1.0f);
+        near.back() = 0;
+        CHECK(open_archive(with_column("near.ptet.h5", near)).verify().ok());
+    }
 }
