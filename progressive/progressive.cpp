@@ -161,17 +161,8 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     // The forest is only read and each tet written once: on a big mesh, the two halves of the
     // tets on two threads (each walk is a few cache misses).
     const std::size_t half = input.tets.size() / 2;
-    OtherThreadTask second;
     if (second_thread_pays(input.tets.size())) {
-        try {
-            second = run_on_other_thread([&] { find_first_levels(half, input.tets.size()); });
-        } catch (const std::system_error&) {
-            // No thread to be had: all of it here.
-        }
-    }
-    if (second.valid()) {
-        find_first_levels(0, half);
-        second.get();
+        run_alongside([&] { find_first_levels(half, input.tets.size()); }, [&] { find_first_levels(0, half); });
     } else {
         find_first_levels(0, input.tets.size());
     }

@@ -200,20 +200,12 @@ QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified,
             simplified_faces = boundary_faces(simplified.tets, adjacency);
         };
         const unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
-        OtherThreadTask other;
+        const auto original_side = [&] { original_faces = boundary_faces(original.tets); };
         if (threads > 1 && original.tets.size() + simplified.tets.size() > 20000) {
-            try {
-                other = run_on_other_thread(simplified_side);
-            } catch (const std::system_error&) {
-                // No thread to be had: both sides here, below.
-            }
-        }
-        if (other.valid()) {
-            original_faces = boundary_faces(original.tets);
-            other.get();
+            run_alongside(simplified_side, original_side);
         } else {
             simplified_side();
-            original_faces = boundary_faces(original.tets);
+            original_side();
         }
     }
     const auto original_triangles = triangles_of(original_faces);

@@ -104,22 +104,16 @@ bool two_threads(const SimplifyOptions& options, std::size_t tets) {
 // other: with two threads, the working mesh is derived while the cost is built.
 CollapseCost cost_while_deriving(WorkingMesh& mesh, const std::vector<Field>& point_fields,
                                  const SimplifyOptions& options) {
-    OtherThreadTask second;
+    std::optional<CollapseCost> cost;
+    const auto derive = [&] { derive_working_mesh(mesh, options.feature_angle_deg); };
+    const auto make_cost = [&] { cost.emplace(mesh.points, mesh.tets, point_fields, options); };
     if (two_threads(options, mesh.tets.size())) {
-        try {
-            second = run_on_other_thread([&] { derive_working_mesh(mesh, options.feature_angle_deg); });
-        } catch (const std::system_error&) {
-            // No thread to be had: the working mesh after the cost, here.
-        }
-    }
-    // If the cost throws, `second` is waited for before the mesh it works on goes.
-    CollapseCost cost(mesh.points, mesh.tets, point_fields, options);
-    if (second.valid()) {
-        second.get();
+        run_alongside(derive, make_cost);
     } else {
-        derive_working_mesh(mesh, options.feature_angle_deg);
+        make_cost();
+        derive();
     }
-    return cost;
+    return std::move(*cost);
 }
 
 // One direction of an edge that passed the static tests.
@@ -695,18 +689,10 @@ void Simplifier::cost_every_edge() {
         }
     };
     // What either part throws (out of memory, say) comes out of this call, not std::terminate.
-    OtherThreadTask second;
     if (two_threads(options_, static_cast<std::size_t>(mesh_.alive_tets))) {
-        try {
-            second = run_on_other_thread([&] { cost_part(1); });
-        } catch (const std::system_error&) {
-            // No thread to be had: both parts here.
-        }
-    }
-    cost_part(0);
-    if (second.valid()) {
-        second.get();
+        run_alongside([&] { cost_part(1); }, [&] { cost_part(0); });
     } else {
+        cost_part(0);
         cost_part(1);
     }
     // Part 0, its overflow, part 1 (written backwards from the end), its overflow.

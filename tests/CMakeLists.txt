@@ -62,7 +62,7 @@ ptet_add_test(test_archive
           archive/test_h5_direct.cpp archive/test_star.cpp archive/test_prefix_code.cpp archive/test_reused_thread.cpp
           archive/test_spec_reader.cpp
           archive/archive_fixtures.cpp support/random_collapses.cpp
-  LIBS ptet_format ptet_converters ptet_simplify ${VTK_LIBRARIES})
+  LIBS ptet_format ptet_converters ptet_simplify ptet_quality ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS test_archive MODULES ${VTK_LIBRARIES})
 
 # --- fuzz targets on their seeds and seeded mutations (tools/fuzz/) ------------------

@@ -5,6 +5,7 @@
 #include "common/reused_thread.h"
 #include "format/archive.h"
 #include "mesh/geometry.h"
+#include "quality/compare.h"
 #include "simplify/simplify.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
@@ -555,19 +556,23 @@ TEST_CASE("with no second thread to be had, the simplifier, the archive, its lev
         Refused() { refuse_other_threads(true); }
         ~Refused() { refuse_other_threads(false); }
     };
-    const TetMesh input = test::fielded_cube(10);
+    const TetMesh input = test::fielded_cube(15);  // 20,250 tets: big enough for every second thread
     SimplifyOptions so;
     so.keep_ratio = 0.1;
     so.threads = 2;
     const SimplifyResult two = simplify(input, so);
-    SimplifyResult one;
+    const Progressive p = build_progressive(input, batch_collapses(two.sequence, static_cast<VertexId>(input.points.size())));
+    const TetMesh coarse = extract_level(p, p.finest_level() / 4);
+    CompareOptions co;
+    co.threads = 2;
+    const std::string report_two = quality_report_json(compare_meshes(input, coarse, co));
     {
         const Refused refused;
-        one = simplify(input, so);
+        const SimplifyResult one = simplify(input, so);
+        CHECK(one.final_tets == two.final_tets);
+        CHECK(one.final_tet_ids == two.final_tet_ids);
+        CHECK(quality_report_json(compare_meshes(input, coarse, co)) == report_two);
     }
-    REQUIRE(one.final_tets == two.final_tets);
-    REQUIRE(one.final_tet_ids == two.final_tet_ids);
-    const Progressive p = build_progressive(input, batch_collapses(two.sequence, static_cast<VertexId>(input.points.size())));
 
     test::ScratchDir dir("one-thread");
     ArchiveOptions o = small_chunks(64);
