@@ -22,6 +22,7 @@ struct Format {
     TetMesh (*read)(const std::string&, const ReadOptions&);
     WriteResult (*write)(const std::string&, const TetMesh&, const WriteOptions&);
     bool writes_labels = false;  // its writer keeps the names of values (Field::labels) it can, and warns of the rest
+    bool writes_triangles = false;  // its writer keeps the tagged triangles (TetMesh::triangles)
 };
 
 const std::vector<Format>& formats() {
@@ -31,11 +32,11 @@ const std::vector<Format>& formats() {
         {{"vtk", {".vtk"}, "legacy VTK unstructured grid (ASCII or binary read; binary version 4.2 written)", false},
          vtk_legacy::read, vtk_legacy::write},
         {{"gmsh", {".msh"}, "Gmsh MSH (versions 4.1 and 2.2, ASCII or binary, read; binary 2.2 written)", false},
-         gmsh::read, gmsh::write, true},
+         gmsh::read, gmsh::write, true, true},
         {{"medit", {".mesh", ".meshb"}, "Medit / Gamma Mesh Format (MMG, TetGen -g): .mesh ASCII, .meshb binary, fields in .sol/.solb beside", false},
-         medit::read, medit::write},
-        {{"tetgen", {".node", ".ele"}, "TetGen .node/.ele pair (+ .face written for the boundary)", false},
-         tetgen::read, tetgen::write},
+         medit::read, medit::write, false, true},
+        {{"tetgen", {".node", ".ele"}, "TetGen .node/.ele pair, and .face: the tagged triangles (else the boundary, written)", false},
+         tetgen::read, tetgen::write, false, true},
         {{"off", {".off"}, "tetrahedral OFF of volume renderers; --surface writes Geomview OFF", true},
          off::read, off::write},
     };
@@ -108,6 +109,13 @@ WriteResult write_mesh(const std::string& path, const TetMesh& mesh, const Write
                                           " has no place for them (.msh, .vtu and .ptet.h5 keep them)");
             }
         }
+    }
+    if (!format.writes_triangles && !options.surface && !mesh.triangles.empty()) {
+        result.warnings.push_back("the " + std::to_string(mesh.triangles.size()) + " tagged triangles (boundary patches) are not written: " +
+                                  format.info.name + " here holds tets only (.msh, .mesh and .node/.ele/.face keep them)");
+    } else if (format.writes_triangles && !format.writes_labels && !mesh.triangles.names.empty()) {
+        result.warnings.push_back("the names of the tagged triangles' tags are not written: " + format.info.name +
+                                  " has no place for them (.msh keeps them)");
     }
     remove_obsolete(result.obsolete, result.warnings);
     return result;

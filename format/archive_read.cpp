@@ -1368,7 +1368,15 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     if (original && replayed) {
         attempt("finest level equals " + std::string(m.quantize_bits ? "the original within the quantization bound" : "the original exactly"), [&] {
             const TetMesh finest = restore_input(p);
-            const std::string diff = m.quantize_bits ? within_bounds(finest, *original, m.load_vertex_bounds()) : first_difference(finest, *original);
+            // The archive holds no tagged triangles (a file's boundary patches): the original's are left out.
+            TetMesh without_triangles;
+            const TetMesh* against = original;
+            if (!original->triangles.empty()) {
+                without_triangles = *original;
+                without_triangles.triangles = {};
+                against = &without_triangles;
+            }
+            const std::string diff = m.quantize_bits ? within_bounds(finest, *against, m.load_vertex_bounds()) : first_difference(finest, *against);
             if (!diff.empty()) fail(m.path, "finest level", "differs from the original: " + diff);
         });
     }

@@ -90,6 +90,26 @@ std::string compare_fields(const std::vector<Field>& a, const std::vector<Field>
 void check_field_shapes(const TetMesh& mesh, const std::string& source) {
     check_fields(mesh.point_fields, mesh.points.size(), "point", source);
     check_fields(mesh.cell_fields, mesh.tets.size(), "cell", source);
+    const TaggedTriangles& t = mesh.triangles;
+    if (t.tags.size() != t.corners.size()) {
+        fail(source, "tagged triangles", "expected a tag for each of the " + std::to_string(t.corners.size()) + " triangles, found " +
+                                             std::to_string(t.tags.size()));
+    }
+    const auto n = static_cast<VertexId>(mesh.points.size());
+    for (std::size_t i = 0; i < t.corners.size(); ++i) {
+        for (const VertexId v : t.corners[i]) {
+            if (v < 0 || v >= n) {
+                fail(source, "tagged triangle " + std::to_string(i),
+                     "expected vertex ids from 0 to " + std::to_string(n - 1) + ", found " + std::to_string(v));
+            }
+        }
+    }
+    for (std::size_t i = 1; i < t.names.size(); ++i) {
+        if (t.names[i].value <= t.names[i - 1].value) {
+            fail(source, "tagged triangles", "expected tag names by increasing tag, found " + std::to_string(t.names[i].value) + " after " +
+                                                 std::to_string(t.names[i - 1].value));
+        }
+    }
 }
 
 std::string first_difference(const TetMesh& a, const TetMesh& b) {
@@ -111,7 +131,18 @@ std::string first_difference(const TetMesh& a, const TetMesh& b) {
     }
     std::string d = compare_fields(a.point_fields, b.point_fields, "point");
     if (!d.empty()) return d;
-    return compare_fields(a.cell_fields, b.cell_fields, "cell");
+    d = compare_fields(a.cell_fields, b.cell_fields, "cell");
+    if (!d.empty()) return d;
+    const TaggedTriangles &ta = a.triangles, &tb = b.triangles;
+    if (ta.size() != tb.size()) return "tagged triangle count " + std::to_string(ta.size()) + " vs " + std::to_string(tb.size());
+    for (std::size_t i = 0; i < ta.size(); ++i) {
+        if (ta.corners[i] != tb.corners[i]) return "tagged triangle " + std::to_string(i) + " differs";
+        if (ta.tags[i] != tb.tags[i]) return "tagged triangle " + std::to_string(i) + " tag " + std::to_string(ta.tags[i]) + " vs " + std::to_string(tb.tags[i]);
+    }
+    if (ta.names != tb.names) {
+        return "tagged triangles' tag names differ (" + std::to_string(ta.names.size()) + " vs " + std::to_string(tb.names.size()) + " names)";
+    }
+    return "";
 }
 
 bool identical(const TetMesh& a, const TetMesh& b) { return first_difference(a, b).empty(); }

@@ -45,11 +45,26 @@ struct Field {
 
 constexpr int kMaxFieldComponents = 9;
 
+using Triangle = std::array<VertexId, 3>;
+
+// Triangles a file tags, on the boundary or between regions: Gmsh's physical surfaces, Medit's
+// triangle references, TetGen's boundary markers, the patches a solver sets its boundary
+// conditions on. Conversion keeps them; simplification does not (a simplified level has none).
+struct TaggedTriangles {
+    std::vector<Triangle> corners;
+    std::vector<std::int32_t> tags;  // one a triangle
+    std::vector<FieldLabel> names;   // names of some tags, by increasing tag (Gmsh's surface groups)
+
+    std::size_t size() const { return corners.size(); }
+    bool empty() const { return corners.empty(); }
+};
+
 struct TetMesh {
     std::vector<Vec3> points;
     std::vector<Tet> tets;
     std::vector<Field> point_fields;  // each with points.size() tuples
     std::vector<Field> cell_fields;   // each with tets.size() tuples
+    TaggedTriangles triangles;
 
     std::size_t vertex_count() const { return points.size(); }
     std::size_t tet_count() const { return tets.size(); }
@@ -66,11 +81,13 @@ Field with_values(const Field& f, std::vector<double> values);
 const Field* find_field(const std::vector<Field>& fields, const std::string& name);
 
 // Throws ptet::Error (naming `source`) if field sizes or component counts disagree with the
-// point and tet counts, or if names repeat. Readers call it before returning a mesh.
+// point and tet counts, or if names repeat, or if the tagged triangles name no vertex of the
+// mesh or miss their tags. Readers call it before returning a mesh.
 void check_field_shapes(const TetMesh& mesh, const std::string& source);
 
 // Exact equality: same vertex order, same tets in the same order and corner order, and
-// coordinates and field values equal bit for bit (NaN payloads included).
+// coordinates and field values equal bit for bit (NaN payloads included); the same tagged
+// triangles in the same order, tags and names.
 bool identical(const TetMesh& a, const TetMesh& b);
 // A human-readable description of the first difference, or "" when identical.
 std::string first_difference(const TetMesh& a, const TetMesh& b);

@@ -13,7 +13,6 @@ constexpr int kTetFaceCorners[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1
 // The six edges of a tet as corner pairs.
 constexpr int kTetEdgeCorners[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
 
-using Triangle = std::array<VertexId, 3>;
 using Edge = std::array<VertexId, 2>;  // always stored with [0] < [1]
 
 // Vertex -> tets, compressed rows: the tets around vertex v are

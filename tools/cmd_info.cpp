@@ -12,6 +12,7 @@
 #include <charconv>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -107,6 +108,20 @@ RegionSummary region_summary(const TetMesh& mesh, const FaceAdjacency& adjacency
     return s;
 }
 
+// The tagged triangles' count of each tag, by increasing tag.
+std::vector<std::pair<std::int32_t, std::size_t>> triangles_by_tag(const TaggedTriangles& triangles) {
+    std::map<std::int32_t, std::size_t> counts;
+    for (const std::int32_t t : triangles.tags) ++counts[t];
+    return {counts.begin(), counts.end()};
+}
+
+const std::string* tag_name(const TaggedTriangles& triangles, std::int32_t tag) {
+    for (const FieldLabel& l : triangles.names) {
+        if (l.value == tag) return &l.name;
+    }
+    return nullptr;
+}
+
 }  // namespace
 
 std::string labels_text(const std::vector<FieldLabel>& labels) {
@@ -156,6 +171,10 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
             out << "}, \"names\": " << labels_json(mesh.find_cell_field(regions.field)->labels)
                 << ", \"interface_faces\": " << regions.interface_faces << "}";
         }
+        out << ", \"tagged_triangles\": {\"count\": " << mesh.triangles.size() << ", \"tags\": {";
+        const auto by_tag = triangles_by_tag(mesh.triangles);
+        for (std::size_t i = 0; i < by_tag.size(); ++i) out << (i ? ", " : "") << "\"" << by_tag[i].first << "\": " << by_tag[i].second;
+        out << "}, \"names\": " << labels_json(mesh.triangles.names) << "}";
         out << "}\n";
         return kExitOk;
     }
@@ -178,6 +197,18 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
         }
         if (regions.tets.size() > kListed) out << ", ...";
         out << "; " << regions.interface_faces << " faces between two\n";
+    }
+    if (!mesh.triangles.empty()) {
+        constexpr std::size_t kListed = 12;
+        const auto by_tag = triangles_by_tag(mesh.triangles);
+        out << "tagged triangles: " << mesh.triangles.size() << ", ";
+        for (std::size_t i = 0; i < by_tag.size() && i < kListed; ++i) {
+            out << (i ? ", " : "") << "tag " << by_tag[i].first;
+            if (const std::string* name = tag_name(mesh.triangles, by_tag[i].first)) out << " " << json_quoted(*name);
+            out << ": " << by_tag[i].second;
+        }
+        if (by_tag.size() > kListed) out << ", ...";
+        out << "\n";
     }
     return kExitOk;
 }

@@ -158,6 +158,10 @@ int run_simplify(SimplifyArgs& args) {
     const TetMesh input = read_mesh(args.input);
     // A surface mesh, or a file of other cells only: nothing to simplify, most likely the wrong file.
     if (input.tets.empty()) fail(args.input, "", "expected tetrahedra, found none");
+    if (!input.triangles.empty()) {
+        std::cerr << "ptet simplify: warning: " << args.input << ": its " << input.triangles.size()
+                  << " tagged triangles (boundary patches) are not kept: the levels hold tets and their fields only\n";
+    }
     ProgressBar bar;
     if (!args.quiet && isatty(STDERR_FILENO)) options.progress = [&bar](const SimplifyProgress& p) { bar(p); };
     const auto start = std::chrono::steady_clock::now();

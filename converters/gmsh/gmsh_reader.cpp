@@ -11,12 +11,14 @@
 //                 step, components, entries), then "tag values..." (binary: int tag, doubles)
 //   $Entities     4.1: the physical groups of each entity (a volume's give its tets' group)
 //   $PhysicalNames  n, then "dimension tag "name"" (ASCII in binary files too): the names of
-//                 the volume groups (dimension 3) become the labels of "gmsh:physical"
+//                 the volume groups (dimension 3) become the labels of "gmsh:physical", those
+//                 of the surface groups (dimension 2) the names of the triangles' tags
 // Every other section ($Periodic, ...) is skipped to its end. Node tags may be
 // sparse and in any order; vertices are numbered in the order the nodes come. Cells as in VTU
-// (vtk_cells.h): 4-node tets, 10-node tets with --linearize, elements of dimension 0..2 skipped
-// with a note, other volume elements refused. A data section of a name met before (another time
-// step) replaces it, with a note. Each tet's physical group and elementary entity become the
+// (vtk_cells.h): 4-node tets, 10-node tets with --linearize, other volume elements refused;
+// 3-node triangles (6-node with --linearize) kept as tagged triangles with their physical group
+// (TetMesh::triangles), other elements of dimension 0..2 skipped with a note. A data section of
+// a name met before (another time step) replaces it, with a note. Each tet's physical group and elementary entity become the
 // cell fields "gmsh:physical" and "gmsh:geometrical" (mesh/region_tags.h), unless all tets have
 // the same one, it is 0 or 1 and it has no name: that is what writers without regions put
 // there, ptet's among them.
@@ -85,7 +87,7 @@ ElementType element_type(std::int64_t type) {
     }
 }
 
-constexpr std::int64_t kTet4 = 4, kTet10 = 11;
+constexpr std::int64_t kTet4 = 4, kTet10 = 11, kTriangle3 = 2, kTriangle6 = 9;
 
 class Reader : private ByteReader {
 public:
@@ -162,6 +164,12 @@ private:
     bool have_entities_ = false;
     // $PhysicalNames: the names of the volume groups, by tag.
     std::map<std::int32_t, std::string> volume_names_;
+    // Triangles (3-node; 6-node with --linearize) as tets are: node tags, element tag, group
+    // and entity; 4.1: each surface entity's groups, and the surface groups' names.
+    std::vector<std::array<std::int64_t, 3>> triangle_nodes_;
+    std::vector<std::int64_t> triangle_elements_, triangle_physical_, triangle_entity_;
+    std::map<std::int64_t, std::vector<std::int64_t>> surface_groups_;
+    std::map<std::int32_t, std::string> surface_names_;
     bool have_names_ = false;
     std::map<std::int64_t, std::size_t> skipped_, refused_;  // by element type
     std::vector<Data> node_data_, element_data_;
@@ -255,6 +263,11 @@ void Reader::element(std::int64_t tag, std::int64_t type, const std::vector<std:
         tet_tags_.push_back(tag);
         tet_physical_.push_back(physical);
         tet_entity_.push_back(entity);
+    } else if (type == kTriangle3 || (type == kTriangle6 && options_.linearize)) {
+        triangle_nodes_.push_back({node_tags[0], node_tags[1], node_tags[2]});
+        triangle_elements_.push_back(tag);
+        triangle_physical_.push_back(physical);
+        triangle_entity_.push_back(entity);
     } else if (element_type(type).dimension < 3) {
         ++skipped_[type];
     } else {
@@ -410,6 +423,9 @@ void Reader::entities() {
             if (d == 3 && !volume_groups_.emplace(tag, std::move(physical)).second) {
                 fail_here("expected each volume entity once, found " + std::to_string(tag) + " twice");
             }
+            if (d == 2 && !surface_groups_.emplace(tag, std::move(physical)).second) {
+                fail_here("expected each surface entity once, found " + std::to_string(tag) + " twice");
+            }
             if (d == 0) continue;
             const std::int64_t bounds = size_value("the number of entities bounding " + of);
             check_fits(static_cast<std::uint64_t>(bounds), 4, 1, "entities bounding " + of);
@@ -441,6 +457,9 @@ void Reader::physical_names() {
         }
         if (dimension == 3 && !volume_names_.emplace(tag, quoted.substr(1, quoted.size() - 2)).second) {
             fail_here("expected each volume group's name once, found group " + std::to_string(tag) + " twice");
+        }
+        if (dimension == 2 && !surface_names_.emplace(tag, quoted.substr(1, quoted.size() - 2)).second) {
+            fail_here("expected each surface group's name once, found group " + std::to_string(tag) + " twice");
         }
     }
     end_of("PhysicalNames");
@@ -539,8 +558,31 @@ TetMesh Reader::read() {
     if (!skipped_.empty() && options_.notes) {
         std::string what;
         for (const auto& [type, count] : skipped_) what += (what.empty() ? "" : ", ") + std::to_string(count) + " " + element_type(type).name + "s";
-        options_.notes->push_back(path_ + ": skipped the elements of dimension 0 to 2 (" + what + ")");
+        options_.notes->push_back(path_ + ": skipped the elements of dimension 0 to 2 other than triangles (" + what + ")");
     }
+    // Triangles, tagged with their physical group (4.1: their surface's first).
+    mesh.triangles.corners.resize(triangle_nodes_.size());
+    mesh.triangles.tags.resize(triangle_nodes_.size());
+    for (std::size_t e = 0; e < triangle_nodes_.size(); ++e) {
+        for (int k = 0; k < 3; ++k) {
+            const VertexId v = vertex_of(triangle_nodes_[e][k]);
+            if (v < 0) {
+                fail(path_, "$Elements", "expected node tags of existing nodes, found " + std::to_string(triangle_nodes_[e][k]) +
+                                             " in element " + std::to_string(triangle_elements_[e]));
+            }
+            mesh.triangles.corners[e][k] = v;
+        }
+        std::int64_t group = triangle_physical_[e];
+        if (version_ == 41) {
+            const auto it = surface_groups_.find(triangle_entity_[e]);
+            group = it == surface_groups_.end() || it->second.empty() ? 0 : it->second.front();
+        }
+        if (group < std::numeric_limits<std::int32_t>::min() || group > std::numeric_limits<std::int32_t>::max()) {
+            fail(path_, "$Entities", "expected physical group tags that fit 32 bits, found " + std::to_string(group));
+        }
+        mesh.triangles.tags[e] = static_cast<std::int32_t>(group);
+    }
+    for (const auto& [tag, group] : surface_names_) mesh.triangles.names.push_back({tag, group});
     mesh.tets.resize(tet_nodes_.size());
     for (std::size_t e = 0; e < tet_nodes_.size(); ++e) {
         for (int k = 0; k < 4; ++k) {

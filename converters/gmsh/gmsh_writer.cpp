@@ -3,7 +3,9 @@
 // 1..T in tet order. Each tet's physical group is its "gmsh:physical" field, else its
 // "medit:ref", else its "tetgen:ref" (mesh/region_tags.h), else 1; its elementary entity its
 // "gmsh:geometrical" field, else 1 (FEM codes want a group of at least 1). The names of the
-// group field's values (its labels) are the volume groups' names, in $PhysicalNames. Each other
+// group field's values (its labels) are the volume groups' names, in $PhysicalNames. The tagged
+// triangles follow the tets as 3-node triangles, their tag the physical group (its names the
+// surface groups' names) and the elementary entity (at least 1). Each other
 // point field is a $NodeData and each other cell field an $ElementData section. Gmsh's data
 // sections hold 1, 3 or 9 components: a field of another count is written as one section a
 // component, NAME:0, NAME:1, ..., with a warning. Names keep their bytes but for '"' and control
@@ -80,9 +82,9 @@ void append_fields(text_io::TextWriter& w, const char* section, std::size_t rows
 
 WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptions&) {
     constexpr auto kMost = static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
-    if (mesh.points.size() > kMost || mesh.tets.size() > kMost) {
+    if (mesh.points.size() > kMost || mesh.tets.size() + mesh.triangles.size() > kMost) {
         fail(path, "$Nodes", "expected at most 2^31 - 1 nodes and elements for MSH 2.2's int tags, found " +
-                                 std::to_string(mesh.points.size()) + " and " + std::to_string(mesh.tets.size()));
+                                 std::to_string(mesh.points.size()) + " and " + std::to_string(mesh.tets.size() + mesh.triangles.size()));
     }
     const Field* physical = region_tags(mesh.cell_fields, {kGmshPhysical, kMeditRef, kTetgenRef});
     const Field* elementary = integer_tags(mesh.cell_fields, kGmshGeometrical);
@@ -102,10 +104,14 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
                 result.warnings.push_back("the names of values of field '" + f.name + "' are not written: Gmsh keeps those of the group tags only");
             }
         }
-        if (physical && !physical->labels.empty()) {
-            // ASCII in a binary file too; dimension 3: volume groups.
-            out += "$PhysicalNames\n" + std::to_string(physical->labels.size()) + "\n";
-            for (const FieldLabel& l : physical->labels) out += "3 " + std::to_string(l.value) + " " + quoted_name(l.name, result.warnings, "physical group") + "\n";
+        const std::vector<FieldLabel> no_labels;
+        const std::vector<FieldLabel>& volume_names = physical ? physical->labels : no_labels;
+        const std::vector<FieldLabel>& surface_names = mesh.triangles.names;
+        if (!volume_names.empty() || !surface_names.empty()) {
+            // ASCII in a binary file too; dimension 3: volume groups, 2: surface groups.
+            out += "$PhysicalNames\n" + std::to_string(volume_names.size() + surface_names.size()) + "\n";
+            for (const FieldLabel& l : surface_names) out += "2 " + std::to_string(l.value) + " " + quoted_name(l.name, result.warnings, "physical group") + "\n";
+            for (const FieldLabel& l : volume_names) out += "3 " + std::to_string(l.value) + " " + quoted_name(l.name, result.warnings, "physical group") + "\n";
             out += "$EndPhysicalNames\n";
         }
         out += "$Nodes\n" + std::to_string(mesh.points.size()) + "\n";
@@ -114,7 +120,7 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
             for (const double x : mesh.points[i]) append_raw(out, x);
             w.maybe_flush();
         }
-        out += "\n$EndNodes\n$Elements\n" + std::to_string(mesh.tets.size()) + "\n";
+        out += "\n$EndNodes\n$Elements\n" + std::to_string(mesh.tets.size() + mesh.triangles.size()) + "\n";
         if (!mesh.tets.empty()) {
             // One group: type 4 (4-node tetrahedron), every tet, two tags (physical, elementary).
             append_raw(out, std::int32_t{4});
@@ -125,6 +131,21 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
                 append_raw(out, tag_of(physical, t));
                 append_raw(out, tag_of(elementary, t));
                 for (const VertexId x : mesh.tets[t]) append_raw(out, static_cast<std::int32_t>(x + 1));
+                w.maybe_flush();
+            }
+        }
+        if (!mesh.triangles.empty()) {
+            // Then the tagged triangles: type 2 (3-node triangle), tagged on from T + 1, their tag
+            // as the physical group and (at least 1) the elementary entity.
+            append_raw(out, std::int32_t{2});
+            append_raw(out, static_cast<std::int32_t>(mesh.triangles.size()));
+            append_raw(out, std::int32_t{2});
+            for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+                const std::int32_t tag = mesh.triangles.tags[f];
+                append_raw(out, static_cast<std::int32_t>(mesh.tets.size() + f + 1));
+                append_raw(out, tag);
+                append_raw(out, tag > 0 ? tag : std::int32_t{1});
+                for (const VertexId x : mesh.triangles.corners[f]) append_raw(out, static_cast<std::int32_t>(x + 1));
                 w.maybe_flush();
             }
         }

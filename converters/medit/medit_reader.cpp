@@ -8,9 +8,10 @@
 //           (54) closes the file. Reals are float32 in V = 1, else float64; ints are 8 bytes in
 //           V = 4, else 4.
 // Vertex ids are 1-based. Tetrahedra are read, TetrahedraP2 with --linearize (the first four of
-// their ten nodes are the corners); other volume elements are refused; lower-dimensional ones and
-// the other keywords (corners, ridges, normals, ...) are skipped with a note. A binary keyword
-// ptet does not know is skipped through its next-keyword position.
+// their ten nodes are the corners); other volume elements are refused; Triangles are the tagged
+// triangles (their references the tags); other lower-dimensional elements and the other keywords
+// (corners, ridges, normals, ...) are skipped with a note. A binary keyword ptet does not know is
+// skipped through its next-keyword position.
 #include "converters/medit/medit.h"
 
 #include "common/error.h"
@@ -275,7 +276,7 @@ TetMesh Reader::read_mesh() {
     file_header();
     TetMesh mesh;
     std::vector<double> vertex_refs, tet_refs;
-    bool have_vertices = false, have_tets = false, have_p2 = false;
+    bool have_vertices = false, have_tets = false, have_p2 = false, have_triangles = false;
     std::map<std::string, std::int64_t> refused;
     Header h;
     while (next_keyword(h)) {
@@ -321,6 +322,27 @@ TetMesh Reader::read_mesh() {
                 tet_refs[t] = static_cast<double>(int_value("a tetrahedron reference"));
             }
             check_next(h);
+        } else if (h.code == kTriangles) {
+            if (have_triangles) fail_at("expected one Triangles keyword, found another");
+            have_triangles = true;
+            if (h.count > kMaxElements) fail_at("expected at most " + std::to_string(kMaxElements) + " triangles, found " + std::to_string(h.count));
+            check_fits(h.count, 4, 0, "triangles");
+            auto& triangles = mesh.triangles;
+            triangles.corners.resize(static_cast<std::size_t>(h.count));
+            triangles.tags.resize(triangles.corners.size());
+            for (std::size_t f = 0; f < triangles.corners.size(); ++f) {
+                for (VertexId& corner : triangles.corners[f]) {
+                    const std::int64_t id = int_value("a vertex id");
+                    if (id < 1 || id > kMaxElements) fail_at("expected a vertex id from 1, found " + std::to_string(id));
+                    corner = static_cast<VertexId>(id - 1);
+                }
+                const std::int64_t ref = int_value("a triangle reference");
+                if (ref < std::numeric_limits<std::int32_t>::min() || ref > std::numeric_limits<std::int32_t>::max()) {
+                    fail_at("expected a triangle reference that fits 32 bits, found " + std::to_string(ref));
+                }
+                triangles.tags[f] = static_cast<std::int32_t>(ref);
+            }
+            check_next(h);
         } else if (h.code == kComments) {
             read_comments(h);
             check_next(h);
@@ -350,7 +372,15 @@ TetMesh Reader::read_mesh() {
             }
         }
     }
-    note_skipped("what is not a vertex or tetrahedron");
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+        for (VertexId v : mesh.triangles.corners[f]) {
+            if (static_cast<std::size_t>(v) >= mesh.points.size()) {
+                fail(path_, "Triangles", "expected vertex ids from 1 to " + std::to_string(mesh.points.size()) + ", found " + std::to_string(v + 1) +
+                                             " in triangle " + std::to_string(f + 1));
+            }
+        }
+    }
+    note_skipped("what is not a vertex, triangle or tetrahedron");
     // References: kept unless all are 0 (what a file without them holds).
     const auto keep_refs = [](std::vector<double>& refs, std::vector<Field>& fields) {
         if (std::any_of(refs.begin(), refs.end(), [](double r) { return r != 0; })) fields.push_back({"medit:ref", 1, std::move(refs)});

@@ -1,6 +1,7 @@
 // Medit writer: ASCII (.mesh + .sol, MeshVersionFormatted 2) or binary (.meshb + .solb, version 2,
 // or 3 when a file passes 2 GiB), as libMeshb lays them out: Dimension 3, Vertices with their
-// references, Tetrahedra with theirs, End. The references are the fields "medit:ref" when they
+// references, Tetrahedra with theirs, the tagged triangles as Triangles with their tags as
+// references, End. The references are the fields "medit:ref" when they
 // are whole numbers that fit an int (else 0, and the field goes to the solution file like any
 // other); tets without such a field take their Gmsh physical groups (mesh/region_tags.h). Every
 // other point field goes to SolAtVertices and every other cell field to SolAtTetrahedra, as a
@@ -193,6 +194,24 @@ void write_mesh_file(GmfWriter& w, const TetMesh& mesh, const Field* vertex_refs
         }
         w.maybe_flush();
     }
+    if (!mesh.triangles.empty()) {
+        w.table(kTriangles, "Triangles", mesh.triangles.size(), 4 * 4);
+        for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+            const std::int32_t ref = mesh.triangles.tags[f];
+            if (w.binary()) {
+                for (VertexId v : mesh.triangles.corners[f]) append_raw(b, static_cast<std::int32_t>(v + 1));
+                append_raw(b, ref);
+            } else {
+                for (VertexId v : mesh.triangles.corners[f]) {
+                    text_io::append_number(b, static_cast<std::int64_t>(v + 1));
+                    b += ' ';
+                }
+                text_io::append_number(b, std::int64_t{ref});
+                b += '\n';
+            }
+            w.maybe_flush();
+        }
+    }
     w.close();
 }
 
@@ -226,7 +245,7 @@ WriteResult write(const std::string& path, const TetMesh& mesh, const WriteOptio
     WriteResult result;
     AtomicFileSet files;
     {
-        const std::uint64_t size = 64 + mesh.points.size() * 28 + mesh.tets.size() * 20;
+        const std::uint64_t size = 64 + mesh.points.size() * 28 + mesh.tets.size() * 20 + mesh.triangles.size() * 16;
         GmfWriter w(files.add(path).temp_path(), path, binary, size);
         write_mesh_file(w, mesh, vertex_refs, tet_refs);
         result.files.push_back(path);

@@ -1,8 +1,10 @@
-// TetGen .node/.ele reader, after the TetGen manual (version 1.6), section 5.2:
+// TetGen .node/.ele(/.face) reader, after the TetGen manual (version 1.6), section 5.2:
 //   .node  first line: <# of points> <dimension (3)> <# of attributes> <boundary markers (0 or 1)>
 //          then:       <point #> <x> <y> <z> [attributes] [boundary marker]
 //   .ele   first line: <# of tetrahedra> <nodes per tetrahedron (4 or 10)> <# of attributes>
 //          then:       <tetrahedron #> <node> <node> <node> <node> ... [attributes]
+//   .face  (if there is one) first line: <# of faces> <boundary markers (0 or 1)>
+//          then:       <face #> <node> <node> <node> [boundary marker]: the tagged triangles
 // Indices are numbered consecutively from 0 or 1: the first index decides. '#' starts a comment
 // anywhere; blank lines are skipped; separators are spaces, tabs or commas (TextScanner).
 // Point attributes become point fields and tet attributes cell fields, named by the
@@ -18,6 +20,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 namespace ptet::tetgen {
 
@@ -100,6 +103,16 @@ struct Nodes {
     std::int64_t base = 0;
 };
 
+// The node index at `token` of the current line, as a vertex id.
+VertexId node_at(const TextScanner& s, std::size_t token, const Nodes& nodes, std::int64_t vertex_count) {
+    const std::int64_t id = s.integer(token, "a node index");
+    if (id < nodes.base || id >= nodes.base + vertex_count) {
+        s.fail_here("expected a node index in [" + std::to_string(nodes.base) + ", " + std::to_string(nodes.base + vertex_count - 1) +
+                    "], found " + std::to_string(id));
+    }
+    return static_cast<VertexId>(id - nodes.base);
+}
+
 Nodes read_node_file(const std::string& path, TetMesh& mesh) {
     TextScanner s(path);
     s.require_line("the header '<# of points> <dimension> <# of attributes> <boundary markers>'");
@@ -171,21 +184,8 @@ void read_ele_file(const std::string& path, const Nodes& nodes, const ReadOption
         s.require_line("tetrahedron " + std::to_string(t + 1) + " of " + std::to_string(count));
         check_line_width(s, width, shape);
         check_index(s, base, t, "tetrahedron");
-        for (int k = 0; k < 4; ++k) {
-            const std::int64_t id = s.integer(1 + k, "a node index");
-            if (id < nodes.base || id >= nodes.base + vertex_count) {
-                s.fail_here("expected a node index in [" + std::to_string(nodes.base) + ", " +
-                            std::to_string(nodes.base + vertex_count - 1) + "], found " + std::to_string(id));
-            }
-            mesh.tets[t][k] = static_cast<VertexId>(id - nodes.base);
-        }
-        for (std::int64_t k = 4; k < corners; ++k) {
-            const std::int64_t id = s.integer(1 + k, "a node index");
-            if (id < nodes.base || id >= nodes.base + vertex_count) {
-                s.fail_here("expected a node index in [" + std::to_string(nodes.base) + ", " +
-                            std::to_string(nodes.base + vertex_count - 1) + "], found " + std::to_string(id));
-            }
-        }
+        for (int k = 0; k < 4; ++k) mesh.tets[t][k] = node_at(s, static_cast<std::size_t>(1 + k), nodes, vertex_count);
+        for (std::int64_t k = 4; k < corners; ++k) node_at(s, static_cast<std::size_t>(1 + k), nodes, vertex_count);
         for (std::int64_t a = 0; a < attributes; ++a) {
             values[t * attributes + a] = s.real(1 + corners + a, "an attribute");
         }
@@ -193,6 +193,45 @@ void read_ele_file(const std::string& path, const Nodes& nodes, const ReadOption
     check_end(s, count, "tetrahedra");
     mesh.cell_fields = fields_from_columns(
         values, count, tet_attribute_layout(s.comments(), attributes));
+}
+
+// .face: "<# of faces> <boundary markers (0 or 1)>", then "<face #> <node> <node> <node>
+// [boundary marker]" (and, from tetgen -nn, the two tets beside it, read past). The faces become
+// the tagged triangles, their markers the tags (0 without markers).
+void read_face_file(const std::string& path, const Nodes& nodes, TetMesh& mesh) {
+    TextScanner s(path);
+    s.require_line("the header '<# of faces> <boundary markers>'");
+    for (const std::string& comment : s.comments()) {
+        if (comment.find(kDerivedBoundaryComment) != std::string::npos) return;
+    }
+    const std::int64_t count = s.integer(0, "the number of faces");
+    const std::int64_t markers = s.tokens().size() > 1 ? s.integer(1, "the number of boundary markers") : 0;
+    if (markers != 0 && markers != 1) s.fail_here("expected 0 or 1 boundary markers, found " + std::to_string(markers));
+    if (s.tokens().size() > 2) s.fail_here("expected at most 2 values in the header, found " + std::to_string(s.tokens().size()));
+    text_io::check_count_fits(path, s.line_number(), "number of faces", count, 4 + markers, s.file_size());
+    const auto vertex_count = static_cast<std::int64_t>(mesh.points.size());
+    auto& triangles = mesh.triangles;
+    triangles.corners.resize(static_cast<std::size_t>(count));
+    triangles.tags.assign(static_cast<std::size_t>(count), 0);
+    const std::size_t width = 4 + static_cast<std::size_t>(markers);
+    std::int64_t base = 0;
+    for (std::int64_t f = 0; f < count; ++f) {
+        s.require_line("face " + std::to_string(f + 1) + " of " + std::to_string(count));
+        if (s.tokens().size() != width && s.tokens().size() != width + 2) {
+            s.fail_here("expected " + std::to_string(width) + " values (index, 3 nodes, " + std::to_string(markers) +
+                        " boundary markers), or 2 more (the tets beside it), found " + std::to_string(s.tokens().size()));
+        }
+        check_index(s, base, f, "face");
+        for (int k = 0; k < 3; ++k) triangles.corners[static_cast<std::size_t>(f)][k] = node_at(s, static_cast<std::size_t>(1 + k), nodes, vertex_count);
+        if (markers) {
+            const std::int64_t marker = s.integer(4, "a boundary marker");
+            if (marker < std::numeric_limits<std::int32_t>::min() || marker > std::numeric_limits<std::int32_t>::max()) {
+                s.fail_here("expected a boundary marker that fits 32 bits, found " + std::to_string(marker));
+            }
+            triangles.tags[static_cast<std::size_t>(f)] = static_cast<std::int32_t>(marker);
+        }
+    }
+    check_end(s, count, "faces");
 }
 
 }  // namespace
@@ -210,6 +249,8 @@ TetMesh read(const std::string& path, const ReadOptions& options) {
     TetMesh mesh;
     const Nodes nodes = read_node_file(node_path, mesh);
     read_ele_file(ele_path, nodes, options, mesh);
+    const std::string face_path = with_extension(path, ".face");
+    if (std::filesystem::exists(face_path)) read_face_file(face_path, nodes, mesh);
     check_field_shapes(mesh, path);
     return mesh;
 }

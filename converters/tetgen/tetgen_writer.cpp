@@ -1,7 +1,9 @@
 // TetGen .node/.ele/.face writer, after the TetGen manual (version 1.6), section 5.2. Writes
 // 0-based indices, point fields as node attributes and cell fields as tet attributes (their
 // names and component counts in a "# ptet point fields:" / "# ptet cell fields:" comment), no
-// boundary markers on nodes, and the boundary triangles (outward) in .face with marker 1.
+// boundary markers on nodes, and in .face the tagged triangles with their tags as markers, or,
+// for a mesh without them, the boundary triangles (outward) with marker 1 behind a comment that
+// tells ptet's reader they are derived.
 // The three files are renamed into place together, after all were written.
 #include "converters/tetgen/tetgen.h"
 
@@ -72,8 +74,27 @@ void write_elements(text_io::TextWriter& out, const TetMesh& mesh) {
 }
 
 void write_faces(text_io::TextWriter& out, const TetMesh& mesh) {
-    const auto faces = boundary_faces(mesh.tets);
     std::string& b = out.buffer();
+    if (!mesh.triangles.empty()) {
+        // The tagged triangles, their tags as boundary markers.
+        b += std::to_string(mesh.triangles.size()) + " 1\n";
+        for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+            text_io::append_number(b, static_cast<std::int64_t>(i));
+            for (VertexId v : mesh.triangles.corners[i]) {
+                b += ' ';
+                text_io::append_number(b, static_cast<std::int64_t>(v));
+            }
+            b += ' ';
+            text_io::append_number(b, static_cast<std::int64_t>(mesh.triangles.tags[i]));
+            b += '\n';
+            out.maybe_flush();
+        }
+        out.close();
+        return;
+    }
+    // Else the boundary, marked so that ptet's reader leaves it out (tetgen_reader.cpp).
+    const auto faces = boundary_faces(mesh.tets);
+    b += std::string("# ") + kDerivedBoundaryComment + "\n";
     b += std::to_string(faces.size()) + " 1\n";
     for (std::size_t i = 0; i < faces.size(); ++i) {
         text_io::append_number(b, static_cast<std::int64_t>(i));

@@ -342,3 +342,25 @@ TEST_CASE("a write that runs out of room exits 1 naming the file and the system'
     CHECK(r.err.find("File too large") != std::string::npos);
     CHECK(dir.files().empty());
 }
+
+TEST_CASE("ptet simplify says a mesh's tagged triangles are not kept, and verify --against it leaves them out", "[archive][cli][triangles]") {
+    test::ScratchDir dir("cli-triangles");
+    const std::string input = test::data_path("medit/cube.mesh");  // 300 Triangles, the boundary
+    REQUIRE(read_mesh(input).triangles.size() == 300);
+    // ptet info counts them by tag.
+    CHECK(test::run_ptet({"info", input}).out.find("tagged triangles: 300, tag 0: 300\n") != std::string::npos);
+    CHECK(test::run_ptet({"info", input, "--json"}).out.find("\"tagged_triangles\": {\"count\": 300, \"tags\": {\"0\": 300}, \"names\": {}}") !=
+          std::string::npos);
+    const auto s = test::run_ptet({"simplify", input, "--ratio", "0.5", "-q", "-o", dir.file("a.ptet.h5")});
+    INFO(s.err);
+    REQUIRE(s.exit_code == 0);
+    CHECK(s.err.find("its 300 tagged triangles (boundary patches) are not kept") != std::string::npos);
+    const auto v = test::run_ptet({"verify", dir.file("a.ptet.h5"), "--against", input});
+    INFO(v.out << v.err);
+    CHECK(v.exit_code == 0);
+    // The finest level is the input's tets and fields, without the triangles.
+    TetMesh expected = read_mesh(input);
+    expected.triangles = {};
+    REQUIRE(test::run_ptet({"extract", dir.file("a.ptet.h5"), "--ratio", "1", "-o", dir.file("back.mesh")}).exit_code == 0);
+    CHECK(first_difference(read_mesh(dir.file("back.mesh")), expected) == "");
+}

@@ -1,9 +1,13 @@
 #include "tests/converters/converter_test_helpers.h"
 
+#include "mesh/topology.h"
+
 #include "common/error.h"
 #include "converters/converters.h"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 
 #include <cmath>
 #include <cstring>
@@ -38,7 +42,7 @@ TetMesh mesh_with_all_kinds_of_fields(int n) {
 void check_refused(const std::string& input, const std::string& contents,
                    const std::vector<std::string>& expected,
                    const std::vector<std::pair<std::string, std::string>>& partners,
-                   const std::string& output) {
+                   const std::string& output, const std::string& named) {
     ScratchDir dir("bad");
     write_text(dir.file(input), contents);
     std::vector<std::string> inputs{input};
@@ -50,7 +54,7 @@ void check_refused(const std::string& input, const std::string& contents,
     const RunResult r = run_ptet({"convert", dir.file(input), dir.file(output)});
     INFO("stderr: " << r.err);
     CHECK(r.exit_code == 1);
-    CHECK(r.err.find(input) != std::string::npos);
+    CHECK(r.err.find(named.empty() ? input : named) != std::string::npos);
     for (const auto& e : expected) CHECK(r.err.find(e) != std::string::npos);
     CHECK(dir.files() == inputs);
 }
@@ -67,6 +71,19 @@ void check_same_geometry(const TetMesh& mesh, const TetMesh& reference, double m
     for (std::size_t i = 0; i < mesh.points.size(); ++i) {
         for (int k = 0; k < 3; ++k) CHECK(mesh.points[i][k] == Approx(reference.points[i][k]).margin(margin));
     }
+}
+
+bool triangles_are_the_boundary(const TetMesh& mesh) {
+    const auto sorted = [](Triangle t) {
+        std::sort(t.begin(), t.end());
+        return t;
+    };
+    std::vector<Triangle> boundary, tagged;
+    for (const BoundaryFace& f : boundary_faces(mesh.tets)) boundary.push_back(sorted(f.corners));
+    for (const Triangle& t : mesh.triangles.corners) tagged.push_back(sorted(t));
+    std::sort(boundary.begin(), boundary.end());
+    std::sort(tagged.begin(), tagged.end());
+    return !tagged.empty() && tagged == boundary;
 }
 
 bool same_field(const Field& a, const Field& b) {

@@ -17,17 +17,21 @@ TetMesh mesh_with_all_kinds_of_fields(int n);
 
 // Writes `contents` to dir/input (and the optional partner files), runs
 // `ptet convert dir/input dir/out.vtu`, and checks: exit code 1, stderr holding the file name
-// and every one of `expected`, and no file left but the inputs.
+// (`named`, a partner's, if given) and every one of `expected`, and no file left but the inputs.
 void check_refused(const std::string& input, const std::string& contents,
                    const std::vector<std::string>& expected,
                    const std::vector<std::pair<std::string, std::string>>& partners = {},
-                   const std::string& output = "out.vtu");
+                   const std::string& output = "out.vtu", const std::string& named = "");
 
 // read_mesh with its notes (what the reader read but did not keep) collected in `notes`.
 TetMesh read_noting(const std::string& path, std::vector<std::string>& notes);
 
 // The same tets, and points within `margin` of `reference`'s (a file that prints fewer digits).
 void check_same_geometry(const TetMesh& mesh, const TetMesh& reference, double margin);
+
+// Whether the tagged triangles are the boundary faces of the tets, each once (in any order and
+// orientation).
+bool triangles_are_the_boundary(const TetMesh& mesh);
 
 // Name, components and values bit for bit.
 bool same_field(const Field& a, const Field& b);

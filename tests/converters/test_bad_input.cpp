@@ -34,6 +34,18 @@ TEST_CASE("tetgen: an .ele header claiming a billion tets", "[bad][tetgen]") {
                   {{"m.node", kNode}});
 }
 
+TEST_CASE("tetgen: a .face that is not the mesh's", "[bad][tetgen]") {
+    const auto refused = [](const std::string& face, const std::vector<std::string>& expected) {
+        check_refused("m.node", kNode, expected, {{"m.ele", kEle}, {"m.face", face}}, "out.vtu", "m.face");
+    };
+    refused("1000000000 1\n0 0 1 2 1\n", {"m.face: line 1: expected a number of faces the file can hold", "found 1000000000"});
+    refused("1 1\n0 0 1 9 1\n", {"m.face: line 2: expected a node index in [0, 3], found 9"});
+    refused("1 1\n0 0 1 2\n", {"m.face: line 2: expected 5 values", "found 4"});
+    refused("1 2\n0 0 1 2 1 1\n", {"m.face: line 1: expected 0 or 1 boundary markers, found 2"});
+    refused("1 0\n0 0 1 2\n1 0 1 3\n", {"m.face: line 3: expected the end of the file after 1 faces"});
+    refused("1 1\n0 0 1 2 99999999999\n", {"m.face: line 2: expected a boundary marker that fits 32 bits, found 99999999999"});
+}
+
 TEST_CASE("tetgen: a huge attribute count", "[bad][tetgen]") {
     check_refused("m.node", "4 3 99999999999 0\n0 0 0 0\n",
                   {"m.node: line 1: expected a number of attributes in [0, 10000], found 99999999999"},

@@ -29,7 +29,11 @@ TEST_CASE("a Gmsh file another program wrote reads as its VTU version", "[conver
     const TetMesh vtu = read_mesh(test::data_path("cube.vtu"));
     test::check_same_geometry(msh, vtu, 1e-15);
     REQUIRE(notes.size() == 1);
-    CHECK(notes[0].find("60 2-node lines, 300 3-node triangles, 152 points") != std::string::npos);
+    CHECK(notes[0].find("other than triangles (60 2-node lines, 152 points)") != std::string::npos);
+    // Its 300 triangles, in no physical group (tag 0), are the cube's boundary.
+    CHECK(msh.triangles.size() == 300);
+    CHECK(test::triangles_are_the_boundary(msh));
+    CHECK(std::all_of(msh.triangles.tags.begin(), msh.triangles.tags.end(), [](std::int32_t t) { return t == 0; }));
 }
 
 TEST_CASE("ptet's Gmsh files read back bit for bit, fields of 1, 3 and 9 components kept", "[converters][gmsh]") {
@@ -377,4 +381,38 @@ TEST_CASE("bad or cut $Entities sections are refused with the place", "[converte
     const TetMesh mesh = read_mesh(test::data_path("gmsh/two_regions.msh"));
     // Only the cut of the last line's end reads.
     CHECK(test::check_truncations(whole, ".msh", mesh, [&](std::size_t n) { return n + 1 == whole.size(); }) == 1);
+}
+
+TEST_CASE("triangles keep their physical group: 2.2 from their first tag, 4.1 from their surface in $Entities", "[converters][gmsh][triangles]") {
+    ScratchDir dir("gmsh-triangles");
+    const std::string nodes22 = "$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n";
+    // 2.2: a triangle in group 12 ("inlet"), one in no group, a line (skipped), the tet.
+    test::write_text(dir.file("a.msh"), "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n2\n2 12 \"inlet\"\n3 7 \"fluid\"\n$EndPhysicalNames\n" +
+                                            nodes22 + "$Elements\n4\n1 2 2 12 5 1 3 2\n2 2 0 1 2 4\n3 1 2 3 3 1 2\n4 4 2 7 1 1 2 3 4\n$EndElements\n");
+    std::vector<std::string> notes;
+    const TetMesh a = test::read_noting(dir.file("a.msh"), notes);
+    CHECK(a.triangles.corners == std::vector<Triangle>{{0, 2, 1}, {0, 1, 3}});
+    CHECK(a.triangles.tags == std::vector<std::int32_t>{12, 0});
+    CHECK(a.triangles.names == std::vector<FieldLabel>{{12, "inlet"}});
+    REQUIRE(a.cell_fields.size() == 1);
+    CHECK(a.cell_fields[0].labels == std::vector<FieldLabel>{{7, "fluid"}});
+    REQUIRE(notes.size() == 1);
+    CHECK(notes[0].find("(1 2-node lines)") != std::string::npos);
+    // 4.1: surface 5 in groups 12 and 13 (the first counts), surface 6 in none.
+    test::write_text(dir.file("b.msh"),
+                     "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n1\n2 12 \"inlet\"\n$EndPhysicalNames\n"
+                     "$Entities\n0 0 2 1\n5 0 0 0 1 1 0 2 12 13 0\n6 0 0 0 1 0 1 0 0\n1 0 0 0 1 1 1 0 2 5 6\n$EndEntities\n"
+                     "$Nodes\n1 4 1 4\n3 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n$EndNodes\n"
+                     "$Elements\n3 3 1 3\n2 5 2 1\n1 1 3 2\n2 6 2 1\n2 1 2 4\n3 1 4 1\n3 1 2 3 4\n$EndElements\n");
+    const TetMesh b = read_mesh(dir.file("b.msh"));
+    CHECK(b.triangles.corners == a.triangles.corners);
+    CHECK(b.triangles.tags == a.triangles.tags);
+    CHECK(b.triangles.names == a.triangles.names);
+    // Written back (2.2 binary) and read: the same.
+    write_mesh(dir.file("c.msh"), b);
+    const TetMesh c = read_mesh(dir.file("c.msh"));
+    CHECK(first_difference(c, b) == "");
+    // A triangle naming a node that is not there.
+    test::check_refused("m.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n" + nodes22 + "$Elements\n2\n1 2 2 1 1 1 2 9\n2 4 2 1 1 1 2 3 4\n$EndElements\n",
+                        {"m.msh: $Elements: expected node tags of existing nodes, found 9 in element 1"});
 }

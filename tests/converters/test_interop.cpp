@@ -2,6 +2,7 @@
 // VTU and TetGen files with the same values, and ptet reads files written by meshio and TetGen.
 // Skipped, with a warning, where tetgen or meshio is not installed (scripts/setup.sh installs both).
 #include "converters/converters.h"
+#include "mesh/topology.h"
 #include "mesh/validity.h"
 #include "tests/converters/converter_test_helpers.h"
 
@@ -279,9 +280,15 @@ TEST_CASE("meshio reads ptet's Gmsh and legacy VTK files with the same values", 
 TEST_CASE("tetgen -g writes a Medit file that ptet reads as tetgen's own .node/.ele", "[interop][tetgen][medit]") {
     ScratchDir dir("tetgen-g");
     if (!tetgen_meshes_cylinder_surface(dir, "-pqgQ")) return;
-    const TetMesh medit = read_mesh(dir.file("s.1.mesh"));
-    const TetMesh tetgen = read_mesh(dir.file("s.1.ele"));
+    TetMesh medit = read_mesh(dir.file("s.1.mesh"));
+    TetMesh tetgen = read_mesh(dir.file("s.1.ele"));
     CHECK(medit.tets.size() > 0);
+    // Its .face holds the boundary with the facets' markers; its Medit file every face
+    // (Triangles), so the tagged triangles differ.
+    CHECK(test::triangles_are_the_boundary(tetgen));
+    CHECK(medit.triangles.size() > tetgen.triangles.size());
+    medit.triangles = {};
+    tetgen.triangles = {};
     CHECK(first_difference(medit, tetgen) == "");
 }
 
@@ -318,4 +325,56 @@ meshio.write(sys.argv[2] + '/back.meshb', mesh)
         // meshio prints 16 significant digits in ASCII, which give these values back exactly.
         CHECK(first_difference(read_mesh(dir.file(name)), with_refs) == "");
     }
+}
+
+namespace {
+// meshio reads FILE (ptet's), dumps its triangles and their gmsh:physical to OUT.triangles and
+// OUT.tags, and writes the mesh again as ASCII Gmsh 2.2 (GMSH; meshio's 4.1 writer wants entity
+// tags for each node) and Medit (MEDIT, the groups as references); prints the triangle count.
+const char* const kTriangleScript = R"(
+import sys, meshio, numpy as np
+source, out, gmsh22, medit = sys.argv[1:5]
+mesh = meshio.read(source)
+blocks = [i for i, c in enumerate(mesh.cells) if c.type == 'triangle']
+triangles = np.concatenate([mesh.cells[i].data for i in blocks])
+tags = np.concatenate([mesh.cell_data['gmsh:physical'][i] for i in blocks])
+triangles.astype('<f8').tofile(out + '.triangles')
+tags.astype('<f8').tofile(out + '.tags')
+meshio.write(gmsh22, mesh, file_format='gmsh22', binary=False)
+mesh.cell_data['medit:ref'] = mesh.cell_data['gmsh:physical']
+meshio.write(medit, mesh)
+print(len(triangles))
+)";
+}  // namespace
+
+TEST_CASE("meshio reads ptet's Gmsh triangles and their groups, and ptet reads them back from meshio's ASCII Gmsh and Medit files",
+          "[interop][meshio][gmsh][medit][triangles]") {
+    TetMesh mesh = read_mesh(test::data_path("cylinder.vtu"));
+    std::int32_t next = 0;
+    for (const BoundaryFace& f : boundary_faces(mesh.tets)) {
+        mesh.triangles.corners.push_back(f.corners);
+        mesh.triangles.tags.push_back(1 + (next++ % 3));
+    }
+    mesh.triangles.names = {{1, "inlet"}, {2, "outlet"}, {3, "wall"}};
+    ScratchDir dir("meshio-triangles");
+    write_mesh(dir.file("m.msh"), mesh);
+    test::RunResult r;
+    if (!run_with_meshio({"-c", kTriangleScript, dir.file("m.msh"), dir.file("dump"), dir.file("ascii.msh"), dir.file("m.mesh")}, r)) return;
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(output_ends_with(r.out, std::to_string(mesh.triangles.size()) + "\n"));
+    std::vector<double> corners, tags;
+    for (const Triangle& t : mesh.triangles.corners) corners.insert(corners.end(), t.begin(), t.end());
+    tags.assign(mesh.triangles.tags.begin(), mesh.triangles.tags.end());
+    CHECK(read_doubles(dir.file("dump.triangles")) == corners);
+    CHECK(read_doubles(dir.file("dump.tags")) == tags);
+    for (const char* name : {"ascii.msh", "m.mesh"}) {
+        INFO(name);
+        const TetMesh back = read_mesh(dir.file(name));
+        CHECK(back.tets == mesh.tets);
+        CHECK(back.triangles.corners == mesh.triangles.corners);
+        CHECK(back.triangles.tags == mesh.triangles.tags);
+    }
+    // meshio keeps the groups' names as field_data and writes them as $PhysicalNames.
+    CHECK(read_mesh(dir.file("ascii.msh")).triangles.names == mesh.triangles.names);
 }

@@ -85,7 +85,7 @@ private:
 };
 
 // The one-tet mesh as a binary file of `version` and byte order, with a keyword of unknown code
-// (900) to be skipped through its position and a triangle to be skipped with a note.
+// (900) to be skipped through its position with a note, and a triangle with reference 9.
 std::string binary_one_tet(int version, bool big_endian) {
     BinaryFile f(version, big_endian);
     f.keyword(3);
@@ -129,7 +129,10 @@ TEST_CASE("a Medit file another program wrote reads as its VTU version", "[conve
     CHECK(mesh.cell_fields.empty());
     REQUIRE(notes.size() == 1);
     CHECK(notes[0].find("Corners (8), Edges (60), NormalAtVertices (96), Normals (96), Ridges (60), TangentAtVertices (48), "
-                        "Tangents (48), Triangles (300)") != std::string::npos);
+                        "Tangents (48)") != std::string::npos);
+    // Its 300 Triangles (references 0) are the cube's boundary.
+    CHECK(mesh.triangles.size() == 300);
+    CHECK(test::triangles_are_the_boundary(mesh));
 }
 
 TEST_CASE("ptet's Medit files read back bit for bit, every field in the solution file", "[converters][medit]") {
@@ -232,7 +235,9 @@ TEST_CASE("binary Medit files of every version and either byte order", "[convert
             REQUIRE(m.cell_fields.size() == 1);
             CHECK(m.cell_fields[0].values == std::vector<double>{7});
             REQUIRE(notes.size() == 1);
-            CHECK(notes[0].find("Triangles (1), keyword 900") != std::string::npos);
+            CHECK(notes[0].find("keyword 900") != std::string::npos);
+            CHECK(m.triangles.corners == std::vector<Triangle>{{0, 1, 2}});
+            CHECK(m.triangles.tags == std::vector<std::int32_t>{9});
         }
     }
     // A solution file of version 1 (float32) beside a mesh of version 4.
@@ -315,6 +320,10 @@ TEST_CASE("bad Medit files are refused with the place and what was expected", "[
                   {"Vertices, line 4", "expected 1000000000 vertices", "too few to hold them"});
     check_refused("a.mesh", one_tet("", "Tetrahedra\n1\n1 2 3 5 0\n"), {"Tetrahedra", "expected vertex ids from 1 to 4, found 5"});
     check_refused("a.mesh", one_tet("", "Tetrahedra\n1\n0 2 3 4 0\n"), {"expected a vertex id from 1, found 0"});
+    check_refused("a.mesh", one_tet("Triangles\n1\n1 2 9 3\n"), {"Triangles", "expected vertex ids from 1 to 4, found 9 in triangle 1"});
+    check_refused("a.mesh", one_tet("Triangles\n1000000000\n1 2 3 3\n"), {"expected 1000000000 triangles", "too few to hold them"});
+    check_refused("a.mesh", one_tet("Triangles\n1\n1 2 3 3\nTriangles\n0\n"), {"expected one Triangles keyword, found another"});
+    check_refused("a.mesh", one_tet("Triangles\n1\n1 2 3 9999999999\n"), {"expected a triangle reference that fits 32 bits, found 9999999999"});
     check_refused("a.mesh", "MeshVersionFormatted 2\nDimension 2\nEnd\n", {"line 2", "expected Dimension 3 (a volume mesh), found 2"});
     check_refused("a.mesh", "MeshVersionFormatted 2\nVertices\n0\nEnd\n", {"expected Dimension before Vertices"});
     check_refused("a.mesh", one_tet().substr(0, one_tet().size() - 4), {"expected a keyword or End, found the end of the file"});

@@ -1,9 +1,12 @@
 // Round trips VTU <-> legacy VTK <-> Gmsh <-> TetGen <-> OFF: every chain must give back the very same mesh (vertex
 // order, tet order, corner order, bit-identical values), and writers leave their input alone.
 #include "converters/converters.h"
+#include "mesh/topology.h"
 #include "tests/converters/converter_test_helpers.h"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 
 using namespace ptet;
 using ptet::test::ScratchDir;
@@ -98,7 +101,7 @@ TEST_CASE("OFF writes one field by default and names it", "[converters][off]") {
         const TetMesh back = read_mesh(dir.file("m.off"));
         REQUIRE(back.point_fields.size() == 1);
         CHECK(back.point_fields[0].name == "f");
-        CHECK(first_difference(TetMesh{mesh.points, mesh.tets, {mesh.point_fields[0]}, {}}, back) == "");
+        CHECK(first_difference(TetMesh{mesh.points, mesh.tets, {mesh.point_fields[0]}, {}, {}}, back) == "");
     }
     SECTION("--field NAME, all its components") {
         WriteOptions o;
@@ -116,7 +119,7 @@ TEST_CASE("OFF writes one field by default and names it", "[converters][off]") {
         CHECK(dir.files().empty());
     }
     SECTION("no point field: no column") {
-        const TetMesh bare{mesh.points, mesh.tets, {}, {}};
+        const TetMesh bare{mesh.points, mesh.tets, {}, {}, {}};
         write_mesh(dir.file("m.off"), bare);
         const std::string text = test::read_text(dir.file("m.off"));
         CHECK(text.substr(0, text.find('\n')) == std::to_string(mesh.points.size()) + " " + std::to_string(mesh.tets.size()));
@@ -159,4 +162,83 @@ TEST_CASE("the extension table", "[converters]") {
     CHECK_THROWS_WITH(format_for_path("b.stl"), Catch::Contains(".vtu") && Catch::Contains(".vtk") && Catch::Contains(".msh") && Catch::Contains(".node") &&
                                                    Catch::Contains(".ele") && Catch::Contains(".off") &&
                                                    Catch::Contains("'.stl'"));
+}
+
+namespace {
+// mesh_with_all_kinds_of_fields(n) with its boundary as tagged triangles: tag 1 to 6 by the
+// side of the cube a face lies on, some tags named.
+TetMesh with_tagged_boundary(int n) {
+    TetMesh m = test::mesh_with_all_kinds_of_fields(n);
+    for (const BoundaryFace& f : boundary_faces(m.tets)) {
+        const Vec3 &a = m.points[f.corners[0]], &b = m.points[f.corners[1]], &c = m.points[f.corners[2]];
+        std::int32_t side = 0;
+        for (int k = 0; k < 3; ++k) {
+            if (a[k] == b[k] && b[k] == c[k]) side = static_cast<std::int32_t>(1 + 2 * k + (a[k] > 0.5 ? 1 : 0));
+        }
+        m.triangles.corners.push_back(f.corners);
+        m.triangles.tags.push_back(side);
+    }
+    m.triangles.names = {{1, "inlet"}, {2, "outlet"}, {5, "wall \"bottom\""}};
+    return m;
+}
+}  // namespace
+
+TEST_CASE("tagged triangles survive Gmsh, Medit and TetGen; the other formats warn that they drop them", "[converters][roundtrip][triangles]") {
+    const TetMesh mesh = with_tagged_boundary(3);
+    REQUIRE(mesh.triangles.size() == 6 * 2 * 9);
+    ScratchDir dir("triangles");
+    // Gmsh keeps the names too (a '"' in a name is written as '_', with a warning).
+    TetMesh renamed = mesh;
+    renamed.triangles.names[2].name = "wall _bottom_";
+    const WriteResult w = write_mesh(dir.file("m.msh"), mesh);
+    CHECK(w.warnings.size() >= 1);
+    TetMesh msh = read_mesh(dir.file("m.msh"));
+    // Gmsh's data sections hold 1, 3 or 9 components: compare the geometry and the triangles.
+    CHECK(msh.points == mesh.points);
+    CHECK(msh.tets == mesh.tets);
+    CHECK(msh.triangles.corners == mesh.triangles.corners);
+    CHECK(msh.triangles.tags == mesh.triangles.tags);
+    CHECK(msh.triangles.names == renamed.triangles.names);
+    // Medit and TetGen keep corners and tags; they have no place for the names.
+    TetMesh unnamed = mesh;
+    unnamed.triangles.names.clear();
+    for (const char* name : {"m.mesh", "m.meshb", "m.ele"}) {
+        INFO(name);
+        const WriteResult r = write_mesh(dir.file(name), mesh);
+        CHECK(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& s) {
+            return s.find("names of the tagged triangles' tags are not written") != std::string::npos;
+        }));
+        CHECK(first_difference(read_mesh(dir.file(name)), unnamed) == "");
+    }
+    // A chain through all three and back.
+    TetMesh m = write_and_read(dir, unnamed, "a.msh");
+    m = write_and_read(dir, m, "b.mesh");
+    m = write_and_read(dir, m, "c.node");
+    m = write_and_read(dir, m, "d.meshb");
+    CHECK(m.triangles.corners == unnamed.triangles.corners);
+    CHECK(m.triangles.tags == unnamed.triangles.tags);
+    for (const char* name : {"m.vtu", "m.vtk", "m.off"}) {
+        INFO(name);
+        const WriteResult r = write_mesh(dir.file(name), mesh, lossless_off());
+        CHECK(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& s) {
+            return s.find("the 108 tagged triangles (boundary patches) are not written") != std::string::npos;
+        }));
+        CHECK(read_mesh(dir.file(name)).triangles.empty());
+    }
+}
+
+TEST_CASE("TetGen's .face of a mesh without tagged triangles holds its boundary and reads back as none", "[converters][tetgen][triangles]") {
+    const TetMesh mesh = test::mesh_with_all_kinds_of_fields(2);
+    ScratchDir dir("face");
+    write_mesh(dir.file("m.ele"), mesh);
+    const std::string face = test::read_text(dir.file("m.face"));
+    CHECK(face.rfind("# ptet: the boundary, outward", 0) == 0);
+    CHECK(face.find("\n48 1\n") != std::string::npos);  // 6 sides x 4 squares x 2 triangles
+    CHECK(first_difference(read_mesh(dir.file("m.ele")), mesh) == "");
+    // The same faces without ptet's comment (as tetgen writes them) are the tagged triangles.
+    test::write_text(dir.file("m.face"), face.substr(face.find('\n') + 1));
+    const TetMesh tagged = read_mesh(dir.file("m.node"));
+    CHECK(tagged.triangles.size() == 48);
+    CHECK(test::triangles_are_the_boundary(tagged));
+    CHECK(std::all_of(tagged.triangles.tags.begin(), tagged.triangles.tags.end(), [](std::int32_t t) { return t == 1; }));
 }

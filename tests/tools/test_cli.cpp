@@ -35,10 +35,10 @@ TEST_CASE("ptet info names the regions simplify keeps apart", "[cli][info][regio
     CHECK(r.out.find("gmsh:physical (1 component): [7, 9]; names: 7 \"solid\", 9 \"fluid\"\n") != std::string::npos);
     const auto j = run_ptet({"info", test::data_path("gmsh/two_regions.msh"), "--json"});
     CHECK(j.out.find("\"regions\": {\"field\": \"gmsh:physical\", \"tets\": {\"7\": 100, \"9\": 100}, \"names\": {\"7\": \"solid\", \"9\": "
-                     "\"fluid\"}, \"interface_faces\": 14}}") != std::string::npos);
+                     "\"fluid\"}, \"interface_faces\": 14}, \"tagged_triangles\": {\"count\": 0, ") != std::string::npos);
     CHECK(j.out.find("\"labels\": {\"7\": \"solid\", \"9\": \"fluid\"}") != std::string::npos);
     const auto none = run_ptet({"info", test::data_path("cylinder.vtu"), "--json"});
-    CHECK(none.out.find("\"regions\": null}") != std::string::npos);
+    CHECK(none.out.find("\"regions\": null, \"tagged_triangles\": {\"count\": 0, \"tags\": {}, \"names\": {}}}") != std::string::npos);
     CHECK(run_ptet({"info", test::data_path("cylinder.vtu")}).out.find("regions") == std::string::npos);
 }
 
