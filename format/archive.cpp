@@ -277,7 +277,9 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     const auto labelled = [](const std::vector<Field>& fields) {
         return std::any_of(fields.begin(), fields.end(), [](const Field& f) { return !f.labels.empty(); });
     };
-    const int minor_step = labelled(p.mesh.point_fields) || labelled(p.mesh.cell_fields) ? kLabelsMinorStep : 0;
+    const int minor_step = !p.input_triangles.empty()                                    ? kTrianglesMinorStep
+                           : labelled(p.mesh.point_fields) || labelled(p.mesh.cell_fields) ? kLabelsMinorStep
+                                                                                           : 0;
     top.set_attribute<std::int32_t>("format_version", finest_stored ? std::vector<std::int32_t>{kArchiveFormatMajor, kArchiveFormatMinor + minor_step}
                                                                     : std::vector<std::int32_t>{kReplayArchiveFormatMajor, kReplayArchiveFormatMinor + minor_step});
     top.set_string_attribute("creator", options.creator);
@@ -308,6 +310,23 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     };
     write_fields("point_fields", p.mesh.point_fields);
     write_fields("cell_fields", p.mesh.cell_fields);
+    // The input's tagged triangles, in its vertex ids: the finest level in the input's order
+    // carries them.
+    if (!p.input_triangles.empty()) {
+        const TaggedTriangles& t = p.input_triangles;
+        const h5::Group g = top.create_group("triangles");
+        g.set_attribute<std::int64_t>("count", static_cast<std::int64_t>(t.size()));
+        std::vector<std::int32_t> corners;
+        corners.reserve(3 * t.size());
+        for (const Triangle& c : t.corners) corners.insert(corners.end(), c.begin(), c.end());
+        g.write("corners", corners, 3);
+        g.write("tags", t.tags);
+        g.set_attribute<std::int64_t>("crc32", static_cast<std::int64_t>(triangles_crc32(corners, t.tags)));
+        if (!t.names.empty()) {
+            const h5::Group labels = g.create_group("labels");
+            for (const FieldLabel& l : t.names) labels.set_string_attribute(std::to_string(l.value), l.name);
+        }
+    }
     const auto write_columns = [&](const std::string& prefix, const std::vector<ColumnCoding>& cols, const std::vector<double>& bounds) {
         std::vector<std::uint8_t> coding;
         std::vector<double> origin, step;
@@ -594,6 +613,19 @@ DerivedLevelIndex derived_level_index(const Progressive& p, const codec::ChunkEn
 std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
     // libdeflate's CRC-32 is zlib's, several times as fast (carry-less multiplication).
     return libdeflate_crc32(0, data, size);
+}
+
+std::uint32_t triangles_crc32(const std::vector<std::int32_t>& corners, const std::vector<std::int32_t>& tags) {
+    std::uint32_t crc = 0;
+    for (const auto* values : {&corners, &tags}) {
+        for (const std::int32_t x : *values) {
+            const auto u = static_cast<std::uint32_t>(x);
+            const std::uint8_t bytes[4] = {static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(u >> 8), static_cast<std::uint8_t>(u >> 16),
+                                           static_cast<std::uint8_t>(u >> 24)};
+            crc = libdeflate_crc32(crc, bytes, 4);
+        }
+    }
+    return crc;
 }
 
 namespace {

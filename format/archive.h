@@ -27,6 +27,9 @@ constexpr int kReplayArchiveFormatMinor = 1;
 // /ptet/cell_fields/<i>/labels): an archive that names none stays at the lower minor, byte for
 // byte what it was, and a reader of that minor reads the rest of one that does.
 constexpr int kLabelsMinorStep = 1;
+// Two minors higher (6.2, 5.3) when the archive holds the input's tagged triangles
+// (/ptet/triangles), labels or not; the same rule: without them it stays as it was.
+constexpr int kTrianglesMinorStep = 2;
 constexpr int kFirstArchiveFormatMajor = 1;
 
 struct ArchiveOptions {
@@ -102,7 +105,8 @@ struct ArchiveSummary {
     std::vector<FieldInfo> fields;
     // Bytes in the file, by region (dataset storage after filters).
     std::uint64_t file_bytes = 0, base_bytes = 0, vsplit_bytes = 0, checkpoint_bytes = 0, index_bytes = 0,
-                  preview_bytes = 0, metadata_bytes = 0;
+                  preview_bytes = 0, metadata_bytes = 0, triangle_bytes = 0;
+    std::int64_t triangles = 0;  // the input's tagged triangles (/ptet/triangles)
     // Vsplit bytes by section: header, heads, vertex values, topology, cell values, input order.
     std::vector<std::uint64_t> vsplit_section_bytes;
 };

@@ -148,6 +148,9 @@ struct Archive::Impl {
     // The finest level from its checkpoint and the input id tables, in the archive's order with
     // the input ids: what restore_input takes.
     Progressive finest_from_checkpoint() const;
+    // /ptet/triangles (formats 6.2, 5.3), the input's tagged triangles (none without it), which
+    // the finest level in the input's order carries; its ids checked against the input's.
+    TaggedTriangles input_triangles() const;
     // /ptet/checkpoints/finest_crc32, read on first use: the finest checkpoint and both tables
     // are checked against it, often in one extraction.
     mutable std::vector<std::int64_t> finest_crc;
@@ -679,6 +682,39 @@ Progressive Archive::Impl::finest_from_checkpoint() const {
     return p;
 }
 
+TaggedTriangles Archive::Impl::input_triangles() const {
+    TaggedTriangles t;
+    if (!top().exists("triangles")) return t;
+    const h5::Group g = top().open_group("triangles");
+    const std::int64_t n = scalar_int(g, "count");
+    if (n < 0 || n > kMaxElements) fail(path, "/ptet/triangles@count", "expected 0 to " + std::to_string(kMaxElements) + " triangles, found " + std::to_string(n));
+    const auto rows = static_cast<std::uint64_t>(n);
+    const std::vector<std::int32_t> corners = read_checked<std::int32_t>(g, "corners", rows, 3, path);
+    t.tags = read_checked<std::int32_t>(g, "tags", rows, 0, path);
+    if (static_cast<std::int64_t>(archive_layout::triangles_crc32(corners, t.tags)) != scalar_int(g, "crc32")) {
+        fail(path, "/ptet/triangles", "CRC-32 of the corners and tags does not match @crc32 (damaged)");
+    }
+    t.corners.resize(static_cast<std::size_t>(n));
+    for (std::size_t i = 0; i < t.corners.size(); ++i) {
+        for (int k = 0; k < 3; ++k) {
+            const std::int32_t v = corners[3 * i + static_cast<std::size_t>(k)];
+            if (v < 0 || v >= input_vertices) {
+                fail(path, "/ptet/triangles/corners", "expected input vertex ids from 0 to " + std::to_string(input_vertices - 1) + ", found " +
+                                                          std::to_string(v) + " in triangle " + std::to_string(i));
+            }
+            t.corners[i][k] = v;
+        }
+        const Triangle& c = t.corners[i];
+        if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) {
+            fail(path, "/ptet/triangles/corners", "expected three distinct corners, found a repeated one in triangle " + std::to_string(i));
+        }
+    }
+    if (g.exists("labels")) {
+        t.names = read_labels(g.open_group("labels"), 1, [&](const std::string& what) { fail(path, "/ptet/triangles/labels", what); });
+    }
+    return t;
+}
+
 std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const {
     const std::int64_t L = checkpoint_levels[i];
     const auto bytes = checkpoint_bytes(i);
@@ -1029,7 +1065,11 @@ Progressive Archive::Impl::progressive_from(ReplayState s) const {
     return p;
 }
 
-Progressive Archive::read_progressive() const { return impl_->progressive_from(impl_->replay_from_base({})); }
+Progressive Archive::read_progressive() const {
+    Progressive p = impl_->progressive_from(impl_->replay_from_base({}));
+    p.input_triangles = impl_->input_triangles();
+    return p;
+}
 
 void Archive::extract_levels(std::vector<std::size_t> levels, const std::function<void(std::size_t, TetMesh)>& each) const {
     const Impl& m = *impl_;
@@ -1063,7 +1103,9 @@ void Archive::extract_levels(std::vector<std::size_t> levels, const std::functio
             for (; next < levels.size() && stop_for(levels[next]) == at.level; ++next) take_level(at, levels[next]);
         });
         for (; next < levels.size(); ++next) take_level(s, levels[next]);  // those in the last chunk
-        each(K, restore_input(m.progressive_from(std::move(s))));
+        Progressive p = m.progressive_from(std::move(s));
+        p.input_triangles = m.input_triangles();
+        each(K, restore_input(p));
         return;
     }
     // A replay carries on to the next level when it is already past where that level's own
@@ -1106,15 +1148,20 @@ void Archive::extract_levels(std::vector<std::size_t> levels, const std::functio
 
 TetMesh Archive::extract(std::size_t level) const {
     if (level != finest_level()) return extract_renumbered(level);
+    const TaggedTriangles triangles = impl_->input_triangles();  // their damage is no reason to replay
     if (impl_->finest_stored()) {
         try {
-            return restore_input(impl_->finest_from_checkpoint());
+            Progressive p = impl_->finest_from_checkpoint();
+            p.input_triangles = triangles;
+            return restore_input(p);
         } catch (const Error&) {
             // A damaged finest checkpoint or table: the replay still gives the level (or says
             // what else is damaged).
         }
     }
-    return restore_input(read_progressive());
+    Progressive p = impl_->progressive_from(impl_->replay_from_base({}));
+    p.input_triangles = triangles;
+    return restore_input(p);
 }
 
 namespace {
@@ -1365,18 +1412,14 @@ VerifyReport Archive::verify(const TetMesh* original) const {
         });
     }
     // 4. The original.
-    if (original && replayed) {
+    // The input's tagged triangles: their ids within the input's vertices, and with --against the
+    // original's.
+    const bool has_triangles = m.top().exists("triangles");
+    const bool triangles_read = has_triangles && attempt("tagged triangles (/ptet/triangles)", [&] { p.input_triangles = m.input_triangles(); });
+    if (original && replayed && (triangles_read || !has_triangles)) {
         attempt("finest level equals " + std::string(m.quantize_bits ? "the original within the quantization bound" : "the original exactly"), [&] {
             const TetMesh finest = restore_input(p);
-            // The archive holds no tagged triangles (a file's boundary patches): the original's are left out.
-            TetMesh without_triangles;
-            const TetMesh* against = original;
-            if (!original->triangles.empty()) {
-                without_triangles = *original;
-                without_triangles.triangles = {};
-                against = &without_triangles;
-            }
-            const std::string diff = m.quantize_bits ? within_bounds(finest, *against, m.load_vertex_bounds()) : first_difference(finest, *against);
+            const std::string diff = m.quantize_bits ? within_bounds(finest, *original, m.load_vertex_bounds()) : first_difference(finest, *original);
             if (!diff.empty()) fail(m.path, "finest level", "differs from the original: " + diff);
         });
     }
@@ -1429,6 +1472,11 @@ ArchiveSummary Archive::summary() const {
         }
     }
     s.index_bytes = group_bytes(top.open_group("levels")) + top.open_group("vsplits").open_dataset("chunks").storage_size();
+    if (top.exists("triangles")) {
+        const h5::Group t = top.open_group("triangles");
+        s.triangles = scalar_int(t, "count");
+        s.triangle_bytes = group_bytes(t);
+    }
     const h5::Group vtk = m.file.root().open_group("VTKHDF");
     s.preview_bytes = group_bytes(vtk, true) + group_bytes(vtk.open_group("PointData"), true) +
                       group_bytes(vtk.open_group("CellData"), true);
@@ -1436,7 +1484,7 @@ ArchiveSummary Archive::summary() const {
     for (auto b : sb) s.vsplit_section_bytes.push_back(static_cast<std::uint64_t>(b));
     struct stat st;
     if (::stat(m.path.c_str(), &st) == 0) s.file_bytes = static_cast<std::uint64_t>(st.st_size);
-    const std::uint64_t known = s.base_bytes + s.vsplit_bytes + s.checkpoint_bytes + s.index_bytes + s.preview_bytes;
+    const std::uint64_t known = s.base_bytes + s.vsplit_bytes + s.checkpoint_bytes + s.index_bytes + s.preview_bytes + s.triangle_bytes;
     s.metadata_bytes = s.file_bytes > known ? s.file_bytes - known : 0;
     return s;
 }

@@ -33,6 +33,9 @@ TetMesh coarser_mesh_from_state(const codec::ReplayState& state, std::size_t lev
                                 const std::vector<FieldShape>& point_fields, const std::vector<FieldShape>& cell_fields);
 
 std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size);
+// /ptet/triangles@crc32 (spec/FORMAT.md 3.4): the CRC-32 of the corners, then the tags, as
+// little-endian int32.
+std::uint32_t triangles_crc32(const std::vector<std::int32_t>& corners, const std::vector<std::int32_t>& tags);
 
 // The level index's columns that follow from the hierarchy and the chunk table (spec/FORMAT.md
 // 6), as the writer stores them and `ptet verify` recomputes them: per level its vertex count,

@@ -178,6 +178,7 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
     Progressive p;
     p.placement = sequence.placement;
     p.base_vertices = n - static_cast<VertexId>(k_total);
+    p.input_triangles = input.triangles;
 
     // Vertex order: base vertices in input order, then removed vertices in reverse collapse order.
     std::vector<VertexId> new_id(static_cast<std::size_t>(n), -1);
@@ -365,6 +366,7 @@ TetMesh restore_input(const Progressive& p) {
     }
     out.point_fields = scatter_fields(p.mesh.point_fields, p.input_vertex);
     out.cell_fields = scatter_fields(p.mesh.cell_fields, p.input_tet);
+    out.triangles = p.input_triangles;
     return out;
 }
 

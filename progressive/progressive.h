@@ -85,6 +85,9 @@ struct Progressive {
     // kept_vertex_changes(placement) only: for split k, the splitting vertex's value at level k (before the
     // split), vertex_value_size(mesh) doubles each.
     std::vector<double> split_coarse_values;
+    // The input's tagged triangles (boundary patches), in the input's vertex ids: the finest
+    // level in the input's order carries them (restore_input), no level in the archive's order.
+    TaggedTriangles input_triangles;
 
     std::size_t splits() const { return split_parent.size(); }
     std::size_t finest_level() const { return split_parent.size(); }
@@ -100,7 +103,8 @@ Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequ
 // Level `level` in renumbered order (vertex i of the result is Progressive vertex i).
 TetMesh extract_level(const Progressive& progressive, std::size_t level);
 
-// The finest level in the input's own order: equal to the input bit for bit.
+// The finest level in the input's own order: equal to the input bit for bit, its tagged
+// triangles included.
 TetMesh restore_input(const Progressive& progressive);
 
 // The smallest level with at least `tets` tets (the finest if none has that many).

@@ -55,7 +55,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         out << "{\"file\": " << json_quoted(path) << ", \"format\": \"ptet-archive\", \"format_version\": [" << s.version_major
             << ", " << s.version_minor << "], \"creator\": " << json_quoted(s.creator) << ", \"input_name\": " << json_quoted(s.input_name)
             << ", \"placement\": " << json_quoted(s.placement) << ", \"input\": {\"vertices\": " << s.input_vertices
-            << ", \"tets\": " << s.input_tets << "}, \"base\": {\"vertices\": " << s.base_vertices << ", \"tets\": " << s.base_tets
+            << ", \"tets\": " << s.input_tets << ", \"tagged_triangles\": " << s.triangles << "}, \"base\": {\"vertices\": " << s.base_vertices << ", \"tets\": " << s.base_tets
             << "}, \"levels\": " << s.levels << ", \"chunks\": " << s.chunks << ", \"checkpoint_levels\": [";
         for (std::size_t i = 0; i < s.checkpoint_levels.size(); ++i) out << (i ? ", " : "") << s.checkpoint_levels[i];
         out << "], \"finest_checkpoint\": " << (s.finest_checkpoint ? "true" : "false") << ", \"preview\": {\"level\": "
@@ -73,7 +73,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
         out << "}, \"bytes\": {\"file\": " << s.file_bytes << ", \"base\": " << s.base_bytes << ", \"vsplits\": " << s.vsplit_bytes
             << ", \"checkpoints\": " << s.checkpoint_bytes << ", \"finest_checkpoint\": " << s.finest_checkpoint_bytes
             << ", \"index\": " << s.index_bytes << ", \"preview\": " << s.preview_bytes
-            << ", \"hdf5_metadata\": " << s.metadata_bytes << ", \"vsplit_sections\": {";
+            << ", \"triangles\": " << s.triangle_bytes << ", \"hdf5_metadata\": " << s.metadata_bytes << ", \"vsplit_sections\": {";
         for (std::size_t i = 0; i < rows; ++i) out << (i ? ", " : "") << "\"" << kSectionKeys[i] << "\": " << section(i);
         out << "}}, \"bits_per_split\": {\"connectivity\": " << fixed(connectivity_bits) << ", \"input_order\": " << fixed(order_bits)
             << "}, \"base_volume_change\": " << fixed(base.volume_change, 6) << "}\n";
@@ -81,7 +81,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     }
     out << "file: " << path << " (ptet archive, format " << s.version_major << "." << s.version_minor << ", by " << s.creator << ")\n"
         << "input: " << (s.input_name.empty() ? "?" : s.input_name) << ", " << s.input_vertices << " vertices, " << s.input_tets
-        << " tets\n"
+        << " tets" << (s.triangles > 0 ? ", " + std::to_string(s.triangles) + " tagged triangles (with the finest level)" : std::string()) << "\n"
         << "levels: " << s.levels << " (base " << s.base_vertices << " vertices, " << s.base_tets << " tets; " << s.placement
         << " placement), " << s.chunks << " vsplit chunks\n"
         << "checkpoints at levels:";
@@ -135,8 +135,9 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
             << percent(s.finest_checkpoint_bytes, s.file_bytes) << ")\n";
     }
     out << "  level index  " << s.index_bytes << " (" << percent(s.index_bytes, s.file_bytes) << ")\n"
-        << "  preview      " << s.preview_bytes << " (" << percent(s.preview_bytes, s.file_bytes) << ")\n"
-        << "  HDF5 metadata " << s.metadata_bytes << " (" << percent(s.metadata_bytes, s.file_bytes) << ")\n"
+        << "  preview      " << s.preview_bytes << " (" << percent(s.preview_bytes, s.file_bytes) << ")\n";
+    if (s.triangles > 0) out << "  tagged triangles " << s.triangle_bytes << " (" << percent(s.triangle_bytes, s.file_bytes) << ")\n";
+    out << "  HDF5 metadata " << s.metadata_bytes << " (" << percent(s.metadata_bytes, s.file_bytes) << ")\n"
         << "connectivity: " << fixed(connectivity_bits) << " bits per split (heads + topology"
         << (s.version_major < 4 ? ", with the vertex and tet order" : "") << "); input order " << fixed(order_bits)
         << " bits per split" << (s.version_major >= 6 ? " besides the tables" : "") << "\n";

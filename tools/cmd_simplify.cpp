@@ -159,8 +159,16 @@ int run_simplify(SimplifyArgs& args) {
     // A surface mesh, or a file of other cells only: nothing to simplify, most likely the wrong file.
     if (input.tets.empty()) fail(args.input, "", "expected tetrahedra, found none");
     if (!input.triangles.empty()) {
-        std::cerr << "ptet simplify: warning: " << args.input << ": its " << input.triangles.size()
-                  << " tagged triangles (boundary patches) are not kept: the levels hold tets and their fields only\n";
+        // An archive keeps them with its finest level; no coarser level has any.
+        if (archive) {
+            if (!args.quiet) {
+                std::cerr << "ptet simplify: note: " << args.input << ": its " << input.triangles.size()
+                          << " tagged triangles (boundary patches) are kept with the finest level only (ptet extract --ratio 1)\n";
+            }
+        } else {
+            std::cerr << "ptet simplify: warning: " << args.input << ": its " << input.triangles.size()
+                      << " tagged triangles (boundary patches) are not kept: a simplified level holds tets and their fields only\n";
+        }
     }
     ProgressBar bar;
     if (!args.quiet && isatty(STDERR_FILENO)) options.progress = [&bar](const SimplifyProgress& p) { bar(p); };

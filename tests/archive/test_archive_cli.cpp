@@ -343,24 +343,40 @@ TEST_CASE("a write that runs out of room exits 1 naming the file and the system'
     CHECK(dir.files().empty());
 }
 
-TEST_CASE("ptet simplify says a mesh's tagged triangles are not kept, and verify --against it leaves them out", "[archive][cli][triangles]") {
+TEST_CASE("an archive keeps a mesh's tagged triangles with its finest level; a simplified level file has none, with a warning",
+          "[archive][cli][triangles]") {
     test::ScratchDir dir("cli-triangles");
     const std::string input = test::data_path("medit/cube.mesh");  // 300 Triangles, the boundary
-    REQUIRE(read_mesh(input).triangles.size() == 300);
+    const TetMesh original = read_mesh(input);
+    REQUIRE(original.triangles.size() == 300);
     // ptet info counts them by tag.
     CHECK(test::run_ptet({"info", input}).out.find("tagged triangles: 300, tag 0: 300\n") != std::string::npos);
     CHECK(test::run_ptet({"info", input, "--json"}).out.find("\"tagged_triangles\": {\"count\": 300, \"tags\": {\"0\": 300}, \"names\": {}}") !=
           std::string::npos);
-    const auto s = test::run_ptet({"simplify", input, "--ratio", "0.5", "-q", "-o", dir.file("a.ptet.h5")});
-    INFO(s.err);
-    REQUIRE(s.exit_code == 0);
-    CHECK(s.err.find("its 300 tagged triangles (boundary patches) are not kept") != std::string::npos);
-    const auto v = test::run_ptet({"verify", dir.file("a.ptet.h5"), "--against", input});
-    INFO(v.out << v.err);
-    CHECK(v.exit_code == 0);
-    // The finest level is the input's tets and fields, without the triangles.
-    TetMesh expected = read_mesh(input);
-    expected.triangles = {};
-    REQUIRE(test::run_ptet({"extract", dir.file("a.ptet.h5"), "--ratio", "1", "-o", dir.file("back.mesh")}).exit_code == 0);
-    CHECK(first_difference(read_mesh(dir.file("back.mesh")), expected) == "");
+    for (const bool fast : {false, true}) {
+        INFO((fast ? "--fast-levels" : "default"));
+        std::vector<std::string> args = {"simplify", input, "--ratio", "0.5", "-o", dir.file("a.ptet.h5")};
+        if (fast) args.push_back("--fast-levels");
+        const auto s = test::run_ptet(args);
+        INFO(s.err);
+        REQUIRE(s.exit_code == 0);
+        CHECK(s.err.find("its 300 tagged triangles (boundary patches) are kept with the finest level only") != std::string::npos);
+        const auto v = test::run_ptet({"verify", dir.file("a.ptet.h5"), "--against", input});
+        INFO(v.out << v.err);
+        CHECK(v.exit_code == 0);
+        CHECK(v.out.find("ok: tagged triangles") != std::string::npos);
+        CHECK(test::run_ptet({"info", dir.file("a.ptet.h5")}).out.find(", 300 tagged triangles (with the finest level)") != std::string::npos);
+        // The finest level is the input, triangles and all; a coarser one has none.
+        REQUIRE(test::run_ptet({"extract", dir.file("a.ptet.h5"), "--ratio", "0.7,1", "-o", dir.file("back-{}.mesh")}).exit_code == 0);
+        const Archive archive = open_archive(dir.file("a.ptet.h5"));
+        CHECK(first_difference(read_mesh(dir.file("back-" + std::to_string(archive.finest_level()) + ".mesh")), original) == "");
+        CHECK(first_difference(archive.extract(archive.finest_level()), original) == "");
+        CHECK(archive.extract(archive.finest_level() - 1).triangles.empty());
+        CHECK(archive.summary().version_minor == (fast ? kArchiveFormatMinor : kReplayArchiveFormatMinor) + kTrianglesMinorStep);
+    }
+    // A level written as a mesh file has none, and says so.
+    const auto level = test::run_ptet({"simplify", input, "--ratio", "0.5", "-q", "-o", dir.file("level.mesh")});
+    REQUIRE(level.exit_code == 0);
+    CHECK(level.err.find("its 300 tagged triangles (boundary patches) are not kept: a simplified level holds tets") != std::string::npos);
+    CHECK(read_mesh(dir.file("level.mesh")).triangles.empty());
 }

@@ -909,6 +909,22 @@ TEST_CASE("a chunk decoded part way leaves the ids of the later splits free", "[
 
 namespace {
 
+// `p` with the input's boundary as its tagged triangles, tags 1 to 3 in turn, one named.
+Progressive with_tagged_triangles(Progressive p) {
+    p.input_triangles = test::boundary_tagged_in_turn(restore_input(p), 3);
+    p.input_triangles.names = {{2, "inlet"}};
+    return p;
+}
+
+// `p` written as dir/a.ptet.h5 in chunks of 8 splits, no checkpoint; returns the path.
+std::string small_archive(const test::ScratchDir& dir, const Progressive& p) {
+    const std::string path = dir.file("a.ptet.h5");
+    ArchiveOptions o;
+    o.splits_per_chunk = 8;
+    write_archive(path, p, o);
+    return path;
+}
+
 // The paths of every dataset in the file, in name order.
 std::vector<std::string> dataset_paths(hid_t file) {
     std::vector<std::string> paths;
@@ -977,7 +993,7 @@ void replace_dataset(hid_t file, const std::string& path, const std::string& kin
 TEST_CASE("every dataset replaced by a wrong one, checksums made to hold: refused, reported by verify, or harmless", "[archive][damage]") {
     // What a crafted file can do: HDF5's own checksums hold on every variant, so only ptet's
     // checks stand between it and the decoder. Whatever verify passes must decode to the truth.
-    const Progressive p = test::random_progressive(3, 40, 17);
+    const Progressive p = with_tagged_triangles(test::random_progressive(3, 40, 17));
     const TetMesh truth = restore_input(p);
     test::ScratchDir dir("damage-replaced");
     const bool fast = GENERATE(false, true);
@@ -1031,16 +1047,13 @@ TEST_CASE("every dataset replaced by a wrong one, checksums made to hold: refuse
 }
 
 TEST_CASE("verify recomputes the level index's volume change: a changed level is reported, a rounding is not", "[archive][damage]") {
-    // Endpoint placement changes the volume only where a boundary vertex moves; midpoint moves u,
-    // whose row the decoder has replaced before it sums the star's old volume.
+    // Endpoint placement changes the volume only where a boundary vertex moves; midpoint moves u
+    // too, before and after the split.
     const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint);
     INFO(placement_name(placement));
     const Progressive p = test::random_progressive(3, 40, 23, placement);
     test::ScratchDir dir("damage-volume");
-    const std::string path = dir.file("a.ptet.h5");
-    ArchiveOptions o;
-    o.splits_per_chunk = 8;
-    write_archive(path, p, o);
+    const std::string path = small_archive(dir, p);
     const Archive intact = open_archive(path);
     REQUIRE(intact.verify().ok());
     std::vector<float> column(intact.levels());
@@ -1073,4 +1086,57 @@ TEST_CASE("verify recomputes the level index's volume change: a changed level is
         near.back() = 0;
         CHECK(open_archive(with_column("near.ptet.h5", near)).verify().ok());
     }
+}
+
+TEST_CASE("damaged tagged triangles: the finest level is refused naming them, the coarser levels read, verify reports them", "[archive][damage][triangles]") {
+    const Progressive p = with_tagged_triangles(test::random_progressive(3, 40, 29));
+    REQUIRE(!p.input_triangles.empty());
+    test::ScratchDir dir("damage-triangles");
+    const std::string path = small_archive(dir, p);
+    {
+        const Archive intact = open_archive(path);
+        CHECK(first_difference(intact.extract(intact.finest_level()), restore_input(p)) == "");
+        CHECK(intact.read_progressive().input_triangles.tags == p.input_triangles.tags);
+        CHECK(intact.verify(nullptr).ok());
+    }
+    const auto check_damage = [&](const std::string& name, const auto& change, const std::string& place) {
+        INFO(name);
+        const Archive a = open_archive(modified_copy(path, dir.file(name), change));
+        CHECK(first_difference(a.extract(1), extract_level(p, 1)) == "");
+        CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains(place));
+        const VerifyReport report = a.verify(nullptr);
+        REQUIRE(!report.ok());
+        CHECK_THAT(report.problems[0], Catch::Contains("tagged triangles") && Catch::Contains(place));
+    };
+    // A corner one past the last vertex, or repeated; the checksum left, or made to match.
+    const auto set_corner = [&](std::int32_t value, bool fix_crc) {
+        return [&p, value, fix_crc](hid_t file) {
+            const hid_t d = H5Dopen2(file, "/ptet/triangles/corners", H5P_DEFAULT);
+            std::vector<std::int32_t> corners(3 * p.input_triangles.size());
+            H5Dread(d, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, corners.data());
+            corners[7] = value < 0 ? corners[6] : value;
+            H5Dwrite(d, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, corners.data());
+            H5Dclose(d);
+            if (!fix_crc) return;
+            const hid_t g = H5Gopen2(file, "/ptet/triangles", H5P_DEFAULT);
+            const hid_t attr = H5Aopen(g, "crc32", H5P_DEFAULT);
+            const auto crc = static_cast<std::int64_t>(archive_layout::triangles_crc32(corners, p.input_triangles.tags));
+            H5Awrite(attr, H5T_NATIVE_INT64, &crc);
+            H5Aclose(attr);
+            H5Gclose(g);
+        };
+    };
+    const auto past = static_cast<std::int32_t>(p.mesh.points.size());
+    check_damage("corner.ptet.h5", set_corner(past, false), "/ptet/triangles: CRC-32 of the corners and tags does not match");
+    check_damage("crafted.ptet.h5", set_corner(past, true), "/ptet/triangles/corners: expected input vertex ids from 0 to " + std::to_string(past - 1));
+    check_damage("repeated.ptet.h5", set_corner(-1, true), "/ptet/triangles/corners: expected three distinct corners");
+    check_damage("tags.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/triangles/tags", H5P_DEFAULT); }, "tags");
+    check_damage("count.ptet.h5", [](hid_t file) {
+        const hid_t g = H5Gopen2(file, "/ptet/triangles", H5P_DEFAULT);
+        const hid_t attr = H5Aopen(g, "count", H5P_DEFAULT);
+        const std::int64_t n = 5;
+        H5Awrite(attr, H5T_NATIVE_INT64, &n);
+        H5Aclose(attr);
+        H5Gclose(g);
+    }, "/ptet/triangles/corners");
 }

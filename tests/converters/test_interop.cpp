@@ -2,7 +2,6 @@
 // VTU and TetGen files with the same values, and ptet reads files written by meshio and TetGen.
 // Skipped, with a warning, where tetgen or meshio is not installed (scripts/setup.sh installs both).
 #include "converters/converters.h"
-#include "mesh/topology.h"
 #include "mesh/validity.h"
 #include "tests/converters/converter_test_helpers.h"
 
@@ -350,11 +349,7 @@ print(len(triangles))
 TEST_CASE("meshio reads ptet's Gmsh triangles and their groups, and ptet reads them back from meshio's ASCII Gmsh and Medit files",
           "[interop][meshio][gmsh][medit][triangles]") {
     TetMesh mesh = read_mesh(test::data_path("cylinder.vtu"));
-    std::int32_t next = 0;
-    for (const BoundaryFace& f : boundary_faces(mesh.tets)) {
-        mesh.triangles.corners.push_back(f.corners);
-        mesh.triangles.tags.push_back(1 + (next++ % 3));
-    }
+    mesh.triangles = test::boundary_tagged_in_turn(mesh, 3);
     mesh.triangles.names = {{1, "inlet"}, {2, "outlet"}, {3, "wall"}};
     ScratchDir dir("meshio-triangles");
     write_mesh(dir.file("m.msh"), mesh);

@@ -1,5 +1,6 @@
 #include "tests/support/test_support.h"
 
+#include "mesh/topology.h"
 #include "mesh/unit_cube.h"
 
 #include <algorithm>
@@ -97,6 +98,15 @@ TetMesh single_tet() {
     m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     m.tets = {{0, 1, 2, 3}};
     return m;
+}
+
+TaggedTriangles boundary_tagged_in_turn(const TetMesh& mesh, int tags) {
+    TaggedTriangles t;
+    for (const BoundaryFace& f : boundary_faces(mesh.tets)) {
+        t.corners.push_back(f.corners);
+        t.tags.push_back(1 + static_cast<std::int32_t>(t.tags.size() % static_cast<std::size_t>(tags)));
+    }
+    return t;
 }
 
 TetMesh cube_of_tets(int n) {

@@ -44,4 +44,7 @@ std::string read_text(const std::string& path);
 TetMesh single_tet();                 // one positive tet
 TetMesh cube_of_tets(int n);          // n^3 cubes, 6 tets each (Kuhn split), positive, with a point field "f"
 
+// The boundary faces of `mesh` as tagged triangles, tagged 1, 2, ..., `tags`, 1, ... in turn.
+TaggedTriangles boundary_tagged_in_turn(const TetMesh& mesh, int tags);
+
 }  // namespace ptet::test

@@ -4,6 +4,7 @@
 #include "codec/encoder.h"
 #include "common/error.h"
 #include "converters/converters.h"
+#include "mesh/topology.h"
 #include "mesh/unit_cube.h"
 #include "progressive/progressive.h"
 #include "simplify/simplify.h"
@@ -165,11 +166,26 @@ Bytes with_selector(std::uint8_t selector, const Bytes& body) {
     return out;
 }
 
+// small_mesh(n) with its boundary as tagged triangles, tags 1 to 3 in turn, one of them named.
+TetMesh with_tagged_boundary(TetMesh m) {
+    std::int32_t next = 0;
+    for (const BoundaryFace& f : boundary_faces(m.tets)) {
+        m.triangles.corners.push_back(f.corners);
+        m.triangles.tags.push_back(1 + next++ % 3);
+    }
+    m.triangles.names = {{2, "inlet"}};
+    return m;
+}
+
+// ptet's pair, and ptet's three files of a mesh with tagged triangles.
 std::vector<Bytes> tetgen_seeds() {
-    const TetMesh mesh = small_mesh(2);
     const fs::path base = scratch() / "seed-tetgen";
-    write_mesh((base.string() + ".node"), mesh);
-    return {joined(read_file(base.string() + ".node"), kTetgenSeparator, read_file(base.string() + ".ele"))};
+    write_mesh((base.string() + ".node"), small_mesh(2));
+    const Bytes pair = joined(read_file(base.string() + ".node"), kTetgenSeparator, read_file(base.string() + ".ele"));
+    write_mesh((base.string() + ".node"), with_tagged_boundary(small_mesh(2)));
+    const Bytes three = joined(joined(read_file(base.string() + ".node"), kTetgenSeparator, read_file(base.string() + ".ele")),
+                               kTetgenSeparator, read_file(base.string() + ".face"));
+    return {pair, three};
 }
 
 std::vector<Bytes> off_seeds() {
@@ -219,7 +235,7 @@ std::vector<Bytes> gmsh_seeds() {
         "$Elements\n2 3 1 9\n3 1 4 2\n1 1 2 3 40\n2 2 3 40 90\n2 1 2 1\n9 1 2 3\n$EndElements\n"
         "$NodeData\n1\n\"p\"\n1\n0\n3\n0\n1\n5\n1 1\n2 2\n3 3\n40 4\n90 5\n$EndNodeData\n"
         "$ElementData\n1\n\"m\"\n1\n0\n3\n0\n3\n2\n1 1 2 3\n2 4 5 6\n$EndElementData\n";
-    TetMesh mesh = small_mesh(2);
+    TetMesh mesh = with_tagged_boundary(small_mesh(2));
     mesh.cell_fields.clear();  // its 2-component field would be split
     return {written_as(mesh, "mesh.msh"), Bytes(ascii.begin(), ascii.end())};
 }
@@ -233,7 +249,7 @@ Bytes medit_pair(const TetMesh& mesh, const std::string& mesh_name, const std::s
 // ptet's files with references and fields, and one by hand with comments, skipped keywords and
 // quadratic tets.
 std::vector<Bytes> medit_seeds() {
-    TetMesh mesh = small_mesh(2);
+    TetMesh mesh = with_tagged_boundary(small_mesh(2));
     mesh.cell_fields.push_back({"medit:ref", 1, std::vector<double>(mesh.tets.size(), 3)});
     const std::string hand =
         "MeshVersionFormatted 1\n# by hand\nDimension\n3\nVertices\n5\n0 0 0 1\n1 0 0 1\n0 1 0 2\n0 0 1 2\n1 1 1 0\n"
@@ -244,7 +260,7 @@ std::vector<Bytes> medit_seeds() {
 }
 
 std::vector<Bytes> meshb_seeds() {
-    TetMesh mesh = small_mesh(2);
+    TetMesh mesh = with_tagged_boundary(small_mesh(2));
     mesh.point_fields.push_back({"medit:ref", 1, std::vector<double>(mesh.points.size(), -2)});
     return {medit_pair(mesh, "mesh.meshb", "mesh.solb")};
 }
@@ -264,9 +280,14 @@ std::vector<Bytes> input_id_table_seeds() {
 
 void read_tetgen(const std::uint8_t* data, std::size_t size) {
     const TwoFiles files = split_at(data, size, kTetgenSeparator);
+    const std::string rest = files.second.value_or("");
+    const TwoFiles ele_face = split_at(reinterpret_cast<const std::uint8_t*>(rest.data()), rest.size(), kTetgenSeparator);
     const fs::path base = scratch() / "in";
     write_text_file(base.string() + ".node", files.first);
-    write_text_file(base.string() + ".ele", files.second.value_or(""));
+    write_text_file(base.string() + ".ele", ele_face.first);
+    std::error_code ec;
+    fs::remove(base.string() + ".face", ec);
+    if (ele_face.second) write_text_file(base.string() + ".face", *ele_face.second);
     read_expecting_errors(base.string() + ".node");
 }
 

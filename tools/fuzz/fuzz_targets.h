@@ -25,7 +25,8 @@ struct Target {
 const std::vector<Target>& targets();
 const Target& target(const std::string& name);
 
-// TetGen .node and .ele: the input is the .node text, the separator line, then the .ele text.
+// TetGen .node, .ele and .face: the input is the .node text, the separator line, the .ele text,
+// and, after the separator again, the .face text (without it, no .face).
 constexpr const char* kTetgenSeparator = "\n#ptet-fuzz: ele\n";
 void read_tetgen(const std::uint8_t* data, std::size_t size);
 void read_off(const std::uint8_t* data, std::size_t size);
