@@ -1210,6 +1210,10 @@ VerifyReport Archive::verify(const TetMesh* original) const {
             r.problems.push_back(what + ": " + e.what());
         } catch (const std::bad_alloc&) {
             r.problems.push_back(what + ": out of memory (damaged sizes?)");
+        } catch (const std::exception& e) {
+            // A hierarchy the writer's own code refuses (re-encoding for the level index): the
+            // archive holds what no writer makes.
+            r.problems.push_back(what + ": " + e.what());
         }
         return false;
     };

@@ -36,6 +36,10 @@ int main(int argc, char** argv) {
         } catch (const std::bad_alloc&) {
             std::cerr << "ptet " << command.app->get_name() << ": out of memory\n";
             return kExitBadInput;
+        } catch (const std::exception& e) {
+            // A broken invariant of ptet's own: said, not a crash (no output file is left either).
+            std::cerr << "ptet " << command.app->get_name() << ": internal error: " << e.what() << "\n";
+            return kExitBadInput;
         }
     }
     return kExitUsage;
