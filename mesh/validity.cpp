@@ -113,6 +113,32 @@ ValidityReport check_validity(const TetMesh& mesh, const ValidityOptions& option
         note(report, report.unused_vertices, "vertices no tet uses", ex, count);
     }
 
+    if (!mesh.triangles.empty()) {
+        // A tagged triangle names the face of a tet (a boundary patch, or an interface): every
+        // face of every tet, sorted, looked up.
+        const auto sorted = [](Triangle t) {
+            std::sort(t.begin(), t.end());
+            return t;
+        };
+        std::vector<Triangle> tet_faces;
+        tet_faces.reserve(4 * mesh.tets.size());
+        for (const Tet& t : mesh.tets) {
+            for (const auto& f : kTetFaceCorners) tet_faces.push_back(sorted({t[f[0]], t[f[1]], t[f[2]]}));
+        }
+        std::sort(tet_faces.begin(), tet_faces.end());
+        ex.clear();
+        count = 0;
+        for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+            const Triangle& c = mesh.triangles.corners[i];
+            const bool in_range = std::all_of(c.begin(), c.end(), [&](VertexId v) { return v >= 0 && v < n; });
+            if (!in_range || !std::binary_search(tet_faces.begin(), tet_faces.end(), sorted(c))) {
+                ++count;
+                keep(ex, static_cast<std::int64_t>(i));
+            }
+        }
+        note(report, report.stray_triangles, "tagged triangles that are no face of a tet", ex, count);
+    }
+
     const auto faces = boundary_faces(mesh.tets, adjacency);
     report.boundary_faces = faces.size();
     if (options.check_self_intersections && finite) {

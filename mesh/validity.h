@@ -26,6 +26,7 @@ struct ValidityReport {
     std::size_t nonmanifold_faces = 0;     // faces shared by more than two tets
     std::size_t unused_vertices = 0;       // vertices no tet uses
     std::size_t boundary_self_intersections = 0;  // crossing pairs of boundary triangles
+    std::size_t stray_triangles = 0;       // tagged triangles (TetMesh::triangles) that are no face of a tet
     std::size_t boundary_faces = 0;
     // Not a problem: pairs of boundary triangles lying on each other across a seam of
     // coincident vertices (see surface_intersections.h). Reported so that a user sees the seam.

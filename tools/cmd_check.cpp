@@ -48,7 +48,8 @@ int run_check(const std::string& path) {
 Subcommand add_check_command(CLI::App& app) {
     auto path = std::make_shared<std::string>();
     CLI::App* sub = app.add_subcommand("check", "Check a mesh: orientation, duplicates, non-manifold faces, "
-                                                "unused vertices, boundary self-intersections; exit 1 if invalid");
+                                                "unused vertices, boundary self-intersections, tagged triangles "
+                                                "that are no face; exit 1 if invalid");
     sub->add_option("FILE", *path, "mesh file (.vtu, .vtk, .msh, .mesh/.meshb, .node/.ele, .off)")->required();
     return {sub, [path] { return run_check(*path); }};
 }

@@ -57,6 +57,18 @@ TEST_CASE("each validity problem is counted", "[mesh][validity]") {
         m.tets = {{0, 1, 2, 3}, {0, 2, 1, 4}, {0, 1, 2, 5}};
         CHECK(check_validity(m).nonmanifold_faces == 1);
     }
+    SECTION("tagged triangle that is no face of a tet") {
+        TetMesh m = test::single_tet();
+        m.points.push_back({1, 1, 1});
+        m.tets.push_back({1, 2, 3, 4});  // positive: (1,1,1) lies beyond the face 1 2 3
+        m.triangles.corners = {{0, 2, 1}, {1, 2, 3}, {0, 1, 4}};  // a boundary face, the shared face, neither
+        m.triangles.tags = {1, 2, 3};
+        const auto r = check_validity(m);
+        CHECK(r.stray_triangles == 1);
+        REQUIRE(r.problems.size() == 1);
+        CHECK(r.problems[0].what == std::string("tagged triangles that are no face of a tet"));
+        CHECK(r.problems[0].examples == std::vector<std::int64_t>{2});
+    }
     SECTION("boundary self-intersection") {
         // Two separate tets, one poking through the other's face.
         TetMesh m = test::single_tet();
