@@ -6,7 +6,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstring>
 
 using namespace ptet;
@@ -415,4 +417,36 @@ TEST_CASE("triangles keep their physical group: 2.2 from their first tag, 4.1 fr
     // A triangle naming a node that is not there.
     test::check_refused("m.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n" + nodes22 + "$Elements\n2\n1 2 2 1 1 1 2 9\n2 4 2 1 1 1 2 3 4\n$EndElements\n",
                         {"m.msh: $Elements: expected node tags of existing nodes, found 9 in element 1"});
+}
+
+TEST_CASE("Gmsh's binary 4.1 file of a box with named surface groups: each boundary triangle in its face's group", "[converters][gmsh][triangles]") {
+    const TetMesh box = read_mesh(test::data_path("gmsh/box_patches.msh"));
+    CHECK(box.tets.size() == 1125);
+    REQUIRE(box.triangles.size() == 540);
+    CHECK(test::triangles_are_the_boundary(box));
+    CHECK(box.triangles.names == std::vector<FieldLabel>{{11, "inlet"}, {12, "outlet"}, {13, "walls"}});
+    // The group a triangle is in is the face of the box it lies on.
+    std::map<std::int32_t, std::size_t> counts;
+    for (std::size_t i = 0; i < box.triangles.size(); ++i) {
+        const Triangle& t = box.triangles.corners[i];
+        const auto on = [&](int axis, double value) {
+            return std::all_of(t.begin(), t.end(), [&](VertexId v) { return box.points[v][axis] == value; });
+        };
+        const std::int32_t expected = on(0, 0.0) ? 11 : on(0, 1.0) ? 12 : 13;
+        CHECK(box.triangles.tags[i] == expected);
+        ++counts[box.triangles.tags[i]];
+    }
+    CHECK(counts == std::map<std::int32_t, std::size_t>{{11, 90}, {12, 90}, {13, 360}});
+    // Through Medit and TetGen files and back to Gmsh: the same triangles and tags (the names
+    // only Gmsh's files keep).
+    ScratchDir dir("gmsh-box");
+    write_mesh(dir.file("a.mesh"), box);
+    write_mesh(dir.file("b.node"), read_mesh(dir.file("a.mesh")));
+    write_mesh(dir.file("c.msh"), read_mesh(dir.file("b.ele")));
+    const TetMesh back = read_mesh(dir.file("c.msh"));
+    CHECK(back.triangles.corners == box.triangles.corners);
+    CHECK(back.triangles.tags == box.triangles.tags);
+    CHECK(back.triangles.names.empty());
+    write_mesh(dir.file("d.msh"), box);
+    CHECK(first_difference(read_mesh(dir.file("d.msh")), box) == "");
 }
