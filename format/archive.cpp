@@ -10,6 +10,7 @@
 #include "common/second_thread.h"
 #include "format/h5.h"
 #include "format/layout.h"
+#include "mesh/geometry.h"
 
 #include <libdeflate.h>
 
@@ -502,7 +503,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     // Level index.
     {
         const std::size_t L = p.splits() + 1;
-        const std::vector<float> volume_change = archive_layout::volume_change_column(volume, volume_delta);
+        const std::vector<float> volume_change = archive_layout::volume_change_column(archive_layout::accumulated_volumes(volume, volume_delta));
         const std::vector<std::int64_t> tets(p.level_tets.begin(), p.level_tets.end());
         std::vector<std::int64_t> chunk_offsets;
         for (std::size_t c = 0; c < table.size() / kChunkColumns; ++c) chunk_offsets.push_back(table[c * kChunkColumns + kByteOffset]);
@@ -536,16 +537,67 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
 
 namespace archive_layout {
 
-std::vector<float> volume_change_column(double level0_volume, const std::vector<codec::VolumeSum>& split_changes) {
+std::vector<double> accumulated_volumes(double level0_volume, const std::vector<codec::VolumeSum>& split_changes) {
     std::vector<double> volumes(split_changes.size() + 1);
     volumes[0] = level0_volume;
     for (std::size_t k = 0; k < split_changes.size(); ++k) volumes[k + 1] = volumes[k] + split_changes[k].signed_sum;
+    return volumes;
+}
+
+std::vector<float> volume_change_column(const std::vector<double>& volumes) {
     const double finest = volumes.back();
     std::vector<float> change(volumes.size());
     for (std::size_t k = 0; k < volumes.size(); ++k) {
         change[k] = finest != 0 ? static_cast<float>((volumes[k] - finest) / std::fabs(finest)) : 0.0f;
     }
     return change;
+}
+
+std::vector<double> endpoint_level_volumes(const Progressive& p, double& magnitude) {
+    if (kept_vertex_changes(p.placement)) throw std::logic_error("endpoint_level_volumes: a placement that moves vertices");
+    const std::size_t K = p.splits();
+    const auto B = p.base_vertices;
+    const auto volume_of = [&](const Tet& t) {
+        return signed_volume(p.mesh.points[t[0]], p.mesh.points[t[1]], p.mesh.points[t[2]], p.mesh.points[t[3]]);
+    };
+    // from_here[k] is added to every level at or below k: a volume held at levels lo .. hi is
+    // added at hi and taken away again at lo - 1.
+    std::vector<double> from_here(K + 1, 0.0);
+    magnitude = 0;
+    std::size_t birth = 0;  // the level tet t appears at: the first k with t < level_tets[k]
+    for (std::size_t t = 0; t < p.mesh.tets.size(); ++t) {
+        while (static_cast<std::size_t>(p.level_tets[birth]) <= t) ++birth;
+        Tet corners = p.mesh.tets[t];
+        std::size_t hi = K;  // corners hold at levels [lo, hi]
+        for (;;) {
+            // Going coarser, the newest corner is the first to become its parent: below the level
+            // after the split that created it.
+            std::size_t lo = birth;
+            int newest = -1;
+            for (int c = 0; c < 4; ++c) {
+                if (corners[c] < B) continue;
+                const auto created = static_cast<std::size_t>(corners[c] - B) + 1;  // it exists from this level
+                if (created > lo) {
+                    lo = created;
+                    newest = c;
+                }
+            }
+            const double volume = volume_of(corners);
+            magnitude += std::fabs(volume);
+            from_here[hi] += volume;
+            if (lo > 0) from_here[lo - 1] -= volume;
+            if (newest < 0) break;  // the corners held down to the tet's birth
+            corners[newest] = p.split_parent[static_cast<std::size_t>(corners[newest] - B)];
+            hi = lo - 1;
+        }
+    }
+    std::vector<double> volumes(K + 1);
+    double running = 0;
+    for (std::size_t k = K + 1; k-- > 0;) {
+        running += from_here[k];
+        volumes[k] = running;
+    }
+    return volumes;
 }
 
 std::vector<codec::VolumeSum> split_volume_changes(const Progressive& p, const codec::ChunkEncoder& encoder, std::size_t S) {

@@ -1217,20 +1217,28 @@ VerifyReport Archive::verify(const TetMesh* original) const {
         }
         return false;
     };
-    // The level index's volume_change against the writer's sums over the replayed hierarchy
-    // (spec/FORMAT.md 6). Another build (another compiler's rounding, fused multiply-adds) may
-    // sum them differently in the last bits: the comparison allows for float32 storage and for a
-    // rounding of a billionth of the sums' absolute terms, far below what damage of the column shows.
+    // The level index's volume_change against the volumes of the replayed hierarchy (spec/FORMAT.md
+    // 6). Summed in another order (or by another build: another compiler's rounding, fused
+    // multiply-adds) they differ in the last bits: the comparison allows for float32 storage and
+    // for a rounding of a billionth of the sums' absolute terms, far below what damage of the
+    // column shows.
+    // Endpoint placement (no vertex row ever changes) has a cheaper way to the same sums than
+    // encoding every split again: each tet's life (archive_layout::endpoint_level_volumes).
     const auto check_volume_change = [&](const Progressive& p, const codec::ChunkEncoder& encoder) {
-        const codec::VolumeSum level0 = codec::level_volume(m.base_state(false, false));
-        const std::vector<codec::VolumeSum> changes =
-            archive_layout::split_volume_changes(p, encoder, static_cast<std::size_t>(m.splits_per_chunk));
-        const std::vector<float> expected = archive_layout::volume_change_column(level0.signed_sum, changes);
-        double finest = level0.signed_sum, magnitude = level0.magnitude;
-        for (const codec::VolumeSum& d : changes) {
-            finest += d.signed_sum;
-            magnitude += d.magnitude;
+        std::vector<double> volumes;
+        double magnitude = 0;
+        if (!kept_vertex_changes(p.placement)) {
+            volumes = archive_layout::endpoint_level_volumes(p, magnitude);
+        } else {
+            const codec::VolumeSum level0 = codec::level_volume(m.base_state(false, false));
+            const std::vector<codec::VolumeSum> changes =
+                archive_layout::split_volume_changes(p, encoder, static_cast<std::size_t>(m.splits_per_chunk));
+            volumes = archive_layout::accumulated_volumes(level0.signed_sum, changes);
+            magnitude = level0.magnitude;
+            for (const codec::VolumeSum& d : changes) magnitude += d.magnitude;
         }
+        const std::vector<float> expected = archive_layout::volume_change_column(volumes);
+        const double finest = volumes.back();
         const double slack = finest != 0 ? 1e-9 * magnitude / std::fabs(finest) : 0.0;
         for (std::size_t k = 0; k < expected.size(); ++k) {
             const double stored = m.volume_change[k], want = expected[k];

@@ -48,9 +48,18 @@ struct DerivedLevelIndex {
 DerivedLevelIndex derived_level_index(const Progressive& p, const codec::ChunkEncoder& encoder, std::size_t splits_per_chunk,
                                       const std::vector<std::int64_t>& chunk_offsets);
 
-// The level index's volume_change column (spec/FORMAT.md 6) from the total signed volume of
-// level 0 and each split's change of it.
-std::vector<float> volume_change_column(double level0_volume, const std::vector<codec::VolumeSum>& split_changes);
+// Every level's total signed volume from level 0's and each split's change of it, accumulated
+// split by split (spec/FORMAT.md 6).
+std::vector<double> accumulated_volumes(double level0_volume, const std::vector<codec::VolumeSum>& split_changes);
+// The level index's volume_change column from every level's total signed volume.
+std::vector<float> volume_change_column(const std::vector<double>& volumes);
+// The total signed volume of every level of an endpoint-placement hierarchy (vertex rows never
+// change), from each tet's life: from its birth to the finest level its corners are the
+// ancestors of its finest ones, which change only where a corner's ancestor was created, and it
+// keeps one volume between two such levels. Volumes are summed into a difference array over
+// the levels, so the whole costs about one tet volume per (tet, ancestor) instead of a replay.
+// `magnitude`: the sum of the absolute volumes added.
+std::vector<double> endpoint_level_volumes(const Progressive& p, double& magnitude);
 // Each split's change of the total signed volume as the writer sums it while it encodes `p`
 // (ChunkEncoder::encode), the chunks encoded again and their bytes dropped; two runs at once
 // when there are two chunks or more. What `ptet verify` checks volume_change with.

@@ -7,6 +7,8 @@
 #include "common/reused_thread.h"
 #include "format/archive.h"
 #include "format/layout.h"
+#include "mesh/geometry.h"
+#include "simplify/simplify.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
 
@@ -1139,4 +1141,36 @@ TEST_CASE("damaged tagged triangles: the finest level is refused naming them, th
         H5Aclose(attr);
         H5Gclose(g);
     }, "/ptet/triangles/corners");
+}
+
+TEST_CASE("endpoint placement: each level's volume from its tets' lives is the volume of the level itself", "[archive]") {
+    // Random collapses (flat and inverted tets, volumes that cancel) and a simplified mesh.
+    const bool simplified = GENERATE(false, true);
+    INFO((simplified ? "simplified" : "random collapses"));
+    const TetMesh cube = test::fielded_cube(5);
+    SimplifyOptions so;
+    so.keep_ratio = 0.05;
+    const Progressive p = simplified ? build_progressive(cube, batch_collapses(simplify(cube, so).sequence, static_cast<VertexId>(cube.points.size())))
+                                     : test::random_progressive(4, 120, 41);
+    double magnitude = 0;
+    const std::vector<double> volumes = archive_layout::endpoint_level_volumes(p, magnitude);
+    REQUIRE(volumes.size() == p.finest_level() + 1);
+    double largest = 0;
+    for (std::size_t k = 0; k <= p.finest_level(); ++k) {
+        const TetMesh level = extract_level(p, k);
+        double direct = 0;
+        for (std::size_t t = 0; t < level.tets.size(); ++t) direct += signed_volume(level, static_cast<TetId>(t));
+        INFO("level " << k);
+        CHECK(volumes[k] == Approx(direct).epsilon(1e-12).margin(1e-12 * magnitude));
+        largest = std::max(largest, std::fabs(direct));
+    }
+    CHECK(magnitude >= largest);
+    // The writer's sums, split by split, give the same column.
+    const codec::ChunkEncoder encoder(p, codec::lossless_layout(p));
+    const codec::VolumeSum level0 = codec::level_volume(encoder.initial_state());
+    const auto changes = archive_layout::split_volume_changes(p, encoder, 16);
+    const std::vector<double> accumulated = archive_layout::accumulated_volumes(level0.signed_sum, changes);
+    REQUIRE(accumulated.size() == volumes.size());
+    for (std::size_t k = 0; k < volumes.size(); ++k) CHECK(accumulated[k] == Approx(volumes[k]).epsilon(1e-12).margin(1e-12 * magnitude));
+    CHECK_THROWS_AS(archive_layout::endpoint_level_volumes(test::random_progressive(3, 20, 5, Placement::midpoint), magnitude), std::logic_error);
 }
