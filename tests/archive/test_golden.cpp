@@ -3,8 +3,9 @@
 // (N = 1 to 6) of fielded_cube(2) after the collapses below, -v5_1 format 5.1 ones with the
 // finest level stored (and the input tet order in section 4 too), -v6 format 6.0 ones (the finest
 // level stored, the input tet order in its table only); the hidden test case "[.golden-writer]"
-// made them once, each with the writer of its version. Never regenerate a frozen file: add new
-// ones instead.
+// made them once, each with the writer of its version. -v6_2 and -v5_3 are formats 6.2 and 5.3:
+// the mesh's boundary as tagged triangles, with and without the finest level stored ("[.golden-
+// writer-6.2]"). Never regenerate a frozen file: add new ones instead.
 #include "format/archive.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
@@ -52,18 +53,30 @@ std::string golden_path(Placement placement, int version, int minor = 0) {
                            "-v" + std::to_string(version) + (minor > 0 ? "_" + std::to_string(minor) : "") + ".ptet.h5");
 }
 
+// The golden mesh: fielded_cube(2), with tagged triangles (formats 6.2, 5.3) its boundary tagged
+// 1, 2, 3 in turn and tag 2 named.
+TetMesh golden_input(bool tagged) {
+    TetMesh input = test::fielded_cube(2);
+    if (tagged) {
+        input.triangles = test::boundary_tagged_in_turn(input, 3);
+        input.triangles.names = {{2, "inlet"}};
+    }
+    return input;
+}
+
 // Every format's golden files hold the same meshes, with the same frozen fingerprints,
-// independent of today's code.
-void check_golden(Placement placement, int version, int minor = 0) {
-    const TetMesh input = test::fielded_cube(2);
+// independent of today's code. Format 5.1's and 6.x's golden files store the finest level: it
+// is read, not replayed.
+void check_golden(Placement placement, int version, int minor = 0, bool tagged = false, bool finest_stored = true) {
+    const TetMesh input = golden_input(tagged);
     const Progressive p = build_progressive(input, golden_sequence(input, placement));
     const Archive archive = open_archive(golden_path(placement, version, minor));
     const ArchiveSummary s = archive.summary();
     CHECK(s.version_major == version);
     CHECK(s.version_minor == minor);
-    // Format 5.1's and 6.0's golden files store the finest level: it is read, not replayed.
-    const bool finest_stored = minor > 0 || version >= 6;
+    finest_stored = finest_stored && (minor > 0 || version >= 6);
     CHECK(s.finest_checkpoint == finest_stored);
+    CHECK(s.triangles == static_cast<std::int64_t>(input.triangles.size()));
     if (finest_stored) CHECK(archive.route_to(archive.finest_level()).kind == LevelRoute::stored);
     if (version >= 2) CHECK(!s.checkpoint_levels.empty());  // checkpoint 2 is covered too
     REQUIRE(archive.levels() == p.finest_level() + 1);
@@ -122,6 +135,29 @@ TEST_CASE("golden archives of format 5.1 still decode to their meshes", "[archiv
 
 TEST_CASE("golden archives of format 6.0 still decode to their meshes", "[archive][golden]") {
     check_golden(GENERATE(Placement::endpoint, Placement::midpoint), 6);
+}
+
+TEST_CASE("golden archives of formats 6.2 and 5.3 (tagged triangles) still decode to their meshes", "[archive][golden]") {
+    const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    check_golden(placement, 6, 2, true);
+    check_golden(placement, 5, 3, true, false);
+}
+
+TEST_CASE("write the golden archives of formats 6.2 and 5.3 (run once, then freeze)", "[.golden-writer-6.2]") {
+    for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
+        const TetMesh input = golden_input(true);
+        const Progressive p = build_progressive(input, golden_sequence(input, placement));
+        ArchiveOptions o;
+        o.input_name = "fielded_cube(2), its boundary tagged";
+        o.parameters = {{"collapses", "hand-written, tests/archive/test_golden.cpp"}};
+        o.splits_per_chunk = 5;
+        o.checkpoint_fractions = {0.5};
+        o.preview_tets = 10;
+        for (const bool finest : {true, false}) {
+            o.finest_checkpoint = finest;
+            write_archive(finest ? golden_path(placement, 6, 2) : golden_path(placement, 5, 3), p, o);
+        }
+    }
 }
 
 TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]") {
