@@ -107,6 +107,18 @@ void check_golden(Placement placement, int version, int minor = 0, bool tagged =
     CHECK(archive.verify(&input).ok());
 }
 
+// The writer's options of every golden file: chunks of 5 splits, a checkpoint at half, a
+// preview of 10 tets.
+ArchiveOptions golden_options(const std::string& input_name) {
+    ArchiveOptions o;
+    o.input_name = input_name;
+    o.parameters = {{"collapses", "hand-written, tests/archive/test_golden.cpp"}};
+    o.splits_per_chunk = 5;
+    o.checkpoint_fractions = {0.5};
+    o.preview_tets = 10;
+    return o;
+}
+
 }  // namespace
 
 TEST_CASE("golden archives of format 1.0 still decode to their meshes", "[archive][golden]") {
@@ -147,12 +159,7 @@ TEST_CASE("write the golden archives of formats 6.2 and 5.3 (run once, then free
     for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
         const TetMesh input = golden_input(true);
         const Progressive p = build_progressive(input, golden_sequence(input, placement));
-        ArchiveOptions o;
-        o.input_name = "fielded_cube(2), its boundary tagged";
-        o.parameters = {{"collapses", "hand-written, tests/archive/test_golden.cpp"}};
-        o.splits_per_chunk = 5;
-        o.checkpoint_fractions = {0.5};
-        o.preview_tets = 10;
+        ArchiveOptions o = golden_options("fielded_cube(2), its boundary tagged");
         for (const bool finest : {true, false}) {
             o.finest_checkpoint = finest;
             write_archive(finest ? golden_path(placement, 6, 2) : golden_path(placement, 5, 3), p, o);
@@ -164,12 +171,7 @@ TEST_CASE("write the golden archives (run once, then freeze)", "[.golden-writer]
     for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
         const TetMesh input = test::fielded_cube(2);
         const Progressive p = build_progressive(input, golden_sequence(input, placement));
-        ArchiveOptions o;
-        o.input_name = "fielded_cube(2)";
-        o.parameters = {{"collapses", "hand-written, tests/archive/test_golden.cpp"}};
-        o.splits_per_chunk = 5;
-        o.checkpoint_fractions = {0.5};
-        o.preview_tets = 10;
+        ArchiveOptions o = golden_options("fielded_cube(2)");
         o.finest_checkpoint = true;  // format 6.0 is the writer's only with the finest level stored
         write_archive(golden_path(placement, kArchiveFormatMajor, kArchiveFormatMinor), p, o);
     }
