@@ -38,9 +38,9 @@ std::string json_vec(const Vec3& v) {
     return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
 }
 
-// The name a field gives `value`, or nullptr.
-const std::string* label_of(const Field& f, double value) {
-    for (const FieldLabel& l : f.labels)
+// The name `labels` give `value` (a field's values, the tagged triangles' tags), or nullptr.
+const std::string* label_of(const std::vector<FieldLabel>& labels, double value) {
+    for (const FieldLabel& l : labels)
         if (static_cast<double>(l.value) == value) return &l.name;
     return nullptr;
 }
@@ -99,7 +99,7 @@ RegionSummary region_summary(const TetMesh& mesh, const FaceAdjacency& adjacency
         std::size_t j = i;
         while (j < sorted.size() && sorted[j] == sorted[i]) ++j;
         s.tets.push_back({sorted[i], j - i});
-        s.names.push_back(label_of(*mesh.find_cell_field(s.field), sorted[i]));
+        s.names.push_back(label_of(mesh.find_cell_field(s.field)->labels, sorted[i]));
         i = j;
     }
     for (std::size_t t = 0; t < mesh.tets.size(); ++t)
@@ -113,13 +113,6 @@ std::vector<std::pair<std::int32_t, std::size_t>> triangles_by_tag(const TaggedT
     std::map<std::int32_t, std::size_t> counts;
     for (const std::int32_t t : triangles.tags) ++counts[t];
     return {counts.begin(), counts.end()};
-}
-
-const std::string* tag_name(const TaggedTriangles& triangles, std::int32_t tag) {
-    for (const FieldLabel& l : triangles.names) {
-        if (l.value == tag) return &l.name;
-    }
-    return nullptr;
 }
 
 }  // namespace
@@ -204,7 +197,7 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
         out << "tagged triangles: " << mesh.triangles.size() << ", ";
         for (std::size_t i = 0; i < by_tag.size() && i < kListed; ++i) {
             out << (i ? ", " : "") << "tag " << by_tag[i].first;
-            if (const std::string* name = tag_name(mesh.triangles, by_tag[i].first)) out << " " << json_quoted(*name);
+            if (const std::string* name = label_of(mesh.triangles.names, by_tag[i].first)) out << " " << json_quoted(*name);
             out << ": " << by_tag[i].second;
         }
         if (by_tag.size() > kListed) out << ", ...";

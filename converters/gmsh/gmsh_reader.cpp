@@ -167,7 +167,7 @@ private:
     // Triangles (3-node; 6-node with --linearize) as tets are: node tags, element tag, group
     // and entity; 4.1: each surface entity's groups, and the surface groups' names.
     std::vector<std::array<std::int64_t, 3>> triangle_nodes_;
-    std::vector<std::int64_t> triangle_elements_, triangle_physical_, triangle_entity_;
+    std::vector<std::int64_t> triangle_tags_, triangle_physical_, triangle_entity_;
     std::map<std::int64_t, std::vector<std::int64_t>> surface_groups_;
     std::map<std::int32_t, std::string> surface_names_;
     bool have_names_ = false;
@@ -265,7 +265,7 @@ void Reader::element(std::int64_t tag, std::int64_t type, const std::vector<std:
         tet_entity_.push_back(entity);
     } else if (type == kTriangle3 || (type == kTriangle6 && options_.linearize)) {
         triangle_nodes_.push_back({node_tags[0], node_tags[1], node_tags[2]});
-        triangle_elements_.push_back(tag);
+        triangle_tags_.push_back(tag);
         triangle_physical_.push_back(physical);
         triangle_entity_.push_back(entity);
     } else if (element_type(type).dimension < 3) {
@@ -560,18 +560,19 @@ TetMesh Reader::read() {
         for (const auto& [type, count] : skipped_) what += (what.empty() ? "" : ", ") + std::to_string(count) + " " + element_type(type).name + "s";
         options_.notes->push_back(path_ + ": skipped the elements of dimension 0 to 2 other than triangles (" + what + ")");
     }
+    // The vertex of node `node` of element `element`.
+    const auto element_vertex = [&](std::int64_t node, std::int64_t element) {
+        const VertexId v = vertex_of(node);
+        if (v < 0) {
+            fail(path_, "$Elements", "expected node tags of existing nodes, found " + std::to_string(node) + " in element " + std::to_string(element));
+        }
+        return v;
+    };
     // Triangles, tagged with their physical group (4.1: their surface's first).
     mesh.triangles.corners.resize(triangle_nodes_.size());
     mesh.triangles.tags.resize(triangle_nodes_.size());
     for (std::size_t e = 0; e < triangle_nodes_.size(); ++e) {
-        for (int k = 0; k < 3; ++k) {
-            const VertexId v = vertex_of(triangle_nodes_[e][k]);
-            if (v < 0) {
-                fail(path_, "$Elements", "expected node tags of existing nodes, found " + std::to_string(triangle_nodes_[e][k]) +
-                                             " in element " + std::to_string(triangle_elements_[e]));
-            }
-            mesh.triangles.corners[e][k] = v;
-        }
+        for (int k = 0; k < 3; ++k) mesh.triangles.corners[e][k] = element_vertex(triangle_nodes_[e][k], triangle_tags_[e]);
         std::int64_t group = triangle_physical_[e];
         if (version_ == 41) {
             const auto it = surface_groups_.find(triangle_entity_[e]);
@@ -585,14 +586,7 @@ TetMesh Reader::read() {
     for (const auto& [tag, group] : surface_names_) mesh.triangles.names.push_back({tag, group});
     mesh.tets.resize(tet_nodes_.size());
     for (std::size_t e = 0; e < tet_nodes_.size(); ++e) {
-        for (int k = 0; k < 4; ++k) {
-            const VertexId v = vertex_of(tet_nodes_[e][k]);
-            if (v < 0) {
-                fail(path_, "$Elements", "expected node tags of existing nodes, found " + std::to_string(tet_nodes_[e][k]) + " in element " +
-                                             std::to_string(tet_tags_[e]));
-            }
-            mesh.tets[e][k] = v;
-        }
+        for (int k = 0; k < 4; ++k) mesh.tets[e][k] = element_vertex(tet_nodes_[e][k], tet_tags_[e]);
     }
 
     // Fields: every vertex (every tet) must have its entry; entries of skipped elements are dropped.

@@ -106,6 +106,13 @@ private:
         have_dimension_ = true;
         check_next(h);
     }
+    // A 1-based vertex id of an element, as 0-based (checked against the vertex count once all
+    // keywords are read: Vertices may come after).
+    VertexId vertex_id() {
+        const std::int64_t id = int_value("a vertex id");
+        if (id < 1 || id > kMaxElements) fail_at("expected a vertex id from 1, found " + std::to_string(id));
+        return static_cast<VertexId>(id - 1);
+    }
     // One note for all that was skipped, the keywords with their entry counts.
     void note_skipped(const std::string& what) {
         if (skipped_.empty()) return;
@@ -315,9 +322,8 @@ TetMesh Reader::read_mesh() {
             tet_refs.resize(mesh.tets.size());
             for (std::size_t t = first; t < mesh.tets.size(); ++t) {
                 for (int k = 0; k < nodes; ++k) {
-                    const std::int64_t id = int_value("a vertex id");
-                    if (id < 1 || id > kMaxElements) fail_at("expected a vertex id from 1, found " + std::to_string(id));
-                    if (k < 4) mesh.tets[t][k] = static_cast<VertexId>(id - 1);
+                    const VertexId id = vertex_id();
+                    if (k < 4) mesh.tets[t][k] = id;
                 }
                 tet_refs[t] = static_cast<double>(int_value("a tetrahedron reference"));
             }
@@ -331,11 +337,7 @@ TetMesh Reader::read_mesh() {
             triangles.corners.resize(static_cast<std::size_t>(h.count));
             triangles.tags.resize(triangles.corners.size());
             for (std::size_t f = 0; f < triangles.corners.size(); ++f) {
-                for (VertexId& corner : triangles.corners[f]) {
-                    const std::int64_t id = int_value("a vertex id");
-                    if (id < 1 || id > kMaxElements) fail_at("expected a vertex id from 1, found " + std::to_string(id));
-                    corner = static_cast<VertexId>(id - 1);
-                }
+                for (VertexId& corner : triangles.corners[f]) corner = vertex_id();
                 const std::int64_t ref = int_value("a triangle reference");
                 if (ref < std::numeric_limits<std::int32_t>::min() || ref > std::numeric_limits<std::int32_t>::max()) {
                     fail_at("expected a triangle reference that fits 32 bits, found " + std::to_string(ref));
@@ -364,22 +366,19 @@ TetMesh Reader::read_mesh() {
     }
     if (!have_vertices) fail(path_, "", "expected a Vertices keyword, found none");
     if (!have_tets && !have_p2) fail(path_, "", "expected a Tetrahedra keyword, found none");
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-        for (VertexId v : mesh.tets[t]) {
-            if (static_cast<std::size_t>(v) >= mesh.points.size()) {
-                fail(path_, "Tetrahedra", "expected vertex ids from 1 to " + std::to_string(mesh.points.size()) + ", found " + std::to_string(v + 1) +
-                                              " in tetrahedron " + std::to_string(t + 1));
+    // Every element's vertex ids within the Vertices read.
+    const auto check_ids = [&](const auto& elements, const char* keyword, const char* element) {
+        for (std::size_t e = 0; e < elements.size(); ++e) {
+            for (VertexId v : elements[e]) {
+                if (static_cast<std::size_t>(v) >= mesh.points.size()) {
+                    fail(path_, keyword, "expected vertex ids from 1 to " + std::to_string(mesh.points.size()) + ", found " +
+                                             std::to_string(v + 1) + " in " + element + " " + std::to_string(e + 1));
+                }
             }
         }
-    }
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-        for (VertexId v : mesh.triangles.corners[f]) {
-            if (static_cast<std::size_t>(v) >= mesh.points.size()) {
-                fail(path_, "Triangles", "expected vertex ids from 1 to " + std::to_string(mesh.points.size()) + ", found " + std::to_string(v + 1) +
-                                             " in triangle " + std::to_string(f + 1));
-            }
-        }
-    }
+    };
+    check_ids(mesh.tets, "Tetrahedra", "tetrahedron");
+    check_ids(mesh.triangles.corners, "Triangles", "triangle");
     note_skipped("what is not a vertex, triangle or tetrahedron");
     // References: kept unless all are 0 (what a file without them holds).
     const auto keep_refs = [](std::vector<double>& refs, std::vector<Field>& fields) {

@@ -160,6 +160,27 @@ void append_values(GmfWriter& w, const std::vector<const Field*>& fields, std::s
     if (!w.binary()) b += '\n';
 }
 
+// A table's entries after its header: each element's 1-based vertex ids, then its reference.
+template <class Element, class RefOf>
+void write_elements(GmfWriter& w, const std::vector<Element>& elements, const RefOf& ref_of) {
+    std::string& b = w.buffer();
+    for (std::size_t e = 0; e < elements.size(); ++e) {
+        const std::int32_t ref = ref_of(e);
+        if (w.binary()) {
+            for (VertexId v : elements[e]) append_raw(b, static_cast<std::int32_t>(v + 1));
+            append_raw(b, ref);
+        } else {
+            for (VertexId v : elements[e]) {
+                text_io::append_number(b, static_cast<std::int64_t>(v + 1));
+                b += ' ';
+            }
+            text_io::append_number(b, std::int64_t{ref});
+            b += '\n';
+        }
+        w.maybe_flush();
+    }
+}
+
 void write_mesh_file(GmfWriter& w, const TetMesh& mesh, const Field* vertex_refs, const Field* tet_refs) {
     std::string& b = w.buffer();
     w.table(kVertices, "Vertices", mesh.points.size(), 3 * 8 + 4);
@@ -179,38 +200,10 @@ void write_mesh_file(GmfWriter& w, const TetMesh& mesh, const Field* vertex_refs
         w.maybe_flush();
     }
     w.table(kTetrahedra, "Tetrahedra", mesh.tets.size(), 5 * 4);
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-        const auto ref = static_cast<std::int32_t>(tet_refs ? tet_refs->values[t] : 0);
-        if (w.binary()) {
-            for (VertexId v : mesh.tets[t]) append_raw(b, static_cast<std::int32_t>(v + 1));
-            append_raw(b, ref);
-        } else {
-            for (VertexId v : mesh.tets[t]) {
-                text_io::append_number(b, static_cast<std::int64_t>(v + 1));
-                b += ' ';
-            }
-            text_io::append_number(b, std::int64_t{ref});
-            b += '\n';
-        }
-        w.maybe_flush();
-    }
+    write_elements(w, mesh.tets, [&](std::size_t t) { return static_cast<std::int32_t>(tet_refs ? tet_refs->values[t] : 0); });
     if (!mesh.triangles.empty()) {
         w.table(kTriangles, "Triangles", mesh.triangles.size(), 4 * 4);
-        for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-            const std::int32_t ref = mesh.triangles.tags[f];
-            if (w.binary()) {
-                for (VertexId v : mesh.triangles.corners[f]) append_raw(b, static_cast<std::int32_t>(v + 1));
-                append_raw(b, ref);
-            } else {
-                for (VertexId v : mesh.triangles.corners[f]) {
-                    text_io::append_number(b, static_cast<std::int64_t>(v + 1));
-                    b += ' ';
-                }
-                text_io::append_number(b, std::int64_t{ref});
-                b += '\n';
-            }
-            w.maybe_flush();
-        }
+        write_elements(w, mesh.triangles.corners, [&](std::size_t f) { return mesh.triangles.tags[f]; });
     }
     w.close();
 }

@@ -75,34 +75,25 @@ void write_elements(text_io::TextWriter& out, const TetMesh& mesh) {
 
 void write_faces(text_io::TextWriter& out, const TetMesh& mesh) {
     std::string& b = out.buffer();
-    if (!mesh.triangles.empty()) {
-        // The tagged triangles, their tags as boundary markers.
-        b += std::to_string(mesh.triangles.size()) + " 1\n";
-        for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-            text_io::append_number(b, static_cast<std::int64_t>(i));
-            for (VertexId v : mesh.triangles.corners[i]) {
-                b += ' ';
-                text_io::append_number(b, static_cast<std::int64_t>(v));
-            }
-            b += ' ';
-            text_io::append_number(b, static_cast<std::int64_t>(mesh.triangles.tags[i]));
-            b += '\n';
-            out.maybe_flush();
-        }
-        out.close();
-        return;
+    // The tagged triangles, their tags as boundary markers; else the boundary, marker 1, behind
+    // the comment that makes ptet's reader leave it out (tetgen_reader.cpp).
+    const bool tagged = !mesh.triangles.empty();
+    std::vector<Triangle> boundary;
+    if (!tagged) {
+        for (const BoundaryFace& f : boundary_faces(mesh.tets)) boundary.push_back(f.corners);
+        b += std::string("# ") + kDerivedBoundaryComment + "\n";
     }
-    // Else the boundary, marked so that ptet's reader leaves it out (tetgen_reader.cpp).
-    const auto faces = boundary_faces(mesh.tets);
-    b += std::string("# ") + kDerivedBoundaryComment + "\n";
+    const std::vector<Triangle>& faces = tagged ? mesh.triangles.corners : boundary;
     b += std::to_string(faces.size()) + " 1\n";
     for (std::size_t i = 0; i < faces.size(); ++i) {
         text_io::append_number(b, static_cast<std::int64_t>(i));
-        for (VertexId v : faces[i].corners) {
+        for (VertexId v : faces[i]) {
             b += ' ';
             text_io::append_number(b, static_cast<std::int64_t>(v));
         }
-        b += " 1\n";
+        b += ' ';
+        text_io::append_number(b, static_cast<std::int64_t>(tagged ? mesh.triangles.tags[i] : 1));
+        b += '\n';
         out.maybe_flush();
     }
     out.close();
