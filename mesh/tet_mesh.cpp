@@ -23,6 +23,17 @@ const Field* TetMesh::find_cell_field(const std::string& name) const { return fi
 Field with_values(const Field& f, std::vector<double> values) { return {f.name, f.components, std::move(values), f.labels}; }
 
 namespace {
+// Names of values (a field's labels, the tagged triangles' tag names) come by increasing value;
+// `value` says what the values are ("value", "tag").
+void check_names_increasing(const std::vector<FieldLabel>& names, const std::string& source, const std::string& place, const char* value) {
+    for (std::size_t i = 1; i < names.size(); ++i) {
+        if (names[i].value <= names[i - 1].value) {
+            fail(source, place, std::string("expected ") + value + " names by increasing " + value + ", found " + std::to_string(names[i].value) +
+                                    " after " + std::to_string(names[i - 1].value));
+        }
+    }
+}
+
 void check_fields(const std::vector<Field>& fields, std::size_t tuples, const char* kind,
                   const std::string& source) {
     std::set<std::string> names;
@@ -41,12 +52,7 @@ void check_fields(const std::vector<Field>& fields, std::size_t tuples, const ch
         if (!f.labels.empty() && f.components != 1) {
             fail(source, place, "expected value names only on a field of one component, found " + std::to_string(f.components));
         }
-        for (std::size_t i = 1; i < f.labels.size(); ++i) {
-            if (f.labels[i].value <= f.labels[i - 1].value) {
-                fail(source, place, "expected value names by increasing value, found " + std::to_string(f.labels[i].value) + " after " +
-                                        std::to_string(f.labels[i - 1].value));
-            }
-        }
+        check_names_increasing(f.labels, source, place, "value");
     }
 }
 
@@ -104,12 +110,7 @@ void check_field_shapes(const TetMesh& mesh, const std::string& source) {
             }
         }
     }
-    for (std::size_t i = 1; i < t.names.size(); ++i) {
-        if (t.names[i].value <= t.names[i - 1].value) {
-            fail(source, "tagged triangles", "expected tag names by increasing tag, found " + std::to_string(t.names[i].value) + " after " +
-                                                 std::to_string(t.names[i - 1].value));
-        }
-    }
+    check_names_increasing(t.names, source, "tagged triangles", "tag");
 }
 
 std::string first_difference(const TetMesh& a, const TetMesh& b) {
