@@ -84,7 +84,6 @@ std::string fields_json(const std::vector<Field>& fields) {
 struct RegionSummary {
     std::string field;                                // "" without regions
     std::vector<std::pair<double, std::size_t>> tets;  // by region, in increasing order
-    std::vector<const std::string*> names;            // of each region (nullptr: none)
     std::size_t interface_faces = 0;
 };
 
@@ -99,7 +98,6 @@ RegionSummary region_summary(const TetMesh& mesh, const FaceAdjacency& adjacency
         std::size_t j = i;
         while (j < sorted.size() && sorted[j] == sorted[i]) ++j;
         s.tets.push_back({sorted[i], j - i});
-        s.names.push_back(label_of(mesh.find_cell_field(s.field)->labels, sorted[i]));
         i = j;
     }
     for (std::size_t t = 0; t < mesh.tets.size(); ++t)
@@ -109,10 +107,23 @@ RegionSummary region_summary(const TetMesh& mesh, const FaceAdjacency& adjacency
 }
 
 // The tagged triangles' count of each tag, by increasing tag.
-std::vector<std::pair<std::int32_t, std::size_t>> triangles_by_tag(const TaggedTriangles& triangles) {
+std::vector<std::pair<double, std::size_t>> triangles_by_tag(const TaggedTriangles& triangles) {
     std::map<std::int32_t, std::size_t> counts;
     for (const std::int32_t t : triangles.tags) ++counts[t];
     return {counts.begin(), counts.end()};
+}
+
+// "PREFIX value "name": count UNIT" for the first few values, by increasing value; a list of
+// many values is more likely data than regions or patches.
+void print_counts(std::ostream& out, const std::vector<std::pair<double, std::size_t>>& counts, const std::vector<FieldLabel>& names,
+                  const char* prefix, const char* unit) {
+    constexpr std::size_t kListed = 12;
+    for (std::size_t i = 0; i < counts.size() && i < kListed; ++i) {
+        out << (i ? ", " : "") << prefix << number(counts[i].first);
+        if (const std::string* name = label_of(names, counts[i].first)) out << " " << json_quoted(*name);
+        out << ": " << counts[i].second << unit;
+    }
+    if (counts.size() > kListed) out << ", ...";
 }
 
 }  // namespace
@@ -166,7 +177,7 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
         }
         out << ", \"tagged_triangles\": {\"count\": " << mesh.triangles.size() << ", \"tags\": {";
         const auto by_tag = triangles_by_tag(mesh.triangles);
-        for (std::size_t i = 0; i < by_tag.size(); ++i) out << (i ? ", " : "") << "\"" << by_tag[i].first << "\": " << by_tag[i].second;
+        for (std::size_t i = 0; i < by_tag.size(); ++i) out << (i ? ", " : "") << "\"" << number(by_tag[i].first) << "\": " << by_tag[i].second;
         out << "}, \"names\": " << labels_json(mesh.triangles.names) << "}";
         out << "}\n";
         return kExitOk;
@@ -180,27 +191,13 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
     print_fields_text(out, "point", mesh.point_fields);
     print_fields_text(out, "cell", mesh.cell_fields);
     if (!regions.field.empty()) {
-        // The first few by tag; a field of many values is more likely data than regions.
-        constexpr std::size_t kListed = 12;
         out << "regions (" << regions.field << "): " << regions.tets.size() << ", ";
-        for (std::size_t i = 0; i < regions.tets.size() && i < kListed; ++i) {
-            out << (i ? ", " : "") << number(regions.tets[i].first);
-            if (regions.names[i]) out << " " << json_quoted(*regions.names[i]);
-            out << ": " << regions.tets[i].second << " tets";
-        }
-        if (regions.tets.size() > kListed) out << ", ...";
+        print_counts(out, regions.tets, mesh.find_cell_field(regions.field)->labels, "", " tets");
         out << "; " << regions.interface_faces << " faces between two\n";
     }
     if (!mesh.triangles.empty()) {
-        constexpr std::size_t kListed = 12;
-        const auto by_tag = triangles_by_tag(mesh.triangles);
         out << "tagged triangles: " << mesh.triangles.size() << ", ";
-        for (std::size_t i = 0; i < by_tag.size() && i < kListed; ++i) {
-            out << (i ? ", " : "") << "tag " << by_tag[i].first;
-            if (const std::string* name = label_of(mesh.triangles.names, by_tag[i].first)) out << " " << json_quoted(*name);
-            out << ": " << by_tag[i].second;
-        }
-        if (by_tag.size() > kListed) out << ", ...";
+        print_counts(out, triangles_by_tag(mesh.triangles), mesh.triangles.names, "tag ", "");
         out << "\n";
     }
     return kExitOk;
