@@ -254,23 +254,68 @@ void decode_head_section(RangeDecoder& rc, HeadModels& models, const ChunkView& 
     if (!rc.consumed_exactly()) bad("heads: section length does not match its content");
 }
 
+// v's input id from its symbol z (sections 0 and 5): streams 2 to 5 a rank among the free ids
+// relative to the rank of u's id, taken from `free`; stream 1 a difference from u's id.
+template <class Bad>
+VertexId input_vertex_from(std::uint64_t z, VertexId u_id, bool ranks, FreeIds& free, std::uint64_t input_vertices,
+                           const Bad& bad) {
+    if (ranks) {
+        const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(u_id))) + unzigzag(z);
+        if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) bad("input vertex rank out of range");
+        const std::size_t id = free.select(static_cast<std::size_t>(rank));
+        free.take(id);
+        return static_cast<VertexId>(id);
+    }
+    const std::int64_t id = u_id + unzigzag(z);
+    if (id < 0 || static_cast<std::uint64_t>(id) >= input_vertices) bad("input vertex id out of range");
+    return static_cast<VertexId>(id);
+}
+
 }  // namespace
 
 void decode_heads(const std::uint8_t* data, std::size_t size, const ChunkExpect& expect, std::vector<VertexId>& parent,
-                  std::vector<std::uint32_t>& created, std::uint64_t tets_before, VertexId base_vertices, const std::string& what) {
+                  std::vector<std::uint32_t>& created, std::uint64_t tets_before, VertexId base_vertices, const std::string& what,
+                  const HeadVertexIds* ids) {
     const std::uint64_t level = parent.size();
     const ChunkView chunk = parse_chunk(data, size, expect, level, tets_before, static_cast<std::uint64_t>(base_vertices) + level, what);
+    const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
+    const std::uint64_t vertices_before = static_cast<std::uint64_t>(base_vertices) + level;
     parent.resize(static_cast<std::size_t>(level + chunk.splits));
     created.resize(parent.size());
     RangeDecoder rc(chunk.section[0], chunk.section_size[0]);
     HeadModels models;
-    const bool ids_here = chunk.major < kBatchedStreamMajor;
-    decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(base_vertices) + level, chunk.splits, parent.data() + level,
-                        created.data() + level, what, [&](std::uint64_t, const auto& at) {
-                            // Streams 1 to 3: v's input id comes next; decoded to stay in step, not kept.
+    const bool batched = chunk.major >= kBatchedStreamMajor, ranks = chunk.major >= 2;
+    // Format 6: the ids are the table's; otherwise streams 1 to 3 code them in this section (to
+    // be decoded to stay in step, kept only if wanted), streams 4 and 5 in section 5.
+    const std::vector<std::int32_t>* table = ids && expect.order_in_tables ? expect.input_vertex_table : nullptr;
+    if (ids && expect.order_in_tables && !table) bad("the input vertex ids are in a table the decoder was not given");
+    if (ids && ids->input_vertex->size() != vertices_before) bad("the input vertex ids before the chunk are not all known");
+    if (ids && !table && ranks && !prepare_free_ids(*ids->free, static_cast<std::size_t>(expect.input_vertices), *ids->input_vertex)) {
+        bad("the input vertex ids before the chunk are no part of a permutation");
+    }
+    const bool from_section_5 = ids && !table && batched;
+    TwoPartSection vertex_order(chunk.section[5], chunk.section_size[5], from_section_5 && chunk.major >= kTwoPartStreamMajor,
+                                what + ": vertex order");
+    RangeDecoder& ids_rc = batched ? vertex_order.rc() : rc;
+    BitReader* ids_raw = batched ? vertex_order.raw() : nullptr;
+    decode_head_section(rc, models, chunk, vertices_before, chunk.splits, parent.data() + level, created.data() + level, what,
+                        [&](std::uint64_t j, const auto& at) {
+                            if (table) {
+                                const std::uint64_t x = vertices_before + j;
+                                if (x >= table->size()) bad("vertex order: " + at() + ": no entry in the input vertex table");
+                                ids->input_vertex->push_back(static_cast<VertexId>((*table)[static_cast<std::size_t>(x)]));
+                                return;
+                            }
+                            if (batched && !ids) return;  // section 5 is not read at all
                             std::uint64_t z = 0;
-                            if (ids_here && !models.input_vertex.decode(rc, z)) throw Error(what + ": heads: " + at() + ": bad input vertex id");
+                            const std::string where = (batched ? "vertex order: " : "heads: ") + at() + ": ";
+                            if (!models.input_vertex.decode(ids_rc, z, ids_raw)) bad(where + "bad input vertex id");
+                            if (!ids) return;
+                            std::vector<VertexId>& iv = *ids->input_vertex;
+                            iv.push_back(input_vertex_from(z, iv[static_cast<std::size_t>(parent[level + j])], ranks, *ids->free,
+                                                           expect.input_vertices, [&](const std::string& m) { bad(where + m); }));
                         });
+    if (from_section_5 && !vertex_order.consistent(true)) bad("vertex order: section length does not match its content");
 }
 
 std::vector<std::uint64_t> decode_vertex_residuals(const std::uint8_t* data, std::size_t size, const StreamLayout& layout,
@@ -385,23 +430,9 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
             }
             if (!models.input_vertex.decode(ids_rc, z, ids_raw)) bad((batched ? "vertex order: " : "heads: ") + at() + ": bad input vertex id");
             if (!ids) return;  // decoded to stay in step with the heads, not kept
-            std::int64_t iv;
-            if (v2) {
-                // A rank among the free ids, relative to the rank of u's id.
-                auto& free = state.free_vertex_ids;
-                const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(state.input_vertex[own_parent[j]]))) + unzigzag(z);
-                if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) {
-                    bad((batched ? "vertex order: " : "heads: ") + at() + ": input vertex rank out of range");
-                }
-                iv = static_cast<std::int64_t>(free.select(static_cast<std::size_t>(rank)));
-                free.take(static_cast<std::size_t>(iv));
-            } else {
-                iv = state.input_vertex[own_parent[j]] + unzigzag(z);
-                if (iv < 0 || static_cast<std::uint64_t>(iv) >= expect.input_vertices) {
-                    bad("heads: " + at() + ": input vertex id out of range");
-                }
-            }
-            state.input_vertex.push_back(static_cast<VertexId>(iv));
+            const VertexId iv = input_vertex_from(z, state.input_vertex[own_parent[j]], v2, state.free_vertex_ids, expect.input_vertices,
+                                                  [&](const std::string& m) { bad((batched ? "vertex order: " : "heads: ") + at() + ": " + m); });
+            state.input_vertex.push_back(iv);
         });
         if (ids && batched && !id_table && !vertex_order.consistent(whole)) bad("vertex order: section length does not match its content");
     }
