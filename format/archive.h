@@ -146,6 +146,8 @@ public:
 
     // Level `level`; the finest level comes in the input's own order (equal to the input),
     // coarser levels in the archive's order (vertex i of level k is vertex i of every finer one).
+    // Every level carries the input's tagged triangles as they are at that level
+    // (mesh/level_triangles.h), as extract_level gives them.
     TetMesh extract(std::size_t level) const;
     // Several levels, each as extract() gives it, handed to `each` in increasing order (each
     // level once). One replay serves the levels it passes: the levels a replay reaches are

@@ -7,6 +7,7 @@
 #include "format/archive.h"
 #include "format/h5.h"
 #include "format/layout.h"
+#include "mesh/level_triangles.h"
 
 #include <algorithm>
 #include <atomic>
@@ -151,6 +152,16 @@ struct Archive::Impl {
     // /ptet/triangles (formats 6.2, 5.3), the input's tagged triangles (none without it), which
     // the finest level in the input's order carries; its ids checked against the input's.
     TaggedTriangles input_triangles() const;
+    // What every level's tagged triangles are made of (spec/FORMAT.md 3.4), read on first use:
+    // the input's triangles in the archive's vertex ids and every split's parent.
+    struct TriangleForest {
+        TaggedTriangles triangles;
+        std::vector<VertexId> parent;
+    };
+    mutable std::optional<TriangleForest> triangle_forest;
+    const TriangleForest& load_triangle_forest() const;
+    // Level `level`'s tagged triangles, its tets given: none without /ptet/triangles.
+    TaggedTriangles level_triangles(std::size_t level, const std::vector<Tet>& tets) const;
     // /ptet/checkpoints/finest_crc32, read on first use: the finest checkpoint and both tables
     // are checked against it, often in one extraction.
     mutable std::vector<std::int64_t> finest_crc;
@@ -715,6 +726,60 @@ TaggedTriangles Archive::Impl::input_triangles() const {
     return t;
 }
 
+const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const {
+    if (triangle_forest) return *triangle_forest;
+    TriangleForest f;
+    f.triangles = input_triangles();
+    if (f.triangles.empty()) return triangle_forest.emplace(std::move(f));
+    // Every vertex's input id and every split's parent: sections 0 and 5 of every chunk (format
+    // 6: section 0 and the vertex table), no values and no topology.
+    std::vector<VertexId> input_vertex;
+    if (order_in_tables()) {
+        load_vertex_table(static_cast<std::size_t>(input_vertices));
+        input_vertex.assign(vertex_table->begin(), vertex_table->begin() + static_cast<std::ptrdiff_t>(base_vertices));
+    } else {
+        input_vertex = base_state(false, true).input_vertex;
+    }
+    input_vertex.reserve(static_cast<std::size_t>(input_vertices));
+    codec::FreeIds free;
+    const codec::HeadVertexIds ids{&input_vertex, &free};
+    std::vector<std::uint32_t> created;
+    f.parent.reserve(static_cast<std::size_t>(std::min<std::int64_t>(splits, std::int64_t(1) << 26)));
+    std::uint64_t tets = static_cast<std::uint64_t>(base_tets);
+    std::vector<std::uint8_t> bytes;
+    for (std::size_t c = 0; c < chunk_count(); ++c) {
+        chunk_bytes(c, bytes);
+        codec::decode_heads(bytes.data(), bytes.size(), expect(c), f.parent, created, tets, static_cast<VertexId>(base_vertices),
+                            chunk_place(c), &ids);
+        for (std::size_t j = static_cast<std::size_t>(c) * static_cast<std::size_t>(splits_per_chunk); j < created.size(); ++j) tets += created[j];
+    }
+    if (f.parent.size() != static_cast<std::size_t>(splits) || input_vertex.size() != static_cast<std::size_t>(input_vertices)) {
+        fail(path, "/ptet/vsplits", "the chunks hold " + std::to_string(f.parent.size()) + " splits, the archive " + std::to_string(splits));
+    }
+    // The triangles' corners from input ids to the archive's.
+    std::vector<VertexId> archive_vertex(input_vertex.size(), -1);
+    for (std::size_t a = 0; a < input_vertex.size(); ++a) {
+        const auto i = static_cast<std::size_t>(input_vertex[a]);
+        if (archive_vertex[i] >= 0) fail(path, "/ptet/vsplits", "input vertex id " + std::to_string(i) + " repeats");
+        archive_vertex[i] = static_cast<VertexId>(a);
+    }
+    for (Triangle& t : f.triangles.corners)
+        for (VertexId& x : t) x = archive_vertex[static_cast<std::size_t>(x)];
+    return triangle_forest.emplace(std::move(f));
+}
+
+TaggedTriangles Archive::Impl::level_triangles(std::size_t level, const std::vector<Tet>& tets) const {
+    if (!top().exists("triangles")) return {};
+    const TriangleForest& f = load_triangle_forest();
+    // Each vertex's vertex at the level: itself below it, else its parent's (parents come first).
+    const auto B = static_cast<std::size_t>(base_vertices), n = B + level;
+    std::vector<VertexId> level_vertex(B + f.parent.size());
+    for (std::size_t x = 0; x < level_vertex.size(); ++x) {
+        level_vertex[x] = x < n ? static_cast<VertexId>(x) : level_vertex[static_cast<std::size_t>(f.parent[x - B])];
+    }
+    return triangles_at_level(f.triangles, level_vertex, tets, n);
+}
+
 std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const {
     const std::int64_t L = checkpoint_levels[i];
     const auto bytes = checkpoint_bytes(i);
@@ -1009,7 +1074,9 @@ LevelRoute Archive::route_to(std::size_t level) const {
 TetMesh Archive::extract_renumbered(std::size_t level) const {
     if (level > finest_level()) throw Error(path_ + ": no level " + std::to_string(level) + " (the finest is " + std::to_string(finest_level()) + ")");
     ReplayState s = impl_->state_at(level);
-    return take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
+    TetMesh mesh = take_mesh_from_state(s, impl_->point_fields, impl_->cell_fields);
+    mesh.triangles = impl_->level_triangles(level, mesh.tets);
+    return mesh;
 }
 
 ReplayState Archive::Impl::replay_from_base(const CheckpointCheck& at_checkpoint, const std::vector<std::size_t>& levels,
@@ -1087,8 +1154,12 @@ void Archive::extract_levels(std::vector<std::size_t> levels, const std::functio
     const auto S = static_cast<std::size_t>(m.splits_per_chunk);
     const auto stop_for = [&](std::size_t level) { return std::min(K, (level + S - 1) / S * S); };
     const bool coarse_values = m.layout.placement != Placement::endpoint;
+    const auto give = [&](std::size_t level, TetMesh mesh) {
+        mesh.triangles = m.level_triangles(level, mesh.tets);
+        each(level, std::move(mesh));
+    };
     const auto take_level = [&](const ReplayState& s, std::size_t level) {
-        each(level, coarser_mesh_from_state(s, level, coarse_values, m.point_fields, m.cell_fields));
+        give(level, coarser_mesh_from_state(s, level, coarse_values, m.point_fields, m.cell_fields));
     };
 
     if (finest && !m.finest_stored()) {
@@ -1116,13 +1187,13 @@ void Archive::extract_levels(std::vector<std::size_t> levels, const std::functio
         const LevelRoute route = m.route_to(level);
         if (route.kind != LevelRoute::replay) {
             ReplayState s = m.state_at(level);
-            each(level, take_mesh_from_state(s, m.point_fields, m.cell_fields));
+            give(level, take_mesh_from_state(s, m.point_fields, m.cell_fields));
             continue;
         }
         const std::size_t stop = stop_for(level);
         const auto alone = [&] {
             ReplayState s = m.state_at(level);
-            each(level, take_mesh_from_state(s, m.point_fields, m.cell_fields));
+            give(level, take_mesh_from_state(s, m.point_fields, m.cell_fields));
         };
         if (replay && replay->level >= route.from && replay->level <= stop) {
             m.run_to(*replay, stop);

@@ -7,5 +7,6 @@ add_library(ptet_mesh STATIC
   surface_intersections.cpp
   validity.cpp
   unit_cube.cpp
+  level_triangles.cpp
 )
 target_link_libraries(ptet_mesh PUBLIC ptet_common PRIVATE CGAL::CGAL)

@@ -2,6 +2,7 @@
 
 #include "common/reused_thread.h"
 #include "common/second_thread.h"
+#include "mesh/level_triangles.h"
 #include "mesh/topology.h"
 
 #include <algorithm>
@@ -346,6 +347,14 @@ TetMesh extract_level(const Progressive& p, std::size_t level) {
     for (TetId t = 0; t < nt; ++t) {
         const Tet& fine = p.mesh.tets[t];
         out.tets[t] = {resolve(fine[0]), resolve(fine[1]), resolve(fine[2]), resolve(fine[3])};
+    }
+    if (!p.input_triangles.empty()) {
+        // The input's triangles, each corner taken from its input id to its vertex at this level.
+        std::vector<VertexId> level_vertex(p.input_vertex.size());
+        for (std::size_t i = 0; i < p.input_vertex.size(); ++i) {
+            level_vertex[static_cast<std::size_t>(p.input_vertex[i])] = resolve(static_cast<VertexId>(i));
+        }
+        out.triangles = triangles_at_level(p.input_triangles, level_vertex, out.tets, static_cast<std::size_t>(nv));
     }
     return out;
 }

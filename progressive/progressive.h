@@ -86,7 +86,8 @@ struct Progressive {
     // split), vertex_value_size(mesh) doubles each.
     std::vector<double> split_coarse_values;
     // The input's tagged triangles (boundary patches), in the input's vertex ids: the finest
-    // level in the input's order carries them (restore_input), no level in the archive's order.
+    // level in the input's order carries them as they are (restore_input), every level in the
+    // renumbered order their images at that level (extract_level, mesh/level_triangles.h).
     TaggedTriangles input_triangles;
 
     std::size_t splits() const { return split_parent.size(); }
@@ -100,7 +101,8 @@ struct Progressive {
 // an edge; throws std::logic_error otherwise.
 Progressive build_progressive(const TetMesh& input, const CollapseSequence& sequence);
 
-// Level `level` in renumbered order (vertex i of the result is Progressive vertex i).
+// Level `level` in renumbered order (vertex i of the result is Progressive vertex i), with the
+// input's tagged triangles as they are at that level.
 TetMesh extract_level(const Progressive& progressive, std::size_t level);
 
 // The finest level in the input's own order: equal to the input bit for bit, its tagged

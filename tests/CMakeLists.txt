@@ -23,7 +23,7 @@ endfunction()
 
 # --- mesh model ---------------------------------------------------------------
 ptet_add_test(test_mesh
-  SOURCES mesh/test_topology.cpp mesh/test_predicates.cpp mesh/test_validity.cpp
+  SOURCES mesh/test_topology.cpp mesh/test_predicates.cpp mesh/test_validity.cpp mesh/test_level_triangles.cpp
   LIBS ptet_mesh CGAL::CGAL)
 
 # --- progressive ----------------------------------------------------------------

@@ -8,13 +8,15 @@ Command line:
     ptet_reader.py ARCHIVE --read LEVEL:ROUTE:OUT.dump [--read ...]
 LEVEL is 0..K (the archive's order) or "finest" (the input's order). OUT.dump: b"PTETDUMP", then
 int64 vertices, tets, W, Wc, then the vertex rows (float64, W each), the corners (int64, 4 a
-tet) and the cell rows (float64, Wc each), all little-endian.
+tet) and the cell rows (float64, Wc each), all little-endian; then, for an archive with tagged
+triangles (formats 6.2, 5.3), int64 n and n times int64 corners a, b, c and tag.
 
 Library use:
     a = Archive(path)
     rows, tets, cells = a.level(k, route="auto")
     rows, tets, cells = a.finest_input_order(route="auto")
-    write_dump(out_path, rows, tets, cells)
+    triangles = a.level_triangles(k, tets)    # [((a, b, c), tag)], or None without them
+    write_dump(out_path, rows, tets, cells, triangles)
 """
 
 import collections
@@ -758,6 +760,64 @@ class Archive:
         self._tables = {}
         self._cp_cache = {}
         self.warnings = []
+        self._triangles = None  # 3.4, read on first use
+
+    # -- 3.4 tagged triangles: as stored (input ids), and their images at a level
+    def input_triangles(self):
+        """(corners [(a, b, c)] in input ids, tags), or None without /ptet/triangles."""
+        if "triangles" not in self.f["ptet"]:
+            return None
+        if self._triangles is None:
+            g = self.f["ptet/triangles"]
+            n = _attr_int(g, "count")
+            if not 0 <= n <= 2_000_000_000:
+                raise PtetError(f"/ptet/triangles@count: {n} out of range")
+            corners = self._ds("/ptet/triangles/corners", np.int32)
+            tags = self._ds("/ptet/triangles/tags", np.int32)
+            if corners.shape != (n, 3) or tags.shape != (n,):
+                raise PtetError("/ptet/triangles: corners or tags of the wrong shape")
+            crc = zlib.crc32(corners.astype("<i4").tobytes() + tags.astype("<i4").tobytes())
+            if crc != _attr_int(g, "crc32"):
+                raise PtetError("/ptet/triangles: CRC-32 does not match")
+            tris = [tuple(int(x) for x in r) for r in corners]
+            for t in tris:
+                if any(not 0 <= x < self.N for x in t) or len(set(t)) != 3:
+                    raise PtetError("/ptet/triangles/corners: a corner out of range or repeated")
+            self._triangles = (tris, [int(x) for x in tags])
+        return self._triangles
+
+    def level_triangles(self, k, tets):
+        """Level k's tagged triangles, its tets given (3.4): [(corners, tag)], or None."""
+        stored = self.input_triangles()
+        if stored is None:
+            return None
+        C = len(self.chunk_rows)
+        self.ensure_heads(C)
+        self.ensure_input_vertex(C)
+        archive_id = {iv: a for a, iv in enumerate(self.input_vertex)}
+        if len(archive_id) != self.N:
+            raise PtetError("input vertex ids: not a permutation")
+        n = self.B + k
+
+        def down(a):
+            while a >= n:
+                a = self.parent[a - self.B]
+            return a
+
+        faces = set()
+        for t in tets:
+            t = [int(x) for x in t]
+            for skip in range(4):
+                faces.add(tuple(sorted(t[:skip] + t[skip + 1:])))
+        kept, out = set(), []
+        for corners, tag in zip(*stored):
+            image = tuple(down(archive_id[x]) for x in corners)
+            key = tuple(sorted(image))
+            if len(set(image)) < 3 or key not in faces or key in kept:
+                continue
+            kept.add(key)
+            out.append((image, tag))
+        return out
 
     def _fields(self, group):
         out = []
@@ -1628,7 +1688,7 @@ class Replayer:
 # Output
 # ---------------------------------------------------------------------------
 
-def write_dump(path, rows, tets, cells):
+def write_dump(path, rows, tets, cells, triangles=None):
     rows = np.ascontiguousarray(rows, dtype="<f8")
     tets = np.ascontiguousarray(tets, dtype="<i8").reshape(-1, 4)
     cells = np.ascontiguousarray(cells, dtype="<f8")
@@ -1638,6 +1698,10 @@ def write_dump(path, rows, tets, cells):
         f.write(rows.tobytes())
         f.write(tets.tobytes())
         f.write(cells.tobytes())
+        if triangles is not None:
+            f.write(struct.pack("<q", len(triangles)))
+            for corners, tag in triangles:
+                f.write(struct.pack("<qqqq", *corners, tag))
 
 
 def read_level(path, level, route="auto", warnings=None):
@@ -1645,12 +1709,24 @@ def read_level(path, level, route="auto", warnings=None):
 
 
 def read_levels(path, readings, warnings=None):
-    """Each (level, route) of `readings` from one opening of the archive."""
+    """Each (level, route) of `readings` from one opening of the archive: (rows, tets, cells,
+    tagged triangles or None)."""
     a = Archive(path)
     try:
         out = []
         for level, route in readings:
             out.append(a.finest_input_order(route) if level == "finest" else a.level(int(level), route))
+        # The triangles once every level is read: they need the heads and input vertex ids of
+        # every chunk (3.4), which the levels' own decoding then did not see ahead of time.
+        stored = a.input_triangles()
+        for i, (level, _) in enumerate(readings):
+            if stored is None:
+                triangles = None
+            elif level == "finest":
+                triangles = list(zip(*stored))
+            else:
+                triangles = a.level_triangles(int(level), out[i][1])
+            out[i] = tuple(out[i]) + (triangles,)
         return out
     finally:
         if warnings is not None:
@@ -1693,8 +1769,8 @@ def main(argv):
     warnings = []
     try:
         results = read_levels(args.archive, [(level, route) for level, route, _ in readings], warnings)
-        for (_, _, out), (rows, tets, cells) in zip(readings, results):
-            write_dump(out, rows, tets, cells)
+        for (_, _, out), (rows, tets, cells, triangles) in zip(readings, results):
+            write_dump(out, rows, tets, cells, triangles)
     except PtetError as e:
         print(f"ptet_reader: {args.archive}: {e}", file=sys.stderr)  # one line, exit 1
         return 1

@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <set>
 
 using namespace ptet;
 
@@ -227,6 +228,43 @@ TEST_CASE("with the finest level stored, every level is cut and the input comes 
     CHECK(report.ok());
     CHECK(std::any_of(report.checked.begin(), report.checked.end(),
                       [](const std::string& c) { return c.find("input id tables") != std::string::npos; }));
+}
+
+TEST_CASE("every level of an archive carries the tagged triangles of the progressive mesh's level, by every route",
+          "[archive][triangles]") {
+    const auto placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    // A checkpoint, the finest level stored too, or no checkpoint (every level a replay).
+    const int kind = GENERATE(0, 1, 2);
+    INFO("archive kind " << kind);
+    Progressive p = test::random_progressive(5, 190, 37, placement);
+    p.input_triangles = test::boundary_tagged_in_turn(restore_input(p), 4);
+    p.input_triangles.names = {{3, "wall"}};
+    test::ScratchDir dir("archive-triangles");
+    const std::string path = dir.file("cube.ptet.h5");
+    ArchiveOptions o = small_chunks(16);
+    o.checkpoint_fractions = {0.3};
+    if (kind == 1) o.use_fast_levels();
+    if (kind == 2) o.checkpoint_fractions.clear();
+    write_archive(path, p, o);
+    const Archive archive = open_archive(path);
+    const std::size_t K = archive.finest_level();
+    std::set<LevelRoute::Kind> routes;
+    for (std::size_t level = 0; level <= K; ++level) {
+        INFO("level " << level);
+        routes.insert(archive.route_to(level).kind);
+        const TetMesh expected = extract_level(p, level);
+        REQUIRE(!expected.triangles.empty());
+        CHECK(first_difference(archive.extract_renumbered(level), expected) == "");
+    }
+    if (kind != 1) CHECK(routes.count(LevelRoute::replay) == 1);
+    if (kind != 2) CHECK(routes.count(LevelRoute::cut) == 1);
+    // In one pass, the finest level in the input's order.
+    std::vector<std::size_t> all(K + 1);
+    for (std::size_t level = 0; level <= K; ++level) all[level] = level;
+    archive.extract_levels(all, [&](std::size_t level, TetMesh mesh) {
+        INFO("level " << level << " in one pass");
+        CHECK(first_difference(mesh, level == K ? restore_input(p) : extract_level(p, level)) == "");
+    });
 }
 
 TEST_CASE("a progressive mesh without splits or fields is an archive too", "[archive]") {

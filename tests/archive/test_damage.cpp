@@ -1090,7 +1090,7 @@ TEST_CASE("verify recomputes the level index's volume change: a changed level is
     }
 }
 
-TEST_CASE("damaged tagged triangles: the finest level is refused naming them, the coarser levels read, verify reports them", "[archive][damage][triangles]") {
+TEST_CASE("damaged tagged triangles: every level is refused naming them, verify reports them", "[archive][damage][triangles]") {
     const Progressive p = with_tagged_triangles(test::random_progressive(3, 40, 29));
     REQUIRE(!p.input_triangles.empty());
     test::ScratchDir dir("damage-triangles");
@@ -1098,13 +1098,15 @@ TEST_CASE("damaged tagged triangles: the finest level is refused naming them, th
     {
         const Archive intact = open_archive(path);
         CHECK(first_difference(intact.extract(intact.finest_level()), restore_input(p)) == "");
+        CHECK(first_difference(intact.extract(1), extract_level(p, 1)) == "");
         CHECK(intact.read_progressive().input_triangles.tags == p.input_triangles.tags);
         CHECK(intact.verify(nullptr).ok());
     }
     const auto check_damage = [&](const std::string& name, const auto& change, const std::string& place) {
         INFO(name);
         const Archive a = open_archive(modified_copy(path, dir.file(name), change));
-        CHECK(first_difference(a.extract(1), extract_level(p, 1)) == "");
+        // Every level carries them: without them it would be silently incomplete.
+        CHECK_THROWS_WITH(a.extract(1), Catch::Contains(place));
         CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains(place));
         const VerifyReport report = a.verify(nullptr);
         REQUIRE(!report.ok());

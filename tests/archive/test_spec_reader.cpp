@@ -25,11 +25,14 @@ const char* const kPython = "/usr/bin/python3";
 std::string reader_script() { return std::string(PTET_SOURCE_DIR) + "/spec/reader/ptet_reader.py"; }
 
 // What the reader writes: the level's vertex rows (x, y, z, then every point-field component),
-// tets and cell rows, as its command line documents.
+// tets and cell rows, and for an archive with tagged triangles the level's (three corners and
+// the tag each), as its command line documents.
 struct Dump {
     std::int64_t vertices = 0, tets = 0, width = 0, cell_width = 0;
     std::vector<double> rows, cell_rows;
     std::vector<std::int64_t> corners;
+    bool has_triangles = false;
+    std::vector<std::int64_t> triangles;  // 4 a triangle
 };
 
 Dump read_dump(const std::string& path) {
@@ -54,13 +57,26 @@ Dump read_dump(const std::string& path) {
     take(d.rows.data(), d.rows.size() * 8);
     take(d.corners.data(), d.corners.size() * 8);
     take(d.cell_rows.data(), d.cell_rows.size() * 8);
+    if (at < bytes.size()) {
+        std::int64_t n = 0;
+        take(&n, 8);
+        if (n < 0 || static_cast<std::uint64_t>(n) > (bytes.size() - at) / 32) throw std::runtime_error(path + ": bad triangle count");
+        d.has_triangles = true;
+        d.triangles.resize(static_cast<std::size_t>(n) * 4);
+        take(d.triangles.data(), d.triangles.size() * 8);
+    }
     if (at != bytes.size()) throw std::runtime_error(path + ": bytes after the dump");
     return d;
 }
 
-// The same layout from ptet's own extraction.
-Dump dump_of(const TetMesh& m) {
+// The same layout from ptet's own extraction; `triangles`: the archive has tagged triangles.
+Dump dump_of(const TetMesh& m, bool triangles) {
     Dump d;
+    d.has_triangles = triangles;
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+        d.triangles.insert(d.triangles.end(), m.triangles.corners[i].begin(), m.triangles.corners[i].end());
+        d.triangles.push_back(m.triangles.tags[i]);
+    }
     d.vertices = static_cast<std::int64_t>(m.vertex_count());
     d.tets = static_cast<std::int64_t>(m.tet_count());
     d.width = 3;
@@ -101,6 +117,9 @@ std::string difference(const Dump& ours, const Dump& theirs) {
         s << "vertex rows differ";
     } else if (!same_bits(ours.cell_rows, theirs.cell_rows)) {
         s << "cell rows differ";
+    } else if (ours.has_triangles != theirs.has_triangles || ours.triangles != theirs.triangles) {
+        s << "tagged triangles: ptet " << ours.triangles.size() / 4 << ", the spec reader " << theirs.triangles.size() / 4
+          << (ours.has_triangles == theirs.has_triangles ? " (or other ones)" : " (one has none at all)");
     }
     return s.str();
 }
@@ -175,7 +194,8 @@ void check_archive(const std::string& path) {
         const Reading& r = readings[i];
         INFO("level " << r.level << ", route " << r.route);
         const std::size_t level = r.level == "finest" ? archive.finest_level() : std::stoul(r.level);
-        const Dump ours = dump_of(r.level == "finest" ? archive.extract(level) : archive.extract_renumbered(level));
+        const Dump ours = dump_of(r.level == "finest" ? archive.extract(level) : archive.extract_renumbered(level),
+                                  archive.summary().triangles > 0);
         const Dump theirs = read_dump(scratch.file(std::to_string(i) + ".dump"));
         CHECK(difference(ours, theirs) == "");
     }
@@ -231,6 +251,27 @@ TEST_CASE("the spec reader decodes every frozen golden archive, formats 1.0 to 6
     for (const char* placement : {"endpoint", "midpoint"}) {
         for (const char* version : {"1", "2", "3", "4", "5", "5_1", "6"}) {
             check_archive(test::data_path(std::string("golden/cube2-") + placement + "-v" + version + ".ptet.h5"));
+        }
+    }
+}
+
+TEST_CASE("the spec reader gives every level the tagged triangles ptet gives it, formats 6.2 and 5.3", "[spec_reader][triangles]") {
+    test::ScratchDir dir("spec_reader_triangles");
+    for (const Placement placement : {Placement::endpoint, Placement::midpoint}) {
+        Progressive p = test::random_progressive(4, 150, 41, placement);
+        p.input_triangles = test::boundary_tagged_in_turn(restore_input(p), 3);
+        for (const bool fast : {false, true}) {
+            ArchiveOptions options;
+            options.splits_per_chunk = 16;
+            options.checkpoint_fractions = {0.4};
+            options.finest_checkpoint = fast;
+            const std::string out = dir.file(std::string(placement_name(placement)) + (fast ? "_fast" : "") + ".ptet.h5");
+            write_archive(out, p, options);
+            check_archive(out);
+        }
+        // The frozen goldens of both formats.
+        for (const char* version : {"5_3", "6_2"}) {
+            check_archive(test::data_path(std::string("golden/cube2-") + placement_name(placement) + "-v" + version + ".ptet.h5"));
         }
     }
 }
