@@ -102,10 +102,11 @@ bool two_threads(const SimplifyOptions& options, std::size_t tets) {
 
 // The cost and the rest of the working mesh read the same points and tets and nothing of each
 // other: with two threads, the working mesh is derived while the cost is built.
-CollapseCost cost_while_deriving(WorkingMesh& mesh, const std::vector<Field>& point_fields,
+// `patches`: the boundary patches to keep (SimplifyOptions::keep_patches).
+CollapseCost cost_while_deriving(WorkingMesh& mesh, const std::vector<Field>& point_fields, const TaggedTriangles& patches,
                                  const SimplifyOptions& options) {
     std::optional<CollapseCost> cost;
-    const auto derive = [&] { derive_working_mesh(mesh, options.feature_angle_deg); };
+    const auto derive = [&] { derive_working_mesh(mesh, options.feature_angle_deg, options.keep_patches ? patches : TaggedTriangles{}); };
     const auto make_cost = [&] { cost.emplace(mesh.points, mesh.tets, point_fields, options); };
     if (two_threads(options, mesh.tets.size())) {
         run_alongside(derive, make_cost);
@@ -130,7 +131,7 @@ public:
     Simplifier(TetMesh&& input, std::vector<std::int32_t> regions, const SimplifyOptions& options)
         : options_(options),
           mesh_(adopt_points_and_tets(std::move(input.points), std::move(input.tets), std::move(regions))),
-          cost_(cost_while_deriving(mesh_, input.point_fields, options)),
+          cost_(cost_while_deriving(mesh_, input.point_fields, input.triangles, options)),
           layers_(mesh_.tets.size(), static_cast<VertexId>(mesh_.points.size()), bounding_box(mesh_.points),
                   mesh_.triangles.size()) {
         const std::size_t n = mesh_.points.size();

@@ -51,6 +51,13 @@ struct SimplifyOptions {
     // groups) that holds whole numbers (mesh/region_tags.h); "" or "none": no regions.
     std::string regions = "auto";
 
+    // The input's tagged triangles on its boundary (TetMesh::triangles: Gmsh's physical
+    // surfaces, Medit's Triangles, TetGen's .face markers) are its patches: with this set, a
+    // border between two patches (or a patch and the untagged boundary) is kept as a crease
+    // is, so that every level's patches keep their shape. Every level carries the triangles
+    // either way (mesh/level_triangles.h).
+    bool keep_patches = true;
+
     // Threads for the setup and for costing every input edge at the start: 0 uses two on meshes
     // of over 200,000 tets if the machine has two cores, 1 one, 2 or more two. The result is the
     // same either way.

@@ -91,6 +91,9 @@ TetMesh reorder(const TetMesh& mesh, const SpatialOrder& order) {
         }
         out.point_fields.push_back(std::move(g));
     }
+    out.triangles = mesh.triangles;
+    for (Triangle& t : out.triangles.corners)
+        for (VertexId& v : t) v = new_id[static_cast<std::size_t>(v)];
     return out;
 }
 

@@ -23,7 +23,8 @@ std::vector<std::uint64_t> morton_codes(const std::vector<Vec3>& points);
 // Deterministic: ties are broken by input id.
 SpatialOrder spatial_order(const TetMesh& mesh);
 
-// Points, tets and point fields in the new order (cell fields are not needed and not copied).
+// Points, tets, point fields and tagged triangles in the new order (cell fields are not needed
+// and not copied).
 TetMesh reorder(const TetMesh& mesh, const SpatialOrder& order);
 
 }  // namespace ptet

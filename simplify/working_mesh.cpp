@@ -102,7 +102,7 @@ Vec3 unit_normal(const WorkingMesh& w, TriangleId t) {
 }
 
 // Crease edges: boundary edges whose two triangles' normals differ by more than the feature
-// angle, and junctions: edges where interfaces meet each other or the boundary (three or more
+// angle or whose two triangles lie in different patches, and junctions: edges where interfaces meet each other or the boundary (three or more
 // triangles, one of them an interface), which bound each sheet as a crease bounds a face. Where
 // the boundary alone is not a 2-manifold (an edge in one triangle, or in more than two) both
 // ends become corners.
@@ -131,12 +131,45 @@ void find_creases(WorkingMesh& w, double feature_angle_deg, std::vector<char>& n
                 continue;
             }
             if (others[0] < static_cast<TriangleId>(i)) continue;  // each edge once
-            if (dot(unit_normal(w, static_cast<TriangleId>(i)), unit_normal(w, others[0])) < cos_limit) {
+            const bool patch_border = w.has_patches() && w.triangle_patch[i] != w.triangle_patch[static_cast<std::size_t>(others[0])];
+            if (patch_border || dot(unit_normal(w, static_cast<TriangleId>(i)), unit_normal(w, others[0])) < cos_limit) {
                 w.crease_neighbors[u].push_back(v);
                 w.crease_neighbors[v].push_back(u);
             }
         }
     }
+}
+
+// Each boundary triangle's patch (WorkingMesh::triangle_patch) from the tagged triangles on the
+// same three vertices; none if no tagged triangle lies on the boundary.
+void find_patches(WorkingMesh& w, const TaggedTriangles& patches) {
+    if (patches.empty()) return;
+    std::vector<std::int32_t> tags = patches.tags;
+    std::sort(tags.begin(), tags.end());
+    tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+    struct Face {
+        Triangle sorted;
+        std::int32_t patch;
+        bool operator<(const Face& o) const { return sorted < o.sorted; }
+    };
+    const auto sorted = [](Triangle t) {
+        std::sort(t.begin(), t.end());
+        return t;
+    };
+    std::vector<Face> faces(patches.size());
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        const auto rank = std::lower_bound(tags.begin(), tags.end(), patches.tags[i]) - tags.begin();
+        faces[i] = {sorted(patches.corners[i]), static_cast<std::int32_t>(rank) + 1};
+    }
+    std::stable_sort(faces.begin(), faces.end());  // a face tagged twice: its first tag
+    std::vector<std::int32_t> patch(w.triangles.size(), 0);
+    bool any = false;
+    for (std::size_t t = 0; t < w.triangles.size(); ++t) {
+        const Face key{sorted(w.triangles[t]), 0};
+        const auto it = std::lower_bound(faces.begin(), faces.end(), key);
+        if (it != faces.end() && it->sorted == key.sorted) patch[t] = it->patch, any = true;
+    }
+    if (any) w.triangle_patch = std::move(patch);
 }
 
 // A boundary vertex is only "surface" or "crease" if its boundary triangles form one disk:
@@ -242,7 +275,9 @@ bool boundary_is_disk_or_fans_at(const WorkingMesh& w, VertexId v) {
 }  // namespace
 
 WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg) {
-    return make_working_mesh(mesh.points, mesh.tets, feature_angle_deg);
+    WorkingMesh w = adopt_points_and_tets(mesh.points, mesh.tets);
+    derive_working_mesh(w, feature_angle_deg, mesh.triangles);
+    return w;
 }
 
 WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, double feature_angle_deg) {
@@ -259,7 +294,7 @@ WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tet
     return w;
 }
 
-void derive_working_mesh(WorkingMesh& w, double feature_angle_deg) {
+void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedTriangles& patches) {
     const std::size_t n = w.points.size();
     const std::size_t tet_count = w.tets.size();
     w.tet_alive.assign(tet_count, 1);
@@ -283,6 +318,7 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg) {
 
     w.vertex_triangles.resize(n);
     find_boundary(w);
+    find_patches(w, patches);
     w.crease_neighbors.resize(n);
     std::vector<char> nonmanifold(n, 0);
     find_creases(w, feature_angle_deg, nonmanifold);

@@ -46,6 +46,13 @@ struct WorkingMesh {
     std::vector<TriangleSides> triangle_sides;
     bool has_regions() const { return !tet_region.empty(); }
 
+    // Per boundary triangle, its patch: 0 for none, else 1 + the rank of its tag among the tags
+    // of the input's tagged triangles (TetMesh::triangles) on the boundary; empty without them.
+    // A border between two patches is a crease (find_creases), so no collapse moves it off its
+    // line and every level keeps each patch's shape.
+    std::vector<std::int32_t> triangle_patch;
+    bool has_patches() const { return !triangle_patch.empty(); }
+
     // Neighbours along boundary crease (feature) edges; empty for most vertices.
     std::vector<PackedList<VertexId>> crease_neighbors;
     std::vector<VertexKind> kind;
@@ -60,14 +67,16 @@ struct WorkingMesh {
     bool is_crease_edge(VertexId a, VertexId b) const;
 };
 
-// Builds the working state. Precondition: the mesh is valid (no face in more than two tets).
+// Builds the working state, the mesh's tagged triangles as its patches. Precondition: the mesh
+// is valid (no face in more than two tets).
 WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg);
 // The same, taking over the mesh's points and tets instead of copying them.
 WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, double feature_angle_deg);
 // The same in two steps, so that other state can be built from the points and tets meanwhile:
 // they are taken over, then everything else is derived from them, which only reads them.
-// `regions`: each tet's region, or empty for one region.
+// `regions`: each tet's region, or empty for one region. `patches`: tagged triangles in the
+// same vertex ids, the boundary patches to keep (none: empty).
 WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tets, std::vector<std::int32_t> regions = {});
-void derive_working_mesh(WorkingMesh& w, double feature_angle_deg);
+void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedTriangles& patches = {});
 
 }  // namespace ptet

@@ -41,7 +41,7 @@ ptet_add_test(test_simplify
   SOURCES simplify/level_checks.cpp simplify/test_levels.cpp simplify/test_replay.cpp simplify/test_table1.cpp
           simplify/test_refusals.cpp simplify/test_options.cpp simplify/test_field_quadrics.cpp
           simplify/test_packed_list.cpp simplify/test_link_condition.cpp simplify/test_quaternary_heap.cpp
-          simplify/test_split_layers.cpp simplify/test_regions.cpp
+          simplify/test_split_layers.cpp simplify/test_regions.cpp simplify/test_patches.cpp
   LIBS ptet_simplify ptet_converters ptet_quality)
 
 # --- converters and the mesh commands of the CLI -----------------------------------------

@@ -81,7 +81,7 @@ int print_archive_info(const std::string& path, bool json, std::ostream& out) {
     }
     out << "file: " << path << " (ptet archive, format " << s.version_major << "." << s.version_minor << ", by " << s.creator << ")\n"
         << "input: " << (s.input_name.empty() ? "?" : s.input_name) << ", " << s.input_vertices << " vertices, " << s.input_tets
-        << " tets" << (s.triangles > 0 ? ", " + std::to_string(s.triangles) + " tagged triangles (with the finest level)" : std::string()) << "\n"
+        << " tets" << (s.triangles > 0 ? ", " + std::to_string(s.triangles) + " tagged triangles (on every level)" : std::string()) << "\n"
         << "levels: " << s.levels << " (base " << s.base_vertices << " vertices, " << s.base_tets << " tets; " << s.placement
         << " placement), " << s.chunks << " vsplit chunks\n"
         << "checkpoints at levels:";

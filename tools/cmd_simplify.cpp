@@ -1,8 +1,8 @@
 // `ptet simplify IN -o OUT (--tets N | --ratio R) [--field NAME]... [--placement endpoint|midpoint|fitted|quadric]
-//  [--w-field X --w-grad X --w-vol X --w-equi X --w-len X] [--allow-dents] [--feature-angle DEG]
+//  [--w-field X --w-grad X --w-vol X --w-equi X --w-len X] [--allow-dents] [--patches keep|none] [--feature-angle DEG]
 //  [--min-relative-volume Q] [--stats] [--quiet]`
 // Simplifies a mesh by edge collapse (simplify/simplify.h) and writes the coarsest level asked
-// for, with every point and cell field.
+// for, with every point and cell field and the tagged triangles as they are at that level.
 #include "common/error.h"
 #include "converters/converters.h"
 #include "format/archive.h"
@@ -42,6 +42,7 @@ struct SimplifyArgs {
     std::vector<double> checkpoints;  // archive output only; empty: the default
     bool fast_levels = false;         // archive output only
     std::size_t splits_per_chunk = ArchiveOptions{}.splits_per_chunk;  // archive output only
+    std::string patches = "keep";  // SimplifyOptions::keep_patches
     SimplifyOptions options;
 };
 
@@ -133,6 +134,8 @@ void write_progressive_archive(const SimplifyArgs& args, const TetMesh& input, c
                           {"regions", result.region_field.empty() ? "none" : result.region_field},
                           {"min_relative_volume", text(options.min_relative_volume)},
                           {"stop", stop_reason_name(result.stats.stop)}};
+    // Only with tagged triangles: an archive of a mesh without them stays the same bytes.
+    if (!input.triangles.empty()) archive.parameters.push_back({"patches", args.patches});
     write_archive(args.output, progressive, archive);
 }
 
@@ -155,21 +158,11 @@ int run_simplify(SimplifyArgs& args) {
     options.placement = *placement_named(args.placement);  // one of them: CLI11 checked it
     if (archive && args.tets < 0 && args.ratio < 0) options.target_tets = 0;  // as far as the tests allow
 
+    options.keep_patches = args.patches == "keep";
+
     const TetMesh input = read_mesh(args.input);
     // A surface mesh, or a file of other cells only: nothing to simplify, most likely the wrong file.
     if (input.tets.empty()) fail(args.input, "", "expected tetrahedra, found none");
-    if (!input.triangles.empty()) {
-        // An archive keeps them with its finest level; no coarser level has any.
-        if (archive) {
-            if (!args.quiet) {
-                std::cerr << "ptet simplify: note: " << args.input << ": its " << input.triangles.size()
-                          << " tagged triangles (boundary patches) are kept with the finest level only (ptet extract --ratio 1)\n";
-            }
-        } else {
-            std::cerr << "ptet simplify: warning: " << args.input << ": its " << input.triangles.size()
-                      << " tagged triangles (boundary patches) are not kept: a simplified level holds tets and their fields only\n";
-        }
-    }
     ProgressBar bar;
     if (!args.quiet && isatty(STDERR_FILENO)) options.progress = [&bar](const SimplifyProgress& p) { bar(p); };
     const auto start = std::chrono::steady_clock::now();
@@ -195,6 +188,10 @@ int run_simplify(SimplifyArgs& args) {
                   << reduction << " % reduction, " << s.collapses << " collapses, " << stop_reason_name(s.stop)
                   << ") in " << simplify_seconds << " s";
         if (!result.region_field.empty()) std::cerr << ", regions kept apart by " << result.region_field;
+        if (!input.triangles.empty()) {
+            std::cerr << ", " << input.triangles.size() << " tagged triangles on every level"
+                      << (options.keep_patches ? ", their patches' borders kept" : "");
+        }
         std::cerr << "\n";
     }
     if (args.stats) print_stats(s, simplify_seconds);
@@ -236,6 +233,11 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "cell field of whole numbers naming each tet's region (material, zone); faces between regions "
                     "are kept as the boundary is, so no level mixes them. auto: the first of gmsh:physical, medit:ref, "
                     "tetgen:ref and gmsh:geometrical the input has (default); none: no regions");
+    sub->add_option("--patches", args->patches,
+                    "keep: borders between the input's boundary patches (tagged triangles: Gmsh physical surfaces, "
+                    "Medit Triangles, TetGen .face markers) stay where they are, as creases do (default); none: a border "
+                    "may move within the surface. Every level carries the tagged triangles either way")
+        ->check(CLI::IsMember({"keep", "none"}));
     sub->add_option("--feature-angle", o.feature_angle_deg,
                     "boundary edges with a crease angle above this are kept as features (default 30 degrees)")
         ->check(in_range(0, 180));

@@ -343,12 +343,12 @@ TEST_CASE("a write that runs out of room exits 1 naming the file and the system'
     CHECK(dir.files().empty());
 }
 
-TEST_CASE("an archive keeps a mesh's tagged triangles with its finest level; a simplified level file has none, with a warning",
-          "[archive][cli][triangles]") {
+TEST_CASE("an archive and a simplified level file carry a mesh's tagged triangles on every level", "[archive][cli][triangles]") {
     test::ScratchDir dir("cli-triangles");
     const std::string input = test::data_path("medit/cube.mesh");  // 300 Triangles, the boundary
     const TetMesh original = read_mesh(input);
     REQUIRE(original.triangles.size() == 300);
+    REQUIRE(test::triangles_are_the_boundary(original));
     // ptet info counts them by tag.
     CHECK(test::run_ptet({"info", input}).out.find("tagged triangles: 300, tag 0: 300\n") != std::string::npos);
     CHECK(test::run_ptet({"info", input, "--json"}).out.find("\"tagged_triangles\": {\"count\": 300, \"tags\": {\"0\": 300}, \"names\": {}}") !=
@@ -360,23 +360,33 @@ TEST_CASE("an archive keeps a mesh's tagged triangles with its finest level; a s
         const auto s = test::run_ptet(args);
         INFO(s.err);
         REQUIRE(s.exit_code == 0);
-        CHECK(s.err.find("its 300 tagged triangles (boundary patches) are kept with the finest level only") != std::string::npos);
+        CHECK(s.err.find(", 300 tagged triangles on every level, their patches' borders kept") != std::string::npos);
         const auto v = test::run_ptet({"verify", dir.file("a.ptet.h5"), "--against", input});
         INFO(v.out << v.err);
         CHECK(v.exit_code == 0);
         CHECK(v.out.find("ok: tagged triangles") != std::string::npos);
-        CHECK(test::run_ptet({"info", dir.file("a.ptet.h5")}).out.find(", 300 tagged triangles (with the finest level)") != std::string::npos);
-        // The finest level is the input, triangles and all; a coarser one has none.
-        REQUIRE(test::run_ptet({"extract", dir.file("a.ptet.h5"), "--ratio", "0.7,1", "-o", dir.file("back-{}.mesh")}).exit_code == 0);
+        CHECK(test::run_ptet({"info", dir.file("a.ptet.h5")}).out.find(", 300 tagged triangles (on every level)") != std::string::npos);
+        // The finest level is the input, triangles and all; a coarser one has their images, the
+        // boundary of its tets, in a file as in memory.
+        const auto e = test::run_ptet({"extract", dir.file("a.ptet.h5"), "--ratio", "0.7,1", "-o", dir.file("back-{}.mesh")});
+        INFO(e.err);
+        REQUIRE(e.exit_code == 0);
         const Archive archive = open_archive(dir.file("a.ptet.h5"));
         CHECK(first_difference(read_mesh(dir.file("back-" + std::to_string(archive.finest_level()) + ".mesh")), original) == "");
         CHECK(first_difference(archive.extract(archive.finest_level()), original) == "");
-        CHECK(archive.extract(archive.finest_level() - 1).triangles.empty());
+        const std::size_t coarser = archive.level_for_ratio(0.7);
+        const TetMesh level = archive.extract(coarser);
+        CHECK(test::triangles_are_the_boundary(level));
+        CHECK(first_difference(read_mesh(dir.file("back-" + std::to_string(coarser) + ".mesh")), level) == "");
+        CHECK(test::triangles_are_the_boundary(archive.extract(0)));
         CHECK(archive.summary().version_minor == (fast ? kArchiveFormatMinor : kReplayArchiveFormatMinor) + kTrianglesMinorStep);
     }
-    // A level written as a mesh file has none, and says so.
+    // A level written as a mesh file has them too.
     const auto level = test::run_ptet({"simplify", input, "--ratio", "0.5", "-q", "-o", dir.file("level.mesh")});
     REQUIRE(level.exit_code == 0);
-    CHECK(level.err.find("its 300 tagged triangles (boundary patches) are not kept: a simplified level holds tets") != std::string::npos);
-    CHECK(read_mesh(dir.file("level.mesh")).triangles.empty());
+    CHECK(level.err.empty());
+    const TetMesh written = read_mesh(dir.file("level.mesh"));
+    CHECK(written.tets.size() < original.tets.size());
+    CHECK(test::triangles_are_the_boundary(written));
+    CHECK(test::run_ptet({"check", dir.file("level.mesh")}).exit_code == 0);
 }

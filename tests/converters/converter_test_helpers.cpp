@@ -73,19 +73,6 @@ void check_same_geometry(const TetMesh& mesh, const TetMesh& reference, double m
     }
 }
 
-bool triangles_are_the_boundary(const TetMesh& mesh) {
-    const auto sorted = [](Triangle t) {
-        std::sort(t.begin(), t.end());
-        return t;
-    };
-    std::vector<Triangle> boundary, tagged;
-    for (const BoundaryFace& f : boundary_faces(mesh.tets)) boundary.push_back(sorted(f.corners));
-    for (const Triangle& t : mesh.triangles.corners) tagged.push_back(sorted(t));
-    std::sort(boundary.begin(), boundary.end());
-    std::sort(tagged.begin(), tagged.end());
-    return !tagged.empty() && tagged == boundary;
-}
-
 bool same_field(const Field& a, const Field& b) {
     return a.name == b.name && a.components == b.components && a.values.size() == b.values.size() &&
            std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;

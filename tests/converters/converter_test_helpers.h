@@ -29,10 +29,6 @@ TetMesh read_noting(const std::string& path, std::vector<std::string>& notes);
 // The same tets, and points within `margin` of `reference`'s (a file that prints fewer digits).
 void check_same_geometry(const TetMesh& mesh, const TetMesh& reference, double margin);
 
-// Whether the tagged triangles are the boundary faces of the tets, each once (in any order and
-// orientation).
-bool triangles_are_the_boundary(const TetMesh& mesh);
-
 // Name, components and values bit for bit.
 bool same_field(const Field& a, const Field& b);
 

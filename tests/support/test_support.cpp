@@ -117,4 +117,17 @@ TetMesh cube_of_tets(int n) {
     return m;
 }
 
+bool triangles_are_the_boundary(const TetMesh& mesh) {
+    const auto sorted = [](Triangle t) {
+        std::sort(t.begin(), t.end());
+        return t;
+    };
+    std::vector<Triangle> boundary, tagged;
+    for (const BoundaryFace& f : boundary_faces(mesh.tets)) boundary.push_back(sorted(f.corners));
+    for (const Triangle& t : mesh.triangles.corners) tagged.push_back(sorted(t));
+    std::sort(boundary.begin(), boundary.end());
+    std::sort(tagged.begin(), tagged.end());
+    return !tagged.empty() && tagged == boundary;
+}
+
 }  // namespace ptet::test

@@ -47,4 +47,8 @@ TetMesh cube_of_tets(int n);          // n^3 cubes, 6 tets each (Kuhn split), po
 // The boundary faces of `mesh` as tagged triangles, tagged 1, 2, ..., `tags`, 1, ... in turn.
 TaggedTriangles boundary_tagged_in_turn(const TetMesh& mesh, int tags);
 
+// Whether the tagged triangles are the boundary faces of the tets, each once (in any order and
+// orientation).
+bool triangles_are_the_boundary(const TetMesh& mesh);
+
 }  // namespace ptet::test

@@ -1,0 +1,126 @@
+// Boundary patches (SimplifyOptions::keep_patches): the input's tagged triangles. Every level
+// carries them as their images (mesh/level_triangles.h), the boundary of its tets, each with
+// its patch's tag; kept, a border between patches stays on its line as a crease does, even
+// across a flat face, where the feature angle alone would let it move.
+#include "mesh/topology.h"
+#include "mesh/validity.h"
+#include "tests/simplify/level_checks.h"
+#include "tests/support/test_support.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <set>
+
+using namespace ptet;
+
+namespace {
+
+// The cube's bottom face (z = 0) in two patches, 1 for x < 1/2 and 2 beyond, its other faces
+// patch 3: the border x = 1/2 crosses a flat face.
+TetMesh cube_with_split_bottom(int n) {
+    TetMesh mesh = test::cube_of_tets(n);
+    for (const BoundaryFace& f : boundary_faces(mesh.tets)) {
+        const auto& p = mesh.points;
+        const Vec3 a = p[f.corners[0]], b = p[f.corners[1]], c = p[f.corners[2]];
+        const bool bottom = a[2] == 0 && b[2] == 0 && c[2] == 0;
+        const double x = (a[0] + b[0] + c[0]) / 3;
+        mesh.triangles.corners.push_back(f.corners);
+        mesh.triangles.tags.push_back(bottom ? (x < 0.5 ? 1 : 2) : 3);
+    }
+    mesh.triangles.names = {{1, "inlet"}, {2, "outlet"}};
+    return mesh;
+}
+
+// "" if every triangle of patch 1 (2) lies on the bottom at x <= 1/2 (>= 1/2) and none of
+// patch 3 does, else the first that does not.
+std::string patch_out_of_place(const TetMesh& level) {
+    for (std::size_t i = 0; i < level.triangles.size(); ++i) {
+        const int tag = level.triangles.tags[i];
+        bool bottom = true, left = true, right = true;
+        for (VertexId v : level.triangles.corners[i]) {
+            const Vec3& x = level.points[static_cast<std::size_t>(v)];
+            bottom = bottom && x[2] == 0;
+            left = left && x[0] <= 0.5;
+            right = right && x[0] >= 0.5;
+        }
+        const bool in_place = tag == 3 ? !bottom : bottom && (tag == 1 ? left : right);
+        if (!in_place) return "triangle " + std::to_string(i) + " of patch " + std::to_string(tag) + " is out of place";
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("every level carries the boundary patches; a border across a flat face stays where it is", "[simplify][triangles]") {
+    const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint, Placement::quadric);
+    INFO(placement_name(placement));
+    const TetMesh input = cube_with_split_bottom(8);
+    REQUIRE(patch_out_of_place(input) == "");
+    SimplifyOptions options;
+    options.keep_ratio = 0.1;
+    options.placement = placement;
+    const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+    const Progressive& p = s.progressive;
+    CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 5);
+    for (std::size_t level = 0; level <= p.finest_level(); ++level) {
+        const TetMesh m = extract_level(p, level);
+        INFO("level " << level);
+        REQUIRE(test::triangles_are_the_boundary(m));
+        REQUIRE(patch_out_of_place(m) == "");
+        REQUIRE(check_validity(m).stray_triangles == 0);
+        REQUIRE(m.triangles.names == input.triangles.names);
+    }
+    const TetMesh base = extract_level(p, 0);
+    CHECK(std::set<int>(base.triangles.tags.begin(), base.triangles.tags.end()) == std::set<int>{1, 2, 3});
+    // The finest level in the input's order is the input, triangles as they were.
+    CHECK(restore_input(p).triangles.corners == input.triangles.corners);
+}
+
+TEST_CASE("without keeping the patches, the border moves off its line (what the test above would see)", "[simplify][triangles]") {
+    const TetMesh input = cube_with_split_bottom(8);
+    SimplifyOptions options;
+    options.keep_ratio = 0.1;
+    options.keep_patches = false;
+    const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+    const TetMesh base = extract_level(s.progressive, 0);
+    // The triangles still are the boundary, each with the tag of a triangle it came from.
+    CHECK(test::triangles_are_the_boundary(base));
+    CHECK(patch_out_of_place(base) != "");
+}
+
+TEST_CASE("a face tagged twice takes its first tag; tagged triangles that are no face of the boundary are left alone",
+          "[simplify][triangles]") {
+    TetMesh input = cube_with_split_bottom(4);
+    // The first bottom triangle of patch 1 again, as patch 2; an interior face, tagged 9.
+    const auto first = std::find(input.triangles.tags.begin(), input.triangles.tags.end(), 1) - input.triangles.tags.begin();
+    input.triangles.corners.push_back(input.triangles.corners[static_cast<std::size_t>(first)]);
+    input.triangles.tags.push_back(2);
+    const Tet& t = input.tets[input.tets.size() / 2];
+    input.triangles.corners.push_back({t[0], t[1], t[2]});
+    input.triangles.tags.push_back(9);
+    SimplifyOptions options;
+    options.keep_ratio = 0.2;
+    const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+    for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 7) {
+        const TetMesh m = extract_level(s.progressive, level);
+        INFO("level " << level);
+        // Each face once, every one a face of a tet.
+        REQUIRE(check_validity(m).stray_triangles == 0);
+        std::set<Triangle> faces;
+        for (Triangle c : m.triangles.corners) {
+            std::sort(c.begin(), c.end());
+            REQUIRE(faces.insert(c).second);
+        }
+        std::vector<int> tags;
+        std::copy_if(m.triangles.tags.begin(), m.triangles.tags.end(), std::back_inserter(tags), [](int x) { return x != 9; });
+        TetMesh without_inner = m;
+        without_inner.triangles.corners.clear();
+        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+            if (m.triangles.tags[i] != 9) without_inner.triangles.corners.push_back(m.triangles.corners[i]);
+        }
+        without_inner.triangles.tags = tags;
+        REQUIRE(test::triangles_are_the_boundary(without_inner));
+        REQUIRE(patch_out_of_place(without_inner) == "");
+    }
+}
