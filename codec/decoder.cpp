@@ -307,13 +307,13 @@ void decode_heads(const std::uint8_t* data, std::size_t size, const ChunkExpect&
                                 return;
                             }
                             if (batched && !ids) return;  // section 5 is not read at all
+                            const auto bad_id = [&](const std::string& m) { bad((batched ? "vertex order: " : "heads: ") + at() + ": " + m); };
                             std::uint64_t z = 0;
-                            const std::string where = (batched ? "vertex order: " : "heads: ") + at() + ": ";
-                            if (!models.input_vertex.decode(ids_rc, z, ids_raw)) bad(where + "bad input vertex id");
+                            if (!models.input_vertex.decode(ids_rc, z, ids_raw)) bad_id("bad input vertex id");
                             if (!ids) return;
                             std::vector<VertexId>& iv = *ids->input_vertex;
                             iv.push_back(input_vertex_from(z, iv[static_cast<std::size_t>(parent[level + j])], ranks, *ids->free,
-                                                           expect.input_vertices, [&](const std::string& m) { bad(where + m); }));
+                                                           expect.input_vertices, bad_id));
                         });
     if (from_section_5 && !vertex_order.consistent(true)) bad("vertex order: section length does not match its content");
 }

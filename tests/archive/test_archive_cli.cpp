@@ -381,6 +381,16 @@ TEST_CASE("an archive and a simplified level file carry a mesh's tagged triangle
         CHECK(test::triangles_are_the_boundary(archive.extract(0)));
         CHECK(archive.summary().version_minor == (fast ? kArchiveFormatMinor : kReplayArchiveFormatMinor) + kTrianglesMinorStep);
     }
+    // Without keeping the borders the levels still carry them; another choice is refused.
+    const auto none = test::run_ptet({"simplify", input, "--ratio", "0.5", "--patches", "none", "-o", dir.file("none.mesh")});
+    CHECK(none.exit_code == 0);
+    CHECK(none.err.find(", 300 tagged triangles on every level\n") != std::string::npos);
+    CHECK(test::triangles_are_the_boundary(read_mesh(dir.file("none.mesh"))));
+    const auto bad = test::run_ptet({"simplify", input, "--ratio", "0.5", "--patches", "some", "-o", dir.file("bad.mesh")});
+    CHECK(bad.exit_code != 0);
+    CHECK(bad.err.find("--patches") != std::string::npos);
+    const auto files = dir.files();
+    CHECK(std::find(files.begin(), files.end(), "bad.mesh") == files.end());
     // A level written as a mesh file has them too.
     const auto level = test::run_ptet({"simplify", input, "--ratio", "0.5", "-q", "-o", dir.file("level.mesh")});
     REQUIRE(level.exit_code == 0);
