@@ -105,8 +105,10 @@ bool two_threads(const SimplifyOptions& options, std::size_t tets) {
 // `patches`: the boundary patches to keep (SimplifyOptions::keep_patches).
 CollapseCost cost_while_deriving(WorkingMesh& mesh, const std::vector<Field>& point_fields, const TaggedTriangles& patches,
                                  const SimplifyOptions& options) {
+    static const TaggedTriangles kNoPatches;
+    const TaggedTriangles& kept = options.keep_patches ? patches : kNoPatches;
     std::optional<CollapseCost> cost;
-    const auto derive = [&] { derive_working_mesh(mesh, options.feature_angle_deg, options.keep_patches ? patches : TaggedTriangles{}); };
+    const auto derive = [&] { derive_working_mesh(mesh, options.feature_angle_deg, kept); };
     const auto make_cost = [&] { cost.emplace(mesh.points, mesh.tets, point_fields, options); };
     if (two_threads(options, mesh.tets.size())) {
         run_alongside(derive, make_cost);

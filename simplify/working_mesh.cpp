@@ -102,8 +102,9 @@ Vec3 unit_normal(const WorkingMesh& w, TriangleId t) {
 }
 
 // Crease edges: boundary edges whose two triangles' normals differ by more than the feature
-// angle or whose two triangles lie in different patches, and junctions: edges where interfaces meet each other or the boundary (three or more
-// triangles, one of them an interface), which bound each sheet as a crease bounds a face. Where
+// angle or whose two triangles lie in different patches, and junctions: edges where interfaces
+// meet each other or the boundary (three or more triangles, one of them an interface), which
+// bound each sheet as a crease bounds a face. Where
 // the boundary alone is not a 2-manifold (an edge in one triangle, or in more than two) both
 // ends become corners.
 void find_creases(WorkingMesh& w, double feature_angle_deg, std::vector<char>& nonmanifold) {
