@@ -18,6 +18,14 @@ std::int64_t add_residual(std::int64_t predicted, std::uint64_t residual) {
     return static_cast<std::int64_t>(static_cast<std::uint64_t>(predicted) + static_cast<std::uint64_t>(unzigzag(residual)));
 }
 
+// base + unzigzag(z) if that is in [0, count), else -1: a damaged symbol may be any 64-bit
+// value, and the sum must not overflow. Precondition: 0 <= base <= count <= 2^62.
+std::int64_t offset_within(std::int64_t base, std::uint64_t z, std::uint64_t count) {
+    const std::int64_t d = unzigzag(z);
+    if (d < -base || d >= static_cast<std::int64_t>(count) - base) return -1;
+    return base + d;
+}
+
 // A range-coded section and, in stream 5 (sections 1, 3, 4 and 5), the raw bits after it: a
 // varint length, that many range-coded bytes, then the raw bits to the section's end.
 class TwoPartSection {
@@ -109,13 +117,13 @@ void decode_split_order(RangeDecoder& rc, BitReader* raw, OrderModels& models, b
         }
         std::int64_t it;
         if (ranks) {
-            const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(predicted))) + unzigzag(z);
-            if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) bad("input tet rank out of range");
+            const std::int64_t rank = offset_within(static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(predicted))), z, free.free_count());
+            if (rank < 0) bad("input tet rank out of range");
             it = static_cast<std::int64_t>(free.select(static_cast<std::size_t>(rank)));
             free.take(static_cast<std::size_t>(it));
         } else {
-            it = predicted + unzigzag(z);
-            if (it < 0 || static_cast<std::uint64_t>(it) >= input_tets) bad("input tet id out of range");
+            it = offset_within(predicted, z, input_tets);
+            if (it < 0) bad("input tet id out of range");
         }
         input_tet.push_back(static_cast<TetId>(it));
     }
@@ -260,14 +268,14 @@ template <class Bad>
 VertexId input_vertex_from(std::uint64_t z, VertexId u_id, bool ranks, FreeIds& free, std::uint64_t input_vertices,
                            const Bad& bad) {
     if (ranks) {
-        const std::int64_t rank = static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(u_id))) + unzigzag(z);
-        if (rank < 0 || static_cast<std::uint64_t>(rank) >= free.free_count()) bad("input vertex rank out of range");
+        const std::int64_t rank = offset_within(static_cast<std::int64_t>(free.rank(static_cast<std::size_t>(u_id))), z, free.free_count());
+        if (rank < 0) bad("input vertex rank out of range");
         const std::size_t id = free.select(static_cast<std::size_t>(rank));
         free.take(id);
         return static_cast<VertexId>(id);
     }
-    const std::int64_t id = u_id + unzigzag(z);
-    if (id < 0 || static_cast<std::uint64_t>(id) >= input_vertices) bad("input vertex id out of range");
+    const std::int64_t id = offset_within(u_id, z, input_vertices);
+    if (id < 0) bad("input vertex id out of range");
     return static_cast<VertexId>(id);
 }
 

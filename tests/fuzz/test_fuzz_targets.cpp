@@ -4,6 +4,7 @@
 // another exception fails the test (and, in the sanitizer build, any memory error). This is a
 // short deterministic run of what the libFuzzer binaries do for as long as they are let.
 #include "tools/fuzz/fuzz_targets.h"
+#include "tests/support/test_support.h"
 
 #include <catch2/catch.hpp>
 
@@ -82,6 +83,18 @@ TEST_CASE("fuzz target meshb: mutated .meshb/.solb pairs are read or refused", "
 TEST_CASE("fuzz target vsplit_chunk: mutated chunks are decoded or refused", "[fuzz]") { run_target("vsplit_chunk", 1500); }
 TEST_CASE("fuzz target checkpoint: mutated checkpoints are decoded or refused", "[fuzz]") { run_target("checkpoint", 1500); }
 TEST_CASE("fuzz target input_id_table: mutated tables are decoded or refused", "[fuzz]") { run_target("input_id_table", 1500); }
+
+TEST_CASE("fuzz target vsplit_chunk: the inputs libFuzzer found are refused", "[fuzz]") {
+    // tests/data/fuzz/vsplit_chunk: input-tet-rank-overflow.bin made an input tet id's rank
+    // overflow (base + a 64-bit residual), which the sanitizer build stops at.
+    const fuzz::Target& target = fuzz::target("vsplit_chunk");
+    for (const char* name : {"input-tet-rank-overflow.bin"}) {
+        INFO(name);
+        const std::string bytes = test::read_text(test::data_path(std::string("fuzz/vsplit_chunk/") + name));
+        REQUIRE(!bytes.empty());
+        REQUIRE_NOTHROW(target.run(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+    }
+}
 
 TEST_CASE("every fuzz target has a test case here") {
     std::vector<std::string> names;
