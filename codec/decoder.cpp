@@ -282,48 +282,43 @@ VertexId input_vertex_from(std::uint64_t z, VertexId u_id, bool ranks, FreeIds& 
 }  // namespace
 
 void decode_heads(const std::uint8_t* data, std::size_t size, const ChunkExpect& expect, std::vector<VertexId>& parent,
-                  std::vector<std::uint32_t>& created, std::uint64_t tets_before, VertexId base_vertices, const std::string& what,
-                  const HeadVertexIds* ids) {
+                  std::vector<std::uint32_t>& created, std::uint64_t tets_before, VertexId base_vertices, const std::string& what) {
     const std::uint64_t level = parent.size();
     const ChunkView chunk = parse_chunk(data, size, expect, level, tets_before, static_cast<std::uint64_t>(base_vertices) + level, what);
-    const auto bad = [&](const std::string& message) -> void { throw Error(what + ": " + message); };
-    const std::uint64_t vertices_before = static_cast<std::uint64_t>(base_vertices) + level;
     parent.resize(static_cast<std::size_t>(level + chunk.splits));
     created.resize(parent.size());
     RangeDecoder rc(chunk.section[0], chunk.section_size[0]);
     HeadModels models;
-    const bool batched = chunk.major >= kBatchedStreamMajor, ranks = chunk.major >= 2;
-    // Format 6: the ids are the table's; otherwise streams 1 to 3 code them in this section (to
-    // be decoded to stay in step, kept only if wanted), streams 4 and 5 in section 5.
-    const std::vector<std::int32_t>* table = ids && expect.order_in_tables ? expect.input_vertex_table : nullptr;
-    if (ids && expect.order_in_tables && !table) bad("the input vertex ids are in a table the decoder was not given");
-    if (ids && ids->input_vertex->size() != vertices_before) bad("the input vertex ids before the chunk are not all known");
-    if (ids && !table && ranks && !prepare_free_ids(*ids->free, static_cast<std::size_t>(expect.input_vertices), *ids->input_vertex)) {
+    const bool ids_here = chunk.major < kBatchedStreamMajor;
+    decode_head_section(rc, models, chunk, static_cast<std::uint64_t>(base_vertices) + level, chunk.splits, parent.data() + level,
+                        created.data() + level, what, [&](std::uint64_t, const auto& at) {
+                            // Streams 1 to 3: v's input id comes next; decoded to stay in step, not kept.
+                            std::uint64_t z = 0;
+                            if (ids_here && !models.input_vertex.decode(rc, z)) throw Error(what + ": heads: " + at() + ": bad input vertex id");
+                        });
+}
+
+void decode_vertex_order(const std::uint8_t* data, std::size_t size, const ChunkExpect& expect, const VertexId* parent,
+                         std::vector<VertexId>& input_vertex, FreeIds& free, VertexId base_vertices, const std::string& what) {
+    const auto bad = [&](const std::string& message) -> void { throw Error(what + ": vertex order: " + message); };
+    const std::uint64_t vertices_before = static_cast<std::uint64_t>(base_vertices) + expect.first_split;
+    const ChunkView chunk = parse_chunk(data, size, expect, expect.first_split, expect.first_tet, vertices_before, what);
+    if (chunk.major < kBatchedStreamMajor || expect.order_in_tables) bad("section 5 holds no input vertex ids in this stream");
+    if (input_vertex.size() != vertices_before) bad("the input vertex ids before the chunk are not all known");
+    if (!prepare_free_ids(free, static_cast<std::size_t>(expect.input_vertices), input_vertex)) {
         bad("the input vertex ids before the chunk are no part of a permutation");
     }
-    const bool from_section_5 = ids && !table && batched;
-    TwoPartSection vertex_order(chunk.section[5], chunk.section_size[5], from_section_5 && chunk.major >= kTwoPartStreamMajor,
-                                what + ": vertex order");
-    RangeDecoder& ids_rc = batched ? vertex_order.rc() : rc;
-    BitReader* ids_raw = batched ? vertex_order.raw() : nullptr;
-    decode_head_section(rc, models, chunk, vertices_before, chunk.splits, parent.data() + level, created.data() + level, what,
-                        [&](std::uint64_t j, const auto& at) {
-                            if (table) {
-                                const std::uint64_t x = vertices_before + j;
-                                if (x >= table->size()) bad("vertex order: " + at() + ": no entry in the input vertex table");
-                                ids->input_vertex->push_back(static_cast<VertexId>((*table)[static_cast<std::size_t>(x)]));
-                                return;
-                            }
-                            if (batched && !ids) return;  // section 5 is not read at all
-                            const auto bad_id = [&](const std::string& m) { bad((batched ? "vertex order: " : "heads: ") + at() + ": " + m); };
-                            std::uint64_t z = 0;
-                            if (!models.input_vertex.decode(ids_rc, z, ids_raw)) bad_id("bad input vertex id");
-                            if (!ids) return;
-                            std::vector<VertexId>& iv = *ids->input_vertex;
-                            iv.push_back(input_vertex_from(z, iv[static_cast<std::size_t>(parent[level + j])], ranks, *ids->free,
-                                                           expect.input_vertices, bad_id));
-                        });
-    if (from_section_5 && !vertex_order.consistent(true)) bad("vertex order: section length does not match its content");
+    TwoPartSection section(chunk.section[5], chunk.section_size[5], chunk.major >= kTwoPartStreamMajor, what + ": vertex order");
+    HeadModels models;
+    for (std::uint64_t j = 0; j < chunk.splits; ++j) {
+        const auto bad_id = [&](const std::string& m) { bad("split " + std::to_string(chunk.first_split + j) + ": " + m); };
+        std::uint64_t z = 0;
+        if (!models.input_vertex.decode(section.rc(), z, section.raw())) bad_id("bad input vertex id");
+        const auto u = static_cast<std::size_t>(parent[j]);
+        if (u >= input_vertex.size()) bad_id("parent outside the mesh");
+        input_vertex.push_back(input_vertex_from(z, input_vertex[u], true, free, expect.input_vertices, bad_id));
+    }
+    if (!section.consistent(true)) bad("section length does not match its content");
 }
 
 std::vector<std::uint64_t> decode_vertex_residuals(const std::uint8_t* data, std::size_t size, const StreamLayout& layout,

@@ -83,22 +83,21 @@ void decode_chunk(const std::uint8_t* data, std::size_t size, const StreamLayout
 std::vector<std::uint64_t> decode_vertex_residuals(const std::uint8_t* data, std::size_t size, const StreamLayout& layout,
                                                    const ChunkExpect& expect, std::size_t stop_split, const std::string& what);
 
-// The input vertex ids decode_heads may decode too: those of every vertex before the chunk in
-// `input_vertex`, which the chunk's are appended to, and the ids still free among them.
-struct HeadVertexIds {
-    std::vector<VertexId>* input_vertex = nullptr;
-    FreeIds* free = nullptr;  // streams 2 to 5; set up from input_vertex if not ready
-};
-
 // Section 0 alone of a chunk, whole: every split's parent u and re-created tet count, appended to
 // `parent` (which holds those of every split before the chunk) and `created`; `tets_before` is
 // the tet count before the chunk. Streams 1 to 3, which code v's input id in the same section,
 // have those decoded and dropped. What a checkpoint's split forest needs, without the values.
-// With `ids`, v's input ids too (section 0 or 5, or format 6's table in `expect`): what a level's
-// tagged triangles need (spec/FORMAT.md 3.4), still without the values.
 void decode_heads(const std::uint8_t* data, std::size_t size, const ChunkExpect& expect, std::vector<VertexId>& parent,
-                  std::vector<std::uint32_t>& created, std::uint64_t tets_before, VertexId base_vertices, const std::string& what,
-                  const HeadVertexIds* ids = nullptr);
+                  std::vector<std::uint32_t>& created, std::uint64_t tets_before, VertexId base_vertices, const std::string& what);
+
+// Section 5 alone of a chunk of streams 4 and 5 (not format 6, whose ids are a table), whole:
+// the input ids of its splits' vertices v, appended to `input_vertex` (which holds those of every
+// vertex before the chunk), taken from `free` (set up from input_vertex if not ready). `parent`:
+// the chunk's parents, as decode_heads gave them. With decode_heads, what a level's tagged
+// triangles need (spec/FORMAT.md 3.4), without the values; it may run a chunk behind it on
+// another thread.
+void decode_vertex_order(const std::uint8_t* data, std::size_t size, const ChunkExpect& expect, const VertexId* parent,
+                         std::vector<VertexId>& input_vertex, FreeIds& free, VertexId base_vertices, const std::string& what);
 
 // Section 4 of a chunk that decode_chunk deferred: appends the input ids of its re-created tets
 // to `input_tet` (which must hold those of every tet before the chunk), taking them from `free`.

@@ -732,35 +732,65 @@ const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const
     f.triangles = input_triangles();
     if (f.triangles.empty()) return triangle_forest.emplace(std::move(f));
     // Every vertex's input id and every split's parent: sections 0 and 5 of every chunk (format
-    // 6: section 0 and the vertex table), no values and no topology.
+    // 6: section 0 and the vertex table), no values and no topology. Only formats 5.3 and 6.2 on
+    // hold triangles, so section 0 holds no ids.
+    if (!order_in_tables() && major < 5) fail(path, "/ptet/triangles", "expected in formats 5.3 and 6.2 and later only");
+    const std::size_t C = chunk_count(), S = static_cast<std::size_t>(splits_per_chunk);
+    std::vector<std::vector<std::uint8_t>> bytes(C);
+    for (std::size_t c = 0; c < C; ++c) chunk_bytes(c, bytes[c]);  // HDF5 stays on this thread
     std::vector<VertexId> input_vertex;
     if (order_in_tables()) {
         load_vertex_table(static_cast<std::size_t>(input_vertices));
-        input_vertex.assign(vertex_table->begin(), vertex_table->begin() + static_cast<std::ptrdiff_t>(base_vertices));
+        input_vertex.assign(vertex_table->begin(), vertex_table->end());
     } else {
         input_vertex = base_state(false, true).input_vertex;
+        input_vertex.reserve(static_cast<std::size_t>(input_vertices));
     }
-    input_vertex.reserve(static_cast<std::size_t>(input_vertices));
-    codec::FreeIds free;
-    const codec::HeadVertexIds ids{&input_vertex, &free};
-    std::vector<std::uint32_t> created;
-    f.parent.reserve(static_cast<std::size_t>(std::min<std::int64_t>(splits, std::int64_t(1) << 26)));
-    std::uint64_t tets = static_cast<std::uint64_t>(base_tets);
-    std::vector<std::uint8_t> bytes;
-    for (std::size_t c = 0; c < chunk_count(); ++c) {
-        chunk_bytes(c, bytes);
-        codec::decode_heads(bytes.data(), bytes.size(), expect(c), f.parent, created, tets, static_cast<VertexId>(base_vertices),
-                            chunk_place(c), &ids);
-        for (std::size_t j = static_cast<std::size_t>(c) * static_cast<std::size_t>(splits_per_chunk); j < created.size(); ++j) tets += created[j];
-    }
+    // The heads on this thread; section 5 of each chunk on the other as soon as its parents are
+    // known (each chunk's copied out, as the whole list may still move).
+    std::vector<std::vector<VertexId>> chunk_parent(C);
+    std::atomic<std::size_t> heads_done{0};
+    std::atomic<bool> heads_failed{false};
+    const auto heads = [&] {
+        try {
+            std::vector<std::uint32_t> created;
+            std::uint64_t tets = static_cast<std::uint64_t>(base_tets);
+            for (std::size_t c = 0; c < C; ++c) {
+                codec::decode_heads(bytes[c].data(), bytes[c].size(), expect(c), f.parent, created, tets,
+                                    static_cast<VertexId>(base_vertices), chunk_place(c));
+                for (std::size_t j = c * S; j < created.size(); ++j) tets += created[j];
+                if (!order_in_tables()) chunk_parent[c].assign(f.parent.begin() + static_cast<std::ptrdiff_t>(c * S), f.parent.end());
+                heads_done.store(c + 1, std::memory_order_release);
+            }
+        } catch (...) {
+            heads_failed.store(true);
+            throw;
+        }
+    };
+    const auto vertex_order = [&] {
+        if (order_in_tables()) return;
+        codec::FreeIds free;
+        for (std::size_t c = 0; c < C; ++c) {
+            while (heads_done.load(std::memory_order_acquire) <= c) {
+                if (heads_failed.load()) return;  // its error is the one to report
+                std::this_thread::yield();
+            }
+            codec::decode_vertex_order(bytes[c].data(), bytes[c].size(), expect(c), chunk_parent[c].data(), input_vertex, free,
+                                       static_cast<VertexId>(base_vertices), chunk_place(c));
+            std::vector<VertexId>().swap(chunk_parent[c]);
+        }
+    };
+    run_alongside(vertex_order, heads);
     if (f.parent.size() != static_cast<std::size_t>(splits) || input_vertex.size() != static_cast<std::size_t>(input_vertices)) {
-        fail(path, "/ptet/vsplits", "the chunks hold " + std::to_string(f.parent.size()) + " splits, the archive " + std::to_string(splits));
+        fail(path, "/ptet/vsplits", "the chunks hold " + std::to_string(f.parent.size()) + " splits and " +
+                                        std::to_string(input_vertex.size()) + " vertices, the archive " + std::to_string(splits) +
+                                        " and " + std::to_string(input_vertices));
     }
     // The triangles' corners from input ids to the archive's.
     std::vector<VertexId> archive_vertex(input_vertex.size(), -1);
     for (std::size_t a = 0; a < input_vertex.size(); ++a) {
         const auto i = static_cast<std::size_t>(input_vertex[a]);
-        if (archive_vertex[i] >= 0) fail(path, "/ptet/vsplits", "input vertex id " + std::to_string(i) + " repeats");
+        if (i >= archive_vertex.size() || archive_vertex[i] >= 0) fail(path, "/ptet/vsplits", "input vertex id " + std::to_string(i) + " repeats or is out of range");
         archive_vertex[i] = static_cast<VertexId>(a);
     }
     for (Triangle& t : f.triangles.corners)

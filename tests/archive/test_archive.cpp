@@ -594,7 +594,10 @@ TEST_CASE("with no second thread to be had, the simplifier, the archive, its lev
         Refused() { refuse_other_threads(true); }
         ~Refused() { refuse_other_threads(false); }
     };
-    const TetMesh input = test::fielded_cube(15);  // 20,250 tets: big enough for every second thread
+    // 20,250 tets: big enough for every second thread; its boundary tagged, so that every
+    // level's triangles are read too (the heads on one thread, the vertex order on the other).
+    TetMesh input = test::fielded_cube(15);
+    input.triangles = test::boundary_tagged_in_turn(input, 3);
     SimplifyOptions so;
     so.keep_ratio = 0.1;
     so.threads = 2;
@@ -629,6 +632,7 @@ TEST_CASE("with no second thread to be had, the simplifier, the archive, its lev
     std::vector<TetMesh> with_two;
     const std::size_t levels[] = {1, archive.finest_level() / 3, archive.finest_level() / 2 + 1, archive.finest_level()};
     for (std::size_t level : levels) with_two.push_back(archive.extract(level));
+    for (const TetMesh& level : with_two) CHECK(test::triangles_are_the_boundary(level));
     const Refused refused;
     const Archive again = open_archive(dir.file("two.ptet.h5"));
     for (std::size_t i = 0; i < std::size(levels); ++i) {

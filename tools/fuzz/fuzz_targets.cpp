@@ -316,14 +316,15 @@ void decode_vsplit_chunk(const std::uint8_t* data, std::size_t size) {
         (void)codec::decode_vertex_residuals(data + 1, size - 1, h.layout, codec::whole_stream_expect(h.p), h.p.splits(), "fuzz chunk");
     } catch (const Error&) {
     }
-    // Its heads with the split vertices' input ids, as a level's tagged triangles take them.
+    // Its heads, then its split vertices' input ids, as a level's tagged triangles take them.
     try {
         std::vector<VertexId> parent, input_vertex = h.start.input_vertex;
         std::vector<std::uint32_t> created;
+        const codec::ChunkExpect expect = codec::whole_stream_expect(h.p);
+        codec::decode_heads(data + 1, size - 1, expect, parent, created, static_cast<std::uint64_t>(h.start.tet_count()),
+                            h.p.base_vertices, "fuzz chunk");
         codec::FreeIds free;
-        const codec::HeadVertexIds ids{&input_vertex, &free};
-        codec::decode_heads(data + 1, size - 1, codec::whole_stream_expect(h.p), parent, created,
-                            static_cast<std::uint64_t>(h.start.tet_count()), h.p.base_vertices, "fuzz chunk", &ids);
+        codec::decode_vertex_order(data + 1, size - 1, expect, parent.data(), input_vertex, free, h.p.base_vertices, "fuzz chunk");
     } catch (const Error&) {
     }
 }
