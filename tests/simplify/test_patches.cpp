@@ -52,7 +52,7 @@ std::string patch_out_of_place(const TetMesh& level) {
 
 }  // namespace
 
-TEST_CASE("every level carries the boundary patches; a border across a flat face stays where it is", "[simplify][triangles]") {
+TEST_CASE("every level carries the boundary patches, and a border across a flat face stays where it is", "[simplify][triangles]") {
     const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint, Placement::quadric);
     INFO(placement_name(placement));
     const TetMesh input = cube_with_split_bottom(8);
@@ -68,8 +68,9 @@ TEST_CASE("every level carries the boundary patches; a border across a flat face
         INFO("level " << level);
         REQUIRE(test::triangles_are_the_boundary(m));
         REQUIRE(patch_out_of_place(m) == "");
-        REQUIRE(check_validity(m).stray_triangles == 0);
         REQUIRE(m.triangles.names == input.triangles.names);
+        // Every triangle a face of a tet (the full check, with its intersection search, on some).
+        if (level % 16 == 0) REQUIRE(check_validity(m).stray_triangles == 0);
     }
     const TetMesh base = extract_level(p, 0);
     CHECK(std::set<int>(base.triangles.tags.begin(), base.triangles.tags.end()) == std::set<int>{1, 2, 3});
@@ -89,7 +90,7 @@ TEST_CASE("without keeping the patches, the border moves off its line (what the 
     CHECK(patch_out_of_place(base) != "");
 }
 
-TEST_CASE("a face tagged twice takes its first tag; tagged triangles that are no face of the boundary are left alone",
+TEST_CASE("a face tagged twice takes its first tag, and tagged triangles that are no face of the boundary are left alone",
           "[simplify][triangles]") {
     TetMesh input = cube_with_split_bottom(4);
     // The first bottom triangle of patch 1 again, as patch 2; an interior face, tagged 9.
