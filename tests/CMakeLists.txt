@@ -12,6 +12,16 @@ target_compile_definitions(ptet_test_support PUBLIC
   PTET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PTET_EXECUTABLE="$<TARGET_FILE:ptet>")
 
+# catch_discover_tests registers each test case under its name as a CMake list item: a ';' in a
+# name would split it into names that match no test case, which then pass without running.
+file(GLOB_RECURSE ptet_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source ${ptet_test_sources})
+  file(STRINGS ${source} split_names REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(split_names)
+    message(FATAL_ERROR "${source}: a test case name holds ';', which ctest would split: ${split_names}")
+  endif()
+endforeach()
+
 function(ptet_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

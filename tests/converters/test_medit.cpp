@@ -263,7 +263,7 @@ TEST_CASE("binary Medit files of every version and either byte order", "[convert
     CHECK(m.point_fields[2].values[11] == 3.75);
 }
 
-TEST_CASE("Medit volume elements: quadratic tets with linearize, others refused; comments kept apart", "[converters][medit]") {
+TEST_CASE("Medit volume elements: quadratic tets with linearize, others refused, and comments kept apart", "[converters][medit]") {
     ScratchDir dir("medit-cells");
     const std::string p2 = "TetrahedraP2\n1\n1 2 3 4 1 1 1 1 1 1 5\n";
     test::write_text(dir.file("q.mesh"), "# written by hand\n" + one_tet("", p2));

@@ -83,7 +83,7 @@ TEST_CASE("a larger mesh survives VTU -> TetGen -> VTU", "[converters][roundtrip
     CHECK(first_difference(original, write_and_read(dir, original, "d.ele")) == "");
 }
 
-TEST_CASE("cell fields survive VTU and TetGen; OFF drops them with a warning", "[converters][roundtrip]") {
+TEST_CASE("cell fields survive VTU and TetGen, and OFF drops them with a warning", "[converters][roundtrip]") {
     const TetMesh mesh = test::mesh_with_all_kinds_of_fields(2);
     ScratchDir dir("cells");
     const WriteResult result = write_mesh(dir.file("m.off"), mesh, lossless_off());
@@ -183,7 +183,7 @@ TetMesh with_tagged_boundary(int n) {
 }
 }  // namespace
 
-TEST_CASE("tagged triangles survive Gmsh, Medit and TetGen; the other formats warn that they drop them", "[converters][roundtrip][triangles]") {
+TEST_CASE("tagged triangles survive Gmsh, Medit and TetGen, and the other formats warn that they drop them", "[converters][roundtrip][triangles]") {
     const TetMesh mesh = with_tagged_boundary(3);
     REQUIRE(mesh.triangles.size() == 6 * 2 * 9);
     ScratchDir dir("triangles");

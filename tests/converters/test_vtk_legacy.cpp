@@ -179,7 +179,7 @@ TEST_CASE("VTK's legacy writer's files read back: binary and ASCII, versions 4.2
     }
 }
 
-TEST_CASE("legacy VTK arrays of any numeric type become float64 fields; other cells are skipped or refused", "[converters][vtk]") {
+TEST_CASE("legacy VTK arrays of any numeric type become float64 fields, and other cells are skipped or refused", "[converters][vtk]") {
     TetMesh mesh = test::cube_of_tets(1);
     vtkNew<vtkUnstructuredGrid> grid = grid_of(mesh);  // its tets only, the fields below
     // Two boundary triangles after the tets, with cell data rows that must be dropped.
