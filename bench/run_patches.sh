@@ -3,7 +3,7 @@
 # groups: bench/blade_patches.geo at lc 0.03 (the blade, its top face in two patches that meet on
 # a flat face). `ptet simplify --ratio 0.1 -o LEVEL.msh` with the borders kept (the default) and
 # with `--patches none`, taking turns, whole commands by the wall clock and peak resident set; each
-# level checked by bench/check_patches.py. Then archives (`--ratio 0.03`) of the mesh, of the mesh
+# level checked by bench/check_patches.py and measured by `ptet stats` (hausdorff, patch_hausdorff). Then archives (`--ratio 0.03`) of the mesh, of the mesh
 # with `--patches none` and of its VTU (no triangles: the same hierarchy as `none`, which the
 # script checks): their sizes, `ptet verify --against` and the time `ptet verify` takes, levels
 # extracted to .msh and checked, and extraction by ptet_extract_timer of `none` and the VTU's
@@ -40,6 +40,8 @@ gmsh -3 "$here/blade_patches.geo" -setnumber lc 0.03 -o "$input" > "$work/gmsh.l
     done
     for patches in keep none; do
         /usr/bin/python3 "$here/check_patches.py" "$work/level_$patches.msh"
+        echo "ptet stats, patches $patches:"
+        "$ptet" stats "$input" "$work/level_$patches.msh" | grep -E "^(hausdorff|patches)"
     done
     /usr/bin/time -f "archive keep: %e s, %M KB" "$ptet" simplify "$input" --ratio 0.03 -o "$work/keep.ptet.h5" -q 2>&1
     /usr/bin/time -f "archive none: %e s, %M KB" "$ptet" simplify "$input" --ratio 0.03 --patches none -o "$work/none.ptet.h5" -q 2>&1

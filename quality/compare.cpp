@@ -80,6 +80,39 @@ double one_sided_hausdorff(const std::vector<Vec3>& points, const std::vector<ch
     return std::sqrt(*std::max_element(worst.begin(), worst.end()));
 }
 
+// patch_hausdorff (compare.h): the largest over the tags of either mesh of the symmetric
+// distance between the two meshes' triangles of that tag, sampled at their vertices; `tag`
+// gets the tag it is reached at. NaN unless both meshes have tagged triangles.
+double patch_hausdorff(const TetMesh& original, const TetMesh& simplified, unsigned threads, std::int32_t& tag) {
+    if (original.triangles.empty() || simplified.triangles.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::vector<std::int32_t> tags = original.triangles.tags;
+    tags.insert(tags.end(), simplified.triangles.tags.begin(), simplified.triangles.tags.end());
+    std::sort(tags.begin(), tags.end());
+    tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+    // One side's triangles of a tag, and the flags of their vertices.
+    const auto patch = [](const TetMesh& m, std::int32_t t, std::vector<Triangle>& triangles, std::vector<char>& flags) {
+        triangles.clear();
+        flags.assign(m.vertex_count(), 0);
+        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+            if (m.triangles.tags[i] != t) continue;
+            triangles.push_back(m.triangles.corners[i]);
+            for (VertexId v : m.triangles.corners[i]) flags[static_cast<std::size_t>(v)] = 1;
+        }
+    };
+    double worst = -1;
+    std::vector<Triangle> a, b;
+    std::vector<char> a_flags, b_flags;
+    for (const std::int32_t t : tags) {
+        patch(original, t, a, a_flags);
+        patch(simplified, t, b, b_flags);
+        const SurfaceLocator on_original(original.points, a), on_simplified(simplified.points, b);
+        const double d = std::max(a.empty() ? std::numeric_limits<double>::infinity() : one_sided_hausdorff(original.points, a_flags, on_simplified, threads),
+                                  b.empty() ? std::numeric_limits<double>::infinity() : one_sided_hausdorff(simplified.points, b_flags, on_original, threads));
+        if (d > worst) worst = d, tag = t;
+    }
+    return worst;
+}
+
 struct ComparedField {
     const Field* original;
     const Field* simplified;
@@ -312,6 +345,8 @@ QualityReport compare_meshes(const TetMesh& original, const TetMesh& simplified,
                             original_surface, options.threads);
     const double h = std::max(r.hausdorff_to_simplified, r.hausdorff_to_original);
     r.hausdorff = r.bbox_diagonal > 0 ? h / r.bbox_diagonal : h;
+    const double ph = patch_hausdorff(original, simplified, options.threads, r.patch_hausdorff_tag);
+    r.patch_hausdorff = r.bbox_diagonal > 0 ? ph / r.bbox_diagonal : ph;
 
     // Validity of the simplified mesh: the counts of mesh/validity.h, from the adjacency above.
     {
@@ -389,6 +424,8 @@ std::string quality_report_json(const QualityReport& r) {
       << ", \"bbox_diagonal\": " << number(r.bbox_diagonal)
       << ", \"hausdorff_to_simplified\": " << number(r.hausdorff_to_simplified)
       << ", \"hausdorff_to_original\": " << number(r.hausdorff_to_original)
+      << ", \"patch_hausdorff\": " << number(r.patch_hausdorff)
+      << ", \"patch_hausdorff_tag\": " << (std::isnan(r.patch_hausdorff) ? std::string("null") : std::to_string(r.patch_hausdorff_tag))
       << ", \"region_field\": " << (r.region_field.empty() ? std::string("null") : json_quoted(r.region_field))
       << ", \"region_mismatch\": " << number(r.region_mismatch) << ", \"region_mismatched_tets\": " << r.region_mismatched_tets
       << ", \"fields\": [";
@@ -425,6 +462,10 @@ std::string quality_report_text(const QualityReport& r) {
     o << "boundary self-intersections    " << r.self_intersections << "\n";
     o << "dihedral angle  min " << number(r.min_dihedral_deg) << " deg, 1st percentile "
       << number(r.p01_dihedral_deg) << " deg\n";
+    if (!std::isnan(r.patch_hausdorff)) {
+        o << "patches        hausdorff " << number(r.patch_hausdorff) << " of the bounding-box diagonal (largest at tag "
+          << r.patch_hausdorff_tag << ")\n";
+    }
     if (!r.region_field.empty()) {
         o << "regions        " << pct(r.region_mismatch) << " of the volume in another region (" << r.region_mismatched_tets
           << " original tets, by " << r.region_field << ")\n";

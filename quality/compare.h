@@ -35,6 +35,12 @@
 //                 fraction of the original's volume that the simplified mesh puts in another
 //                 region, each original tet counted whole by where its centroid is located
 //                 (outside every simplified tet: counted too). NaN without such tags.
+//   patch_hausdorff  With tagged triangles in both meshes (TetMesh::triangles, the boundary
+//                 patches): for each tag, the symmetric Hausdorff distance between the two
+//                 meshes' triangles of that tag, sampled at their vertices as `hausdorff` is
+//                 (infinite for a tag only one mesh has); the largest over the tags, divided by
+//                 the original's bounding-box diagonal. A patch whose border moved within the
+//                 surface shows here, not in `hausdorff`. NaN without tagged triangles in both.
 #include "mesh/tet_mesh.h"
 
 #include <limits>
@@ -88,6 +94,9 @@ struct QualityReport {
     std::size_t self_intersections = 0;
     double min_dihedral_deg = std::numeric_limits<double>::quiet_NaN();
     double p01_dihedral_deg = std::numeric_limits<double>::quiet_NaN();
+
+    double patch_hausdorff = std::numeric_limits<double>::quiet_NaN();
+    std::int32_t patch_hausdorff_tag = 0;  // the tag where it is reached
 
     std::string region_field;  // "" without region tags in both
     double region_mismatch = std::numeric_limits<double>::quiet_NaN();

@@ -4,12 +4,14 @@
 // across a flat face, where the feature angle alone would let it move.
 #include "mesh/topology.h"
 #include "mesh/validity.h"
+#include "quality/compare.h"
 #include "tests/simplify/level_checks.h"
 #include "tests/support/test_support.h"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 using namespace ptet;
@@ -124,4 +126,30 @@ TEST_CASE("a face tagged twice takes its first tag, and tagged triangles that ar
         REQUIRE(test::triangles_are_the_boundary(without_inner));
         REQUIRE(patch_out_of_place(without_inner) == "");
     }
+}
+
+TEST_CASE("ptet stats measures how far each patch moved: nothing with the borders kept, the border's shift without", "[simplify][triangles][quality]") {
+    const TetMesh input = cube_with_split_bottom(8);
+    SimplifyOptions options;
+    options.keep_ratio = 0.1;
+    const TetMesh kept = extract_level(test::simplify_and_build(input, options).progressive, 0);
+    options.keep_patches = false;
+    const TetMesh free = extract_level(test::simplify_and_build(input, options).progressive, 0);
+    const QualityReport with_borders = compare_meshes(input, kept);
+    const QualityReport without = compare_meshes(input, free);
+    // Every patch is flat with straight borders: kept, each lies where it was.
+    CHECK(with_borders.patch_hausdorff < 1e-12);
+    CHECK(without.patch_hausdorff > 0.01);
+    CHECK((without.patch_hausdorff_tag == 1 || without.patch_hausdorff_tag == 2));
+    // The boundary as a whole stays the cube's either way: only the patches tell them apart.
+    CHECK(without.hausdorff < 1e-12);
+    // No triangles on one side: no figure; a tag only one side has: infinitely far.
+    TetMesh bare = kept;
+    bare.triangles = {};
+    CHECK(std::isnan(compare_meshes(input, bare).patch_hausdorff));
+    TetMesh retagged = kept;
+    retagged.triangles.tags[0] = 99;
+    const QualityReport one_sided = compare_meshes(input, retagged);
+    CHECK(std::isinf(one_sided.patch_hausdorff));
+    CHECK(quality_report_json(one_sided).find("\"patch_hausdorff\": null") != std::string::npos);
 }
