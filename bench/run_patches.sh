@@ -3,8 +3,9 @@
 # groups: bench/blade_patches.geo at lc 0.03 (the blade, its top face in two patches that meet on
 # a flat face). `ptet simplify --ratio 0.1 -o LEVEL.msh` with the borders kept (the default) and
 # with `--patches none`, taking turns, whole commands by the wall clock and peak resident set; each
-# level checked by bench/check_patches.py and measured by `ptet stats` (hausdorff, patch_hausdorff). Then archives (`--ratio 0.03`) of the mesh, of the mesh
-# with `--patches none` and of its VTU (no triangles: the same hierarchy as `none`, which the
+# level checked by bench/check_patches.py and measured by `ptet stats` (hausdorff and
+# patch_hausdorff). Then archives (`--ratio 0.03`) of the mesh, of the mesh with `--patches none`
+# and of its VTU (no triangles: the same hierarchy as `none`, which the
 # script checks): their sizes, `ptet verify --against` and the time `ptet verify` takes, levels
 # extracted to .msh and checked, and extraction by ptet_extract_timer of `none` and the VTU's
 # archive taking turns (what the triangles cost a reader).
