@@ -106,8 +106,9 @@ double patch_hausdorff(const TetMesh& original, const TetMesh& simplified, unsig
         patch(original, t, a, a_flags);
         patch(simplified, t, b, b_flags);
         const SurfaceLocator on_original(original.points, a), on_simplified(simplified.points, b);
-        const double d = std::max(a.empty() ? std::numeric_limits<double>::infinity() : one_sided_hausdorff(original.points, a_flags, on_simplified, threads),
-                                  b.empty() ? std::numeric_limits<double>::infinity() : one_sided_hausdorff(simplified.points, b_flags, on_original, threads));
+        // one_sided_hausdorff is infinite toward an empty side, 0 from one.
+        const double d = std::max(one_sided_hausdorff(original.points, a_flags, on_simplified, threads),
+                                  one_sided_hausdorff(simplified.points, b_flags, on_original, threads));
         if (d > worst) worst = d, tag = t;
     }
     return worst;
