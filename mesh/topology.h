@@ -28,6 +28,10 @@ struct VertexTets {
 // Precondition: every id is in [0, vertex_count).
 VertexTets vertex_tets(const std::vector<Tet>& tets, std::size_t vertex_count);
 
+// Whether the three corners are a face of one of `tets` (`around`: their vertex_tets): a tet
+// around the first holds the other two. Precondition: three distinct ids in range.
+bool is_tet_face(const std::vector<Tet>& tets, const VertexTets& around, const Triangle& corners);
+
 // Every edge once, sorted lexicographically.
 std::vector<Edge> unique_edges(const std::vector<Tet>& tets);
 

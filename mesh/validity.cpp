@@ -117,16 +117,12 @@ ValidityReport check_validity(const TetMesh& mesh, const ValidityOptions& option
         // A tagged triangle names the face of a tet (a boundary patch, or an interface): a tet
         // around its first corner holds the other two.
         const VertexTets around = vertex_tets(mesh.tets, mesh.points.size());
-        const auto holds = [](const Tet& t, VertexId v) { return t[0] == v || t[1] == v || t[2] == v || t[3] == v; };
         ex.clear();
         count = 0;
         for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
             const Triangle& c = mesh.triangles.corners[i];
             const bool in_range = std::all_of(c.begin(), c.end(), [&](VertexId v) { return v >= 0 && v < n; });
-            const bool face = in_range && c[0] != c[1] && c[1] != c[2] && c[0] != c[2] &&
-                              std::any_of(around.begin(c[0]), around.end(c[0]), [&](TetId t) {
-                                  return holds(mesh.tets[t], c[1]) && holds(mesh.tets[t], c[2]);
-                              });
+            const bool face = in_range && c[0] != c[1] && c[1] != c[2] && c[0] != c[2] && is_tet_face(mesh.tets, around, c);
             if (!face) {
                 ++count;
                 keep(ex, static_cast<std::int64_t>(i));
