@@ -768,7 +768,6 @@ const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const
         }
     };
     const auto vertex_order = [&] {
-        if (order_in_tables()) return;
         codec::FreeIds free;
         for (std::size_t c = 0; c < C; ++c) {
             while (heads_done.load(std::memory_order_acquire) <= c) {
@@ -780,7 +779,11 @@ const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const
             std::vector<VertexId>().swap(chunk_parent[c]);
         }
     };
-    run_alongside(vertex_order, heads);
+    if (order_in_tables()) {
+        heads();  // the ids are the table's: nothing for another thread
+    } else {
+        run_alongside(vertex_order, heads);
+    }
     if (f.parent.size() != static_cast<std::size_t>(splits) || input_vertex.size() != static_cast<std::size_t>(input_vertices)) {
         fail(path, "/ptet/vsplits", "the chunks hold " + std::to_string(f.parent.size()) + " splits and " +
                                         std::to_string(input_vertex.size()) + " vertices, the archive " + std::to_string(splits) +
