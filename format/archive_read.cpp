@@ -150,8 +150,10 @@ struct Archive::Impl {
     // the input ids: what restore_input takes.
     Progressive finest_from_checkpoint() const;
     // /ptet/triangles (formats 6.2, 5.3), the input's tagged triangles (none without it), which
-    // the finest level in the input's order carries; its ids checked against the input's.
-    TaggedTriangles input_triangles() const;
+    // the finest level in the input's order carries; its ids checked against the input's. Read
+    // on first use: a level's triangles and the finest level's both take them.
+    mutable std::optional<TaggedTriangles> input_triangles_read;
+    const TaggedTriangles& input_triangles() const;
     // What every level's tagged triangles are made of (spec/FORMAT.md 3.4), read on first use:
     // the input's triangles in the archive's vertex ids and every split's parent.
     struct TriangleForest {
@@ -693,9 +695,10 @@ Progressive Archive::Impl::finest_from_checkpoint() const {
     return p;
 }
 
-TaggedTriangles Archive::Impl::input_triangles() const {
+const TaggedTriangles& Archive::Impl::input_triangles() const {
+    if (input_triangles_read) return *input_triangles_read;
     TaggedTriangles t;
-    if (!top().exists("triangles")) return t;
+    if (!top().exists("triangles")) return input_triangles_read.emplace(std::move(t));
     const h5::Group g = top().open_group("triangles");
     const std::int64_t n = scalar_int(g, "count");
     if (n < 0 || n > kMaxElements) fail(path, "/ptet/triangles@count", "expected 0 to " + std::to_string(kMaxElements) + " triangles, found " + std::to_string(n));
@@ -723,7 +726,7 @@ TaggedTriangles Archive::Impl::input_triangles() const {
     if (g.exists("labels")) {
         t.names = read_labels(g.open_group("labels"), 1, [&](const std::string& what) { fail(path, "/ptet/triangles/labels", what); });
     }
-    return t;
+    return input_triangles_read.emplace(std::move(t));
 }
 
 const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const {
@@ -1252,7 +1255,7 @@ void Archive::extract_levels(std::vector<std::size_t> levels, const std::functio
 
 TetMesh Archive::extract(std::size_t level) const {
     if (level != finest_level()) return extract_renumbered(level);
-    const TaggedTriangles triangles = impl_->input_triangles();  // their damage is no reason to replay
+    const TaggedTriangles& triangles = impl_->input_triangles();  // their damage is no reason to replay
     if (impl_->finest_stored()) {
         try {
             Progressive p = impl_->finest_from_checkpoint();
