@@ -1,5 +1,6 @@
 # Sourced by the bench run scripts: write_machine_txt FILE writes the machine and the commit a run
-# was made on (the commit from the checkout beside this script, else $PTET_COMMIT).
+# was made on (the commit from the checkout beside this script, else $PTET_COMMIT);
+# simplify_in_turns times the choices of one simplify option against each other.
 write_machine_txt() {
     {
         echo "date: $(date -u '+%Y-%m-%d %H:%M UTC')"
@@ -7,4 +8,20 @@ write_machine_txt() {
         echo "memory: $(free -g | awk '/Mem:/ {print $2}') GB"
         echo "commit: $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo "${PTET_COMMIT:-unknown}")"
     } > "$1"
+}
+
+# simplify_in_turns PTET INPUT PREFIX EXT ROUNDS OPTION VALUE...: ROUNDS times, for each VALUE in
+# turn, `PTET simplify INPUT --ratio 0.1 --OPTION VALUE -o PREFIX_VALUE.EXT -q`, by the wall clock
+# and peak resident set ("OPTION VALUE: S s, K KB" a run, on stdout).
+simplify_in_turns() {
+    ptet_=$1 input_=$2 prefix_=$3 ext_=$4 rounds_=$5 option_=$6
+    shift 6
+    round_=0
+    while [ "$round_" -lt "$rounds_" ]; do
+        for value_ in "$@"; do
+            /usr/bin/time -f "$option_ $value_: %e s, %M KB" "$ptet_" simplify "$input_" --ratio 0.1 --"$option_" "$value_" \
+                -o "${prefix_}_$value_.$ext_" -q 2>&1
+        done
+        round_=$((round_ + 1))
+    done
 }

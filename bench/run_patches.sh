@@ -31,14 +31,7 @@ gmsh -3 "$here/blade_patches.geo" -setnumber lc 0.03 -o "$input" > "$work/gmsh.l
 "$ptet" convert "$input" "$work/blade_patches.vtu" 2> "$work/convert.log"
 {
     "$ptet" info "$input"
-    round=0
-    while [ "$round" -lt "$rounds" ]; do
-        for patches in keep none; do
-            /usr/bin/time -f "patches $patches: %e s, %M KB" "$ptet" simplify "$input" --ratio 0.1 --patches "$patches" \
-                -o "$work/level_$patches.msh" -q 2>&1
-        done
-        round=$((round + 1))
-    done
+    simplify_in_turns "$ptet" "$input" "$work/level" msh "$rounds" patches keep none
     for patches in keep none; do
         /usr/bin/python3 "$here/check_patches.py" "$work/level_$patches.msh"
         echo "ptet stats, patches $patches:"

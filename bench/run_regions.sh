@@ -24,14 +24,7 @@ input=$work/blade_regions.msh
 gmsh -3 "$here/blade_regions.geo" -setnumber lc 0.03 -o "$input" > "$work/gmsh.log" 2>&1
 {
     "$ptet" info "$input"
-    round=0
-    while [ "$round" -lt "$rounds" ]; do
-        for regions in auto none; do
-            /usr/bin/time -f "regions $regions: %e s, %M KB" "$ptet" simplify "$input" --ratio 0.1 --regions "$regions" \
-                -o "$work/level_$regions.vtu" -q 2>&1
-        done
-        round=$((round + 1))
-    done
+    simplify_in_turns "$ptet" "$input" "$work/level" vtu "$rounds" regions auto none
     for regions in auto none; do
         /usr/bin/python3 "$here/check_regions.py" "$work/level_$regions.vtu" "$ptet"
         "$ptet" stats "$input" "$work/level_$regions.vtu" | grep -E "^(regions|outside|volume ratio)"
