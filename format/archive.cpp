@@ -11,6 +11,7 @@
 #include "format/h5.h"
 #include "format/layout.h"
 #include "mesh/geometry.h"
+#include "mesh/level_triangles.h"
 
 #include <libdeflate.h>
 
@@ -313,9 +314,7 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     write_fields("cell_fields", p.mesh.cell_fields);
     // The input's tagged triangles, in its vertex ids: the finest level in the input's order
     // carries them.
-    if (!p.input_triangles.empty()) {
-        const TaggedTriangles& t = p.input_triangles;
-        const h5::Group g = top.create_group("triangles");
+    const auto write_triangles = [](const h5::Group& g, const TaggedTriangles& t) {
         g.set_attribute<std::int64_t>("count", static_cast<std::int64_t>(t.size()));
         std::vector<std::int32_t> corners;
         corners.reserve(3 * t.size());
@@ -323,6 +322,11 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         g.write("corners", corners, 3);
         g.write("tags", t.tags);
         g.set_attribute<std::int64_t>("crc32", static_cast<std::int64_t>(triangles_crc32(corners, t.tags)));
+    };
+    if (!p.input_triangles.empty()) {
+        const TaggedTriangles& t = p.input_triangles;
+        const h5::Group g = top.create_group("triangles");
+        write_triangles(g, t);
         if (!t.names.empty()) {
             const h5::Group labels = g.create_group("labels");
             for (const FieldLabel& l : t.names) labels.set_string_attribute(std::to_string(l.value), l.name);
@@ -499,6 +503,14 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
             cp.write("finest_crc32", crc);
         }
     }
+    // Every checkpoint's images of the tagged triangles (formats 6.3, 5.4): a level below one is
+    // given that checkpoint's triangles to map, not the input's, so its reader's work is bounded
+    // by the checkpoint, not the archive.
+    if (!p.input_triangles.empty() && !cp_levels.empty()) {
+        const h5::Group g = top.open_group("triangles");
+        const std::vector<TaggedTriangles> images = triangle_images_at(p, cp_levels);
+        for (std::size_t i = 0; i < images.size(); ++i) write_triangles(g.create_group("checkpoint_" + std::to_string(i)), images[i]);
+    }
 
     // Level index.
     {
@@ -667,14 +679,41 @@ std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
     return libdeflate_crc32(0, data, size);
 }
 
+std::vector<TaggedTriangles> triangle_images_at(const Progressive& p, const std::vector<std::size_t>& levels) {
+    std::vector<VertexId> archive_vertex(p.input_vertex.size());
+    for (std::size_t a = 0; a < p.input_vertex.size(); ++a) archive_vertex[static_cast<std::size_t>(p.input_vertex[a])] = static_cast<VertexId>(a);
+    TaggedTriangles finest = p.input_triangles;
+    finest.names.clear();
+    for (Triangle& c : finest.corners)
+        for (VertexId& x : c) x = archive_vertex[static_cast<std::size_t>(x)];
+    const auto B = static_cast<std::size_t>(p.base_vertices);
+    std::vector<VertexId> level_vertex(p.input_vertex.size());
+    std::vector<TaggedTriangles> out;
+    for (const std::size_t level : levels) {
+        const std::size_t n = B + level;
+        for (std::size_t x = 0; x < level_vertex.size(); ++x) {
+            level_vertex[x] = x < n ? static_cast<VertexId>(x) : level_vertex[static_cast<std::size_t>(p.split_parent[x - B])];
+        }
+        out.push_back(triangle_images(finest, level_vertex, n));
+    }
+    return out;
+}
+
 std::uint32_t triangles_crc32(const std::vector<std::int32_t>& corners, const std::vector<std::int32_t>& tags) {
+    // Little-endian int32s, a block at a time (one call per value took milliseconds).
     std::uint32_t crc = 0;
+    std::uint8_t bytes[4096];
     for (const auto* values : {&corners, &tags}) {
-        for (const std::int32_t x : *values) {
-            const auto u = static_cast<std::uint32_t>(x);
-            const std::uint8_t bytes[4] = {static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(u >> 8), static_cast<std::uint8_t>(u >> 16),
-                                           static_cast<std::uint8_t>(u >> 24)};
-            crc = libdeflate_crc32(crc, bytes, 4);
+        for (std::size_t i = 0; i < values->size();) {
+            std::size_t n = 0;
+            for (; n < sizeof bytes && i < values->size(); ++i, n += 4) {
+                const auto u = static_cast<std::uint32_t>((*values)[i]);
+                bytes[n] = static_cast<std::uint8_t>(u);
+                bytes[n + 1] = static_cast<std::uint8_t>(u >> 8);
+                bytes[n + 2] = static_cast<std::uint8_t>(u >> 16);
+                bytes[n + 3] = static_cast<std::uint8_t>(u >> 24);
+            }
+            crc = libdeflate_crc32(crc, bytes, n);
         }
     }
     return crc;

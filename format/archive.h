@@ -27,9 +27,10 @@ constexpr int kReplayArchiveFormatMinor = 1;
 // /ptet/cell_fields/<i>/labels): an archive that names none stays at the lower minor, byte for
 // byte what it was, and a reader of that minor reads the rest of one that does.
 constexpr int kLabelsMinorStep = 1;
-// Two minors higher (6.2, 5.3) when the archive holds the input's tagged triangles
-// (/ptet/triangles), labels or not; the same rule: without them it stays as it was.
-constexpr int kTrianglesMinorStep = 2;
+// Three minors higher (6.3, 5.4) when the archive holds the input's tagged triangles
+// (/ptet/triangles) and their images at every checkpoint, labels or not; the same rule: without
+// them it stays as it was. (6.2 and 5.3 held the triangles without the images.)
+constexpr int kTrianglesMinorStep = 3;
 constexpr int kFirstArchiveFormatMajor = 1;
 
 struct ArchiveOptions {

@@ -149,7 +149,7 @@ struct Archive::Impl {
     // The finest level from its checkpoint and the input id tables, in the archive's order with
     // the input ids: what restore_input takes.
     Progressive finest_from_checkpoint() const;
-    // /ptet/triangles (formats 6.2, 5.3), the input's tagged triangles (none without it), which
+    // /ptet/triangles (formats 6.2, 5.3 and later), the input's tagged triangles (none without it), which
     // the finest level in the input's order carries; its ids checked against the input's. Read
     // on first use: a level's triangles and the finest level's both take them.
     mutable std::optional<TaggedTriangles> input_triangles_read;
@@ -164,6 +164,20 @@ struct Archive::Impl {
     const TriangleForest& load_triangle_forest() const;
     // Level `level`'s tagged triangles, its tets given: none without /ptet/triangles.
     TaggedTriangles level_triangles(std::size_t level, const std::vector<Tet>& tets) const;
+    // A group of triangles as /ptet/triangles holds them (count, corners below `vertices`, tags,
+    // CRC-32), checked; without names.
+    TaggedTriangles read_triangles(const std::string& where, std::int64_t vertices, const std::string& ids) const;
+    std::vector<FieldLabel> triangle_names() const;
+    // Checkpoint i's images of the tagged triangles (formats 6.3, 5.4; spec/FORMAT.md 3.4), in
+    // its vertex ids, or nothing if the archive has none.
+    std::string checkpoint_triangles_name(std::size_t i) const;
+    std::optional<TaggedTriangles> checkpoint_triangles(std::size_t i) const;
+    bool triangle_images_expected() const {
+        return top().exists("triangles") && ((major == 6 && minor >= 3) || (major == 5 && minor >= 4));
+    }
+    // The parents of the first splits, as far as a cut or parents_to last decoded them.
+    mutable std::vector<VertexId> known_parents;
+    const std::vector<VertexId>& parents_to(std::size_t splits) const;
     // /ptet/checkpoints/finest_crc32, read on first use: the finest checkpoint and both tables
     // are checked against it, often in one extraction.
     mutable std::vector<std::int64_t> finest_crc;
@@ -695,38 +709,83 @@ Progressive Archive::Impl::finest_from_checkpoint() const {
     return p;
 }
 
-const TaggedTriangles& Archive::Impl::input_triangles() const {
-    if (input_triangles_read) return *input_triangles_read;
-    TaggedTriangles t;
-    if (!top().exists("triangles")) return input_triangles_read.emplace(std::move(t));
-    const h5::Group g = top().open_group("triangles");
+TaggedTriangles Archive::Impl::read_triangles(const std::string& where, std::int64_t vertices, const std::string& ids) const {
+    const h5::Group g = top().open_group(where.substr(std::string("/ptet/").size()));
     const std::int64_t n = scalar_int(g, "count");
-    if (n < 0 || n > kMaxElements) fail(path, "/ptet/triangles@count", "expected 0 to " + std::to_string(kMaxElements) + " triangles, found " + std::to_string(n));
+    if (n < 0 || n > kMaxElements) fail(path, where + "@count", "expected 0 to " + std::to_string(kMaxElements) + " triangles, found " + std::to_string(n));
     const auto rows = static_cast<std::uint64_t>(n);
     const std::vector<std::int32_t> corners = read_checked<std::int32_t>(g, "corners", rows, 3, path);
+    TaggedTriangles t;
     t.tags = read_checked<std::int32_t>(g, "tags", rows, 0, path);
     if (static_cast<std::int64_t>(archive_layout::triangles_crc32(corners, t.tags)) != scalar_int(g, "crc32")) {
-        fail(path, "/ptet/triangles", "CRC-32 of the corners and tags does not match @crc32 (damaged)");
+        fail(path, where, "CRC-32 of the corners and tags does not match @crc32 (damaged)");
     }
     t.corners.resize(static_cast<std::size_t>(n));
     for (std::size_t i = 0; i < t.corners.size(); ++i) {
         for (int k = 0; k < 3; ++k) {
             const std::int32_t v = corners[3 * i + static_cast<std::size_t>(k)];
-            if (v < 0 || v >= input_vertices) {
-                fail(path, "/ptet/triangles/corners", "expected input vertex ids from 0 to " + std::to_string(input_vertices - 1) + ", found " +
-                                                          std::to_string(v) + " in triangle " + std::to_string(i));
+            if (v < 0 || v >= vertices) {
+                fail(path, where + "/corners", "expected " + ids + " from 0 to " + std::to_string(vertices - 1) + ", found " +
+                                                   std::to_string(v) + " in triangle " + std::to_string(i));
             }
             t.corners[i][k] = v;
         }
         const Triangle& c = t.corners[i];
         if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) {
-            fail(path, "/ptet/triangles/corners", "expected three distinct corners, found a repeated one in triangle " + std::to_string(i));
+            fail(path, where + "/corners", "expected three distinct corners, found a repeated one in triangle " + std::to_string(i));
         }
     }
-    if (g.exists("labels")) {
-        t.names = read_labels(g.open_group("labels"), 1, [&](const std::string& what) { fail(path, "/ptet/triangles/labels", what); });
-    }
+    return t;
+}
+
+std::vector<FieldLabel> Archive::Impl::triangle_names() const {
+    const h5::Group g = top().open_group("triangles");
+    if (!g.exists("labels")) return {};
+    return read_labels(g.open_group("labels"), 1, [&](const std::string& what) { fail(path, "/ptet/triangles/labels", what); });
+}
+
+const TaggedTriangles& Archive::Impl::input_triangles() const {
+    if (input_triangles_read) return *input_triangles_read;
+    if (!top().exists("triangles")) return input_triangles_read.emplace();
+    TaggedTriangles t = read_triangles("/ptet/triangles", input_vertices, "input vertex ids");
+    t.names = triangle_names();
     return input_triangles_read.emplace(std::move(t));
+}
+
+std::string Archive::Impl::checkpoint_triangles_name(std::size_t i) const {
+    return "/ptet/triangles/checkpoint_" + std::to_string(i);
+}
+
+std::optional<TaggedTriangles> Archive::Impl::checkpoint_triangles(std::size_t i) const {
+    if (!top().exists("triangles") || !top().open_group("triangles").exists("checkpoint_" + std::to_string(i))) return std::nullopt;
+    TaggedTriangles t = read_triangles(checkpoint_triangles_name(i), base_vertices + checkpoint_levels[i],
+                                       "vertex ids of level " + std::to_string(checkpoint_levels[i]));
+    t.names = triangle_names();
+    return t;
+}
+
+const std::vector<VertexId>& Archive::Impl::parents_to(std::size_t n) const {
+    if (known_parents.size() >= n) return known_parents;
+    const std::size_t S = static_cast<std::size_t>(splits_per_chunk);
+    const std::size_t first = known_parents.size() / S, last = std::min(chunk_count(), (n + S - 1) / S);
+    // The chunks read on this thread (HDF5 stays here), their heads decoded in two halves, one
+    // on each thread (a chunk's heads need only its first split and tet).
+    std::vector<std::vector<std::uint8_t>> bytes(last - first);
+    for (std::size_t c = first; c < last; ++c) chunk_bytes(c, bytes[c - first]);
+    const std::size_t middle = first + (last - first) / 2;
+    std::vector<VertexId> later;
+    const auto decode = [&](std::size_t from, std::size_t to, std::vector<VertexId>& parent) {
+        std::vector<std::uint32_t> created(parent.size());
+        for (std::size_t c = from; c < to; ++c) {
+            if (parent.size() != c * S) parent.resize(c * S);  // the other half's splits, filled in after
+            codec::decode_heads(bytes[c - first].data(), bytes[c - first].size(), expect(c), parent, created,
+                                static_cast<std::uint64_t>(chunk(c, kFirstTet)), static_cast<VertexId>(base_vertices), chunk_place(c));
+        }
+    };
+    run_alongside([&] { decode(middle, last, later); }, [&] { decode(first, middle, known_parents); });
+    known_parents.insert(known_parents.end(), later.begin() + static_cast<std::ptrdiff_t>(known_parents.size()), later.end());
+    if (known_parents.size() < n) fail(path, "/ptet/vsplits", "the chunks end before split " + std::to_string(n));
+    return known_parents;
 }
 
 const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const {
@@ -806,14 +865,31 @@ const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const
 
 TaggedTriangles Archive::Impl::level_triangles(std::size_t level, const std::vector<Tet>& tets) const {
     if (!top().exists("triangles")) return {};
-    const TriangleForest& f = load_triangle_forest();
     // Each vertex's vertex at the level: itself below it, else its parent's (parents come first).
     const auto B = static_cast<std::size_t>(base_vertices), n = B + level;
-    std::vector<VertexId> level_vertex(B + f.parent.size());
-    for (std::size_t x = 0; x < level_vertex.size(); ++x) {
-        level_vertex[x] = x < n ? static_cast<VertexId>(x) : level_vertex[static_cast<std::size_t>(f.parent[x - B])];
+    const auto down_to_level = [&](const std::vector<VertexId>& parent, std::size_t vertices) {
+        std::vector<VertexId> level_vertex(vertices);
+        for (std::size_t x = 0; x < vertices; ++x) {
+            level_vertex[x] = x < n ? static_cast<VertexId>(x) : level_vertex[static_cast<std::size_t>(parent[x - B])];
+        }
+        return level_vertex;
+    };
+    // From the images at the first checkpoint at or above the level (formats 6.3, 5.4), whose
+    // parents a cut from it has decoded already: work bounded by that checkpoint. Damaged
+    // images leave the input's triangles to take down, which give the same.
+    for (std::size_t i = 0; i < listed_checkpoints(); ++i) {
+        const auto L = static_cast<std::size_t>(checkpoint_levels[i]);
+        if (L < level) continue;
+        try {
+            const std::optional<TaggedTriangles> images = checkpoint_triangles(i);
+            if (!images) break;
+            return triangles_at_level(*images, down_to_level(parents_to(L), B + L), tets, n);
+        } catch (const Error&) {
+            break;
+        }
     }
-    return triangles_at_level(f.triangles, level_vertex, tets, n);
+    const TriangleForest& f = load_triangle_forest();
+    return triangles_at_level(f.triangles, down_to_level(f.parent, B + f.parent.size()), tets, n);
 }
 
 std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const {
@@ -966,6 +1042,7 @@ ReplayState Archive::Impl::cut_state(std::size_t level, std::size_t i, bool vert
     }
     set_level_tets(s, std::move(tets));
     s.topology = true;
+    if (parent.size() > known_parents.size()) known_parents = std::move(parent);  // for the level's triangles
     return s;
 }
 
@@ -1535,6 +1612,36 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     // original's.
     const bool has_triangles = m.top().exists("triangles");
     const bool triangles_read = has_triangles && attempt("tagged triangles (/ptet/triangles)", [&] { p.input_triangles = m.input_triangles(); });
+    // Every checkpoint's images of them (formats 6.3, 5.4), which coarser levels take down.
+    if (replayed && triangles_read && m.listed_checkpoints() > 0) {
+        const h5::Group g = m.top().open_group("triangles");
+        const std::size_t P = m.listed_checkpoints();
+        bool any = g.exists("checkpoint_" + std::to_string(P));
+        for (std::size_t i = 0; i < P; ++i) any = any || g.exists("checkpoint_" + std::to_string(i));
+        if (any || m.triangle_images_expected()) {
+            attempt("tagged triangles of all " + std::to_string(P) + " checkpoints equal the input's at their levels", [&] {
+                if (g.exists("checkpoint_" + std::to_string(P))) {
+                    fail(m.path, m.checkpoint_triangles_name(P), "the triangles of a checkpoint /ptet/checkpoints/levels does not list");
+                }
+                const std::vector<std::size_t> levels(m.checkpoint_levels.begin(), m.checkpoint_levels.begin() + static_cast<std::ptrdiff_t>(P));
+                const std::vector<TaggedTriangles> want = triangle_images_at(p, levels);
+                for (std::size_t i = 0; i < P; ++i) {
+                    const std::optional<TaggedTriangles> got = m.checkpoint_triangles(i);
+                    if (!got) fail(m.path, m.checkpoint_triangles_name(i), "missing (every checkpoint has its triangles in formats 6.3 and 5.4)");
+                    if (got->size() != want[i].size()) {
+                        fail(m.path, m.checkpoint_triangles_name(i), "holds " + std::to_string(got->size()) + " triangles, the input's give " +
+                                                                         std::to_string(want[i].size()) + " at level " + std::to_string(levels[i]));
+                    }
+                    for (std::size_t j = 0; j < got->size(); ++j) {
+                        if (got->corners[j] != want[i].corners[j] || got->tags[j] != want[i].tags[j]) {
+                            fail(m.path, m.checkpoint_triangles_name(i), "triangle " + std::to_string(j) + " differs from the input's triangles at level " +
+                                                                             std::to_string(levels[i]));
+                        }
+                    }
+                }
+            });
+        }
+    }
     if (original && replayed && (triangles_read || !has_triangles)) {
         attempt("finest level equals " + std::string(m.quantize_bits ? "the original within the quantization bound" : "the original exactly"), [&] {
             const TetMesh finest = restore_input(p);
@@ -1595,6 +1702,9 @@ ArchiveSummary Archive::summary() const {
         const h5::Group t = top.open_group("triangles");
         s.triangles = scalar_int(t, "count");
         s.triangle_bytes = group_bytes(t);
+        for (const auto& name : t.member_names()) {
+            if (name.rfind("checkpoint_", 0) == 0) s.triangle_bytes += group_bytes(t.open_group(name));
+        }
     }
     const h5::Group vtk = m.file.root().open_group("VTKHDF");
     s.preview_bytes = group_bytes(vtk, true) + group_bytes(vtk.open_group("PointData"), true) +

@@ -36,6 +36,10 @@ std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size);
 // /ptet/triangles@crc32 (spec/FORMAT.md 3.4): the CRC-32 of the corners, then the tags, as
 // little-endian int32.
 std::uint32_t triangles_crc32(const std::vector<std::int32_t>& corners, const std::vector<std::int32_t>& tags);
+// The images of the hierarchy's input triangles at each of `levels` (/ptet/triangles/checkpoint_<i>,
+// spec/FORMAT.md 3.4), in the archive's vertex ids: what the writer stores and `ptet verify`
+// recomputes.
+std::vector<TaggedTriangles> triangle_images_at(const Progressive& p, const std::vector<std::size_t>& levels);
 
 // The level index's columns that follow from the hierarchy and the chunk table (spec/FORMAT.md
 // 6), as the writer stores them and `ptet verify` recomputes them: per level its vertex count,

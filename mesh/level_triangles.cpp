@@ -9,23 +9,26 @@
 
 namespace ptet {
 
-TaggedTriangles triangles_at_level(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex,
-                                   const std::vector<Tet>& tets, std::size_t vertices) {
+namespace {
+
+// The images of `finer`'s triangles that have three corners and pass `keep`, then the first of
+// each set of corners, in their order with their tags. The sets kept so far are found in an
+// open-addressing table of their sorted corners: one pass, no sort.
+template <class Keep>
+TaggedTriangles first_images(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex, std::size_t vertices,
+                             const Keep& keep) {
     TaggedTriangles out;
     out.names = finer.names;
-    if (finer.empty()) return out;
-    const VertexTets around = vertex_tets(tets, vertices);
-    // The images that are faces, then the first of each set of corners.
-    struct Image {
-        std::array<VertexId, 3> sorted;
-        std::size_t triangle;
-        bool operator<(const Image& o) const { return sorted != o.sorted ? sorted < o.sorted : triangle < o.triangle; }
-    };
-    std::vector<Triangle> image(finer.size());
-    std::vector<Image> faces;
-    faces.reserve(finer.size());
+    std::size_t capacity = 16;
+    while (capacity < 2 * finer.size()) capacity *= 2;
+    constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+    std::vector<std::uint32_t> table(capacity, kEmpty);  // an index into `sets`
+    std::vector<std::array<VertexId, 3>> sets;
+    sets.reserve(finer.size());
+    out.corners.reserve(finer.size());
+    out.tags.reserve(finer.size());
     for (std::size_t i = 0; i < finer.size(); ++i) {
-        Triangle& c = image[i];
+        Triangle c;
         for (int k = 0; k < 3; ++k) {
             const auto x = static_cast<std::size_t>(finer.corners[i][k]);
             if (x >= level_vertex.size() || level_vertex[x] < 0 || static_cast<std::size_t>(level_vertex[x]) >= vertices) {
@@ -33,22 +36,42 @@ TaggedTriangles triangles_at_level(const TaggedTriangles& finer, const std::vect
             }
             c[k] = level_vertex[x];
         }
-        if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2] || !is_tet_face(tets, around, c)) continue;
+        if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2] || !keep(c)) continue;
         std::array<VertexId, 3> s = c;
-        std::sort(s.begin(), s.end());
-        faces.push_back({s, i});
-    }
-    std::sort(faces.begin(), faces.end());
-    std::vector<char> kept(finer.size(), 0);
-    for (std::size_t j = 0; j < faces.size(); ++j) {
-        if (j == 0 || faces[j].sorted != faces[j - 1].sorted) kept[faces[j].triangle] = 1;
-    }
-    for (std::size_t i = 0; i < finer.size(); ++i) {
-        if (!kept[i]) continue;
-        out.corners.push_back(image[i]);
+        if (s[0] > s[1]) std::swap(s[0], s[1]);
+        if (s[1] > s[2]) std::swap(s[1], s[2]);
+        if (s[0] > s[1]) std::swap(s[0], s[1]);
+        std::uint64_t h = static_cast<std::uint64_t>(static_cast<std::uint32_t>(s[0])) * 0x9E3779B97F4A7C15ull;
+        h = (h ^ static_cast<std::uint32_t>(s[1])) * 0xC2B2AE3D27D4EB4Full;
+        h = (h ^ static_cast<std::uint32_t>(s[2])) * 0x165667B19E3779F9ull;
+        std::size_t at = static_cast<std::size_t>(h >> 32) & (capacity - 1);
+        bool seen = false;
+        for (; table[at] != kEmpty; at = (at + 1) & (capacity - 1)) {
+            if (sets[table[at]] == s) {
+                seen = true;
+                break;
+            }
+        }
+        if (seen) continue;
+        table[at] = static_cast<std::uint32_t>(sets.size());
+        sets.push_back(s);
+        out.corners.push_back(c);
         out.tags.push_back(finer.tags[i]);
     }
     return out;
+}
+
+}  // namespace
+
+TaggedTriangles triangles_at_level(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex,
+                                   const std::vector<Tet>& tets, std::size_t vertices) {
+    if (finer.empty()) return TaggedTriangles{{}, {}, finer.names};
+    const VertexTets around = vertex_tets(tets, vertices);
+    return first_images(finer, level_vertex, vertices, [&](const Triangle& c) { return is_tet_face(tets, around, c); });
+}
+
+TaggedTriangles triangle_images(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex, std::size_t vertices) {
+    return first_images(finer, level_vertex, vertices, [](const Triangle&) { return true; });
 }
 
 }  // namespace ptet

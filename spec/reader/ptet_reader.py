@@ -9,7 +9,7 @@ Command line:
 LEVEL is 0..K (the archive's order) or "finest" (the input's order). OUT.dump: b"PTETDUMP", then
 int64 vertices, tets, W, Wc, then the vertex rows (float64, W each), the corners (int64, 4 a
 tet) and the cell rows (float64, Wc each), all little-endian; then, for an archive with tagged
-triangles (formats 6.2, 5.3), int64 n and n times int64 corners a, b, c and tag.
+triangles (formats 6.2, 5.3 and later), int64 n and n times int64 corners a, b, c and tag.
 
 Library use:
     a = Archive(path)
@@ -763,61 +763,98 @@ class Archive:
         self._triangles = None  # 3.4, read on first use
 
     # -- 3.4 tagged triangles: as stored (input ids), and their images at a level
+    def _triangle_group(self, name, limit):
+        """(corners [(a, b, c)], tags) of a group laid out as /ptet/triangles, corners < limit."""
+        g = self.f[name]
+        n = _attr_int(g, "count")
+        if not 0 <= n <= 2_000_000_000:
+            raise PtetError(f"{name}@count: {n} out of range")
+        corners = self._ds(name + "/corners", np.int32)
+        tags = self._ds(name + "/tags", np.int32)
+        if corners.shape != (n, 3) or tags.shape != (n,):
+            raise PtetError(f"{name}: corners or tags of the wrong shape")
+        crc = zlib.crc32(corners.astype("<i4").tobytes() + tags.astype("<i4").tobytes())
+        if crc != _attr_int(g, "crc32"):
+            raise PtetError(f"{name}: CRC-32 does not match")
+        tris = [tuple(int(x) for x in r) for r in corners]
+        for t in tris:
+            if any(not 0 <= x < limit for x in t) or len(set(t)) != 3:
+                raise PtetError(f"{name}/corners: a corner out of range or repeated")
+        return tris, [int(x) for x in tags]
+
     def input_triangles(self):
         """(corners [(a, b, c)] in input ids, tags), or None without /ptet/triangles."""
         if "triangles" not in self.f["ptet"]:
             return None
         if self._triangles is None:
-            g = self.f["ptet/triangles"]
-            n = _attr_int(g, "count")
-            if not 0 <= n <= 2_000_000_000:
-                raise PtetError(f"/ptet/triangles@count: {n} out of range")
-            corners = self._ds("/ptet/triangles/corners", np.int32)
-            tags = self._ds("/ptet/triangles/tags", np.int32)
-            if corners.shape != (n, 3) or tags.shape != (n,):
-                raise PtetError("/ptet/triangles: corners or tags of the wrong shape")
-            crc = zlib.crc32(corners.astype("<i4").tobytes() + tags.astype("<i4").tobytes())
-            if crc != _attr_int(g, "crc32"):
-                raise PtetError("/ptet/triangles: CRC-32 does not match")
-            tris = [tuple(int(x) for x in r) for r in corners]
-            for t in tris:
-                if any(not 0 <= x < self.N for x in t) or len(set(t)) != 3:
-                    raise PtetError("/ptet/triangles/corners: a corner out of range or repeated")
-            self._triangles = (tris, [int(x) for x in tags])
+            self._triangles = self._triangle_group("/ptet/triangles", self.N)
         return self._triangles
 
-    def level_triangles(self, k, tets):
-        """Level k's tagged triangles, its tets given (3.4): [(corners, tag)], or None."""
-        stored = self.input_triangles()
-        if stored is None:
+    def checkpoint_triangles(self, i):
+        """Checkpoint i's images (formats 6.3, 5.4), in its vertex ids, or None without them."""
+        name = f"/ptet/triangles/checkpoint_{i}"
+        if "triangles" not in self.f["ptet"] or name not in self.f:
             return None
+        return self._triangle_group(name, self.B + self.cp_levels[i])
+
+    def _down(self, n):
+        def down(a):
+            while a >= n:
+                a = self.parent[a - self.B]
+            return a
+        return down
+
+    def _images(self, triangles, n, faces):
+        """3.4 rule 2 at the level of n vertices: the images with three corners (that are one of
+        `faces`, unless it is None), the first of each set of corners."""
+        down = self._down(n)
+        kept, out = set(), []
+        for corners, tag in zip(*triangles):
+            image = tuple(down(x) for x in corners)
+            key = tuple(sorted(image))
+            if len(set(image)) < 3 or (faces is not None and key not in faces) or key in kept:
+                continue
+            kept.add(key)
+            out.append((image, tag))
+        return out
+
+    def _input_in_archive_ids(self):
+        stored = self.input_triangles()
         C = len(self.chunk_rows)
         self.ensure_heads(C)
         self.ensure_input_vertex(C)
         archive_id = {iv: a for a, iv in enumerate(self.input_vertex)}
         if len(archive_id) != self.N:
             raise PtetError("input vertex ids: not a permutation")
-        n = self.B + k
+        return [tuple(archive_id[x] for x in c) for c in stored[0]], stored[1]
 
-        def down(a):
-            while a >= n:
-                a = self.parent[a - self.B]
-            return a
-
+    def level_triangles(self, k, tets):
+        """Level k's tagged triangles, its tets given (3.4): [(corners, tag)], or None.
+        From the images of the first checkpoint at or above k when the archive has them, which
+        must give what the input's triangles give."""
+        stored = self.input_triangles()
+        if stored is None:
+            return None
         faces = set()
         for t in tets:
             t = [int(x) for x in t]
             for skip in range(4):
                 faces.add(tuple(sorted(t[:skip] + t[skip + 1:])))
-        kept, out = set(), []
-        for corners, tag in zip(*stored):
-            image = tuple(down(archive_id[x]) for x in corners)
-            key = tuple(sorted(image))
-            if len(set(image)) < 3 or key not in faces or key in kept:
+        n = self.B + k
+        direct = self._images(self._input_in_archive_ids(), n, faces)
+        for i, L in enumerate(self.cp_levels):
+            if L < k:
                 continue
-            kept.add(key)
-            out.append((image, tag))
-        return out
+            images = self.checkpoint_triangles(i)
+            if images is None:
+                break
+            STATS["checkpoint triangles"] += 1
+            if list(zip(*images)) != self._images(self._input_in_archive_ids(), self.B + L, None):
+                raise PtetError(f"/ptet/triangles/checkpoint_{i}: not the input's triangles at level {L}")
+            if self._images(images, n, faces) != direct:
+                raise PtetError(f"/ptet/triangles/checkpoint_{i}: gives level {k} other triangles than the input's")
+            break
+        return direct
 
     def _fields(self, group):
         out = []

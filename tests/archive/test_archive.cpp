@@ -237,12 +237,23 @@ TEST_CASE("every level of an archive carries the tagged triangles of the progres
     const int kind = GENERATE(0, 1, 2);
     INFO("archive kind " << kind);
     Progressive p = test::random_progressive(5, 190, 37, placement);
-    p.input_triangles = test::boundary_tagged_in_turn(restore_input(p), 4);
+    const TetMesh input = restore_input(p);
+    p.input_triangles = test::boundary_tagged_in_turn(input, 4);
     p.input_triangles.names = {{3, "wall"}};
+    // Also inner faces, triangles that are no face (whose images may become faces), and a face
+    // twice: what a checkpoint's images must carry as the input's triangles would.
+    for (std::size_t t = 0; t < input.tets.size(); t += 7) {
+        const Tet& a = input.tets[t];
+        p.input_triangles.corners.push_back({a[0], a[1], a[2]});
+        const Tet& b = input.tets[(t * 13 + 5) % input.tets.size()];
+        if (a[0] != b[1] && a[0] != b[2] && b[1] != b[2]) p.input_triangles.corners.push_back({a[0], b[1], b[2]});
+    }
+    p.input_triangles.corners.push_back(p.input_triangles.corners[0]);
+    p.input_triangles.tags.resize(p.input_triangles.corners.size(), 9);
     test::ScratchDir dir("archive-triangles");
     const std::string path = dir.file("cube.ptet.h5");
     ArchiveOptions o = small_chunks(16);
-    o.checkpoint_fractions = {0.3};
+    o.checkpoint_fractions = {0.3, 0.6};
     if (kind == 1) o.use_fast_levels();
     if (kind == 2) o.checkpoint_fractions.clear();
     write_archive(path, p, o);

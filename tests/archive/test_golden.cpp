@@ -5,13 +5,15 @@
 // level stored, the input tet order in its table only); the hidden test case "[.golden-writer]"
 // made them once, each with the writer of its version. -v6_2 and -v5_3 are formats 6.2 and 5.3:
 // the mesh's boundary as tagged triangles, with and without the finest level stored ("[.golden-
-// writer-6.2]"). Never regenerate a frozen file: add new ones instead.
+// writer-6.2]"). -v6_3 and -v5_4 are formats 6.3 and 5.4, the same with the triangles' images at
+// the checkpoint ("[.golden-writer-6.3]"). Never regenerate a frozen file: add new ones instead.
 #include "format/archive.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 
 using namespace ptet;
@@ -104,7 +106,13 @@ void check_golden(Placement placement, int version, int minor = 0, bool tagged =
     const std::uint64_t base = fingerprint(archive.extract(0));
     CHECK(base == (placement == Placement::endpoint ? 0x23b2d06b5c85ff34ull : 0x8bed4f467b8e1d21ull));
     CHECK(fingerprint(finest) == 0x19a77a77193d8314ull);
-    CHECK(archive.verify(&input).ok());
+    const VerifyReport report = archive.verify(&input);
+    CHECK(report.ok());
+    // Formats 6.3 and 5.4: the checkpoint's images of the triangles, checked.
+    const bool images = tagged && minor >= (version == 6 ? 3 : 4);
+    CHECK(std::any_of(report.checked.begin(), report.checked.end(), [](const std::string& c) {
+              return c.find("tagged triangles of all 1 checkpoints") != std::string::npos;
+          }) == images);
 }
 
 // The writer's options of every golden file: chunks of 5 splits, a checkpoint at half, a
@@ -153,6 +161,24 @@ TEST_CASE("golden archives of formats 6.2 and 5.3 (tagged triangles) still decod
     const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint);
     check_golden(placement, 6, 2, true);
     check_golden(placement, 5, 3, true, false);
+}
+
+TEST_CASE("golden archives of formats 6.3 and 5.4 (tagged triangles, their images at the checkpoint) still decode to their meshes", "[archive][golden]") {
+    const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint);
+    check_golden(placement, 6, 3, true);
+    check_golden(placement, 5, 4, true, false);
+}
+
+TEST_CASE("write the golden archives of formats 6.3 and 5.4 (run once, then freeze)", "[.golden-writer-6.3]") {
+    for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
+        const TetMesh input = golden_input(true);
+        const Progressive p = build_progressive(input, golden_sequence(input, placement));
+        ArchiveOptions o = golden_options("fielded_cube(2), its boundary tagged");
+        for (const bool finest : {true, false}) {
+            o.finest_checkpoint = finest;
+            write_archive(finest ? golden_path(placement, 6, 3) : golden_path(placement, 5, 4), p, o);
+        }
+    }
 }
 
 TEST_CASE("write the golden archives of formats 6.2 and 5.3 (run once, then freeze)", "[.golden-writer-6.2]") {

@@ -255,7 +255,7 @@ TEST_CASE("the spec reader decodes every frozen golden archive, formats 1.0 to 6
     }
 }
 
-TEST_CASE("the spec reader gives every level the tagged triangles ptet gives it, formats 6.2 and 5.3", "[spec_reader][triangles]") {
+TEST_CASE("the spec reader gives every level the tagged triangles ptet gives it, formats 6.2, 5.3 and later", "[spec_reader][triangles]") {
     test::ScratchDir dir("spec_reader_triangles");
     for (const Placement placement : {Placement::endpoint, Placement::midpoint}) {
         Progressive p = test::random_progressive(4, 150, 41, placement);
@@ -270,7 +270,7 @@ TEST_CASE("the spec reader gives every level the tagged triangles ptet gives it,
             check_archive(out);
         }
         // The frozen goldens of both formats.
-        for (const char* version : {"5_3", "6_2"}) {
+        for (const char* version : {"5_3", "6_2", "5_4", "6_3"}) {
             check_archive(test::data_path(std::string("golden/cube2-") + placement_name(placement) + "-v" + version + ".ptet.h5"));
         }
     }
