@@ -314,7 +314,9 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     write_fields("cell_fields", p.mesh.cell_fields);
     // The input's tagged triangles, in its vertex ids: the finest level in the input's order
     // carries them.
-    const auto write_triangles = [](const h5::Group& g, const TaggedTriangles& t) {
+    if (!p.input_triangles.empty()) {
+        const TaggedTriangles& t = p.input_triangles;
+        const h5::Group g = top.create_group("triangles");
         g.set_attribute<std::int64_t>("count", static_cast<std::int64_t>(t.size()));
         std::vector<std::int32_t> corners;
         corners.reserve(3 * t.size());
@@ -322,11 +324,6 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         g.write("corners", corners, 3);
         g.write("tags", t.tags);
         g.set_attribute<std::int64_t>("crc32", static_cast<std::int64_t>(triangles_crc32(corners, t.tags)));
-    };
-    if (!p.input_triangles.empty()) {
-        const TaggedTriangles& t = p.input_triangles;
-        const h5::Group g = top.create_group("triangles");
-        write_triangles(g, t);
         if (!t.names.empty()) {
             const h5::Group labels = g.create_group("labels");
             for (const FieldLabel& l : t.names) labels.set_string_attribute(std::to_string(l.value), l.name);
@@ -503,13 +500,19 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
             cp.write("finest_crc32", crc);
         }
     }
-    // Every checkpoint's images of the tagged triangles (formats 6.3, 5.4): a level below one is
-    // given that checkpoint's triangles to map, not the input's, so its reader's work is bounded
-    // by the checkpoint, not the archive.
+    // Every checkpoint's vertex of each corner of the tagged triangles (formats 6.3, 5.4): a level
+    // below one takes its triangles' corners from there down, not from the finest level, so its
+    // reader decodes the heads up to that checkpoint only.
     if (!p.input_triangles.empty() && !cp_levels.empty()) {
         const h5::Group g = top.open_group("triangles");
-        const std::vector<TaggedTriangles> images = triangle_images_at(p, cp_levels);
-        for (std::size_t i = 0; i < images.size(); ++i) write_triangles(g.create_group("checkpoint_" + std::to_string(i)), images[i]);
+        const std::vector<std::vector<VertexId>> at = triangle_vertices_at(p, cp_levels);
+        for (std::size_t i = 0; i < at.size(); ++i) {
+            const h5::Group c = g.create_group("checkpoint_" + std::to_string(i));
+            const std::vector<std::int32_t> vertices(at[i].begin(), at[i].end());
+            c.set_attribute<std::int64_t>("count", static_cast<std::int64_t>(vertices.size()));
+            c.write("vertices", vertices);
+            c.set_attribute<std::int64_t>("crc32", static_cast<std::int64_t>(triangles_crc32(vertices, {})));
+        }
     }
 
     // Level index.
@@ -679,22 +682,53 @@ std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
     return libdeflate_crc32(0, data, size);
 }
 
-std::vector<TaggedTriangles> triangle_images_at(const Progressive& p, const std::vector<std::size_t>& levels) {
+TriangleCorners distinct_corners(const TaggedTriangles& triangles) {
+    TriangleCorners out;
+    out.index.reserve(3 * triangles.size());
+    // An open-addressing table of the corners met so far, doubled when half full (a closed
+    // surface has about half as many vertices as triangles: room for that from the start).
+    constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+    std::size_t capacity = 64;
+    while (capacity < triangles.size()) capacity *= 2;
+    std::vector<std::uint32_t> table(capacity, kEmpty);  // an index into out.vertices
+    const auto slot_of = [&](VertexId x) {
+        std::size_t at = static_cast<std::size_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) * 0x9E3779B97F4A7C15ull) >> 32) &
+                         (table.size() - 1);
+        while (table[at] != kEmpty && out.vertices[table[at]] != x) at = (at + 1) & (table.size() - 1);
+        return at;
+    };
+    for (const Triangle& t : triangles.corners) {
+        for (const VertexId x : t) {
+            std::size_t at = slot_of(x);
+            if (table[at] == kEmpty) {
+                if (2 * (out.vertices.size() + 1) > table.size()) {
+                    table.assign(2 * table.size(), kEmpty);
+                    for (std::size_t i = 0; i < out.vertices.size(); ++i) table[slot_of(out.vertices[i])] = static_cast<std::uint32_t>(i);
+                    at = slot_of(x);
+                }
+                table[at] = static_cast<std::uint32_t>(out.vertices.size());
+                out.vertices.push_back(x);
+            }
+            out.index.push_back(table[at]);
+        }
+    }
+    return out;
+}
+
+std::vector<std::vector<VertexId>> triangle_vertices_at(const Progressive& p, const std::vector<std::size_t>& levels) {
     std::vector<VertexId> archive_vertex(p.input_vertex.size());
     for (std::size_t a = 0; a < p.input_vertex.size(); ++a) archive_vertex[static_cast<std::size_t>(p.input_vertex[a])] = static_cast<VertexId>(a);
-    TaggedTriangles finest = p.input_triangles;
-    finest.names.clear();
-    for (Triangle& c : finest.corners)
-        for (VertexId& x : c) x = archive_vertex[static_cast<std::size_t>(x)];
+    const std::vector<VertexId> corners = distinct_corners(p.input_triangles).vertices;
     const auto B = static_cast<std::size_t>(p.base_vertices);
-    std::vector<VertexId> level_vertex(p.input_vertex.size());
-    std::vector<TaggedTriangles> out;
+    std::vector<std::vector<VertexId>> out;
     for (const std::size_t level : levels) {
-        const std::size_t n = B + level;
-        for (std::size_t x = 0; x < level_vertex.size(); ++x) {
-            level_vertex[x] = x < n ? static_cast<VertexId>(x) : level_vertex[static_cast<std::size_t>(p.split_parent[x - B])];
+        std::vector<VertexId>& at = out.emplace_back();
+        at.reserve(corners.size());
+        for (const VertexId x : corners) {
+            auto a = static_cast<std::size_t>(archive_vertex[static_cast<std::size_t>(x)]);
+            while (a >= B + level) a = static_cast<std::size_t>(p.split_parent[a - B]);
+            at.push_back(static_cast<VertexId>(a));
         }
-        out.push_back(triangle_images(finest, level_vertex, n));
     }
     return out;
 }

@@ -28,8 +28,8 @@ constexpr int kReplayArchiveFormatMinor = 1;
 // byte what it was, and a reader of that minor reads the rest of one that does.
 constexpr int kLabelsMinorStep = 1;
 // Three minors higher (6.3, 5.4) when the archive holds the input's tagged triangles
-// (/ptet/triangles) and their images at every checkpoint, labels or not; the same rule: without
-// them it stays as it was. (6.2 and 5.3 held the triangles without the images.)
+// (/ptet/triangles) and every checkpoint's vertex of each of their corners, labels or not; the
+// same rule: without them it stays as it was. (6.2 and 5.3 held the triangles without those.)
 constexpr int kTrianglesMinorStep = 3;
 constexpr int kFirstArchiveFormatMajor = 1;
 

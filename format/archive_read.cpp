@@ -164,15 +164,15 @@ struct Archive::Impl {
     const TriangleForest& load_triangle_forest() const;
     // Level `level`'s tagged triangles, its tets given: none without /ptet/triangles.
     TaggedTriangles level_triangles(std::size_t level, const std::vector<Tet>& tets) const;
-    // A group of triangles as /ptet/triangles holds them (count, corners below `vertices`, tags,
-    // CRC-32), checked; without names.
-    TaggedTriangles read_triangles(const std::string& where, std::int64_t vertices, const std::string& ids) const;
-    std::vector<FieldLabel> triangle_names() const;
-    // Checkpoint i's images of the tagged triangles (formats 6.3, 5.4; spec/FORMAT.md 3.4), in
-    // its vertex ids, or nothing if the archive has none.
+    // The distinct corners of the input's triangles, in the order they first appear, found on
+    // first use.
+    mutable std::optional<archive_layout::TriangleCorners> triangle_corners_found;
+    const archive_layout::TriangleCorners& triangle_corners() const;
+    // Checkpoint i's vertex of each of those corners (formats 6.3, 5.4; spec/FORMAT.md 3.4),
+    // checked, or nothing if the archive has none.
     std::string checkpoint_triangles_name(std::size_t i) const;
-    std::optional<TaggedTriangles> checkpoint_triangles(std::size_t i) const;
-    bool triangle_images_expected() const {
+    std::optional<std::vector<VertexId>> checkpoint_triangle_vertices(std::size_t i) const;
+    bool triangle_corners_expected() const {
         return top().exists("triangles") && ((major == 6 && minor >= 3) || (major == 5 && minor >= 4));
     }
     // The parents of the first splits, as far as a cut or parents_to last decoded them.
@@ -709,46 +709,37 @@ Progressive Archive::Impl::finest_from_checkpoint() const {
     return p;
 }
 
-TaggedTriangles Archive::Impl::read_triangles(const std::string& where, std::int64_t vertices, const std::string& ids) const {
-    const h5::Group g = top().open_group(where.substr(std::string("/ptet/").size()));
+const TaggedTriangles& Archive::Impl::input_triangles() const {
+    if (input_triangles_read) return *input_triangles_read;
+    TaggedTriangles t;
+    if (!top().exists("triangles")) return input_triangles_read.emplace(std::move(t));
+    const h5::Group g = top().open_group("triangles");
     const std::int64_t n = scalar_int(g, "count");
-    if (n < 0 || n > kMaxElements) fail(path, where + "@count", "expected 0 to " + std::to_string(kMaxElements) + " triangles, found " + std::to_string(n));
+    if (n < 0 || n > kMaxElements) fail(path, "/ptet/triangles@count", "expected 0 to " + std::to_string(kMaxElements) + " triangles, found " + std::to_string(n));
     const auto rows = static_cast<std::uint64_t>(n);
     const std::vector<std::int32_t> corners = read_checked<std::int32_t>(g, "corners", rows, 3, path);
-    TaggedTriangles t;
     t.tags = read_checked<std::int32_t>(g, "tags", rows, 0, path);
     if (static_cast<std::int64_t>(archive_layout::triangles_crc32(corners, t.tags)) != scalar_int(g, "crc32")) {
-        fail(path, where, "CRC-32 of the corners and tags does not match @crc32 (damaged)");
+        fail(path, "/ptet/triangles", "CRC-32 of the corners and tags does not match @crc32 (damaged)");
     }
     t.corners.resize(static_cast<std::size_t>(n));
     for (std::size_t i = 0; i < t.corners.size(); ++i) {
         for (int k = 0; k < 3; ++k) {
             const std::int32_t v = corners[3 * i + static_cast<std::size_t>(k)];
-            if (v < 0 || v >= vertices) {
-                fail(path, where + "/corners", "expected " + ids + " from 0 to " + std::to_string(vertices - 1) + ", found " +
-                                                   std::to_string(v) + " in triangle " + std::to_string(i));
+            if (v < 0 || v >= input_vertices) {
+                fail(path, "/ptet/triangles/corners", "expected input vertex ids from 0 to " + std::to_string(input_vertices - 1) + ", found " +
+                                                          std::to_string(v) + " in triangle " + std::to_string(i));
             }
             t.corners[i][k] = v;
         }
         const Triangle& c = t.corners[i];
         if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) {
-            fail(path, where + "/corners", "expected three distinct corners, found a repeated one in triangle " + std::to_string(i));
+            fail(path, "/ptet/triangles/corners", "expected three distinct corners, found a repeated one in triangle " + std::to_string(i));
         }
     }
-    return t;
-}
-
-std::vector<FieldLabel> Archive::Impl::triangle_names() const {
-    const h5::Group g = top().open_group("triangles");
-    if (!g.exists("labels")) return {};
-    return read_labels(g.open_group("labels"), 1, [&](const std::string& what) { fail(path, "/ptet/triangles/labels", what); });
-}
-
-const TaggedTriangles& Archive::Impl::input_triangles() const {
-    if (input_triangles_read) return *input_triangles_read;
-    if (!top().exists("triangles")) return input_triangles_read.emplace();
-    TaggedTriangles t = read_triangles("/ptet/triangles", input_vertices, "input vertex ids");
-    t.names = triangle_names();
+    if (g.exists("labels")) {
+        t.names = read_labels(g.open_group("labels"), 1, [&](const std::string& what) { fail(path, "/ptet/triangles/labels", what); });
+    }
     return input_triangles_read.emplace(std::move(t));
 }
 
@@ -756,12 +747,32 @@ std::string Archive::Impl::checkpoint_triangles_name(std::size_t i) const {
     return "/ptet/triangles/checkpoint_" + std::to_string(i);
 }
 
-std::optional<TaggedTriangles> Archive::Impl::checkpoint_triangles(std::size_t i) const {
+const archive_layout::TriangleCorners& Archive::Impl::triangle_corners() const {
+    if (!triangle_corners_found) triangle_corners_found = archive_layout::distinct_corners(input_triangles());
+    return *triangle_corners_found;
+}
+
+std::optional<std::vector<VertexId>> Archive::Impl::checkpoint_triangle_vertices(std::size_t i) const {
     if (!top().exists("triangles") || !top().open_group("triangles").exists("checkpoint_" + std::to_string(i))) return std::nullopt;
-    TaggedTriangles t = read_triangles(checkpoint_triangles_name(i), base_vertices + checkpoint_levels[i],
-                                       "vertex ids of level " + std::to_string(checkpoint_levels[i]));
-    t.names = triangle_names();
-    return t;
+    const std::string where = checkpoint_triangles_name(i);
+    const h5::Group g = top().open_group("triangles").open_group("checkpoint_" + std::to_string(i));
+    const std::size_t m = triangle_corners().vertices.size();
+    if (scalar_int(g, "count") != static_cast<std::int64_t>(m)) {
+        fail(path, where + "@count", "expected " + std::to_string(m) + ", the distinct corners of /ptet/triangles, found " +
+                                         std::to_string(scalar_int(g, "count")));
+    }
+    const std::vector<std::int32_t> vertices = read_checked<std::int32_t>(g, "vertices", m, 0, path);
+    if (static_cast<std::int64_t>(archive_layout::triangles_crc32(vertices, {})) != scalar_int(g, "crc32")) {
+        fail(path, where, "CRC-32 of the vertices does not match @crc32 (damaged)");
+    }
+    const std::int64_t n = base_vertices + checkpoint_levels[i];
+    for (std::size_t j = 0; j < m; ++j) {
+        if (vertices[j] < 0 || vertices[j] >= n) {
+            fail(path, where + "/vertices", "expected vertex ids of level " + std::to_string(checkpoint_levels[i]) + " from 0 to " +
+                                                std::to_string(n - 1) + ", found " + std::to_string(vertices[j]) + " at " + std::to_string(j));
+        }
+    }
+    return std::vector<VertexId>(vertices.begin(), vertices.end());
 }
 
 const std::vector<VertexId>& Archive::Impl::parents_to(std::size_t n) const {
@@ -874,19 +885,27 @@ TaggedTriangles Archive::Impl::level_triangles(std::size_t level, const std::vec
         }
         return level_vertex;
     };
-    // From the images at the first checkpoint at or above the level (formats 6.3, 5.4), whose
-    // parents a cut from it has decoded already: work bounded by that checkpoint. Damaged
-    // images leave the input's triangles to take down, which give the same.
+    // From the first checkpoint at or above the level, with its vertex of every corner (formats
+    // 6.3, 5.4): the parents up to it are what a cut from it has decoded already, so the work is
+    // bounded by that checkpoint. Damaged or missing vertices leave the finest level's to take
+    // down, which give the same.
     for (std::size_t i = 0; i < listed_checkpoints(); ++i) {
         const auto L = static_cast<std::size_t>(checkpoint_levels[i]);
         if (L < level) continue;
+        const TaggedTriangles& input = input_triangles();  // its damage refuses the level
+        std::optional<std::vector<VertexId>> at;
         try {
-            const std::optional<TaggedTriangles> images = checkpoint_triangles(i);
-            if (!images) break;
-            return triangles_at_level(*images, down_to_level(parents_to(L), B + L), tets, n);
+            at = checkpoint_triangle_vertices(i);
         } catch (const Error&) {
             break;
         }
+        if (!at) break;
+        const std::vector<std::uint32_t>& index = triangle_corners().index;
+        TaggedTriangles at_checkpoint{std::vector<Triangle>(input.size()), input.tags, input.names};
+        for (std::size_t t = 0; t < input.size(); ++t) {
+            for (int c = 0; c < 3; ++c) at_checkpoint.corners[t][c] = (*at)[index[3 * t + static_cast<std::size_t>(c)]];
+        }
+        return triangles_at_level(at_checkpoint, down_to_level(parents_to(L), B + L), tets, n);
     }
     const TriangleForest& f = load_triangle_forest();
     return triangles_at_level(f.triangles, down_to_level(f.parent, B + f.parent.size()), tets, n);
@@ -1612,30 +1631,28 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     // original's.
     const bool has_triangles = m.top().exists("triangles");
     const bool triangles_read = has_triangles && attempt("tagged triangles (/ptet/triangles)", [&] { p.input_triangles = m.input_triangles(); });
-    // Every checkpoint's images of them (formats 6.3, 5.4), which coarser levels take down.
+    // Every checkpoint's vertex of each of their corners (formats 6.3, 5.4), which coarser levels
+    // take down.
     if (replayed && triangles_read && m.listed_checkpoints() > 0) {
         const h5::Group g = m.top().open_group("triangles");
         const std::size_t P = m.listed_checkpoints();
         bool any = g.exists("checkpoint_" + std::to_string(P));
         for (std::size_t i = 0; i < P; ++i) any = any || g.exists("checkpoint_" + std::to_string(i));
-        if (any || m.triangle_images_expected()) {
-            attempt("tagged triangles of all " + std::to_string(P) + " checkpoints equal the input's at their levels", [&] {
+        if (any || m.triangle_corners_expected()) {
+            attempt("the corners of the tagged triangles at all " + std::to_string(P) + " checkpoints", [&] {
                 if (g.exists("checkpoint_" + std::to_string(P))) {
-                    fail(m.path, m.checkpoint_triangles_name(P), "the triangles of a checkpoint /ptet/checkpoints/levels does not list");
+                    fail(m.path, m.checkpoint_triangles_name(P), "the corners at a checkpoint /ptet/checkpoints/levels does not list");
                 }
                 const std::vector<std::size_t> levels(m.checkpoint_levels.begin(), m.checkpoint_levels.begin() + static_cast<std::ptrdiff_t>(P));
-                const std::vector<TaggedTriangles> want = triangle_images_at(p, levels);
+                const std::vector<std::vector<VertexId>> want = triangle_vertices_at(p, levels);
                 for (std::size_t i = 0; i < P; ++i) {
-                    const std::optional<TaggedTriangles> got = m.checkpoint_triangles(i);
-                    if (!got) fail(m.path, m.checkpoint_triangles_name(i), "missing (every checkpoint has its triangles in formats 6.3 and 5.4)");
-                    if (got->size() != want[i].size()) {
-                        fail(m.path, m.checkpoint_triangles_name(i), "holds " + std::to_string(got->size()) + " triangles, the input's give " +
-                                                                         std::to_string(want[i].size()) + " at level " + std::to_string(levels[i]));
-                    }
+                    const std::optional<std::vector<VertexId>> got = m.checkpoint_triangle_vertices(i);
+                    if (!got) fail(m.path, m.checkpoint_triangles_name(i), "missing (every checkpoint has them in formats 6.3 and 5.4)");
                     for (std::size_t j = 0; j < got->size(); ++j) {
-                        if (got->corners[j] != want[i].corners[j] || got->tags[j] != want[i].tags[j]) {
-                            fail(m.path, m.checkpoint_triangles_name(i), "triangle " + std::to_string(j) + " differs from the input's triangles at level " +
-                                                                             std::to_string(levels[i]));
+                        if ((*got)[j] != want[i][j]) {
+                            fail(m.path, m.checkpoint_triangles_name(i) + "/vertices", "entry " + std::to_string(j) + " is " + std::to_string((*got)[j]) +
+                                                                                      ", the hierarchy's vertex at level " + std::to_string(levels[i]) + " " +
+                                                                                      std::to_string(want[i][j]));
                         }
                     }
                 }

@@ -9,16 +9,14 @@
 
 namespace ptet {
 
-namespace {
-
-// The images of `finer`'s triangles that have three corners and pass `keep`, then the first of
-// each set of corners, in their order with their tags. The sets kept so far are found in an
-// open-addressing table of their sorted corners: one pass, no sort.
-template <class Keep>
-TaggedTriangles first_images(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex, std::size_t vertices,
-                             const Keep& keep) {
+TaggedTriangles triangles_at_level(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex,
+                                   const std::vector<Tet>& tets, std::size_t vertices) {
     TaggedTriangles out;
     out.names = finer.names;
+    if (finer.empty()) return out;
+    const VertexTets around = vertex_tets(tets, vertices);
+    // The first image of each set of corners: the sets kept so far in an open-addressing table
+    // of their sorted corners (one pass, no sort).
     std::size_t capacity = 16;
     while (capacity < 2 * finer.size()) capacity *= 2;
     constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
@@ -36,7 +34,7 @@ TaggedTriangles first_images(const TaggedTriangles& finer, const std::vector<Ver
             }
             c[k] = level_vertex[x];
         }
-        if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2] || !keep(c)) continue;
+        if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2] || !is_tet_face(tets, around, c)) continue;
         std::array<VertexId, 3> s = c;
         if (s[0] > s[1]) std::swap(s[0], s[1]);
         if (s[1] > s[2]) std::swap(s[1], s[2]);
@@ -59,19 +57,6 @@ TaggedTriangles first_images(const TaggedTriangles& finer, const std::vector<Ver
         out.tags.push_back(finer.tags[i]);
     }
     return out;
-}
-
-}  // namespace
-
-TaggedTriangles triangles_at_level(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex,
-                                   const std::vector<Tet>& tets, std::size_t vertices) {
-    if (finer.empty()) return TaggedTriangles{{}, {}, finer.names};
-    const VertexTets around = vertex_tets(tets, vertices);
-    return first_images(finer, level_vertex, vertices, [&](const Triangle& c) { return is_tet_face(tets, around, c); });
-}
-
-TaggedTriangles triangle_images(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex, std::size_t vertices) {
-    return first_images(finer, level_vertex, vertices, [](const Triangle&) { return true; });
 }
 
 }  // namespace ptet

@@ -15,11 +15,4 @@ namespace ptet {
 TaggedTriangles triangles_at_level(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex,
                                    const std::vector<Tet>& tets, std::size_t vertices);
 
-// The same without the face test: the triangles whose corners stay three, the first of each
-// image. A finer level's images give a coarser level's triangles through triangles_at_level
-// exactly as the finest level's do: a collapse only merges corners, so a triangle these leave out
-// (corners merged, or the image of an earlier one) stays out at every coarser level, while being
-// a face is decided at the coarser level itself. The archive stores them at its checkpoints.
-TaggedTriangles triangle_images(const TaggedTriangles& finer, const std::vector<VertexId>& level_vertex, std::size_t vertices);
-
 }  // namespace ptet

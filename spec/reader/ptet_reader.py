@@ -763,98 +763,102 @@ class Archive:
         self._triangles = None  # 3.4, read on first use
 
     # -- 3.4 tagged triangles: as stored (input ids), and their images at a level
-    def _triangle_group(self, name, limit):
-        """(corners [(a, b, c)], tags) of a group laid out as /ptet/triangles, corners < limit."""
-        g = self.f[name]
-        n = _attr_int(g, "count")
-        if not 0 <= n <= 2_000_000_000:
-            raise PtetError(f"{name}@count: {n} out of range")
-        corners = self._ds(name + "/corners", np.int32)
-        tags = self._ds(name + "/tags", np.int32)
-        if corners.shape != (n, 3) or tags.shape != (n,):
-            raise PtetError(f"{name}: corners or tags of the wrong shape")
-        crc = zlib.crc32(corners.astype("<i4").tobytes() + tags.astype("<i4").tobytes())
-        if crc != _attr_int(g, "crc32"):
-            raise PtetError(f"{name}: CRC-32 does not match")
-        tris = [tuple(int(x) for x in r) for r in corners]
-        for t in tris:
-            if any(not 0 <= x < limit for x in t) or len(set(t)) != 3:
-                raise PtetError(f"{name}/corners: a corner out of range or repeated")
-        return tris, [int(x) for x in tags]
-
     def input_triangles(self):
         """(corners [(a, b, c)] in input ids, tags), or None without /ptet/triangles."""
         if "triangles" not in self.f["ptet"]:
             return None
         if self._triangles is None:
-            self._triangles = self._triangle_group("/ptet/triangles", self.N)
+            g = self.f["ptet/triangles"]
+            n = _attr_int(g, "count")
+            if not 0 <= n <= 2_000_000_000:
+                raise PtetError(f"/ptet/triangles@count: {n} out of range")
+            corners = self._ds("/ptet/triangles/corners", np.int32)
+            tags = self._ds("/ptet/triangles/tags", np.int32)
+            if corners.shape != (n, 3) or tags.shape != (n,):
+                raise PtetError("/ptet/triangles: corners or tags of the wrong shape")
+            crc = zlib.crc32(corners.astype("<i4").tobytes() + tags.astype("<i4").tobytes())
+            if crc != _attr_int(g, "crc32"):
+                raise PtetError("/ptet/triangles: CRC-32 does not match")
+            tris = [tuple(int(x) for x in r) for r in corners]
+            for t in tris:
+                if any(not 0 <= x < self.N for x in t) or len(set(t)) != 3:
+                    raise PtetError("/ptet/triangles/corners: a corner out of range or repeated")
+            self._triangles = (tris, [int(x) for x in tags])
         return self._triangles
 
-    def checkpoint_triangles(self, i):
-        """Checkpoint i's images (formats 6.3, 5.4), in its vertex ids, or None without them."""
+    def checkpoint_corners(self, i):
+        """{input id: vertex at checkpoint i's level} of every corner of the triangles (formats
+        6.3, 5.4), or None without them."""
         name = f"/ptet/triangles/checkpoint_{i}"
         if "triangles" not in self.f["ptet"] or name not in self.f:
             return None
-        return self._triangle_group(name, self.B + self.cp_levels[i])
+        order, seen = [], set()  # the distinct corners as they first appear
+        for t in self.input_triangles()[0]:
+            for x in t:
+                if x not in seen:
+                    seen.add(x)
+                    order.append(x)
+        if _attr_int(self.f[name], "count") != len(order):
+            raise PtetError(f"{name}@count: not the number of distinct corners")
+        vertices = self._ds(name + "/vertices", np.int32)
+        if vertices.shape != (len(order),):
+            raise PtetError(f"{name}/vertices: of the wrong shape")
+        if zlib.crc32(vertices.astype("<i4").tobytes()) != _attr_int(self.f[name], "crc32"):
+            raise PtetError(f"{name}: CRC-32 does not match")
+        if any(not 0 <= int(v) < self.B + self.cp_levels[i] for v in vertices):
+            raise PtetError(f"{name}/vertices: a vertex not of the checkpoint's level")
+        return dict(zip(order, (int(v) for v in vertices)))
 
-    def _down(self, n):
-        def down(a):
-            while a >= n:
-                a = self.parent[a - self.B]
-            return a
-        return down
-
-    def _images(self, triangles, n, faces):
-        """3.4 rule 2 at the level of n vertices: the images with three corners (that are one of
-        `faces`, unless it is None), the first of each set of corners."""
-        down = self._down(n)
-        kept, out = set(), []
-        for corners, tag in zip(*triangles):
-            image = tuple(down(x) for x in corners)
-            key = tuple(sorted(image))
-            if len(set(image)) < 3 or (faces is not None and key not in faces) or key in kept:
-                continue
-            kept.add(key)
-            out.append((image, tag))
-        return out
-
-    def _input_in_archive_ids(self):
+    def level_triangles(self, k, tets):
+        """Level k's tagged triangles, its tets given (3.4): [(corners, tag)], or None.
+        From the finest level's corners; in formats 6.3 and 5.4 the first checkpoint at or above
+        k must give the same from its own."""
         stored = self.input_triangles()
+        if stored is None:
+            return None
         C = len(self.chunk_rows)
         self.ensure_heads(C)
         self.ensure_input_vertex(C)
         archive_id = {iv: a for a, iv in enumerate(self.input_vertex)}
         if len(archive_id) != self.N:
             raise PtetError("input vertex ids: not a permutation")
-        return [tuple(archive_id[x] for x in c) for c in stored[0]], stored[1]
-
-    def level_triangles(self, k, tets):
-        """Level k's tagged triangles, its tets given (3.4): [(corners, tag)], or None.
-        From the images of the first checkpoint at or above k when the archive has them, which
-        must give what the input's triangles give."""
-        stored = self.input_triangles()
-        if stored is None:
-            return None
         faces = set()
         for t in tets:
             t = [int(x) for x in t]
             for skip in range(4):
                 faces.add(tuple(sorted(t[:skip] + t[skip + 1:])))
         n = self.B + k
-        direct = self._images(self._input_in_archive_ids(), n, faces)
+
+        def down(a, stop):
+            while a >= stop:
+                a = self.parent[a - self.B]
+            return a
+
+        def level(vertex_of):
+            kept, out = set(), []
+            for corners, tag in zip(*stored):
+                image = tuple(down(vertex_of(x), n) for x in corners)
+                key = tuple(sorted(image))
+                if len(set(image)) < 3 or key not in faces or key in kept:
+                    continue
+                kept.add(key)
+                out.append((image, tag))
+            return out
+
+        out = level(lambda x: archive_id[x])
         for i, L in enumerate(self.cp_levels):
             if L < k:
                 continue
-            images = self.checkpoint_triangles(i)
-            if images is None:
+            at = self.checkpoint_corners(i)
+            if at is None:
                 break
-            STATS["checkpoint triangles"] += 1
-            if list(zip(*images)) != self._images(self._input_in_archive_ids(), self.B + L, None):
-                raise PtetError(f"/ptet/triangles/checkpoint_{i}: not the input's triangles at level {L}")
-            if self._images(images, n, faces) != direct:
-                raise PtetError(f"/ptet/triangles/checkpoint_{i}: gives level {k} other triangles than the input's")
+            STATS["checkpoint corners"] += 1
+            if any(at[x] != down(archive_id[x], self.B + L) for x in at):
+                raise PtetError(f"/ptet/triangles/checkpoint_{i}: not the corners' vertices at level {L}")
+            if level(lambda x: at[x]) != out:
+                raise PtetError(f"/ptet/triangles/checkpoint_{i}: gives level {k} other triangles")
             break
-        return direct
+        return out
 
     def _fields(self, group):
         out = []

@@ -1090,106 +1090,116 @@ TEST_CASE("verify recomputes the level index's volume change: a changed level is
     }
 }
 
-TEST_CASE("damaged tagged triangles: every level that takes them is refused naming them, verify reports them", "[archive][damage][triangles]") {
+TEST_CASE("damaged tagged triangles: every level is refused naming them, verify reports them", "[archive][damage][triangles]") {
     const Progressive p = with_tagged_triangles(test::random_progressive(3, 40, 29));
     REQUIRE(!p.input_triangles.empty());
     test::ScratchDir dir("damage-triangles");
     const std::string path = small_archive(dir, p);
-    // A level below the checkpoint takes the checkpoint's images of the triangles; one above it,
-    // and the finest, the input's.
-    std::size_t below = 0, above = 0;
+    // A level below the checkpoint takes its triangles' corners from the checkpoint's vertices;
+    // one above it, and the finest, from the finest level's.
+    std::size_t below = 0, above = 0, checkpoint = 0;
     {
         const Archive intact = open_archive(path);
         const auto checkpoints = intact.summary().checkpoint_levels;
         REQUIRE(checkpoints.size() == 1);
-        below = static_cast<std::size_t>(checkpoints[0]) / 2;
+        checkpoint = static_cast<std::size_t>(checkpoints[0]);
+        below = checkpoint / 2;
         above = intact.finest_level() - 1;
         REQUIRE(below > 0);
-        REQUIRE(above > static_cast<std::size_t>(checkpoints[0]));
+        REQUIRE(above > checkpoint);
         CHECK(first_difference(intact.extract(intact.finest_level()), restore_input(p)) == "");
-        for (const std::size_t k : {std::size_t(1), below, above}) CHECK(first_difference(intact.extract(k), extract_level(p, k)) == "");
+        for (const std::size_t k : {std::size_t(1), below, checkpoint, above}) CHECK(first_difference(intact.extract(k), extract_level(p, k)) == "");
         CHECK(intact.read_progressive().input_triangles.tags == p.input_triangles.tags);
         CHECK(intact.verify(nullptr).ok());
     }
-    // Damage to /ptet/triangles: the levels that take the input's triangles are refused (without
-    // them they would be silently incomplete); those below the checkpoint are still whole.
+    // Damage to /ptet/triangles: every level carries them, without them it would be silently
+    // incomplete.
     const auto check_damage = [&](const std::string& name, const auto& change, const std::string& place) {
         INFO(name);
         const Archive a = open_archive(modified_copy(path, dir.file(name), change));
-        CHECK(first_difference(a.extract(below), extract_level(p, below)) == "");
-        CHECK_THROWS_WITH(a.extract(above), Catch::Contains(place));
-        CHECK_THROWS_WITH(a.extract(a.finest_level()), Catch::Contains(place));
+        for (const std::size_t k : {std::size_t(1), below, above, a.finest_level()}) {
+            INFO("level " << k);
+            CHECK_THROWS_WITH(a.extract(k), Catch::Contains(place));
+        }
         const VerifyReport report = a.verify(nullptr);
         REQUIRE(!report.ok());
         CHECK_THAT(report.problems[0], Catch::Contains("tagged triangles") && Catch::Contains(place));
     };
-    // A corner one past the last vertex, or repeated; the checksum left, or made to match.
-    const auto set_corner = [&](const std::string& group, std::size_t count, std::int32_t value, bool fix_crc) {
-        return [group, count, value, fix_crc](hid_t file) {
-            const hid_t d = H5Dopen2(file, (group + "/corners").c_str(), H5P_DEFAULT);
-            std::vector<std::int32_t> corners(3 * count), tags(count);
-            H5Dread(d, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, corners.data());
-            corners[7] = value < 0 ? corners[6] : value;
-            H5Dwrite(d, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, corners.data());
+    // Entry `at` of an int32 dataset set to `value` (-1: to the entry before it); its group's
+    // @crc32 left, or made to match (over `crc_of` the dataset's values).
+    const auto set_entry = [](const std::string& group, const std::string& dataset, std::size_t size, std::size_t at, std::int32_t value,
+                              bool fix_crc) {
+        return [=](hid_t file) {
+            const hid_t d = H5Dopen2(file, (group + "/" + dataset).c_str(), H5P_DEFAULT);
+            std::vector<std::int32_t> values(size), tags;
+            H5Dread(d, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
+            values[at] = value < 0 ? values[at - 1] : value;
+            H5Dwrite(d, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
             H5Dclose(d);
             if (!fix_crc) return;
-            const hid_t t = H5Dopen2(file, (group + "/tags").c_str(), H5P_DEFAULT);
-            H5Dread(t, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, tags.data());
-            H5Dclose(t);
+            if (dataset == "corners") {
+                tags.resize(size / 3);
+                const hid_t t = H5Dopen2(file, (group + "/tags").c_str(), H5P_DEFAULT);
+                H5Dread(t, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, tags.data());
+                H5Dclose(t);
+            }
             const hid_t g = H5Gopen2(file, group.c_str(), H5P_DEFAULT);
             const hid_t attr = H5Aopen(g, "crc32", H5P_DEFAULT);
-            const auto crc = static_cast<std::int64_t>(archive_layout::triangles_crc32(corners, tags));
+            const auto crc = static_cast<std::int64_t>(archive_layout::triangles_crc32(values, tags));
             H5Awrite(attr, H5T_NATIVE_INT64, &crc);
             H5Aclose(attr);
             H5Gclose(g);
         };
     };
+    const auto set_count = [](const std::string& group, std::int64_t n) {
+        return [=](hid_t file) {
+            const hid_t g = H5Gopen2(file, group.c_str(), H5P_DEFAULT);
+            const hid_t attr = H5Aopen(g, "count", H5P_DEFAULT);
+            H5Awrite(attr, H5T_NATIVE_INT64, &n);
+            H5Aclose(attr);
+            H5Gclose(g);
+        };
+    };
+    // A corner one past the last vertex, or repeated; the checksum left, or made to match.
     const std::string input = "/ptet/triangles";
-    const std::size_t n = p.input_triangles.size();
+    const std::size_t n = 3 * p.input_triangles.size();
     const auto past = static_cast<std::int32_t>(p.mesh.points.size());
-    check_damage("corner.ptet.h5", set_corner(input, n, past, false), "/ptet/triangles: CRC-32 of the corners and tags does not match");
-    check_damage("crafted.ptet.h5", set_corner(input, n, past, true), "/ptet/triangles/corners: expected input vertex ids from 0 to " + std::to_string(past - 1));
-    check_damage("repeated.ptet.h5", set_corner(input, n, -1, true), "/ptet/triangles/corners: expected three distinct corners");
+    check_damage("corner.ptet.h5", set_entry(input, "corners", n, 7, past, false), "/ptet/triangles: CRC-32 of the corners and tags does not match");
+    check_damage("crafted.ptet.h5", set_entry(input, "corners", n, 7, past, true), "/ptet/triangles/corners: expected input vertex ids from 0 to " + std::to_string(past - 1));
+    check_damage("repeated.ptet.h5", set_entry(input, "corners", n, 7, -1, true), "/ptet/triangles/corners: expected three distinct corners");
     check_damage("tags.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/triangles/tags", H5P_DEFAULT); }, "tags");
-    check_damage("count.ptet.h5", [](hid_t file) {
-        const hid_t g = H5Gopen2(file, "/ptet/triangles", H5P_DEFAULT);
-        const hid_t attr = H5Aopen(g, "count", H5P_DEFAULT);
-        const std::int64_t n = 5;
-        H5Awrite(attr, H5T_NATIVE_INT64, &n);
-        H5Aclose(attr);
-        H5Gclose(g);
-    }, "/ptet/triangles/corners");
+    check_damage("count.ptet.h5", set_count(input, 5), "/ptet/triangles/corners");
 
-    // Damage to the checkpoint's images: every level is still whole, its triangles taken from
-    // the input's; verify names them. (Images made to match their checksum with ids in range
-    // are what verify alone can tell, as for any crafted part of an archive.)
-    const auto checkpoint = static_cast<std::size_t>(open_archive(path).summary().checkpoint_levels[0]);
-    const TaggedTriangles at_checkpoint = archive_layout::triangle_images_at(p, {checkpoint})[0];
-    const std::size_t images = at_checkpoint.size();
-    // A vertex of the level that is no corner of triangle 2.
-    VertexId other = 0;
-    while (std::count(at_checkpoint.corners[2].begin(), at_checkpoint.corners[2].end(), other) > 0) ++other;
-    REQUIRE(images > 3);
+    // Damage to the checkpoint's vertices of the corners: every level is still whole, its
+    // triangles taken from the finest level's corners; verify names them. (Vertices made to
+    // match their checksum, in range, are what verify alone can tell, as for any crafted part
+    // of an archive.)
+    const std::vector<VertexId> at_checkpoint = archive_layout::triangle_vertices_at(p, {checkpoint})[0];
+    const std::size_t m = at_checkpoint.size();
+    REQUIRE(m > 3);
     const std::string cp = "/ptet/triangles/checkpoint_0";
-    const auto check_image_damage = [&](const std::string& name, const auto& change, const std::string& place) {
+    const auto check_vertex_damage = [&](const std::string& name, const auto& change, const std::string& place) {
         INFO(name);
         const Archive a = open_archive(modified_copy(path, dir.file(name), change));
-        for (const std::size_t k : {std::size_t(1), below, above}) CHECK(first_difference(a.extract(k), extract_level(p, k)) == "");
+        for (const std::size_t k : {std::size_t(1), below, checkpoint, above}) CHECK(first_difference(a.extract(k), extract_level(p, k)) == "");
         CHECK(first_difference(a.extract(a.finest_level()), restore_input(p)) == "");
         const VerifyReport report = a.verify(nullptr);
         REQUIRE(report.problems.size() == 1);
-        CHECK_THAT(report.problems[0], Catch::Contains("tagged triangles of all 1 checkpoints") && Catch::Contains(place));
+        CHECK_THAT(report.problems[0], Catch::Contains("the corners of the tagged triangles at all 1 checkpoints") && Catch::Contains(place));
     };
-    const std::string level = "vertex ids of level " + std::to_string(checkpoint);
-    check_image_damage("image-corner.ptet.h5", set_corner(cp, images, 1 << 20, false), cp + ": CRC-32 of the corners and tags does not match");
-    check_image_damage("image-range.ptet.h5", set_corner(cp, images, 1 << 20, true), cp + "/corners: expected " + level);
-    check_image_damage("image-gone.ptet.h5", [&](hid_t file) { H5Ldelete(file, cp.c_str(), H5P_DEFAULT); }, cp + ": missing");
+    const auto beyond = static_cast<std::int32_t>(p.base_vertices + static_cast<VertexId>(checkpoint));
+    check_vertex_damage("vertex.ptet.h5", set_entry(cp, "vertices", m, 2, beyond, false), cp + ": CRC-32 of the vertices does not match");
+    check_vertex_damage("vertex-range.ptet.h5", set_entry(cp, "vertices", m, 2, beyond, true),
+                        cp + "/vertices: expected vertex ids of level " + std::to_string(checkpoint) + " from 0 to " + std::to_string(beyond - 1));
+    check_vertex_damage("vertex-count.ptet.h5", set_count(cp, static_cast<std::int64_t>(m) - 1), cp + "@count: expected " + std::to_string(m));
+    check_vertex_damage("vertex-gone.ptet.h5", [&](hid_t file) { H5Ldelete(file, cp.c_str(), H5P_DEFAULT); }, cp + ": missing");
     {
-        // A corner moved to another vertex of the level, its checksum made to match: verify says so.
-        const Archive a = open_archive(modified_copy(path, dir.file("image-moved.ptet.h5"), set_corner(cp, images, other, true)));
+        // An entry moved to another vertex of the level, its checksum made to match: verify says so.
+        const auto other = static_cast<std::int32_t>(at_checkpoint[2] == 0 ? 1 : 0);
+        const Archive a = open_archive(modified_copy(path, dir.file("vertex-moved.ptet.h5"), set_entry(cp, "vertices", m, 2, other, true)));
         const VerifyReport report = a.verify(nullptr);
         REQUIRE(report.problems.size() == 1);
-        CHECK_THAT(report.problems[0], Catch::Contains(cp + ": triangle 2 differs"));
+        CHECK_THAT(report.problems[0], Catch::Contains(cp + "/vertices: entry 2 is " + std::to_string(other)));
     }
 }
 

@@ -5,8 +5,8 @@
 // level stored, the input tet order in its table only); the hidden test case "[.golden-writer]"
 // made them once, each with the writer of its version. -v6_2 and -v5_3 are formats 6.2 and 5.3:
 // the mesh's boundary as tagged triangles, with and without the finest level stored ("[.golden-
-// writer-6.2]"). -v6_3 and -v5_4 are formats 6.3 and 5.4, the same with the triangles' images at
-// the checkpoint ("[.golden-writer-6.3]"). Never regenerate a frozen file: add new ones instead.
+// writer-6.2]"). -v6_3 and -v5_4 are formats 6.3 and 5.4, the same with the checkpoint's vertex of
+// each corner of the triangles ("[.golden-writer-6.3]"). Never regenerate a frozen file: add new ones instead.
 #include "format/archive.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
@@ -108,10 +108,10 @@ void check_golden(Placement placement, int version, int minor = 0, bool tagged =
     CHECK(fingerprint(finest) == 0x19a77a77193d8314ull);
     const VerifyReport report = archive.verify(&input);
     CHECK(report.ok());
-    // Formats 6.3 and 5.4: the checkpoint's images of the triangles, checked.
+    // Formats 6.3 and 5.4: the checkpoint's vertices of the triangles' corners, checked.
     const bool images = tagged && minor >= (version == 6 ? 3 : 4);
     CHECK(std::any_of(report.checked.begin(), report.checked.end(), [](const std::string& c) {
-              return c.find("tagged triangles of all 1 checkpoints") != std::string::npos;
+              return c.find("the corners of the tagged triangles at all 1 checkpoints") != std::string::npos;
           }) == images);
 }
 
@@ -163,7 +163,7 @@ TEST_CASE("golden archives of formats 6.2 and 5.3 (tagged triangles) still decod
     check_golden(placement, 5, 3, true, false);
 }
 
-TEST_CASE("golden archives of formats 6.3 and 5.4 (tagged triangles, their images at the checkpoint) still decode to their meshes", "[archive][golden]") {
+TEST_CASE("golden archives of formats 6.3 and 5.4 (tagged triangles, their corners at the checkpoint) still decode to their meshes", "[archive][golden]") {
     const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint);
     check_golden(placement, 6, 3, true);
     check_golden(placement, 5, 4, true, false);
