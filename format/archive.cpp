@@ -503,11 +503,15 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
     // Every checkpoint's vertex of each corner of the tagged triangles (formats 6.3, 5.4): a level
     // below one takes its triangles' corners from there down, not from the finest level, so its
     // reader decodes the heads up to that checkpoint only.
-    if (!p.input_triangles.empty() && !cp_levels.empty()) {
+    // Without the finest level stored (format 5.4), the finest level's too: a level above the
+    // last checkpoint then needs no input vertex ids, which a vertex table gives format 6.3.
+    if (!p.input_triangles.empty() && (!cp_levels.empty() || !finest_stored)) {
         const h5::Group g = top.open_group("triangles");
-        const std::vector<std::vector<VertexId>> at = triangle_vertices_at(p, cp_levels);
+        std::vector<std::size_t> levels = cp_levels;
+        if (!finest_stored) levels.push_back(p.splits());
+        const std::vector<std::vector<VertexId>> at = triangle_vertices_at(p, levels);
         for (std::size_t i = 0; i < at.size(); ++i) {
-            const h5::Group c = g.create_group("checkpoint_" + std::to_string(i));
+            const h5::Group c = g.create_group(i < cp_levels.size() ? "checkpoint_" + std::to_string(i) : std::string("finest"));
             const std::vector<std::int32_t> vertices(at[i].begin(), at[i].end());
             c.set_attribute<std::int64_t>("count", static_cast<std::int64_t>(vertices.size()));
             c.write("vertices", vertices);

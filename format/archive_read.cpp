@@ -168,10 +168,13 @@ struct Archive::Impl {
     // first use.
     mutable std::optional<archive_layout::TriangleCorners> triangle_corners_found;
     const archive_layout::TriangleCorners& triangle_corners() const;
-    // Checkpoint i's vertex of each of those corners (formats 6.3, 5.4; spec/FORMAT.md 3.4),
-    // checked, or nothing if the archive has none.
-    std::string checkpoint_triangles_name(std::size_t i) const;
-    std::optional<std::vector<VertexId>> checkpoint_triangle_vertices(std::size_t i) const;
+    // The vertex of each of those corners at a checkpoint's level, or the finest (formats 6.3,
+    // 5.4; spec/FORMAT.md 3.4), checked, or nothing if the archive has none.
+    // i < listed_checkpoints(): checkpoint i's; i = listed_checkpoints(): the finest level's
+    // (format 5.4; their archive ids).
+    std::string corners_name(std::size_t i) const;
+    std::size_t corners_level(std::size_t i) const;
+    std::optional<std::vector<VertexId>> stored_corner_vertices(std::size_t i) const;
     bool triangle_corners_expected() const {
         return top().exists("triangles") && ((major == 6 && minor >= 3) || (major == 5 && minor >= 4));
     }
@@ -743,8 +746,12 @@ const TaggedTriangles& Archive::Impl::input_triangles() const {
     return input_triangles_read.emplace(std::move(t));
 }
 
-std::string Archive::Impl::checkpoint_triangles_name(std::size_t i) const {
-    return "/ptet/triangles/checkpoint_" + std::to_string(i);
+std::string Archive::Impl::corners_name(std::size_t i) const {
+    return i < listed_checkpoints() ? "/ptet/triangles/checkpoint_" + std::to_string(i) : std::string("/ptet/triangles/finest");
+}
+
+std::size_t Archive::Impl::corners_level(std::size_t i) const {
+    return i < listed_checkpoints() ? static_cast<std::size_t>(checkpoint_levels[i]) : static_cast<std::size_t>(splits);
 }
 
 const archive_layout::TriangleCorners& Archive::Impl::triangle_corners() const {
@@ -752,10 +759,10 @@ const archive_layout::TriangleCorners& Archive::Impl::triangle_corners() const {
     return *triangle_corners_found;
 }
 
-std::optional<std::vector<VertexId>> Archive::Impl::checkpoint_triangle_vertices(std::size_t i) const {
-    if (!top().exists("triangles") || !top().open_group("triangles").exists("checkpoint_" + std::to_string(i))) return std::nullopt;
-    const std::string where = checkpoint_triangles_name(i);
-    const h5::Group g = top().open_group("triangles").open_group("checkpoint_" + std::to_string(i));
+std::optional<std::vector<VertexId>> Archive::Impl::stored_corner_vertices(std::size_t i) const {
+    const std::string where = corners_name(i), name = where.substr(std::string("/ptet/triangles/").size());
+    if (!top().exists("triangles") || !top().open_group("triangles").exists(name)) return std::nullopt;
+    const h5::Group g = top().open_group("triangles").open_group(name);
     const std::size_t m = triangle_corners().vertices.size();
     if (scalar_int(g, "count") != static_cast<std::int64_t>(m)) {
         fail(path, where + "@count", "expected " + std::to_string(m) + ", the distinct corners of /ptet/triangles, found " +
@@ -765,11 +772,12 @@ std::optional<std::vector<VertexId>> Archive::Impl::checkpoint_triangle_vertices
     if (static_cast<std::int64_t>(archive_layout::triangles_crc32(vertices, {})) != scalar_int(g, "crc32")) {
         fail(path, where, "CRC-32 of the vertices does not match @crc32 (damaged)");
     }
-    const std::int64_t n = base_vertices + checkpoint_levels[i];
+    const std::size_t L = corners_level(i);
+    const std::int64_t n = base_vertices + static_cast<std::int64_t>(L);
     for (std::size_t j = 0; j < m; ++j) {
         if (vertices[j] < 0 || vertices[j] >= n) {
-            fail(path, where + "/vertices", "expected vertex ids of level " + std::to_string(checkpoint_levels[i]) + " from 0 to " +
-                                                std::to_string(n - 1) + ", found " + std::to_string(vertices[j]) + " at " + std::to_string(j));
+            fail(path, where + "/vertices", "expected vertex ids of level " + std::to_string(L) + " from 0 to " + std::to_string(n - 1) +
+                                                ", found " + std::to_string(vertices[j]) + " at " + std::to_string(j));
         }
     }
     return std::vector<VertexId>(vertices.begin(), vertices.end());
@@ -885,27 +893,27 @@ TaggedTriangles Archive::Impl::level_triangles(std::size_t level, const std::vec
         }
         return level_vertex;
     };
-    // From the first checkpoint at or above the level, with its vertex of every corner (formats
-    // 6.3, 5.4): the parents up to it are what a cut from it has decoded already, so the work is
-    // bounded by that checkpoint. Damaged or missing vertices leave the finest level's to take
-    // down, which give the same.
-    for (std::size_t i = 0; i < listed_checkpoints(); ++i) {
-        const auto L = static_cast<std::size_t>(checkpoint_levels[i]);
+    // From the first checkpoint at or above the level with its vertex of every corner, else the
+    // finest level's vertices of them (formats 6.3, 5.4): the parents up to it are what a cut
+    // from it has decoded already, and no input vertex id is needed. Damaged or missing
+    // vertices leave the next to take down, which give the same.
+    for (std::size_t i = 0; i <= listed_checkpoints(); ++i) {
+        const std::size_t L = corners_level(i);
         if (L < level) continue;
         const TaggedTriangles& input = input_triangles();  // its damage refuses the level
         std::optional<std::vector<VertexId>> at;
         try {
-            at = checkpoint_triangle_vertices(i);
+            at = stored_corner_vertices(i);
         } catch (const Error&) {
-            break;
+            continue;
         }
-        if (!at) break;
+        if (!at) continue;
         const std::vector<std::uint32_t>& index = triangle_corners().index;
-        TaggedTriangles at_checkpoint{std::vector<Triangle>(input.size()), input.tags, input.names};
+        TaggedTriangles at_level{std::vector<Triangle>(input.size()), input.tags, input.names};
         for (std::size_t t = 0; t < input.size(); ++t) {
-            for (int c = 0; c < 3; ++c) at_checkpoint.corners[t][c] = (*at)[index[3 * t + static_cast<std::size_t>(c)]];
+            for (int c = 0; c < 3; ++c) at_level.corners[t][c] = (*at)[index[3 * t + static_cast<std::size_t>(c)]];
         }
-        return triangles_at_level(at_checkpoint, down_to_level(parents_to(L), B + L), tets, n);
+        return triangles_at_level(at_level, down_to_level(parents_to(L), B + L), tets, n);
     }
     const TriangleForest& f = load_triangle_forest();
     return triangles_at_level(f.triangles, down_to_level(f.parent, B + f.parent.size()), tets, n);
@@ -1633,26 +1641,34 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     const bool triangles_read = has_triangles && attempt("tagged triangles (/ptet/triangles)", [&] { p.input_triangles = m.input_triangles(); });
     // Every checkpoint's vertex of each of their corners (formats 6.3, 5.4), which coarser levels
     // take down.
-    if (replayed && triangles_read && m.listed_checkpoints() > 0) {
+    if (replayed && triangles_read) {
         const h5::Group g = m.top().open_group("triangles");
         const std::size_t P = m.listed_checkpoints();
-        bool any = g.exists("checkpoint_" + std::to_string(P));
+        // Format 5.4 keeps the finest level's too; 6.3 has its vertex table.
+        const bool finest = g.exists("finest") || (m.triangle_corners_expected() && !m.finest_stored());
+        bool any = g.exists("checkpoint_" + std::to_string(P)) || finest;
         for (std::size_t i = 0; i < P; ++i) any = any || g.exists("checkpoint_" + std::to_string(i));
-        if (any || m.triangle_corners_expected()) {
-            attempt("the corners of the tagged triangles at all " + std::to_string(P) + " checkpoints", [&] {
+        if (any || (m.triangle_corners_expected() && P > 0)) {
+            const std::string what = std::to_string(P) + (P == 1 ? " checkpoint" : " checkpoints") + (finest ? " and the finest level" : "");
+            attempt("the corners of the tagged triangles at " + what, [&] {
                 if (g.exists("checkpoint_" + std::to_string(P))) {
-                    fail(m.path, m.checkpoint_triangles_name(P), "the corners at a checkpoint /ptet/checkpoints/levels does not list");
+                    fail(m.path, "/ptet/triangles/checkpoint_" + std::to_string(P), "the corners at a checkpoint /ptet/checkpoints/levels does not list");
                 }
-                const std::vector<std::size_t> levels(m.checkpoint_levels.begin(), m.checkpoint_levels.begin() + static_cast<std::ptrdiff_t>(P));
+                std::vector<std::size_t> stored;
+                for (std::size_t i = 0; i < P; ++i) stored.push_back(i);
+                if (finest) stored.push_back(P);
+                std::vector<std::size_t> levels;
+                for (std::size_t i : stored) levels.push_back(m.corners_level(i));
                 const std::vector<std::vector<VertexId>> want = triangle_vertices_at(p, levels);
-                for (std::size_t i = 0; i < P; ++i) {
-                    const std::optional<std::vector<VertexId>> got = m.checkpoint_triangle_vertices(i);
-                    if (!got) fail(m.path, m.checkpoint_triangles_name(i), "missing (every checkpoint has them in formats 6.3 and 5.4)");
+                for (std::size_t s = 0; s < stored.size(); ++s) {
+                    const std::size_t i = stored[s];
+                    const std::optional<std::vector<VertexId>> got = m.stored_corner_vertices(i);
+                    if (!got) fail(m.path, m.corners_name(i), "missing (formats 6.3 and 5.4 keep them)");
                     for (std::size_t j = 0; j < got->size(); ++j) {
-                        if ((*got)[j] != want[i][j]) {
-                            fail(m.path, m.checkpoint_triangles_name(i) + "/vertices", "entry " + std::to_string(j) + " is " + std::to_string((*got)[j]) +
-                                                                                      ", the hierarchy's vertex at level " + std::to_string(levels[i]) + " " +
-                                                                                      std::to_string(want[i][j]));
+                        if ((*got)[j] != want[s][j]) {
+                            fail(m.path, m.corners_name(i) + "/vertices", "entry " + std::to_string(j) + " is " + std::to_string((*got)[j]) +
+                                                                            ", the hierarchy's vertex at level " + std::to_string(levels[s]) + " " +
+                                                                            std::to_string(want[s][j]));
                         }
                     }
                 }
@@ -1720,7 +1736,7 @@ ArchiveSummary Archive::summary() const {
         s.triangles = scalar_int(t, "count");
         s.triangle_bytes = group_bytes(t);
         for (const auto& name : t.member_names()) {
-            if (name.rfind("checkpoint_", 0) == 0) s.triangle_bytes += group_bytes(t.open_group(name));
+            if (name.rfind("checkpoint_", 0) == 0 || name == "finest") s.triangle_bytes += group_bytes(t.open_group(name));
         }
     }
     const h5::Group vtk = m.file.root().open_group("VTKHDF");

@@ -786,10 +786,10 @@ class Archive:
             self._triangles = (tris, [int(x) for x in tags])
         return self._triangles
 
-    def checkpoint_corners(self, i):
-        """{input id: vertex at checkpoint i's level} of every corner of the triangles (formats
-        6.3, 5.4), or None without them."""
-        name = f"/ptet/triangles/checkpoint_{i}"
+    def stored_corners(self, name, L):
+        """{input id: vertex at level L} of every corner of the triangles, from the group `name`
+        of /ptet/triangles (formats 6.3, 5.4: checkpoint_<i>, finest), or None without it."""
+        name = "/ptet/triangles/" + name
         if "triangles" not in self.f["ptet"] or name not in self.f:
             return None
         order, seen = [], set()  # the distinct corners as they first appear
@@ -805,14 +805,14 @@ class Archive:
             raise PtetError(f"{name}/vertices: of the wrong shape")
         if zlib.crc32(vertices.astype("<i4").tobytes()) != _attr_int(self.f[name], "crc32"):
             raise PtetError(f"{name}: CRC-32 does not match")
-        if any(not 0 <= int(v) < self.B + self.cp_levels[i] for v in vertices):
-            raise PtetError(f"{name}/vertices: a vertex not of the checkpoint's level")
+        if any(not 0 <= int(v) < self.B + L for v in vertices):
+            raise PtetError(f"{name}/vertices: a vertex not of level {L}")
         return dict(zip(order, (int(v) for v in vertices)))
 
     def level_triangles(self, k, tets):
         """Level k's tagged triangles, its tets given (3.4): [(corners, tag)], or None.
-        From the finest level's corners; in formats 6.3 and 5.4 the first checkpoint at or above
-        k must give the same from its own."""
+        From the finest level's corners; in formats 6.3 and 5.4 every checkpoint at or above k
+        and the finest level's stored corners must give the same from their own."""
         stored = self.input_triangles()
         if stored is None:
             return None
@@ -846,18 +846,18 @@ class Archive:
             return out
 
         out = level(lambda x: archive_id[x])
-        for i, L in enumerate(self.cp_levels):
+        groups = [(f"checkpoint_{i}", L) for i, L in enumerate(self.cp_levels)] + [("finest", self.K)]
+        for name, L in groups:
             if L < k:
                 continue
-            at = self.checkpoint_corners(i)
+            at = self.stored_corners(name, L)
             if at is None:
-                break
-            STATS["checkpoint corners"] += 1
+                continue
+            STATS["stored corners"] += 1
             if any(at[x] != down(archive_id[x], self.B + L) for x in at):
-                raise PtetError(f"/ptet/triangles/checkpoint_{i}: not the corners' vertices at level {L}")
+                raise PtetError(f"/ptet/triangles/{name}: not the corners' vertices at level {L}")
             if level(lambda x: at[x]) != out:
-                raise PtetError(f"/ptet/triangles/checkpoint_{i}: gives level {k} other triangles")
-            break
+                raise PtetError(f"/ptet/triangles/{name}: gives level {k} other triangles")
         return out
 
     def _fields(self, group):

@@ -1170,14 +1170,13 @@ TEST_CASE("damaged tagged triangles: every level is refused naming them, verify 
     check_damage("tags.ptet.h5", [](hid_t file) { H5Ldelete(file, "/ptet/triangles/tags", H5P_DEFAULT); }, "tags");
     check_damage("count.ptet.h5", set_count(input, 5), "/ptet/triangles/corners");
 
-    // Damage to the checkpoint's vertices of the corners: every level is still whole, its
-    // triangles taken from the finest level's corners; verify names them. (Vertices made to
-    // match their checksum, in range, are what verify alone can tell, as for any crafted part
-    // of an archive.)
-    const std::vector<VertexId> at_checkpoint = archive_layout::triangle_vertices_at(p, {checkpoint})[0];
-    const std::size_t m = at_checkpoint.size();
+    // Damage to the checkpoint's or the finest level's vertices of the corners, or both: every
+    // level is still whole, its triangles' corners taken from the next ones or from the input
+    // vertex ids; verify names them. (Vertices made to match their checksum, in range, are what
+    // verify alone can tell, as for any crafted part of an archive.)
+    const std::vector<std::vector<VertexId>> at = archive_layout::triangle_vertices_at(p, {checkpoint, p.finest_level()});
+    const std::size_t m = at[0].size();
     REQUIRE(m > 3);
-    const std::string cp = "/ptet/triangles/checkpoint_0";
     const auto check_vertex_damage = [&](const std::string& name, const auto& change, const std::string& place) {
         INFO(name);
         const Archive a = open_archive(modified_copy(path, dir.file(name), change));
@@ -1185,22 +1184,34 @@ TEST_CASE("damaged tagged triangles: every level is refused naming them, verify 
         CHECK(first_difference(a.extract(a.finest_level()), restore_input(p)) == "");
         const VerifyReport report = a.verify(nullptr);
         REQUIRE(report.problems.size() == 1);
-        CHECK_THAT(report.problems[0], Catch::Contains("the corners of the tagged triangles at all 1 checkpoints") && Catch::Contains(place));
+        CHECK_THAT(report.problems[0], Catch::Contains("the corners of the tagged triangles at 1 checkpoint and the finest level") &&
+                                           Catch::Contains(place));
     };
-    const auto beyond = static_cast<std::int32_t>(p.base_vertices + static_cast<VertexId>(checkpoint));
-    check_vertex_damage("vertex.ptet.h5", set_entry(cp, "vertices", m, 2, beyond, false), cp + ": CRC-32 of the vertices does not match");
-    check_vertex_damage("vertex-range.ptet.h5", set_entry(cp, "vertices", m, 2, beyond, true),
-                        cp + "/vertices: expected vertex ids of level " + std::to_string(checkpoint) + " from 0 to " + std::to_string(beyond - 1));
-    check_vertex_damage("vertex-count.ptet.h5", set_count(cp, static_cast<std::int64_t>(m) - 1), cp + "@count: expected " + std::to_string(m));
-    check_vertex_damage("vertex-gone.ptet.h5", [&](hid_t file) { H5Ldelete(file, cp.c_str(), H5P_DEFAULT); }, cp + ": missing");
-    {
+    for (const std::size_t which : {0, 1}) {
+        const std::string group = which == 0 ? "/ptet/triangles/checkpoint_0" : "/ptet/triangles/finest";
+        const std::size_t level = which == 0 ? checkpoint : p.finest_level();
+        INFO(group);
+        const auto beyond = static_cast<std::int32_t>(p.base_vertices + static_cast<VertexId>(level));
+        check_vertex_damage("vertex.ptet.h5", set_entry(group, "vertices", m, 2, beyond, false), group + ": CRC-32 of the vertices does not match");
+        check_vertex_damage("vertex-range.ptet.h5", set_entry(group, "vertices", m, 2, beyond, true),
+                            group + "/vertices: expected vertex ids of level " + std::to_string(level) + " from 0 to " + std::to_string(beyond - 1));
+        check_vertex_damage("vertex-count.ptet.h5", set_count(group, static_cast<std::int64_t>(m) - 1), group + "@count: expected " + std::to_string(m));
+        check_vertex_damage("vertex-gone.ptet.h5", [&](hid_t file) { H5Ldelete(file, group.c_str(), H5P_DEFAULT); }, group + ": missing");
         // An entry moved to another vertex of the level, its checksum made to match: verify says so.
-        const auto other = static_cast<std::int32_t>(at_checkpoint[2] == 0 ? 1 : 0);
-        const Archive a = open_archive(modified_copy(path, dir.file("vertex-moved.ptet.h5"), set_entry(cp, "vertices", m, 2, other, true)));
+        const auto other = static_cast<std::int32_t>(at[which][2] == 0 ? 1 : 0);
+        const Archive a = open_archive(modified_copy(path, dir.file("vertex-moved.ptet.h5"), set_entry(group, "vertices", m, 2, other, true)));
         const VerifyReport report = a.verify(nullptr);
         REQUIRE(report.problems.size() == 1);
-        CHECK_THAT(report.problems[0], Catch::Contains(cp + "/vertices: entry 2 is " + std::to_string(other)));
+        CHECK_THAT(report.problems[0], Catch::Contains(group + "/vertices: entry 2 is " + std::to_string(other)));
     }
+    // Both gone: the input vertex ids give the corners.
+    const std::string both = dir.file("vertices-gone.ptet.h5");
+    const Archive a = open_archive(modified_copy(path, both, [](hid_t file) {
+        H5Ldelete(file, "/ptet/triangles/checkpoint_0", H5P_DEFAULT);
+        H5Ldelete(file, "/ptet/triangles/finest", H5P_DEFAULT);
+    }));
+    for (const std::size_t k : {std::size_t(1), below, checkpoint, above}) CHECK(first_difference(a.extract(k), extract_level(p, k)) == "");
+    CHECK(!a.verify(nullptr).ok());
 }
 
 TEST_CASE("endpoint placement: each level's volume from its tets' lives is the volume of the level itself", "[archive]") {

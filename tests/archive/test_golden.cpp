@@ -108,11 +108,11 @@ void check_golden(Placement placement, int version, int minor = 0, bool tagged =
     CHECK(fingerprint(finest) == 0x19a77a77193d8314ull);
     const VerifyReport report = archive.verify(&input);
     CHECK(report.ok());
-    // Formats 6.3 and 5.4: the checkpoint's vertices of the triangles' corners, checked.
-    const bool images = tagged && minor >= (version == 6 ? 3 : 4);
-    CHECK(std::any_of(report.checked.begin(), report.checked.end(), [](const std::string& c) {
-              return c.find("the corners of the tagged triangles at all 1 checkpoints") != std::string::npos;
-          }) == images);
+    // Formats 6.3 and 5.4: the checkpoint's vertices of the triangles' corners (5.4: the finest
+    // level's too), checked.
+    const bool corners = tagged && minor >= (version == 6 ? 3 : 4);
+    const std::string checked = std::string("the corners of the tagged triangles at 1 checkpoint") + (version == 5 ? " and the finest level" : "");
+    CHECK(std::count(report.checked.begin(), report.checked.end(), checked) == (corners ? 1 : 0));
 }
 
 // The writer's options of every golden file: chunks of 5 splits, a checkpoint at half, a
