@@ -11,7 +11,6 @@
 #include "format/h5.h"
 #include "format/layout.h"
 #include "mesh/geometry.h"
-#include "mesh/level_triangles.h"
 
 #include <libdeflate.h>
 
@@ -501,10 +500,9 @@ void write_archive(const std::string& path, const Progressive& input, const Arch
         }
     }
     // Every checkpoint's vertex of each corner of the tagged triangles (formats 6.3, 5.4): a level
-    // below one takes its triangles' corners from there down, not from the finest level, so its
-    // reader decodes the heads up to that checkpoint only.
-    // Without the finest level stored (format 5.4), the finest level's too: a level above the
-    // last checkpoint then needs no input vertex ids, which a vertex table gives format 6.3.
+    // below one takes its triangles' corners from there down, so its reader decodes the heads up
+    // to that checkpoint only. Format 5.4 keeps the finest level's too (the archive ids), so that
+    // a level above the last checkpoint needs no input vertex ids (6.3 has its vertex table).
     if (!p.input_triangles.empty() && (!cp_levels.empty() || !finest_stored)) {
         const h5::Group g = top.open_group("triangles");
         std::vector<std::size_t> levels = cp_levels;

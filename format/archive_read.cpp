@@ -149,9 +149,9 @@ struct Archive::Impl {
     // The finest level from its checkpoint and the input id tables, in the archive's order with
     // the input ids: what restore_input takes.
     Progressive finest_from_checkpoint() const;
-    // /ptet/triangles (formats 6.2, 5.3 and later), the input's tagged triangles (none without it), which
-    // the finest level in the input's order carries; its ids checked against the input's. Read
-    // on first use: a level's triangles and the finest level's both take them.
+    // /ptet/triangles (formats 6.2, 5.3 and later), the input's tagged triangles (none without
+    // it), which the finest level in the input's order carries; its ids checked against the
+    // input's. Read on first use: a level's triangles and the finest level's both take them.
     mutable std::optional<TaggedTriangles> input_triangles_read;
     const TaggedTriangles& input_triangles() const;
     // What every level's tagged triangles are made of (spec/FORMAT.md 3.4), read on first use:
@@ -168,10 +168,9 @@ struct Archive::Impl {
     // first use.
     mutable std::optional<archive_layout::TriangleCorners> triangle_corners_found;
     const archive_layout::TriangleCorners& triangle_corners() const;
-    // The vertex of each of those corners at a checkpoint's level, or the finest (formats 6.3,
-    // 5.4; spec/FORMAT.md 3.4), checked, or nothing if the archive has none.
-    // i < listed_checkpoints(): checkpoint i's; i = listed_checkpoints(): the finest level's
-    // (format 5.4; their archive ids).
+    // The vertex of each of those corners at a checkpoint's level or the finest (formats 6.3,
+    // 5.4; spec/FORMAT.md 3.4), checked, or nothing if the archive has none: checkpoint i's for
+    // i < listed_checkpoints(), the finest level's (format 5.4: the archive ids) for i equal to it.
     std::string corners_name(std::size_t i) const;
     std::size_t corners_level(std::size_t i) const;
     std::optional<std::vector<VertexId>> stored_corner_vertices(std::size_t i) const;
@@ -1639,36 +1638,39 @@ VerifyReport Archive::verify(const TetMesh* original) const {
     // original's.
     const bool has_triangles = m.top().exists("triangles");
     const bool triangles_read = has_triangles && attempt("tagged triangles (/ptet/triangles)", [&] { p.input_triangles = m.input_triangles(); });
-    // Every checkpoint's vertex of each of their corners (formats 6.3, 5.4), which coarser levels
-    // take down.
+    // Every checkpoint's vertex of each of their corners (formats 6.3, 5.4; 5.4 the finest
+    // level's too), which the levels below take down.
     if (replayed && triangles_read) {
         const h5::Group g = m.top().open_group("triangles");
         const std::size_t P = m.listed_checkpoints();
-        // Format 5.4 keeps the finest level's too; 6.3 has its vertex table.
-        const bool finest = g.exists("finest") || (m.triangle_corners_expected() && !m.finest_stored());
-        bool any = g.exists("checkpoint_" + std::to_string(P)) || finest;
-        for (std::size_t i = 0; i < P; ++i) any = any || g.exists("checkpoint_" + std::to_string(i));
-        if (any || (m.triangle_corners_expected() && P > 0)) {
-            const std::string what = std::to_string(P) + (P == 1 ? " checkpoint" : " checkpoints") + (finest ? " and the finest level" : "");
+        const bool expected = m.triangle_corners_expected();
+        std::vector<std::size_t> groups;  // as corners_name numbers them
+        for (std::size_t i = 0; i < P; ++i) {
+            if (expected || g.exists("checkpoint_" + std::to_string(i))) groups.push_back(i);
+        }
+        const bool finest = g.exists("finest") || (expected && !m.finest_stored());
+        if (finest) groups.push_back(P);
+        const bool unlisted = g.exists("checkpoint_" + std::to_string(P));
+        if (!groups.empty() || unlisted) {
+            const std::size_t checkpoints = groups.size() - (finest ? 1 : 0);
+            const std::string what = std::to_string(checkpoints) + (checkpoints == 1 ? " checkpoint" : " checkpoints") +
+                                     (finest ? " and the finest level" : "");
             attempt("the corners of the tagged triangles at " + what, [&] {
-                if (g.exists("checkpoint_" + std::to_string(P))) {
+                if (unlisted) {
                     fail(m.path, "/ptet/triangles/checkpoint_" + std::to_string(P), "the corners at a checkpoint /ptet/checkpoints/levels does not list");
                 }
-                std::vector<std::size_t> stored;
-                for (std::size_t i = 0; i < P; ++i) stored.push_back(i);
-                if (finest) stored.push_back(P);
                 std::vector<std::size_t> levels;
-                for (std::size_t i : stored) levels.push_back(m.corners_level(i));
+                for (std::size_t i : groups) levels.push_back(m.corners_level(i));
                 const std::vector<std::vector<VertexId>> want = triangle_vertices_at(p, levels);
-                for (std::size_t s = 0; s < stored.size(); ++s) {
-                    const std::size_t i = stored[s];
+                for (std::size_t k = 0; k < groups.size(); ++k) {
+                    const std::size_t i = groups[k];
                     const std::optional<std::vector<VertexId>> got = m.stored_corner_vertices(i);
                     if (!got) fail(m.path, m.corners_name(i), "missing (formats 6.3 and 5.4 keep them)");
                     for (std::size_t j = 0; j < got->size(); ++j) {
-                        if ((*got)[j] != want[s][j]) {
+                        if ((*got)[j] != want[k][j]) {
                             fail(m.path, m.corners_name(i) + "/vertices", "entry " + std::to_string(j) + " is " + std::to_string((*got)[j]) +
-                                                                            ", the hierarchy's vertex at level " + std::to_string(levels[s]) + " " +
-                                                                            std::to_string(want[s][j]));
+                                                                            ", the hierarchy's vertex at level " + std::to_string(levels[k]) + " " +
+                                                                            std::to_string(want[k][j]));
                         }
                     }
                 }

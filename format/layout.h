@@ -34,18 +34,19 @@ TetMesh coarser_mesh_from_state(const codec::ReplayState& state, std::size_t lev
 
 std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size);
 // /ptet/triangles@crc32 (spec/FORMAT.md 3.4): the CRC-32 of the corners, then the tags, as
-// little-endian int32.
+// little-endian int32 (and with no tags, that of a checkpoint's vertices of the corners).
 std::uint32_t triangles_crc32(const std::vector<std::int32_t>& corners, const std::vector<std::int32_t>& tags);
 // The distinct corners of tagged triangles in the order they first appear (triangle by triangle,
 // each in its corner order), and each corner's index among them, three a triangle: the order of
-// /ptet/triangles/checkpoint_<i>/vertices (spec/FORMAT.md 3.4).
+// /ptet/triangles/checkpoint_<i>/vertices and /ptet/triangles/finest/vertices (spec/FORMAT.md 3.4).
 struct TriangleCorners {
     std::vector<VertexId> vertices;
     std::vector<std::uint32_t> index;
 };
 TriangleCorners distinct_corners(const TaggedTriangles& triangles);
 // The vertex at each of `levels` of every distinct corner of the hierarchy's input triangles, in
-// that order: what the writer stores for each checkpoint and `ptet verify` recomputes.
+// that order: what the writer stores for each checkpoint (and the finest level, its archive ids)
+// and `ptet verify` recomputes.
 std::vector<std::vector<VertexId>> triangle_vertices_at(const Progressive& p, const std::vector<std::size_t>& levels);
 
 // The level index's columns that follow from the hierarchy and the chunk table (spec/FORMAT.md
