@@ -4,9 +4,10 @@
 // finest level stored (and the input tet order in section 4 too), -v6 format 6.0 ones (the finest
 // level stored, the input tet order in its table only); the hidden test case "[.golden-writer]"
 // made them once, each with the writer of its version. -v6_2 and -v5_3 are formats 6.2 and 5.3:
-// the mesh's boundary as tagged triangles, with and without the finest level stored ("[.golden-
-// writer-6.2]"). -v6_3 and -v5_4 are formats 6.3 and 5.4, the same with the checkpoint's vertex of
-// each corner of the triangles ("[.golden-writer-6.3]"). Never regenerate a frozen file: add new ones instead.
+// the mesh's boundary as tagged triangles, with and without the finest level stored (the writer
+// of 6.2 and 5.3, as "[.golden-writer-6.3]" now writes them). -v6_3 and -v5_4 are formats 6.3 and
+// 5.4, the same with the stored vertices of the triangles' corners ("[.golden-writer-6.3]"). Never
+// regenerate a frozen file: add new ones instead.
 #include "format/archive.h"
 #include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
@@ -177,18 +178,6 @@ TEST_CASE("write the golden archives of formats 6.3 and 5.4 (run once, then free
         for (const bool finest : {true, false}) {
             o.finest_checkpoint = finest;
             write_archive(finest ? golden_path(placement, 6, 3) : golden_path(placement, 5, 4), p, o);
-        }
-    }
-}
-
-TEST_CASE("write the golden archives of formats 6.2 and 5.3 (run once, then freeze)", "[.golden-writer-6.2]") {
-    for (const auto placement : {Placement::endpoint, Placement::midpoint}) {
-        const TetMesh input = golden_input(true);
-        const Progressive p = build_progressive(input, golden_sequence(input, placement));
-        ArchiveOptions o = golden_options("fielded_cube(2), its boundary tagged");
-        for (const bool finest : {true, false}) {
-            o.finest_checkpoint = finest;
-            write_archive(finest ? golden_path(placement, 6, 2) : golden_path(placement, 5, 3), p, o);
         }
     }
 }
