@@ -241,7 +241,8 @@ TEST_CASE("every level of an archive carries the tagged triangles of the progres
     p.input_triangles = test::boundary_tagged_in_turn(input, 4);
     p.input_triangles.names = {{3, "wall"}};
     // Also inner faces, triangles that are no face (whose images may become faces), and a face
-    // twice: what a checkpoint's images must carry as the input's triangles would.
+    // twice: a level whose corners come from a checkpoint or the finest level's stored corners
+    // must keep and drop them as those from the input vertex ids do.
     for (std::size_t t = 0; t < input.tets.size(); t += 7) {
         const Tet& a = input.tets[t];
         p.input_triangles.corners.push_back({a[0], a[1], a[2]});
