@@ -55,7 +55,9 @@ struct SimplifyOptions {
     // surfaces, Medit's Triangles, TetGen's .face markers) are its patches: with this set, a
     // border between two patches (or a patch and the untagged boundary) is kept as a crease
     // is, so that every level's patches keep their shape. Every level carries the triangles
-    // either way (mesh/level_triangles.h).
+    // either way (mesh/level_triangles.h). Tagged triangles inside the domain (an internal
+    // surface that is no region interface) have their corners held in place, never removed or
+    // moved, so that every level keeps them as faces.
     bool keep_patches = true;
 
     // Threads for the setup and for costing every input edge at the start: 0 uses two on meshes
@@ -78,6 +80,8 @@ struct SimplifyStats {
     std::int64_t tets_start = 0, tets_end = 0;
     std::int64_t vertices_start = 0, vertices_end = 0;
     std::int64_t tets_target = 0;
+    // Vertices of tagged triangles inside the domain, held in place (keep_patches).
+    std::int64_t held_vertices = 0;
     StopReason stop = StopReason::target_reached;
     // How often each test said no. Static refusals (Table 1) count the input edges they keep
     // out of the heap; the others count every time a candidate popped from the heap failed them.

@@ -173,6 +173,33 @@ void find_patches(WorkingMesh& w, const TaggedTriangles& patches) {
     if (any) w.triangle_patch = std::move(patch);
 }
 
+// Tagged triangles inside the domain (faces of two tets, neither boundary nor interface: an
+// internal surface the simplifier does not otherwise know) stay faces at every level only if none
+// of their corners goes, and keep their shape only if none moves: their corners are held as
+// corners are (vertex_kinds.h: never removed, never moved), while the mesh around them is
+// simplified. A tagged triangle that is no face of the input is left alone.
+void hold_inner_triangles(WorkingMesh& w, const TaggedTriangles& patches) {
+    const auto same = [](Triangle a, Triangle b) {
+        std::sort(a.begin(), a.end());
+        std::sort(b.begin(), b.end());
+        return a == b;
+    };
+    for (const Triangle& c : patches.corners) {
+        const auto on_boundary = w.vertex_triangles[c[0]].end() !=
+                                 std::find_if(w.vertex_triangles[c[0]].begin(), w.vertex_triangles[c[0]].end(),
+                                              [&](TriangleId t) { return same(w.triangles[t], c); });
+        if (on_boundary) continue;
+        const auto holds = [&](TetId t, VertexId x) { return std::find(w.tets[t].begin(), w.tets[t].end(), x) != w.tets[t].end(); };
+        const auto is_face = std::any_of(w.vertex_tets[c[0]].begin(), w.vertex_tets[c[0]].end(),
+                                         [&](TetId t) { return holds(t, c[1]) && holds(t, c[2]); });
+        if (!is_face) continue;
+        for (VertexId v : c) {
+            if (w.kind[v] != VertexKind::corner) ++w.held_vertices;
+            w.kind[v] = VertexKind::corner;
+        }
+    }
+}
+
 // A boundary vertex is only "surface" or "crease" if its boundary triangles form one disk:
 // as many triangles as boundary edges around it, all edges used twice (closed fan).
 bool boundary_is_disk_at(const WorkingMesh& w, VertexId v) {
@@ -339,6 +366,7 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedT
         const bool shaped = w.has_regions() ? boundary_is_disk_or_fans_at(w, vertex) : boundary_is_disk_at(w, vertex);
         if (nonmanifold[v] || !shaped) w.kind[v] = VertexKind::corner;
     }
+    hold_inner_triangles(w, patches);
 }
 
 }  // namespace ptet

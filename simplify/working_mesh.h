@@ -57,6 +57,10 @@ struct WorkingMesh {
     std::vector<PackedList<VertexId>> crease_neighbors;
     std::vector<VertexKind> kind;
 
+    // Vertices of tagged triangles inside the domain, held as corners (never removed or moved)
+    // so that those triangles stay faces at every level: derive_working_mesh with patches.
+    std::size_t held_vertices = 0;
+
     // Found while building; the simplifier refuses such an input.
     std::size_t nonmanifold_faces = 0;  // faces in more than two tets
     std::size_t duplicate_tets = 0;     // pairs of tets on the same four vertices
@@ -75,7 +79,8 @@ WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, d
 // The same in two steps, so that other state can be built from the points and tets meanwhile:
 // they are taken over, then everything else is derived from them, which only reads them.
 // `regions`: each tet's region, or empty for one region. `patches`: tagged triangles in the
-// same vertex ids, the boundary patches to keep (none: empty).
+// same vertex ids, the boundary patches to keep, and the inner tagged faces to hold (none:
+// empty).
 WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tets, std::vector<std::int32_t> regions = {});
 void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedTriangles& patches = {});
 

@@ -2,6 +2,7 @@
 // carries them as their images (mesh/level_triangles.h), the boundary of its tets, each with
 // its patch's tag; kept, a border between patches stays on its line as a crease does, even
 // across a flat face, where the feature angle alone would let it move.
+#include "converters/converters.h"
 #include "mesh/topology.h"
 #include "mesh/validity.h"
 #include "quality/compare.h"
@@ -92,7 +93,99 @@ TEST_CASE("without keeping the patches, the border moves off its line (what the 
     CHECK(patch_out_of_place(base) != "");
 }
 
-TEST_CASE("a face tagged twice takes its first tag, and tagged triangles that are no face of the boundary are left alone",
+TEST_CASE("tagged triangles inside the domain are held: every level keeps every one of them, in place", "[simplify][triangles]") {
+    const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint, Placement::quadric);
+    const bool keep = GENERATE(true, false);
+    INFO(placement_name(placement) << (keep ? ", patches kept" : ", --patches none"));
+    // The cube's inner faces on the plane x = 1/2, tagged 7, and its boundary tagged 1.
+    TetMesh input = test::cube_of_tets(8);
+    input.triangles = test::boundary_tagged_in_turn(input, 1);
+    const std::size_t boundary = input.triangles.size();
+    std::set<Triangle> seen;
+    for (const Tet& t : input.tets) {
+        for (const auto& f : kTetFaceCorners) {
+            Triangle c{t[f[0]], t[f[1]], t[f[2]]};
+            if (std::any_of(c.begin(), c.end(), [&](VertexId v) { return input.points[static_cast<std::size_t>(v)][0] != 0.5; })) continue;
+            std::sort(c.begin(), c.end());
+            if (seen.insert(c).second) {
+                input.triangles.corners.push_back(c);
+                input.triangles.tags.push_back(7);
+            }
+        }
+    }
+    const std::size_t inner = input.triangles.size() - boundary;
+    REQUIRE(inner == 2 * 8 * 8);
+    SimplifyOptions options;
+    options.keep_ratio = 0.1;
+    options.placement = placement;
+    options.keep_patches = keep;
+    const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+    const Progressive& p = s.progressive;
+    if (keep) CHECK(s.result.stats.held_vertices == 9 * 9);
+    if (!keep) CHECK(s.result.stats.held_vertices == 0);
+    CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 4);
+    std::size_t fewest = inner;
+    for (std::size_t level = 0; level <= p.finest_level(); level += 5) {
+        const TetMesh m = extract_level(p, level);
+        INFO("level " << level);
+        const auto held = static_cast<std::size_t>(std::count(m.triangles.tags.begin(), m.triangles.tags.end(), 7));
+        fewest = std::min(fewest, held);
+        if (!keep) continue;
+        REQUIRE(held == inner);
+        // In place, and no tet crosses the plane.
+        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+            if (m.triangles.tags[i] != 7) continue;
+            for (VertexId v : m.triangles.corners[i]) REQUIRE(m.points[static_cast<std::size_t>(v)][0] == 0.5);
+        }
+        for (const Tet& t : m.tets) {
+            bool left = false, right = false;
+            for (VertexId v : t) {
+                left = left || m.points[static_cast<std::size_t>(v)][0] < 0.5;
+                right = right || m.points[static_cast<std::size_t>(v)][0] > 0.5;
+            }
+            REQUIRE(!(left && right));
+        }
+        if (level % 20 == 0) REQUIRE(check_validity(m).stray_triangles == 0);
+    }
+    // Without holding them, the coarse levels lose some (what the checks above would see).
+    if (!keep) CHECK(fewest < inner);
+}
+
+TEST_CASE("a Gmsh baffle inside the domain is on every level, in its plane", "[simplify][triangles]") {
+    // tests/data/gmsh/baffle.msh: the unit box with a plate at x = 1/2 embedded in its volume,
+    // physical surface 12 (66 triangles), its walls 11.
+    const TetMesh input = read_mesh(test::data_path("gmsh/baffle.msh"));
+    const auto baffle = [](const TetMesh& m) {
+        std::size_t n = 0, off = 0;
+        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+            if (m.triangles.tags[i] != 12) continue;
+            ++n;
+            for (VertexId v : m.triangles.corners[i]) off += std::fabs(m.points[static_cast<std::size_t>(v)][0] - 0.5) > 1e-12;
+        }
+        return std::make_pair(n, off);
+    };
+    REQUIRE(baffle(input) == std::make_pair(std::size_t(66), std::size_t(0)));
+    for (const bool keep : {true, false}) {
+        INFO((keep ? "patches kept" : "--patches none"));
+        SimplifyOptions options;
+        options.keep_ratio = 0.1;
+        options.keep_patches = keep;
+        const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+        CHECK(s.result.stats.held_vertices == (keep ? 44 : 0));
+        const TetMesh base = extract_level(s.progressive, 0);
+        CHECK(base.tets.size() <= input.tets.size() / 9);
+        if (keep) {
+            for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 50) {
+                INFO("level " << level);
+                REQUIRE(baffle(extract_level(s.progressive, level)) == std::make_pair(std::size_t(66), std::size_t(0)));
+            }
+        } else {
+            CHECK(baffle(base).first < 66);  // what the checks above would see
+        }
+    }
+}
+
+TEST_CASE("a face tagged twice takes its first tag, and a tagged face inside the domain is kept apart from the patches",
           "[simplify][triangles]") {
     TetMesh input = cube_with_split_bottom(4);
     // The first bottom triangle of patch 1 again, as patch 2; an interior face, tagged 9.
@@ -115,6 +208,7 @@ TEST_CASE("a face tagged twice takes its first tag, and tagged triangles that ar
             std::sort(c.begin(), c.end());
             REQUIRE(faces.insert(c).second);
         }
+        CHECK(std::count(m.triangles.tags.begin(), m.triangles.tags.end(), 9) == 1);  // held
         std::vector<int> tags;
         std::copy_if(m.triangles.tags.begin(), m.triangles.tags.end(), std::back_inserter(tags), [](int x) { return x != 9; });
         TetMesh without_inner = m;
