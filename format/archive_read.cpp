@@ -1653,8 +1653,9 @@ VerifyReport Archive::verify(const TetMesh* original) const {
         const bool unlisted = g.exists("checkpoint_" + std::to_string(P));
         if (!groups.empty() || unlisted) {
             const std::size_t checkpoints = groups.size() - (finest ? 1 : 0);
-            const std::string what = std::to_string(checkpoints) + (checkpoints == 1 ? " checkpoint" : " checkpoints") +
-                                     (finest ? " and the finest level" : "");
+            const std::string what = checkpoints == 0 ? std::string("the finest level")
+                                                      : std::to_string(checkpoints) + (checkpoints == 1 ? " checkpoint" : " checkpoints") +
+                                                            (finest ? " and the finest level" : "");
             attempt("the corners of the tagged triangles at " + what, [&] {
                 if (unlisted) {
                     fail(m.path, "/ptet/triangles/checkpoint_" + std::to_string(P), "the corners at a checkpoint /ptet/checkpoints/levels does not list");
