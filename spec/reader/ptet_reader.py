@@ -811,7 +811,7 @@ class Archive:
 
     def level_triangles(self, k, tets):
         """Level k's tagged triangles, its tets given (3.4): [(corners, tag)], or None.
-        From the finest level's corners; in formats 6.3 and 5.4 every checkpoint at or above k
+        From the input vertex ids; in formats 6.3 and 5.4 every checkpoint at or above k
         and the finest level's stored corners must give the same from their own."""
         stored = self.input_triangles()
         if stored is None:
