@@ -31,6 +31,9 @@ VertexTets vertex_tets(const std::vector<Tet>& tets, std::size_t vertex_count);
 // Whether the three corners are a face of one of `tets` (`around`: their vertex_tets): a tet
 // around the first holds the other two. Precondition: three distinct ids in range.
 bool is_tet_face(const std::vector<Tet>& tets, const VertexTets& around, const Triangle& corners);
+// How many of `tets` have the three corners as a face: 0 (no face), 1 (a boundary face) or 2
+// (inside the domain; more only in a mesh that is not manifold). Same precondition.
+std::size_t tets_on_face(const std::vector<Tet>& tets, const VertexTets& around, const Triangle& corners);
 
 // Every edge once, sorted lexicographically.
 std::vector<Edge> unique_edges(const std::vector<Tet>& tets);

@@ -190,7 +190,7 @@ void hold_inner_triangles(WorkingMesh& w, const TaggedTriangles& patches) {
                                               [&](TriangleId t) { return same(w.triangles[t], c); });
         if (on_boundary) continue;
         const auto holds = [&](TetId t, VertexId x) { return std::find(w.tets[t].begin(), w.tets[t].end(), x) != w.tets[t].end(); };
-        const auto is_face = std::any_of(w.vertex_tets[c[0]].begin(), w.vertex_tets[c[0]].end(),
+        const bool is_face = std::any_of(w.vertex_tets[c[0]].begin(), w.vertex_tets[c[0]].end(),
                                          [&](TetId t) { return holds(t, c[1]) && holds(t, c[2]); });
         if (!is_face) continue;
         for (VertexId v : c) {

@@ -157,6 +157,17 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
     const RegionSummary regions = region_summary(mesh, adjacency);
     std::size_t boundary_vertices = 0;
     for (char flag : boundary_vertex_flags(faces, mesh.points.size())) boundary_vertices += flag ? 1 : 0;
+    // Tagged triangles inside the domain (faces of two tets: the simplifier holds their vertices)
+    // and those that are no face at all.
+    std::size_t inner_triangles = 0, stray_triangles = 0;
+    if (!mesh.triangles.empty()) {
+        const VertexTets around = vertex_tets(mesh.tets, mesh.points.size());
+        for (const Triangle& c : mesh.triangles.corners) {
+            const std::size_t n = tets_on_face(mesh.tets, around, c);
+            inner_triangles += n >= 2 ? 1 : 0;
+            stray_triangles += n == 0 ? 1 : 0;
+        }
+    }
 
     if (json) {
         out << "{\"file\": " << json_quoted(path) << ", \"format\": " << json_quoted(format.name)
@@ -178,7 +189,8 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
         out << ", \"tagged_triangles\": {\"count\": " << mesh.triangles.size() << ", \"tags\": {";
         const auto by_tag = triangles_by_tag(mesh.triangles);
         for (std::size_t i = 0; i < by_tag.size(); ++i) out << (i ? ", " : "") << "\"" << number(by_tag[i].first) << "\": " << by_tag[i].second;
-        out << "}, \"names\": " << labels_json(mesh.triangles.names) << "}";
+        out << "}, \"names\": " << labels_json(mesh.triangles.names) << ", \"inside\": " << inner_triangles
+            << ", \"no_face\": " << stray_triangles << "}";
         out << "}\n";
         return kExitOk;
     }
@@ -198,6 +210,8 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
     if (!mesh.triangles.empty()) {
         out << "tagged triangles: " << mesh.triangles.size() << ", ";
         print_counts(out, triangles_by_tag(mesh.triangles), mesh.triangles.names, "tag ", "");
+        if (inner_triangles > 0) out << "; " << inner_triangles << " inside the domain";
+        if (stray_triangles > 0) out << "; " << stray_triangles << " no face of a tet";
         out << "\n";
     }
     return kExitOk;

@@ -38,8 +38,30 @@ TEST_CASE("ptet info names the regions simplify keeps apart", "[cli][info][regio
                      "\"fluid\"}, \"interface_faces\": 14}, \"tagged_triangles\": {\"count\": 0, ") != std::string::npos);
     CHECK(j.out.find("\"labels\": {\"7\": \"solid\", \"9\": \"fluid\"}") != std::string::npos);
     const auto none = run_ptet({"info", test::data_path("cylinder.vtu"), "--json"});
-    CHECK(none.out.find("\"regions\": null, \"tagged_triangles\": {\"count\": 0, \"tags\": {}, \"names\": {}}}") != std::string::npos);
+    CHECK(none.out.find("\"regions\": null, \"tagged_triangles\": {\"count\": 0, \"tags\": {}, \"names\": {}, \"inside\": 0, \"no_face\": 0}}") !=
+          std::string::npos);
     CHECK(run_ptet({"info", test::data_path("cylinder.vtu")}).out.find("regions") == std::string::npos);
+}
+
+TEST_CASE("ptet info counts the tagged triangles inside the domain, which simplify holds", "[cli][info][triangles]") {
+    const std::string baffle = test::data_path("gmsh/baffle.msh");
+    const auto r = run_ptet({"info", baffle});
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("tagged triangles: 1522, tag 11 \"walls\": 1456, tag 12 \"baffle\": 66; 66 inside the domain\n") != std::string::npos);
+    CHECK(run_ptet({"info", baffle, "--json"}).out.find("\"inside\": 66, \"no_face\": 0}") != std::string::npos);
+    test::ScratchDir dir("cli-baffle");
+    const auto s = run_ptet({"simplify", baffle, "--ratio", "0.2", "-o", dir.file("level.msh")});
+    REQUIRE(s.exit_code == 0);
+    CHECK(s.err.find("the 44 vertices of those inside the domain held in place") != std::string::npos);
+    const auto n = run_ptet({"simplify", baffle, "--ratio", "0.2", "--patches", "none", "-o", dir.file("free.msh")});
+    REQUIRE(n.exit_code == 0);
+    CHECK(n.err.find("held") == std::string::npos);
+    // A triangle that is no face of a tet is counted apart.
+    TetMesh mesh = test::cube_of_tets(2);
+    mesh.triangles.corners = {{0, 1, 26}};
+    mesh.triangles.tags = {3};
+    write_mesh(dir.file("stray.msh"), mesh);
+    CHECK(run_ptet({"info", dir.file("stray.msh")}).out.find("tagged triangles: 1, tag 3: 1; 1 no face of a tet\n") != std::string::npos);
 }
 
 TEST_CASE("ptet info --json", "[cli][info]") {
