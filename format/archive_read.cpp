@@ -174,6 +174,8 @@ struct Archive::Impl {
     std::string corners_name(std::size_t i) const;
     std::size_t corners_level(std::size_t i) const;
     std::optional<std::vector<VertexId>> stored_corner_vertices(std::size_t i) const;
+    // Format 6: the archive id of each of those corners, from the vertex table.
+    std::vector<VertexId> corner_archive_ids() const;
     bool triangle_corners_expected() const {
         return top().exists("triangles") && ((major == 6 && minor >= 3) || (major == 5 && minor >= 4));
     }
@@ -782,6 +784,20 @@ std::optional<std::vector<VertexId>> Archive::Impl::stored_corner_vertices(std::
     return std::vector<VertexId>(vertices.begin(), vertices.end());
 }
 
+std::vector<VertexId> Archive::Impl::corner_archive_ids() const {
+    const auto N = static_cast<std::size_t>(input_vertices);
+    load_vertex_table(N);
+    std::vector<VertexId> archive_vertex(N, -1);
+    for (std::size_t a = 0; a < vertex_table->size(); ++a) {
+        const auto i = static_cast<std::size_t>((*vertex_table)[a]);
+        if (i >= N || archive_vertex[i] >= 0) fail(path, "/ptet/checkpoints/input_vertices", "input vertex id " + std::to_string(i) + " repeats or is out of range");
+        archive_vertex[i] = static_cast<VertexId>(a);
+    }
+    std::vector<VertexId> at;
+    for (const VertexId x : triangle_corners().vertices) at.push_back(archive_vertex[static_cast<std::size_t>(x)]);
+    return at;
+}
+
 const std::vector<VertexId>& Archive::Impl::parents_to(std::size_t n) const {
     if (known_parents.size() >= n) return known_parents;
     const std::size_t S = static_cast<std::size_t>(splits_per_chunk);
@@ -903,6 +919,8 @@ TaggedTriangles Archive::Impl::level_triangles(std::size_t level, const std::vec
         std::optional<std::vector<VertexId>> at;
         try {
             at = stored_corner_vertices(i);
+            // Format 6.3: the finest level's from the vertex table, whose ids are the archive's.
+            if (!at && i == listed_checkpoints() && order_in_tables()) at = corner_archive_ids();
         } catch (const Error&) {
             continue;
         }
