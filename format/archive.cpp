@@ -717,9 +717,19 @@ TriangleCorners distinct_corners(const TaggedTriangles& triangles) {
     return out;
 }
 
+std::optional<std::vector<VertexId>> archive_vertex_ids(const std::vector<VertexId>& input_vertex) {
+    std::vector<VertexId> archive_vertex(input_vertex.size(), -1);
+    for (std::size_t a = 0; a < input_vertex.size(); ++a) {
+        const auto i = static_cast<std::size_t>(input_vertex[a]);
+        if (input_vertex[a] < 0 || i >= archive_vertex.size() || archive_vertex[i] >= 0) return std::nullopt;
+        archive_vertex[i] = static_cast<VertexId>(a);
+    }
+    return archive_vertex;
+}
+
 std::vector<std::vector<VertexId>> triangle_vertices_at(const Progressive& p, const std::vector<std::size_t>& levels) {
-    std::vector<VertexId> archive_vertex(p.input_vertex.size());
-    for (std::size_t a = 0; a < p.input_vertex.size(); ++a) archive_vertex[static_cast<std::size_t>(p.input_vertex[a])] = static_cast<VertexId>(a);
+    const std::optional<std::vector<VertexId>> archive_vertex = archive_vertex_ids(p.input_vertex);
+    if (!archive_vertex) throw std::logic_error("triangle_vertices_at: the input vertex order is no permutation");
     const std::vector<VertexId> corners = distinct_corners(p.input_triangles).vertices;
     const auto B = static_cast<std::size_t>(p.base_vertices);
     std::vector<std::vector<VertexId>> out;
@@ -727,7 +737,7 @@ std::vector<std::vector<VertexId>> triangle_vertices_at(const Progressive& p, co
         std::vector<VertexId>& at = out.emplace_back();
         at.reserve(corners.size());
         for (const VertexId x : corners) {
-            auto a = static_cast<std::size_t>(archive_vertex[static_cast<std::size_t>(x)]);
+            auto a = static_cast<std::size_t>((*archive_vertex)[static_cast<std::size_t>(x)]);
             while (a >= B + level) a = static_cast<std::size_t>(p.split_parent[a - B]);
             at.push_back(static_cast<VertexId>(a));
         }

@@ -154,14 +154,11 @@ struct Archive::Impl {
     // input's. Read on first use: a level's triangles and the finest level's both take them.
     mutable std::optional<TaggedTriangles> input_triangles_read;
     const TaggedTriangles& input_triangles() const;
-    // What every level's tagged triangles are made of (spec/FORMAT.md 3.4), read on first use:
-    // the input's triangles in the archive's vertex ids and every split's parent.
-    struct TriangleForest {
-        TaggedTriangles triangles;
-        std::vector<VertexId> parent;
-    };
-    mutable std::optional<TriangleForest> triangle_forest;
-    const TriangleForest& load_triangle_forest() const;
+    // Every vertex's input id from section 5 of every chunk (formats 5.3 and later), decoded on
+    // first use for the tagged triangles of levels above the last stored corners; the heads
+    // decoded on the way become known_parents.
+    mutable std::optional<std::vector<VertexId>> chunk_input_vertex;
+    const std::vector<VertexId>& input_vertex_from_chunks() const;
     // Level `level`'s tagged triangles, its tets given: none without /ptet/triangles.
     TaggedTriangles level_triangles(std::size_t level, const std::vector<Tet>& tets) const;
     // The distinct corners of the input's triangles, in the order they first appear, found on
@@ -174,8 +171,9 @@ struct Archive::Impl {
     std::string corners_name(std::size_t i) const;
     std::size_t corners_level(std::size_t i) const;
     std::optional<std::vector<VertexId>> stored_corner_vertices(std::size_t i) const;
-    // Format 6: the archive id of each of those corners, from the vertex table.
-    std::vector<VertexId> corner_archive_ids() const;
+    // The archive id of each of those corners, from every vertex's input id (`where` names
+    // their source when they are no permutation).
+    std::vector<VertexId> corner_archive_ids(const std::vector<VertexId>& input_vertex, const std::string& where) const;
     bool triangle_corners_expected() const {
         return top().exists("triangles") && ((major == 6 && minor >= 3) || (major == 5 && minor >= 4));
     }
@@ -784,17 +782,11 @@ std::optional<std::vector<VertexId>> Archive::Impl::stored_corner_vertices(std::
     return std::vector<VertexId>(vertices.begin(), vertices.end());
 }
 
-std::vector<VertexId> Archive::Impl::corner_archive_ids() const {
-    const auto N = static_cast<std::size_t>(input_vertices);
-    load_vertex_table(N);
-    std::vector<VertexId> archive_vertex(N, -1);
-    for (std::size_t a = 0; a < vertex_table->size(); ++a) {
-        const auto i = static_cast<std::size_t>((*vertex_table)[a]);
-        if (i >= N || archive_vertex[i] >= 0) fail(path, "/ptet/checkpoints/input_vertices", "input vertex id " + std::to_string(i) + " repeats or is out of range");
-        archive_vertex[i] = static_cast<VertexId>(a);
-    }
+std::vector<VertexId> Archive::Impl::corner_archive_ids(const std::vector<VertexId>& input_vertex, const std::string& where) const {
+    const std::optional<std::vector<VertexId>> archive_vertex = archive_layout::archive_vertex_ids(input_vertex);
+    if (!archive_vertex) fail(path, where, "the input vertex ids are no permutation (one repeats or is out of range)");
     std::vector<VertexId> at;
-    for (const VertexId x : triangle_corners().vertices) at.push_back(archive_vertex[static_cast<std::size_t>(x)]);
+    for (const VertexId x : triangle_corners().vertices) at.push_back((*archive_vertex)[static_cast<std::size_t>(x)]);
     return at;
 }
 
@@ -822,28 +814,19 @@ const std::vector<VertexId>& Archive::Impl::parents_to(std::size_t n) const {
     return known_parents;
 }
 
-const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const {
-    if (triangle_forest) return *triangle_forest;
-    TriangleForest f;
-    f.triangles = input_triangles();
-    if (f.triangles.empty()) return triangle_forest.emplace(std::move(f));
-    // Every vertex's input id and every split's parent: sections 0 and 5 of every chunk (format
-    // 6: section 0 and the vertex table), no values and no topology. Only formats 5.3 and 6.2 on
-    // hold triangles, so section 0 holds no ids.
-    if (!order_in_tables() && major < 5) fail(path, "/ptet/triangles", "expected in formats 5.3 and 6.2 and later only");
+const std::vector<VertexId>& Archive::Impl::input_vertex_from_chunks() const {
+    if (chunk_input_vertex) return *chunk_input_vertex;
+    // Sections 0 and 5 of every chunk, no values and no topology. Only formats 5.3 and later
+    // hold triangles without a vertex table, so section 0 holds no ids.
+    if (major < 5) fail(path, "/ptet/triangles", "expected in formats 5.3 and 6.2 and later only");
     const std::size_t C = chunk_count(), S = static_cast<std::size_t>(splits_per_chunk);
     std::vector<std::vector<std::uint8_t>> bytes(C);
     for (std::size_t c = 0; c < C; ++c) chunk_bytes(c, bytes[c]);  // HDF5 stays on this thread
-    std::vector<VertexId> input_vertex;
-    if (order_in_tables()) {
-        load_vertex_table(static_cast<std::size_t>(input_vertices));
-        input_vertex.assign(vertex_table->begin(), vertex_table->end());
-    } else {
-        input_vertex = base_state(false, true).input_vertex;
-        input_vertex.reserve(static_cast<std::size_t>(input_vertices));
-    }
+    std::vector<VertexId> input_vertex = base_state(false, true).input_vertex;
+    input_vertex.reserve(static_cast<std::size_t>(input_vertices));
     // The heads on this thread; section 5 of each chunk on the other as soon as its parents are
     // known (each chunk's copied out, as the whole list may still move).
+    std::vector<VertexId> parent;
     std::vector<std::vector<VertexId>> chunk_parent(C);
     std::atomic<std::size_t> heads_done{0};
     std::atomic<bool> heads_failed{false};
@@ -852,10 +835,10 @@ const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const
             std::vector<std::uint32_t> created;
             std::uint64_t tets = static_cast<std::uint64_t>(base_tets);
             for (std::size_t c = 0; c < C; ++c) {
-                codec::decode_heads(bytes[c].data(), bytes[c].size(), expect(c), f.parent, created, tets,
+                codec::decode_heads(bytes[c].data(), bytes[c].size(), expect(c), parent, created, tets,
                                     static_cast<VertexId>(base_vertices), chunk_place(c));
                 for (std::size_t j = c * S; j < created.size(); ++j) tets += created[j];
-                if (!order_in_tables()) chunk_parent[c].assign(f.parent.begin() + static_cast<std::ptrdiff_t>(c * S), f.parent.end());
+                chunk_parent[c].assign(parent.begin() + static_cast<std::ptrdiff_t>(c * S), parent.end());
                 heads_done.store(c + 1, std::memory_order_release);
             }
         } catch (...) {
@@ -875,65 +858,60 @@ const Archive::Impl::TriangleForest& Archive::Impl::load_triangle_forest() const
             std::vector<VertexId>().swap(chunk_parent[c]);
         }
     };
-    if (order_in_tables()) {
-        heads();  // the ids are the table's: nothing for another thread
-    } else {
-        run_alongside(vertex_order, heads);
-    }
-    if (f.parent.size() != static_cast<std::size_t>(splits) || input_vertex.size() != static_cast<std::size_t>(input_vertices)) {
-        fail(path, "/ptet/vsplits", "the chunks hold " + std::to_string(f.parent.size()) + " splits and " +
+    run_alongside(vertex_order, heads);
+    if (parent.size() != static_cast<std::size_t>(splits) || input_vertex.size() != static_cast<std::size_t>(input_vertices)) {
+        fail(path, "/ptet/vsplits", "the chunks hold " + std::to_string(parent.size()) + " splits and " +
                                         std::to_string(input_vertex.size()) + " vertices, the archive " + std::to_string(splits) +
                                         " and " + std::to_string(input_vertices));
     }
-    // The triangles' corners from input ids to the archive's.
-    std::vector<VertexId> archive_vertex(input_vertex.size(), -1);
-    for (std::size_t a = 0; a < input_vertex.size(); ++a) {
-        const auto i = static_cast<std::size_t>(input_vertex[a]);
-        if (i >= archive_vertex.size() || archive_vertex[i] >= 0) fail(path, "/ptet/vsplits", "input vertex id " + std::to_string(i) + " repeats or is out of range");
-        archive_vertex[i] = static_cast<VertexId>(a);
-    }
-    for (Triangle& t : f.triangles.corners)
-        for (VertexId& x : t) x = archive_vertex[static_cast<std::size_t>(x)];
-    return triangle_forest.emplace(std::move(f));
+    if (parent.size() > known_parents.size()) known_parents = std::move(parent);  // parents_to need not decode them again
+    return chunk_input_vertex.emplace(std::move(input_vertex));
 }
 
 TaggedTriangles Archive::Impl::level_triangles(std::size_t level, const std::vector<Tet>& tets) const {
     if (!top().exists("triangles")) return {};
-    // Each vertex's vertex at the level: itself below it, else its parent's (parents come first).
+    const TaggedTriangles& input = input_triangles();  // its damage refuses the level
+    if (input.empty()) return TaggedTriangles{{}, {}, input.names};
+    // The input's triangles with `at`, the vertex at level L of each distinct corner, taken on
+    // down to this level: each vertex's vertex at the level is itself below it, else its
+    // parent's (parents come first).
     const auto B = static_cast<std::size_t>(base_vertices), n = B + level;
-    const auto down_to_level = [&](const std::vector<VertexId>& parent, std::size_t vertices) {
-        std::vector<VertexId> level_vertex(vertices);
-        for (std::size_t x = 0; x < vertices; ++x) {
-            level_vertex[x] = x < n ? static_cast<VertexId>(x) : level_vertex[static_cast<std::size_t>(parent[x - B])];
-        }
-        return level_vertex;
-    };
-    // From the first checkpoint at or above the level with its vertex of every corner, else the
-    // finest level's vertices of them (formats 6.3, 5.4): the parents up to it are what a cut
-    // from it has decoded already, and no input vertex id is needed. Damaged or missing
-    // vertices leave the next to take down, which give the same.
-    for (std::size_t i = 0; i <= listed_checkpoints(); ++i) {
-        const std::size_t L = corners_level(i);
-        if (L < level) continue;
-        const TaggedTriangles& input = input_triangles();  // its damage refuses the level
-        std::optional<std::vector<VertexId>> at;
-        try {
-            at = stored_corner_vertices(i);
-            // Format 6.3: the finest level's from the vertex table, whose ids are the archive's.
-            if (!at && i == listed_checkpoints() && order_in_tables()) at = corner_archive_ids();
-        } catch (const Error&) {
-            continue;
-        }
-        if (!at) continue;
+    const auto from = [&](const std::vector<VertexId>& at, std::size_t L) {
         const std::vector<std::uint32_t>& index = triangle_corners().index;
         TaggedTriangles at_level{std::vector<Triangle>(input.size()), input.tags, input.names};
         for (std::size_t t = 0; t < input.size(); ++t) {
-            for (int c = 0; c < 3; ++c) at_level.corners[t][c] = (*at)[index[3 * t + static_cast<std::size_t>(c)]];
+            for (int c = 0; c < 3; ++c) at_level.corners[t][c] = at[index[3 * t + static_cast<std::size_t>(c)]];
         }
-        return triangles_at_level(at_level, down_to_level(parents_to(L), B + L), tets, n);
+        const std::vector<VertexId>& parent = parents_to(L);
+        std::vector<VertexId> level_vertex(B + L);
+        for (std::size_t x = 0; x < level_vertex.size(); ++x) {
+            level_vertex[x] = x < n ? static_cast<VertexId>(x) : level_vertex[static_cast<std::size_t>(parent[x - B])];
+        }
+        return triangles_at_level(at_level, level_vertex, tets, n);
+    };
+    // The stored vertices of the corners (formats 6.3, 5.4) at the first checkpoint at or above
+    // the level, else at the finest level: the parents up to there are what a cut from it has
+    // decoded already, and no input vertex id is needed. Damaged or missing ones leave the next
+    // to take down, which give the same.
+    for (std::size_t i = 0; i <= listed_checkpoints(); ++i) {
+        const std::size_t L = corners_level(i);
+        if (L < level) continue;
+        std::optional<std::vector<VertexId>> at;
+        try {
+            at = stored_corner_vertices(i);
+        } catch (const Error&) {
+            continue;
+        }
+        if (at) return from(*at, L);
     }
-    const TriangleForest& f = load_triangle_forest();
-    return triangles_at_level(f.triangles, down_to_level(f.parent, B + f.parent.size()), tets, n);
+    // Else the finest level's corners, from every vertex's input id: the vertex table (format 6)
+    // or section 5 of every chunk.
+    const auto K = static_cast<std::size_t>(splits);
+    if (order_in_tables()) {
+        load_vertex_table(static_cast<std::size_t>(input_vertices));
+        return from(corner_archive_ids(*vertex_table, "/ptet/checkpoints/input_vertices"), K);
+    }
+    return from(corner_archive_ids(input_vertex_from_chunks(), "/ptet/vsplits"), K);
 }
 
 std::vector<Tet> Archive::Impl::checkpoint_tets(std::size_t i, const std::vector<Tet>& level0, const ReplayState& state) const {

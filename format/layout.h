@@ -4,6 +4,7 @@
 #include "codec/replay.h"
 #include "mesh/tet_mesh.h"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct TriangleCorners {
     std::vector<std::uint32_t> index;
 };
 TriangleCorners distinct_corners(const TaggedTriangles& triangles);
+// The archive id of every input vertex id: the inverse of `input_vertex` (archive id -> input
+// id), or nothing if it is no permutation of [0, its size).
+std::optional<std::vector<VertexId>> archive_vertex_ids(const std::vector<VertexId>& input_vertex);
 // The vertex at each of `levels` of every distinct corner of the hierarchy's input triangles, in
 // that order: what the writer stores for each checkpoint (and the finest level, its archive ids)
 // and `ptet verify` recomputes.
