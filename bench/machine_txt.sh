@@ -1,6 +1,7 @@
 # Sourced by the bench run scripts: write_machine_txt FILE writes the machine and the commit a run
 # was made on (the commit from the checkout beside this script, else $PTET_COMMIT);
-# simplify_in_turns times the choices of one simplify option against each other.
+# begin_scratch_run does that and makes a scratch folder; simplify_in_turns times the choices of
+# one simplify option against each other.
 write_machine_txt() {
     {
         echo "date: $(date -u '+%Y-%m-%d %H:%M UTC')"
@@ -8,6 +9,15 @@ write_machine_txt() {
         echo "memory: $(free -g | awk '/Mem:/ {print $2}') GB"
         echo "commit: $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo "${PTET_COMMIT:-unknown}")"
     } > "$1"
+}
+
+# begin_scratch_run OUT: OUT made and OUT/machine.txt written; $work, a scratch folder removed
+# when the script exits.
+begin_scratch_run() {
+    mkdir -p "$1"
+    write_machine_txt "$1/machine.txt"
+    work=$(mktemp -d)
+    trap 'rm -rf "$work"' EXIT
 }
 
 # simplify_in_turns PTET INPUT PREFIX EXT ROUNDS OPTION VALUE...: ROUNDS times, for each VALUE in

@@ -21,11 +21,8 @@ build=${2:?$usage}
 rounds=${3:-3}
 ptet=$build/tools/ptet
 timer=$build/bench/ptet_extract_timer
-mkdir -p "$out"
 . "$here/machine_txt.sh"
-write_machine_txt "$out/machine.txt"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+begin_scratch_run "$out"
 input=$work/blade_patches.msh
 gmsh -3 "$here/blade_patches.geo" -setnumber lc 0.03 -o "$input" > "$work/gmsh.log" 2>&1
 "$ptet" convert "$input" "$work/blade_patches.vtu" 2> "$work/convert.log"

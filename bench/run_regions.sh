@@ -15,11 +15,8 @@ usage="usage: bench/run_regions.sh OUT PTET [ROUNDS]"
 out=${1:?$usage}
 ptet=${2:?$usage}
 rounds=${3:-3}
-mkdir -p "$out"
 . "$here/machine_txt.sh"
-write_machine_txt "$out/machine.txt"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+begin_scratch_run "$out"
 input=$work/blade_regions.msh
 gmsh -3 "$here/blade_regions.geo" -setnumber lc 0.03 -o "$input" > "$work/gmsh.log" 2>&1
 {
