@@ -31,8 +31,7 @@ bool is_tet_face(const std::vector<Tet>& tets, const VertexTets& around, const T
 }
 
 std::size_t tets_on_face(const std::vector<Tet>& tets, const VertexTets& around, const Triangle& corners) {
-    return static_cast<std::size_t>(std::count_if(around.begin(corners[0]), around.end(corners[0]),
-                                                  [&](TetId t) { return holds(tets[t], corners[1]) && holds(tets[t], corners[2]); }));
+    return tets_on_face(tets, around.begin(corners[0]), around.end(corners[0]), corners);
 }
 
 std::vector<Edge> unique_edges(const std::vector<Tet>& tets) {

@@ -34,6 +34,14 @@ bool is_tet_face(const std::vector<Tet>& tets, const VertexTets& around, const T
 // How many of `tets` have the three corners as a face: 0 (no face), 1 (a boundary face) or 2
 // (inside the domain; more only in a mesh that is not manifold). Same precondition.
 std::size_t tets_on_face(const std::vector<Tet>& tets, const VertexTets& around, const Triangle& corners);
+// The same over any list of the tets around the first corner, [first, last).
+template <class TetIds>
+std::size_t tets_on_face(const std::vector<Tet>& tets, TetIds first, TetIds last, const Triangle& corners) {
+    const auto holds = [](const Tet& t, VertexId v) { return t[0] == v || t[1] == v || t[2] == v || t[3] == v; };
+    std::size_t n = 0;
+    for (; first != last; ++first) n += holds(tets[*first], corners[1]) && holds(tets[*first], corners[2]);
+    return n;
+}
 
 // Every edge once, sorted lexicographically.
 std::vector<Edge> unique_edges(const std::vector<Tet>& tets);

@@ -719,6 +719,7 @@ SimplifyResult Simplifier::run() {
     result_.sequence.placement = options_.placement;
     stats.tets_start = mesh_.alive_tets;
     stats.vertices_start = mesh_.alive_vertices;
+    stats.inner_interfaces = static_cast<std::int64_t>(mesh_.inner_interfaces);
     stats.held_vertices = static_cast<std::int64_t>(mesh_.held_vertices);
     stats.tets_target = options_.target_tets >= 0
                             ? options_.target_tets

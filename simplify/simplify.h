@@ -56,7 +56,9 @@ struct SimplifyOptions {
     // border between two patches (or a patch and the untagged boundary) is kept as a crease
     // is, so that every level's patches keep their shape. Every level carries the triangles
     // either way (mesh/level_triangles.h). Tagged triangles inside the domain (an internal
-    // surface that is no region interface) have their corners held in place, never removed or
+    // surface that is no region interface): where they cut a region into pieces, the pieces are
+    // kept apart as regions are, the surface kept and simplified as an interface; the corners of
+    // the others (a baffle, with one piece on both sides) are held in place, never removed or
     // moved, so that every level keeps them as faces.
     bool keep_patches = true;
 
@@ -80,7 +82,9 @@ struct SimplifyStats {
     std::int64_t tets_start = 0, tets_end = 0;
     std::int64_t vertices_start = 0, vertices_end = 0;
     std::int64_t tets_target = 0;
-    // Vertices of tagged triangles inside the domain, held in place (keep_patches).
+    // Tagged triangles inside the domain (keep_patches): those kept as interfaces, between the
+    // pieces they cut the domain's regions into, and the vertices of the others held in place.
+    std::int64_t inner_interfaces = 0;
     std::int64_t held_vertices = 0;
     StopReason stop = StopReason::target_reached;
     // How often each test said no. Static refusals (Table 1) count the input edges they keep

@@ -30,21 +30,27 @@ bool WorkingMesh::is_crease_edge(VertexId a, VertexId b) const {
 
 namespace {
 
-// Boundary faces: each face is looked at from its smallest vertex, among the faces of that
-// vertex's tets that it is the smallest vertex of; a face seen once there is on the boundary.
-// Small sorts per vertex: cheaper in time and memory than sorting all faces of a big mesh.
-// Within one vertex's list every face shares that vertex, so the other two, packed into one
-// key, are all a face needs to be compared by.
-void find_boundary(WorkingMesh& w) {
-    struct LocalFace {
-        std::uint64_t others;  // the two larger corners, high word first
-        TetId tet;
-        int face;              // the corner the face is opposite to
-        bool operator<(const LocalFace& o) const { return others < o.others; }
-    };
-    const auto pack = [](VertexId hi, VertexId lo) {
-        return static_cast<std::uint64_t>(static_cast<std::uint32_t>(hi)) << 32 | static_cast<std::uint32_t>(lo);
-    };
+// A face as seen from its smallest corner x: the other two corners packed into one key, high
+// word first, and one tet holding it with the corner the face is opposite to.
+struct LocalFace {
+    std::uint64_t others;
+    TetId tet;
+    int face;
+    bool operator<(const LocalFace& o) const { return others < o.others; }
+};
+
+std::uint64_t pack(VertexId hi, VertexId lo) {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(hi)) << 32 | static_cast<std::uint32_t>(lo);
+}
+
+// Every face of the mesh once, with the tets holding it: visit(x, first, last) for the faces of
+// smallest corner x, [first, last) their LocalFaces in as many tets as hold that face. Each
+// face is looked at from its smallest vertex, among the faces of that vertex's tets that it is
+// the smallest vertex of: small sorts per vertex, cheaper in time and memory than sorting all
+// faces of a big mesh; within one vertex's list the other two corners are all a face needs to be
+// compared by.
+template <class Visit>
+void for_each_face(const WorkingMesh& w, Visit visit) {
     std::vector<LocalFace> faces;
     for (VertexId x = 0; x < static_cast<VertexId>(w.vertex_tets.size()); ++x) {
         faces.clear();
@@ -69,29 +75,89 @@ void find_boundary(WorkingMesh& w) {
         for (std::size_t i = 0; i < faces.size();) {
             std::size_t j = i + 1;
             while (j < faces.size() && faces[j].others == faces[i].others) ++j;
-            if (j - i > 2) ++w.nonmanifold_faces;
-            const auto add_triangle = [&](const LocalFace& from, WorkingMesh::TriangleSides sides) {
-                const Tet& tet = w.tets[from.tet];
-                const int f = from.face;
-                const auto id = static_cast<TriangleId>(w.triangles.size());
-                w.triangles.push_back({tet[kTetFaceCorners[f][0]], tet[kTetFaceCorners[f][1]], tet[kTetFaceCorners[f][2]]});
-                for (VertexId v : w.triangles.back()) w.vertex_triangles[v].push_back(id);
-                if (w.has_regions()) w.triangle_sides.push_back(sides);
-            };
-            if (j - i == 2) {
-                // Two tets on one face are the same tet if their fourth corners agree.
-                const auto fourth = [&](const LocalFace& f) { return w.tets[f.tet][f.face]; };
-                if (fourth(faces[i]) == fourth(faces[i + 1])) ++w.duplicate_tets;
-                if (w.has_regions()) {
-                    const std::int32_t r0 = w.tet_region[faces[i].tet], r1 = w.tet_region[faces[i + 1].tet];
-                    if (r0 != r1) add_triangle(r0 < r1 ? faces[i] : faces[i + 1], {std::min(r0, r1), std::max(r0, r1), true});
-                }
-            }
-            if (j - i == 1) add_triangle(faces[i], {w.has_regions() ? w.tet_region[faces[i].tet] : 0, 0, false});
+            visit(x, faces.data() + i, faces.data() + j);
             i = j;
         }
     }
+}
+
+// Boundary faces (faces of one tet) and, with regions, interfaces (faces of two tets of
+// different regions), as outward triangles.
+void find_boundary(WorkingMesh& w) {
+    const auto add_triangle = [&](const LocalFace& from, WorkingMesh::TriangleSides sides) {
+        const Tet& tet = w.tets[from.tet];
+        const int f = from.face;
+        const auto id = static_cast<TriangleId>(w.triangles.size());
+        w.triangles.push_back({tet[kTetFaceCorners[f][0]], tet[kTetFaceCorners[f][1]], tet[kTetFaceCorners[f][2]]});
+        for (VertexId v : w.triangles.back()) w.vertex_triangles[v].push_back(id);
+        if (w.has_regions()) w.triangle_sides.push_back(sides);
+    };
+    for_each_face(w, [&](VertexId, const LocalFace* first, const LocalFace* last) {
+        const auto count = last - first;
+        if (count > 2) ++w.nonmanifold_faces;
+        if (count == 2) {
+            // Two tets on one face are the same tet if their fourth corners agree.
+            const auto fourth = [&](const LocalFace& f) { return w.tets[f.tet][f.face]; };
+            if (fourth(first[0]) == fourth(first[1])) ++w.duplicate_tets;
+            if (w.has_regions()) {
+                const std::int32_t r0 = w.tet_region[first[0].tet], r1 = w.tet_region[first[1].tet];
+                if (r0 != r1) add_triangle(r0 < r1 ? first[0] : first[1], {std::min(r0, r1), std::max(r0, r1), true});
+            }
+        }
+        if (count == 1) add_triangle(first[0], {w.has_regions() ? w.tet_region[first[0].tet] : 0, 0, false});
+    });
     w.triangle_alive.assign(w.triangles.size(), 1);
+}
+
+// The tagged triangles that are faces of two tets, corners sorted, sorted and each once: the
+// surfaces inside the domain the input names (a baffle, the wall between two volume groups).
+std::vector<Triangle> inner_tagged_faces(const WorkingMesh& w, const TaggedTriangles& patches) {
+    std::vector<Triangle> inner;
+    for (Triangle c : patches.corners) {
+        if (tets_on_face(w.tets, w.vertex_tets[c[0]].begin(), w.vertex_tets[c[0]].end(), c) != 2) continue;
+        std::sort(c.begin(), c.end());
+        inner.push_back(c);
+    }
+    std::sort(inner.begin(), inner.end());
+    inner.erase(std::unique(inner.begin(), inner.end()), inner.end());
+    return inner;
+}
+
+// The pieces the tagged surfaces inside the domain cut it into, made regions of their own
+// (within each region, if the mesh has them), so that where such a surface divides the domain it
+// is an interface, kept and simplified as the boundary is. The tets are joined across every face
+// of two tets that is no inner tagged face and no face between regions; if no inner tagged face
+// then lies between two pieces, nothing changes. Returns how many do.
+std::size_t separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle>& inner) {
+    if (inner.empty()) return 0;
+    std::vector<TetId> parent(w.tets.size());
+    for (std::size_t t = 0; t < parent.size(); ++t) parent[t] = static_cast<TetId>(t);
+    const auto root = [&parent](TetId t) {
+        while (parent[t] != t) t = parent[t] = parent[parent[t]];  // path halving
+        return t;
+    };
+    std::vector<std::array<TetId, 2>> sides;  // the two tets of each inner tagged face
+    for_each_face(w, [&](VertexId x, const LocalFace* first, const LocalFace* last) {
+        if (last - first != 2) return;
+        const TetId a = first[0].tet, b = first[1].tet;
+        if (w.has_regions() && w.tet_region[a] != w.tet_region[b]) return;
+        const Triangle face{x, static_cast<VertexId>(first->others >> 32), static_cast<VertexId>(first->others & 0xffffffffu)};
+        if (std::binary_search(inner.begin(), inner.end(), face)) return sides.push_back({a, b});
+        const TetId ra = root(a), rb = root(b);
+        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    });
+    std::size_t between = 0;
+    for (const auto& s : sides) between += root(s[0]) != root(s[1]);
+    if (between == 0) return 0;
+    // Pieces numbered in the order of their first tets (a root is its piece's first tet).
+    std::vector<std::int32_t> piece(w.tets.size());
+    std::int32_t pieces = 0;
+    for (std::size_t t = 0; t < piece.size(); ++t) {
+        const TetId r = root(static_cast<TetId>(t));
+        piece[t] = r == static_cast<TetId>(t) ? pieces++ : piece[static_cast<std::size_t>(r)];
+    }
+    w.tet_region = std::move(piece);
+    return between;
 }
 
 Vec3 unit_normal(const WorkingMesh& w, TriangleId t) {
@@ -173,26 +239,18 @@ void find_patches(WorkingMesh& w, const TaggedTriangles& patches) {
     if (any) w.triangle_patch = std::move(patch);
 }
 
-// Tagged triangles inside the domain (faces of two tets, neither boundary nor interface: an
-// internal surface the simplifier does not otherwise know) stay faces at every level only if none
-// of their corners goes, and keep their shape only if none moves: their corners are held as
-// corners are (vertex_kinds.h: never removed, never moved), while the mesh around them is
-// simplified. A tagged triangle that is no face of the input is left alone.
-void hold_inner_triangles(WorkingMesh& w, const TaggedTriangles& patches) {
-    const auto same = [](Triangle a, Triangle b) {
-        std::sort(a.begin(), a.end());
-        std::sort(b.begin(), b.end());
-        return a == b;
+// Tagged faces inside the domain that are no interface (a baffle, whose sides are one piece:
+// separate_by_inner_faces) stay faces at every level only if none of their corners goes, and
+// keep their shape only if none moves: their corners are held as corners are (vertex_kinds.h:
+// never removed, never moved), while the mesh around them is simplified.
+void hold_inner_triangles(WorkingMesh& w, const std::vector<Triangle>& inner) {
+    const auto sorted = [](Triangle t) {
+        std::sort(t.begin(), t.end());
+        return t;
     };
-    for (const Triangle& c : patches.corners) {
-        const auto on_boundary = w.vertex_triangles[c[0]].end() !=
-                                 std::find_if(w.vertex_triangles[c[0]].begin(), w.vertex_triangles[c[0]].end(),
-                                              [&](TriangleId t) { return same(w.triangles[t], c); });
-        if (on_boundary) continue;
-        const auto holds = [&](TetId t, VertexId x) { return std::find(w.tets[t].begin(), w.tets[t].end(), x) != w.tets[t].end(); };
-        const bool is_face = std::any_of(w.vertex_tets[c[0]].begin(), w.vertex_tets[c[0]].end(),
-                                         [&](TetId t) { return holds(t, c[1]) && holds(t, c[2]); });
-        if (!is_face) continue;
+    for (const Triangle& c : inner) {
+        const auto& around = w.vertex_triangles[c[0]];
+        if (std::any_of(around.begin(), around.end(), [&](TriangleId t) { return sorted(w.triangles[t]) == c; })) continue;
         for (VertexId v : c) {
             if (w.kind[v] != VertexKind::corner) ++w.held_vertices;
             w.kind[v] = VertexKind::corner;
@@ -344,6 +402,8 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedT
         w.alive_vertices += w.vertex_alive[v];
     }
 
+    const std::vector<Triangle> inner = inner_tagged_faces(w, patches);
+    w.inner_interfaces = separate_by_inner_faces(w, inner);
     w.vertex_triangles.resize(n);
     find_boundary(w);
     find_patches(w, patches);
@@ -366,7 +426,7 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedT
         const bool shaped = w.has_regions() ? boundary_is_disk_or_fans_at(w, vertex) : boundary_is_disk_at(w, vertex);
         if (nonmanifold[v] || !shaped) w.kind[v] = VertexKind::corner;
     }
-    hold_inner_triangles(w, patches);
+    hold_inner_triangles(w, inner);
 }
 
 }  // namespace ptet

@@ -57,8 +57,12 @@ struct WorkingMesh {
     std::vector<PackedList<VertexId>> crease_neighbors;
     std::vector<VertexKind> kind;
 
-    // Vertices of tagged triangles inside the domain, held as corners (never removed or moved)
-    // so that those triangles stay faces at every level: derive_working_mesh with patches.
+    // Tagged triangles inside the domain (derive_working_mesh with patches). Where they cut a
+    // region into pieces, each piece is a region of its own (tet_region), so that they are
+    // interfaces (inner_interfaces counts those triangles). The corners of the others (a
+    // baffle, one piece on both sides) are held as corners (never removed or moved) so that
+    // those triangles stay faces at every level.
+    std::size_t inner_interfaces = 0;
     std::size_t held_vertices = 0;
 
     // Found while building; the simplifier refuses such an input.

@@ -3,6 +3,7 @@
 // its patch's tag; kept, a border between patches stays on its line as a crease does, even
 // across a flat face, where the feature angle alone would let it move.
 #include "converters/converters.h"
+#include "mesh/geometry.h"
 #include "mesh/topology.h"
 #include "mesh/validity.h"
 #include "quality/compare.h"
@@ -93,7 +94,8 @@ TEST_CASE("without keeping the patches, the border moves off its line (what the 
     CHECK(patch_out_of_place(base) != "");
 }
 
-TEST_CASE("tagged triangles inside the domain are held: every level keeps every one of them, in place", "[simplify][triangles]") {
+TEST_CASE("tagged triangles that cut the domain in two are an interface: every level keeps the whole surface, in place",
+          "[simplify][triangles]") {
     const Placement placement = GENERATE(Placement::endpoint, Placement::midpoint, Placement::quadric);
     const bool keep = GENERATE(true, false);
     INFO(placement_name(placement) << (keep ? ", patches kept" : ", --patches none"));
@@ -121,34 +123,87 @@ TEST_CASE("tagged triangles inside the domain are held: every level keeps every 
     options.keep_patches = keep;
     const test::SimplifiedMesh s = test::simplify_and_build(input, options);
     const Progressive& p = s.progressive;
-    if (keep) CHECK(s.result.stats.held_vertices == 9 * 9);
-    if (!keep) CHECK(s.result.stats.held_vertices == 0);
-    CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 4);
+    CHECK(s.result.stats.inner_interfaces == (keep ? static_cast<std::int64_t>(inner) : 0));
+    CHECK(s.result.stats.held_vertices == 0);
+    CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 5);
     std::size_t fewest = inner;
+    bool all_in_place = true;
     for (std::size_t level = 0; level <= p.finest_level(); level += 5) {
         const TetMesh m = extract_level(p, level);
         INFO("level " << level);
-        const auto held = static_cast<std::size_t>(std::count(m.triangles.tags.begin(), m.triangles.tags.end(), 7));
-        fewest = std::min(fewest, held);
-        if (!keep) continue;
-        REQUIRE(held == inner);
-        // In place, and no tet crosses the plane.
+        // The plane's triangles on it and covering it (area 1), and no tet across it.
+        std::size_t on_plane = 0;
+        double area = 0;
         for (std::size_t i = 0; i < m.triangles.size(); ++i) {
             if (m.triangles.tags[i] != 7) continue;
-            for (VertexId v : m.triangles.corners[i]) REQUIRE(m.points[static_cast<std::size_t>(v)][0] == 0.5);
+            ++on_plane;
+            const auto& c = m.triangles.corners[i];
+            const auto at = [&](int k) { return m.points[static_cast<std::size_t>(c[k])]; };
+            for (int k = 0; k < 3; ++k) all_in_place = all_in_place && at(k)[0] == 0.5;
+            area += 0.5 * norm(cross(at(1) - at(0), at(2) - at(0)));
         }
+        fewest = std::min(fewest, on_plane);
         for (const Tet& t : m.tets) {
             bool left = false, right = false;
             for (VertexId v : t) {
                 left = left || m.points[static_cast<std::size_t>(v)][0] < 0.5;
                 right = right || m.points[static_cast<std::size_t>(v)][0] > 0.5;
             }
-            REQUIRE(!(left && right));
+            all_in_place = all_in_place && !(left && right);
         }
+        if (!keep) continue;
+        REQUIRE(all_in_place);
+        REQUIRE(area == Approx(1.0).epsilon(1e-12));
         if (level % 20 == 0) REQUIRE(check_validity(m).stray_triangles == 0);
     }
-    // Without holding them, the coarse levels lose some (what the checks above would see).
-    if (!keep) CHECK(fewest < inner);
+    // Kept, the surface is simplified with the mesh (not held); without keeping it, some level
+    // loses its place or its triangles (what the checks above would see).
+    if (keep) CHECK(fewest < inner / 2);
+    if (!keep) CHECK((!all_in_place || fewest < inner));
+}
+
+TEST_CASE("a tagged face inside the domain that cuts nothing off is held, beside a surface that does", "[simplify][triangles]") {
+    // The plane x = 1/2 cuts the cube in two (an interface); one more inner face, tagged 9, in
+    // the left half, is a baffle of one triangle: its corners are held.
+    TetMesh input = test::cube_of_tets(4);
+    input.triangles = test::boundary_tagged_in_turn(input, 1);
+    std::set<Triangle> seen;
+    Triangle lone{-1, -1, -1};
+    for (const Tet& t : input.tets) {
+        for (const auto& f : kTetFaceCorners) {
+            Triangle c{t[f[0]], t[f[1]], t[f[2]]};
+            const auto x = [&](int k) { return input.points[static_cast<std::size_t>(c[k])][0]; };
+            if (x(0) == 0.5 && x(1) == 0.5 && x(2) == 0.5) {
+                std::sort(c.begin(), c.end());
+                if (seen.insert(c).second) {
+                    input.triangles.corners.push_back(c);
+                    input.triangles.tags.push_back(7);
+                }
+            } else if (lone[0] < 0 && x(0) < 0.5 && x(1) < 0.5 && x(2) < 0.5 && x(0) > 0 && x(1) > 0 && x(2) > 0) {
+                lone = c;
+            }
+        }
+    }
+    REQUIRE(lone[0] >= 0);
+    input.triangles.corners.push_back(lone);
+    input.triangles.tags.push_back(9);
+    SimplifyOptions options;
+    options.keep_ratio = 0.05;
+    const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+    CHECK(s.result.stats.inner_interfaces == 2 * 4 * 4);
+    CHECK(s.result.stats.held_vertices == 3);
+    for (std::size_t level = 0; level <= s.progressive.finest_level(); ++level) {
+        const TetMesh m = extract_level(s.progressive, level);
+        INFO("level " << level);
+        const auto it = std::find(m.triangles.tags.begin(), m.triangles.tags.end(), 9);
+        REQUIRE(it != m.triangles.tags.end());
+        REQUIRE(std::count(it + 1, m.triangles.tags.end(), 9) == 0);
+        std::set<Vec3> there, held;
+        for (VertexId v : m.triangles.corners[static_cast<std::size_t>(it - m.triangles.tags.begin())])
+            there.insert(m.points[static_cast<std::size_t>(v)]);
+        for (VertexId v : lone) held.insert(input.points[static_cast<std::size_t>(v)]);
+        REQUIRE(there == held);
+    }
 }
 
 TEST_CASE("a Gmsh baffle inside the domain is on every level, in its plane", "[simplify][triangles]") {
@@ -182,6 +237,62 @@ TEST_CASE("a Gmsh baffle inside the domain is on every level, in its plane", "[s
         } else {
             CHECK(baffle(base).first < 66);  // what the checks above would see
         }
+    }
+}
+
+TEST_CASE("a Gmsh shell inside the domain is an interface: every level keeps it whole, on the inner box, and simplifies it",
+          "[simplify][triangles]") {
+    // tests/data/gmsh/inner_shell.msh: the unit box around the box [0.3, 0.7]^3, one physical
+    // volume; the inner box's faces are physical surface 12 (264 triangles, area 0.96).
+    const TetMesh input = read_mesh(test::data_path("gmsh/inner_shell.msh"));
+    const auto inside = [](const Vec3& x, double margin) {
+        return x[0] > 0.3 + margin && x[0] < 0.7 - margin && x[1] > 0.3 + margin && x[1] < 0.7 - margin &&
+               x[2] > 0.3 + margin && x[2] < 0.7 - margin;
+    };
+    struct Shell {
+        std::size_t triangles = 0, off = 0, crossing = 0;
+        double area = 0;
+    };
+    const auto shell = [&](const TetMesh& m) {
+        Shell s;
+        const auto at = [&](VertexId v) { return m.points[static_cast<std::size_t>(v)]; };
+        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+            if (m.triangles.tags[i] != 12) continue;
+            ++s.triangles;
+            const auto& c = m.triangles.corners[i];
+            for (VertexId v : c) s.off += inside(at(v), 1e-12) || !inside(at(v), -1e-12);
+            s.area += 0.5 * norm(cross(at(c[1]) - at(c[0]), at(c[2]) - at(c[0])));
+        }
+        for (const Tet& t : m.tets) {
+            bool in = false, out = false;
+            for (VertexId v : t) {
+                in = in || inside(at(v), 1e-12);
+                out = out || !inside(at(v), -1e-12);
+            }
+            s.crossing += in && out;
+        }
+        return s;
+    };
+    REQUIRE(shell(input).triangles == 264);
+    REQUIRE(shell(input).area == Approx(0.96));
+    for (const bool keep : {true, false}) {
+        INFO((keep ? "patches kept" : "--patches none"));
+        SimplifyOptions options;
+        options.keep_ratio = 0.05;
+        options.keep_patches = keep;
+        const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+        CHECK(s.result.stats.inner_interfaces == (keep ? 264 : 0));
+        CHECK(s.result.stats.held_vertices == 0);
+        CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 19);
+        bool all_in_place = true;
+        for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 25) {
+            INFO("level " << level);
+            const Shell at = shell(extract_level(s.progressive, level));
+            all_in_place = all_in_place && at.off == 0 && at.crossing == 0 && at.area == Approx(0.96);
+            if (keep) REQUIRE(all_in_place);
+        }
+        if (keep) CHECK(shell(extract_level(s.progressive, 0)).triangles < 264 / 8);
+        if (!keep) CHECK(!all_in_place);  // what the checks above would see
     }
 }
 
