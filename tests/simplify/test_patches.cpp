@@ -54,6 +54,14 @@ std::string patch_out_of_place(const TetMesh& level) {
     return "";
 }
 
+// `input` simplified to `ratio` of its tets, its patches kept or not.
+test::SimplifiedMesh simplify_to(const TetMesh& input, double ratio, bool keep_patches) {
+    SimplifyOptions options;
+    options.keep_ratio = ratio;
+    options.keep_patches = keep_patches;
+    return test::simplify_and_build(input, options);
+}
+
 }  // namespace
 
 TEST_CASE("every level carries the boundary patches, and a border across a flat face stays where it is", "[simplify][triangles]") {
@@ -222,10 +230,7 @@ TEST_CASE("a Gmsh baffle inside the domain is on every level, in its plane", "[s
     REQUIRE(baffle(input) == std::make_pair(std::size_t(66), std::size_t(0)));
     for (const bool keep : {true, false}) {
         INFO((keep ? "patches kept" : "--patches none"));
-        SimplifyOptions options;
-        options.keep_ratio = 0.1;
-        options.keep_patches = keep;
-        const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+        const test::SimplifiedMesh s = simplify_to(input, 0.1, keep);
         CHECK(s.result.stats.held_vertices == (keep ? 44 : 0));
         const TetMesh base = extract_level(s.progressive, 0);
         CHECK(base.tets.size() <= input.tets.size() / 9);
@@ -277,10 +282,7 @@ TEST_CASE("a Gmsh shell inside the domain is an interface: every level keeps it 
     REQUIRE(shell(input).area == Approx(0.96));
     for (const bool keep : {true, false}) {
         INFO((keep ? "patches kept" : "--patches none"));
-        SimplifyOptions options;
-        options.keep_ratio = 0.05;
-        options.keep_patches = keep;
-        const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+        const test::SimplifiedMesh s = simplify_to(input, 0.05, keep);
         CHECK(s.result.stats.inner_interfaces == (keep ? 264 : 0));
         CHECK(s.result.stats.held_vertices == 0);
         CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 19);
