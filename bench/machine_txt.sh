@@ -1,5 +1,6 @@
 # Sourced by the bench run scripts: write_machine_txt FILE writes the machine and the commit a run
-# was made on (the commit from the checkout beside this script, else $PTET_COMMIT);
+# was made on (the commit from the checkout beside this script, else $PTET_COMMIT; and
+# $PTET_BUILD_COMMIT, if set, for a build of another commit that the run timed);
 # begin_scratch_run does that and makes a scratch folder; simplify_in_turns times the choices of
 # one simplify option against each other.
 write_machine_txt() {
@@ -8,6 +9,7 @@ write_machine_txt() {
         echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), $(nproc) cores"
         echo "memory: $(free -g | awk '/Mem:/ {print $2}') GB"
         echo "commit: $(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo "${PTET_COMMIT:-unknown}")"
+        if [ -n "${PTET_BUILD_COMMIT:-}" ]; then echo "build timed: $PTET_BUILD_COMMIT"; fi
     } > "$1"
 }
 

@@ -52,6 +52,7 @@ bool LinkCondition::holds(const WorkingMesh& mesh, const EdgeNeighbourhood& e) {
     for (const auto* triangles : {&e.triangles_shared, &e.triangles_only_a, &e.triangles_only_b})
         for (TriangleId t : *triangles) interface = interface || mesh.triangle_sides[t].interface;
     if (regions_.size() == 1 && !interface) return holds_in(mesh, e);
+    if (!holds_in_baffles(mesh, e)) return false;
     restrict_to(mesh, e, nullptr);
     if (!holds_in(mesh, part_)) return false;
     std::sort(regions_.begin(), regions_.end());
@@ -77,12 +78,74 @@ void LinkCondition::restrict_to(const WorkingMesh& mesh, const EdgeNeighbourhood
         to.clear();
         for (TriangleId t : from) {
             const auto& s = mesh.triangle_sides[t];
-            if (region ? (s.inside == *region || (s.interface && s.across == *region)) : !s.interface) to.push_back(t);
+            if (region ? !s.baffle() && (s.inside == *region || (s.interface && s.across == *region)) : !s.interface) to.push_back(t);
         }
     };
     triangles(e.triangles_shared, part_.triangles_shared);
     triangles(e.triangles_only_a, part_.triangles_only_a);
     triangles(e.triangles_only_b, part_.triangles_only_b);
+}
+
+bool LinkCondition::holds_in_baffles(const WorkingMesh& mesh, const EdgeNeighbourhood& e) {
+    const auto baffles = [&](const std::vector<TriangleId>& from, std::vector<TriangleId>& to) {
+        to.clear();
+        for (TriangleId t : from)
+            if (mesh.is_baffle(t)) to.push_back(t);
+    };
+    baffles(e.triangles_shared, baffles_ab_);
+    baffles(e.triangles_only_a, baffles_a_);
+    baffles(e.triangles_only_b, baffles_b_);
+    const bool a_on_baffle = !baffles_ab_.empty() || !baffles_a_.empty();
+    const bool b_on_baffle = !baffles_ab_.empty() || !baffles_b_.empty();
+    if (!a_on_baffle || !b_on_baffle) return true;  // nothing of a baffle merges
+    // An edge joining two baffle vertices through the volume, or one where baffles meet.
+    if (baffles_ab_.empty() || baffles_ab_.size() > 2) return false;
+    const auto holds_vertex = [&](TriangleId t, VertexId x) {
+        const Triangle& c = mesh.triangles[t];
+        return c[0] == x || c[1] == x || c[2] == x;
+    };
+    // Edge vx of the baffles is on their free border if one baffle triangle of v holds it
+    // (`around`: v's baffle triangles but those of ab, which hold both ends).
+    const auto uses = [&](const std::vector<TriangleId>& around, VertexId x) {
+        int n = 0;
+        for (TriangleId t : around) n += holds_vertex(t, x);
+        for (TriangleId t : baffles_ab_) n += holds_vertex(t, x);
+        return n;
+    };
+    const auto on_border = [&](const std::vector<TriangleId>& around, VertexId v) {
+        for (const std::vector<TriangleId>* list : {&around, static_cast<const std::vector<TriangleId>*>(&baffles_ab_)})
+            for (TriangleId t : *list)
+                for (VertexId x : mesh.triangles[t])
+                    if (x != v && uses(around, x) == 1) return true;
+        return false;
+    };
+    // ω: both ends on the free border, ab not on it.
+    if (baffles_ab_.size() == 2 && on_border(baffles_a_, e.a) && on_border(baffles_b_, e.b)) return false;
+    const auto in_ab = [&](VertexId x) {
+        for (TriangleId t : baffles_ab_)
+            if (holds_vertex(t, x)) return true;
+        return false;
+    };
+    // Edge ωc of Lk(a) ∩ Lk(b) (Lk(ab) has no edges): triangle abc, ac and bc on the border.
+    for (TriangleId t : baffles_ab_) {
+        VertexId c[2];
+        others(mesh.triangles[t], e.a, e.b, c);
+        if (uses(baffles_a_, c[0]) == 1 && uses(baffles_b_, c[0]) == 1) return false;
+    }
+    for (TriangleId t : baffles_b_) {
+        VertexId xb[2];
+        others(mesh.triangles[t], e.b, e.b, xb);
+        // A vertex of Lk(a) ∩ Lk(b) outside Lk(ab).
+        for (VertexId x : xb)
+            if (uses(baffles_a_, x) > 0 && !in_ab(x)) return false;
+        // Edge xy of Lk(a) ∩ Lk(b).
+        for (TriangleId s : baffles_a_) {
+            VertexId xa[2];
+            others(mesh.triangles[s], e.a, e.a, xa);
+            if ((xa[0] == xb[0] && xa[1] == xb[1]) || (xa[0] == xb[1] && xa[1] == xb[0])) return false;
+        }
+    }
+    return true;
 }
 
 bool LinkCondition::holds_in(const WorkingMesh& mesh, const EdgeNeighbourhood& e) {

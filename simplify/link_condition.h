@@ -14,6 +14,12 @@
 // their own: the condition must hold in the domain (its tets, the cone over its outer boundary)
 // and in every region around the edge (that region's tets, the cone over the outer triangles
 // and interfaces it is bounded by). Otherwise a region could pinch while the domain does not.
+//
+// Baffles (working_mesh.h: tagged surfaces inside a region, one piece on both sides) bound no
+// region; they are a 2-complex of their own, its free border coned to a virtual vertex as the
+// boundary is, and the condition must hold in it too: with both ends on baffles, ab must be an
+// edge of a baffle, and Lk(a) ∩ Lk(b) = Lk(ab) in the baffles' complex. Otherwise a baffle could
+// pinch, or two of its edges or triangles merge, while every region stays whole.
 #include "simplify/edge_neighbourhood.h"
 
 #include <cstdint>
@@ -31,9 +37,12 @@ private:
     // `edge` restricted to the tets of `region` and the triangles bounding it, or (region
     // null) to its tets and the outer triangles.
     void restrict_to(const WorkingMesh& mesh, const EdgeNeighbourhood& edge, const std::int32_t* region);
+    // The condition in the complex of the baffles around `edge`.
+    bool holds_in_baffles(const WorkingMesh& mesh, const EdgeNeighbourhood& edge);
 
     EdgeNeighbourhood part_;
     std::vector<std::int32_t> regions_;
+    std::vector<TriangleId> baffles_a_, baffles_b_, baffles_ab_;
     // stamp_[x] == base_: x in Lk(a); base_ + 1: x in Lk(ab) as well. Two values per call.
     std::vector<std::uint32_t> stamp_;
     std::uint32_t base_ = 0;

@@ -720,7 +720,7 @@ SimplifyResult Simplifier::run() {
     stats.tets_start = mesh_.alive_tets;
     stats.vertices_start = mesh_.alive_vertices;
     stats.inner_interfaces = static_cast<std::int64_t>(mesh_.inner_interfaces);
-    stats.held_vertices = static_cast<std::int64_t>(mesh_.held_vertices);
+    stats.baffle_triangles = static_cast<std::int64_t>(mesh_.baffle_triangles);
     stats.tets_target = options_.target_tets >= 0
                             ? options_.target_tets
                             : static_cast<std::int64_t>(std::llround(options_.keep_ratio * static_cast<double>(stats.tets_start)));

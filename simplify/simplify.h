@@ -57,9 +57,9 @@ struct SimplifyOptions {
     // is, so that every level's patches keep their shape. Every level carries the triangles
     // either way (mesh/level_triangles.h). Tagged triangles inside the domain (an internal
     // surface that is no region interface): where they cut a region into pieces, the pieces are
-    // kept apart as regions are, the surface kept and simplified as an interface; the corners of
-    // the others (a baffle, with one piece on both sides) are held in place, never removed or
-    // moved, so that every level keeps them as faces.
+    // kept apart as regions are, the surface kept and simplified as an interface; the others
+    // (with one piece on both sides) are baffles, kept and simplified as interfaces too, their
+    // free border as a crease (working_mesh.h).
     bool keep_patches = true;
 
     // Threads for the setup and for costing every input edge at the start: 0 uses two on meshes
@@ -83,9 +83,9 @@ struct SimplifyStats {
     std::int64_t vertices_start = 0, vertices_end = 0;
     std::int64_t tets_target = 0;
     // Tagged triangles inside the domain (keep_patches): those kept as interfaces, between the
-    // pieces they cut the domain's regions into, and the vertices of the others held in place.
+    // pieces they cut the domain's regions into, and the others, kept as baffles.
     std::int64_t inner_interfaces = 0;
-    std::int64_t held_vertices = 0;
+    std::int64_t baffle_triangles = 0;
     StopReason stop = StopReason::target_reached;
     // How often each test said no. Static refusals (Table 1) count the input edges they keep
     // out of the heap; the others count every time a candidate popped from the heap failed them.

@@ -3,7 +3,8 @@
 //
 // Every vertex has a kind: interior; surface (on the boundary, on no crease); crease (on exactly
 // two boundary feature edges, i.e. inside a crease line); corner (on one or more than two
-// feature edges, or on a boundary that is not a disk around it). The paper calls boundary edges
+// feature edges, where the crease line turns by more than the feature angle, or on a boundary
+// that is not a disk around it). The paper calls boundary edges
 // and vertices "sharp". A half-edge collapse moves `removed` onto `kept`; the table says, by the
 // two kinds, what the edge between them must be for that to keep the shape of the domain:
 //

@@ -43,6 +43,11 @@ std::uint64_t pack(VertexId hi, VertexId lo) {
     return static_cast<std::uint64_t>(static_cast<std::uint32_t>(hi)) << 32 | static_cast<std::uint32_t>(lo);
 }
 
+// The face's corners, sorted.
+Triangle face_of(VertexId x, const LocalFace& f) {
+    return {x, static_cast<VertexId>(f.others >> 32), static_cast<VertexId>(f.others & 0xffffffffu)};
+}
+
 // Every face of the mesh once, with the tets holding it: visit(x, first, last) for the faces of
 // smallest corner x, [first, last) their LocalFaces in as many tets as hold that face. Each
 // face is looked at from its smallest vertex, among the faces of that vertex's tets that it is
@@ -82,8 +87,9 @@ void for_each_face(const WorkingMesh& w, Visit visit) {
 }
 
 // Boundary faces (faces of one tet) and, with regions, interfaces (faces of two tets of
-// different regions), as outward triangles.
-void find_boundary(WorkingMesh& w) {
+// different regions) and baffles (the `inner` faces between tets of one region), as outward
+// triangles.
+void find_boundary(WorkingMesh& w, const std::vector<Triangle>& inner) {
     const auto add_triangle = [&](const LocalFace& from, WorkingMesh::TriangleSides sides) {
         const Tet& tet = w.tets[from.tet];
         const int f = from.face;
@@ -92,7 +98,7 @@ void find_boundary(WorkingMesh& w) {
         for (VertexId v : w.triangles.back()) w.vertex_triangles[v].push_back(id);
         if (w.has_regions()) w.triangle_sides.push_back(sides);
     };
-    for_each_face(w, [&](VertexId, const LocalFace* first, const LocalFace* last) {
+    for_each_face(w, [&](VertexId x, const LocalFace* first, const LocalFace* last) {
         const auto count = last - first;
         if (count > 2) ++w.nonmanifold_faces;
         if (count == 2) {
@@ -101,12 +107,49 @@ void find_boundary(WorkingMesh& w) {
             if (fourth(first[0]) == fourth(first[1])) ++w.duplicate_tets;
             if (w.has_regions()) {
                 const std::int32_t r0 = w.tet_region[first[0].tet], r1 = w.tet_region[first[1].tet];
-                if (r0 != r1) add_triangle(r0 < r1 ? first[0] : first[1], {std::min(r0, r1), std::max(r0, r1), true});
+                if (r0 != r1) {
+                    add_triangle(r0 < r1 ? first[0] : first[1], {std::min(r0, r1), std::max(r0, r1), true});
+                } else if (!inner.empty() && std::binary_search(inner.begin(), inner.end(), face_of(x, first[0]))) {
+                    add_triangle(first[0], {r0, r0, true});
+                    ++w.baffle_triangles;
+                }
             }
         }
         if (count == 1) add_triangle(first[0], {w.has_regions() ? w.tet_region[first[0].tet] : 0, 0, false});
     });
     w.triangle_alive.assign(w.triangles.size(), 1);
+}
+
+// A baffle's triangles face out of whichever of their two tets came first; turned so that each
+// sheet of them faces one way (each edge between two of them run in opposite directions), as
+// an interface faces out of its lower region, so that the feature angle between two of them
+// (find_creases) and the volume a collapse sweeps across them (costs.h) mean what they do for
+// the boundary. A sheet that cannot be oriented (a Möbius strip) keeps a seam.
+void orient_baffles(WorkingMesh& w) {
+    if (w.baffle_triangles == 0) return;
+    std::vector<char> done(w.triangles.size(), 0);
+    std::vector<TriangleId> queue;
+    for (std::size_t start = 0; start < w.triangles.size(); ++start) {
+        if (done[start] || !w.is_baffle(static_cast<TriangleId>(start))) continue;
+        done[start] = 1;
+        queue.assign(1, static_cast<TriangleId>(start));
+        while (!queue.empty()) {
+            const TriangleId t = queue.back();
+            queue.pop_back();
+            for (int k = 0; k < 3; ++k) {
+                const VertexId u = w.triangles[t][k], v = w.triangles[t][(k + 1) % 3];
+                for (TriangleId o : w.vertex_triangles[u]) {
+                    if (done[o] || !w.is_baffle(o)) continue;
+                    Triangle& c = w.triangles[o];
+                    const int at = c[0] == u ? 0 : c[1] == u ? 1 : 2;
+                    if (c[(at + 2) % 3] != v && c[(at + 1) % 3] != v) continue;  // no edge uv
+                    if (c[(at + 1) % 3] == v) std::swap(c[1], c[2]);             // runs u -> v too
+                    done[o] = 1;
+                    queue.push_back(o);
+                }
+            }
+        }
+    }
 }
 
 // The tagged triangles that are faces of two tets, corners sorted, sorted and each once: the
@@ -127,7 +170,9 @@ std::vector<Triangle> inner_tagged_faces(const WorkingMesh& w, const TaggedTrian
 // (within each region, if the mesh has them), so that where such a surface divides the domain it
 // is an interface, kept and simplified as the boundary is. The tets are joined across every face
 // of two tets that is no inner tagged face and no face between regions; if no inner tagged face
-// then lies between two pieces, nothing changes. Returns how many do.
+// then lies between two pieces, the regions stay as they were. The faces with one piece on both
+// sides are baffles (find_boundary); a mesh without regions that has any is made one region.
+// Returns how many inner tagged faces lie between two pieces.
 std::size_t separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle>& inner) {
     if (inner.empty()) return 0;
     std::vector<TetId> parent(w.tets.size());
@@ -141,14 +186,16 @@ std::size_t separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle>&
         if (last - first != 2) return;
         const TetId a = first[0].tet, b = first[1].tet;
         if (w.has_regions() && w.tet_region[a] != w.tet_region[b]) return;
-        const Triangle face{x, static_cast<VertexId>(first->others >> 32), static_cast<VertexId>(first->others & 0xffffffffu)};
-        if (std::binary_search(inner.begin(), inner.end(), face)) return sides.push_back({a, b});
+        if (std::binary_search(inner.begin(), inner.end(), face_of(x, first[0]))) return sides.push_back({a, b});
         const TetId ra = root(a), rb = root(b);
         if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
     });
     std::size_t between = 0;
     for (const auto& s : sides) between += root(s[0]) != root(s[1]);
-    if (between == 0) return 0;
+    if (between == 0) {
+        if (!w.has_regions() && !sides.empty()) w.tet_region.assign(w.tets.size(), 0);
+        return 0;
+    }
     // Pieces numbered in the order of their first tets (a root is its piece's first tet).
     std::vector<std::int32_t> piece(w.tets.size());
     std::int32_t pieces = 0;
@@ -170,9 +217,9 @@ Vec3 unit_normal(const WorkingMesh& w, TriangleId t) {
 // Crease edges: boundary edges whose two triangles' normals differ by more than the feature
 // angle or whose two triangles lie in different patches, and junctions: edges where interfaces
 // meet each other or the boundary (three or more triangles, one of them an interface), which
-// bound each sheet as a crease bounds a face. Where
-// the boundary alone is not a 2-manifold (an edge in one triangle, or in more than two) both
-// ends become corners.
+// bound each sheet as a crease bounds a face, and a baffle's free border (an edge of a baffle in
+// no other triangle). Where the boundary alone is not a 2-manifold (an edge in one triangle, or
+// in more than two) both ends become corners.
 void find_creases(WorkingMesh& w, double feature_angle_deg, std::vector<char>& nonmanifold) {
     const double cos_limit = std::cos(feature_angle_deg * M_PI / 180.0);
     std::vector<TriangleId> others;
@@ -184,6 +231,11 @@ void find_creases(WorkingMesh& w, double feature_angle_deg, std::vector<char>& n
             for (TriangleId j : w.vertex_triangles[u]) {
                 const Triangle& d = w.triangles[j];
                 if (j != static_cast<TriangleId>(i) && (d[0] == v || d[1] == v || d[2] == v)) others.push_back(j);
+            }
+            if (others.empty() && w.is_baffle(static_cast<TriangleId>(i))) {  // a free border
+                w.crease_neighbors[u].push_back(v);
+                w.crease_neighbors[v].push_back(u);
+                continue;
             }
             if (others.size() != 1) {
                 const auto interface = [&](TriangleId t) { return w.has_regions() && w.triangle_sides[t].interface; };
@@ -239,25 +291,6 @@ void find_patches(WorkingMesh& w, const TaggedTriangles& patches) {
     if (any) w.triangle_patch = std::move(patch);
 }
 
-// Tagged faces inside the domain that are no interface (a baffle, whose sides are one piece:
-// separate_by_inner_faces) stay faces at every level only if none of their corners goes, and
-// keep their shape only if none moves: their corners are held as corners are (vertex_kinds.h:
-// never removed, never moved), while the mesh around them is simplified.
-void hold_inner_triangles(WorkingMesh& w, const std::vector<Triangle>& inner) {
-    const auto sorted = [](Triangle t) {
-        std::sort(t.begin(), t.end());
-        return t;
-    };
-    for (const Triangle& c : inner) {
-        const auto& around = w.vertex_triangles[c[0]];
-        if (std::any_of(around.begin(), around.end(), [&](TriangleId t) { return sorted(w.triangles[t]) == c; })) continue;
-        for (VertexId v : c) {
-            if (w.kind[v] != VertexKind::corner) ++w.held_vertices;
-            w.kind[v] = VertexKind::corner;
-        }
-    }
-}
-
 // A boundary vertex is only "surface" or "crease" if its boundary triangles form one disk:
 // as many triangles as boundary edges around it, all edges used twice (closed fan).
 bool boundary_is_disk_at(const WorkingMesh& w, VertexId v) {
@@ -300,9 +333,9 @@ bool boundary_is_disk_at(const WorkingMesh& w, VertexId v) {
 
 // With regions, a boundary vertex is only "surface" or "crease" if its triangles form one disk
 // (boundary_is_disk_at) or, where v is on a junction (find_creases: an edge of v in three or
-// more triangles), if the sheets meeting there are fans that all run from the one junction edge
-// through v to the other: exactly two such edges, in as many triangles each, every other edge
-// of v in two, and every triangle of v on such a fan.
+// more triangles) or a baffle's free border (an edge in one), if the sheets meeting there are
+// fans that all run from the one such edge through v to the other: exactly two such edges, in
+// as many triangles each, every other edge of v in two, and every triangle of v on such a fan.
 bool boundary_is_disk_or_fans_at(const WorkingMesh& w, VertexId v) {
     const auto& triangles = w.vertex_triangles[v];
     const auto other_two = [&](TriangleId t, VertexId out[2]) {
@@ -320,10 +353,9 @@ bool boundary_is_disk_or_fans_at(const WorkingMesh& w, VertexId v) {
             else ++it->second;
         }
     }
-    std::vector<std::pair<VertexId, int>> junctions;  // the edges in three or more triangles
+    std::vector<std::pair<VertexId, int>> junctions;  // the edges in one, or three or more, triangles
     for (const auto& use : uses) {
-        if (use.second >= 3) junctions.push_back(use);
-        else if (use.second != 2) return false;
+        if (use.second != 2) junctions.push_back(use);
     }
     if (junctions.empty()) return boundary_is_disk_at(w, v);
     if (junctions.size() != 2 || junctions[0].second != junctions[1].second) return false;
@@ -356,6 +388,16 @@ bool boundary_is_disk_or_fans_at(const WorkingMesh& w, VertexId v) {
         }
     }
     return reached == triangles.size();
+}
+
+// Whether the crease line through v (its two crease neighbours) turns there by more than the
+// feature angle: the corner of a patch's border or a baffle's on a flat face, which a crease
+// vertex, sliding along the line, would cut off.
+bool crease_turns_at(const WorkingMesh& w, VertexId v, double feature_angle_deg) {
+    const auto& n = w.crease_neighbors[v];
+    const Vec3 in = w.points[v] - w.points[n[0]], out = w.points[n[1]] - w.points[v];
+    const double lengths = norm(in) * norm(out);
+    return lengths > 0 && dot(in, out) < std::cos(feature_angle_deg * M_PI / 180.0) * lengths;
 }
 
 }  // namespace
@@ -405,7 +447,8 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedT
     const std::vector<Triangle> inner = inner_tagged_faces(w, patches);
     w.inner_interfaces = separate_by_inner_faces(w, inner);
     w.vertex_triangles.resize(n);
-    find_boundary(w);
+    find_boundary(w, inner);
+    orient_baffles(w);
     find_patches(w, patches);
     w.crease_neighbors.resize(n);
     std::vector<char> nonmanifold(n, 0);
@@ -418,7 +461,7 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedT
         if (creases == 0) {
             w.kind[v] = VertexKind::surface;
         } else if (creases == 2) {
-            w.kind[v] = VertexKind::crease;
+            w.kind[v] = crease_turns_at(w, static_cast<VertexId>(v), feature_angle_deg) ? VertexKind::corner : VertexKind::crease;
         } else {
             w.kind[v] = VertexKind::corner;
         }
@@ -426,7 +469,6 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedT
         const bool shaped = w.has_regions() ? boundary_is_disk_or_fans_at(w, vertex) : boundary_is_disk_at(w, vertex);
         if (nonmanifold[v] || !shaped) w.kind[v] = VertexKind::corner;
     }
-    hold_inner_triangles(w, inner);
 }
 
 }  // namespace ptet

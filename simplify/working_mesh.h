@@ -9,6 +9,11 @@
 // domain's boundary. Which regions a triangle lies between never changes: a collapse only
 // renames corners, and when a tet vanishes the tets on its two sides meet in its place, with
 // the regions its two faces had faced.
+//
+// A tagged triangle inside a region that does not divide it (its two sides are one piece) is a
+// boundary triangle too, a baffle: an interface with the same region on both sides. The tests
+// keep it as an interface, and the link condition holds in the baffles as a surface
+// (link_condition.h); an edge of a baffle in no other triangle, its free border, is a crease.
 #include "mesh/tet_mesh.h"
 #include "mesh/topology.h"
 #include "simplify/packed_list.h"
@@ -42,9 +47,11 @@ struct WorkingMesh {
     struct TriangleSides {
         std::int32_t inside = 0, across = 0;
         bool interface = false;
+        bool baffle() const { return interface && inside == across; }
     };
     std::vector<TriangleSides> triangle_sides;
     bool has_regions() const { return !tet_region.empty(); }
+    bool is_baffle(TriangleId t) const { return has_regions() && triangle_sides[static_cast<std::size_t>(t)].baffle(); }
 
     // Per boundary triangle, its patch: 0 for none, else 1 + the rank of its tag among the tags
     // of the input's tagged triangles (TetMesh::triangles) on the boundary; empty without them.
@@ -59,11 +66,11 @@ struct WorkingMesh {
 
     // Tagged triangles inside the domain (derive_working_mesh with patches). Where they cut a
     // region into pieces, each piece is a region of its own (tet_region), so that they are
-    // interfaces (inner_interfaces counts those triangles). The corners of the others (a
-    // baffle, one piece on both sides) are held as corners (never removed or moved) so that
-    // those triangles stay faces at every level.
+    // interfaces (inner_interfaces counts those triangles); the others, one piece on both sides,
+    // are baffles (baffle_triangles counts them). Without regions of its own, a mesh with
+    // baffles is one region 0.
     std::size_t inner_interfaces = 0;
-    std::size_t held_vertices = 0;
+    std::size_t baffle_triangles = 0;
 
     // Found while building; the simplifier refuses such an input.
     std::size_t nonmanifold_faces = 0;  // faces in more than two tets

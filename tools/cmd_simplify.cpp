@@ -192,7 +192,7 @@ int run_simplify(SimplifyArgs& args) {
             std::cerr << ", " << input.triangles.size() << " tagged triangles on every level"
                       << (options.keep_patches ? ", their patches' borders kept" : "");
             if (s.inner_interfaces > 0) std::cerr << ", the " << s.inner_interfaces << " of those inside the domain that cut it into pieces kept as interfaces";
-            if (s.held_vertices > 0) std::cerr << ", the " << s.held_vertices << " vertices of " << (s.inner_interfaces > 0 ? "the other inner ones" : "those inside the domain") << " held in place";
+            if (s.baffle_triangles > 0) std::cerr << ", the " << s.baffle_triangles << " of those inside the domain that cut nothing off kept as baffles";
         }
         std::cerr << "\n";
     }

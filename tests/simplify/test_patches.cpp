@@ -132,7 +132,7 @@ TEST_CASE("tagged triangles that cut the domain in two are an interface: every l
     const test::SimplifiedMesh s = test::simplify_and_build(input, options);
     const Progressive& p = s.progressive;
     CHECK(s.result.stats.inner_interfaces == (keep ? static_cast<std::int64_t>(inner) : 0));
-    CHECK(s.result.stats.held_vertices == 0);
+    CHECK(s.result.stats.baffle_triangles == 0);
     CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 5);
     std::size_t fewest = inner;
     bool all_in_place = true;
@@ -164,15 +164,17 @@ TEST_CASE("tagged triangles that cut the domain in two are an interface: every l
         REQUIRE(area == Approx(1.0).epsilon(1e-12));
         if (level % 20 == 0) REQUIRE(check_validity(m).stray_triangles == 0);
     }
-    // Kept, the surface is simplified with the mesh (not held); without keeping it, some level
+    // Kept, the surface is simplified with the mesh; without keeping it, some level
     // loses its place or its triangles (what the checks above would see).
     if (keep) CHECK(fewest < inner / 2);
     if (!keep) CHECK((!all_in_place || fewest < inner));
 }
 
-TEST_CASE("a tagged face inside the domain that cuts nothing off is held, beside a surface that does", "[simplify][triangles]") {
+TEST_CASE("a tagged face inside the domain that cuts nothing off is a baffle, kept, beside a surface that does",
+          "[simplify][triangles]") {
     // The plane x = 1/2 cuts the cube in two (an interface); one more inner face, tagged 9, in
-    // the left half, is a baffle of one triangle: its corners are held.
+    // the left half, is a baffle of one triangle: each of its edges is its free border, so no
+    // collapse may merge two of them, and it stays where it is.
     TetMesh input = test::cube_of_tets(4);
     input.triangles = test::boundary_tagged_in_turn(input, 1);
     std::set<Triangle> seen;
@@ -199,49 +201,134 @@ TEST_CASE("a tagged face inside the domain that cuts nothing off is held, beside
     options.keep_ratio = 0.05;
     const test::SimplifiedMesh s = test::simplify_and_build(input, options);
     CHECK(s.result.stats.inner_interfaces == 2 * 4 * 4);
-    CHECK(s.result.stats.held_vertices == 3);
+    CHECK(s.result.stats.baffle_triangles == 1);
     for (std::size_t level = 0; level <= s.progressive.finest_level(); ++level) {
         const TetMesh m = extract_level(s.progressive, level);
         INFO("level " << level);
         const auto it = std::find(m.triangles.tags.begin(), m.triangles.tags.end(), 9);
         REQUIRE(it != m.triangles.tags.end());
         REQUIRE(std::count(it + 1, m.triangles.tags.end(), 9) == 0);
-        std::set<Vec3> there, held;
+        std::set<Vec3> there, was;
         for (VertexId v : m.triangles.corners[static_cast<std::size_t>(it - m.triangles.tags.begin())])
             there.insert(m.points[static_cast<std::size_t>(v)]);
-        for (VertexId v : lone) held.insert(input.points[static_cast<std::size_t>(v)]);
-        REQUIRE(there == held);
+        for (VertexId v : lone) was.insert(input.points[static_cast<std::size_t>(v)]);
+        REQUIRE(there == was);
     }
 }
 
-TEST_CASE("a Gmsh baffle inside the domain is on every level, in its plane", "[simplify][triangles]") {
-    // tests/data/gmsh/baffle.msh: the unit box with a plate at x = 1/2 embedded in its volume,
-    // physical surface 12 (66 triangles), its walls 11.
+TEST_CASE("a baffle with a hole keeps its hole and its corners on every level", "[simplify][triangles]") {
+    // The cube's faces on the plane x = 1/2 between the squares |y - 1/2|, |z - 1/2| <= 3/8 and
+    // <= 1/8, tagged 7: a square ring of 256 triangles inside the domain, its two sides one piece.
+    // Collapsing an edge across the ring would pinch it; sliding a border vertex round a corner
+    // of a square would cut it off.
+    TetMesh input = test::cube_of_tets(16);
+    input.triangles = test::boundary_tagged_in_turn(input, 1);
+    std::set<Triangle> seen;
+    for (const Tet& t : input.tets) {
+        for (const auto& f : kTetFaceCorners) {
+            Triangle c{t[f[0]], t[f[1]], t[f[2]]};
+            Vec3 centre{0, 0, 0};
+            for (VertexId v : c) centre = centre + (1.0 / 3) * input.points[static_cast<std::size_t>(v)];
+            const bool on_plane = std::all_of(c.begin(), c.end(), [&](VertexId v) { return input.points[static_cast<std::size_t>(v)][0] == 0.5; });
+            const double r = std::max(std::fabs(centre[1] - 0.5), std::fabs(centre[2] - 0.5));
+            std::sort(c.begin(), c.end());
+            if (on_plane && r > 0.125 && r < 0.375 && seen.insert(c).second) {
+                input.triangles.corners.push_back(c);
+                input.triangles.tags.push_back(7);
+            }
+        }
+    }
+    REQUIRE(seen.size() == 256);
+    // Euler characteristic and area of the ring's triangles, and whether all lie on the plane.
+    struct Ring {
+        long euler = 0;
+        double area = 0;
+        bool on_plane = true;
+        std::size_t triangles = 0;
+    };
+    const auto ring = [](const TetMesh& m) {
+        Ring r;
+        std::set<VertexId> vertices;
+        std::set<std::pair<VertexId, VertexId>> edges;
+        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+            if (m.triangles.tags[i] != 7) continue;
+            const auto& c = m.triangles.corners[i];
+            const auto at = [&](int k) { return m.points[static_cast<std::size_t>(c[k])]; };
+            ++r.triangles;
+            for (int k = 0; k < 3; ++k) {
+                vertices.insert(c[k]);
+                edges.insert(std::minmax(c[k], c[(k + 1) % 3]));
+                r.on_plane = r.on_plane && at(k)[0] == 0.5;
+            }
+            r.area += 0.5 * norm(cross(at(1) - at(0), at(2) - at(0)));
+        }
+        r.euler = static_cast<long>(vertices.size()) - static_cast<long>(edges.size()) + static_cast<long>(r.triangles);
+        return r;
+    };
+    REQUIRE(ring(input).euler == 0);
+    REQUIRE(ring(input).area == Approx(0.5));
+    SimplifyOptions options;
+    options.keep_ratio = 0.001;  // as far as it goes
+    const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+    CHECK(s.result.stats.baffle_triangles == 256);
+    for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 4) {
+        const TetMesh m = extract_level(s.progressive, level);
+        INFO("level " << level);
+        const Ring r = ring(m);
+        REQUIRE(r.euler == 0);
+        REQUIRE(r.on_plane);
+        REQUIRE(r.area == Approx(0.5).epsilon(1e-12));
+        if (level % 256 == 0) REQUIRE(check_validity(m).stray_triangles == 0);
+    }
+    // The ring is simplified: its eight corners stay, most of the rest go.
+    CHECK(ring(extract_level(s.progressive, 0)).triangles < 256 / 4);
+}
+
+TEST_CASE("a Gmsh baffle inside the domain is on every level, whole, in its plane, and simplified", "[simplify][triangles]") {
+    // tests/data/gmsh/baffle.msh: the unit box with a plate at x = 1/2, y and z in [1/4, 3/4],
+    // embedded in its volume: physical surface 12 (66 triangles), its walls 11.
     const TetMesh input = read_mesh(test::data_path("gmsh/baffle.msh"));
-    const auto baffle = [](const TetMesh& m) {
-        std::size_t n = 0, off = 0;
+    struct Plate {
+        std::size_t triangles = 0, off = 0;
+        double area = 0;
+    };
+    const auto plate = [](const TetMesh& m) {
+        Plate p;
+        const auto at = [&](VertexId v) { return m.points[static_cast<std::size_t>(v)]; };
         for (std::size_t i = 0; i < m.triangles.size(); ++i) {
             if (m.triangles.tags[i] != 12) continue;
-            ++n;
-            for (VertexId v : m.triangles.corners[i]) off += std::fabs(m.points[static_cast<std::size_t>(v)][0] - 0.5) > 1e-12;
+            ++p.triangles;
+            const auto& c = m.triangles.corners[i];
+            for (VertexId v : c) {
+                const Vec3 x = at(v);
+                p.off += std::fabs(x[0] - 0.5) > 1e-12 || x[1] < 0.25 || x[1] > 0.75 || x[2] < 0.25 || x[2] > 0.75;
+            }
+            p.area += 0.5 * norm(cross(at(c[1]) - at(c[0]), at(c[2]) - at(c[0])));
         }
-        return std::make_pair(n, off);
+        return p;
     };
-    REQUIRE(baffle(input) == std::make_pair(std::size_t(66), std::size_t(0)));
+    REQUIRE(plate(input).triangles == 66);
+    REQUIRE(plate(input).area == Approx(0.25));
     for (const bool keep : {true, false}) {
         INFO((keep ? "patches kept" : "--patches none"));
         const test::SimplifiedMesh s = simplify_to(input, 0.1, keep);
-        CHECK(s.result.stats.held_vertices == (keep ? 44 : 0));
+        CHECK(s.result.stats.baffle_triangles == (keep ? 66 : 0));
+        CHECK(s.result.stats.inner_interfaces == 0);
         const TetMesh base = extract_level(s.progressive, 0);
         CHECK(base.tets.size() <= input.tets.size() / 9);
-        if (keep) {
-            for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 50) {
-                INFO("level " << level);
-                REQUIRE(baffle(extract_level(s.progressive, level)) == std::make_pair(std::size_t(66), std::size_t(0)));
-            }
-        } else {
-            CHECK(baffle(base).first < 66);  // what the checks above would see
+        bool whole = true;
+        for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 50) {
+            INFO("level " << level);
+            const TetMesh m = extract_level(s.progressive, level);
+            const Plate p = plate(m);
+            // Covered by faces of a valid mesh, no tet can cross it.
+            whole = whole && p.off == 0 && p.area == Approx(0.25).epsilon(1e-12);
+            if (!keep) continue;
+            REQUIRE(whole);
+            REQUIRE(check_validity(m).stray_triangles == 0);
         }
+        if (keep) CHECK(plate(base).triangles < 66 / 2);
+        if (!keep) CHECK(!whole);  // what the checks above would see
     }
 }
 
@@ -284,7 +371,7 @@ TEST_CASE("a Gmsh shell inside the domain is an interface: every level keeps it 
         INFO((keep ? "patches kept" : "--patches none"));
         const test::SimplifiedMesh s = simplify_to(input, 0.05, keep);
         CHECK(s.result.stats.inner_interfaces == (keep ? 264 : 0));
-        CHECK(s.result.stats.held_vertices == 0);
+        CHECK(s.result.stats.baffle_triangles == 0);
         CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 19);
         bool all_in_place = true;
         for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 25) {
@@ -321,7 +408,7 @@ TEST_CASE("a face tagged twice takes its first tag, and a tagged face inside the
             std::sort(c.begin(), c.end());
             REQUIRE(faces.insert(c).second);
         }
-        CHECK(std::count(m.triangles.tags.begin(), m.triangles.tags.end(), 9) == 1);  // held
+        CHECK(std::count(m.triangles.tags.begin(), m.triangles.tags.end(), 9) == 1);  // a baffle, kept
         std::vector<int> tags;
         std::copy_if(m.triangles.tags.begin(), m.triangles.tags.end(), std::back_inserter(tags), [](int x) { return x != 9; });
         TetMesh without_inner = m;

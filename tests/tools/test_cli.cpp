@@ -43,7 +43,7 @@ TEST_CASE("ptet info names the regions simplify keeps apart", "[cli][info][regio
     CHECK(run_ptet({"info", test::data_path("cylinder.vtu")}).out.find("regions") == std::string::npos);
 }
 
-TEST_CASE("ptet info counts the tagged triangles inside the domain, which simplify holds or keeps as interfaces", "[cli][info][triangles]") {
+TEST_CASE("ptet info counts the tagged triangles inside the domain, which simplify keeps as interfaces or baffles", "[cli][info][triangles]") {
     const std::string baffle = test::data_path("gmsh/baffle.msh");
     const auto r = run_ptet({"info", baffle});
     REQUIRE(r.exit_code == 0);
@@ -52,15 +52,15 @@ TEST_CASE("ptet info counts the tagged triangles inside the domain, which simpli
     test::ScratchDir dir("cli-baffle");
     const auto s = run_ptet({"simplify", baffle, "--ratio", "0.2", "-o", dir.file("level.msh")});
     REQUIRE(s.exit_code == 0);
-    CHECK(s.err.find("the 44 vertices of those inside the domain held in place") != std::string::npos);
+    CHECK(s.err.find(", the 66 of those inside the domain that cut nothing off kept as baffles\n") != std::string::npos);
     const auto n = run_ptet({"simplify", baffle, "--ratio", "0.2", "--patches", "none", "-o", dir.file("free.msh")});
     REQUIRE(n.exit_code == 0);
-    CHECK(n.err.find("held") == std::string::npos);
+    CHECK(n.err.find("baffles") == std::string::npos);
     // A tagged surface that cuts the domain in two is kept as an interface instead.
     const auto shell = run_ptet({"simplify", test::data_path("gmsh/inner_shell.msh"), "--ratio", "0.2", "-o", dir.file("shell.msh")});
     REQUIRE(shell.exit_code == 0);
     CHECK(shell.err.find(", the 264 of those inside the domain that cut it into pieces kept as interfaces\n") != std::string::npos);
-    CHECK(shell.err.find("held") == std::string::npos);
+    CHECK(shell.err.find("baffles") == std::string::npos);
     // A triangle that is no face of a tet is counted apart.
     TetMesh mesh = test::cube_of_tets(2);
     mesh.triangles.corners = {{0, 1, 26}};
