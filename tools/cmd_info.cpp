@@ -157,9 +157,9 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
     const RegionSummary regions = region_summary(mesh, adjacency);
     std::size_t boundary_vertices = 0;
     for (char flag : boundary_vertex_flags(faces, mesh.points.size())) boundary_vertices += flag ? 1 : 0;
-    // Tagged triangles inside the domain (faces of two tets: a region interface, which the
-    // simplifier keeps as it keeps the boundary, or an inner surface, whose vertices it holds)
-    // and those that are no face at all.
+    // Tagged triangles inside the domain (faces of two tets: a region interface or an inner
+    // surface, which the simplifier keeps as interfaces or baffles) and those that are no face at
+    // all.
     std::size_t inner_triangles = 0, stray_triangles = 0;
     if (!mesh.triangles.empty()) {
         const VertexTets around = vertex_tets(mesh.tets, mesh.points.size());

@@ -237,9 +237,9 @@ Subcommand add_simplify_command(CLI::App& app) {
                     "tetgen:ref and gmsh:geometrical the input has (default); none: no regions");
     sub->add_option("--patches", args->patches,
                     "keep: borders between the input's boundary patches (tagged triangles: Gmsh physical surfaces, "
-                    "Medit Triangles, TetGen .face markers) stay where they are, as creases do, and tagged triangles "
-                    "inside the domain keep their vertices (default); none: a border may move within the surface, and "
-                    "inner tagged triangles may vanish. Every level carries the tagged triangles either way")
+                    "Medit Triangles, TetGen .face markers) stay where they are, as creases do, and tagged surfaces "
+                    "inside the domain are kept as interfaces (default); none: a border may move within the surface, and "
+                    "inner tagged triangles may move or vanish. Every level carries the tagged triangles either way")
         ->check(CLI::IsMember({"keep", "none"}));
     sub->add_option("--feature-angle", o.feature_angle_deg,
                     "boundary edges with a crease angle above this are kept as features (default 30 degrees)")
