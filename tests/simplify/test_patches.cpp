@@ -284,6 +284,79 @@ TEST_CASE("a baffle with a hole keeps its hole and its corners on every level", 
     CHECK(ring(extract_level(s.progressive, 0)).triangles < 256 / 4);
 }
 
+TEST_CASE("with regions, a baffle in one and a surface cutting the other are kept at every level, each tet in its region",
+          "[simplify][triangles][regions]") {
+    // Regions 1 (x < 1/2) and 2 of the cube; tagged inside: a plate on z = 1/2 over x in
+    // [1/8, 3/8], y in [1/4, 3/4] (tag 8: a baffle in region 1) and the plane x = 3/4 (tag 9,
+    // cutting region 2 in two).
+    TetMesh input = test::cube_of_tets(8);
+    input.triangles = test::boundary_tagged_in_turn(input, 1);
+    Field zone{"zone", 1, {}};
+    for (const Tet& t : input.tets) {
+        double x = 0;
+        for (VertexId v : t) x += input.points[static_cast<std::size_t>(v)][0] / 4;
+        zone.values.push_back(x < 0.5 ? 1 : 2);
+    }
+    input.cell_fields.push_back(zone);
+    std::set<Triangle> seen;
+    for (const Tet& t : input.tets)
+        for (const auto& f : kTetFaceCorners) {
+            Triangle c{t[f[0]], t[f[1]], t[f[2]]};
+            const auto all = [&](int axis, double value) {
+                return std::all_of(c.begin(), c.end(), [&](VertexId v) { return input.points[static_cast<std::size_t>(v)][axis] == value; });
+            };
+            Vec3 centre{0, 0, 0};
+            for (VertexId v : c) centre = centre + (1.0 / 3) * input.points[static_cast<std::size_t>(v)];
+            const bool plate = all(2, 0.5) && centre[0] > 0.125 && centre[0] < 0.375 && centre[1] > 0.25 && centre[1] < 0.75;
+            const bool wall = all(0, 0.75);
+            std::sort(c.begin(), c.end());
+            if ((plate || wall) && seen.insert(c).second) {
+                input.triangles.corners.push_back(c);
+                input.triangles.tags.push_back(plate ? 8 : 9);
+            }
+        }
+    const auto area_of = [](const TetMesh& m, int tag, int axis, double value, bool& in_place) {
+        double area = 0;
+        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+            if (m.triangles.tags[i] != tag) continue;
+            const auto& c = m.triangles.corners[i];
+            const auto at = [&](int k) { return m.points[static_cast<std::size_t>(c[k])]; };
+            for (int k = 0; k < 3; ++k) in_place = in_place && at(k)[axis] == value;
+            area += 0.5 * norm(cross(at(1) - at(0), at(2) - at(0)));
+        }
+        return area;
+    };
+    bool in_place = true;
+    REQUIRE(area_of(input, 8, 2, 0.5, in_place) == Approx(0.125));
+    REQUIRE(area_of(input, 9, 0, 0.75, in_place) == Approx(1.0));
+    SimplifyOptions options;
+    options.keep_ratio = 0.05;
+    options.regions = "zone";
+    const test::SimplifiedMesh s = test::simplify_and_build(input, options);
+    CHECK(s.result.stats.baffle_triangles == 16);
+    CHECK(s.result.stats.inner_interfaces == 128);
+    CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 10);
+    for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 3) {
+        const TetMesh m = extract_level(s.progressive, level);
+        INFO("level " << level);
+        REQUIRE(area_of(m, 8, 2, 0.5, in_place) == Approx(0.125).epsilon(1e-12));
+        REQUIRE(area_of(m, 9, 0, 0.75, in_place) == Approx(1.0).epsilon(1e-12));
+        REQUIRE(in_place);
+        // Each tet on its region's side of x = 1/2 and on one side of x = 3/4.
+        const Field& z = m.cell_fields[0];
+        for (std::size_t t = 0; t < m.tets.size(); ++t) {
+            double low = 1, high = 0;
+            for (VertexId v : m.tets[t]) {
+                low = std::min(low, m.points[static_cast<std::size_t>(v)][0]);
+                high = std::max(high, m.points[static_cast<std::size_t>(v)][0]);
+            }
+            REQUIRE((z.values[t] == 1 ? high <= 0.5 : low >= 0.5));
+            REQUIRE((high <= 0.75 || low >= 0.75));
+        }
+        if (level % 30 == 0) REQUIRE(check_validity(m).stray_triangles == 0);
+    }
+}
+
 TEST_CASE("a Gmsh baffle inside the domain is on every level, whole, in its plane, and simplified", "[simplify][triangles]") {
     // tests/data/gmsh/baffle.msh: the unit box with a plate at x = 1/2, y and z in [1/4, 3/4],
     // embedded in its volume: physical surface 12 (66 triangles), its walls 11.
