@@ -837,6 +837,11 @@ void check_input(const TetMesh& mesh) {
             throw Error("tet " + std::to_string(t) + ": expected a positive tet, found a flat or inverted one (see `ptet check`)");
         }
     }
+    for (std::size_t i = 0; i < mesh.triangles.corners.size(); ++i) {
+        for (VertexId v : mesh.triangles.corners[i]) {
+            if (v < 0 || v >= n) throw Error("tagged triangle " + std::to_string(i) + ": expected vertex ids below " + std::to_string(n));
+        }
+    }
 }
 
 void check_faces(const WorkingMesh& mesh) {

@@ -520,3 +520,12 @@ TEST_CASE("ptet stats measures how far each patch moved: nothing with the border
     CHECK(std::isinf(one_sided.patch_hausdorff));
     CHECK(quality_report_json(one_sided).find("\"patch_hausdorff\": null") != std::string::npos);
 }
+
+TEST_CASE("a tagged triangle naming a vertex the mesh does not have is refused", "[simplify][triangles]") {
+    TetMesh input = test::cube_of_tets(2);
+    input.triangles.corners = {{0, 1, 2}, {0, 1, static_cast<VertexId>(input.points.size())}};
+    input.triangles.tags = {1, 1};
+    CHECK_THROWS_WITH(simplify(input, SimplifyOptions{}), Catch::Contains("tagged triangle 1: expected vertex ids below 27"));
+    input.triangles.corners[1][2] = -1;
+    CHECK_THROWS_WITH(simplify(input, SimplifyOptions{}), Catch::Contains("tagged triangle 1: expected vertex ids below 27"));
+}
