@@ -40,8 +40,9 @@ void add_faces(std::vector<VertexId> corners, const std::vector<VertexId>& drop,
     }
 }
 
-// The top simplices (tets, and the virtual vertex ω over each boundary triangle) holding all of
-// `ends`, and the link of `ends`: their faces without the ends.
+// The top simplices (tets, and the virtual vertex ω over each boundary triangle but baffles,
+// which bound no region) holding all of `ends`, and the link of `ends`: their faces without the
+// ends. This is the domain's complex.
 std::set<Simplex> link_of(const WorkingMesh& mesh, const std::vector<VertexId>& ends, VertexId omega) {
     std::set<Simplex> link;
     const auto holds_all = [&](const std::vector<VertexId>& corners) {
@@ -54,6 +55,7 @@ std::set<Simplex> link_of(const WorkingMesh& mesh, const std::vector<VertexId>& 
         if (holds_all(corners)) add_faces(corners, ends, link);
     }
     for (TriangleId t : mesh.vertex_triangles[ends[0]]) {
+        if (mesh.is_baffle(t)) continue;
         std::vector<VertexId> corners(mesh.triangles[t].begin(), mesh.triangles[t].end());
         corners.push_back(omega);
         if (holds_all(corners)) add_faces(corners, ends, link);
@@ -153,28 +155,6 @@ std::set<Simplex> baffle_link_of(const WorkingMesh& mesh, const std::vector<Vert
     return link;
 }
 
-// The domain's complex by definition: the tets, and ω over each boundary triangle that is no
-// baffle.
-std::set<Simplex> domain_link_of(const WorkingMesh& mesh, const std::vector<VertexId>& ends, VertexId omega) {
-    std::set<Simplex> link;
-    const auto holds_all = [&](const std::vector<VertexId>& corners) {
-        for (VertexId e : ends)
-            if (std::find(corners.begin(), corners.end(), e) == corners.end()) return false;
-        return true;
-    };
-    for (TetId t : mesh.vertex_tets[ends[0]]) {
-        const std::vector<VertexId> corners(mesh.tets[t].begin(), mesh.tets[t].end());
-        if (holds_all(corners)) add_faces(corners, ends, link);
-    }
-    for (TriangleId t : mesh.vertex_triangles[ends[0]]) {
-        if (mesh.is_baffle(t)) continue;
-        std::vector<VertexId> corners(mesh.triangles[t].begin(), mesh.triangles[t].end());
-        corners.push_back(omega);
-        if (holds_all(corners)) add_faces(corners, ends, link);
-    }
-    return link;
-}
-
 template <class LinkOf>
 bool holds_by_definition(LinkOf link_of, VertexId a, VertexId b) {
     const std::set<Simplex> la = link_of({a}), lb = link_of({b});
@@ -252,7 +232,7 @@ TEST_CASE("with baffles, the link condition agrees with its definition in the do
                             failing_in_baffles += !in_baffles;
                         }
                         const bool in_domain = holds_by_definition(
-                            [&](const std::vector<VertexId>& e) { return domain_link_of(w, e, omega); }, a, b);
+                            [&](const std::vector<VertexId>& e) { return link_of(w, e, omega); }, a, b);
                         for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}}) {
                             edge.gather(w, x, y);
                             INFO("edge " << x << " " << y << ", " << shared << " baffle triangles on it");
