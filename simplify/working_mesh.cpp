@@ -120,6 +120,18 @@ void find_boundary(WorkingMesh& w, const std::vector<Triangle>& inner) {
     w.triangle_alive.assign(w.triangles.size(), 1);
 }
 
+// The vertex -> tets lists, each reserved to its size.
+void fill_vertex_tets(WorkingMesh& w) {
+    const std::size_t n = w.points.size();
+    w.vertex_tets.resize(n);
+    std::vector<std::uint32_t> counts(n, 0);
+    for (const Tet& t : w.tets)
+        for (VertexId v : t) ++counts[v];
+    for (std::size_t v = 0; v < n; ++v) w.vertex_tets[v].reserve(counts[v]);
+    for (std::size_t t = 0; t < w.tets.size(); ++t)
+        for (VertexId v : w.tets[t]) w.vertex_tets[v].push_back(static_cast<TetId>(t));
+}
+
 // A baffle's triangles face out of whichever of their two tets came first; turned so that each
 // sheet of them faces one way (each edge between two of them run in opposite directions), as
 // an interface faces out of its lower region, so that the feature angle between two of them
@@ -172,9 +184,8 @@ std::vector<Triangle> inner_tagged_faces(const WorkingMesh& w, const TaggedTrian
 // of two tets that is no inner tagged face and no face between regions; if no inner tagged face
 // then lies between two pieces, the regions stay as they were. The faces with one piece on both
 // sides are baffles (find_boundary); a mesh without regions that has any is made one region.
-// Returns how many inner tagged faces lie between two pieces.
-std::size_t separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle>& inner) {
-    if (inner.empty()) return 0;
+InnerSurfaces separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle>& inner) {
+    if (inner.empty()) return {};
     std::vector<TetId> parent(w.tets.size());
     for (std::size_t t = 0; t < parent.size(); ++t) parent[t] = static_cast<TetId>(t);
     const auto root = [&parent](TetId t) {
@@ -190,11 +201,11 @@ std::size_t separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle>&
         const TetId ra = root(a), rb = root(b);
         if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
     });
-    std::size_t between = 0;
-    for (const auto& s : sides) between += root(s[0]) != root(s[1]);
-    if (between == 0) {
+    InnerSurfaces found;
+    for (const auto& s : sides) ++(root(s[0]) != root(s[1]) ? found.interfaces : found.baffles);
+    if (found.interfaces == 0) {
         if (!w.has_regions() && !sides.empty()) w.tet_region.assign(w.tets.size(), 0);
-        return 0;
+        return found;
     }
     // Pieces numbered in the order of their first tets (a root is its piece's first tet).
     std::vector<std::int32_t> piece(w.tets.size());
@@ -204,7 +215,7 @@ std::size_t separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle>&
         piece[t] = r == static_cast<TetId>(t) ? pieces++ : piece[static_cast<std::size_t>(r)];
     }
     w.tet_region = std::move(piece);
-    return between;
+    return found;
 }
 
 Vec3 unit_normal(const WorkingMesh& w, TriangleId t) {
@@ -402,6 +413,13 @@ bool crease_turns_at(const WorkingMesh& w, VertexId v, double feature_angle_deg)
 
 }  // namespace
 
+InnerSurfaces classify_inner_surfaces(const TetMesh& mesh, std::vector<std::int32_t> regions) {
+    WorkingMesh w = adopt_points_and_tets({}, mesh.tets, std::move(regions));
+    w.points.resize(mesh.points.size());  // only their count is read
+    fill_vertex_tets(w);
+    return separate_by_inner_faces(w, inner_tagged_faces(w, mesh.triangles));
+}
+
 WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg) {
     WorkingMesh w = adopt_points_and_tets(mesh.points, mesh.tets);
     derive_working_mesh(w, feature_angle_deg, mesh.triangles);
@@ -429,15 +447,7 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedT
     w.tet_relative_volume.resize(tet_count);
     for (std::size_t t = 0; t < tet_count; ++t) w.update_relative_volume(static_cast<TetId>(t));
     w.alive_tets = static_cast<std::int64_t>(tet_count);
-    w.vertex_tets.resize(n);
-    {
-        std::vector<std::uint32_t> counts(n, 0);
-        for (const Tet& t : w.tets)
-            for (VertexId v : t) ++counts[v];
-        for (std::size_t v = 0; v < n; ++v) w.vertex_tets[v].reserve(counts[v]);
-    }
-    for (std::size_t t = 0; t < tet_count; ++t)
-        for (VertexId v : w.tets[t]) w.vertex_tets[v].push_back(static_cast<TetId>(t));
+    fill_vertex_tets(w);
     w.vertex_alive.assign(n, 0);
     for (std::size_t v = 0; v < n; ++v) {
         w.vertex_alive[v] = !w.vertex_tets[v].empty();
@@ -445,7 +455,7 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedT
     }
 
     const std::vector<Triangle> inner = inner_tagged_faces(w, patches);
-    w.inner_interfaces = separate_by_inner_faces(w, inner);
+    w.inner_interfaces = separate_by_inner_faces(w, inner).interfaces;
     w.vertex_triangles.resize(n);
     find_boundary(w, inner);
     orient_baffles(w);

@@ -95,4 +95,12 @@ WorkingMesh make_working_mesh(std::vector<Vec3> points, std::vector<Tet> tets, d
 WorkingMesh adopt_points_and_tets(std::vector<Vec3> points, std::vector<Tet> tets, std::vector<std::int32_t> regions = {});
 void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedTriangles& patches = {});
 
+// How derive_working_mesh keeps the mesh's tagged triangles inside the domain that are no face
+// between two of `regions` (each tet's region, or empty for one): as interfaces between the
+// pieces they cut a region into, or as baffles.
+struct InnerSurfaces {
+    std::size_t interfaces = 0, baffles = 0;
+};
+InnerSurfaces classify_inner_surfaces(const TetMesh& mesh, std::vector<std::int32_t> regions);
+
 }  // namespace ptet

@@ -7,6 +7,7 @@
 #include "mesh/topology.h"
 #include "common/json_text.h"
 #include "simplify/simplify.h"
+#include "simplify/working_mesh.h"
 #include "tools/command.h"
 
 #include <charconv>
@@ -158,9 +159,10 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
     std::size_t boundary_vertices = 0;
     for (char flag : boundary_vertex_flags(faces, mesh.points.size())) boundary_vertices += flag ? 1 : 0;
     // Tagged triangles inside the domain (faces of two tets: a region interface or an inner
-    // surface, which the simplifier keeps as interfaces or baffles) and those that are no face at
-    // all.
+    // surface, which the simplifier keeps as an interface between the pieces it cuts off or as a
+    // baffle) and those that are no face at all.
     std::size_t inner_triangles = 0, stray_triangles = 0;
+    InnerSurfaces inner;
     if (!mesh.triangles.empty()) {
         const VertexTets around = vertex_tets(mesh.tets, mesh.points.size());
         for (const Triangle& c : mesh.triangles.corners) {
@@ -168,6 +170,14 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
             inner_triangles += n >= 2 ? 1 : 0;
             stray_triangles += n == 0 ? 1 : 0;
         }
+    }
+    if (inner_triangles > 0) {
+        std::vector<std::int32_t> tet_regions;
+        if (!regions.field.empty()) {
+            const std::vector<double>& tags = mesh.find_cell_field(regions.field)->values;
+            tet_regions.assign(tags.begin(), tags.end());  // whole numbers that fit (region_field)
+        }
+        inner = classify_inner_surfaces(mesh, std::move(tet_regions));
     }
 
     if (json) {
@@ -191,7 +201,8 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
         const auto by_tag = triangles_by_tag(mesh.triangles);
         for (std::size_t i = 0; i < by_tag.size(); ++i) out << (i ? ", " : "") << "\"" << number(by_tag[i].first) << "\": " << by_tag[i].second;
         out << "}, \"names\": " << labels_json(mesh.triangles.names) << ", \"inside\": " << inner_triangles
-            << ", \"no_face\": " << stray_triangles << "}";
+            << ", \"cutting\": " << inner.interfaces << ", \"baffles\": " << inner.baffles << ", \"no_face\": " << stray_triangles
+            << "}";
         out << "}\n";
         return kExitOk;
     }
@@ -211,7 +222,11 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
     if (!mesh.triangles.empty()) {
         out << "tagged triangles: " << mesh.triangles.size() << ", ";
         print_counts(out, triangles_by_tag(mesh.triangles), mesh.triangles.names, "tag ", "");
-        if (inner_triangles > 0) out << "; " << inner_triangles << " inside the domain";
+        if (inner_triangles > 0) {
+            out << "; " << inner_triangles << " inside the domain";
+            if (inner.interfaces > 0) out << ", " << inner.interfaces << " of them cutting it into pieces";
+            if (inner.baffles > 0) out << ", " << inner.baffles << " of them baffles";
+        }
         if (stray_triangles > 0) out << "; " << stray_triangles << " no face of a tet";
         out << "\n";
     }

@@ -351,7 +351,7 @@ TEST_CASE("an archive and a simplified level file carry a mesh's tagged triangle
     REQUIRE(test::triangles_are_the_boundary(original));
     // ptet info counts them by tag.
     CHECK(test::run_ptet({"info", input}).out.find("tagged triangles: 300, tag 0: 300\n") != std::string::npos);
-    CHECK(test::run_ptet({"info", input, "--json"}).out.find("\"tagged_triangles\": {\"count\": 300, \"tags\": {\"0\": 300}, \"names\": {}, \"inside\": 0, \"no_face\": 0}") !=
+    CHECK(test::run_ptet({"info", input, "--json"}).out.find("\"tagged_triangles\": {\"count\": 300, \"tags\": {\"0\": 300}, \"names\": {}, \"inside\": 0, \"cutting\": 0, \"baffles\": 0, \"no_face\": 0}") !=
           std::string::npos);
     for (const bool fast : {false, true}) {
         INFO((fast ? "--fast-levels" : "default"));

@@ -38,7 +38,7 @@ TEST_CASE("ptet info names the regions simplify keeps apart", "[cli][info][regio
                      "\"fluid\"}, \"interface_faces\": 14}, \"tagged_triangles\": {\"count\": 0, ") != std::string::npos);
     CHECK(j.out.find("\"labels\": {\"7\": \"solid\", \"9\": \"fluid\"}") != std::string::npos);
     const auto none = run_ptet({"info", test::data_path("cylinder.vtu"), "--json"});
-    CHECK(none.out.find("\"regions\": null, \"tagged_triangles\": {\"count\": 0, \"tags\": {}, \"names\": {}, \"inside\": 0, \"no_face\": 0}}") !=
+    CHECK(none.out.find("\"regions\": null, \"tagged_triangles\": {\"count\": 0, \"tags\": {}, \"names\": {}, \"inside\": 0, \"cutting\": 0, \"baffles\": 0, \"no_face\": 0}}") !=
           std::string::npos);
     CHECK(run_ptet({"info", test::data_path("cylinder.vtu")}).out.find("regions") == std::string::npos);
 }
@@ -47,8 +47,13 @@ TEST_CASE("ptet info counts the tagged triangles inside the domain, which simpli
     const std::string baffle = test::data_path("gmsh/baffle.msh");
     const auto r = run_ptet({"info", baffle});
     REQUIRE(r.exit_code == 0);
-    CHECK(r.out.find("tagged triangles: 1522, tag 11 \"walls\": 1456, tag 12 \"baffle\": 66; 66 inside the domain\n") != std::string::npos);
-    CHECK(run_ptet({"info", baffle, "--json"}).out.find("\"inside\": 66, \"no_face\": 0}") != std::string::npos);
+    CHECK(r.out.find("tagged triangles: 1522, tag 11 \"walls\": 1456, tag 12 \"baffle\": 66; 66 inside the domain, 66 of them baffles\n") !=
+          std::string::npos);
+    CHECK(run_ptet({"info", baffle, "--json"}).out.find("\"inside\": 66, \"cutting\": 0, \"baffles\": 66, \"no_face\": 0}") != std::string::npos);
+    const std::string shell_mesh = test::data_path("gmsh/inner_shell.msh");
+    CHECK(run_ptet({"info", shell_mesh}).out.find("; 264 inside the domain, 264 of them cutting it into pieces\n") != std::string::npos);
+    CHECK(run_ptet({"info", shell_mesh, "--json"}).out.find("\"inside\": 264, \"cutting\": 264, \"baffles\": 0, \"no_face\": 0}") !=
+          std::string::npos);
     test::ScratchDir dir("cli-baffle");
     const auto s = run_ptet({"simplify", baffle, "--ratio", "0.2", "-o", dir.file("level.msh")});
     REQUIRE(s.exit_code == 0);
