@@ -6,6 +6,7 @@
 #include "codec/encoder.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/first_seen.h"
 #include "common/reused_thread.h"
 #include "common/second_thread.h"
 #include "format/h5.h"
@@ -685,35 +686,16 @@ std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
 }
 
 TriangleCorners distinct_corners(const TaggedTriangles& triangles) {
+    struct Hash {
+        std::uint64_t operator()(VertexId x) const { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) * 0x9E3779B97F4A7C15ull; }
+    };
+    // A closed surface has about half as many vertices as triangles: room for that from the start.
+    FirstSeen<VertexId, Hash> seen(triangles.size() / 2);
     TriangleCorners out;
     out.index.reserve(3 * triangles.size());
-    // An open-addressing table of the corners met so far, doubled when half full (a closed
-    // surface has about half as many vertices as triangles: room for that from the start).
-    constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
-    std::size_t capacity = 64;
-    while (capacity < triangles.size()) capacity *= 2;
-    std::vector<std::uint32_t> table(capacity, kEmpty);  // an index into out.vertices
-    const auto slot_of = [&](VertexId x) {
-        std::size_t at = static_cast<std::size_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(x)) * 0x9E3779B97F4A7C15ull) >> 32) &
-                         (table.size() - 1);
-        while (table[at] != kEmpty && out.vertices[table[at]] != x) at = (at + 1) & (table.size() - 1);
-        return at;
-    };
-    for (const Triangle& t : triangles.corners) {
-        for (const VertexId x : t) {
-            std::size_t at = slot_of(x);
-            if (table[at] == kEmpty) {
-                if (2 * (out.vertices.size() + 1) > table.size()) {
-                    table.assign(2 * table.size(), kEmpty);
-                    for (std::size_t i = 0; i < out.vertices.size(); ++i) table[slot_of(out.vertices[i])] = static_cast<std::uint32_t>(i);
-                    at = slot_of(x);
-                }
-                table[at] = static_cast<std::uint32_t>(out.vertices.size());
-                out.vertices.push_back(x);
-            }
-            out.index.push_back(table[at]);
-        }
-    }
+    for (const Triangle& t : triangles.corners)
+        for (const VertexId x : t) out.index.push_back(seen.insert(x).first);
+    out.vertices = seen.take_keys();
     return out;
 }
 
