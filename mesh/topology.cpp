@@ -21,13 +21,9 @@ VertexTets vertex_tets(const std::vector<Tet>& tets, std::size_t vertex_count) {
     return result;
 }
 
-namespace {
-bool holds(const Tet& t, VertexId v) { return t[0] == v || t[1] == v || t[2] == v || t[3] == v; }
-}  // namespace
-
 bool is_tet_face(const std::vector<Tet>& tets, const VertexTets& around, const Triangle& corners) {
     return std::any_of(around.begin(corners[0]), around.end(corners[0]),
-                       [&](TetId t) { return holds(tets[t], corners[1]) && holds(tets[t], corners[2]); });
+                       [&](TetId t) { return tet_holds(tets[t], corners[1]) && tet_holds(tets[t], corners[2]); });
 }
 
 std::size_t tets_on_face(const std::vector<Tet>& tets, const VertexTets& around, const Triangle& corners) {

@@ -28,6 +28,8 @@ struct VertexTets {
 // Precondition: every id is in [0, vertex_count).
 VertexTets vertex_tets(const std::vector<Tet>& tets, std::size_t vertex_count);
 
+// Whether tet t has corner v.
+inline bool tet_holds(const Tet& t, VertexId v) { return t[0] == v || t[1] == v || t[2] == v || t[3] == v; }
 // Whether the three corners are a face of one of `tets` (`around`: their vertex_tets): a tet
 // around the first holds the other two. Precondition: three distinct ids in range.
 bool is_tet_face(const std::vector<Tet>& tets, const VertexTets& around, const Triangle& corners);
@@ -37,9 +39,8 @@ std::size_t tets_on_face(const std::vector<Tet>& tets, const VertexTets& around,
 // The same over any list of the tets around the first corner, [first, last).
 template <class TetIds>
 std::size_t tets_on_face(const std::vector<Tet>& tets, TetIds first, TetIds last, const Triangle& corners) {
-    const auto holds = [](const Tet& t, VertexId v) { return t[0] == v || t[1] == v || t[2] == v || t[3] == v; };
     std::size_t n = 0;
-    for (; first != last; ++first) n += holds(tets[*first], corners[1]) && holds(tets[*first], corners[2]);
+    for (; first != last; ++first) n += tet_holds(tets[*first], corners[1]) && tet_holds(tets[*first], corners[2]);
     return n;
 }
 

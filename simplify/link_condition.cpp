@@ -29,6 +29,8 @@ bool same_set(std::array<VertexId, 3> f, std::array<VertexId, 3> g) {
     return f == g;
 }
 
+bool has_corner(const Triangle& t, VertexId x) { return t[0] == x || t[1] == x || t[2] == x; }
+
 // The corners of boundary triangle t other than v and w (one, or two when t holds only v).
 int others(const Triangle& t, VertexId v, VertexId w, VertexId out[2]) {
     int k = 0;
@@ -100,10 +102,7 @@ bool LinkCondition::holds_in_baffles(const WorkingMesh& mesh, const EdgeNeighbou
     if (!a_on_baffle || !b_on_baffle) return true;  // nothing of a baffle merges
     // An edge joining two baffle vertices through the volume, or one where baffles meet.
     if (baffles_ab_.empty() || baffles_ab_.size() > 2) return false;
-    const auto holds_vertex = [&](TriangleId t, VertexId x) {
-        const Triangle& c = mesh.triangles[t];
-        return c[0] == x || c[1] == x || c[2] == x;
-    };
+    const auto holds_vertex = [&](TriangleId t, VertexId x) { return has_corner(mesh.triangles[t], x); };
     // Edge vx of the baffles is on their free border if one baffle triangle of v holds it
     // (`around`: v's baffle triangles but those of ab, which hold both ends).
     const auto uses = [&](const std::vector<TriangleId>& around, VertexId x) {
@@ -113,7 +112,8 @@ bool LinkCondition::holds_in_baffles(const WorkingMesh& mesh, const EdgeNeighbou
         return n;
     };
     const auto on_border = [&](const std::vector<TriangleId>& around, VertexId v) {
-        for (const std::vector<TriangleId>* list : {&around, static_cast<const std::vector<TriangleId>*>(&baffles_ab_)})
+        const std::vector<TriangleId>* lists[] = {&around, &baffles_ab_};
+        for (const auto* list : lists)
             for (TriangleId t : *list)
                 for (VertexId x : mesh.triangles[t])
                     if (x != v && uses(around, x) == 1) return true;
@@ -202,18 +202,14 @@ bool LinkCondition::holds_in(const WorkingMesh& mesh, const EdgeNeighbourhood& e
     // other end), in Lk(ab) for boundary triangles abx; triangle ωxy for boundary triangles vxy.
     if (a_on_boundary && b_on_boundary) {
         const auto in_shared_triangle = [&](VertexId x) {
-            for (TriangleId s : e.triangles_shared) {
-                const Triangle& tri = mesh.triangles[s];
-                if (tri[0] == x || tri[1] == x || tri[2] == x) return true;
-            }
+            for (TriangleId s : e.triangles_shared)
+                if (has_corner(mesh.triangles[s], x)) return true;
             return false;
         };
         const auto in_triangles_of_a = [&](VertexId x) {
             for (const auto* list : {&e.triangles_shared, &e.triangles_only_a})
-                for (TriangleId s : *list) {
-                    const Triangle& tri = mesh.triangles[s];
-                    if (tri[0] == x || tri[1] == x || tri[2] == x) return true;
-                }
+                for (TriangleId s : *list)
+                    if (has_corner(mesh.triangles[s], x)) return true;
             return false;
         };
         for (TriangleId t : e.triangles_only_b) {
