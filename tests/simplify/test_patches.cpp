@@ -54,6 +54,28 @@ std::string patch_out_of_place(const TetMesh& level) {
     return "";
 }
 
+// The total area of the triangles tagged `tag`.
+double tag_area(const TetMesh& m, int tag) {
+    double area = 0;
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+        if (m.triangles.tags[i] != tag) continue;
+        const auto& c = m.triangles.corners[i];
+        const auto at = [&](int k) { return m.points[static_cast<std::size_t>(c[k])]; };
+        area += 0.5 * norm(triangle_normal(at(0), at(1), at(2)));
+    }
+    return area;
+}
+
+// Whether every corner of the triangles tagged `tag` has coordinate `axis` equal to `value`.
+bool tag_on_plane(const TetMesh& m, int tag, int axis, double value) {
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+        if (m.triangles.tags[i] != tag) continue;
+        for (VertexId v : m.triangles.corners[i])
+            if (m.points[static_cast<std::size_t>(v)][axis] != value) return false;
+    }
+    return true;
+}
+
 // `input` simplified to `ratio` of its tets, its patches kept or not.
 test::SimplifiedMesh simplify_to(const TetMesh& input, double ratio, bool keep_patches) {
     SimplifyOptions options;
@@ -140,16 +162,9 @@ TEST_CASE("tagged triangles that cut the domain in two are an interface: every l
         const TetMesh m = extract_level(p, level);
         INFO("level " << level);
         // The plane's triangles on it and covering it (area 1), and no tet across it.
-        std::size_t on_plane = 0;
-        double area = 0;
-        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
-            if (m.triangles.tags[i] != 7) continue;
-            ++on_plane;
-            const auto& c = m.triangles.corners[i];
-            const auto at = [&](int k) { return m.points[static_cast<std::size_t>(c[k])]; };
-            for (int k = 0; k < 3; ++k) all_in_place = all_in_place && at(k)[0] == 0.5;
-            area += 0.5 * norm(cross(at(1) - at(0), at(2) - at(0)));
-        }
+        const auto on_plane = static_cast<std::size_t>(std::count(m.triangles.tags.begin(), m.triangles.tags.end(), 7));
+        all_in_place = all_in_place && tag_on_plane(m, 7, 0, 0.5);
+        const double area = tag_area(m, 7);
         fewest = std::min(fewest, on_plane);
         for (const Tet& t : m.tets) {
             bool left = false, right = false;
@@ -253,15 +268,14 @@ TEST_CASE("a baffle with a hole keeps its hole and its corners on every level", 
         for (std::size_t i = 0; i < m.triangles.size(); ++i) {
             if (m.triangles.tags[i] != 7) continue;
             const auto& c = m.triangles.corners[i];
-            const auto at = [&](int k) { return m.points[static_cast<std::size_t>(c[k])]; };
             ++r.triangles;
             for (int k = 0; k < 3; ++k) {
                 vertices.insert(c[k]);
                 edges.insert(std::minmax(c[k], c[(k + 1) % 3]));
-                r.on_plane = r.on_plane && at(k)[0] == 0.5;
             }
-            r.area += 0.5 * norm(cross(at(1) - at(0), at(2) - at(0)));
         }
+        r.on_plane = tag_on_plane(m, 7, 0, 0.5);
+        r.area = tag_area(m, 7);
         r.euler = static_cast<long>(vertices.size()) - static_cast<long>(edges.size()) + static_cast<long>(r.triangles);
         return r;
     };
@@ -315,20 +329,8 @@ TEST_CASE("with regions, a baffle in one and a surface cutting the other are kep
                 input.triangles.tags.push_back(plate ? 8 : 9);
             }
         }
-    const auto area_of = [](const TetMesh& m, int tag, int axis, double value, bool& in_place) {
-        double area = 0;
-        for (std::size_t i = 0; i < m.triangles.size(); ++i) {
-            if (m.triangles.tags[i] != tag) continue;
-            const auto& c = m.triangles.corners[i];
-            const auto at = [&](int k) { return m.points[static_cast<std::size_t>(c[k])]; };
-            for (int k = 0; k < 3; ++k) in_place = in_place && at(k)[axis] == value;
-            area += 0.5 * norm(cross(at(1) - at(0), at(2) - at(0)));
-        }
-        return area;
-    };
-    bool in_place = true;
-    REQUIRE(area_of(input, 8, 2, 0.5, in_place) == Approx(0.125));
-    REQUIRE(area_of(input, 9, 0, 0.75, in_place) == Approx(1.0));
+    REQUIRE(tag_area(input, 8) == Approx(0.125));
+    REQUIRE(tag_area(input, 9) == Approx(1.0));
     SimplifyOptions options;
     options.keep_ratio = 0.05;
     options.regions = "zone";
@@ -339,9 +341,10 @@ TEST_CASE("with regions, a baffle in one and a surface cutting the other are kep
     for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 3) {
         const TetMesh m = extract_level(s.progressive, level);
         INFO("level " << level);
-        REQUIRE(area_of(m, 8, 2, 0.5, in_place) == Approx(0.125).epsilon(1e-12));
-        REQUIRE(area_of(m, 9, 0, 0.75, in_place) == Approx(1.0).epsilon(1e-12));
-        REQUIRE(in_place);
+        REQUIRE(tag_area(m, 8) == Approx(0.125).epsilon(1e-12));
+        REQUIRE(tag_area(m, 9) == Approx(1.0).epsilon(1e-12));
+        REQUIRE(tag_on_plane(m, 8, 2, 0.5));
+        REQUIRE(tag_on_plane(m, 9, 0, 0.75));
         // Each tet on its region's side of x = 1/2 and on one side of x = 3/4.
         const Field& z = m.cell_fields[0];
         for (std::size_t t = 0; t < m.tets.size(); ++t) {
@@ -371,13 +374,12 @@ TEST_CASE("a Gmsh baffle inside the domain is on every level, whole, in its plan
         for (std::size_t i = 0; i < m.triangles.size(); ++i) {
             if (m.triangles.tags[i] != 12) continue;
             ++p.triangles;
-            const auto& c = m.triangles.corners[i];
-            for (VertexId v : c) {
+            for (VertexId v : m.triangles.corners[i]) {
                 const Vec3 x = at(v);
                 p.off += std::fabs(x[0] - 0.5) > 1e-12 || x[1] < 0.25 || x[1] > 0.75 || x[2] < 0.25 || x[2] > 0.75;
             }
-            p.area += 0.5 * norm(cross(at(c[1]) - at(c[0]), at(c[2]) - at(c[0])));
         }
+        p.area = tag_area(m, 12);
         return p;
     };
     REQUIRE(plate(input).triangles == 66);
@@ -424,10 +426,9 @@ TEST_CASE("a Gmsh shell inside the domain is an interface: every level keeps it 
         for (std::size_t i = 0; i < m.triangles.size(); ++i) {
             if (m.triangles.tags[i] != 12) continue;
             ++s.triangles;
-            const auto& c = m.triangles.corners[i];
-            for (VertexId v : c) s.off += inside(at(v), 1e-12) || !inside(at(v), -1e-12);
-            s.area += 0.5 * norm(cross(at(c[1]) - at(c[0]), at(c[2]) - at(c[0])));
+            for (VertexId v : m.triangles.corners[i]) s.off += inside(at(v), 1e-12) || !inside(at(v), -1e-12);
         }
+        s.area = tag_area(m, 12);
         for (const Tet& t : m.tets) {
             bool in = false, out = false;
             for (VertexId v : t) {
