@@ -89,6 +89,7 @@ void LinkCondition::restrict_to(const WorkingMesh& mesh, const EdgeNeighbourhood
 }
 
 bool LinkCondition::holds_in_baffles(const WorkingMesh& mesh, const EdgeNeighbourhood& e) {
+    if (mesh.baffle_triangles == 0) return true;  // regions' interfaces alone: nothing to sort out
     const auto baffles = [&](const std::vector<TriangleId>& from, std::vector<TriangleId>& to) {
         to.clear();
         for (TriangleId t : from)
