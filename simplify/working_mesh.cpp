@@ -48,6 +48,26 @@ Triangle face_of(VertexId x, const LocalFace& f) {
     return {x, static_cast<VertexId>(f.others >> 32), static_cast<VertexId>(f.others & 0xffffffffu)};
 }
 
+// Whether a face is one of the inner tagged faces (sorted): only a face whose three corners all
+// lie on them is looked for, so that the mesh's other faces cost no search.
+class InnerFaces {
+public:
+    InnerFaces(const std::vector<Triangle>& sorted, std::size_t vertices) : sorted_(sorted), on_(sorted.empty() ? 0 : vertices, 0) {
+        for (const Triangle& c : sorted)
+            for (VertexId v : c) on_[static_cast<std::size_t>(v)] = 1;
+    }
+    bool operator()(VertexId x, const LocalFace& f) const {
+        if (sorted_.empty() || !on_[static_cast<std::size_t>(x)]) return false;
+        const Triangle c = face_of(x, f);
+        return on_[static_cast<std::size_t>(c[1])] && on_[static_cast<std::size_t>(c[2])] &&
+               std::binary_search(sorted_.begin(), sorted_.end(), c);
+    }
+
+private:
+    const std::vector<Triangle>& sorted_;
+    std::vector<char> on_;
+};
+
 // Every face of the mesh once, with the tets holding it: visit(x, first, last) for the faces of
 // smallest corner x, [first, last) their LocalFaces in as many tets as hold that face. Each
 // face is looked at from its smallest vertex, among the faces of that vertex's tets that it is
@@ -90,6 +110,7 @@ void for_each_face(const WorkingMesh& w, Visit visit) {
 // different regions) and baffles (the `inner` faces between tets of one region), as outward
 // triangles.
 void find_boundary(WorkingMesh& w, const std::vector<Triangle>& inner) {
+    const InnerFaces is_inner(inner, w.vertex_tets.size());
     const auto add_triangle = [&](const LocalFace& from, WorkingMesh::TriangleSides sides) {
         const Tet& tet = w.tets[from.tet];
         const int f = from.face;
@@ -109,7 +130,7 @@ void find_boundary(WorkingMesh& w, const std::vector<Triangle>& inner) {
                 const std::int32_t r0 = w.tet_region[first[0].tet], r1 = w.tet_region[first[1].tet];
                 if (r0 != r1) {
                     add_triangle(r0 < r1 ? first[0] : first[1], {std::min(r0, r1), std::max(r0, r1), true});
-                } else if (!inner.empty() && std::binary_search(inner.begin(), inner.end(), face_of(x, first[0]))) {
+                } else if (is_inner(x, first[0])) {
                     add_triangle(first[0], {r0, r0, true});
                     ++w.baffle_triangles;
                 }
@@ -192,12 +213,13 @@ InnerSurfaces separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle
         while (parent[t] != t) t = parent[t] = parent[parent[t]];  // path halving
         return t;
     };
+    const InnerFaces is_inner(inner, w.vertex_tets.size());
     std::vector<std::array<TetId, 2>> sides;  // the two tets of each inner tagged face
     for_each_face(w, [&](VertexId x, const LocalFace* first, const LocalFace* last) {
         if (last - first != 2) return;
         const TetId a = first[0].tet, b = first[1].tet;
         if (w.has_regions() && w.tet_region[a] != w.tet_region[b]) return;
-        if (std::binary_search(inner.begin(), inner.end(), face_of(x, first[0]))) return sides.push_back({a, b});
+        if (is_inner(x, first[0])) return sides.push_back({a, b});
         const TetId ra = root(a), rb = root(b);
         if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
     });
