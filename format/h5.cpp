@@ -75,14 +75,18 @@ Handle property_list(hid_t cls, const std::string& file) {
     return Handle(check(H5Pcreate(cls), file, "", "cannot create a property list"), H5Pclose);
 }
 
-// Whether the failure just seen was of a missing object, asked without losing its error stack
-// (the message shows it). `lookup` is H5Lexists or H5Aexists, called on failure only.
+// Why an object could not be opened, asked without losing the failure's error stack (the
+// message shows it): it is there but cannot be opened, it is not there, or the lookup itself
+// fails (the group's links or attributes cannot be read). `lookup` is H5Lexists or H5Aexists,
+// called on failure only.
 template <class Lookup>
-bool found_after_failure(Lookup lookup) {
+std::string reason_after_failure(Lookup lookup, const std::string& there, const std::string& missing) {
     const hid_t stack = H5Eget_current_stack();
-    const bool found = lookup() > 0;
+    const htri_t found = lookup();
     if (stack >= 0) H5Eset_current_stack(stack);
-    return found;
+    if (found > 0) return there;
+    if (found == 0) return missing;
+    return there + " (nor can it be looked up: the file is damaged there)";
 }
 
 }  // namespace
@@ -193,8 +197,8 @@ Group Group::create_group(const std::string& name) const {
 Group Group::open_group(const std::string& name) const {
     const hid_t id = H5Gopen2(handle_.id(), name.c_str(), H5P_DEFAULT);
     if (id < 0) {
-        const bool found = found_after_failure([&] { return H5Lexists(handle_.id(), name.c_str(), H5P_DEFAULT); });
-        fail(file_, child(name), found ? "cannot open the group" : "expected a group, found nothing");
+        fail(file_, child(name), reason_after_failure([&] { return H5Lexists(handle_.id(), name.c_str(), H5P_DEFAULT); },
+                                                      "cannot open the group", "expected a group, found nothing"));
     }
     return Group(Handle(id, H5Gclose), file_, child(name));
 }
@@ -261,8 +265,8 @@ void Group::link(const std::string& name, const Group& from, const std::string& 
 Dataset Group::open_dataset(const std::string& name) const {
     const hid_t id = H5Dopen2(handle_.id(), name.c_str(), H5P_DEFAULT);
     if (id < 0) {
-        const bool found = found_after_failure([&] { return H5Lexists(handle_.id(), name.c_str(), H5P_DEFAULT); });
-        fail(file_, child(name), found ? "cannot open the dataset" : "expected a dataset, found nothing");
+        fail(file_, child(name), reason_after_failure([&] { return H5Lexists(handle_.id(), name.c_str(), H5P_DEFAULT); },
+                                                      "cannot open the dataset", "expected a dataset, found nothing"));
     }
     return Dataset(Handle(id, H5Dclose), file_, child(name));
 }
@@ -300,8 +304,8 @@ bool Group::has_attribute(const std::string& name) const {
 Handle Group::open_attribute(const std::string& name) const {
     Handle attr(H5Aopen(handle_.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
     if (!attr.valid()) {
-        const bool found = found_after_failure([&] { return H5Aexists(handle_.id(), name.c_str()); });
-        fail(file_, path_ + "@" + name, found ? "cannot open the attribute" : "expected an attribute, found none");
+        fail(file_, path_ + "@" + name, reason_after_failure([&] { return H5Aexists(handle_.id(), name.c_str()); },
+                                                             "cannot open the attribute", "expected an attribute, found none"));
     }
     return attr;
 }

@@ -6,6 +6,8 @@
 #include "format/h5_read_driver.h"
 #include "tests/support/test_support.h"
 
+#include <hdf5.h>
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -222,6 +224,41 @@ std::string contents_seen(const std::string& path, hid_t fapl) {
 
 }  // namespace
 
+TEST_CASE("an object behind a damaged header is named as damaged, not as missing", "[archive][h5][damage]") {
+    const ScratchDir dir("h5_damaged_header");
+    const std::string path = dir.file("h.h5");
+    {
+        h5::File f = h5::File::create(path);
+        f.root().create_group("g").create_group("h").set_attribute<std::int32_t>("a", 1);
+        f.close();
+    }
+    haddr_t g_header = HADDR_UNDEF;
+    {
+        const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        REQUIRE(file >= 0);
+        H5O_info_t info;
+        REQUIRE(H5Oget_info_by_name2(file, "g", &info, H5O_INFO_BASIC, H5P_DEFAULT) >= 0);
+        g_header = info.addr;
+        H5Fclose(file);
+    }
+    std::vector<char> bytes = file_bytes(path);
+    REQUIRE(g_header + 12 < bytes.size());
+    bytes[g_header + 12] = static_cast<char>(bytes[g_header + 12] ^ 0x5a);  // inside g's checksummed header
+    {
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    }
+    const h5::File f = h5::File::open_read(path);
+    std::string message = "no error";
+    try {
+        f.root().open_group("g/h");
+    } catch (const Error& e) {
+        message = e.what();
+    }
+    CHECK_THAT(message, Catch::Contains("/g/h: cannot open the group (nor can it be looked up: the file is damaged there)"));
+    CHECK_THAT(message, !Catch::Contains("found nothing"));
+}
+
 TEST_CASE("the cached read driver reads what HDF5's own driver reads, whole or truncated", "[archive][h5][damage]") {
     // Metadata spread over many blocks (ten groups, each with an attribute and three datasets),
     // raw data small, chunked and filtered, and contiguous across block boundaries.
@@ -361,3 +398,4 @@ TEST_CASE("a dataset holding less than its extent claims is refused before anyth
     CHECK(f.root().open_dataset("whole").read<std::int64_t>() == values);
     CHECK(f.root().open_dataset("whole").read_rows<std::int64_t>(999, 1) == std::vector<std::int64_t>(values.end() - 3, values.end()));
 }
+
