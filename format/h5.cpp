@@ -75,6 +75,17 @@ Handle property_list(hid_t cls, const std::string& file) {
     return Handle(check(H5Pcreate(cls), file, "", "cannot create a property list"), H5Pclose);
 }
 
+// Links and attributes kept in their object's header, never in the dense storage HDF5 moves them
+// to past 8 (a fractal heap and a B-tree): a version-2 object header is checksummed as a whole,
+// the heap's blocks are not, and HDF5 1.10 can crash on a damaged one (fuzz_archive found it
+// freeing a wild pointer while listing a group's links). `plist` is a group's, a dataset's or
+// the file's creation list (the root group's).
+void keep_compact(hid_t plist, bool links, const std::string& file, const std::string& place) {
+    constexpr unsigned kMostCompact = 65535;  // HDF5's limit for both
+    check(H5Pset_attr_phase_change(plist, kMostCompact, 0), file, place, "cannot keep the attributes compact");
+    if (links) check(H5Pset_link_phase_change(plist, kMostCompact, 0), file, place, "cannot keep the links compact");
+}
+
 // Why an object could not be opened, asked without losing the failure's error stack (the
 // message shows it): it is there but cannot be opened, it is not there, or the lookup itself
 // fails (the group's links or attributes cannot be read). `lookup` is H5Lexists or H5Aexists,
@@ -127,6 +138,7 @@ File File::create(const std::string& path, const std::string& shown_as) {
     const std::string& name = shown_as.empty() ? path : shown_as;
     Handle fcpl = property_list(H5P_FILE_CREATE, name);
     check(H5Pset_obj_track_times(fcpl.id(), false), name, "", "cannot switch off time tracking");
+    keep_compact(fcpl.id(), true, name, "/");
     Handle fapl = property_list(H5P_FILE_ACCESS, name);
     check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_V110), name, "", "cannot set the format bounds");
     // close() closes the file itself, and the groups and datasets still open with it: by default
@@ -187,6 +199,7 @@ void File::close() {
 Group Group::create_group(const std::string& name) const {
     Handle gcpl = property_list(H5P_GROUP_CREATE, file_);
     check(H5Pset_obj_track_times(gcpl.id(), false), file_, child(name), "cannot switch off time tracking");
+    keep_compact(gcpl.id(), true, file_, child(name));
     const hid_t id = H5Gcreate2(handle_.id(), name.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT);
     if (id < 0) fail(file_, child(name), "cannot create the group");
     return Group(Handle(id, H5Gclose), file_, child(name));
@@ -234,6 +247,7 @@ void Group::write_raw(const std::string& name, hid_t file_type, hid_t memory_typ
     Handle space(check(H5Screate_simple(rank, dims, nullptr), file_, place, "cannot create a dataspace"), H5Sclose);
     Handle dcpl = property_list(H5P_DATASET_CREATE, file_);
     check(H5Pset_obj_track_times(dcpl.id(), false), file_, place, "cannot switch off time tracking");
+    keep_compact(dcpl.id(), false, file_, place);
     const bool filtered = options.shuffle || options.deflate > 0 || options.fletcher32;
     if (rows > 0 && (filtered || options.chunk_rows > 0)) {
         const std::size_t element = H5Tget_size(file_type);

@@ -1,9 +1,12 @@
 // Reading filtered datasets chunk by chunk past HDF5's pipeline (h5::Dataset::read_chunks_directly):
 // the same values as written for every layout the archive writer uses, HDF5's own path for any
-// other, and damage still reported; and the cached read driver reading what HDF5's own reads.
+// other, and damage still reported; the cached read driver reading what HDF5's own reads; and
+// every object's links and attributes in its checksummed header.
 #include "common/error.h"
+#include "format/archive.h"
 #include "format/h5.h"
 #include "format/h5_read_driver.h"
+#include "tests/archive/archive_fixtures.h"
 #include "tests/support/test_support.h"
 
 #include <hdf5.h>
@@ -399,3 +402,48 @@ TEST_CASE("a dataset holding less than its extent claims is refused before anyth
     CHECK(f.root().open_dataset("whole").read_rows<std::int64_t>(999, 1) == std::vector<std::int64_t>(values.end() - 3, values.end()));
 }
 
+TEST_CASE("every object of an archive keeps its links and attributes in its checksummed header", "[archive][h5][damage]") {
+    // Past 8 links or attributes HDF5 moves them to a fractal heap whose blocks carry no
+    // checksum, and HDF5 1.10 crashed on a damaged one (fuzz_archive). The writer keeps them
+    // compact in every group and dataset, the root group too, however many there are.
+    const ScratchDir dir("h5_compact");
+    const std::string path = dir.file("a.ptet.h5");
+    ArchiveOptions options;
+    options.splits_per_chunk = 16;
+    options.checkpoint_fractions = {0.3, 0.6};
+    options.finest_checkpoint = true;
+    options.parameters = {{"a", "1"}, {"b", "2"}, {"c", "3"}, {"d", "4"}, {"e", "5"}, {"f", "6"}, {"g", "7"}, {"h", "8"}, {"i", "9"}};
+    write_archive(path, test::random_progressive(3, 60, 7, Placement::midpoint), options);
+
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    struct Seen {
+        int objects = 0, groups = 0, dense_groups = 0, dense_attributes = 0;
+        std::size_t most_links = 0, most_attributes = 0;
+    } seen;
+    const auto visit = [](hid_t root, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+        auto& s = *static_cast<Seen*>(data);
+        ++s.objects;
+        H5O_info_t sizes;
+        if (H5Oget_info_by_name2(root, name, &sizes, H5O_INFO_META_SIZE | H5O_INFO_NUM_ATTRS, H5P_DEFAULT) < 0) return -1;
+        s.dense_attributes += sizes.meta_size.attr.heap_size > 0 || sizes.meta_size.attr.index_size > 0;
+        s.most_attributes = std::max<std::size_t>(s.most_attributes, static_cast<std::size_t>(sizes.num_attrs));
+        if (info->type == H5O_TYPE_GROUP) {
+            ++s.groups;
+            H5G_info_t group;
+            if (H5Gget_info_by_name(root, name, &group, H5P_DEFAULT) < 0) return -1;
+            s.dense_groups += group.storage_type != H5G_STORAGE_TYPE_COMPACT;
+            s.most_links = std::max<std::size_t>(s.most_links, static_cast<std::size_t>(group.nlinks));
+        }
+        return 0;
+    };
+    const herr_t rc = H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, visit, &seen, H5O_INFO_BASIC);
+    H5Fclose(file);
+    REQUIRE(rc >= 0);
+    CHECK(seen.groups > 5);
+    CHECK(seen.objects > 30);
+    CHECK(seen.most_links > 8);       // where HDF5's default would have gone dense
+    CHECK(seen.most_attributes > 8);
+    CHECK(seen.dense_groups == 0);
+    CHECK(seen.dense_attributes == 0);
+}
