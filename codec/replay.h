@@ -181,10 +181,12 @@ int find_edge(const Star& star, VertexId a, VertexId b);
 
 // A vertex of a re-created tet is known some time before its input id and coordinates are read
 // (canonical order, orientation) and its incident list grows: start loading them.
+// Only addresses inside the arrays are formed: a cut keeps no input ids, and x may be new.
 inline void prefetch_vertex(const ReplayState& state, VertexId x) {
-    __builtin_prefetch(state.input_vertex.data() + x);
-    __builtin_prefetch(state.vertex_values.data() + static_cast<std::size_t>(x) * state.vertex_width);
-    __builtin_prefetch(state.incident.header(x));
+    const auto i = static_cast<std::size_t>(x);
+    if (i < state.input_vertex.size()) __builtin_prefetch(state.input_vertex.data() + i);
+    if (i * state.vertex_width < state.vertex_values.size()) __builtin_prefetch(state.vertex_values.data() + i * state.vertex_width);
+    if (i < state.incident.vertices()) __builtin_prefetch(state.incident.header(x));
 }
 
 // The tets around x, for a split a little ahead: its list is loaded (prefetch_vertex asked for
