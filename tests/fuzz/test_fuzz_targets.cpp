@@ -83,6 +83,7 @@ TEST_CASE("fuzz target meshb: mutated .meshb/.solb pairs are read or refused", "
 TEST_CASE("fuzz target vsplit_chunk: mutated chunks are decoded or refused", "[fuzz]") { run_target("vsplit_chunk", 1500); }
 TEST_CASE("fuzz target checkpoint: mutated checkpoints are decoded or refused", "[fuzz]") { run_target("checkpoint", 1500); }
 TEST_CASE("fuzz target input_id_table: mutated tables are decoded or refused", "[fuzz]") { run_target("input_id_table", 1500); }
+TEST_CASE("fuzz target archive: mutated archive files are read or refused", "[fuzz]") { run_target("archive", 1500); }
 
 TEST_CASE("fuzz target vsplit_chunk: the inputs libFuzzer found are refused", "[fuzz]") {
     // tests/data/fuzz/vsplit_chunk: input-tet-rank-overflow.bin made an input tet id's rank
@@ -99,5 +100,6 @@ TEST_CASE("fuzz target vsplit_chunk: the inputs libFuzzer found are refused", "[
 TEST_CASE("every fuzz target has a test case here") {
     std::vector<std::string> names;
     for (const auto& t : fuzz::targets()) names.push_back(t.name);
-    CHECK(names == std::vector<std::string>{"tetgen", "off", "vtu", "vtk", "gmsh", "medit", "meshb", "vsplit_chunk", "checkpoint", "input_id_table"});
+    CHECK(names == std::vector<std::string>{"tetgen", "off", "vtu", "vtk", "gmsh", "medit", "meshb", "vsplit_chunk", "checkpoint", "input_id_table",
+                                             "archive"});
 }

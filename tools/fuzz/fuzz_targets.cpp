@@ -4,6 +4,7 @@
 #include "codec/encoder.h"
 #include "common/error.h"
 #include "converters/converters.h"
+#include "format/archive.h"
 #include "mesh/topology.h"
 #include "mesh/unit_cube.h"
 #include "progressive/progressive.h"
@@ -276,6 +277,35 @@ std::vector<Bytes> input_id_table_seeds() {
             with_selector(2, hierarchy(2).input_vertex_table), with_selector(3, hierarchy(3).input_vertex_table)};
 }
 
+// Small archives of every kind a reader meets: endpoint placement with the default checkpoint,
+// midpoint with a cell field, and regions with tagged triangles and the finest level stored.
+std::vector<Bytes> archive_seeds() {
+    std::vector<Bytes> out;
+    const auto archive_of = [&](const TetMesh& mesh, Placement placement, bool fast_levels) {
+        SimplifyOptions options;
+        options.keep_ratio = 0.1;
+        options.placement = placement;
+        const SimplifyResult result = simplify(mesh, options);
+        ArchiveOptions archive;
+        archive.splits_per_chunk = 64;  // several chunks, and a checkpoint between them
+        archive.checkpoint_fractions = {0.3};
+        if (fast_levels) archive.finest_checkpoint = true;
+        const fs::path path = scratch() / "seed.ptet.h5";
+        write_archive(path.string(), build_progressive(mesh, result.sequence), archive);
+        out.push_back(read_file(path));
+    };
+    TetMesh plain = small_mesh(4);
+    plain.cell_fields.clear();
+    archive_of(plain, Placement::endpoint, false);
+    archive_of(small_mesh(4), Placement::midpoint, false);
+    TetMesh regions = with_tagged_boundary(small_mesh(4));
+    Field region{"gmsh:physical", 1, {}, {{1, "left"}}};
+    for (const Tet& t : regions.tets) region.values.push_back(regions.points[t[0]][0] < 0.5 ? 1 : 2);
+    regions.cell_fields.push_back(std::move(region));
+    archive_of(regions, Placement::endpoint, true);
+    return out;
+}
+
 }  // namespace
 
 void read_tetgen(const std::uint8_t* data, std::size_t size) {
@@ -351,6 +381,20 @@ void decode_input_id_table(const std::uint8_t* data, std::size_t size) {
     }
 }
 
+void read_archive(const std::uint8_t* data, std::size_t size) {
+    const fs::path path = scratch() / "in.ptet.h5";
+    write_file(path, data, size);
+    try {
+        const Archive archive = open_archive(path.string());
+        (void)archive.summary();
+        const std::size_t finest = archive.finest_level();
+        archive.extract_levels({0, finest / 3, finest / 2, finest}, [](std::size_t, TetMesh) {});
+        (void)archive.extract(finest / 4);
+        (void)archive.verify();
+    } catch (const Error&) {
+    }
+}
+
 const std::vector<Target>& targets() {
     static const std::vector<Target> all = {
         {"tetgen", read_tetgen, tetgen_seeds},
@@ -363,6 +407,7 @@ const std::vector<Target>& targets() {
         {"vsplit_chunk", decode_vsplit_chunk, chunk_seeds},
         {"checkpoint", decode_checkpoint, checkpoint_seeds},
         {"input_id_table", decode_input_id_table, input_id_table_seeds},
+        {"archive", read_archive, archive_seeds},
     };
     return all;
 }

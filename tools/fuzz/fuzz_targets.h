@@ -21,7 +21,8 @@ struct Target {
     std::vector<Bytes> (*seeds)();                     // valid inputs to start from
 };
 
-// Every target: tetgen, off, vtu, vtk, gmsh, medit, meshb, vsplit_chunk, checkpoint, input_id_table.
+// Every target: tetgen, off, vtu, vtk, gmsh, medit, meshb, vsplit_chunk, checkpoint, input_id_table,
+// archive.
 const std::vector<Target>& targets();
 const Target& target(const std::string& name);
 
@@ -47,5 +48,8 @@ void decode_checkpoint(const std::uint8_t* data, std::size_t size);
 // An input id table (formats 5.1 and 6.0) for the same hierarchies' finest level (first byte as above;
 // its bit 1 clear: the tet table, set: the vertex table).
 void decode_input_id_table(const std::uint8_t* data, std::size_t size);
+// A whole archive file (*.ptet.h5), HDF5's parsing included: opened, summarized, several levels
+// extracted (cut and replayed, the finest in the input's order) and verified.
+void read_archive(const std::uint8_t* data, std::size_t size);
 
 }  // namespace ptet::fuzz
