@@ -75,15 +75,16 @@ Handle property_list(hid_t cls, const std::string& file) {
     return Handle(check(H5Pcreate(cls), file, "", "cannot create a property list"), H5Pclose);
 }
 
-// Links and attributes kept in their object's header, never in the dense storage HDF5 moves them
+// Links and attributes kept in their object's header, not in the dense storage HDF5 moves them
 // to past 8 (a fractal heap and a B-tree): a version-2 object header is checksummed as a whole,
 // the heap's blocks are not, and HDF5 1.10 can crash on a damaged one (fuzz_archive found it
-// freeing a wild pointer while listing a group's links). `plist` is a group's, a dataset's or
-// the file's creation list (the root group's).
+// freeing a wild pointer while listing a group's links). Up to a point only: HDF5 adds to a
+// header in time that grows with what it holds, so 1,000 links took 1.3 s and 20,000
+// attributes 13 s; past the caps (a field with that many named values) the storage is dense.
+// `plist` is a group's, a dataset's or the file's creation list (the root group's).
 void keep_compact(hid_t plist, bool links, const std::string& file, const std::string& place) {
-    constexpr unsigned kMostCompact = 65535;  // HDF5's limit for both
-    check(H5Pset_attr_phase_change(plist, kMostCompact, 0), file, place, "cannot keep the attributes compact");
-    if (links) check(H5Pset_link_phase_change(plist, kMostCompact, 0), file, place, "cannot keep the links compact");
+    check(H5Pset_attr_phase_change(plist, kCompactAttributes, kCompactAttributes), file, place, "cannot keep the attributes compact");
+    if (links) check(H5Pset_link_phase_change(plist, kCompactLinks, kCompactLinks), file, place, "cannot keep the links compact");
 }
 
 // Why an object could not be opened, asked without losing the failure's error stack (the
@@ -222,20 +223,32 @@ bool Group::exists(const std::string& name) const {
     return rc > 0;
 }
 
-std::vector<std::string> Group::member_names() const {
-    H5G_info_t info;
-    check(H5Gget_info(handle_.id(), &info), file_, path_, "cannot read the group");
+// One pass of HDF5's iteration, in increasing name order: by index, HDF5 builds and sorts a
+// compact header's whole table again for every name.
+namespace {
+struct Names {
     std::vector<std::string> names;
-    for (hsize_t i = 0; i < info.nlinks; ++i) {
-        const ssize_t n = H5Lget_name_by_idx(handle_.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-        if (n < 0 || n > 4096) fail(file_, path_, "cannot read a member name");
-        std::string name(static_cast<std::size_t>(n) + 1, '\0');
-        check(H5Lget_name_by_idx(handle_.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT),
-              file_, path_, "cannot read a member name");
-        name.resize(static_cast<std::size_t>(n));
-        names.push_back(name);
+    bool too_long = false;
+    herr_t add(const char* name) {
+        const std::size_t n = std::strlen(name);
+        if (n > 4096) {
+            too_long = true;
+            return -1;
+        }
+        names.emplace_back(name, n);
+        return 0;
     }
-    return names;
+};
+}  // namespace
+
+std::vector<std::string> Group::member_names() const {
+    Names out;
+    hsize_t at = 0;
+    const auto add = [](hid_t, const char* name, const H5L_info_t*, void* data) { return static_cast<Names*>(data)->add(name); };
+    if (H5Literate(handle_.id(), H5_INDEX_NAME, H5_ITER_INC, &at, add, &out) < 0 || out.too_long) {
+        fail(file_, path_, "cannot read a member name");
+    }
+    return std::move(out.names);
 }
 
 void Group::write_raw(const std::string& name, hid_t file_type, hid_t memory_type, const void* data, std::size_t count,
@@ -356,19 +369,13 @@ std::string Group::string_attribute(const std::string& name) const {
 }
 
 std::vector<std::string> Group::attribute_names() const {
-    H5O_info_t info;
-    check(H5Oget_info2(handle_.id(), &info, H5O_INFO_NUM_ATTRS), file_, path_, "cannot read the object info");
-    std::vector<std::string> names;
-    for (hsize_t i = 0; i < info.num_attrs; ++i) {
-        const ssize_t n = H5Aget_name_by_idx(handle_.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-        if (n < 0 || n > 4096) fail(file_, path_, "cannot read an attribute name");
-        std::string name(static_cast<std::size_t>(n) + 1, '\0');
-        check(H5Aget_name_by_idx(handle_.id(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT),
-              file_, path_, "cannot read an attribute name");
-        name.resize(static_cast<std::size_t>(n));
-        names.push_back(name);
+    Names out;
+    hsize_t at = 0;
+    const auto add = [](hid_t, const char* name, const H5A_info_t*, void* data) { return static_cast<Names*>(data)->add(name); };
+    if (H5Aiterate2(handle_.id(), H5_INDEX_NAME, H5_ITER_INC, &at, add, &out) < 0 || out.too_long) {
+        fail(file_, path_, "cannot read an attribute name");
     }
-    return names;
+    return std::move(out.names);
 }
 
 // --- Dataset ---------------------------------------------------------------------

@@ -13,6 +13,11 @@
 
 namespace ptet::h5 {
 
+// Every group keeps up to this many links, and every object up to this many attributes, in its
+// checksummed object header (h5.cpp, keep_compact); more go to HDF5's dense storage.
+constexpr unsigned kCompactLinks = 256;
+constexpr unsigned kCompactAttributes = 1024;
+
 // Owns one hid_t and closes it with the matching H5*close.
 class Handle {
 public:

@@ -405,7 +405,9 @@ TEST_CASE("a dataset holding less than its extent claims is refused before anyth
 TEST_CASE("every object of an archive keeps its links and attributes in its checksummed header", "[archive][h5][damage]") {
     // Past 8 links or attributes HDF5 moves them to a fractal heap whose blocks carry no
     // checksum, and HDF5 1.10 crashed on a damaged one (fuzz_archive). The writer keeps them
-    // compact in every group and dataset, the root group too, however many there are.
+    // compact in every group and dataset, the root group too, up to its caps: a field with more
+    // named values than kCompactAttributes has its labels in dense storage, written in time.
+    const bool many_labels = GENERATE(false, true);
     const ScratchDir dir("h5_compact");
     const std::string path = dir.file("a.ptet.h5");
     ArchiveOptions options;
@@ -413,12 +415,18 @@ TEST_CASE("every object of an archive keeps its links and attributes in its chec
     options.checkpoint_fractions = {0.3, 0.6};
     options.finest_checkpoint = true;
     options.parameters = {{"a", "1"}, {"b", "2"}, {"c", "3"}, {"d", "4"}, {"e", "5"}, {"f", "6"}, {"g", "7"}, {"h", "8"}, {"i", "9"}};
-    write_archive(path, test::random_progressive(3, 60, 7, Placement::midpoint), options);
+    Progressive p = test::random_progressive(3, 60, 7, Placement::midpoint);
+    const std::size_t label_count = many_labels ? h5::kCompactAttributes + 500 : 12;
+    Field tagged{"zone", 1, {}};
+    for (std::size_t t = 0; t < p.mesh.tets.size(); ++t) tagged.values.push_back(static_cast<double>(t % 3));
+    for (std::size_t i = 0; i < label_count; ++i) tagged.labels.push_back({static_cast<std::int32_t>(i), "value " + std::to_string(i)});
+    p.mesh.cell_fields.push_back(tagged);
+    write_archive(path, p, options);
 
     const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     REQUIRE(file >= 0);
     struct Seen {
-        int objects = 0, groups = 0, dense_groups = 0, dense_attributes = 0;
+        int objects = 0, groups = 0, dense_groups = 0, dense_attributes = 0, dense_past_cap = 0;
         std::size_t most_links = 0, most_attributes = 0;
     } seen;
     const auto visit = [](hid_t root, const char* name, const H5O_info_t* info, void* data) -> herr_t {
@@ -426,7 +434,10 @@ TEST_CASE("every object of an archive keeps its links and attributes in its chec
         ++s.objects;
         H5O_info_t sizes;
         if (H5Oget_info_by_name2(root, name, &sizes, H5O_INFO_META_SIZE | H5O_INFO_NUM_ATTRS, H5P_DEFAULT) < 0) return -1;
-        s.dense_attributes += sizes.meta_size.attr.heap_size > 0 || sizes.meta_size.attr.index_size > 0;
+        const bool dense = sizes.meta_size.attr.heap_size > 0 || sizes.meta_size.attr.index_size > 0;
+        const bool past_cap = sizes.num_attrs > h5::kCompactAttributes;
+        s.dense_attributes += dense && !past_cap;
+        s.dense_past_cap += dense && past_cap;
         s.most_attributes = std::max<std::size_t>(s.most_attributes, static_cast<std::size_t>(sizes.num_attrs));
         if (info->type == H5O_TYPE_GROUP) {
             ++s.groups;
@@ -442,8 +453,10 @@ TEST_CASE("every object of an archive keeps its links and attributes in its chec
     REQUIRE(rc >= 0);
     CHECK(seen.groups > 5);
     CHECK(seen.objects > 30);
-    CHECK(seen.most_links > 8);       // where HDF5's default would have gone dense
+    CHECK(seen.most_links > 8);  // where HDF5's default would have gone dense
     CHECK(seen.most_attributes > 8);
     CHECK(seen.dense_groups == 0);
     CHECK(seen.dense_attributes == 0);
+    CHECK(seen.dense_past_cap == (many_labels ? 1 : 0));
+    CHECK(open_archive(path).extract(0).cell_fields.back().labels == tagged.labels);
 }
