@@ -56,11 +56,13 @@ public:
         for (const Triangle& c : sorted)
             for (VertexId v : c) on_[static_cast<std::size_t>(v)] = 1;
     }
+    bool operator()(const Triangle& sorted_corners) const {
+        for (VertexId v : sorted_corners)
+            if (sorted_.empty() || !on_[static_cast<std::size_t>(v)]) return false;
+        return std::binary_search(sorted_.begin(), sorted_.end(), sorted_corners);
+    }
     bool operator()(VertexId x, const LocalFace& f) const {
-        if (sorted_.empty() || !on_[static_cast<std::size_t>(x)]) return false;
-        const Triangle c = face_of(x, f);
-        return on_[static_cast<std::size_t>(c[1])] && on_[static_cast<std::size_t>(c[2])] &&
-               std::binary_search(sorted_.begin(), sorted_.end(), c);
+        return !sorted_.empty() && on_[static_cast<std::size_t>(x)] && (*this)(face_of(x, f));
     }
 
 private:
@@ -187,10 +189,12 @@ void orient_baffles(WorkingMesh& w) {
 
 // The tagged triangles that are faces of two tets, corners sorted, sorted and each once: the
 // surfaces inside the domain the input names (a baffle, the wall between two volume groups).
-std::vector<Triangle> inner_tagged_faces(const WorkingMesh& w, const TaggedTriangles& patches) {
+// tets_on(c) counts the tets of face c.
+template <class TetsOn>
+std::vector<Triangle> faces_of_two_tets(const TaggedTriangles& patches, TetsOn tets_on) {
     std::vector<Triangle> inner;
     for (Triangle c : patches.corners) {
-        if (tets_on_face(w.tets, w.vertex_tets[c[0]].begin(), w.vertex_tets[c[0]].end(), c) != 2) continue;
+        if (tets_on(c) != 2) continue;
         std::sort(c.begin(), c.end());
         inner.push_back(c);
     }
@@ -199,44 +203,73 @@ std::vector<Triangle> inner_tagged_faces(const WorkingMesh& w, const TaggedTrian
     return inner;
 }
 
+std::vector<Triangle> inner_tagged_faces(const WorkingMesh& w, const TaggedTriangles& patches) {
+    return faces_of_two_tets(patches, [&](const Triangle& c) {
+        return tets_on_face(w.tets, w.vertex_tets[c[0]].begin(), w.vertex_tets[c[0]].end(), c);
+    });
+}
+
 // The pieces the tagged surfaces inside the domain cut it into, made regions of their own
 // (within each region, if the mesh has them), so that where such a surface divides the domain it
 // is an interface, kept and simplified as the boundary is. The tets are joined across every face
 // of two tets that is no inner tagged face and no face between regions; if no inner tagged face
 // then lies between two pieces, the regions stay as they were. The faces with one piece on both
 // sides are baffles (find_boundary); a mesh without regions that has any is made one region.
+// The pieces of the tets joined across the faces they are joined across, and the inner tagged
+// faces counted by whether their two tets end in one piece (a baffle) or two (an interface).
+// `each_face(visit)` calls visit(a, b, inner) once for every face of exactly two tets a and b of
+// one region, `inner` telling whether it is an inner tagged face.
+class TetPieces {
+public:
+    template <class EachFace>
+    TetPieces(std::size_t tet_count, EachFace each_face) : parent_(tet_count) {
+        for (std::size_t t = 0; t < tet_count; ++t) parent_[t] = static_cast<TetId>(t);
+        std::vector<std::array<TetId, 2>> sides;  // the two tets of each inner tagged face
+        each_face([&](TetId a, TetId b, bool inner) {
+            if (inner) return sides.push_back({a, b});
+            const TetId ra = root(a), rb = root(b);
+            if (ra != rb) parent_[std::max(ra, rb)] = std::min(ra, rb);
+        });
+        for (const auto& side : sides) ++(root(side[0]) != root(side[1]) ? found_.interfaces : found_.baffles);
+    }
+    const InnerSurfaces& found() const { return found_; }
+    // Piece ids numbered in the order of their first tets (a root is its piece's first tet).
+    std::vector<std::int32_t> piece_ids() {
+        std::vector<std::int32_t> piece(parent_.size());
+        std::int32_t pieces = 0;
+        for (std::size_t t = 0; t < piece.size(); ++t) {
+            const TetId r = root(static_cast<TetId>(t));
+            piece[t] = r == static_cast<TetId>(t) ? pieces++ : piece[static_cast<std::size_t>(r)];
+        }
+        return piece;
+    }
+
+private:
+    TetId root(TetId t) {
+        while (parent_[t] != t) t = parent_[t] = parent_[parent_[t]];  // path halving
+        return t;
+    }
+    std::vector<TetId> parent_;
+    InnerSurfaces found_;
+};
+
 InnerSurfaces separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle>& inner) {
     if (inner.empty()) return {};
-    std::vector<TetId> parent(w.tets.size());
-    for (std::size_t t = 0; t < parent.size(); ++t) parent[t] = static_cast<TetId>(t);
-    const auto root = [&parent](TetId t) {
-        while (parent[t] != t) t = parent[t] = parent[parent[t]];  // path halving
-        return t;
-    };
     const InnerFaces is_inner(inner, w.vertex_tets.size());
-    std::vector<std::array<TetId, 2>> sides;  // the two tets of each inner tagged face
-    for_each_face(w, [&](VertexId x, const LocalFace* first, const LocalFace* last) {
-        if (last - first != 2) return;
-        const TetId a = first[0].tet, b = first[1].tet;
-        if (w.has_regions() && w.tet_region[a] != w.tet_region[b]) return;
-        if (is_inner(x, first[0])) return sides.push_back({a, b});
-        const TetId ra = root(a), rb = root(b);
-        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    TetPieces pieces(w.tets.size(), [&](auto visit) {
+        for_each_face(w, [&](VertexId x, const LocalFace* first, const LocalFace* last) {
+            if (last - first != 2) return;
+            const TetId a = first[0].tet, b = first[1].tet;
+            if (w.has_regions() && w.tet_region[a] != w.tet_region[b]) return;
+            visit(a, b, is_inner(x, first[0]));
+        });
     });
-    InnerSurfaces found;
-    for (const auto& s : sides) ++(root(s[0]) != root(s[1]) ? found.interfaces : found.baffles);
+    const InnerSurfaces found = pieces.found();
     if (found.interfaces == 0) {
-        if (!w.has_regions() && !sides.empty()) w.tet_region.assign(w.tets.size(), 0);
+        if (!w.has_regions() && found.baffles > 0) w.tet_region.assign(w.tets.size(), 0);
         return found;
     }
-    // Pieces numbered in the order of their first tets (a root is its piece's first tet).
-    std::vector<std::int32_t> piece(w.tets.size());
-    std::int32_t pieces = 0;
-    for (std::size_t t = 0; t < piece.size(); ++t) {
-        const TetId r = root(static_cast<TetId>(t));
-        piece[t] = r == static_cast<TetId>(t) ? pieces++ : piece[static_cast<std::size_t>(r)];
-    }
-    w.tet_region = std::move(piece);
+    w.tet_region = pieces.piece_ids();
     return found;
 }
 
@@ -435,11 +468,28 @@ bool crease_turns_at(const WorkingMesh& w, VertexId v, double feature_angle_deg)
 
 }  // namespace
 
-InnerSurfaces classify_inner_surfaces(const TetMesh& mesh, std::vector<std::int32_t> regions) {
-    WorkingMesh w = adopt_points_and_tets({}, mesh.tets, std::move(regions));
-    w.points.resize(mesh.points.size());  // only their count is read
-    fill_vertex_tets(w);
-    return separate_by_inner_faces(w, inner_tagged_faces(w, mesh.triangles));
+InnerSurfaces classify_inner_surfaces(const TetMesh& mesh, const std::vector<std::int32_t>& regions, const FaceAdjacency& adjacency,
+                                      const VertexTets& vertex_tets) {
+    const std::vector<Triangle> inner =
+        faces_of_two_tets(mesh.triangles, [&](const Triangle& c) { return tets_on_face(mesh.tets, vertex_tets, c); });
+    if (inner.empty()) return {};
+    const InnerFaces is_inner(inner, mesh.points.size());
+    // The same faces as the working mesh's walk: each face of two tets once, from its lower tet.
+    TetPieces pieces(mesh.tets.size(), [&](auto visit) {
+        for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+            for (int f = 0; f < 4; ++f) {
+                const TetId n = adjacency.neighbor[t][f];
+                if (n < 0 || n < static_cast<TetId>(t)) continue;  // no face of two, or seen from n
+                const auto a = static_cast<TetId>(t);
+                if (!regions.empty() && regions[t] != regions[static_cast<std::size_t>(n)]) continue;
+                const Tet& tet = mesh.tets[t];
+                Triangle c{tet[kTetFaceCorners[f][0]], tet[kTetFaceCorners[f][1]], tet[kTetFaceCorners[f][2]]};
+                std::sort(c.begin(), c.end());
+                visit(a, n, is_inner(c));
+            }
+        }
+    });
+    return pieces.found();
 }
 
 WorkingMesh make_working_mesh(const TetMesh& mesh, double feature_angle_deg) {

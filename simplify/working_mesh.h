@@ -101,6 +101,9 @@ void derive_working_mesh(WorkingMesh& w, double feature_angle_deg, const TaggedT
 struct InnerSurfaces {
     std::size_t interfaces = 0, baffles = 0;
 };
-InnerSurfaces classify_inner_surfaces(const TetMesh& mesh, std::vector<std::int32_t> regions);
+// The same as derive_working_mesh finds them, from the mesh's own face adjacency and vertex ->
+// tets lists (ptet info has both).
+InnerSurfaces classify_inner_surfaces(const TetMesh& mesh, const std::vector<std::int32_t>& regions, const FaceAdjacency& adjacency,
+                                      const VertexTets& vertex_tets);
 
 }  // namespace ptet

@@ -170,14 +170,14 @@ int print_mesh_info(const std::string& path, bool json, std::ostream& out) {
             inner_triangles += n >= 2 ? 1 : 0;
             stray_triangles += n == 0 ? 1 : 0;
         }
-    }
-    if (inner_triangles > 0) {
-        std::vector<std::int32_t> tet_regions;
-        if (!regions.field.empty()) {
-            const std::vector<double>& tags = mesh.find_cell_field(regions.field)->values;
-            tet_regions.assign(tags.begin(), tags.end());  // whole numbers that fit (region_field)
+        if (inner_triangles > 0) {
+            std::vector<std::int32_t> tet_regions;
+            if (!regions.field.empty()) {
+                const std::vector<double>& tags = mesh.find_cell_field(regions.field)->values;
+                tet_regions.assign(tags.begin(), tags.end());  // whole numbers that fit (region_field)
+            }
+            inner = classify_inner_surfaces(mesh, tet_regions, adjacency, around);
         }
-        inner = classify_inner_surfaces(mesh, std::move(tet_regions));
     }
 
     if (json) {

@@ -7,6 +7,7 @@
 #include "mesh/topology.h"
 #include "mesh/validity.h"
 #include "quality/compare.h"
+#include "simplify/working_mesh.h"
 #include "tests/simplify/level_checks.h"
 #include "tests/support/test_support.h"
 
@@ -55,6 +56,15 @@ std::string patch_out_of_place(const TetMesh& level) {
 }
 
 // The total area of the triangles tagged `tag`.
+// What ptet info says of the inner tagged triangles (from the mesh's own adjacency), with each
+// tet's region from `region_field` (none if empty).
+InnerSurfaces info_classifies(const TetMesh& m, const std::string& region_field = "") {
+    std::vector<std::int32_t> regions;
+    if (!region_field.empty())
+        for (double r : m.find_cell_field(region_field)->values) regions.push_back(static_cast<std::int32_t>(r));
+    return classify_inner_surfaces(m, regions, face_adjacency(m.tets), vertex_tets(m.tets, m.points.size()));
+}
+
 double tag_area(const TetMesh& m, int tag) {
     double area = 0;
     for (std::size_t i = 0; i < m.triangles.size(); ++i) {
@@ -217,6 +227,8 @@ TEST_CASE("a tagged face inside the domain that cuts nothing off is a baffle, ke
     const test::SimplifiedMesh s = test::simplify_and_build(input, options);
     CHECK(s.result.stats.inner_interfaces == 2 * 4 * 4);
     CHECK(s.result.stats.baffle_triangles == 1);
+    CHECK(info_classifies(input).interfaces == 2 * 4 * 4);
+    CHECK(info_classifies(input).baffles == 1);
     for (std::size_t level = 0; level <= s.progressive.finest_level(); ++level) {
         const TetMesh m = extract_level(s.progressive, level);
         INFO("level " << level);
@@ -337,6 +349,8 @@ TEST_CASE("with regions, a baffle in one and a surface cutting the other are kep
     const test::SimplifiedMesh s = test::simplify_and_build(input, options);
     CHECK(s.result.stats.baffle_triangles == 16);
     CHECK(s.result.stats.inner_interfaces == 128);
+    CHECK(info_classifies(input, "zone").baffles == 16);
+    CHECK(info_classifies(input, "zone").interfaces == 128);
     CHECK(s.result.stats.tets_end <= static_cast<std::int64_t>(input.tets.size()) / 10);
     for (std::size_t level = 0; level <= s.progressive.finest_level(); level += 3) {
         const TetMesh m = extract_level(s.progressive, level);
