@@ -57,8 +57,9 @@ public:
             for (VertexId v : c) on_[static_cast<std::size_t>(v)] = 1;
     }
     bool operator()(const Triangle& sorted_corners) const {
+        if (sorted_.empty()) return false;
         for (VertexId v : sorted_corners)
-            if (sorted_.empty() || !on_[static_cast<std::size_t>(v)]) return false;
+            if (!on_[static_cast<std::size_t>(v)]) return false;
         return std::binary_search(sorted_.begin(), sorted_.end(), sorted_corners);
     }
     bool operator()(VertexId x, const LocalFace& f) const {
@@ -209,16 +210,10 @@ std::vector<Triangle> inner_tagged_faces(const WorkingMesh& w, const TaggedTrian
     });
 }
 
-// The pieces the tagged surfaces inside the domain cut it into, made regions of their own
-// (within each region, if the mesh has them), so that where such a surface divides the domain it
-// is an interface, kept and simplified as the boundary is. The tets are joined across every face
-// of two tets that is no inner tagged face and no face between regions; if no inner tagged face
-// then lies between two pieces, the regions stay as they were. The faces with one piece on both
-// sides are baffles (find_boundary); a mesh without regions that has any is made one region.
-// The pieces of the tets joined across the faces they are joined across, and the inner tagged
-// faces counted by whether their two tets end in one piece (a baffle) or two (an interface).
-// `each_face(visit)` calls visit(a, b, inner) once for every face of exactly two tets a and b of
-// one region, `inner` telling whether it is an inner tagged face.
+// A union-find of the tets: `each_face(visit)` calls visit(a, b, inner) once for every face of
+// exactly two tets a and b of one region, and every such face joins its tets unless it is an
+// inner tagged face (`inner`). Those are then counted by whether their two tets ended in one
+// piece (a baffle) or in two (an interface).
 class TetPieces {
 public:
     template <class EachFace>
@@ -253,6 +248,12 @@ private:
     InnerSurfaces found_;
 };
 
+// The pieces the tagged surfaces inside the domain cut it into, made regions of their own
+// (within each region, if the mesh has them), so that where such a surface divides the domain it
+// is an interface, kept and simplified as the boundary is. The tets are joined across every face
+// of two tets that is no inner tagged face and no face between regions; if no inner tagged face
+// then lies between two pieces, the regions stay as they were. The faces with one piece on both
+// sides are baffles (find_boundary); a mesh without regions that has any is made one region.
 InnerSurfaces separate_by_inner_faces(WorkingMesh& w, const std::vector<Triangle>& inner) {
     if (inner.empty()) return {};
     const InnerFaces is_inner(inner, w.vertex_tets.size());
