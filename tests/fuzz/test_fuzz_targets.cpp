@@ -4,10 +4,12 @@
 // another exception fails the test (and, in the sanitizer build, any memory error). This is a
 // short deterministic run of what the libFuzzer binaries do for as long as they are let.
 #include "tools/fuzz/fuzz_targets.h"
+#include "format/archive.h"
 #include "tests/support/test_support.h"
 
 #include <catch2/catch.hpp>
 
+#include <fstream>
 #include <random>
 
 using namespace ptet;
@@ -94,6 +96,26 @@ TEST_CASE("fuzz target vsplit_chunk: the inputs libFuzzer found are refused", "[
         const std::string bytes = test::read_text(test::data_path(std::string("fuzz/vsplit_chunk/") + name));
         REQUIRE(!bytes.empty());
         REQUIRE_NOTHROW(target.run(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+    }
+}
+
+TEST_CASE("fuzz target archive: its seeds are whole archives, every level decoded and verified", "[fuzz]") {
+    // The target takes refusals as they come, so a seed it could not read would start every
+    // mutation from nothing.
+    const test::ScratchDir dir("fuzz_archive_seeds");
+    const std::vector<Bytes> seeds = fuzz::target("archive").seeds();
+    REQUIRE(seeds.size() == 4);
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+        INFO("seed " << i);
+        const std::string path = dir.file("seed-" + std::to_string(i) + ".ptet.h5");
+        {
+            std::ofstream out(path, std::ios::binary);
+            out.write(reinterpret_cast<const char*>(seeds[i].data()), static_cast<std::streamsize>(seeds[i].size()));
+        }
+        const Archive archive = open_archive(path);
+        CHECK(archive.verify().ok());
+        CHECK(archive.levels() > 20);
+        CHECK(archive.extract(archive.finest_level()).tets.size() == 384);
     }
 }
 

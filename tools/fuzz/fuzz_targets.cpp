@@ -277,11 +277,11 @@ std::vector<Bytes> input_id_table_seeds() {
             with_selector(2, hierarchy(2).input_vertex_table), with_selector(3, hierarchy(3).input_vertex_table)};
 }
 
-// Small archives of every kind a reader meets: endpoint placement with the default checkpoint,
-// midpoint with a cell field, and regions with tagged triangles and the finest level stored.
+// Small archives of every kind a reader meets: endpoint placement, midpoint with a cell field,
+// regions with tagged triangles and the finest level stored, and values quantized.
 std::vector<Bytes> archive_seeds() {
     std::vector<Bytes> out;
-    const auto archive_of = [&](const TetMesh& mesh, Placement placement, bool fast_levels) {
+    const auto archive_of = [&](const TetMesh& mesh, Placement placement, bool fast_levels, int quantize_bits = 0) {
         SimplifyOptions options;
         options.keep_ratio = 0.1;
         options.placement = placement;
@@ -290,8 +290,10 @@ std::vector<Bytes> archive_seeds() {
         archive.splits_per_chunk = 64;  // several chunks, and a checkpoint between them
         archive.checkpoint_fractions = {0.3};
         if (fast_levels) archive.finest_checkpoint = true;
+        archive.quantize_bits = quantize_bits;
         const fs::path path = scratch() / "seed.ptet.h5";
-        write_archive(path.string(), build_progressive(mesh, result.sequence), archive);
+        const auto vertices = static_cast<VertexId>(mesh.points.size());
+        write_archive(path.string(), build_progressive(mesh, batch_collapses(result.sequence, vertices)), archive);  // as ptet simplify
         out.push_back(read_file(path));
     };
     TetMesh plain = small_mesh(4);
@@ -303,6 +305,7 @@ std::vector<Bytes> archive_seeds() {
     for (const Tet& t : regions.tets) region.values.push_back(regions.points[t[0]][0] < 0.5 ? 1 : 2);
     regions.cell_fields.push_back(std::move(region));
     archive_of(regions, Placement::endpoint, true);
+    archive_of(small_mesh(4), Placement::endpoint, false, 16);
     return out;
 }
 
