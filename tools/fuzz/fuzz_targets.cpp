@@ -391,8 +391,14 @@ void read_archive(const std::uint8_t* data, std::size_t size) {
         const Archive archive = open_archive(path.string());
         (void)archive.summary();
         const std::size_t finest = archive.finest_level();
+        // Levels as ptet extract chooses them (by tets, ratio and field error), then decoded.
+        (void)archive.level_info(finest / 2);
+        (void)archive.level_with_tets(archive.level_info(finest / 5).tets);
+        (void)archive.level_for_ratio(0.5);
+        (void)archive.level_for_field_error(0.01);
         archive.extract_levels({0, finest / 3, finest / 2, finest}, [](std::size_t, TetMesh) {});
         (void)archive.extract(finest / 4);
+        (void)archive.extract_renumbered(finest);
         (void)archive.verify();
     } catch (const Error&) {
     }

@@ -48,8 +48,9 @@ void decode_checkpoint(const std::uint8_t* data, std::size_t size);
 // An input id table (formats 5.1 and 6.0) for the same hierarchies' finest level (first byte as above;
 // its bit 1 clear: the tet table, set: the vertex table).
 void decode_input_id_table(const std::uint8_t* data, std::size_t size);
-// A whole archive file (*.ptet.h5), HDF5's parsing included: opened, summarized, several levels
-// extracted (cut and replayed, the finest in the input's order) and verified.
+// A whole archive file (*.ptet.h5), HDF5's parsing included: opened, summarized, levels chosen
+// by tets, ratio and field error, several extracted (cut and replayed, the finest in the input's
+// order and in the archive's) and verified.
 void read_archive(const std::uint8_t* data, std::size_t size);
 
 }  // namespace ptet::fuzz
