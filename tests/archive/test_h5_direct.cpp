@@ -405,8 +405,9 @@ TEST_CASE("a dataset holding less than its extent claims is refused before anyth
 TEST_CASE("every object of an archive keeps its links and attributes in its checksummed header", "[archive][h5][damage]") {
     // Past 8 links or attributes HDF5 moves them to a fractal heap whose blocks carry no
     // checksum, and HDF5 1.10 crashed on a damaged one (fuzz_archive). The writer keeps them
-    // compact in every group and dataset, the root group too, up to its caps: a field with more
-    // named values than kCompactAttributes has its labels in dense storage, written in time.
+    // compact in every group and dataset, the root group too, up to its caps: the labels of a
+    // field with more named values than kCompactAttributes go to dense storage, since HDF5 takes
+    // a time growing with their count for each one added to a header.
     const bool many_labels = GENERATE(false, true);
     const ScratchDir dir("h5_compact");
     const std::string path = dir.file("a.ptet.h5");

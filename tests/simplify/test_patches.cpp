@@ -55,7 +55,6 @@ std::string patch_out_of_place(const TetMesh& level) {
     return "";
 }
 
-// The total area of the triangles tagged `tag`.
 // What ptet info says of the inner tagged triangles (from the mesh's own adjacency), with each
 // tet's region from `region_field` (none if empty).
 InnerSurfaces info_classifies(const TetMesh& m, const std::string& region_field = "") {
@@ -65,6 +64,7 @@ InnerSurfaces info_classifies(const TetMesh& m, const std::string& region_field 
     return classify_inner_surfaces(m, regions, face_adjacency(m.tets), vertex_tets(m.tets, m.points.size()));
 }
 
+// The total area of the triangles tagged `tag`.
 double tag_area(const TetMesh& m, int tag) {
     double area = 0;
     for (std::size_t i = 0; i < m.triangles.size(); ++i) {
