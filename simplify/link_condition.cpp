@@ -31,6 +31,13 @@ bool same_set(std::array<VertexId, 3> f, std::array<VertexId, 3> g) {
 
 bool has_corner(const Triangle& t, VertexId x) { return t[0] == x || t[1] == x || t[2] == x; }
 
+// How many of the triangles `list` names have corner x.
+int holding(const WorkingMesh& mesh, const std::vector<TriangleId>& list, VertexId x) {
+    int n = 0;
+    for (TriangleId t : list) n += has_corner(mesh.triangles[t], x);
+    return n;
+}
+
 // The corners of boundary triangle t other than v and w (one, or two when t holds only v).
 int others(const Triangle& t, VertexId v, VertexId w, VertexId out[2]) {
     int k = 0;
@@ -103,14 +110,10 @@ bool LinkCondition::holds_in_baffles(const WorkingMesh& mesh, const EdgeNeighbou
     if (!a_on_baffle || !b_on_baffle) return true;  // nothing of a baffle merges
     // An edge joining two baffle vertices through the volume, or one where baffles meet.
     if (baffles_ab_.empty() || baffles_ab_.size() > 2) return false;
-    const auto holds_vertex = [&](TriangleId t, VertexId x) { return has_corner(mesh.triangles[t], x); };
     // Edge vx of the baffles is on their free border if one baffle triangle of v holds it
     // (`around`: v's baffle triangles but those of ab, which hold both ends).
     const auto uses = [&](const std::vector<TriangleId>& around, VertexId x) {
-        int n = 0;
-        for (TriangleId t : around) n += holds_vertex(t, x);
-        for (TriangleId t : baffles_ab_) n += holds_vertex(t, x);
-        return n;
+        return holding(mesh, around, x) + holding(mesh, baffles_ab_, x);
     };
     const auto on_border = [&](const std::vector<TriangleId>& around, VertexId v) {
         const std::vector<TriangleId>* lists[] = {&around, &baffles_ab_};
@@ -122,11 +125,6 @@ bool LinkCondition::holds_in_baffles(const WorkingMesh& mesh, const EdgeNeighbou
     };
     // ω: both ends on the free border, ab not on it.
     if (baffles_ab_.size() == 2 && on_border(baffles_a_, e.a) && on_border(baffles_b_, e.b)) return false;
-    const auto in_ab = [&](VertexId x) {
-        for (TriangleId t : baffles_ab_)
-            if (holds_vertex(t, x)) return true;
-        return false;
-    };
     // Edge ωc of Lk(a) ∩ Lk(b) (Lk(ab) has no edges): triangle abc, ac and bc on the border.
     for (TriangleId t : baffles_ab_) {
         VertexId c[2];
@@ -138,7 +136,7 @@ bool LinkCondition::holds_in_baffles(const WorkingMesh& mesh, const EdgeNeighbou
         others(mesh.triangles[t], e.b, e.b, xb);
         // A vertex of Lk(a) ∩ Lk(b) outside Lk(ab).
         for (VertexId x : xb)
-            if (uses(baffles_a_, x) > 0 && !in_ab(x)) return false;
+            if (uses(baffles_a_, x) > 0 && holding(mesh, baffles_ab_, x) == 0) return false;
         // Edge xy of Lk(a) ∩ Lk(b).
         for (TriangleId s : baffles_a_) {
             VertexId xa[2];
